@@ -1,0 +1,25 @@
+"""armtraj: kinematics and trajectory generation for serial manipulators.
+
+A reproduction of "Analyzing different trajectory generation methods for
+serial manipulators": SymPy derives the DH kinematics and the interpolation
+coefficients; the numeric functions are lambdified from those expressions.
+"""
+
+from .kinematics import Manipulator, articulated, cartesian
+from .mapping import Motion, joint_to_task, task_to_joint
+from .trajectory import Segment, Trajectory, cubic, lspb, quintic
+
+__all__ = [
+    "Manipulator",
+    "articulated",
+    "cartesian",
+    "Segment",
+    "Trajectory",
+    "cubic",
+    "quintic",
+    "lspb",
+    "Motion",
+    "task_to_joint",
+    "joint_to_task",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,335 @@
+"""Manipulators as data: a DH table plus link lengths, with numeric kinematics lambdified from SymPy.
+
+Paper Sec. II. The two robots of the paper are built by :func:`articulated`
+and :func:`cartesian`; every numeric function here comes from
+``sympy.lambdify(..., cse=True)`` of the expressions in :mod:`armtraj.symbolic`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from typing import Callable
+
+import numpy as np
+import sympy as sp
+
+from . import _validate
+from .symbolic import DHRow, jacobian_rate, linear_jacobian, position, transforms
+
+__all__ = ["Manipulator", "articulated", "cartesian", "ELBOWS"]
+
+q_sym = sp.symbols("q1:4", real=True)
+qd_sym = sp.symbols("qd1:4", real=True)
+x_sym = sp.symbols("x y z", real=True)
+l_sym = sp.symbols("l1:4", positive=True)
+
+ELBOWS = ("down", "up")
+
+#: Hadamard ratio |det J| / prod(column norms) below which J_v counts as singular.
+SINGULAR_TOL = 1e-9
+
+
+def lambdify_entries(args, exprs, shape):
+    """Numeric ``f(*args) -> array (..., *shape)`` from a flat list of SymPy entries.
+
+    Each entry is lambdified (``cse=True``) and the array is assembled here, so
+    constant entries broadcast over the samples (a lambdified ``Matrix`` with
+    constant entries does not, under numpy 2).
+    """
+    f = sp.lambdify(args, list(exprs), "numpy", cse=True)
+
+    def numeric(*values):
+        entries = f(*values)
+        lead = np.broadcast_shapes(*(np.shape(v) for v in values))
+        out = np.empty(lead + tuple(shape))
+        flat = out.reshape(lead + (-1,))
+        for k, e in enumerate(entries):
+            flat[..., k] = e
+        return out
+
+    return numeric
+
+
+# --- The two robots of the paper: DH tables and the paper's geometric IK ---------
+
+
+def _articulated_dh():
+    # Paper Fig. 3: theta = q_i, d = (l1, 0, 0), a = (0, l2, l3), alpha = (-90, 0, 0) deg.
+    q1, q2, q3 = q_sym
+    l1, l2, l3 = l_sym
+    return (
+        DHRow(q1, l1, 0, -sp.pi / 2, "R"),
+        DHRow(q2, 0, l2, 0, "R"),
+        DHRow(q3, 0, l3, 0, "R"),
+    )
+
+
+def _cartesian_dh():
+    # Paper Fig. 2's table is missing from the text; this table reproduces its printed
+    # FK (x = l2 + q2, y = -l3 - q3, z = l1 + q1) and J_v exactly (checked in the tests).
+    q1, q2, q3 = q_sym
+    l1, l2, l3 = l_sym
+    return (
+        DHRow(sp.pi / 2, l1 + q1, 0, sp.pi / 2, "P"),
+        DHRow(sp.pi / 2, l2 + q2, 0, -sp.pi / 2, "P"),
+        DHRow(0, l3 + q3, 0, 0, "P"),
+    )
+
+
+def articulated_ik_sym(elbow: str = "down") -> sp.Matrix:
+    """The paper's geometric IK of the articulated arm (Sec. II-B), as SymPy.
+
+    ``q3 = atan2(-+sqrt(1 - D^2), D)``: minus for ``"down"`` (the paper's choice).
+    The square root's argument is guarded with ``Max(0, .)`` against round-off
+    on the reach boundary; points beyond the reach are rejected before this runs.
+    """
+    x, y, z = x_sym
+    l1, l2, l3 = l_sym
+    sign = {"down": -1, "up": 1}[elbow]
+    q1 = sp.atan2(y, x)
+    x31 = sp.sqrt(x**2 + y**2)  # = x cos(q1) + y sin(q1)
+    y31 = l1 - z
+    D = (x31**2 + y31**2 - l2**2 - l3**2) / (2 * l2 * l3)
+    q3 = sp.atan2(sign * sp.sqrt(sp.Max(0, 1 - D**2)), D)
+    q2 = sp.atan2(y31, x31) - sp.atan2(l3 * sp.sin(q3), l2 + l3 * sp.cos(q3))
+    return sp.Matrix([q1, q2, q3])
+
+
+def cartesian_ik_sym(elbow: str = "down") -> sp.Matrix:
+    """The paper's IK of the cartesian arm: q1 = z - l1, q2 = x - l2, q3 = -l3 - y."""
+    x, y, z = x_sym
+    l1, l2, l3 = l_sym
+    return sp.Matrix([z - l1, x - l2, -l3 - y])
+
+
+def _articulated_reach(x, lengths):
+    """Distance from the shoulder and the reach interval [|l2 - l3|, l2 + l3]."""
+    l1, l2, l3 = lengths
+    dist = np.sqrt(x[..., 0] ** 2 + x[..., 1] ** 2 + (x[..., 2] - l1) ** 2)
+    return dist, abs(l2 - l3), l2 + l3
+
+
+@dataclass(frozen=True)
+class _Model:
+    """Symbolic kinematics of one DH structure and its lambdified numeric forms."""
+
+    name: str
+    dh: tuple[DHRow, ...]
+    ik_sym: Callable[[str], sp.Matrix]
+    has_elbow: bool
+
+    @cached_property
+    def transforms(self):
+        return transforms(self.dh)
+
+    @cached_property
+    def fk_sym(self) -> sp.Matrix:
+        return position(self.dh)
+
+    @cached_property
+    def jacobian_sym(self) -> sp.Matrix:
+        return linear_jacobian(self.dh)
+
+    @cached_property
+    def jacobian_rate_sym(self) -> sp.Matrix:
+        return jacobian_rate(self.jacobian_sym, q_sym, qd_sym)
+
+    @cached_property
+    def fk_num(self):
+        return lambdify_entries((*q_sym, *l_sym), self.fk_sym, (3,))
+
+    @cached_property
+    def jacobian_num(self):
+        return lambdify_entries((*q_sym, *l_sym), self.jacobian_sym, (3, 3))
+
+    @cached_property
+    def jacobian_rate_num(self):
+        return lambdify_entries((*q_sym, *qd_sym, *l_sym), self.jacobian_rate_sym, (3, 3))
+
+    @lru_cache(maxsize=None)
+    def ik_num(self, elbow):
+        return lambdify_entries((*x_sym, *l_sym), self.ik_sym(elbow), (3,))
+
+
+@lru_cache(maxsize=None)
+def _model(kind: str) -> _Model:
+    if kind == "articulated":
+        return _Model("articulated (RRR)", _articulated_dh(), articulated_ik_sym, True)
+    return _Model("cartesian (PPP)", _cartesian_dh(), cartesian_ik_sym, False)
+
+
+@dataclass(frozen=True)
+class Manipulator:
+    """A 3-DoF serial manipulator: a DH table (symbolic) and its link lengths (m).
+
+    Joint vectors ``q`` are ``(..., 3)`` in rad (revolute) or m (prismatic);
+    task-space points are ``(..., 3)`` in m, ordered ``(x, y, z)``. Every
+    numeric method is vectorised over the leading axes.
+
+    >>> arm = articulated(0.3, 0.3, 0.3)
+    >>> q = arm.ik([0.2, 0.01, 0.7])
+    >>> np.round(q, 4)
+    array([ 0.05  , -0.3772, -1.4589])
+    >>> np.allclose(arm.fk(q), [0.2, 0.01, 0.7])
+    True
+    """
+
+    kind: str
+    lengths: tuple[float, float, float]
+    _m: _Model = field(repr=False, compare=False, default=None)
+
+    def __post_init__(self):
+        if self.kind not in ("articulated", "cartesian"):
+            raise ValueError(f"kind must be 'articulated' or 'cartesian', got {self.kind!r}")
+        lengths = tuple(_validate.positive(v, f"l{i + 1}") for i, v in enumerate(self.lengths))
+        if len(lengths) != 3:
+            raise ValueError(f"need three link lengths, got {len(lengths)}")
+        object.__setattr__(self, "lengths", lengths)
+        object.__setattr__(self, "_m", _model(self.kind))
+
+    # --- symbolic forms (for the book) ---
+    @property
+    def name(self) -> str:
+        return self._m.name
+
+    @property
+    def dh(self) -> tuple[DHRow, ...]:
+        """The DH table, rows ``(theta, d, a, alpha, joint)`` with symbols ``q_i, l_i``."""
+        return self._m.dh
+
+    @property
+    def joint_types(self) -> str:
+        """``"RRR"`` or ``"PPP"``."""
+        return "".join(r.joint for r in self.dh)
+
+    @property
+    def symbols(self):
+        """``(q, qd, x, l)``: the SymPy symbols the symbolic forms are written in."""
+        return q_sym, qd_sym, x_sym, l_sym
+
+    @property
+    def transforms_sym(self) -> list[sp.Matrix]:
+        """``[T_0^0, ..., T_0^3]`` in ``q_i, l_i``."""
+        return self._m.transforms
+
+    @property
+    def fk_sym(self) -> sp.Matrix:
+        """End-effector position (3x1) in ``q_i, l_i``."""
+        return self._m.fk_sym
+
+    @property
+    def jacobian_sym(self) -> sp.Matrix:
+        """Linear geometric Jacobian ``J_v`` (3x3) in ``q_i, l_i``."""
+        return self._m.jacobian_sym
+
+    @property
+    def jacobian_rate_sym(self) -> sp.Matrix:
+        """``dJ_v/dt`` (3x3) in ``q_i, qd_i, l_i``."""
+        return self._m.jacobian_rate_sym
+
+    def ik_sym(self, elbow: str = "down") -> sp.Matrix:
+        """The closed-form IK (3x1) in ``x, y, z, l_i``."""
+        return self._m.ik_sym(self._elbow(elbow))
+
+    # --- numeric ---
+    def _joints(self, q, name="q"):
+        q = _validate.as_vectors(q, name)
+        return (q[..., 0], q[..., 1], q[..., 2])
+
+    def fk(self, q) -> np.ndarray:
+        """End-effector position ``(..., 3)`` (m) of joint vectors ``q`` ``(..., 3)``."""
+        return self._m.fk_num(*self._joints(q), *self.lengths)
+
+    def jacobian(self, q) -> np.ndarray:
+        """Linear Jacobian ``J_v`` ``(..., 3, 3)``: ``xdot = J_v(q) @ qdot``."""
+        return self._m.jacobian_num(*self._joints(q), *self.lengths)
+
+    def jacobian_rate(self, q, qd) -> np.ndarray:
+        """``dJ_v/dt`` ``(..., 3, 3)`` at joint positions ``q`` moving with velocity ``qd``."""
+        return self._m.jacobian_rate_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
+
+    def _elbow(self, elbow):
+        if elbow not in ELBOWS:
+            raise ValueError(f"elbow must be one of {ELBOWS}, got {elbow!r}")
+        return elbow
+
+    def check_reach(self, x) -> None:
+        """Raise ``ValueError`` if any point of ``x`` ``(..., 3)`` is out of reach."""
+        x = _validate.as_vectors(x, "x")
+        if self.kind != "articulated":
+            return  # the paper's cartesian arm has unlimited prismatic strokes
+        dist, lo, hi = _articulated_reach(x, self.lengths)
+        tol = 1e-9 * hi
+        over, under = dist - hi, lo - dist
+        bad = (over > tol) | (under > tol)
+        if np.any(bad):
+            i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
+            p = x[i] if i else x
+            miss = over[i] if over[i] > tol else under[i]
+            side = "beyond" if over[i] > tol else "inside"
+            raise ValueError(
+                f"point {np.round(p, 6).tolist()}{f' at index {i}' if i else ''} is out of reach: "
+                f"it is {dist[i]:.6g} m from the shoulder (0, 0, l1), {miss:.3g} m {side} the "
+                f"reachable shell [{lo:.6g}, {hi:.6g}] m"
+            )
+
+    def ik(self, x, elbow: str = "down") -> np.ndarray:
+        """Joint vectors ``(..., 3)`` that put the end effector at ``x`` ``(..., 3)`` (m).
+
+        Articulated arm: the paper's geometric solution, ``elbow="down"``
+        (the paper's choice, q3 <= 0) or ``"up"``. Raises ``ValueError`` for a
+        point out of reach, saying how far and what the reach is.
+        """
+        elbow = self._elbow(elbow)
+        x = _validate.as_vectors(x, "x")
+        self.check_reach(x)
+        return self._m.ik_num(elbow)(x[..., 0], x[..., 1], x[..., 2], *self.lengths)
+
+    def manipulability(self, q) -> np.ndarray:
+        """``|det J_v(q)|`` ``(...)``: zero on the singular surfaces."""
+        return np.abs(np.linalg.det(self.jacobian(q)))
+
+    def singularity_measure(self, q) -> np.ndarray:
+        """``|det J_v| / prod ||J_v columns||`` in [0, 1], scale free: 0 is singular."""
+        return _hadamard(self.jacobian(q))
+
+    def joint_velocity(self, q, xdot) -> np.ndarray:
+        """Inverse velocity kinematics ``qdot = J_v(q)^-1 xdot`` ``(..., 3)``.
+
+        Raises ``ValueError`` where ``J_v`` is singular (Hadamard ratio below
+        ``SINGULAR_TOL``) instead of returning huge or NaN velocities.
+        """
+        jac = self.jacobian(q)
+        xdot = _validate.as_vectors(xdot, "xdot")
+        return solve_nonsingular(jac, np.broadcast_to(xdot, np.broadcast_shapes(jac.shape[:-1], xdot.shape)))
+
+
+def _hadamard(jac):
+    norms = np.prod(np.linalg.norm(jac, axis=-2), axis=-1)
+    det = np.abs(np.linalg.det(jac))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(norms > 0, det / np.where(norms > 0, norms, 1.0), 0.0)
+
+
+def solve_nonsingular(jac, rhs):
+    """``jac^-1 rhs`` for stacks ``(..., 3, 3)`` and ``(..., 3)``; ``ValueError`` at a singularity."""
+    ratio = _hadamard(jac)
+    bad = ratio < SINGULAR_TOL
+    if np.any(bad):
+        i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
+        raise ValueError(
+            f"J_v is singular{f' at sample {i}' if i else ''} (|det J| / prod|columns| = "
+            f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
+        )
+    return np.linalg.solve(jac, rhs[..., None])[..., 0]
+
+
+def articulated(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:
+    """The paper's 3-DoF articulated (RRR) arm, DH table of Fig. 3, lengths in m."""
+    return Manipulator("articulated", (l1, l2, l3))
+
+
+def cartesian(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:
+    """The paper's 3-DoF cartesian (PPP) arm, lengths in m."""
+    return Manipulator("cartesian", (l1, l2, l3))

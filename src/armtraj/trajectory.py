@@ -1,0 +1,319 @@
+"""Piecewise-polynomial trajectories: cubic, quintic and LSPB (paper Sec. IV).
+
+The same functions serve joint space and task space: ``p0``/``pf`` are joint
+vectors or end-effector points. Coefficients are the lambdified SymPy
+solutions of :mod:`armtraj.symbolic`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from . import _validate
+from . import symbolic as S
+
+__all__ = ["Segment", "Trajectory", "cubic", "quintic", "lspb", "shift_coeffs", "piecewise"]
+
+#: Relative slack (of the duration) allowed when evaluating at the end times.
+TIME_TOL = 1e-9
+
+
+def shift_coeffs(coeffs: np.ndarray, delta: float) -> np.ndarray:
+    """Coefficients (highest power first, last axis) of ``s -> p(s + delta)``.
+
+    >>> shift_coeffs(np.array([1.0, 0.0, 0.0]), 2.0)   # (s + 2)^2
+    array([1., 4., 4.])
+    """
+    c = np.array(coeffs, dtype=float, copy=True)
+    n = c.shape[-1]
+    # repeated synthetic division (Taylor shift), exact up to round-off
+    for i in range(n - 1):
+        for j in range(1, n - i):
+            c[..., j] += delta * c[..., j - 1]
+    return c
+
+
+def _derivative_coeffs(coeffs: np.ndarray) -> np.ndarray:
+    """Coefficients of the derivative, same length (leading zero), highest power first."""
+    n = coeffs.shape[-1]
+    powers = np.arange(n - 1, 0, -1, dtype=float)
+    d = coeffs[..., :-1] * powers
+    return np.concatenate([np.zeros(coeffs.shape[:-1] + (1,)), d], axis=-1)
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """One polynomial piece for all axes on ``[t_start, t_end]``.
+
+    ``coeffs`` is ``(n_axes, degree + 1)``, highest power first, in absolute
+    time ``t`` (the form the paper prints); ``local`` is the same polynomial in
+    ``tau = t - t_start``, which is what :class:`Trajectory` evaluates.
+    """
+
+    t_start: float
+    t_end: float
+    coeffs: np.ndarray
+    local: np.ndarray = field(repr=False)
+
+    @classmethod
+    def from_relative(cls, t_start, t_end, rel, origin):
+        """Build from coefficients in ``r = t - origin`` (highest power first)."""
+        rel = np.atleast_2d(np.asarray(rel, dtype=float))
+        return cls(float(t_start), float(t_end), shift_coeffs(rel, -origin), shift_coeffs(rel, t_start - origin))
+
+    @property
+    def degree(self) -> int:
+        return self.coeffs.shape[-1] - 1
+
+
+def _pad(c, n):
+    return np.concatenate([np.zeros(c.shape[:-1] + (n - c.shape[-1],)), c], axis=-1)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A piecewise-polynomial trajectory ``p(t)`` of ``n_axes`` axes.
+
+    ``traj(t)`` gives positions ``(len(t), n_axes)`` (``(n_axes,)`` for scalar
+    ``t``); :meth:`evaluate` gives ``(position, velocity, acceleration)``.
+    Units are those of the points (m or rad) and seconds.
+    ``method`` names the generator; ``info`` holds its parameters
+    (e.g. ``blend_time`` for LSPB).
+
+    >>> traj = cubic([0.0], [1.0], tf=2.0)
+    >>> traj.segments[0].coeffs
+    array([[-0.25,  0.75,  0.  ,  0.  ]])
+    >>> p, v, a = traj.evaluate([0.0, 1.0, 2.0])
+    >>> p[:, 0].tolist(), v[:, 0].tolist()
+    ([0.0, 0.5, 1.0], [0.0, 0.75, 0.0])
+    """
+
+    segments: tuple[Segment, ...]
+    method: str = "piecewise"
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not self.segments:
+            raise ValueError("a trajectory needs at least one segment")
+        n = max(s.coeffs.shape[-1] for s in self.segments)
+        local = np.stack([_pad(s.local, n) for s in self.segments])  # (n_seg, n_axes, n)
+        derivs = [local]
+        for _ in range(3):  # velocity, acceleration, jerk
+            derivs.append(_derivative_coeffs(derivs[-1]))
+        object.__setattr__(self, "_local", tuple(derivs))
+        object.__setattr__(self, "_starts", np.array([s.t_start for s in self.segments]))
+
+    @property
+    def t0(self) -> float:
+        return self.segments[0].t_start
+
+    @property
+    def tf(self) -> float:
+        return self.segments[-1].t_end
+
+    @property
+    def n_axes(self) -> int:
+        return self.segments[0].coeffs.shape[0]
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """``[t0, t_1, ..., tf]``: where the segments meet."""
+        return np.append(self._starts, self.tf)
+
+    def _times(self, t):
+        t = np.asarray(t, dtype=float)
+        if t.ndim > 1:
+            raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
+        _validate.finite(t, "t")
+        if t.size:
+            slack = TIME_TOL * max(self.tf - self.t0, 1.0)
+            lo, hi = t.min(), t.max()
+            if lo < self.t0 - slack or hi > self.tf + slack:
+                raise ValueError(
+                    f"t must lie in [t0, tf] = [{self.t0:g}, {self.tf:g}] s, got values in [{lo:g}, {hi:g}] s"
+                )
+        return t
+
+    def _eval(self, t, which):
+        t = self._times(t)
+        scalar = t.ndim == 0
+        t1 = np.atleast_1d(t)
+        coeffs = [self._local[k] for k in which]
+        out = [np.empty((t1.size, self.n_axes)) for _ in which]
+        starts = self._starts
+        if len(starts) == 1:
+            pieces = [(slice(None), 0)]
+        elif t1.size < 2 or np.all(t1[1:] >= t1[:-1]):
+            cuts = np.searchsorted(t1, starts[1:], side="left")
+            bounds = np.concatenate([[0], cuts, [t1.size]])
+            pieces = [(slice(bounds[k], bounds[k + 1]), k) for k in range(len(starts)) if bounds[k + 1] > bounds[k]]
+        else:
+            idx = np.clip(np.searchsorted(starts, t1, side="right") - 1, 0, len(starts) - 1)
+            pieces = [(np.flatnonzero(idx == k), k) for k in np.unique(idx)]
+        for sel, k in pieces:
+            tau = (t1[sel] - starts[k])[:, None]
+            for c, o in zip(coeffs, out):
+                ck = c[k]
+                acc = np.broadcast_to(ck[:, 0], (tau.shape[0], ck.shape[0])).copy()
+                for j in range(1, ck.shape[1]):
+                    acc *= tau
+                    acc += ck[:, j]
+                o[sel] = acc
+        return [o[0] for o in out] if scalar else out
+
+    def __call__(self, t) -> np.ndarray:
+        """Positions at times ``t`` (s): ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
+        return self._eval(t, (0,))[0]
+
+    def evaluate(self, t):
+        """``(position, velocity, acceleration)`` at ``t``, each ``(len(t), n_axes)``."""
+        return tuple(self._eval(t, (0, 1, 2)))
+
+    def jerk(self, t) -> np.ndarray:
+        """Third derivative at ``t``, ``(len(t), n_axes)``, one-sided at the segment joints."""
+        return self._eval(t, (3,))[0]
+
+    def sample(self, n: int = 501) -> np.ndarray:
+        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        if int(n) < 2:
+            raise ValueError(f"n must be >= 2, got {n}")
+        return np.linspace(self.t0, self.tf, int(n))
+
+
+def piecewise(pieces, method="piecewise", info=None) -> Trajectory:
+    """Trajectory from ``[(t_start, t_end, rel_coeffs, origin), ...]`` (see :meth:`Segment.from_relative`)."""
+    return Trajectory(tuple(Segment.from_relative(*p) for p in pieces), method, dict(info or {}))
+
+
+# --- boundary checks shared by the generators ---
+
+
+def _endpoints(p0, pf):
+    p0 = np.atleast_1d(_validate.as_vectors(p0, "p0", width=None))
+    pf = np.atleast_1d(_validate.as_vectors(pf, "pf", width=None))
+    if p0.ndim != 1 or p0.shape != pf.shape:
+        raise ValueError(f"p0 and pf must be 1-D of the same length, got shapes {p0.shape} and {pf.shape}")
+    return p0, pf
+
+
+def _times(t0, tf):
+    t0 = _validate.scalar(t0, "t0")
+    tf = _validate.scalar(tf, "tf")
+    if not tf > t0:
+        raise ValueError(f"tf must be greater than t0, got t0={t0:g} s, tf={tf:g} s")
+    return t0, tf
+
+
+def _boundary(value, name, n):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
+    return _validate.finite(arr, name)
+
+
+@lru_cache(maxsize=None)
+def _numeric(name):
+    """Lambdified SymPy solutions, in trajectory-relative time (t_s = 0)."""
+    if name == "cubic":
+        return sp.lambdify((S.tf, S.p0, S.pf, S.v0, S.vf), [c.subs(S.t0, 0) for c in S.cubic_solution()], cse=True)
+    if name == "quintic":
+        args = (S.tf, S.p0, S.pf, S.v0, S.vf, S.a0, S.af)
+        return sp.lambdify(args, [c.subs(S.t0, 0) for c in S.quintic_solution()], cse=True)
+    sol = S.lspb_solution()
+    if name == "lspb_tb":
+        return sp.lambdify((S.tf, S.p0, S.pf, S.V), sol["t_b"].subs(S.t0, 0), cse=True)
+    if name == "lspb_V":
+        return sp.lambdify((S.tf, S.p0, S.pf, S.tb), sol["V"].subs(S.t0, 0), cse=True)
+    args = (S.tf, S.p0, S.pf, S.tb, S.V)
+    return sp.lambdify(args, [[c.subs(S.t0, 0) for c in sol[k]] for k in ("blend1", "linear", "blend2")], cse=True)
+
+
+def _stack(coeffs, n):
+    """List of per-power arrays/scalars -> (n_axes, degree + 1)."""
+    return np.stack([np.broadcast_to(np.asarray(c, dtype=float), (n,)) for c in coeffs], axis=-1)
+
+
+def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
+    """Cubic from ``p0`` at ``t0`` to ``pf`` at ``tf`` with end velocities ``v0``, ``vf`` (paper Sec. IV).
+
+    Coefficients solve the paper's constraint table
+    (:func:`armtraj.symbolic.cubic_solution`).
+    """
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    n = p0.size
+    v0, vf = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
+    rel = _stack(_numeric("cubic")(tf - t0, p0, pf, v0, vf), n)
+    return piecewise([(t0, tf, rel, t0)], "cubic", {})
+
+
+def quintic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0, a0=0.0, af=0.0) -> Trajectory:
+    """Quintic with end positions, velocities and accelerations (Spong Sec. 5.5)."""
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    n = p0.size
+    bc = [_boundary(v, name, n) for v, name in ((v0, "v0"), (vf, "vf"), (a0, "a0"), (af, "af"))]
+    rel = _stack(_numeric("quintic")(tf - t0, p0, pf, *bc), n)
+    return piecewise([(t0, tf, rel, t0)], "quintic", {})
+
+
+def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
+    """Per-axis blend time of the paper's LSPB rule (Sec. IV-1).
+
+    ``t_b = (p_s - p_f + V t_f) / V`` with ``V = sign(p_f - p_s) vmax``; where
+    that exceeds half the duration (vmax too large for the distance, or an axis
+    that does not move) the blend is triangular, ``t_b = t_f / 2``. Raises
+    ``ValueError`` where vmax cannot cover the distance in time.
+    """
+    dist = pf - p0
+    need = np.abs(dist) / duration
+    bad = vmax <= need * (1 + 1e-12)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"vmax is too small on axis {i}: {vmax[i]:g} cannot cover |pf - p0| = {abs(dist[i]):g} in "
+            f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need[i]:.6g} "
+            f"(at that value the blends vanish and the acceleration is infinite)"
+        )
+    V = np.where(dist >= 0, vmax, -vmax)
+    tb = np.asarray(_numeric("lspb_tb")(duration, p0, pf, V), dtype=float)
+    return np.where((dist == 0) | (tb > duration / 2), duration / 2, tb)
+
+
+def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
+    """Linear segment with parabolic blends from rest to rest (paper Sec. IV-1).
+
+    ``vmax`` (scalar or per axis) gives each axis a blend time
+    (:func:`lspb_blend_times`); the minimum over the axes is used for all of
+    them, so a point-to-point path is a straight line in the planning space.
+    ``info["blend_time"]`` is that ``t_b`` and ``info["velocity"]`` the cruise
+    velocity of each axis.
+
+    >>> traj = lspb([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5], tf=10, vmax=0.05)
+    >>> traj.info["blend_time"]
+    2.0
+    >>> np.round(traj.segments[0].coeffs, 4)
+    array([[-0.0125,  0.    ,  0.2   ],
+           [ 0.    ,  0.    ,  0.01  ],
+           [-0.0063,  0.    ,  0.7   ]])
+    """
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    n = p0.size
+    vmax = _validate.per_axis(vmax, "vmax", n)
+    T = tf - t0
+    tb_axes = lspb_blend_times(p0, pf, T, vmax)
+    tb = float(tb_axes.min())
+    V = np.asarray(_numeric("lspb_V")(T, p0, pf, tb), dtype=float) * np.ones(n)
+    b1, lin, b2 = (_stack(c, n) for c in _numeric("lspb")(T, p0, pf, tb, V))
+    pieces = [(t0, t0 + tb, b1, t0)]
+    if T - 2 * tb > TIME_TOL * T:
+        pieces.append((t0 + tb, tf - tb, lin, t0))
+    pieces.append((tf - tb, tf, b2, t0))
+    return piecewise(pieces, "lspb", {"blend_time": tb, "blend_times_per_axis": tb_axes, "velocity": V})
