@@ -1,0 +1,36 @@
+# The two commands of the README: `make book` and `make test`. Both set up .venv first.
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: book test unit notebooks build-check rebuild clean bench
+
+$(STAMP): requirements.txt constraints.txt pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV) || python3 -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade "pip>=24"
+	$(BIN)/python -m pip install -q -r requirements.txt
+	@touch $(STAMP)
+
+## make book: build the HTML book from clean, every notebook executed (_build/html)
+book: $(STAMP)
+	rm -rf _build
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/jupyter-book build . -W --keep-going
+
+## make rebuild: incremental rebuild (only changed pages are re-executed)
+rebuild: $(STAMP)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/jupyter-book build . -W --keep-going
+
+## make test: unit, property and doctests, nbval over every notebook, then a clean -W build
+test: $(STAMP)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -n 2 --dist loadfile --nbval \
+		--nbval-sanitize-with book/nbval_sanitize.cfg -p no:cacheprovider --ignore=tests/browser
+	$(MAKE) book
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -p no:cacheprovider tests/browser
+
+bench: $(STAMP)
+	$(BIN)/python -m pip install -q -r requirements-bench.txt
+	$(BIN)/python benchmarks/bench.py
+
+clean:
+	rm -rf _build

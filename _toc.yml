@@ -1,0 +1,19 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: The paper, reproduced
+    chapters:
+      - file: book/kinematics
+      - file: book/task_vs_joint
+      - file: book/interpolation
+      - file: book/experiment1
+      - file: book/experiment2
+      - file: book/experiment3
+      - file: book/conclusions
+  - caption: Beyond the paper
+    chapters:
+      - file: book/beyond
+  - caption: Reference
+    chapters:
+      - file: book/api
+      - file: book/appendix
