@@ -1,0 +1,231 @@
+"""Kinematics: symbolic forms equal the paper's, numeric forms equal the symbolic, IK inverts FK."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import armtraj
+
+q1, q2, q3 = sp.symbols("q1:4", real=True)
+l1, l2, l3 = sp.symbols("l1:4", positive=True)
+c, s = sp.cos, sp.sin
+
+# Paper Sec. II, transcribed from the printed equations.
+PAPER_ARTICULATED_FK = sp.Matrix(
+    [
+        c(q1) * (l3 * c(q2 + q3) + l2 * c(q2)),
+        s(q1) * (l3 * c(q2 + q3) + l2 * c(q2)),
+        l1 - l3 * s(q2 + q3) - l2 * s(q2),
+    ]
+)
+PAPER_ARTICULATED_JV = sp.Matrix(
+    [
+        [-s(q1) * (l3 * c(q2 + q3) + l2 * c(q2)), -c(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * c(q1)],
+        [c(q1) * (l3 * c(q2 + q3) + l2 * c(q2)), -s(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * s(q1)],
+        [0, -l3 * c(q2 + q3) - l2 * c(q2), -l3 * c(q2 + q3)],
+    ]
+)
+PAPER_CARTESIAN_FK = sp.Matrix([l2 + q2, -l3 - q3, l1 + q1])
+PAPER_CARTESIAN_JV = sp.Matrix([[0, 1, 0], [0, 0, -1], [1, 0, 0]])
+
+ROBOTS = {"articulated": armtraj.articulated, "cartesian": armtraj.cartesian}
+
+
+def zero(m):
+    return sp.simplify(sp.expand_trig((m).expand())) == sp.zeros(*m.shape)
+
+
+@pytest.mark.parametrize(
+    "robot, fk, jv",
+    [
+        (armtraj.articulated(), PAPER_ARTICULATED_FK, PAPER_ARTICULATED_JV),
+        (armtraj.cartesian(), PAPER_CARTESIAN_FK, PAPER_CARTESIAN_JV),
+    ],
+    ids=["articulated", "cartesian"],
+)
+def test_symbolic_forms_are_exactly_the_papers(robot, fk, jv):
+    assert zero(robot.fk_sym - fk)
+    assert zero(robot.jacobian_sym - jv)
+
+
+@pytest.mark.parametrize("kind", ROBOTS)
+def test_geometric_jacobian_equals_derivative_of_fk(kind):
+    robot = ROBOTS[kind]()
+    q = robot.symbols[0]
+    assert zero(robot.fk_sym.jacobian(q) - robot.jacobian_sym)
+
+
+def random_lengths(rng):
+    return tuple(rng.uniform(0.1, 1.0, 3))
+
+
+def random_q(rng, n, kind):
+    if kind == "articulated":
+        return rng.uniform(-np.pi, np.pi, (n, 3))
+    return rng.uniform(-1, 1, (n, 3))
+
+
+@pytest.mark.parametrize("kind", ROBOTS)
+def test_lambdified_equals_sympy_subs(kind):
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        lengths = random_lengths(rng)
+        robot = ROBOTS[kind](*lengths)
+        qs, qds, _, ls = robot.symbols
+        q = random_q(rng, 1, kind)[0]
+        qd = rng.normal(size=3)
+        subs = {**dict(zip(qs, q)), **dict(zip(qds, qd)), **dict(zip(ls, lengths))}
+        np.testing.assert_allclose(robot.fk(q), np.array(robot.fk_sym.subs(subs).evalf(), float).ravel(), atol=1e-12)
+        np.testing.assert_allclose(robot.jacobian(q), np.array(robot.jacobian_sym.subs(subs).evalf(), float), atol=1e-12)
+        np.testing.assert_allclose(
+            robot.jacobian_rate(q, qd), np.array(robot.jacobian_rate_sym.subs(subs).evalf(), float), atol=1e-12
+        )
+
+
+@pytest.mark.parametrize("kind", ROBOTS)
+def test_jacobian_equals_central_differences(kind):
+    rng = np.random.default_rng(1)
+    robot = ROBOTS[kind](*random_lengths(rng))
+    q = random_q(rng, 50, kind)
+    h = 1e-6
+    fd = np.stack([(robot.fk(q + h * e) - robot.fk(q - h * e)) / (2 * h) for e in np.eye(3)], axis=-1)
+    np.testing.assert_allclose(robot.jacobian(q), fd, atol=1e-8)
+
+
+@pytest.mark.parametrize("kind", ROBOTS)
+def test_jacobian_rate_equals_time_derivative_along_a_motion(kind):
+    rng = np.random.default_rng(2)
+    robot = ROBOTS[kind](*random_lengths(rng))
+    q0, w, phase = rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
+
+    def q_of(t):  # a smooth joint motion q(t) = q0 + sin(w t + phase)
+        return q0 + np.sin(np.outer(t, w) + phase)
+
+    def qd_of(t):
+        return w * np.cos(np.outer(t, w) + phase)
+
+    t, h = np.linspace(0, 2, 21), 1e-6
+    fd = (robot.jacobian(q_of(t + h)) - robot.jacobian(q_of(t - h))) / (2 * h)
+    np.testing.assert_allclose(robot.jacobian_rate(q_of(t), qd_of(t)), fd, atol=1e-7)
+
+
+def reachable_points(rng, n, lengths):
+    """Points on random joint vectors, so they are reachable by construction."""
+    robot = armtraj.articulated(*lengths)
+    q = rng.uniform([-np.pi, -np.pi, -np.pi], [np.pi, np.pi, np.pi], (n, 3))
+    return robot.fk(q)
+
+
+@pytest.mark.parametrize("elbow", ["down", "up"])
+@pytest.mark.parametrize("lengths", [(0.3, 0.3, 0.3), (0.5, 0.4, 0.25), (0.2, 0.7, 0.9)])
+def test_fk_of_ik_is_identity_on_both_branches(elbow, lengths):
+    rng = np.random.default_rng(3)
+    robot = armtraj.articulated(*lengths)
+    x = reachable_points(rng, 500, lengths)
+    x = x[np.hypot(x[:, 0], x[:, 1]) > 1e-6]  # q1 is arbitrary on the z axis but fk(ik(x)) still holds
+    q = robot.ik(x, elbow=elbow)
+    np.testing.assert_allclose(robot.fk(q), x, atol=1e-10)
+    if elbow == "down":
+        assert np.all(q[:, 2] <= 1e-12)  # the paper's branch: q3 = atan2(-sqrt(1 - D^2), D)
+    else:
+        assert np.all(q[:, 2] >= -1e-12)
+
+
+def test_fk_of_ik_on_the_z_axis():
+    robot = armtraj.articulated()
+    x = np.array([[0.0, 0.0, 0.5], [0.0, 0.0, 0.1]])
+    np.testing.assert_allclose(robot.fk(robot.ik(x)), x, atol=1e-12)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    x=st.tuples(*[st.floats(-5, 5, allow_nan=False)] * 3),
+    lengths=st.tuples(*[st.floats(0.05, 3.0)] * 3),
+)
+def test_cartesian_ik_inverts_fk_for_any_point(x, lengths):
+    robot = armtraj.cartesian(*lengths)
+    np.testing.assert_allclose(robot.fk(robot.ik(x)), x, atol=1e-9)
+
+
+def test_paper_start_point_joint_values():
+    # Sec. V-A: q(0) = (0.0500, -0.3772, -1.4589) for X_s = (0.2, 0.01, 0.7), elbow down.
+    q = armtraj.articulated(0.3, 0.3, 0.3).ik([0.2, 0.01, 0.7])
+    np.testing.assert_allclose(q, [0.0500, -0.3772, -1.4589], atol=5e-5)
+
+
+def test_vectorised_over_any_leading_shape():
+    robot = armtraj.articulated()
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1, 1, (4, 5, 3))
+    assert robot.fk(q).shape == (4, 5, 3)
+    assert robot.jacobian(q).shape == (4, 5, 3, 3)
+    assert robot.jacobian_rate(q, q).shape == (4, 5, 3, 3)
+    np.testing.assert_allclose(robot.fk(q)[2, 3], robot.fk(q[2, 3]))
+    cart = armtraj.cartesian()
+    assert cart.jacobian(q).shape == (4, 5, 3, 3)  # constant entries broadcast
+
+
+def test_joint_velocity_inverts_jacobian():
+    rng = np.random.default_rng(5)
+    robot = armtraj.articulated()
+    q = robot.ik(reachable_points(rng, 100, (0.3, 0.3, 0.3)) * 0.9 + [0, 0, 0.03])
+    keep = robot.singularity_measure(q) > 1e-3
+    q = q[keep]
+    xdot = rng.normal(size=q.shape)
+    qdot = robot.joint_velocity(q, xdot)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", robot.jacobian(q), qdot), xdot, atol=1e-9)
+
+
+# --- bad input -------------------------------------------------------------------
+
+
+def test_out_of_reach_says_how_far_and_the_reach():
+    robot = armtraj.articulated()
+    with pytest.raises(ValueError, match=r"out of reach.*0\.1 m beyond.*\[0, 0\.6\] m"):
+        robot.ik([0.7, 0.0, 0.3])
+
+
+def test_inside_the_inner_shell_is_out_of_reach():
+    robot = armtraj.articulated(0.3, 0.4, 0.2)
+    with pytest.raises(ValueError, match=r"inside the reachable shell \[0\.2, 0\.6\]"):
+        robot.ik([0.05, 0.0, 0.3])
+
+
+@pytest.mark.parametrize("bad", [[np.nan, 0, 0.5], [np.inf, 0, 0.5]])
+def test_non_finite_points_are_rejected(bad):
+    for robot in (armtraj.articulated(), armtraj.cartesian()):
+        with pytest.raises(ValueError, match="must be finite"):
+            robot.ik(bad)
+        with pytest.raises(ValueError, match="must be finite"):
+            robot.fk(bad)
+
+
+@pytest.mark.parametrize("shape", [(2,), (4,), (3, 2), ()])
+def test_wrong_shapes_are_rejected(shape):
+    robot = armtraj.articulated()
+    with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
+        robot.fk(np.zeros(shape))
+    with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
+        robot.jacobian(np.zeros(shape))
+
+
+def test_unknown_elbow_is_rejected():
+    with pytest.raises(ValueError, match=r"elbow must be one of \('down', 'up'\), got 'sideways'"):
+        armtraj.articulated().ik([0.2, 0.01, 0.7], elbow="sideways")
+
+
+def test_joint_velocity_at_a_singularity_raises():
+    robot = armtraj.articulated()
+    # stretched arm (q3 = 0) and end effector on the z axis: both singular
+    for q in ([0.3, -0.4, 0.0], [0.0, -np.pi / 2, 0.0], [0.2, 0.1, 1e-13]):
+        with pytest.raises(ValueError, match="J_v is singular"):
+            robot.joint_velocity(q, [0.01, 0.0, 0.0])
+
+
+def test_nonpositive_link_length_is_rejected():
+    with pytest.raises(ValueError, match="l2 must be > 0"):
+        armtraj.articulated(0.3, 0.0, 0.3)
+    with pytest.raises(ValueError, match="l1 must be finite"):
+        armtraj.cartesian(np.nan, 0.3, 0.3)
