@@ -5,6 +5,7 @@ serial manipulators": SymPy derives the DH kinematics and the interpolation
 coefficients; the numeric functions are lambdified from those expressions.
 """
 
+from .frames import joint_origins
 from .kinematics import Manipulator, articulated, cartesian
 from .mapping import Motion, joint_to_task, task_to_joint
 from .trajectory import Segment, Trajectory, cubic, lspb, quintic
@@ -21,5 +22,6 @@ __all__ = [
     "Motion",
     "task_to_joint",
     "joint_to_task",
+    "joint_origins",
 ]
 __version__ = "0.1.0"
