@@ -1,0 +1,85 @@
+"""Task <-> joint mapping: analytic velocities/accelerations equal finite differences of positions."""
+
+import numpy as np
+import pytest
+
+import armtraj
+from armtraj.paper import EXPERIMENT_1 as E1
+
+
+def fd(f, t, h=1e-5):
+    return (f(t + h) - f(t - h)) / (2 * h), (f(t + h) - 2 * f(t) + f(t - h)) / h**2
+
+
+@pytest.mark.parametrize("make", [armtraj.articulated, armtraj.cartesian])
+def test_task_to_joint_equals_finite_differences_of_ik(make):
+    robot = make(0.35, 0.3, 0.25)
+    plan = armtraj.quintic([0.2, 0.1, 0.6], [-0.1, 0.3, 0.4], tf=5.0, t0=1.0)
+    t = np.linspace(1.05, 4.95, 40)
+    m = armtraj.task_to_joint(robot, plan, t)
+    qd_fd, qdd_fd = fd(lambda s: robot.ik(plan(s)), t)
+    np.testing.assert_allclose(m.pos, robot.ik(plan(t)), atol=1e-12)
+    np.testing.assert_allclose(m.vel, qd_fd, atol=1e-7)
+    np.testing.assert_allclose(m.acc, qdd_fd, atol=2e-4)
+
+
+@pytest.mark.parametrize("make", [armtraj.articulated, armtraj.cartesian])
+def test_joint_to_task_equals_finite_differences_of_fk(make):
+    robot = make(0.3, 0.4, 0.2)
+    plan = armtraj.cubic([0.1, -0.3, -1.0], [1.5, 0.2, -0.5], tf=5.0)
+    t = np.linspace(0.05, 4.95, 40)
+    m = armtraj.joint_to_task(robot, plan, t)
+    xd_fd, xdd_fd = fd(lambda s: robot.fk(plan(s)), t)
+    np.testing.assert_allclose(m.pos, robot.fk(plan(t)), atol=1e-12)
+    np.testing.assert_allclose(m.vel, xd_fd, atol=1e-8)
+    np.testing.assert_allclose(m.acc, xdd_fd, atol=1e-4)
+
+
+def test_round_trip_joint_task_joint():
+    robot = armtraj.articulated()
+    q0, qf = robot.ik(E1.x_start), robot.ik(E1.x_end)
+    plan = armtraj.cubic(q0, qf, E1.tf)
+    t = plan.sample(51)
+    task = armtraj.joint_to_task(robot, plan, t)
+    np.testing.assert_allclose(robot.ik(task.pos), plan(t), atol=1e-10)
+    np.testing.assert_allclose(robot.joint_velocity(plan(t), task.vel), plan.evaluate(t)[1], atol=1e-9)
+
+
+def test_angles_are_unwrapped_across_pi():
+    robot = armtraj.articulated()
+    # a straight line behind the base crosses the -x axis, where atan2 jumps from +pi to -pi
+    plan = armtraj.cubic([-0.3, 0.1, 0.4], [-0.3, -0.1, 0.4], tf=2.0)
+    m = armtraj.task_to_joint(robot, plan, plan.sample(101))
+    assert np.abs(np.diff(m.pos[:, 0])).max() < 0.05
+    assert m.pos[0, 0] > 2.5 and m.pos[-1, 0] > np.pi  # continued past +pi instead of jumping to -pi
+    np.testing.assert_allclose(robot.fk(m.pos), plan(plan.sample(101)), atol=1e-12)
+
+
+def test_task_space_plan_through_a_singularity_raises():
+    robot = armtraj.articulated()
+    plan = armtraj.cubic([0.2, 0.0, 0.5], [-0.2, 0.0, 0.5], tf=2.0)  # crosses the z axis at t = 1
+    with pytest.raises(ValueError, match="J_v is singular"):
+        armtraj.task_to_joint(robot, plan, np.linspace(0, 2, 101))
+
+
+def test_task_space_plan_out_of_reach_raises():
+    plan = armtraj.cubic([0.2, 0.0, 0.5], [0.9, 0.0, 0.5], tf=2.0)
+    with pytest.raises(ValueError, match="out of reach"):
+        armtraj.task_to_joint(armtraj.articulated(), plan, np.linspace(0, 2, 11))
+
+
+def test_trajectory_with_wrong_axis_count_is_rejected():
+    plan = armtraj.cubic([0.0, 0.0], [1.0, 1.0], tf=1.0)
+    with pytest.raises(ValueError, match="must have 3 axes"):
+        armtraj.joint_to_task(armtraj.cartesian(), plan, [0.5])
+
+
+def test_near_singularity_the_task_plan_turns_joint_1_much_faster():
+    # Paper Sec. III / V-C: the inference, as a property (the book prints the numbers)
+    robot = armtraj.articulated()
+    task = armtraj.cubic(E1.x_start, E1.x_end, E1.tf)
+    joint = armtraj.cubic(robot.ik(E1.x_start), robot.ik(E1.x_end), E1.tf)
+    t = task.sample(1001)
+    peak_task = np.abs(armtraj.task_to_joint(robot, task, t).vel[:, 0]).max()
+    peak_joint = np.abs(joint.evaluate(t)[1][:, 0]).max()
+    assert peak_task > 5 * peak_joint
