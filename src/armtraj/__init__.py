@@ -7,6 +7,7 @@ coefficients; the numeric functions are lambdified from those expressions.
 
 from .frames import joint_origins
 from .kinematics import Manipulator, articulated, cartesian
+from .limits import check_limits, trapezoid
 from .mapping import Motion, joint_to_task, task_to_joint
 from .trajectory import Segment, Trajectory, cubic, lspb, quintic
 
@@ -23,5 +24,7 @@ __all__ = [
     "task_to_joint",
     "joint_to_task",
     "joint_origins",
+    "trapezoid",
+    "check_limits",
 ]
 __version__ = "0.1.0"
