@@ -7,28 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import armtraj
-
-q1, q2, q3 = sp.symbols("q1:4", real=True)
-l1, l2, l3 = sp.symbols("l1:4", positive=True)
-c, s = sp.cos, sp.sin
-
-# Paper Sec. II, transcribed from the printed equations.
-PAPER_ARTICULATED_FK = sp.Matrix(
-    [
-        c(q1) * (l3 * c(q2 + q3) + l2 * c(q2)),
-        s(q1) * (l3 * c(q2 + q3) + l2 * c(q2)),
-        l1 - l3 * s(q2 + q3) - l2 * s(q2),
-    ]
-)
-PAPER_ARTICULATED_JV = sp.Matrix(
-    [
-        [-s(q1) * (l3 * c(q2 + q3) + l2 * c(q2)), -c(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * c(q1)],
-        [c(q1) * (l3 * c(q2 + q3) + l2 * c(q2)), -s(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * s(q1)],
-        [0, -l3 * c(q2 + q3) - l2 * c(q2), -l3 * c(q2 + q3)],
-    ]
-)
-PAPER_CARTESIAN_FK = sp.Matrix([l2 + q2, -l3 - q3, l1 + q1])
-PAPER_CARTESIAN_JV = sp.Matrix([[0, 1, 0], [0, 0, -1], [1, 0, 0]])
+from armtraj.paper import printed_kinematics
 
 ROBOTS = {"articulated": armtraj.articulated, "cartesian": armtraj.cartesian}
 
@@ -37,15 +16,10 @@ def zero(m):
     return sp.simplify(sp.expand_trig((m).expand())) == sp.zeros(*m.shape)
 
 
-@pytest.mark.parametrize(
-    "robot, fk, jv",
-    [
-        (armtraj.articulated(), PAPER_ARTICULATED_FK, PAPER_ARTICULATED_JV),
-        (armtraj.cartesian(), PAPER_CARTESIAN_FK, PAPER_CARTESIAN_JV),
-    ],
-    ids=["articulated", "cartesian"],
-)
-def test_symbolic_forms_are_exactly_the_papers(robot, fk, jv):
+@pytest.mark.parametrize("kind", ["articulated", "cartesian"])
+def test_symbolic_forms_are_exactly_the_papers(kind):
+    robot = ROBOTS[kind]()
+    fk, jv = printed_kinematics(kind)  # transcribed from paper Sec. II
     assert zero(robot.fk_sym - fk)
     assert zero(robot.jacobian_sym - jv)
 

@@ -198,6 +198,10 @@ class Manipulator:
         """The DH table, rows ``(theta, d, a, alpha, joint)`` with symbols ``q_i, l_i``."""
         return self._m.dh
 
+    def dh_table(self) -> sp.Matrix:
+        """The DH table as a SymPy matrix, one row per link: ``(theta, d, a, alpha)``, angles in rad."""
+        return sp.Matrix([[r.theta, r.d, r.a, r.alpha] for r in self.dh])
+
     @property
     def joint_types(self) -> str:
         """``"RRR"`` or ``"PPP"``."""
@@ -253,6 +257,15 @@ class Manipulator:
         if elbow not in ELBOWS:
             raise ValueError(f"elbow must be one of {ELBOWS}, got {elbow!r}")
         return elbow
+
+    def reachable(self, x) -> np.ndarray:
+        """Boolean ``(...)``: which points of ``x`` ``(..., 3)`` the arm can reach."""
+        x = _validate.as_vectors(x, "x")
+        if self.kind != "articulated":
+            return np.ones(x.shape[:-1], dtype=bool)
+        dist, lo, hi = _articulated_reach(x, self.lengths)
+        tol = 1e-9 * hi
+        return (dist <= hi + tol) & (dist >= lo - tol)
 
     def check_reach(self, x) -> None:
         """Raise ``ValueError`` if any point of ``x`` ``(..., 3)`` is out of reach."""

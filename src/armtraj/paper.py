@@ -208,3 +208,34 @@ FIGURES = {
 def caption(number: int) -> str:
     """``"Fig. N: <the paper's caption>"``."""
     return f"Fig. {number}: {FIGURES[number]}"
+
+
+def printed_kinematics(kind: str):
+    """The paper's printed FK (3x1) and J_v (3x3) of Sec. II, transcribed as SymPy.
+
+    Written in the same symbols as :attr:`armtraj.Manipulator.symbols`
+    (``q1..q3`` real, ``l1..l3`` positive).
+
+    >>> fk, jv = printed_kinematics("cartesian")
+    >>> fk.T
+    Matrix([[l2 + q2, -l3 - q3, l1 + q1]])
+    """
+    import sympy as sp
+
+    q1, q2, q3 = sp.symbols("q1:4", real=True)
+    l1, l2, l3 = sp.symbols("l1:4", positive=True)
+    c, s = sp.cos, sp.sin
+    if kind == "cartesian":
+        return sp.Matrix([l2 + q2, -l3 - q3, l1 + q1]), sp.Matrix([[0, 1, 0], [0, 0, -1], [1, 0, 0]])
+    if kind != "articulated":
+        raise ValueError(f"kind must be 'articulated' or 'cartesian', got {kind!r}")
+    r = l3 * c(q2 + q3) + l2 * c(q2)
+    fk = sp.Matrix([c(q1) * r, s(q1) * r, l1 - l3 * s(q2 + q3) - l2 * s(q2)])
+    jv = sp.Matrix(
+        [
+            [-s(q1) * r, -c(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * c(q1)],
+            [c(q1) * r, -s(q1) * (l3 * s(q2 + q3) + l2 * s(q2)), -l3 * s(q2 + q3) * s(q1)],
+            [0, -l3 * c(q2 + q3) - l2 * c(q2), -l3 * c(q2 + q3)],
+        ]
+    )
+    return fk, jv
