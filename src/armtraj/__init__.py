@@ -9,6 +9,8 @@ from .frames import joint_origins
 from .kinematics import Manipulator, articulated, cartesian
 from .limits import check_limits, trapezoid
 from .mapping import Motion, joint_to_task, task_to_joint
+from .metrics import abs_peaks, chord_deviation, path_length
+from .report import compare_printed, format_comparison, format_poly, format_trajectory, parse_poly, printed_trajectory
 from .trajectory import Segment, Trajectory, cubic, lspb, quintic
 
 __all__ = [
@@ -24,6 +26,15 @@ __all__ = [
     "task_to_joint",
     "joint_to_task",
     "joint_origins",
+    "format_poly",
+    "parse_poly",
+    "format_trajectory",
+    "compare_printed",
+    "format_comparison",
+    "printed_trajectory",
+    "abs_peaks",
+    "path_length",
+    "chord_deviation",
     "trapezoid",
     "check_limits",
 ]
