@@ -162,16 +162,27 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
     if not np.any(moving):
         raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
     # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
-    v_ratio = np.where(moving, vmax / np.where(moving, dist, 1.0), np.inf)
-    a_ratio = np.where(moving, amax / np.where(moving, dist, 1.0), np.inf)
+    with np.errstate(over="ignore"):
+        v_ratio = np.where(moving, vmax / np.where(moving, dist, 1.0), np.inf)
+        a_ratio = np.where(moving, amax / np.where(moving, dist, 1.0), np.inf)
     i_v, i_a = int(np.argmin(v_ratio)), int(np.argmin(a_ratio))
     v_s, a_s = float(v_ratio[i_v]), float(a_ratio[i_a])
+    if not (np.isfinite(v_s) and np.isfinite(a_s)):
+        raise ValueError(
+            f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
+            f"floating-point resolution next to the limits; give a longer move"
+        )
     trap, tri, velocity, pieces = _numeric()
-    if v_s**2 <= a_s:  # the unit path is at least v_s^2 / a_s long: vmax is reached
+    if v_s <= np.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
         profile, (tb, T) = "trapezoidal", trap(v_s, a_s)
     else:
         profile, (tb, T) = "triangular", tri(v_s, a_s)
     tb, T = float(tb), float(T)
+    if not (t0 + T > t0 and tb > 0):
+        raise ValueError(
+            f"the move is too short to resolve in time: its minimum duration {T:.3g} s vanishes next to "
+            f"t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = {dist.max():.3g}) or t0 nearer 0"
+        )
     V = np.asarray(velocity(T, p0, pf, tb), dtype=float) * np.ones(n) + 0.0  # + 0.0: no -0.0 on still axes
     b1, lin, b2 = (_stack(c, n) for c in pieces(T, p0, pf, tb, V))
     tf = t0 + T
