@@ -87,3 +87,22 @@ def operation_counts(robot: Manipulator, degree: int = 3) -> OperationCount:
     solve = 2 * 15 if constant_jacobian else 2 * 28 + 15
     parts = (("polynomials", poly), ("IK", ik), ("J_v", jac), ("dJ_v/dt", rate), ("solves", solve))
     return OperationCount(poly, sum(v for _, v in parts), parts)
+
+
+def singular_curves(robot: Manipulator, n: int = 361) -> dict:
+    """Where ``det J_v = 0`` crosses the x-z section at ``y = 0``, as ``{label: (r, z)}`` (m).
+
+    Articulated arm (``det J_v = l2 l3 sin q3 (l2 cos q2 + l3 cos(q2 + q3))``):
+    the z axis (``r = 0``, wrist point above the base) and the stretched /
+    folded elbow (``sin q3 = 0``: the spheres of radius ``l2 + l3`` and
+    ``|l2 - l3|`` around the shoulder). The cartesian arm has none.
+    """
+    if robot.kind != "articulated":
+        return {}
+    l1, l2, l3 = robot.lengths
+    a = np.linspace(0, 2 * np.pi, n)
+    curves = {"z axis (x = y = 0)": (np.zeros(2), np.array([l1 - (l2 + l3), l1 + (l2 + l3)]))}
+    curves["elbow stretched (|o3 - o1| = l2 + l3)"] = ((l2 + l3) * np.cos(a), l1 + (l2 + l3) * np.sin(a))
+    if abs(l2 - l3) > 0:
+        curves["elbow folded (|o3 - o1| = |l2 - l3|)"] = (abs(l2 - l3) * np.cos(a), l1 + abs(l2 - l3) * np.sin(a))
+    return curves

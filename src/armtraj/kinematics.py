@@ -318,16 +318,41 @@ class Manipulator:
         return solve_nonsingular(jac, np.broadcast_to(xdot, np.broadcast_shapes(jac.shape[:-1], xdot.shape)))
 
 
-def _hadamard(jac):
-    norms = np.prod(np.linalg.norm(jac, axis=-2), axis=-1)
-    det = np.abs(np.linalg.det(jac))
+def _columns(jac):
+    return jac[..., :, 0], jac[..., :, 1], jac[..., :, 2]
+
+
+def _cross(u, v):
+    return np.stack(
+        [u[..., 1] * v[..., 2] - u[..., 2] * v[..., 1],
+         u[..., 2] * v[..., 0] - u[..., 0] * v[..., 2],
+         u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]],
+        axis=-1,
+    )
+
+
+def _hadamard_from(a, b, c, det):
+    norms = np.sqrt(np.sum(a * a, -1) * np.sum(b * b, -1) * np.sum(c * c, -1))
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(norms > 0, det / np.where(norms > 0, norms, 1.0), 0.0)
+        return np.where(norms > 0, np.abs(det) / np.where(norms > 0, norms, 1.0), 0.0)
+
+
+def _hadamard(jac):
+    a, b, c = _columns(jac)
+    return _hadamard_from(a, b, c, np.sum(a * _cross(b, c), -1))
 
 
 def solve_nonsingular(jac, rhs):
-    """``jac^-1 rhs`` for stacks ``(..., 3, 3)`` and ``(..., 3)``; ``ValueError`` at a singularity."""
-    ratio = _hadamard(jac)
+    """``jac^-1 rhs`` for stacks ``(..., 3, 3)`` and ``(..., 3)``; ``ValueError`` at a singularity.
+
+    Cramer's rule with the columns ``a, b, c`` of ``jac``: ``x = (r.(b x c), r.(c x a),
+    r.(a x b)) / det``, which is exact for 3x3 and much faster than a batched LAPACK
+    solve. Singular means a Hadamard ratio ``|det| / (|a||b||c|)`` below ``SINGULAR_TOL``.
+    """
+    a, b, c = _columns(jac)
+    bc, ca, ab = _cross(b, c), _cross(c, a), _cross(a, b)
+    det = np.sum(a * bc, -1)
+    ratio = _hadamard_from(a, b, c, det)
     bad = ratio < SINGULAR_TOL
     if np.any(bad):
         i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
@@ -335,7 +360,8 @@ def solve_nonsingular(jac, rhs):
             f"J_v is singular{f' at sample {i}' if i else ''} (|det J| / prod|columns| = "
             f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
         )
-    return np.linalg.solve(jac, rhs[..., None])[..., 0]
+    num = np.stack([np.sum(rhs * bc, -1), np.sum(rhs * ca, -1), np.sum(rhs * ab, -1)], axis=-1)
+    return num / det[..., None]
 
 
 def articulated(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:

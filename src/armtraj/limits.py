@@ -18,7 +18,7 @@ import sympy as sp
 
 from . import _validate
 from . import symbolic as S
-from .trajectory import TIME_TOL, Trajectory, piecewise
+from .trajectory import TIME_TOL, Trajectory, lspb_with_blend, piecewise
 
 __all__ = ["trapezoid", "minimum_time_solution", "check_limits", "LimitReport", "AxisLimit"]
 
@@ -184,21 +184,14 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
             f"t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = {dist.max():.3g}) or t0 nearer 0"
         )
     V = np.asarray(velocity(T, p0, pf, tb), dtype=float) * np.ones(n) + 0.0  # + 0.0: no -0.0 on still axes
-    b1, lin, b2 = (_stack(c, n) for c in pieces(T, p0, pf, tb, V))
     tf = t0 + T
-    segs = [(t0, t0 + tb, b1, t0)]
-    if T - 2 * tb > TIME_TOL * T:
-        segs.append((t0 + tb, tf - tb, lin, t0))
-    segs.append((tf - tb, tf, b2, t0))
     info = {
-        "blend_time": tb,
         "duration": T,
         "profile": profile,
-        "velocity": V,
         "acceleration": V / tb,
         "limiting_axes": {"velocity": i_v, "acceleration": i_a},
     }
-    return piecewise(segs, "trapezoid", info)
+    return lspb_with_blend(p0, pf, tf, tb, t0, method="trapezoid", info=info)
 
 
 # --- limit checks ---

@@ -184,8 +184,8 @@ def lspb_solution() -> dict[str, object]:
     written with ``V`` and ``t_b``.
 
     >>> sol = lspb_solution()
-    >>> sol["t_b"]
-    (V*t_f - V*t_s - p_f + p_s)/V
+    >>> sp.simplify(sol["t_b"] - (p0 - pf + V * (tf - t0)) / V)
+    0
     """
     # first parabola f1 = b2 t^2 + b1 t + b0: f1(t_s)=p_s, f1'(t_s)=0, f1'(t_s+t_b)=V
     b = sp.symbols("b0:3")

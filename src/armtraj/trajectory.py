@@ -16,7 +16,7 @@ import sympy as sp
 from . import _validate
 from . import symbolic as S
 
-__all__ = ["Segment", "Trajectory", "cubic", "quintic", "lspb", "shift_coeffs", "piecewise"]
+__all__ = ["Segment", "Trajectory", "cubic", "quintic", "lspb", "lspb_with_blend", "shift_coeffs", "piecewise"]
 
 #: Relative slack (of the duration) allowed when evaluating at the end times.
 TIME_TOL = 1e-9
@@ -99,6 +99,12 @@ class Trajectory:
     def __post_init__(self):
         if not self.segments:
             raise ValueError("a trajectory needs at least one segment")
+        for prev, nxt in zip(self.segments, self.segments[1:]):
+            if nxt.t_start != prev.t_end or not nxt.t_end > nxt.t_start:
+                raise ValueError(
+                    f"segments must be contiguous and of positive duration, got [{prev.t_start:g}, {prev.t_end!r}] "
+                    f"followed by [{nxt.t_start!r}, {nxt.t_end:g}]"
+                )
         n = max(s.coeffs.shape[-1] for s in self.segments)
         local = np.stack([_pad(s.local, n) for s in self.segments])  # (n_seg, n_axes, n)
         derivs = [local]
@@ -296,12 +302,12 @@ def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
     velocity of each axis.
 
     >>> traj = lspb([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5], tf=10, vmax=0.05)
-    >>> traj.info["blend_time"]
+    >>> round(traj.info["blend_time"], 12)
     2.0
-    >>> np.round(traj.segments[0].coeffs, 4)
-    array([[-0.0125,  0.    ,  0.2   ],
-           [ 0.    ,  0.    ,  0.01  ],
-           [-0.0063,  0.    ,  0.7   ]])
+    >>> np.round(traj.segments[0].coeffs, 5)
+    array([[-0.0125 ,  0.     ,  0.2    ],
+           [ 0.     ,  0.     ,  0.01   ],
+           [-0.00625,  0.     ,  0.7    ]])
     """
     p0, pf = _endpoints(p0, pf)
     t0, tf = _times(t0, tf)
@@ -310,10 +316,31 @@ def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
     T = tf - t0
     tb_axes = lspb_blend_times(p0, pf, T, vmax)
     tb = float(tb_axes.min())
-    V = np.asarray(_numeric("lspb_V")(T, p0, pf, tb), dtype=float) * np.ones(n)
+    return lspb_with_blend(p0, pf, tf, tb, t0, info={"blend_times_per_axis": tb_axes})
+
+
+def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) -> Trajectory:
+    """Rest-to-rest LSPB with one given blend time for all axes (paper Sec. IV-1 pieces).
+
+    The cruise velocity of each axis follows from the blend time
+    (:func:`armtraj.symbolic.lspb_solution` ``"V"``); ``blend_time`` must lie
+    in ``(0, (tf - t0) / 2]``, the upper end being the triangular profile.
+    ``info`` gains ``blend_time`` and ``velocity``.
+    """
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    n, T = p0.size, tf - t0
+    tb = _validate.scalar(blend_time, "blend_time")
+    if not 0 < tb <= T / 2 * (1 + TIME_TOL):
+        raise ValueError(f"blend_time must lie in (0, (tf - t0)/2] = (0, {T / 2:g}] s, got {tb:g} s")
+    tb = min(tb, T / 2)
+    V = np.asarray(_numeric("lspb_V")(T, p0, pf, tb), dtype=float) * np.ones(n) + 0.0  # no -0.0 on still axes
     b1, lin, b2 = (_stack(c, n) for c in _numeric("lspb")(T, p0, pf, tb, V))
-    pieces = [(t0, t0 + tb, b1, t0)]
+    end_blend1, start_blend2 = t0 + tb, tf - tb
+    pieces = [(t0, end_blend1, b1, t0)]
     if T - 2 * tb > TIME_TOL * T:
-        pieces.append((t0 + tb, tf - tb, lin, t0))
-    pieces.append((tf - tb, tf, b2, t0))
-    return piecewise(pieces, "lspb", {"blend_time": tb, "blend_times_per_axis": tb_axes, "velocity": V})
+        pieces.append((end_blend1, start_blend2, lin, t0))
+    else:  # triangular: the blends meet, with no linear segment between them
+        start_blend2 = end_blend1
+    pieces.append((start_blend2, tf, b2, t0))
+    return piecewise(pieces, method, {**(info or {}), "blend_time": tb, "velocity": V})
