@@ -1,7 +1,10 @@
 """Plotting for the book: functions take data (and an optional axes), return the figure, compute nothing.
 
 Modules: :mod:`armtraj.plots.profiles` (position/velocity/acceleration
-profiles in task and joint space) and :mod:`armtraj.plots.stick` (stick models
-of the arms). Import the submodules explicitly, e.g.
+profiles in task and joint space), :mod:`armtraj.plots.stick` (stick models
+of the arms), :mod:`armtraj.plots.animate` (the stick models as JavaScript
+animations that play offline) and :mod:`armtraj.plots.style` (one figure style
+for the book, :func:`~armtraj.plots.style.use_book_style`). Import the
+submodules explicitly, e.g.
 ``from armtraj.plots.stick import plot_stick``.
 """
