@@ -203,7 +203,7 @@ def lspb_solution() -> dict[str, object]:
     f2 = f2.subs(s2)
     # linear segment continues f1 from t_s+t_b with velocity V and must meet f2 at t_f - t_b
     lin = f1.subs(t, t0 + tb) + V * (t - t0 - tb)
-    meet = sp.Eq(lin.subs(t, tf - tb), f2.subs(t, tf - tb))
+    meet = sp.Eq(sp.factor(sp.simplify(lin.subs(t, tf - tb))), sp.factor(sp.simplify(f2.subs(t, tf - tb))))
     tb_of_v = sp.solve(meet, tb)[0]
     v_of_tb = sp.solve(meet, V)[0]
 
