@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 import armtraj
 from armtraj import experiment1 as ex1
 from armtraj.frames import joint_origins
-from armtraj.metrics import abs_peaks, chord_deviation, path_length
+from armtraj.metrics import abs_peaks, chord_deviation, max_step, path_length
 from armtraj.paper import EXPERIMENT_1, PRINTED_EXPERIMENT_1
 from armtraj.plots.profiles import plot_profiles
 from armtraj.plots.stick import plot_stick, plot_stick_compare
@@ -255,6 +255,7 @@ def test_metrics_on_a_half_circle():
     pts = np.stack([np.cos(th), np.sin(th)], axis=1)
     assert path_length(pts) == pytest.approx(np.pi, rel=1e-8)
     assert chord_deviation(pts) == pytest.approx(1.0, rel=1e-12)
+    assert max_step(pts) == pytest.approx(2 * np.sin(np.pi / 20000 / 2), rel=1e-6)  # chord of one step
     peaks = abs_peaks(th, pts)
     assert peaks[1].t == pytest.approx(np.pi / 2) and peaks[1].value == pytest.approx(1.0)
 

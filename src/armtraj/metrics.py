@@ -12,7 +12,7 @@ import numpy as np
 
 from . import _validate
 
-__all__ = ["Peak", "abs_peaks", "path_length", "chord_deviation"]
+__all__ = ["Peak", "abs_peaks", "path_length", "chord_deviation", "max_step"]
 
 
 def _curve(points, name="points"):
@@ -86,3 +86,16 @@ def chord_deviation(points) -> float:
     denom = float(ab @ ab)
     s = np.zeros(len(p)) if denom == 0 else np.clip((p - a) @ ab / denom, 0.0, 1.0)
     return float(np.max(np.linalg.norm(p - (a + s[:, None] * ab), axis=1)))
+
+
+def max_step(points) -> float:
+    """Largest distance between consecutive samples of ``points`` ``(N, d)``.
+
+    For poses sampled at equal time steps this is the largest distance moved
+    in one step: the sparsest place of a stick model (paper Sec. V-C).
+
+    >>> max_step([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]])
+    2.0
+    """
+    p = _curve(points)
+    return float(np.max(np.linalg.norm(np.diff(p, axis=0), axis=1)))

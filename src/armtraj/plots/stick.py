@@ -58,7 +58,7 @@ def _new_3d_axes(ax):
 
 
 def plot_stick(robot, q, ax=None, *, every=1, title=None, path=True, label="arm at equal time steps",
-               limits=None, elev=25.0, azim=-60.0, alpha=0.35):
+               limits=None, elev=25.0, azim=-60.0, alpha=0.35, legend=True):
     """Draw the arm at each pose of ``q`` and the end-effector path (3-D).
 
     Parameters
@@ -86,6 +86,8 @@ def plot_stick(robot, q, ax=None, *, every=1, title=None, path=True, label="arm 
         View angles (deg).
     alpha : float
         Opacity of the intermediate poses.
+    legend : bool
+        Draw the legend inside the axes.
 
     Returns
     -------
@@ -115,7 +117,8 @@ def plot_stick(robot, q, ax=None, *, every=1, title=None, path=True, label="arm 
     ax.view_init(elev=elev, azim=azim)
     if title:
         ax.set_title(title)
-    ax.legend(loc="upper left", fontsize="small")
+    if legend:
+        ax.legend(loc="upper left", fontsize="small")
     return fig
 
 
@@ -143,9 +146,11 @@ def plot_stick_compare(robot, q_left, q_right, titles=("Joint space", "Task spac
     if len(titles) != 2:
         raise ValueError(f"titles must be two strings (left, right), got {titles!r}")
     limits = _limits(np.concatenate([joint_origins(robot, q).reshape(-1, 3) for q in (q_left, q_right)]))
-    fig = plt.figure(figsize=(11.0, 5.0))
+    fig = plt.figure(figsize=(11.0, 5.4))
     for i, (q, title) in enumerate(zip((q_left, q_right), titles)):
         ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-        plot_stick(robot, q, ax, every=every, title=title, limits=limits, elev=elev, azim=azim, alpha=alpha)
-    fig.tight_layout()
+        plot_stick(robot, q, ax, every=every, title=title, limits=limits, elev=elev, azim=azim, alpha=alpha,
+                   legend=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.legend(*fig.axes[0].get_legend_handles_labels(), loc="lower center", ncol=5, fontsize="small", frameon=False)
     return fig
