@@ -18,7 +18,7 @@ import sympy as sp
 
 from . import _validate
 from . import symbolic as S
-from .trajectory import TIME_TOL, Trajectory, lspb_with_blend, piecewise
+from .trajectory import Trajectory, lspb_with_blend
 
 __all__ = ["trapezoid", "minimum_time_solution", "check_limits", "LimitReport", "AxisLimit"]
 
@@ -79,7 +79,7 @@ def minimum_time_solution() -> dict[str, sp.Expr]:
 
 @lru_cache(maxsize=None)
 def _numeric():
-    """Lambdified: min-time ``(t_b, t_f)`` on the unit path, and the LSPB pieces (rel. time)."""
+    """Lambdified: min-time ``(t_b, t_f)`` on the unit path, and the LSPB cruise velocity ``V(t_b)``."""
     sol = minimum_time_solution()
     unit = {S.p0: 0, S.pf: 1, S.t0: 0}
     args = (vmax_sym, amax_sym)
@@ -87,16 +87,7 @@ def _numeric():
     tri = sp.lambdify(args, [sol["triangular"][k].subs(unit) for k in ("t_b", "t_f")], cse=True)
     lspb = S.lspb_solution()
     velocity = sp.lambdify((S.tf, S.p0, S.pf, S.tb), lspb["V"].subs(S.t0, 0), cse=True)
-    pieces = sp.lambdify(
-        (S.tf, S.p0, S.pf, S.tb, S.V),
-        [[c.subs(S.t0, 0) for c in lspb[k]] for k in ("blend1", "linear", "blend2")],
-        cse=True,
-    )
-    return trap, tri, velocity, pieces
-
-
-def _stack(coeffs, n):
-    return np.stack([np.broadcast_to(np.asarray(c, dtype=float), (n,)) for c in coeffs], axis=-1)
+    return trap, tri, velocity
 
 
 def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
@@ -172,7 +163,7 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
             f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
             f"floating-point resolution next to the limits; give a longer move"
         )
-    trap, tri, velocity, pieces = _numeric()
+    trap, tri, velocity = _numeric()
     if v_s <= np.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
         profile, (tb, T) = "trapezoidal", trap(v_s, a_s)
     else:
