@@ -92,7 +92,7 @@ def plot_profiles(motions, title=None, *, joint_types=None, planned=None, breakp
     breakpoints = np.atleast_1d(np.asarray(breakpoints, dtype=float))
     ncols = len(motions)
     if fig is None:
-        fig = plt.figure(figsize=figsize or (5.2 * ncols, 7.4))
+        fig = plt.figure(figsize=figsize or (3.75 * ncols, 7.0))  # two columns fill the book's 7.5 in
     axes = fig.subplots(3, ncols, sharex=True, squeeze=False)
     for col, (m, axis_units) in enumerate(zip(motions, units)):
         t0, tf = float(m.t[0]), float(m.t[-1])
@@ -110,7 +110,7 @@ def plot_profiles(motions, title=None, *, joint_types=None, planned=None, breakp
                 ax.axvline(b, color="0.5", ls="--", lw=0.9, label="segment joint" if j == 0 else None)
             unit = "mixed units" if mixed else axis_units[0][1] + suffix
             ax.set_ylabel(f"{quantity} ({unit})")
-            ax.grid(True, alpha=0.3)
+            ax.grid(True)
             if row == 0:
                 ax.set_title(heading)
                 ax.legend(loc="best", fontsize="small", ncol=2 if inner else 1)

@@ -49,7 +49,7 @@ def _limits(points):
 
 def _new_3d_axes(ax):
     if ax is None:
-        fig = plt.figure(figsize=(6.0, 5.5))
+        fig = plt.figure(figsize=(5.0, 4.6))
         return fig, fig.add_subplot(projection="3d")
     if getattr(ax, "name", None) != "3d":
         raise ValueError("ax must be a 3-D axes, e.g. fig.add_subplot(projection='3d'); "
@@ -146,11 +146,11 @@ def plot_stick_compare(robot, q_left, q_right, titles=("Joint space", "Task spac
     if len(titles) != 2:
         raise ValueError(f"titles must be two strings (left, right), got {titles!r}")
     limits = _limits(np.concatenate([joint_origins(robot, q).reshape(-1, 3) for q in (q_left, q_right)]))
-    fig = plt.figure(figsize=(11.0, 5.4))
+    fig = plt.figure(figsize=(7.5, 4.6))  # the book's column width
     for i, (q, title) in enumerate(zip((q_left, q_right), titles)):
         ax = fig.add_subplot(1, 2, i + 1, projection="3d")
         plot_stick(robot, q, ax, every=every, title=title, limits=limits, elev=elev, azim=azim, alpha=alpha,
                    legend=False)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    fig.legend(*fig.axes[0].get_legend_handles_labels(), loc="lower center", ncol=5, fontsize="small", frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.legend(*fig.axes[0].get_legend_handles_labels(), loc="lower center", ncol=3, fontsize="small", frameon=False)
     return fig
