@@ -203,3 +203,24 @@ def test_nonpositive_link_length_is_rejected():
         armtraj.articulated(0.3, 0.0, 0.3)
     with pytest.raises(ValueError, match="l1 must be finite"):
         armtraj.cartesian(np.nan, 0.3, 0.3)
+
+
+def test_singularity_measure_vanishes_at_both_kinds_of_singularity():
+    robot = armtraj.articulated()
+    rho = np.geomspace(1e-1, 1e-12, 12)  # distance of the wrist point from the z axis
+    x = np.stack([rho, np.zeros_like(rho), np.full_like(rho, 0.5)], axis=-1)
+    m = robot.singularity_measure(robot.ik(x))
+    assert np.all(np.diff(m) < 0) and m[-1] < 1e-10  # shrinks in proportion to rho
+    np.testing.assert_allclose(m[4:] / m[3:-1], rho[4:] / rho[3:-1], rtol=1e-3)  # linear once close
+    q3 = np.geomspace(1.0, 1e-12, 12)  # elbow straightening
+    m = robot.singularity_measure(np.stack([np.full_like(q3, 0.3), np.full_like(q3, -0.4), q3], axis=-1))
+    assert np.all(np.diff(m) < 0) and m[-1] < 1e-10
+    assert np.all((0 <= robot.singularity_measure(np.random.default_rng(6).uniform(-3, 3, (1000, 3)))) <= 1)
+    np.testing.assert_allclose(armtraj.cartesian().singularity_measure(np.zeros(3)), 1.0)
+
+
+def test_joint_velocity_numerically_at_the_shoulder_singularity_raises():
+    robot = armtraj.articulated()
+    q = robot.ik([1e-10, 0.0, 0.5])
+    with pytest.raises(ValueError, match="J_v is singular"):
+        robot.joint_velocity(q, [0.0, 0.01, 0.0])

@@ -34,7 +34,7 @@ def manipulability_grid(robot: Manipulator, r, z, elbow="down", measure="det") -
     """Singularity measure of ``robot`` over the x-z section at ``y = 0``.
 
     ``measure="det"`` gives ``|det J_v|`` (m^3 for the articulated arm);
-    ``"ratio"`` the scale-free Hadamard ratio of
+    ``"ratio"`` the scale-free volume ratio of
     :meth:`Manipulator.singularity_measure`. Unreachable points are masked, not
     NaN: the mask says which they are.
     """

@@ -26,8 +26,8 @@ l_sym = sp.symbols("l1:4", positive=True)
 
 ELBOWS = ("down", "up")
 
-#: Hadamard ratio |det J| / prod(column norms) below which J_v counts as singular.
-SINGULAR_TOL = 1e-9
+#: Volume ratio |det J| / (||J||_F / sqrt(3))^3 below which J_v counts as singular.
+SINGULAR_TOL = 1e-8
 
 
 def lambdify_entries(args, exprs, shape):
@@ -304,14 +304,22 @@ class Manipulator:
         return np.abs(np.linalg.det(self.jacobian(q)))
 
     def singularity_measure(self, q) -> np.ndarray:
-        """``|det J_v| / prod ||J_v columns||`` in [0, 1], scale free: 0 is singular."""
-        return _hadamard(self.jacobian(q))
+        """Volume ratio ``|det J_v| / (||J_v||_F / sqrt(3))^3`` ``(...)`` in [0, 1]: 0 is singular.
+
+        Scale free (the same for any link-length unit), 1 only when ``J_v`` is a
+        multiple of a rotation, and it goes to zero at *every* singularity,
+        including the shoulder singularity on the z axis, where one column of
+        ``J_v`` shrinks with the distance from the axis (a column-normalised
+        ratio such as Hadamard's would cancel that and miss it).
+        """
+        return _volume_ratio(self.jacobian(q))
 
     def joint_velocity(self, q, xdot) -> np.ndarray:
         """Inverse velocity kinematics ``qdot = J_v(q)^-1 xdot`` ``(..., 3)``.
 
-        Raises ``ValueError`` where ``J_v`` is singular (Hadamard ratio below
-        ``SINGULAR_TOL``) instead of returning huge or NaN velocities.
+        Raises ``ValueError`` where ``J_v`` is singular (volume ratio
+        :meth:`singularity_measure` below ``SINGULAR_TOL``) instead of
+        returning huge or NaN velocities.
         """
         jac = self.jacobian(q)
         xdot = _validate.as_vectors(xdot, "xdot")
@@ -331,15 +339,16 @@ def _cross(u, v):
     )
 
 
-def _hadamard_from(a, b, c, det):
-    norms = np.sqrt(np.sum(a * a, -1) * np.sum(b * b, -1) * np.sum(c * c, -1))
+def _volume_ratio_from(a, b, c, det):
+    frob2 = np.sum(a * a, -1) + np.sum(b * b, -1) + np.sum(c * c, -1)
+    scale = (frob2 / 3.0) ** 1.5
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(norms > 0, np.abs(det) / np.where(norms > 0, norms, 1.0), 0.0)
+        return np.where(scale > 0, np.abs(det) / np.where(scale > 0, scale, 1.0), 0.0)
 
 
-def _hadamard(jac):
+def _volume_ratio(jac):
     a, b, c = _columns(jac)
-    return _hadamard_from(a, b, c, np.sum(a * _cross(b, c), -1))
+    return _volume_ratio_from(a, b, c, np.sum(a * _cross(b, c), -1))
 
 
 def solve_nonsingular(jac, rhs):
@@ -347,17 +356,18 @@ def solve_nonsingular(jac, rhs):
 
     Cramer's rule with the columns ``a, b, c`` of ``jac``: ``x = (r.(b x c), r.(c x a),
     r.(a x b)) / det``, which is exact for 3x3 and much faster than a batched LAPACK
-    solve. Singular means a Hadamard ratio ``|det| / (|a||b||c|)`` below ``SINGULAR_TOL``.
+    solve. Singular means a volume ratio ``|det| / (||jac||_F / sqrt(3))^3`` below
+    ``SINGULAR_TOL`` (see :meth:`Manipulator.singularity_measure`).
     """
     a, b, c = _columns(jac)
     bc, ca, ab = _cross(b, c), _cross(c, a), _cross(a, b)
     det = np.sum(a * bc, -1)
-    ratio = _hadamard_from(a, b, c, det)
+    ratio = _volume_ratio_from(a, b, c, det)
     bad = ratio < SINGULAR_TOL
     if np.any(bad):
         i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
         raise ValueError(
-            f"J_v is singular{f' at sample {i}' if i else ''} (|det J| / prod|columns| = "
+            f"J_v is singular{f' at sample {i}' if i else ''} (volume ratio |det J| / (|J|_F/sqrt 3)^3 = "
             f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
         )
     num = np.stack([np.sum(rhs * bc, -1), np.sum(rhs * ca, -1), np.sum(rhs * ab, -1)], axis=-1)

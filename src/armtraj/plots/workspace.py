@@ -27,7 +27,7 @@ def plot_manipulability(grid, curves=None, paths=None, ax=None, title=None):
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(7.5, 5.5))
-    label = "|det J_v| (m³)" if grid.measure == "det" else "|det J_v| / ∏ ‖columns‖"
+    label = "|det J_v| (m³)" if grid.measure == "det" else "volume ratio |det J_v| / (‖J_v‖_F / √3)³"
     mesh = ax.pcolormesh(grid.r, grid.z, grid.value, shading="auto", cmap="viridis")
     ax.figure.colorbar(mesh, ax=ax, label=label)
     styles = iter(["--", ":", "-."])
