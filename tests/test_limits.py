@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 import armtraj
 from armtraj import paper
 from armtraj import symbolic as S
-from armtraj.limits import minimum_time_solution
+from armtraj.limits import minimum_time_solution, profile_peaks
 
 coord = st.floats(-5, 5, allow_nan=False, allow_infinity=False)
 vec3 = st.lists(coord, min_size=3, max_size=3)
@@ -262,3 +262,54 @@ def test_worst_of_an_unchecked_quantity_is_an_error():
     report = armtraj.check_limits([0.0, 1.0], [[1.0], [1.0]], None, vmax=2.0, amax=None)
     with pytest.raises(ValueError, match="no 'acceleration' limits were checked"):
         report.worst("acceleration")
+
+
+# --- profile_peaks ---
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_profile_peaks_match_the_closed_forms(seed):
+    rng = np.random.default_rng(seed)
+    p0, pf = rng.uniform(-2, 2, size=(2, 3))
+    T = float(rng.uniform(1, 10))
+    d = np.abs(pf - p0)
+    cub = profile_peaks(armtraj.cubic(p0, pf, T))
+    # Spong eq. 5.4, rest to rest: v peak 3d/(2T) at T/2, |a| = 6d/T^2 at the ends, |j| = 12 d / T^3
+    np.testing.assert_allclose(cub.velocity, 1.5 * d / T, rtol=1e-6)  # sampled
+    np.testing.assert_allclose(cub.acceleration, 6 * d / T**2, rtol=1e-12)
+    np.testing.assert_allclose(cub.jerk, 12 * d / T**3, rtol=1e-12)
+    np.testing.assert_allclose(cub.acceleration_jump, 6 * d / T**2, rtol=1e-12)
+    quin = profile_peaks(armtraj.quintic(p0, pf, T), n=20001)
+    # 10 s^3 - 15 s^4 + 6 s^5: v peak 15d/(8T), |a| peak 10 d / (sqrt(3) T^2), |j| peak 60 d / T^3
+    np.testing.assert_allclose(quin.velocity, 15 * d / (8 * T), rtol=1e-6)
+    np.testing.assert_allclose(quin.acceleration, 10 * d / (np.sqrt(3) * T**2), rtol=1e-6)
+    np.testing.assert_allclose(quin.jerk, 60 * d / T**3, rtol=1e-12)
+    assert np.all(quin.jerk_bounded) and np.all(quin.acceleration_jump == 0)
+
+
+def test_profile_peaks_of_lspb_jump_at_every_blend_joint():
+    lspb = armtraj.lspb([0.0, 1.0], [1.0, 3.0], tf=4.0, vmax=[0.4, 0.8])
+    pk = profile_peaks(lspb)
+    accel = np.abs(lspb.info["velocity"]) / lspb.info["blend_time"]
+    np.testing.assert_allclose(pk.acceleration, accel, rtol=1e-12)
+    np.testing.assert_allclose(pk.acceleration_jump, accel, rtol=1e-12)
+    np.testing.assert_allclose(pk.velocity, np.abs(lspb.info["velocity"]), rtol=1e-12)
+    np.testing.assert_array_equal(pk.jerk, 0.0)
+    assert pk.duration == 4.0 and pk.method == "lspb"
+    assert "largest acceleration jump" in str(pk)
+
+
+@pytest.mark.parametrize(
+    "args, kwargs, match",
+    [
+        (("not a trajectory",), {}, "must be an armtraj Trajectory"),
+        ((None,), dict(n=1), "must be an armtraj Trajectory"),
+        (("cubic",), dict(n=1), "n must be an integer >= 2"),
+        (("cubic",), dict(n=2.5), "n must be an integer >= 2"),
+        (("cubic",), dict(jump_tol=-1.0), "jump_tol must be finite"),
+    ],
+)
+def test_profile_peaks_rejects_bad_input(args, kwargs, match):
+    args = tuple(armtraj.cubic([0.0], [1.0], 1.0) if a == "cubic" else a for a in args)
+    with pytest.raises(ValueError, match=match):
+        profile_peaks(*args, **kwargs)

@@ -20,7 +20,15 @@ from . import _validate
 from . import symbolic as S
 from .trajectory import Trajectory, lspb_with_blend
 
-__all__ = ["trapezoid", "minimum_time_solution", "check_limits", "LimitReport", "AxisLimit"]
+__all__ = [
+    "trapezoid",
+    "minimum_time_solution",
+    "check_limits",
+    "LimitReport",
+    "AxisLimit",
+    "profile_peaks",
+    "ProfilePeaks",
+]
 
 
 # --- symbolic: the minimum duration of an LSPB under velocity and acceleration limits ---
@@ -367,3 +375,102 @@ def check_limits(t, vel, acc, vmax, amax, names=None, rtol=1e-9) -> LimitReport:
                 )
             )
     return LimitReport(tuple(checks))
+
+
+# --- peaks of a trajectory, with its acceleration jumps ---
+
+
+@dataclass(frozen=True, eq=False)
+class ProfilePeaks:
+    """Peak magnitudes of one trajectory, per axis (units of ``p`` per s, s^2, s^3).
+
+    ``jerk`` is the largest ``|d^3 p / dt^3|`` inside the segments; where the
+    acceleration jumps the jerk is an impulse (unbounded), and
+    ``acceleration_jump`` is the largest such jump, at the segment joints and
+    at the two ends (the arm is at rest before ``t0`` and after ``tf``).
+    """
+
+    method: str
+    duration: float
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+    acceleration_jump: np.ndarray
+
+    @property
+    def jerk_bounded(self) -> np.ndarray:
+        """Per axis: True when the acceleration is continuous everywhere (finite jerk)."""
+        return self.acceleration_jump == 0
+
+    def __str__(self) -> str:
+        def fmt(a):
+            return "(" + ", ".join(f"{x:.4f}" for x in a) + ")"
+
+        return (
+            f"{self.method}: t_f - t0 = {self.duration:.4f} s, peak |v| {fmt(self.velocity)}, "
+            f"|a| {fmt(self.acceleration)}, |j| inside segments {fmt(self.jerk)}, "
+            f"largest acceleration jump {fmt(self.acceleration_jump)}"
+        )
+
+
+def _derivative_values(local, order, tau):
+    """``(len(tau), n_axes)`` values of the ``order``-th derivative of local coefficients ``(n_axes, deg+1)``."""
+    return np.array([np.polyval(np.polyder(c, order), tau) for c in local]).T
+
+
+def profile_peaks(traj: Trajectory, n: int = 2001, jump_tol: float = 1e-12) -> ProfilePeaks:
+    """Peak ``|v|``, ``|a|``, ``|jerk|`` of ``traj`` and its acceleration jumps.
+
+    Each segment is sampled on its own closed interval (about ``n`` samples in
+    all, at least 3 per segment), so both sides of every joint count; the
+    jumps are exact, from the segment polynomials at their ends. Jumps below
+    ``jump_tol`` times the peak acceleration count as zero (round-off).
+
+    Parameters
+    ----------
+    traj : Trajectory
+    n : int
+        Number of samples over the whole duration (>= 2).
+    jump_tol : float
+        Relative tolerance (>= 0) below which an acceleration jump is round-off.
+
+    Returns
+    -------
+    ProfilePeaks
+
+    Examples
+    --------
+    A rest-to-rest cubic starts and ends with ``|a| = 6 d / T^2`` (Spong
+    eq. 5.4 with zero end velocities): a jump from rest, so its jerk is
+    unbounded there; the quintic has none.
+
+    >>> import armtraj
+    >>> cub = profile_peaks(armtraj.cubic([0.0], [1.0], tf=1.0))
+    >>> cub.acceleration_jump.tolist(), cub.jerk_bounded.tolist()
+    ([6.0], [False])
+    >>> profile_peaks(armtraj.quintic([0.0], [1.0], tf=1.0)).jerk_bounded.tolist()
+    [True]
+    """
+    if not isinstance(traj, Trajectory):
+        raise ValueError(f"traj must be an armtraj Trajectory, got {type(traj).__name__}")
+    if isinstance(n, bool) or not float(n).is_integer() or n < 2:
+        raise ValueError(f"n must be an integer >= 2, got {n!r}")
+    jump_tol = float(jump_tol)
+    if not (np.isfinite(jump_tol) and jump_tol >= 0):
+        raise ValueError(f"jump_tol must be finite and >= 0, got {jump_tol}")
+    total = traj.tf - traj.t0
+    peaks = np.zeros((3, traj.n_axes))
+    ends = [np.zeros(traj.n_axes)]  # at rest before t0
+    for seg in traj.segments:
+        dur = seg.t_end - seg.t_start
+        tau = np.linspace(0.0, dur, max(3, int(round(n * dur / total))))
+        for k in range(3):
+            peaks[k] = np.maximum(peaks[k], np.max(np.abs(_derivative_values(seg.local, k + 1, tau)), axis=0))
+        a_ends = _derivative_values(seg.local, 2, np.array([0.0, dur]))
+        ends += [a_ends[0], a_ends[1]]
+    ends.append(np.zeros(traj.n_axes))  # at rest after tf
+    ends = np.array(ends)
+    jumps = np.abs(ends[1::2] - ends[0::2])  # (rest, start of 1st), (end of k, start of k+1), (end of last, rest)
+    largest = np.max(jumps, axis=0)
+    largest = np.where(largest > jump_tol * np.maximum(peaks[1], np.finfo(float).tiny), largest, 0.0)
+    return ProfilePeaks(traj.method, total, peaks[0], peaks[1], peaks[2], largest)
