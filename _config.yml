@@ -30,8 +30,27 @@ parse:
     - colon_fence
     - deflist
 
+bibtex_bibfiles:
+  - book/references.bib
+
 sphinx:
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  # book/_ext: offline_mathjax serves MathJax 3 from _static (no CDN) and strips remote
+  # assets (thebe's CDN loader); armtraj_api writes the API page from the package;
+  # keep_numfig makes `numfig: false` below stick (sphinx_jupyterbook_latex forces it on).
+  local_extensions:
+    offline_mathjax: book/_ext
+    armtraj_api: book/_ext
+    keep_numfig: book/_ext
   config:
     numfig: false
     html_show_copyright: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    mathjax_path: mathjax/tex-mml-chtml.js
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    autodoc_member_order: bysource
+    bibtex_default_style: plain
+    bibtex_reference_style: label

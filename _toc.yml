@@ -17,3 +17,4 @@ parts:
     chapters:
       - file: book/api
       - file: book/appendix
+      - file: book/references

@@ -158,3 +158,21 @@ def test_compare_rejects_mismatched_plans_and_titles():
     with pytest.raises(ValueError, match="FuncAnimation"):
         animation_html("not an animation")
     plt.close("all")
+
+
+def test_frames_are_drawn_at_the_figure_resolution_whatever_the_savefig_dpi():
+    import base64
+    import struct
+
+    import matplotlib as mpl
+
+    robot = ROBOTS[0]
+    q, t = _motion(robot, n=2)
+    with mpl.rc_context({"savefig.dpi": 300}):
+        anim = animate_arm(robot, q, t)
+        width_px = anim._fig.get_figwidth() * anim._fig.dpi
+        html = animation_html(anim)
+    data = re.search(r'frames\[0\] = "data:image/png;base64,(.*?)"', html, re.S).group(1)
+    png = base64.b64decode(data.replace("\\\n", ""))
+    width, height = struct.unpack(">II", png[16:24])  # the PNG header (IHDR) holds the size in px
+    assert width == round(width_px)

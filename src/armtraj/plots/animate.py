@@ -9,6 +9,10 @@ controls are plain buttons) that a notebook cell displays and the book embeds.
 The links are drawn between the DH frame origins of
 :func:`armtraj.frames.joint_origins`, as in :mod:`armtraj.plots.stick`.
 
+In a notebook, make and embed the animation in one cell, e.g.
+``HTML(animation_html(animate_arm(arm, q, t)))`` with ``IPython.display.HTML``:
+a figure left open at the end of a cell is also shown as a still image.
+
 At most ``max_frames`` (60) frames are drawn, at the samples nearest to equal
 time steps, so the page stays small; by default they play in real time.
 """
@@ -20,6 +24,7 @@ import hashlib
 import io
 import re
 
+import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
@@ -170,10 +175,11 @@ def animate_arm(robot, q, t, title="", ax=None, fps=None, *, max_frames=MAX_FRAM
     t = _times(t, len(q))
     idx = frame_samples(t, max_frames)
     interval = _interval_ms(t, idx, fps)
-    own_figure = ax is None
-    fig, ax = _new_3d_axes(ax)
-    if own_figure:
-        fig.set_dpi(ANIMATION_DPI)
+    if ax is None:
+        fig = plt.figure(figsize=(6.0, 5.5), dpi=ANIMATION_DPI)
+        ax = fig.add_subplot(projection="3d")
+    else:
+        fig, ax = _new_3d_axes(ax)  # checks that ax is a 3-D axes
     origins = joint_origins(robot, q)
     artist = _ArmArtist(ax, origins, t, title, _limits(origins.reshape(-1, 3)), elev, azim, trace)
     return FuncAnimation(fig, artist.update, frames=idx, interval=interval, blit=False, repeat=True)
@@ -236,15 +242,15 @@ def animate_compare(robot, q_left, q_right, t, titles=("Joint space", "Task spac
 
 # The icons of matplotlib's HTML template need Font Awesome 4 from a CDN; the book makes no
 # network request, so the stylesheet link is removed and the icons become plain characters.
-_ICONS = {
+_ICONS = {  # characters every system font has (the media-control block U+23ED.. often is missing)
     "fa-minus": "\u2212",  # slower
-    "fa-fast-backward": "\u23ee",  # first frame
-    "fa-step-backward": "\u23f4\u2758",  # previous frame
+    "fa-fast-backward": "|\u25c0\u25c0",  # first frame
+    "fa-step-backward": "|\u25c0",  # previous frame
     "fa-play fa-flip-horizontal": "\u25c0",  # play backwards
-    "fa-pause": "\u23f8",
+    "fa-pause": "||",
     "fa-play": "\u25b6",
-    "fa-step-forward": "\u2758\u23f5",  # next frame
-    "fa-fast-forward": "\u23ed",  # last frame
+    "fa-step-forward": "\u25b6|",  # next frame
+    "fa-fast-forward": "\u25b6\u25b6|",  # last frame
     "fa-plus": "+",  # faster
 }
 _REMOTE_LINK = re.compile(r"<link[^>]*href=\"(?:https?:)?//[^\"]*\"[^>]*>\s*", re.S)
@@ -309,7 +315,8 @@ def animation_html(anim: FuncAnimation, default_mode: str = "loop") -> str:
         raise ValueError(f"default_mode must be 'loop', 'once' or 'reflect', got {default_mode!r}")
     fig = anim._fig
     try:
-        html = anim.to_jshtml(default_mode=default_mode)
+        with mpl.rc_context({"savefig.dpi": "figure"}):  # frames at the figure's own resolution
+            html = anim.to_jshtml(default_mode=default_mode)
     finally:
         plt.close(fig)
     expected = len(list(anim.new_frame_seq()))
