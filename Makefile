@@ -28,9 +28,11 @@ test: $(STAMP)
 	$(MAKE) book
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -p no:cacheprovider tests/browser
 
+## make bench: the benchmark (installs requirements-bench.txt); writes benchmarks/results.md and .json.
+## BENCH_ARGS="--book" also times a clean book build; "--sizes 1e3,1e5" other sample counts.
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -r requirements-bench.txt
-	$(BIN)/python benchmarks/bench.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench.py $(BENCH_ARGS)
 
 clean:
 	rm -rf _build
