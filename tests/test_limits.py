@@ -313,3 +313,31 @@ def test_profile_peaks_rejects_bad_input(args, kwargs, match):
     args = tuple(armtraj.cubic([0.0], [1.0], 1.0) if a == "cubic" else a for a in args)
     with pytest.raises(ValueError, match=match):
         profile_peaks(*args, **kwargs)
+
+
+@pytest.mark.parametrize("planner", ["cubic", "lspb"])
+def test_time_scale_makes_the_retimed_task_space_plan_feasible(planner):
+    # the task-space plans of Experiment I exceed the joint limits near the shoulder singularity;
+    # stretched by report.time_scale() the same path meets them, with the binding one exactly at 1
+    exp = paper.EXPERIMENT_1
+    arm = armtraj.articulated(*paper.LINK_LENGTHS)
+    vmax, amax = exp.joint_vmax("articulated"), paper.EXPERIMENT_2.amax_joint
+
+    def plan(tf):
+        if planner == "cubic":
+            return armtraj.cubic(exp.x_start, exp.x_end, tf)
+        return armtraj.lspb(exp.x_start, exp.x_end, tf, vmax=exp.vmax_task * exp.tf / tf)  # same t_b / tf
+
+    def report(tf):
+        p = plan(tf)
+        m = armtraj.task_to_joint(arm, p, p.sample(2001))
+        return armtraj.check_limits(m.t, m.vel, m.acc, vmax=vmax, amax=amax)
+
+    first = report(exp.tf)
+    k = first.time_scale()
+    assert not first.ok and k > 1
+    again = report(exp.tf * k)
+    assert again.ok
+    assert again.time_scale() == pytest.approx(1.0, rel=1e-9)
+    worst = max(again.checks, key=lambda c: c.ratio if c.quantity == "velocity" else np.sqrt(c.ratio))
+    assert worst.ratio == pytest.approx(1.0, rel=1e-9)

@@ -262,6 +262,18 @@ class LimitReport:
             raise ValueError(f"no {quantity!r} limits were checked; checked: {sorted({c.quantity for c in self.checks})}")
         return max(found, key=lambda c: c.ratio)
 
+    def time_scale(self) -> float:
+        """The smallest uniform slow-down ``k`` that brings every checked limit within bounds.
+
+        Stretching a motion in time, ``t -> t0 + k (t - t0)``, along the same
+        path scales velocities by ``1/k`` and accelerations by ``1/k^2`` (also
+        for joint motions mapped from a re-timed task-space plan:
+        ``qd = J^-1 xd`` and ``qdd = J^-1 (xdd - Jd qd)`` scale the same way), so
+        ``k = max(ratio_v, sqrt(ratio_a))`` over the checks; below 1 the motion
+        could be faster. Multiply the duration by ``k``.
+        """
+        return float(max(c.ratio if c.quantity == "velocity" else np.sqrt(c.ratio) for c in self.checks))
+
     def __str__(self) -> str:
         verdict = "all within limits" if self.ok else f"{len(self.violations)} limit(s) exceeded"
         return "\n".join([f"limit check: {verdict}"] + [f"  {c}" for c in self.checks])
