@@ -12,6 +12,7 @@ from .mapping import Motion, joint_to_task, task_to_joint
 from .metrics import abs_peaks, chord_deviation, max_step, path_length
 from .report import compare_printed, format_comparison, format_poly, format_trajectory, parse_poly, printed_trajectory
 from .trajectory import Segment, Trajectory, cubic, lspb, quintic
+from .via import lspb_via, polynomial_through, spline_through
 
 __all__ = [
     "Manipulator",
@@ -38,5 +39,8 @@ __all__ = [
     "max_step",
     "trapezoid",
     "check_limits",
+    "polynomial_through",
+    "lspb_via",
+    "spline_through",
 ]
 __version__ = "0.1.0"

@@ -1,0 +1,354 @@
+"""Paths through via points: single polynomial, Craig's via-point LSPB (with fake waypoints), clamped spline."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.interpolate import CubicSpline
+
+import armtraj
+from armtraj import paper
+from armtraj import symbolic as S
+from armtraj import symbolic_via as SV
+from armtraj import via
+
+# --- random path data: hypothesis draws the sizes and a seed, numpy draws the numbers ---
+
+n_points = st.integers(2, 9)
+n_axes = st.integers(1, 6)
+seeds = st.integers(0, 2**32 - 1)
+
+
+def path_data(m, n, seed):
+    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
+    rng = np.random.default_rng(seed)
+    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
+    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
+    return times, points, rng
+
+
+def local_at(seg, t, order):
+    """``order``-th derivative of a segment at ``t`` from its local (t - t_start) coefficients."""
+    return np.array([np.polyval(np.polyder(c, order) if order else c, t - seg.t_start) for c in seg.local])
+
+
+def assert_continuous(traj, orders, atol):
+    for left, right in zip(traj.segments[:-1], traj.segments[1:]):
+        assert left.t_end == right.t_start
+        for k in orders:
+            np.testing.assert_allclose(local_at(left, left.t_end, k), local_at(right, right.t_start, k), atol=atol)
+
+
+def feasible_amax(times, points, rng, fake):
+    """An amax per axis above the smallest feasible one, by a random factor (the limits are not the paper's)."""
+    need = via.min_amax(times, points, fake_waypoints=fake)
+    return np.maximum(need, 1e-6) * rng.uniform(1.0001, 6.0, size=need.shape)
+
+
+# --- the single polynomial (paper Sec. VI-A) ---
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_polynomial_passes_through_every_point_with_the_end_velocities(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    v0, vf = rng.normal(size=(2, n))
+    traj = armtraj.polynomial_through(times, points, v0=v0, vf=vf)
+    assert len(traj.segments) == 1 and traj.segments[0].degree == m + 1  # n + 3 for n = m - 2 waypoints
+    p, v, _ = traj.evaluate(times)
+    # rounding of a high-degree monomial: Horner's forward error is ~ eps * sum_k |c_k| tau^k (largest at the
+    # end, tau = T), and the solve adds as much again; clustered waypoints make that large (see the docstring)
+    T = times[-1] - times[0]
+    mag = np.array([np.polyval(np.abs(c), T) for c in traj.segments[0].local])
+    mag_v = np.array([np.polyval(np.abs(np.polyder(c)), T) for c in traj.segments[0].local])
+    scale = 1 + np.abs(points).max() + np.abs(np.r_[v0, vf]).max()
+    np.testing.assert_allclose(p, points, atol=1e-9 * scale + 1e-13 * mag.max())
+    np.testing.assert_allclose(v[[0, -1]], [v0, vf], atol=1e-9 * scale + 1e-13 * mag_v.max())
+
+
+def test_polynomial_coefficients_solve_the_sympy_constraints_by_subs():
+    rng = np.random.default_rng(0)
+    for m in (3, 4, 6):
+        times = np.sort(rng.uniform(0, 10, m))
+        points = rng.normal(size=(m, 2))
+        traj = armtraj.polynomial_through(times, points, v0=0.1, vf=-0.2)
+        A, b, sw, pw, T, vs, ve = S.polynomial_through_constraints(m - 2)
+        dur = times[-1] - times[0]
+        for axis in range(2):
+            subs = {T: dur, vs: 0.1, ve: -0.2, **dict(zip(sw, (times[1:-1] - times[0]) / dur))}
+            subs.update(dict(zip(pw, points[:, axis])))
+            c = A.subs(subs).LUsolve(b.subs(subs))  # lowest power of s first
+            s = sp.Symbol("s")
+            f = sum(ci * s**k for k, ci in enumerate(c)).subs(s, (S.t - times[0]) / dur)
+            expected = [float(x) for x in sp.Poly(sp.expand(f), S.t).all_coeffs()]
+            np.testing.assert_allclose(traj.segments[0].coeffs[axis], expected, rtol=1e-7, atol=1e-9)
+
+
+def test_polynomial_of_experiment_2_is_a_quintic():
+    e = paper.EXPERIMENT_2
+    traj = armtraj.polynomial_through(e.times, e.points)
+    assert traj.segments[0].degree == 5  # paper Sec. VI-A: "a 5th degree polynomial"
+    np.testing.assert_allclose(traj(e.times), e.points, atol=1e-12)
+
+
+# --- LSPB through via points (Craig Sec. 7.3) ---
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds, fake=st.booleans())
+def test_lspb_via_respects_amax_is_at_rest_at_the_ends_and_is_c1(m, n, seed, fake):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake)
+    traj = armtraj.lspb_via(times, points, amax, fake_waypoints=fake)
+    scale = 1 + np.abs(points).max()
+    # from the segment coefficients: every piece is at most quadratic with |2 c_2| <= amax
+    for seg in traj.segments:
+        assert seg.degree <= 2
+        assert np.all(np.abs(2 * seg.coeffs[:, 0]) <= amax * (1 + 1e-9))
+    # sampled, including both sides of every breakpoint
+    t = np.unique(np.r_[np.linspace(times[0], times[-1], 2001), traj.breakpoints])
+    p, v, a = traj.evaluate(t)
+    assert np.all(np.abs(a) <= amax * (1 + 1e-9))
+    np.testing.assert_allclose(p[[0, -1]], points[[0, -1]], atol=1e-9 * scale)
+    np.testing.assert_allclose(v[[0, -1]], 0.0, atol=1e-9 * scale)
+    assert_continuous(traj, orders=(0, 1), atol=1e-8 * scale)
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=st.integers(3, 9), n=n_axes, seed=seeds)
+def test_fake_waypoints_hit_every_via_point_at_its_time(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake=True)
+    traj = armtraj.lspb_via(times, points, amax, fake_waypoints=True)
+    np.testing.assert_allclose(traj(times), points, atol=1e-9 * (1 + np.abs(points).max()))
+    # ... and the trajectory does so by aiming its lines at shifted (pseudo) via points
+    assert np.array_equal(traj.info["via_points"][[0, -1]], points[[0, -1]])
+
+
+def craig_first_velocity(dist, td, a):
+    """Craig eqs. 7.24-7.26, re-typed here independently of the package: linear velocity of the first segment."""
+    t1 = td - np.sqrt(td**2 - 2 * np.abs(dist) / a)
+    return dist / (td - t1 / 2)
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=st.integers(3, 9), n=n_axes, seed=seeds)
+def test_miss_without_fake_waypoints_is_craigs_closed_form(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake=False)
+    traj = armtraj.lspb_via(times, points, amax)
+    td = np.diff(times)
+    vel = np.diff(points, axis=0) / td[:, None]  # interior segments: chord velocities (Craig eq. 7.20)
+    vel[0] = craig_first_velocity(points[1] - points[0], td[0], amax)
+    vel[-1] = craig_first_velocity(points[-1] - points[-2], td[-1], amax)  # mirror image of the first
+    dv = np.diff(vel, axis=0)
+    t_blend = np.abs(dv) / amax
+    # the blend centred on a via point passes it at dv * t_blend / 8 (derived in symbolic_via.blend_miss)
+    expected = dv * t_blend / 8
+    miss = via.waypoint_miss(traj, times, points)
+    scale = 1 + np.abs(points).max()
+    np.testing.assert_allclose(miss[1:-1], expected, atol=1e-9 * scale)
+    np.testing.assert_allclose(miss[[0, -1]], 0.0, atol=1e-9 * scale)
+    np.testing.assert_allclose(miss, traj.info["predicted_miss"], atol=1e-9 * scale)
+    np.testing.assert_allclose(traj.info["blend_durations"][1:-1], t_blend, rtol=1e-9, atol=1e-12)
+
+
+def test_blend_miss_derivation():
+    sol = SV.blend_miss()
+    dv, tb, A = sp.Symbol("dv", real=True), SV.tb, SV.A
+    assert sp.simplify(sol["miss"] - dv * tb / 8) == 0
+    assert sol["end_gap"] == 0  # the blend joins the outgoing line with its velocity... and position
+    assert sp.simplify(sol["miss_of_acceleration"] - dv * sp.Abs(dv) / (8 * A)) == 0
+
+
+def test_craig_end_blend_is_craigs_eq_7_25():
+    sol = SV.craig_end_blend()
+    assert sp.simplify(sol["t_blend"] - (SV.Td - sp.sqrt(SV.Td**2 - 2 * SV.D / SV.A))) == 0
+    # the constraint it solves holds
+    assert sp.simplify(sol["equation"].lhs.subs(sp.Symbol("t_1", nonnegative=True), sol["t_blend"]) - SV.D) == 0
+
+
+@settings(max_examples=40, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_segments_split_at_every_breakpoint_of_every_axis(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake=False)
+    traj = armtraj.lspb_via(times, points, amax)
+    tb = traj.info["blend_durations"]
+    switch = [times[0] + tb[0], times[-1] - tb[-1]]
+    switch = np.concatenate([np.ravel(switch), (times[1:-1, None] - tb[1:-1] / 2).ravel(),
+                             (times[1:-1, None] + tb[1:-1] / 2).ravel()])
+    bp = traj.breakpoints
+    span = times[-1] - times[0]
+    for s in switch:  # every axis's acceleration switch is a segment boundary (up to merging of coincident ones)
+        assert np.min(np.abs(bp - s)) <= 1e-9 * span
+    # and inside a segment every axis is one polynomial: the acceleration is constant
+    for seg in traj.segments:
+        tt = np.linspace(seg.t_start, seg.t_end, 5)[1:-1]
+        a = traj.evaluate(tt)[2]
+        np.testing.assert_allclose(a, np.broadcast_to(a[0], a.shape), atol=1e-12 * (1 + np.abs(amax).max()))
+
+
+def test_lspb_via_of_two_points_is_craigs_point_to_point():
+    # Craig eq. 7.19: t_b = T/2 - sqrt(a^2 T^2 - 4 a D) / (2 a)
+    a, T, D = 0.5, 4.0, 1.5
+    traj = armtraj.lspb_via([0.0, T], [[0.0], [D]], a)
+    tb = T / 2 - np.sqrt(a**2 * T**2 - 4 * a * D) / (2 * a)
+    np.testing.assert_allclose(traj.info["blend_durations"][:, 0], [tb, tb])
+    np.testing.assert_allclose(traj.breakpoints, [0.0, tb, T - tb, T])
+    np.testing.assert_allclose(traj.evaluate([T / 2])[1], [[a * tb]])
+
+
+def test_minimum_amax_of_two_points_is_the_closed_form():
+    D, T = np.array([0.3, 2.0, 0.0]), 5.0
+    need = via.min_amax([0.0, T], np.stack([np.zeros(3), D]))
+    np.testing.assert_allclose(need[:2], 4 * D[:2] / T**2, rtol=1e-8)
+
+
+@settings(max_examples=30, deadline=None)
+@given(m=n_points, seed=seeds, fake=st.booleans())
+def test_reported_minimum_amax_is_the_smallest_that_works(m, seed, fake):
+    times, points, _ = path_data(m, 1, seed)
+    need = float(via.min_amax(times, points, fake_waypoints=fake)[0])
+    armtraj.lspb_via(times, points, need, fake_waypoints=fake)  # works at the value reported
+    armtraj.lspb_via(times, points, need * 3, fake_waypoints=fake)  # and above it
+    for factor in np.linspace(0.05, 0.995, 12):  # and nowhere below it (feasibility is monotone here)
+        with pytest.raises(ValueError, match="smallest amax that works"):
+            armtraj.lspb_via(times, points, need * factor, fake_waypoints=fake)
+
+
+def test_too_small_amax_names_segment_axis_and_the_smallest_amax():
+    # axis 1 rises by 1 in the 0.5 s segment 2 and is still elsewhere: the velocity jumps by +-2 at the two
+    # via points around it, whose blends last 2 / amax each, half of each inside segment 2:
+    # 2 / amax <= 0.5 s, so the smallest amax is 4 (axis 0 is still and never limits)
+    times = [0.0, 10.0, 20.0, 20.5, 30.0]
+    points = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    with pytest.raises(ValueError, match=r"amax = 3 is too small on axis 1 for segment 2 \(t = 20 to 20\.5 s\).*"
+                                          r"smallest amax that works on axis 1 is 4\b"):
+        armtraj.lspb_via(times, points, [1.0, 3.0])
+    np.testing.assert_allclose(via.min_amax(times, points)[1], 4.0, rtol=1e-8)
+    armtraj.lspb_via(times, points, [1.0, 4.0])
+
+
+def test_too_small_amax_message_gives_a_value_that_works():
+    import re
+
+    e = paper.EXPERIMENT_2
+    for fake in (False, True):
+        need = via.min_amax(e.times, e.points, fake_waypoints=fake)
+        with pytest.raises(ValueError, match=r"axis 0 for segment \d") as err:
+            armtraj.lspb_via(e.times, e.points, [need[0] * 0.7, 1.0, 1.0], fake_waypoints=fake)
+        told = float(re.search(r"smallest amax that works on axis 0 is ([0-9.e-]+)", str(err.value)).group(1))
+        assert need[0] <= told <= need[0] * (1 + 1e-3)  # rounded up to 4 digits
+        armtraj.lspb_via(e.times, e.points, [told, 1.0, 1.0], fake_waypoints=fake)
+
+
+def test_lspb_via_of_experiment_2_misses_the_waypoints_and_fake_waypoints_fix_it():
+    e = paper.EXPERIMENT_2
+    plain = armtraj.lspb_via(e.times, e.points, e.amax_task)
+    fake = armtraj.lspb_via(e.times, e.points, e.amax_task, fake_waypoints=True)
+    miss = via.waypoint_miss(plain, e.times, e.points)
+    assert np.linalg.norm(miss[1:-1], axis=1).min() > 1e-3  # paper Sec. VI-C: the blends miss the waypoints
+    np.testing.assert_allclose(via.waypoint_miss(fake, e.times, e.points), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "times, points, kwargs, message",
+    [
+        ([0, 1, 1, 2], np.zeros((4, 2)), {}, r"times must strictly increase, got times\[1\] = 1 s and times\[2\] = 1 s"),
+        ([0, 2, 1], np.zeros((3, 2)), {}, "times must strictly increase"),
+        ([0, 1, 2], np.zeros((4, 2)), {}, r"points must have shape \(3, n_axes\)"),
+        ([0], np.zeros((1, 2)), {}, "at least 2 path points"),
+        ([0, 1, np.nan], np.zeros((3, 2)), {}, "times must be finite"),
+        ([0, 1, 2], [[0, 0], [1, np.inf], [2, 2]], {}, "points must be finite"),
+        ([[0, 1, 2]], np.zeros((3, 2)), {}, "times must be 1-D"),
+    ],
+)
+@pytest.mark.parametrize("which", ["polynomial", "lspb", "spline"])
+def test_bad_inputs_raise_with_a_message(times, points, kwargs, message, which):
+    fn = {
+        "polynomial": armtraj.polynomial_through,
+        "lspb": lambda t, p: armtraj.lspb_via(t, p, 1.0),
+        "spline": armtraj.spline_through,
+    }[which]
+    with pytest.raises(ValueError, match=message):
+        fn(times, points, **kwargs)
+
+
+def test_bad_limits_and_options_raise_with_a_message():
+    t, p = [0.0, 1.0, 2.0], np.zeros((3, 2))
+    with pytest.raises(ValueError, match="amax must be > 0"):
+        armtraj.lspb_via(t, p, 0.0)
+    with pytest.raises(ValueError, match=r"amax must be a scalar or have shape \(2,\)"):
+        armtraj.lspb_via(t, p, [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="fake_waypoints must be True or False"):
+        armtraj.lspb_via(t, p, 1.0, fake_waypoints="yes")
+    with pytest.raises(ValueError, match=r"v0 must be a scalar or have shape \(2,\)"):
+        armtraj.polynomial_through(t, p, v0=[1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"vf must be a scalar or have shape \(2,\)"):
+        armtraj.spline_through(t, p, vf=[1.0])
+
+
+# --- the clamped cubic spline ---
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_spline_passes_through_the_points_and_is_c2(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    v0, vf = rng.normal(size=(2, n))
+    traj = armtraj.spline_through(times, points, v0=v0, vf=vf)
+    scale = 1 + np.abs(points).max() + np.abs(np.r_[v0, vf]).max()
+    p, v, _ = traj.evaluate(times)
+    np.testing.assert_allclose(p, points, atol=1e-9 * scale)
+    np.testing.assert_allclose(v[[0, -1]], [v0, vf], atol=1e-9 * scale)
+    assert_continuous(traj, orders=(0, 1, 2), atol=1e-7 * scale)
+    # an independent back end: scipy's clamped cubic spline
+    ref = CubicSpline(times, points, bc_type=((1, v0), (1, vf)))
+    t = np.linspace(times[0], times[-1], 301)
+    np.testing.assert_allclose(traj(t), ref(t), atol=1e-8 * scale)
+
+
+def test_spline_knot_condition_is_the_textbook_tridiagonal_row():
+    sol = SV.spline_knot_condition()
+    h0, h1, pp, pk, pn = sol["symbols"][:5]
+    assert sol["coefficients"] == (h1, 2 * (h0 + h1), h0)
+    assert sp.simplify(sol["rhs"] - 3 * (h1 / h0 * (pk - pp) + h0 / h1 * (pn - pk))) == 0
+
+
+def test_spline_of_two_points_is_the_cubic():
+    spl = armtraj.spline_through([1.0, 3.0], [[0.0, 1.0], [2.0, -1.0]])
+    cub = armtraj.cubic([0.0, 1.0], [2.0, -1.0], tf=3.0, t0=1.0)
+    np.testing.assert_allclose(spl.segments[0].coeffs, cub.segments[0].coeffs)
+
+
+# --- the measures used in the book ---
+
+
+def test_oscillation_of_a_monotone_cubic_is_nil():
+    traj = armtraj.cubic([0.0, 1.0], [1.0, -1.0], tf=2.0)
+    osc = via.oscillation(traj, [0.0, 2.0], [[0.0, 1.0], [1.0, -1.0]])
+    assert osc["sign_changes"].tolist() == [0, 0] and osc["reversals"].tolist() == [0, 0]
+    np.testing.assert_allclose(osc["overshoot"], 0.0, atol=1e-12)
+    np.testing.assert_allclose(osc["peak_velocity"], [0.75, 1.5], rtol=1e-6)  # 3 d / (2 T)
+
+
+def test_chord_deviation_is_zero_on_lspb_linear_parts_between_interior_via_points():
+    times, points = via.zigzag_waypoints(4)
+    traj = armtraj.lspb_via(times, points, 0.025)
+    lin = via.waypoint_chord_deviation(traj, times, points, linear_only=True)
+    np.testing.assert_allclose(lin[1:-1], 0.0, atol=1e-12)  # lines aimed at both via points
+    poly = armtraj.polynomial_through(times, points)
+    assert np.all(via.waypoint_chord_deviation(poly, times, points) > 1e-3)
+
+
+def test_polynomial_oscillates_more_than_the_spline_as_waypoints_are_added():
+    # the paper's Sec. VI-C claim, on the zigzag extension of Experiment II
+    over_poly, over_spline = [], []
+    for n in range(2, 9):
+        times, points = via.zigzag_waypoints(n)
+        over_poly.append(via.oscillation(armtraj.polynomial_through(times, points), times, points)["overshoot"].max())
+        over_spline.append(via.oscillation(armtraj.spline_through(times, points), times, points)["overshoot"].max())
+    assert np.all(np.diff(over_poly[1:]) > 0)  # grows with every waypoint added from 3 on
+    assert over_poly[-1] > 10 * over_spline[-1]
