@@ -1,0 +1,192 @@
+"""Continuous paths timed by a scalar trajectory (paper Sec. VII): ``x(t) = C(theta(t))``.
+
+The paper's Experiment III parametrises a circle by an angle and times the
+angle with a cubic ``theta(t)``. :func:`path_trajectory` composes any curve
+``C(theta)`` (with its first two derivatives) with a one-axis timing
+trajectory; velocity and acceleration follow from the chain rule,
+
+.. math:: \\dot x = C'(\\theta)\\,\\dot\\theta, \\qquad
+          \\ddot x = C''(\\theta)\\,\\dot\\theta^2 + C'(\\theta)\\,\\ddot\\theta ,
+
+with no differencing of samples. The result has the interface
+:func:`armtraj.task_to_joint` needs (``evaluate(t)``, ``n_axes``), so the joint
+velocities and accelerations of the path come from the analytic mapping too.
+:func:`circle` gives the paper's circle and its derivatives, lambdified from
+:func:`armtraj.symbolic_via.circle_curve`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Callable
+
+import numpy as np
+
+from . import _validate
+from . import symbolic_via as SV
+from .kinematics import lambdify_entries
+from .trajectory import Trajectory, cubic
+
+__all__ = ["PathTrajectory", "path_trajectory", "circle", "circle_trajectory"]
+
+
+@dataclass(frozen=True, eq=False)
+class PathTrajectory:
+    """``x(t) = curve(theta(t))`` for a one-axis ``timing`` trajectory ``theta(t)``.
+
+    ``curve``, ``dcurve``, ``ddcurve`` map parameters ``(N,)`` to points
+    ``(N, n_axes)`` (``C``, ``dC/dtheta``, ``d2C/dtheta2``). Same calling
+    conventions as :class:`armtraj.Trajectory`: ``traj(t)`` gives positions
+    ``(len(t), n_axes)`` (``(n_axes,)`` for scalar ``t``), :meth:`evaluate`
+    ``(position, velocity, acceleration)``.
+    """
+
+    curve: Callable
+    dcurve: Callable
+    ddcurve: Callable
+    timing: Trajectory
+    n_axes: int
+    method: str = "path"
+
+    @property
+    def t0(self) -> float:
+        return self.timing.t0
+
+    @property
+    def tf(self) -> float:
+        return self.timing.tf
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The timing trajectory's segment joints (s)."""
+        return self.timing.breakpoints
+
+    def parameter(self, t):
+        """``(theta, theta', theta'')`` at ``t``, each ``(len(t),)`` (or scalars for scalar ``t``)."""
+        th, thd, thdd = self.timing.evaluate(t)
+        return th[..., 0], thd[..., 0], thdd[..., 0]
+
+    def _curves(self, th, which):
+        th1 = np.atleast_1d(th)
+        out = [np.asarray(f(th1), dtype=float) for f in which]
+        return [o if np.ndim(th) else o[0] for o in out]
+
+    def __call__(self, t) -> np.ndarray:
+        """Positions ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
+        th, _, _ = self.parameter(t)
+        return self._curves(th, (self.curve,))[0]
+
+    def evaluate(self, t):
+        """``(position, velocity, acceleration)`` at ``t`` by the chain rule, each ``(len(t), n_axes)``."""
+        th, thd, thdd = self.parameter(t)
+        c, dc, ddc = self._curves(th, (self.curve, self.dcurve, self.ddcurve))
+        thd, thdd = np.asarray(thd)[..., None], np.asarray(thdd)[..., None]
+        return c, dc * thd, ddc * thd**2 + dc * thdd
+
+    def sample(self, n: int = 501) -> np.ndarray:
+        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        return self.timing.sample(n)
+
+
+def path_trajectory(curve, dcurve, ddcurve, timing: Trajectory, method: str = "path") -> PathTrajectory:
+    """Compose a curve ``C(theta)`` with a timing ``theta(t)`` (paper Sec. VII).
+
+    Parameters
+    ----------
+    curve, dcurve, ddcurve : callable
+        ``theta (N,) -> (N, n_axes)``: the curve (m) and its first and second
+        derivatives with respect to the parameter (m/rad, m/rad^2 for an angle).
+    timing : Trajectory
+        A one-axis trajectory ``theta(t)`` (e.g. :func:`armtraj.cubic` on one axis).
+    method : str
+        A label, kept on the result.
+
+    Returns
+    -------
+    PathTrajectory
+
+    Raises
+    ------
+    ValueError
+        If a curve is not callable, ``timing`` is not a one-axis Trajectory,
+        or the three curves do not give finite arrays of one shape ``(N, n)``.
+
+    >>> line = path_trajectory(lambda s: np.stack([s, 2 * s], -1), lambda s: np.stack([1 + 0 * s, 2 + 0 * s], -1),
+    ...                        lambda s: np.zeros((len(s), 2)), cubic([0.0], [1.0], tf=1.0))
+    >>> p, v, a = line.evaluate([0.5])
+    >>> p.tolist(), v.tolist()
+    ([[0.5, 1.0]], [[1.5, 3.0]])
+    """
+    for name, f in (("curve", curve), ("dcurve", dcurve), ("ddcurve", ddcurve)):
+        if not callable(f):
+            raise ValueError(f"{name} must be a callable theta (N,) -> (N, n_axes), got {type(f).__name__}")
+    if not isinstance(timing, Trajectory) or timing.n_axes != 1:
+        got = f"{timing.n_axes} axes" if isinstance(timing, Trajectory) else type(timing).__name__
+        raise ValueError(f"timing must be a one-axis armtraj.Trajectory theta(t), got {got}")
+    probe = timing(np.array([timing.t0, timing.tf]))[:, 0]
+    shapes = []
+    for name, f in (("curve", curve), ("dcurve", dcurve), ("ddcurve", ddcurve)):
+        out = np.asarray(f(probe), dtype=float)
+        if out.ndim != 2 or out.shape[0] != 2:
+            raise ValueError(f"{name} must map theta (N,) to (N, n_axes); for N = 2 it gave shape {out.shape}")
+        _validate.finite(out, name)
+        shapes.append(out.shape)
+    if len(set(shapes)) != 1:
+        raise ValueError(f"curve, dcurve and ddcurve must give the same shape, got {shapes}")
+    return PathTrajectory(curve, dcurve, ddcurve, timing, shapes[0][1], method)
+
+
+@lru_cache(maxsize=None)
+def _circle_numeric():
+    sol = SV.circle_curve()
+    args = sol["symbols"]
+    return tuple(lambdify_entries(args, list(sol[k]), (3,)) for k in ("curve", "d1", "d2"))
+
+
+def circle(radius: float, center=(0.0, 0.5, 0.2)):
+    """The paper's circle in the x-z plane (Sec. VII) and its parameter derivatives.
+
+    ``C(theta) = (c_x + r cos theta, c_y, c_z + r sin theta)``; the paper has
+    ``r = 0.1`` m and centre ``(0, 0.5, 0.2)`` m. Lambdified from
+    :func:`armtraj.symbolic_via.circle_curve`.
+
+    Returns
+    -------
+    (curve, dcurve, ddcurve)
+        Each ``theta (N,) -> (N, 3)`` (m, m/rad, m/rad^2).
+
+    >>> c, dc, ddc = circle(0.1)
+    >>> np.round(c(np.array([0.0, np.pi / 2])), 12).tolist()
+    [[0.1, 0.5, 0.2], [0.0, 0.5, 0.3]]
+    """
+    r = _validate.positive(radius, "radius")
+    ctr = _validate.as_vectors(center, "center")
+    if ctr.shape != (3,):
+        raise ValueError(f"center must be one point of shape (3,) (m), got shape {ctr.shape}")
+    funcs = _circle_numeric()
+
+    def bind(f):
+        return lambda theta: f(np.asarray(theta, dtype=float), r, *ctr)
+
+    return tuple(bind(f) for f in funcs)
+
+
+def circle_trajectory(radius: float, center, t0: float, tf: float, theta0: float = 0.0,
+                      thetaf: float = 2 * np.pi) -> PathTrajectory:
+    """The circle timed by a rest-to-rest cubic ``theta(t)`` from ``theta0`` to ``thetaf`` (paper Sec. VII).
+
+    The paper's constraints: ``theta(t0) = theta0``, ``theta(tf) = thetaf``,
+    zero angular velocity at both ends, hence a cubic (:func:`armtraj.cubic`
+    on one axis).
+
+    At mid-time the cubic's angular rate peaks at ``3 (thetaf - theta0) / (2 (tf - t0))``,
+    so the speed is ``r`` times that, ``0.1 * 3 * 2 pi / 20 = 0.03 pi`` m/s:
+
+    >>> traj = circle_trajectory(0.1, (0.0, 0.5, 0.2), 0.0, 10.0)
+    >>> p, v, a = traj.evaluate([0.0, 5.0, 10.0])
+    >>> np.round(np.linalg.norm(v, axis=1), 6).tolist(), round(0.03 * np.pi, 6)
+    ([0.0, 0.094248, 0.0], 0.094248)
+    """
+    timing = cubic([theta0], [thetaf], tf=tf, t0=t0)
+    return path_trajectory(*circle(radius, center), timing, method="circle")
