@@ -373,10 +373,28 @@ def _pieces(times, phi, vel, tb, acc):
     return out
 
 
+def _join_equal(pieces, eps):
+    """Drop pieces of zero length and join neighbours that are one polynomial (a via point the axis passes
+    without changing velocity, so it has no blend and no breakpoint)."""
+    out = []
+    for p in pieces:
+        if p[1] - p[0] <= eps:
+            continue
+        if out:
+            start, _, c = out[-1]
+            ahead = shift_coeffs(c, p[0] - start)
+            if np.allclose(ahead, p[2], rtol=1e-12, atol=1e-12 * (1 + np.abs(p[2]).max())):
+                out[-1] = (start, p[1], c)
+                continue
+        out.append(p)
+    return out
+
+
 def _merge(times, axis_pieces):
     """One Segment per interval between the breakpoints of any axis."""
     span = times[-1] - times[0]
     eps = FIT_TOL * span
+    axis_pieces = [_join_equal(pieces, eps) for pieces in axis_pieces]
     cuts = np.sort(np.concatenate([[p[0], p[1]] for pieces in axis_pieces for p in pieces]))
     cuts = cuts[(cuts > times[0] + eps) & (cuts < times[-1] - eps)]
     kept = [times[0]]
@@ -391,8 +409,7 @@ def _merge(times, axis_pieces):
         mid = (a + b) / 2
         rel = []
         for pieces in axis_pieces:
-            live = [p for p in pieces if p[1] - p[0] > eps]
-            start, _, c = next((p for p in live if p[0] <= mid <= p[1]), live[-1])
+            start, _, c = next((p for p in pieces if p[0] <= mid <= p[1]), pieces[-1])
             rel.append(shift_coeffs(c, a - start))
         segments.append(Segment.from_relative(a, b, np.stack(rel), a))
     return tuple(segments)
@@ -583,19 +600,23 @@ def waypoint_miss(traj, times, points) -> np.ndarray:
     return traj(times) - pts
 
 
-def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False) -> np.ndarray:
+def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, transform=None) -> np.ndarray:
     """Largest distance of the path from the chord between consecutive path points, per interval ``(m-1,)``.
 
     For each interval ``[times[k], times[k+1]]``, ``n`` samples of the
     trajectory are compared with the straight segment from ``points[k]`` to
     ``points[k+1]`` (Euclidean distance to the segment, units of the points).
-    With ``linear_only`` only the samples on segments where every axis is
-    linear (no blend in progress) count; an interval without such a sample
-    gives NaN (documented, not an error: it has no linear part to measure).
+    ``transform`` (e.g. ``robot.fk``) maps the samples ``(N, n_axes)`` first,
+    so a joint-space plan can be measured in task space against task-space
+    ``points``. With ``linear_only`` only the samples on segments where every
+    axis is linear (no blend in progress) count; an interval without such a
+    sample gives NaN (documented, not an error: it has no linear part to measure).
     """
     times, pts = _times_points(times, points)
-    if traj.n_axes != pts.shape[1]:
+    if transform is None and traj.n_axes != pts.shape[1]:
         raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
+    if transform is not None and not callable(transform):
+        raise ValueError(f"transform must be callable (samples -> points), got {type(transform).__name__}")
     out = np.zeros(times.size - 1)
     for k in range(times.size - 1):
         t = np.linspace(times[k], times[k + 1], int(n))
@@ -608,7 +629,7 @@ def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False) -> n
             if t.size == 0:
                 out[k] = np.nan
                 continue
-        x = traj(t)
+        x = traj(t) if transform is None else np.asarray(transform(traj(t)), dtype=float)
         a, b = pts[k], pts[k + 1]
         d = b - a
         L2 = float(d @ d)
