@@ -89,35 +89,34 @@ def plot_velocity_profiles(curves, vmax, unit, title=None, ax=None):
     ax.axhline(vmax, color="k", ls="--", lw=1.0, label=f"$v_{{max}}$ = {vmax:g} {unit}/s")
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"velocity ({unit}/s)")
-    ax.set_ylim(bottom=0)
+    ax.set_ylim(0, 1.45 * vmax)  # room above the limit for the legend
     ax.grid(True)
-    ax.legend(loc="upper right", fontsize="small")
+    ax.legend(loc="upper center", ncol=3, fontsize="small")
     if title:
         ax.set_title(title)
     fig.tight_layout()
     return fig
 
 
-def plot_waypoint_interpolants(times, points, curves, names=("x", "y", "z"), unit="m", plane=(0, 1), title=None,
-                               fig=None):
-    """Interpolants through waypoints: each axis against time, and the path in one plane.
+def plot_waypoint_interpolants(times, points, curves, names=("x", "y", "z"), unit="m", title=None, fig=None):
+    """Interpolants through path points: position (left) and velocity (right) of each axis against time.
 
     Parameters
     ----------
     times : array_like, shape (m,)
         Times (s) of the path points.
     points : array_like, shape (m, n_axes)
-        The path points (start, waypoints, end).
+        The path points (start, waypoints, end), marked on the position panels.
     curves : dict
-        ``{label: (t, pos)}`` with ``t`` ``(N,)`` s and ``pos`` ``(N, n_axes)``.
+        ``{label: (t, pos, vel)}`` with ``t`` ``(N,)`` s and ``pos``, ``vel``
+        ``(N, n_axes)`` in ``unit`` and ``unit``/s.
     names : sequence of str
         Axis names.
     unit : str
         Position unit.
-    plane : (int, int)
-        The two axes of the path panel (default x-y: the top view).
     title : str, optional
     fig : matplotlib.figure.Figure, optional
+        An empty figure to draw into.
 
     Returns
     -------
@@ -125,33 +124,31 @@ def plot_waypoint_interpolants(times, points, curves, names=("x", "y", "z"), uni
     """
     times = np.asarray(times, dtype=float)
     points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[0] != times.size:
+        raise ValueError(f"points must have shape ({times.size}, n_axes), got {points.shape}")
     n_axes = points.shape[1]
     if fig is None:
-        fig = plt.figure(figsize=(7.5, 2.3 * n_axes + 0.5))
-    grid = fig.add_gridspec(n_axes, 2, width_ratios=(1.5, 1.0))
-    axes = [fig.add_subplot(grid[i, 0]) for i in range(n_axes)]
-    for ax in axes[1:]:
-        ax.sharex(axes[0])
-    path_ax = fig.add_subplot(grid[:, 1])
-    for k, (label, (t, pos)) in enumerate(curves.items()):
-        for i, ax in enumerate(axes):
-            ax.plot(t, pos[:, i], color=f"C{k}", lw=1.5, label=label)
-        path_ax.plot(pos[:, plane[0]], pos[:, plane[1]], color=f"C{k}", lw=1.5, label=label)
-    for i, ax in enumerate(axes):
-        ax.plot(times, points[:, i], "ko", ms=4, label="path points")
-        ax.set_ylabel(f"{names[i]} ({unit})")
-        ax.grid(True)
-    axes[-1].set_xlabel("t (s)")
-    axes[0].legend(loc="best", fontsize="x-small")
-    path_ax.plot(points[:, plane[0]], points[:, plane[1]], "ko--", ms=4, lw=0.8, label="straight lines")
-    path_ax.set_xlabel(f"{names[plane[0]]} ({unit})")
-    path_ax.set_ylabel(f"{names[plane[1]]} ({unit})")
-    path_ax.set_aspect("equal", adjustable="datalim")
-    path_ax.grid(True)
-    path_ax.set_title("path", fontsize="medium")
+        fig = plt.figure(figsize=(7.5, 2.2 * n_axes + 0.6))
+    axes = fig.subplots(n_axes, 2, sharex=True, squeeze=False)
+    for k, (label, (t, pos, vel)) in enumerate(curves.items()):
+        for i in range(n_axes):
+            axes[i, 0].plot(t, pos[:, i], color=f"C{k}", lw=1.5, label=label)
+            axes[i, 1].plot(t, vel[:, i], color=f"C{k}", lw=1.5, label=label)
+    for i in range(n_axes):
+        axes[i, 0].plot(times, points[:, i], "ko", ms=4, label="path points")
+        axes[i, 0].set_ylabel(f"{names[i]} ({unit})")
+        axes[i, 1].set_ylabel(f"{names[i]} velocity ({unit}/s)")
+        for ax in axes[i]:
+            ax.grid(True)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 3), fontsize="small")
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    fig.align_ylabels(axes[:, 0])
+    fig.align_ylabels(axes[:, 1])
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return fig
 
 
