@@ -4,7 +4,8 @@ Modules: :mod:`armtraj.plots.profiles` (position/velocity/acceleration
 profiles in task and joint space), :mod:`armtraj.plots.stick` (stick models
 of the arms), :mod:`armtraj.plots.animate` (the stick models as JavaScript
 animations that play offline) and :mod:`armtraj.plots.style` (one figure style
-for the book, :func:`~armtraj.plots.style.use_book_style`). Import the
+for the book, :func:`~armtraj.plots.style.use_book_style`); :mod:`armtraj.plots.beyond`
+holds the figures of the "Beyond the paper" chapter. Import the
 submodules explicitly, e.g.
 ``from armtraj.plots.stick import plot_stick``.
 """
