@@ -41,6 +41,7 @@ __all__ = [
     "waypoint_miss",
     "waypoint_chord_deviation",
     "oscillation",
+    "acceleration_jumps",
     "zigzag_waypoints",
 ]
 
@@ -635,6 +636,27 @@ def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, tran
         L2 = float(d @ d)
         u = np.clip((x - a) @ d / L2, 0.0, 1.0) if L2 > 0 else np.zeros(t.size)
         out[k] = float(np.max(np.linalg.norm(x - (a + u[:, None] * d), axis=-1)))
+    return out
+
+
+def acceleration_jumps(traj) -> np.ndarray:
+    """``|a(t_k+) - a(t_k-)|`` at every joint between segments, ``(n_segments - 1, n_axes)``.
+
+    Exact, from the segment polynomials at their ends (units/s^2); zero rows
+    for a trajectory with continuous acceleration. Each blend of an LSPB starts
+    and ends with a jump of ``amax`` (from or to a linear part):
+
+    >>> acceleration_jumps(lspb_via([0, 1, 2], [[0.0], [1.0], [0.0]], 10.0))[:, 0].tolist()
+    [10.0, 10.0, 10.0, 10.0]
+    """
+    if not isinstance(traj, Trajectory):
+        raise ValueError(f"traj must be an armtraj Trajectory, got {type(traj).__name__}")
+    out = np.zeros((len(traj.segments) - 1, traj.n_axes))
+    for k, (left, right) in enumerate(zip(traj.segments[:-1], traj.segments[1:])):
+        end = left.t_end - left.t_start
+        a_left = np.array([np.polyval(np.polyder(c, 2), end) if c.size > 2 else 0.0 for c in left.local])
+        a_right = np.array([np.polyval(np.polyder(c, 2), 0.0) if c.size > 2 else 0.0 for c in right.local])
+        out[k] = np.abs(a_right - a_left)
     return out
 
 

@@ -28,8 +28,8 @@ def _check_points(points, name):
     return p
 
 
-def plot_task_paths(paths, waypoints, title=None, *, marks=None, figsize=(7.5, 3.8)):
-    """End-effector paths through waypoints: top view (x-y) and side view (x-z), in m.
+def plot_task_paths(paths, waypoints, title=None, *, marks=None, zooms=(), figsize=None):
+    """End-effector paths through waypoints: top view (x-y) and side view (x-z), in m, plus zoomed top views.
 
     Parameters
     ----------
@@ -42,7 +42,10 @@ def plot_task_paths(paths, waypoints, title=None, *, marks=None, figsize=(7.5, 3
     marks : dict, optional
         ``{label: points (k, 3)}``: extra points to mark per path (e.g. where
         each plan is at the waypoint times), drawn with the path's colour.
-    figsize : (float, float)
+    zooms : sequence of (int, float)
+        ``(waypoint index, half width in m)``: a second row of top views, each
+        centred on that waypoint.
+    figsize : (float, float), optional
         Figure size (in).
 
     Returns
@@ -54,8 +57,17 @@ def plot_task_paths(paths, waypoints, title=None, *, marks=None, figsize=(7.5, 3
     way = _check_points(waypoints, "waypoints")
     data = {label: _check_points(p, f"paths[{label!r}]") for label, p in paths.items()}
     extra = {label: _check_points(p, f"marks[{label!r}]") for label, p in (marks or {}).items()}
-    fig, axes = plt.subplots(1, 2, figsize=figsize)
-    for ax, (hname, vname, i, j, view) in zip(axes, _VIEWS):
+    zooms = list(zooms)
+    for k, half in zooms:
+        if not (0 <= int(k) < len(way)) or not half > 0:
+            raise ValueError(f"zooms must be (waypoint index in 0..{len(way) - 1}, half width > 0), got {(k, half)}")
+    rows = 2 if zooms else 1
+    fig = plt.figure(figsize=figsize or (7.5, 3.6 * rows + 0.6))
+    grid = fig.add_gridspec(rows, max(2, len(zooms)))
+    panels = [(fig.add_subplot(grid[0, : grid.ncols // 2]), _VIEWS[0], None),
+              (fig.add_subplot(grid[0, grid.ncols // 2:]), _VIEWS[1], None)]
+    panels += [(fig.add_subplot(grid[1, c]), _VIEWS[0], z) for c, z in enumerate(zooms)]
+    for ax, (hname, vname, i, j, view), zoom in panels:
         for k, (label, p) in enumerate(data.items()):
             ax.plot(p[:, i], p[:, j], color=f"C{k}", ls=_STYLES[k % len(_STYLES)], lw=1.6, label=label)
             if label in extra:
@@ -63,19 +75,27 @@ def plot_task_paths(paths, waypoints, title=None, *, marks=None, figsize=(7.5, 3
         ax.plot(way[:, i], way[:, j], "o", mfc="none", mec="k", ms=8, mew=1.3, label="path points")
         for n, w in enumerate(way):
             ax.annotate(f"{n}", (w[i], w[j]), textcoords="offset points", xytext=(6, 4), fontsize="small")
+        if zoom is None:
+            ax.set_title(view)
+            ax.set_aspect("equal", adjustable="datalim")
+        else:
+            k, half = int(zoom[0]), float(zoom[1])
+            ax.set_xlim(way[k, i] - half, way[k, i] + half)
+            ax.set_ylim(way[k, j] - half, way[k, j] + half)
+            ax.set_aspect("equal")
+            ax.set_title(f"{view} near point {k}")
         ax.set_xlabel(f"{hname} (m)")
         ax.set_ylabel(f"{vname} (m)")
-        ax.set_title(view)
-        ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.35)
-    handles, labels = axes[0].get_legend_handles_labels()
+    handles, labels = panels[0][0].get_legend_handles_labels()
     if extra:
         handles.append(plt.Line2D([], [], ls="none", marker="x", color="0.3", ms=7, mew=1.6))
         labels.append("position at the path point's time")
+    lines = (len(labels) + 2) // 3
     fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 3), fontsize="small", frameon=False)
     if title:
         fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0.08 + 0.05 * ((len(labels) - 1) // 3), 1, 1))
+    fig.tight_layout(rect=(0, 0.035 * lines / rows + 0.02, 1, 1))
     return fig
 
 
@@ -165,8 +185,10 @@ def plot_growth(n, series, quantities, title=None, *, log=True, figsize=None):
         ax.set_xlabel("waypoints")
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0, 0].legend(fontsize="small")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    ncol = min(len(labels), 4)
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize="small", frameon=False)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06 * ((len(labels) + ncol - 1) // ncol) + 0.03, 1, 1))
     return fig
