@@ -104,3 +104,20 @@ def test_path_trajectory_bad_timing_and_circle_parameters():
         path.circle(0.1, center=[[0.0, 0.5, 0.2]])
     with pytest.raises(ValueError, match=r"t must lie in \[t0, tf\]"):
         paper_circle()(11.0)
+
+
+def test_experiment3_margins_report_the_reach_and_the_singularity_distance():
+    from armtraj import experiment3 as ex3
+
+    arm, traj = ex3.robot(), ex3.plan()
+    t = traj.sample(401)
+    m = ex3.margins(arm, armtraj.task_to_joint(arm, traj, t))
+    x = traj(t)
+    # the circle's points are 0.5 m from the base axis (y = 0.5, |x| <= 0.1) ...
+    assert m.axis_distance >= 0.5 - 1e-12
+    # ... and sqrt(x^2 + 0.5^2 + (z - 0.3)^2) from the shoulder, inside the 0.6 m reach
+    d = np.sqrt(x[:, 0] ** 2 + x[:, 1] ** 2 + (x[:, 2] - 0.3) ** 2)
+    np.testing.assert_allclose(m.shoulder_distance, (d.min(), d.max()), atol=1e-12)
+    assert m.reach == (0.0, 0.6) and m.shoulder_distance[1] < 0.6
+    with pytest.raises(ValueError, match="articulated arm"):
+        ex3.margins(armtraj.cartesian(), armtraj.task_to_joint(armtraj.cartesian(), traj, t))
