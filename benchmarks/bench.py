@@ -19,7 +19,7 @@ one measurement lasts >= 20 ms), the contenders of a row are measured in turn,
 repeat after repeat, and the table reports medians; ratios are of medians of
 the same run. Writes benchmarks/results.md and benchmarks/results.json.
 
-Usage: ``python benchmarks/bench.py [--sizes 1e3,1e5,1e6] [--book] [--quick]``.
+Usage: ``python benchmarks/bench.py [--sizes 1e3,1e5,1e6] [--book] [--no-peers] [--render-only]``.
 """
 
 from __future__ import annotations
@@ -405,13 +405,32 @@ def machine():
     }
 
 
+def num(x):
+    """Three significant digits, without exponents for the values in these tables."""
+    if x >= 100:
+        return f"{x:.0f}"
+    return f"{x:.3g}" if x >= 0.001 else f"{x:.2e}"
+
+
 def ms(s):
-    return f"{s * 1e3:.3g}" if s * 1e3 >= 0.01 else f"{s * 1e3:.2e}"
+    return num(s * 1e3)
+
+
+def _nominal(n, sizes):
+    """The requested N a row belongs to (mstraj's own sample count is close to it)."""
+    return min(sizes, key=lambda s: abs(s - n))
+
+
+def _short_peer(call):
+    name = call.split("(")[0]
+    return "rtb.mtraj(trapezoidal)" if "trapezoidal" in call else name
 
 
 def markdown(result):
     m = result["machine"]
     v = m["versions"]
+    sizes = result.get("sizes") or sorted({r["N"] for r in result["hand"]})
+    head_n = " | ".join(f"N = {n:.0e}" for n in sizes)
     lines = [
         "**armtraj benchmark**",
         "",
@@ -423,35 +442,61 @@ def markdown(result):
         f"{v['numpy']}, sympy {v['sympy']}, modern-robotics {v['modern_robotics']}, roboticstoolbox-python "
         f"{v['roboticstoolbox']}.",
         "",
-        "Medians of repeated measurements (ms per call); ratios are of medians measured in the same run. "
-        "Trajectories have 3 axes and are sampled at N equally spaced times; fk, jacobian and ik take N "
-        "seeded random configurations of the articulated arm (paper Fig. 3, l = 0.3 m).",
+        "Medians of repeated measurements; ratios are of medians measured in the same run. Trajectories "
+        "have 3 axes and are sampled at N equally spaced times; fk, jacobian and ik take N seeded random "
+        "configurations of the articulated arm (paper Fig. 3, l = 0.3 m).",
         "",
-        "**armtraj against tuned hand-written numpy (the same formula)**",
+        "**armtraj against tuned hand-written numpy (the same formula).** Each cell: armtraj / hand "
+        "ratio, then (armtraj ms, hand ms).",
         "",
-        "| operation | N | armtraj (ms) | hand numpy (ms) | armtraj / hand |",
-        "|---|---:|---:|---:|---:|",
+        f"| operation | {head_n} |",
+        "|---|" + "---:|" * len(sizes),
     ]
+    by_op = {}
     for r in result["hand"]:
-        lines.append(f"| {r['operation']} | {r['N']:.0e} | {ms(r['armtraj_s'])} | {ms(r['hand_s'])} | {r['ratio']:.2f} |")
+        by_op.setdefault(r["operation"], {})[r["N"]] = r
+    for op, rows in by_op.items():
+        cells = []
+        for n in sizes:
+            r = rows.get(n)
+            cells.append(f"**{r['ratio']:.2f}** ({ms(r['armtraj_s'])}, {ms(r['hand_s'])})" if r else "")
+        lines.append(f"| {op} | " + " | ".join(cells) + " |")
     lines += [
         "",
-        "**armtraj against the peers (the same job: plan, then sample)**",
+        "**armtraj against the peers (the same job: plan, then sample).** Each cell: how many times "
+        "longer the peer takes, then (armtraj ms, peer ms).",
         "",
-        "| task | N | armtraj | armtraj (ms) | peer | peer (ms) | peer / armtraj |",
-        "|---|---:|---|---:|---|---:|---:|",
+        f"| task | peer | {head_n} |",
+        "|---|---|" + "---:|" * len(sizes),
     ]
+    by_task, calls = {}, {}
     for r in result["peers"]:
-        if r["per_sample"]:
-            a, p = f"{r['armtraj_s'] * 1e6:.3g} us/pose", f"{r['peer_s'] * 1e6:.3g} us/pose"
-            nn = f"{r['N']:.0e} / {r['N_peer']}"
-        else:
-            a, p, nn = ms(r["armtraj_s"]), ms(r["peer_s"]), f"{r['N']:.0e}" if r["N"] in SIZES_RUN else str(r["N"])
-        lines.append(f"| {r['task']} | {nn} | `{r['armtraj_call']}` | {a} | `{r['peer_call']}` | {p} | "
-                     f"{r['peer_over_armtraj']:.3g} |")
+        key = (r["task"], _short_peer(r["peer_call"]))
+        by_task.setdefault(key, {})[_nominal(r["N"], sizes)] = r
+        calls[key] = (r["armtraj_call"], r["peer_call"])
+    for key, rows in by_task.items():
+        cells = []
+        for n in sizes:
+            r = rows.get(n)
+            if r is None:
+                cells.append("")
+            elif r["per_sample"]:
+                cells.append(f"**{num(r['peer_over_armtraj'])}** ({num(r['armtraj_s'] * 1e6)}, "
+                             f"{num(r['peer_s'] * 1e6)} us per pose)")
+            else:
+                cells.append(f"**{num(r['peer_over_armtraj'])}** ({ms(r['armtraj_s'])}, {ms(r['peer_s'])})")
+        lines.append(f"| {key[0]} | `{key[1]}` | " + " | ".join(cells) + " |")
+    lines += ["", "The calls timed:", ""]
+    for key, (ours, theirs) in calls.items():
+        own = sorted({r["N"] for r in by_task[key].values() if r["N"] not in sizes and not r["per_sample"]})
+        extra = f" (the peer's own sample counts: {', '.join(map(str, own))}; armtraj samples as many)" if own else ""
+        ik = next((r for r in by_task[key].values() if r["per_sample"]), None)
+        if ik is not None:
+            extra = f" (armtraj on N = {ik['N']:.0e} poses, the peer on {ik['N_peer']}; times per pose)"
+        lines.append(f"- {key[0]}: `{ours}` against `{theirs}`{extra}")
     lines += ["", "**Planning (per trajectory, independent of N)**", "", "| call | median (us) |", "|---|---:|"]
     for r in result["planning"]:
-        lines.append(f"| `{r['call']}` | {r['median_s'] * 1e6:.3g} |")
+        lines.append(f"| `{r['call']}` | {num(r['median_s'] * 1e6)} |")
     lines += ["", "**Start-up**", "", "| what | median (s) | runs |", "|---|---:|---:|"]
     for r in result["startup"]:
         extra = f" (exit status {r['exit_status']})" if "exit_status" in r else ""
@@ -470,7 +515,15 @@ def main(argv=None):
     ap.add_argument("--book", action="store_true", help="also time a clean book build (minutes)")
     ap.add_argument("--no-peers", action="store_true", help="skip the peer rows")
     ap.add_argument("--out", default=str(HERE), help="directory for results.md and results.json")
+    ap.add_argument("--render-only", action="store_true",
+                    help="rewrite results.md from the results.json in --out, measuring nothing")
     args = ap.parse_args(argv)
+    out = Path(args.out)
+    if args.render_only:
+        result = json.loads((out / "results.json").read_text())
+        (out / "results.md").write_text(markdown(result))
+        print(markdown(result))
+        return
     SIZES_RUN[:] = [int(float(s)) for s in args.sizes.split(",")]
     command = "python benchmarks/bench.py" + "".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
     mach = machine()
@@ -496,9 +549,8 @@ def main(argv=None):
     for r in hand_rows:
         order.setdefault(r["operation"], len(order))
     hand_rows.sort(key=lambda r: (order[r["operation"]], r["N"]))  # by operation, then N
-    result = {"command": command, "machine": mach, "hand": hand_rows, "peers": peer_rows, "planning": planning,
-              "startup": startup, "notes": notes}
-    out = Path(args.out)
+    result = {"command": command, "machine": mach, "sizes": SIZES_RUN, "hand": hand_rows, "peers": peer_rows,
+              "planning": planning, "startup": startup, "notes": notes}
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     text = markdown(result)
     (out / "results.md").write_text(text)
