@@ -70,8 +70,23 @@ class Segment:
         return self.coeffs.shape[-1] - 1
 
 
-def _pad(c, n):
-    return np.concatenate([np.zeros(c.shape[:-1] + (n - c.shape[-1],)), c], axis=-1)
+def _trim(c):
+    """Drop leading all-zero columns of ``(n_axes, deg + 1)`` coefficients (keep one)."""
+    nz = np.flatnonzero(np.any(c != 0, axis=0))
+    return np.ascontiguousarray(c[:, nz[0]:] if nz.size else c[:, -1:])
+
+
+def _horner_into(out, coeffs, tau):
+    """``out[i] = sum_j coeffs[i, j] tau^(deg - j)`` in place; ``out`` ``(n_axes, N)``."""
+    if coeffs.shape[1] == 1:
+        out[...] = coeffs[:, :1]
+        return out
+    np.multiply(tau, coeffs[:, :1], out=out)
+    out += coeffs[:, 1:2]
+    for j in range(2, coeffs.shape[1]):
+        out *= tau
+        out += coeffs[:, j : j + 1]
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,12 +120,14 @@ class Trajectory:
                     f"segments must be contiguous and of positive duration, got [{prev.t_start:g}, {prev.t_end!r}] "
                     f"followed by [{nxt.t_start!r}, {nxt.t_end:g}]"
                 )
-        n = max(s.coeffs.shape[-1] for s in self.segments)
-        local = np.stack([_pad(s.local, n) for s in self.segments])  # (n_seg, n_axes, n)
-        derivs = [local]
-        for _ in range(3):  # velocity, acceleration, jerk
-            derivs.append(_derivative_coeffs(derivs[-1]))
-        object.__setattr__(self, "_local", tuple(derivs))
+        # per derivative order (0..3), per segment: local coefficients with leading
+        # all-zero columns dropped, so Horner runs over each polynomial's true degree
+        orders = []
+        current = [s.local for s in self.segments]
+        for _ in range(4):  # position, velocity, acceleration, jerk
+            orders.append(tuple(_trim(c) for c in current))
+            current = [_derivative_coeffs(c) for c in current]
+        object.__setattr__(self, "_local", tuple(orders))
         object.__setattr__(self, "_starts", np.array([s.t_start for s in self.segments]))
 
     @property
@@ -131,29 +148,43 @@ class Trajectory:
         return np.append(self._starts, self.tf)
 
     def _times(self, t):
+        """``(t, is_sorted)`` after checking shape, finiteness and the time span."""
         t = np.asarray(t, dtype=float)
         if t.ndim > 1:
             raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
-        _validate.finite(t, "t")
+        # sorted times (the usual case) need no full passes: a NaN anywhere breaks the
+        # ordering test, and an inf can only sit at an end
+        is_sorted = t.ndim == 1 and t.size > 1 and bool(np.all(t[1:] >= t[:-1]))
         if t.size:
+            if is_sorted:
+                _validate.finite(t[[0, -1]], "t")
+                lo, hi = t[0], t[-1]
+            else:
+                _validate.finite(t, "t")
+                lo, hi = t.min(), t.max()
             slack = TIME_TOL * max(self.tf - self.t0, 1.0)
-            lo, hi = t.min(), t.max()
             if lo < self.t0 - slack or hi > self.tf + slack:
                 raise ValueError(
                     f"t must lie in [t0, tf] = [{self.t0:g}, {self.tf:g}] s, got values in [{lo:g}, {hi:g}] s"
                 )
-        return t
+        return t, is_sorted
 
     def _eval(self, t, which):
-        t = self._times(t)
+        """Derivatives ``which`` at ``t``: ``(N, n_axes)`` views of axis-major buffers.
+
+        Each segment's samples are a contiguous slice when ``t`` is sorted (the
+        usual case); Horner's rule then runs in place over those N samples with
+        the coefficient column broadcast, the layout a hand-tuned numpy loop
+        would use.
+        """
+        t, is_sorted = self._times(t)
         scalar = t.ndim == 0
         t1 = np.atleast_1d(t)
-        coeffs = [self._local[k] for k in which]
-        out = [np.empty((t1.size, self.n_axes)) for _ in which]
+        out = [np.empty((self.n_axes, t1.size)) for _ in which]
         starts = self._starts
         if len(starts) == 1:
             pieces = [(slice(None), 0)]
-        elif t1.size < 2 or np.all(t1[1:] >= t1[:-1]):
+        elif t1.size < 2 or is_sorted:
             cuts = np.searchsorted(t1, starts[1:], side="left")
             bounds = np.concatenate([[0], cuts, [t1.size]])
             pieces = [(slice(bounds[k], bounds[k + 1]), k) for k in range(len(starts)) if bounds[k + 1] > bounds[k]]
@@ -161,15 +192,13 @@ class Trajectory:
             idx = np.clip(np.searchsorted(starts, t1, side="right") - 1, 0, len(starts) - 1)
             pieces = [(np.flatnonzero(idx == k), k) for k in np.unique(idx)]
         for sel, k in pieces:
-            tau = (t1[sel] - starts[k])[:, None]
-            for c, o in zip(coeffs, out):
-                ck = c[k]
-                acc = np.broadcast_to(ck[:, 0], (tau.shape[0], ck.shape[0])).copy()
-                for j in range(1, ck.shape[1]):
-                    acc *= tau
-                    acc += ck[:, j]
-                o[sel] = acc
-        return [o[0] for o in out] if scalar else out
+            tau = t1[sel] - starts[k] if starts[k] != 0 else t1[sel]
+            for order, o in zip(which, out):
+                if isinstance(sel, slice):
+                    _horner_into(o[:, sel], self._local[order][k], tau)
+                else:
+                    o[:, sel] = _horner_into(np.empty((self.n_axes, tau.size)), self._local[order][k], tau)
+        return [o[:, 0] for o in out] if scalar else [o.T for o in out]
 
     def __call__(self, t) -> np.ndarray:
         """Positions at times ``t`` (s): ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
