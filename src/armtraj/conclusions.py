@@ -126,7 +126,7 @@ def waypoint_evidence() -> dict[str, float]:
 
 
 def growth_evidence(ns=(2, 8), amax: float = EXPERIMENT_2.amax_task) -> dict[str, dict[int, dict[str, float]]]:
-    """Zigzag waypoints (:func:`armtraj.via.zigzag_waypoints`): overshoot (m), peak |v| (m/s), |a| (m/s^2).
+    """Zigzag waypoints (:func:`armtraj.via.zigzag_waypoints`): overshoot (m), peak ``|v|`` (m/s) and ``|a|`` (m/s^2).
 
     For the single polynomial, the clamped spline and LSPB through the via
     points (with ``amax``), at each ``n`` in ``ns``.
