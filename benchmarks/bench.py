@@ -360,8 +360,9 @@ def book_build():
         dt = time.perf_counter() - t0
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=tmp / "repo", capture_output=True,
                                 text=True).stdout.strip()
+        per_page = [line.strip() for line in (proc.stdout + proc.stderr).splitlines() if "Executed notebook in" in line]
         return {"what": f"clean book build (jupyter-book build . -W, fresh clone of {commit})", "median_s": dt,
-                "runs": [dt], "exit_status": proc.returncode}
+                "runs": [dt], "exit_status": proc.returncode, "notebooks": per_page}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -501,6 +502,10 @@ def markdown(result):
     for r in result["startup"]:
         extra = f" (exit status {r['exit_status']})" if "exit_status" in r else ""
         lines.append(f"| {r['what']}{extra} | {r['median_s']:.2f} | {len(r['runs'])} |")
+    for r in result["startup"]:
+        if r.get("notebooks"):
+            lines += ["", "Notebook execution times in that build (myst-nb's log):", ""]
+            lines += [f"- `{line}`" for line in r["notebooks"]]
     if result["notes"]:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in result["notes"]]
     return "\n".join(lines) + "\n"
