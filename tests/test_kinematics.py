@@ -224,3 +224,13 @@ def test_joint_velocity_numerically_at_the_shoulder_singularity_raises():
     q = robot.ik([1e-10, 0.0, 0.5])
     with pytest.raises(ValueError, match="J_v is singular"):
         robot.joint_velocity(q, [0.0, 0.01, 0.0])
+
+
+@pytest.mark.parametrize("kind", ROBOTS)
+def test_velocity_bias_is_jacobian_rate_times_qd(kind):
+    rng = np.random.default_rng(7)
+    robot = ROBOTS[kind](*random_lengths(rng))
+    q, qd = random_q(rng, 20, kind), rng.normal(size=(20, 3))
+    np.testing.assert_allclose(
+        robot.velocity_bias(q, qd), np.einsum("nij,nj->ni", robot.jacobian_rate(q, qd), qd), atol=1e-12
+    )

@@ -39,14 +39,17 @@ def lambdify_entries(args, exprs, shape):
     """
     f = sp.lambdify(args, list(exprs), "numpy", cse=True)
 
+    shape = tuple(shape)
+
     def numeric(*values):
         entries = f(*values)
         lead = np.broadcast_shapes(*(np.shape(v) for v in values))
-        out = np.empty(lead + tuple(shape))
-        flat = out.reshape(lead + (-1,))
+        # entry-major buffer: every entry is one contiguous run over the samples;
+        # the result is a (..., *shape) view of it
+        out = np.empty((len(entries),) + lead)
         for k, e in enumerate(entries):
-            flat[..., k] = e
-        return out
+            out[k] = e
+        return np.moveaxis(out.reshape(shape + lead), tuple(range(len(shape))), tuple(range(-len(shape), 0)))
 
     return numeric
 
@@ -146,6 +149,11 @@ class _Model:
     @cached_property
     def jacobian_rate_num(self):
         return lambdify_entries((*q_sym, *qd_sym, *l_sym), self.jacobian_rate_sym, (3, 3))
+
+    @cached_property
+    def bias_num(self):
+        # (dJ_v/dt) qd as one 3-vector: what the acceleration mapping needs, without the 3x3
+        return lambdify_entries((*q_sym, *qd_sym, *l_sym), self.jacobian_rate_sym * sp.Matrix(qd_sym), (3,))
 
     @lru_cache(maxsize=None)
     def ik_num(self, elbow):
@@ -253,6 +261,13 @@ class Manipulator:
         """``dJ_v/dt`` ``(..., 3, 3)`` at joint positions ``q`` moving with velocity ``qd``."""
         return self._m.jacobian_rate_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
 
+    def velocity_bias(self, q, qd) -> np.ndarray:
+        """``(dJ_v/dt) qd`` ``(..., 3)``: the part of the end-effector acceleration due to ``qd`` alone.
+
+        ``xdd = J_v qdd + (dJ_v/dt) qd``, lambdified as one vector expression.
+        """
+        return self._m.bias_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
+
     def _elbow(self, elbow):
         if elbow not in ELBOWS:
             raise ValueError(f"elbow must be one of {ELBOWS}, got {elbow!r}")
@@ -326,29 +341,34 @@ class Manipulator:
         return solve_nonsingular(jac, np.broadcast_to(xdot, np.broadcast_shapes(jac.shape[:-1], xdot.shape)))
 
 
-def _columns(jac):
-    return jac[..., :, 0], jac[..., :, 1], jac[..., :, 2]
+def _cofactors(jac):
+    """Entries ``J[i][j]`` of ``jac`` ``(..., 3, 3)``, the cofactor columns and the determinant.
+
+    With columns ``a, b, c``: ``b x c``, ``c x a``, ``a x b`` (the rows of ``det * J^-1``)
+    and ``det = a . (b x c)``, written on the nine entry arrays, each contiguous when
+    ``jac`` comes from :func:`lambdify_entries`.
+    """
+    J = [[jac[..., i, j] for j in range(3)] for i in range(3)]
+    a, b, c = ([J[0][j], J[1][j], J[2][j]] for j in range(3))
+
+    def cross(u, v):
+        return [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+
+    bc, ca, ab = cross(b, c), cross(c, a), cross(a, b)
+    det = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2]
+    return J, (bc, ca, ab), det
 
 
-def _cross(u, v):
-    return np.stack(
-        [u[..., 1] * v[..., 2] - u[..., 2] * v[..., 1],
-         u[..., 2] * v[..., 0] - u[..., 0] * v[..., 2],
-         u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]],
-        axis=-1,
-    )
-
-
-def _volume_ratio_from(a, b, c, det):
-    frob2 = np.sum(a * a, -1) + np.sum(b * b, -1) + np.sum(c * c, -1)
+def _volume_ratio_from(J, det):
+    frob2 = sum(e * e for row in J for e in row)
     scale = (frob2 / 3.0) ** 1.5
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(scale > 0, np.abs(det) / np.where(scale > 0, scale, 1.0), 0.0)
 
 
 def _volume_ratio(jac):
-    a, b, c = _columns(jac)
-    return _volume_ratio_from(a, b, c, np.sum(a * _cross(b, c), -1))
+    J, _, det = _cofactors(jac)
+    return _volume_ratio_from(J, det)
 
 
 def solve_nonsingular(jac, rhs):
@@ -359,10 +379,8 @@ def solve_nonsingular(jac, rhs):
     solve. Singular means a volume ratio ``|det| / (||jac||_F / sqrt(3))^3`` below
     ``SINGULAR_TOL`` (see :meth:`Manipulator.singularity_measure`).
     """
-    a, b, c = _columns(jac)
-    bc, ca, ab = _cross(b, c), _cross(c, a), _cross(a, b)
-    det = np.sum(a * bc, -1)
-    ratio = _volume_ratio_from(a, b, c, det)
+    J, rows, det = _cofactors(jac)
+    ratio = np.asarray(_volume_ratio_from(J, det))
     bad = ratio < SINGULAR_TOL
     if np.any(bad):
         i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
@@ -370,8 +388,13 @@ def solve_nonsingular(jac, rhs):
             f"J_v is singular{f' at sample {i}' if i else ''} (volume ratio |det J| / (|J|_F/sqrt 3)^3 = "
             f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
         )
-    num = np.stack([np.sum(rhs * bc, -1), np.sum(rhs * ca, -1), np.sum(rhs * ab, -1)], axis=-1)
-    return num / det[..., None]
+    r = [rhs[..., k] for k in range(3)]
+    lead = np.broadcast_shapes(np.shape(det), np.shape(r[0]))
+    out = np.empty((3,) + lead)
+    inv_det = 1.0 / det
+    for k, w in enumerate(rows):
+        out[k] = (r[0] * w[0] + r[1] * w[1] + r[2] * w[2]) * inv_det
+    return np.moveaxis(out, 0, -1)
 
 
 def articulated(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:

@@ -66,11 +66,13 @@ def task_to_joint(robot: Manipulator, traj: Trajectory, t, elbow: str = "down") 
     x, xd, xdd = traj.evaluate(t)
     q = robot.ik(x, elbow=elbow)
     if t.ndim == 1 and t.size > 1 and np.all(np.diff(t) > 0):
-        revolute = [i for i, j in enumerate(robot.joint_types) if j == "R"]
-        q[:, revolute] = np.unwrap(q[:, revolute], axis=0)
+        for i, joint in enumerate(robot.joint_types):
+            # unwrap only where atan2 jumped (|step| > pi): a cheap test, rarely true
+            if joint == "R" and np.any(np.abs(np.diff(q[:, i])) > np.pi):
+                q[:, i] = np.unwrap(q[:, i])
     jac = robot.jacobian(q)
     qd = solve_nonsingular(jac, xd)
-    qdd = solve_nonsingular(jac, xdd - np.einsum("...ij,...j->...i", robot.jacobian_rate(q, qd), qd))
+    qdd = solve_nonsingular(jac, xdd - robot.velocity_bias(q, qd))
     return Motion(t, q, qd, qdd, "joint")
 
 
@@ -82,5 +84,5 @@ def joint_to_task(robot: Manipulator, traj: Trajectory, t) -> Motion:
     jac = robot.jacobian(q)
     x = robot.fk(q)
     xd = np.einsum("...ij,...j->...i", jac, qd)
-    xdd = np.einsum("...ij,...j->...i", jac, qdd) + np.einsum("...ij,...j->...i", robot.jacobian_rate(q, qd), qd)
+    xdd = np.einsum("...ij,...j->...i", jac, qdd) + robot.velocity_bias(q, qd)
     return Motion(t, x, xd, xdd, "task")
