@@ -50,10 +50,11 @@ def test_chain_rule_equals_finite_differences_of_positions(seed):
     p, v, a = traj.evaluate(t)
     fd_v = (traj(t + h) - traj(t - h)) / (2 * h)
     fd_a = (traj(t + h) - 2 * p + traj(t - h)) / h**2
-    # central differences: truncation O(h^2) relative to the rates, round-off ~ eps |x| / h and eps |x| / h^2
-    size = np.abs(p).max()
-    np.testing.assert_allclose(v, fd_v, atol=1e-6 * np.abs(v).max() + 1e-14 * size / h)
-    np.testing.assert_allclose(a, fd_a, atol=1e-5 * np.abs(a).max() + 1e-14 * size / h**2)
+    # central differences: truncation ~ h^2 theta'^2 relative to the rates (h theta' ~ 1e-4 * the angle
+    # travelled), round-off ~ eps |x| / h and eps |x| / h^2
+    size, turns = np.abs(p).max(), 1 + (thf - th0) ** 2
+    np.testing.assert_allclose(v, fd_v, atol=1e-7 * turns * np.abs(v).max() + 1e-14 * size / h)
+    np.testing.assert_allclose(a, fd_a, atol=1e-6 * turns * np.abs(a).max() + 1e-14 * size / h**2)
 
 
 def test_analytic_joint_rates_of_the_circle_equal_finite_differences():
