@@ -94,8 +94,9 @@ def articulated_ik_sym(elbow: str = "down") -> sp.Matrix:
     x31 = sp.sqrt(x**2 + y**2)  # = x cos(q1) + y sin(q1)
     y31 = l1 - z
     D = (x31**2 + y31**2 - l2**2 - l3**2) / (2 * l2 * l3)
-    q3 = sp.atan2(sign * sp.sqrt(sp.Max(0, 1 - D**2)), D)
-    q2 = sp.atan2(y31, x31) - sp.atan2(l3 * sp.sin(q3), l2 + l3 * sp.cos(q3))
+    s3, c3 = sign * sp.sqrt(sp.Max(0, 1 - D**2)), D  # sin(q3), cos(q3) of the paper's q3
+    q3 = sp.atan2(s3, c3)
+    q2 = sp.atan2(y31, x31) - sp.atan2(l3 * s3, l2 + l3 * c3)
     return sp.Matrix([q1, q2, q3])
 
 
@@ -106,11 +107,15 @@ def cartesian_ik_sym(elbow: str = "down") -> sp.Matrix:
     return sp.Matrix([z - l1, x - l2, -l3 - y])
 
 
-def _articulated_reach(x, lengths):
-    """Distance from the shoulder and the reach interval [|l2 - l3|, l2 + l3]."""
+def _out_of_reach(x, lengths):
+    """Articulated arm: mask of points outside the shell ``[|l2 - l3|, l2 + l3]`` around the
+    shoulder ``(0, 0, l1)``, the squared distances, and the shell radii."""
     l1, l2, l3 = lengths
-    dist = np.sqrt(x[..., 0] ** 2 + x[..., 1] ** 2 + (x[..., 2] - l1) ** 2)
-    return dist, abs(l2 - l3), l2 + l3
+    lo, hi = abs(l2 - l3), l2 + l3
+    dz = x[..., 2] - l1
+    dist2 = x[..., 0] ** 2 + x[..., 1] ** 2 + dz * dz  # squared: no sqrt on the fast path
+    tol = 1e-9 * hi
+    return (dist2 > (hi + tol) ** 2) | (dist2 < max(lo - tol, 0.0) ** 2), dist2, lo, hi
 
 
 @dataclass(frozen=True)
@@ -278,27 +283,24 @@ class Manipulator:
         x = _validate.as_vectors(x, "x")
         if self.kind != "articulated":
             return np.ones(x.shape[:-1], dtype=bool)
-        dist, lo, hi = _articulated_reach(x, self.lengths)
-        tol = 1e-9 * hi
-        return (dist <= hi + tol) & (dist >= lo - tol)
+        return ~_out_of_reach(x, self.lengths)[0]
 
     def check_reach(self, x) -> None:
         """Raise ``ValueError`` if any point of ``x`` ``(..., 3)`` is out of reach."""
-        x = _validate.as_vectors(x, "x")
+        self._check_reach(_validate.as_vectors(x, "x"))
+
+    def _check_reach(self, x) -> None:
         if self.kind != "articulated":
             return  # the paper's cartesian arm has unlimited prismatic strokes
-        dist, lo, hi = _articulated_reach(x, self.lengths)
-        tol = 1e-9 * hi
-        over, under = dist - hi, lo - dist
-        bad = (over > tol) | (under > tol)
+        bad, dist2, lo, hi = _out_of_reach(x, self.lengths)
         if np.any(bad):
             i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
             p = x[i] if i else x
-            miss = over[i] if over[i] > tol else under[i]
-            side = "beyond" if over[i] > tol else "inside"
+            dist = float(np.sqrt(dist2[i]))
+            side, miss = ("beyond", dist - hi) if dist > hi else ("inside", lo - dist)
             raise ValueError(
                 f"point {np.round(p, 6).tolist()}{f' at index {i}' if i else ''} is out of reach: "
-                f"it is {dist[i]:.6g} m from the shoulder (0, 0, l1), {miss:.3g} m {side} the "
+                f"it is {dist:.6g} m from the shoulder (0, 0, l1), {miss:.3g} m {side} the "
                 f"reachable shell [{lo:.6g}, {hi:.6g}] m"
             )
 
@@ -311,7 +313,7 @@ class Manipulator:
         """
         elbow = self._elbow(elbow)
         x = _validate.as_vectors(x, "x")
-        self.check_reach(x)
+        self._check_reach(x)
         return self._m.ik_num(elbow)(x[..., 0], x[..., 1], x[..., 2], *self.lengths)
 
     def manipulability(self, q) -> np.ndarray:
