@@ -14,7 +14,7 @@ Rows, for N = 1e3, 1e5, 1e6 samples of 3 axes (seeded inputs):
    which derives and lambdifies the kinematics), optionally a clean book build
    (``--book``).
 
-Timing: ``time.perf_counter``; each measurement times ``number`` calls (so that
+Timing: single-threaded BLAS (``OPENBLAS_NUM_THREADS=1`` unless set), ``time.perf_counter``; each measurement times ``number`` calls (so that
 one measurement lasts >= 20 ms), the contenders of a row are measured in turn,
 repeat after repeat, and the table reports medians; ratios are of medians of
 the same run. Writes benchmarks/results.md and benchmarks/results.json.
@@ -39,9 +39,14 @@ import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-import numpy as np
+# Every contender single-threaded: a multithreaded BLAS (used by the Toolbox's jtraj through
+# matmul) on a shared 2-core machine gave 20x swings between runs. Set before numpy loads.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-import hand  # benchmarks/hand.py (the script's own directory is on sys.path)
+import numpy as np  # noqa: E402
+
+import hand  # noqa: E402  benchmarks/hand.py (the script's own directory is on sys.path)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -360,7 +365,8 @@ def book_build():
         dt = time.perf_counter() - t0
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=tmp / "repo", capture_output=True,
                                 text=True).stdout.strip()
-        per_page = [line.strip() for line in (proc.stdout + proc.stderr).splitlines() if "Executed notebook in" in line]
+        per_page = [line.strip().replace(f"{tmp / 'repo'}/", "") for line in (proc.stdout + proc.stderr).splitlines()
+                    if "Executed notebook in" in line]
         return {"what": f"clean book build (jupyter-book build . -W, fresh clone of {commit})", "median_s": dt,
                 "runs": [dt], "exit_status": proc.returncode, "notebooks": per_page}
     finally:
@@ -443,6 +449,7 @@ def markdown(result):
         f"{v['numpy']}, sympy {v['sympy']}, modern-robotics {v['modern_robotics']}, roboticstoolbox-python "
         f"{v['roboticstoolbox']}.",
         "",
+        f"BLAS threads: {os.environ.get('OPENBLAS_NUM_THREADS')}. "
         "Medians of repeated measurements; ratios are of medians measured in the same run. Trajectories "
         "have 3 axes and are sampled at N equally spaced times; fk, jacobian and ik take N seeded random "
         "configurations of the articulated arm (paper Fig. 3, l = 0.3 m).",
@@ -505,7 +512,7 @@ def markdown(result):
     for r in result["startup"]:
         if r.get("notebooks"):
             lines += ["", "Notebook execution times in that build (myst-nb's log):", ""]
-            lines += [f"- `{line}`" for line in r["notebooks"]]
+            lines += [f"- `{line.split('/repo/')[-1]}`" for line in r["notebooks"]]
     if result["notes"]:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in result["notes"]]
     return "\n".join(lines) + "\n"
