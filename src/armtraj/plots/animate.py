@@ -32,7 +32,7 @@ from PIL import Image
 
 from .. import _validate
 from ..frames import joint_origins
-from .stick import LINK_COLOR, PATH_COLOR, _limits, _new_3d_axes, _poses
+from .stick import LINK_COLOR, PATH_COLOR, _limits, _new_3d_axes, _poses, format_3d_axes
 
 __all__ = ["animate_arm", "animate_compare", "animation_html", "frame_samples", "MAX_FRAMES"]
 
@@ -108,15 +108,7 @@ class _ArmArtist:
         (self.arm,) = ax.plot(*origins[0].T, "-o", color=LINK_COLOR, lw=2.5, ms=5, label="arm")
         (self.path,) = ax.plot(*ee[:1].T, color=PATH_COLOR, lw=2.0, label="path so far")
         self.clock = ax.text2D(0.98, 0.95, "", transform=ax.transAxes, ha="right")
-        for (lo, hi), set_lim in zip(limits, (ax.set_xlim, ax.set_ylim, ax.set_zlim)):
-            set_lim(lo, hi)
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.set_zlabel("z (m)")
-        ax.view_init(elev=elev, azim=azim)
-        if title:
-            ax.set_title(title)
+        format_3d_axes(ax, limits, elev, azim, title)
         ax.legend(loc="upper left", fontsize="small")
 
     def update(self, k):

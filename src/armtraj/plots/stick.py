@@ -47,6 +47,19 @@ def _limits(points):
     return [(c - half, c + half) for c in centre]
 
 
+def format_3d_axes(ax, limits, elev, azim, title=None):
+    """Equal-scale 3-D axes with ``limits`` ``[(lo, hi)] * 3`` (m), labelled in m, viewed from ``elev, azim``."""
+    for (lo, hi), set_lim in zip(limits, (ax.set_xlim, ax.set_ylim, ax.set_zlim)):
+        set_lim(lo, hi)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=elev, azim=azim)
+    if title:
+        ax.set_title(title)
+
+
 def _new_3d_axes(ax):
     if ax is None:
         fig = plt.figure(figsize=(5.0, 4.6))
@@ -108,15 +121,7 @@ def plot_stick(robot, q, ax=None, *, every=1, title=None, path=True, label="arm 
     if path and n > 1:
         ax.plot(*o[:, -1].T, color=PATH_COLOR, lw=1.8, label="end-effector path")
     ax.scatter(*o[0, 0], color="k", marker="s", s=25, label="base")
-    for (lo, hi), set_lim in zip(limits or _limits(o.reshape(-1, 3)), (ax.set_xlim, ax.set_ylim, ax.set_zlim)):
-        set_lim(lo, hi)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
-    ax.view_init(elev=elev, azim=azim)
-    if title:
-        ax.set_title(title)
+    format_3d_axes(ax, limits or _limits(o.reshape(-1, 3)), elev, azim, title)
     if legend:
         ax.legend(loc="upper left", fontsize="small")
     return fig
