@@ -49,6 +49,8 @@ sphinx:
     html_show_copyright: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
     mathjax_path: mathjax/tex-mml-chtml.js
+    html_static_path: ["book/_static"]
+    html_css_files: ["armtraj.css"]
     napoleon_google_docstring: false
     napoleon_numpy_docstring: true
     autodoc_member_order: bysource

@@ -373,30 +373,41 @@ def _volume_ratio(jac):
     return _volume_ratio_from(J, det)
 
 
-def solve_nonsingular(jac, rhs):
-    """``jac^-1 rhs`` for stacks ``(..., 3, 3)`` and ``(..., 3)``; ``ValueError`` at a singularity.
+class Cramer:
+    """A checked 3x3 inverse of a stack ``(..., 3, 3)``, reusable for several right-hand sides.
 
     Cramer's rule with the columns ``a, b, c`` of ``jac``: ``x = (r.(b x c), r.(c x a),
     r.(a x b)) / det``, which is exact for 3x3 and much faster than a batched LAPACK
-    solve. Singular means a volume ratio ``|det| / (||jac||_F / sqrt(3))^3`` below
-    ``SINGULAR_TOL`` (see :meth:`Manipulator.singularity_measure`).
+    solve. Construction raises ``ValueError`` where ``jac`` is singular: a volume ratio
+    ``|det| / (||jac||_F / sqrt(3))^3`` below ``SINGULAR_TOL`` (see
+    :meth:`Manipulator.singularity_measure`).
     """
-    J, rows, det = _cofactors(jac)
-    ratio = np.asarray(_volume_ratio_from(J, det))
-    bad = ratio < SINGULAR_TOL
-    if np.any(bad):
-        i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
-        raise ValueError(
-            f"J_v is singular{f' at sample {i}' if i else ''} (volume ratio |det J| / (|J|_F/sqrt 3)^3 = "
-            f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
-        )
-    r = [rhs[..., k] for k in range(3)]
-    lead = np.broadcast_shapes(np.shape(det), np.shape(r[0]))
-    out = np.empty((3,) + lead)
-    inv_det = 1.0 / det
-    for k, w in enumerate(rows):
-        out[k] = (r[0] * w[0] + r[1] * w[1] + r[2] * w[2]) * inv_det
-    return np.moveaxis(out, 0, -1)
+
+    def __init__(self, jac):
+        J, self._rows, det = _cofactors(jac)
+        ratio = np.asarray(_volume_ratio_from(J, det))
+        bad = ratio < SINGULAR_TOL
+        if np.any(bad):
+            i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
+            raise ValueError(
+                f"J_v is singular{f' at sample {i}' if i else ''} (volume ratio |det J| / (|J|_F/sqrt 3)^3 = "
+                f"{ratio[i]:.2e} < {SINGULAR_TOL:g}): no finite joint velocity gives this task velocity"
+            )
+        self._inv_det = 1.0 / det
+
+    def solve(self, rhs) -> np.ndarray:
+        """``jac^-1 rhs`` for ``rhs`` ``(..., 3)``."""
+        r = [rhs[..., k] for k in range(3)]
+        lead = np.broadcast_shapes(np.shape(self._inv_det), np.shape(r[0]))
+        out = np.empty((3,) + lead)
+        for k, w in enumerate(self._rows):
+            out[k] = (r[0] * w[0] + r[1] * w[1] + r[2] * w[2]) * self._inv_det
+        return np.moveaxis(out, 0, -1)
+
+
+def solve_nonsingular(jac, rhs):
+    """``jac^-1 rhs`` for stacks ``(..., 3, 3)`` and ``(..., 3)``; ``ValueError`` at a singularity (:class:`Cramer`)."""
+    return Cramer(jac).solve(rhs)
 
 
 def articulated(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:

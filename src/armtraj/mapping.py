@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import Manipulator, solve_nonsingular
+from .kinematics import Cramer, Manipulator
 from .trajectory import Trajectory
 
 __all__ = ["Motion", "task_to_joint", "joint_to_task", "sample"]
@@ -70,9 +70,9 @@ def task_to_joint(robot: Manipulator, traj: Trajectory, t, elbow: str = "down") 
             # unwrap only where atan2 jumped (|step| > pi): a cheap test, rarely true
             if joint == "R" and np.any(np.abs(np.diff(q[:, i])) > np.pi):
                 q[:, i] = np.unwrap(q[:, i])
-    jac = robot.jacobian(q)
-    qd = solve_nonsingular(jac, xd)
-    qdd = solve_nonsingular(jac, xdd - robot.velocity_bias(q, qd))
+    inverse = Cramer(robot.jacobian(q))  # checked for singularity once, used twice
+    qd = inverse.solve(xd)
+    qdd = inverse.solve(xdd - robot.velocity_bias(q, qd))
     return Motion(t, q, qd, qdd, "joint")
 
 
