@@ -41,15 +41,19 @@ def lambdify_entries(args, exprs, shape):
 
     shape = tuple(shape)
 
+    k = len(shape)
+
     def numeric(*values):
         entries = f(*values)
-        lead = np.broadcast_shapes(*(np.shape(v) for v in values))
+        shapes = {np.shape(v) for v in values} - {()}
+        lead = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         # entry-major buffer: every entry is one contiguous run over the samples;
         # the result is a (..., *shape) view of it
         out = np.empty((len(entries),) + lead)
-        for k, e in enumerate(entries):
-            out[k] = e
-        return np.moveaxis(out.reshape(shape + lead), tuple(range(len(shape))), tuple(range(-len(shape), 0)))
+        for i, e in enumerate(entries):
+            out[i] = e
+        n = len(lead)
+        return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
 
     return numeric
 
