@@ -534,6 +534,7 @@ def main(argv=None):
     if args.render_only:
         result = json.loads((out / "results.json").read_text())
         (out / "results.md").write_text(markdown(result))
+        quote_in_readme(markdown(result))
         print(markdown(result))
         return
     SIZES_RUN[:] = [int(float(s)) for s in args.sizes.split(",")]
@@ -566,7 +567,23 @@ def main(argv=None):
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     text = markdown(result)
     (out / "results.md").write_text(text)
+    quote_in_readme(text)
     print(text)
+
+
+README_MARKERS = ("<!-- benchmark results: written by benchmarks/bench.py -->", "<!-- end of benchmark results -->")
+
+
+def quote_in_readme(text, readme=HERE.parent / "README.md"):
+    """Replace the README's quoted results (between the markers) by ``text``, so it never goes stale."""
+    if not readme.exists():
+        return
+    body = readme.read_text()
+    start, end = README_MARKERS
+    if start in body and end in body:
+        head, rest = body.split(start, 1)
+        _, tail = rest.split(end, 1)
+        readme.write_text(f"{head}{start}\n\n{text}\n{end}{tail}")
 
 
 if __name__ == "__main__":
