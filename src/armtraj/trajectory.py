@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from math import comb
 
 import numpy as np
 import sympy as sp
@@ -25,16 +26,26 @@ TIME_TOL = 1e-9
 def shift_coeffs(coeffs: np.ndarray, delta: float) -> np.ndarray:
     """Coefficients (highest power first, last axis) of ``s -> p(s + delta)``.
 
+    A Taylor shift by one matrix product: with coefficients lowest power first,
+    ``a'_k = sum_{j >= k} C(j, k) delta^(j - k) a_j``.
+
     >>> shift_coeffs(np.array([1.0, 0.0, 0.0]), 2.0)   # (s + 2)^2
     array([1., 4., 4.])
     """
-    c = np.array(coeffs, dtype=float, copy=True)
-    n = c.shape[-1]
-    # repeated synthetic division (Taylor shift), exact up to round-off
-    for i in range(n - 1):
-        for j in range(1, n - i):
-            c[..., j] += delta * c[..., j - 1]
-    return c
+    c = np.asarray(coeffs, dtype=float)
+    if delta == 0:
+        return c.copy()
+    binom, power = _shift_tables(c.shape[-1])
+    shift = np.where(power >= 0, binom * float(delta) ** np.maximum(power, 0), 0.0)
+    return (c[..., ::-1] @ shift)[..., ::-1]  # a' = a @ M, lowest power first
+
+
+@lru_cache(maxsize=None)
+def _shift_tables(n):
+    """``C(j, k)`` and ``j - k`` for ``j, k < n`` (negative where ``j < k``)."""
+    j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    binom = np.array([[float(comb(a, b)) if a >= b else 0.0 for b in range(n)] for a in range(n)])
+    return binom, j - k
 
 
 def _derivative_coeffs(coeffs: np.ndarray) -> np.ndarray:
@@ -271,7 +282,10 @@ def _numeric(name):
 
 def _stack(coeffs, n):
     """List of per-power arrays/scalars -> (n_axes, degree + 1)."""
-    return np.stack([np.broadcast_to(np.asarray(c, dtype=float), (n,)) for c in coeffs], axis=-1)
+    out = np.empty((n, len(coeffs)))
+    for j, c in enumerate(coeffs):
+        out[:, j] = c
+    return out
 
 
 def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
