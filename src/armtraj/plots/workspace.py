@@ -34,9 +34,10 @@ def plot_manipulability(grid, curves=None, paths=None, ax=None, title=None):
     colors = iter(["k", "m", "r"])
     for name, (r, z) in (curves or {}).items():
         ax.plot(r, z, next(styles, "--"), color=next(colors, "k"), lw=1.6, label=f"singular: {name}")
+    path_colors = iter(["tab:red", "tab:orange", "w"])
     for name, p in (paths or {}).items():
         p = np.asarray(p)
-        ax.plot(p[:, 0], p[:, 2], lw=2.2, label=name)
+        ax.plot(p[:, 0], p[:, 2], lw=2.4, color=next(path_colors, "tab:red"), label=name)
     ax.set_xlabel("x (m), section y = 0")
     ax.set_ylabel("z (m)")
     ax.set_aspect("equal")
