@@ -188,3 +188,12 @@ def test_velocity_and_acceleration_equal_finite_differences():
     np.testing.assert_allclose(v, (traj(t + h) - traj(t - h)) / (2 * h), atol=1e-7)
     np.testing.assert_allclose(a, (traj(t + h) - 2 * p + traj(t - h)) / h**2, atol=1e-3)
     np.testing.assert_allclose(traj.jerk(t), (traj.evaluate(t + h)[2] - traj.evaluate(t - h)[2]) / (2 * h), atol=1e-6)
+
+
+def test_a_trajectory_built_from_absolute_coefficients_only():
+    # the contract: Segment(t_start, t_end, coeffs) with coeffs in absolute time, highest power first
+    seg = armtraj.Segment(2.0, 4.0, np.array([[1.0, -6.0, 9.0]]))  # (t - 3)^2
+    traj = armtraj.Trajectory((seg,))
+    np.testing.assert_allclose(traj([2.0, 3.0, 4.0])[:, 0], [1.0, 0.0, 1.0], atol=1e-12)
+    with pytest.raises(ValueError, match="coeffs must be finite"):
+        armtraj.Segment(0.0, 1.0, np.array([[np.nan, 1.0]]))

@@ -68,7 +68,16 @@ class Segment:
     t_start: float
     t_end: float
     coeffs: np.ndarray
-    local: np.ndarray = field(repr=False)
+    local: np.ndarray = field(default=None, repr=False)
+
+    def __post_init__(self):
+        coeffs = np.atleast_2d(np.asarray(self.coeffs, dtype=float))
+        if coeffs.ndim != 2:
+            raise ValueError(f"coeffs must have shape (n_axes, degree + 1), got shape {coeffs.shape}")
+        _validate.finite(coeffs, "coeffs")
+        object.__setattr__(self, "coeffs", coeffs)
+        if self.local is None:  # given in absolute time only: derive the local form
+            object.__setattr__(self, "local", shift_coeffs(coeffs, float(self.t_start)))
 
     @classmethod
     def from_relative(cls, t_start, t_end, rel, origin):
