@@ -98,8 +98,12 @@ def linear_jacobian(dh: tuple[DHRow, ...]) -> sp.Matrix:
 
 
 def jacobian_rate(jac: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
-    """Time derivative ``dJ/dt = sum_k dJ/dq_k * qd_k`` along a motion ``q(t)``."""
-    return sp.simplify(sum((jac.diff(qk) * qdk for qk, qdk in zip(q, qd)), sp.zeros(*jac.shape)))
+    """Time derivative ``dJ/dt = sum_k dJ/dq_k * qd_k`` along a motion ``q(t)``.
+
+    Not passed through ``simplify``: the derivative of an already simplified
+    ``J`` is compact, and simplifying it would cost more than a second per robot.
+    """
+    return sum((jac.diff(qk) * qdk for qk, qdk in zip(q, qd)), sp.zeros(*jac.shape))
 
 
 # --- Polynomials (paper Sec. IV) -------------------------------------------------
