@@ -30,6 +30,7 @@ from .paper import PrintedEquations
 from .trajectory import Segment, Trajectory
 
 __all__ = [
+    "format_vector",
     "round_half_up",
     "format_poly",
     "parse_poly",
@@ -47,6 +48,18 @@ def _check_digits(digits):
     if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 0 <= digits <= 12:
         raise ValueError(f"digits must be an integer in [0, 12], got {digits!r}")
     return int(digits)
+
+
+def format_vector(v, digits: int = 4) -> str:
+    """``"(+0.2000, +0.0100, +0.7000)"``: a vector with signs, for printed tables.
+
+    Rounded first, so that round-off of either sign prints as ``+0.0000``.
+
+    >>> format_vector([0.2, -1e-17, -0.5])
+    '(+0.2000, +0.0000, -0.5000)'
+    """
+    digits = _check_digits(digits)
+    return "(" + ", ".join(f"{round(float(x), digits) + 0.0:+.{digits}f}" for x in np.ravel(v)) + ")"
 
 
 def round_half_up(x, digits: int = 4):
