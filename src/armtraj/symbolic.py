@@ -69,11 +69,16 @@ def dh_transform(row: DHRow) -> sp.Matrix:
     )
 
 
+def _tidy(m: sp.Matrix) -> sp.Matrix:
+    """Entry-wise ``factor(trigsimp(.))``: the compact forms the paper prints, at half the cost of ``simplify``."""
+    return m.applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
+
+
 def transforms(dh: tuple[DHRow, ...]) -> list[sp.Matrix]:
     """``[T_0^0, T_0^1, ..., T_0^n]``, simplified (paper Sec. II, DH convention)."""
     out = [sp.eye(4)]
     for row in dh:
-        out.append(sp.simplify(out[-1] * dh_transform(row)))
+        out.append(_tidy(out[-1] * dh_transform(row)))
     return out
 
 
@@ -94,7 +99,7 @@ def linear_jacobian(dh: tuple[DHRow, ...]) -> sp.Matrix:
     for i, row in enumerate(dh):
         z, o = ts[i][:3, 2], ts[i][:3, 3]
         cols.append(z if row.joint == "P" else z.cross(o_n - o))
-    return sp.simplify(sp.Matrix.hstack(*cols))
+    return _tidy(sp.Matrix.hstack(*cols))
 
 
 def jacobian_rate(jac: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
