@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kinematics import Manipulator, articulated
-from .mapping import Motion, task_to_joint
+from .mapping import Motion
 from .paper import EXPERIMENT_3, LINK_LENGTHS, Experiment3
 from .path import PathTrajectory, circle_trajectory
 

@@ -87,15 +87,13 @@ def minimum_time_solution() -> dict[str, sp.Expr]:
 
 @lru_cache(maxsize=None)
 def _numeric():
-    """Lambdified: min-time ``(t_b, t_f)`` on the unit path, and the LSPB cruise velocity ``V(t_b)``."""
+    """Lambdified: min-time ``(t_b, t_f)`` on the unit path (trapezoidal, triangular)."""
     sol = minimum_time_solution()
     unit = {S.p0: 0, S.pf: 1, S.t0: 0}
     args = (vmax_sym, amax_sym)
     trap = sp.lambdify(args, [sol["trapezoidal"][k].subs(unit) for k in ("t_b", "t_f")], cse=True)
     tri = sp.lambdify(args, [sol["triangular"][k].subs(unit) for k in ("t_b", "t_f")], cse=True)
-    lspb = S.lspb_solution()
-    velocity = sp.lambdify((S.tf, S.p0, S.pf, S.tb), lspb["V"].subs(S.t0, 0), cse=True)
-    return trap, tri, velocity
+    return trap, tri
 
 
 def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
@@ -171,7 +169,7 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
             f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
             f"floating-point resolution next to the limits; give a longer move"
         )
-    trap, tri, velocity = _numeric()
+    trap, tri = _numeric()
     if v_s <= np.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
         profile, (tb, T) = "trapezoidal", trap(v_s, a_s)
     else:
@@ -182,15 +180,10 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
             f"the move is too short to resolve in time: its minimum duration {T:.3g} s vanishes next to "
             f"t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = {dist.max():.3g}) or t0 nearer 0"
         )
-    V = np.asarray(velocity(T, p0, pf, tb), dtype=float) * np.ones(n) + 0.0  # + 0.0: no -0.0 on still axes
-    tf = t0 + T
-    info = {
-        "duration": T,
-        "profile": profile,
-        "acceleration": V / tb,
-        "limiting_axes": {"velocity": i_v, "acceleration": i_a},
-    }
-    return lspb_with_blend(p0, pf, tf, tb, t0, method="trapezoid", info=info)
+    info = {"duration": T, "profile": profile, "limiting_axes": {"velocity": i_v, "acceleration": i_a}}
+    traj = lspb_with_blend(p0, pf, t0 + T, tb, t0, method="trapezoid", info=info)
+    traj.info["acceleration"] = traj.info["velocity"] / tb  # the cruise velocity is reached in t_b
+    return traj
 
 
 # --- limit checks ---

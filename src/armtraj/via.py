@@ -255,7 +255,7 @@ def _fake_points(times, theta, A, max_iter=60):
         return phi[1:-1] + f["miss"](dv, A) - theta[1:-1], vel, dv
 
     phi = theta.copy()
-    r, vel, dv = residual(phi)
+    r, _, dv = residual(phi)
     blocked = 0
     for _ in range(max_iter):
         norm = float(np.max(np.abs(r)))
@@ -276,13 +276,13 @@ def _fake_points(times, theta, A, max_iter=60):
             trial = phi.copy()
             trial[1:-1] += lam * step
             try:
-                r_t, vel_t, dv_t = residual(trial)
+                r_t, _, dv_t = residual(trial)
             except _Infeasible as err:  # an end blend would not be real
                 blocked = err.segment
                 lam /= 2
                 continue
             if np.max(np.abs(r_t)) < (1 - 1e-4 * lam) * norm or np.max(np.abs(r_t)) <= tol:
-                phi, r, vel, dv = trial, r_t, vel_t, dv_t
+                phi, r, dv = trial, r_t, dv_t
                 break
             lam /= 2
         else:
