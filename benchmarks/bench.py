@@ -14,9 +14,9 @@ Rows, for N = 1e3, 1e5, 1e6 samples of 3 axes (seeded inputs):
    which derives and lambdifies the kinematics), optionally a clean book build
    (``--book``).
 
-Timing: single-threaded BLAS (``OPENBLAS_NUM_THREADS=1`` unless set), ``time.perf_counter``; each measurement times ``number`` calls (so that
-one measurement lasts >= 20 ms), the contenders of a row are measured in turn,
-repeat after repeat, and the table reports medians; ratios are of medians of
+Timing: single-threaded BLAS (``OPENBLAS_NUM_THREADS=1`` unless set) and benchmarks/timing.py
+(``timeit``: each measurement times enough calls to last >= 20 ms; the contenders of a row are
+measured in turn, repeat after repeat), and the table reports medians; ratios are of medians of
 the same run. Writes benchmarks/results.md and benchmarks/results.json.
 
 Usage: ``python benchmarks/bench.py [--sizes 1e3,1e5,1e6] [--book] [--no-peers] [--render-only]``.
@@ -36,7 +36,6 @@ import sys
 import tempfile
 import time
 import warnings
-from dataclasses import dataclass, field
 from pathlib import Path
 
 # Every contender single-threaded: a multithreaded BLAS (used by the Toolbox's jtraj through
@@ -47,48 +46,12 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 import hand  # noqa: E402  benchmarks/hand.py (the script's own directory is on sys.path)
+from timing import measure  # noqa: E402  benchmarks/timing.py: timeit, contenders interleaved
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-MIN_MEASURE = 0.02  # s per measurement
-BUDGET = 1.5  # s per contender and row (at least MIN_REPEAT repeats)
-MIN_REPEAT, MAX_REPEAT = 3, 15
 IK_POSES = 200  # ikine_LM runs on this many poses only
 IK_TOL = 1e-14  # ikine_LM tolerance on E = |e|^2 / 2
-
-
-# --- timing ----------------------------------------------------------------------------------
-
-
-@dataclass
-class Timing:
-    name: str
-    median: float  # s per call
-    repeats: int
-    number: int
-    samples: list = field(default_factory=list)
-
-
-def measure(contenders, budget=BUDGET):
-    """Median seconds per call of each ``(name, fn)``, measured in turn, repeat after repeat."""
-    plans = []
-    for name, fn in contenders:
-        t0 = time.perf_counter()
-        fn()  # warm up and calibrate
-        one = max(time.perf_counter() - t0, 1e-7)
-        number = max(1, int(MIN_MEASURE / one))
-        repeats = int(min(MAX_REPEAT, max(MIN_REPEAT, budget / (number * one))))
-        plans.append([name, fn, number, repeats, []])
-    for r in range(max(p[3] for p in plans)):
-        for plan in plans:
-            name, fn, number, repeats, samples = plan
-            if r >= repeats:
-                continue
-            t0 = time.perf_counter()
-            for _ in range(number):
-                fn()
-            samples.append((time.perf_counter() - t0) / number)
-    return {p[0]: Timing(p[0], statistics.median(p[4]), p[3], p[2], p[4]) for p in plans}
 
 
 # --- inputs ----------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 import armtraj
 from armtraj import paper, path
-from armtraj import symbolic_via as SV
+from armtraj.symbolic import via as SV
 
 E3 = paper.EXPERIMENT_3
 

@@ -10,7 +10,7 @@ from scipy.interpolate import CubicSpline
 import armtraj
 from armtraj import paper
 from armtraj import symbolic as S
-from armtraj import symbolic_via as SV
+from armtraj.symbolic import via as SV
 from armtraj import via
 
 # --- random path data: hypothesis draws the sizes and a seed, numpy draws the numbers ---

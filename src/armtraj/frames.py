@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate
-from .kinematics import Manipulator, lambdify_entries
+from ._codegen import lambdify_entries
+from .kinematics import Manipulator
 
 __all__ = ["joint_origins"]
 

@@ -15,6 +15,7 @@ import numpy as np
 import sympy as sp
 
 from . import _validate
+from ._codegen import lambdify_entries
 from .symbolic import DHRow, jacobian_rate, linear_jacobian, position, transforms
 
 __all__ = ["Manipulator", "articulated", "cartesian", "ELBOWS"]
@@ -28,34 +29,6 @@ ELBOWS = ("down", "up")
 
 #: Volume ratio |det J| / (||J||_F / sqrt(3))^3 below which J_v counts as singular.
 SINGULAR_TOL = 1e-8
-
-
-def lambdify_entries(args, exprs, shape):
-    """Numeric ``f(*args) -> array (..., *shape)`` from a flat list of SymPy entries.
-
-    Each entry is lambdified (``cse=True``) and the array is assembled here, so
-    constant entries broadcast over the samples (a lambdified ``Matrix`` with
-    constant entries does not, under numpy 2).
-    """
-    f = sp.lambdify(args, list(exprs), "numpy", cse=True)
-
-    shape = tuple(shape)
-
-    k = len(shape)
-
-    def numeric(*values):
-        entries = f(*values)
-        shapes = {np.shape(v) for v in values} - {()}
-        lead = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
-        # entry-major buffer: every entry is one contiguous run over the samples;
-        # the result is a (..., *shape) view of it
-        out = np.empty((len(entries),) + lead)
-        for i, e in enumerate(entries):
-            out[i] = e
-        n = len(lead)
-        return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
-
-    return numeric
 
 
 # --- The two robots of the paper: DH tables and the paper's geometric IK ---------

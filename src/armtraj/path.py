@@ -12,7 +12,7 @@ with no differencing of samples. The result has the interface
 :func:`armtraj.task_to_joint` needs (``evaluate(t)``, ``n_axes``), so the joint
 velocities and accelerations of the path come from the analytic mapping too.
 :func:`circle` gives the paper's circle and its derivatives, lambdified from
-:func:`armtraj.symbolic_via.circle_curve`.
+:func:`armtraj.symbolic.via.circle_curve`.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from typing import Callable
 import numpy as np
 
 from . import _validate
-from . import symbolic_via as SV
-from .kinematics import lambdify_entries
+from .symbolic import via as SV
+from ._codegen import lambdify_entries
 from .trajectory import Trajectory, cubic
 
 __all__ = ["PathTrajectory", "path_trajectory", "circle", "circle_trajectory"]
@@ -149,7 +149,7 @@ def circle(radius: float, center=(0.0, 0.5, 0.2)):
 
     ``C(theta) = (c_x + r cos theta, c_y, c_z + r sin theta)``; the paper has
     ``r = 0.1`` m and centre ``(0, 0.5, 0.2)`` m. Lambdified from
-    :func:`armtraj.symbolic_via.circle_curve`.
+    :func:`armtraj.symbolic.via.circle_curve`.
 
     Returns
     -------

@@ -29,8 +29,8 @@ import sympy as sp
 
 from . import _validate
 from . import symbolic as S
-from . import symbolic_via as SV
-from .kinematics import lambdify_entries
+from .symbolic import via as SV
+from ._codegen import lambdify_entries
 from .trajectory import Segment, Trajectory, _boundary, cubic, piecewise, shift_coeffs
 
 __all__ = [
@@ -230,7 +230,7 @@ def _fake_points(times, theta, A, max_iter=60):
 
     Newton's method on ``r(phi) = phi + dv |dv| / (8 A) - theta`` at the
     interior points (the blend at a via point passes ``dv |dv| / (8 A)``
-    beyond the point its lines aim at, :func:`armtraj.symbolic_via.blend_miss`),
+    beyond the point its lines aim at, :func:`armtraj.symbolic.via.blend_miss`),
     with the analytic Jacobian and a backtracking line search; the start and
     end stay at the real points. Raises :class:`_Infeasible` if it does not
     converge or the result does not fit.
@@ -423,7 +423,7 @@ def lspb_via(times, points, amax, fake_waypoints=False) -> Trajectory:
     motion is linear; at every interior via point a parabolic blend of
     acceleration ``+-amax`` (the sign of the velocity change) and duration
     ``|dv| / amax`` is centred on the via time, so it passes the via point at a
-    distance ``dv |dv| / (8 amax)`` (:func:`armtraj.symbolic_via.blend_miss`)
+    distance ``dv |dv| / (8 amax)`` (:func:`armtraj.symbolic.via.blend_miss`)
     instead of through it - the miss the paper notes (Sec. VI-C). The first
     and last segments are Craig's special ones: the arm starts (ends) at rest
     at the first (last) point with a blend of ``|a| = amax``, and the linear
@@ -536,7 +536,7 @@ def spline_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     One cubic per interval (the paper's cubic, :func:`armtraj.cubic`, between
     two knots with their positions and velocities); the interior knot
     velocities solve the tridiagonal system of continuous acceleration
-    (:func:`armtraj.symbolic_via.spline_knot_condition`; Craig Sec. 7.3,
+    (:func:`armtraj.symbolic.via.spline_knot_condition`; Craig Sec. 7.3,
     Spong Sec. 5.5), the end velocities are ``v0`` and ``vf`` (zero: from
     rest to rest). The result is C2.
 

@@ -25,7 +25,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import symbolic as S
+from . import interpolation as S
 
 __all__ = [
     "craig_end_blend",
