@@ -32,7 +32,7 @@ ORDER = (
     "armtraj.limits",
     "armtraj.mapping",
     "armtraj.paper",
-    "armtraj.plots",
+    "armtraj.paper.plots",
 )
 
 

@@ -1,8 +1,9 @@
 """armtraj: kinematics and trajectory generation for serial manipulators.
 
-A reproduction of "Analyzing different trajectory generation methods for
-serial manipulators": SymPy derives the DH kinematics and the interpolation
-coefficients; the numeric functions are lambdified from those expressions.
+SymPy derives the DH kinematics and the interpolation coefficients; the
+numeric functions are lambdified from those expressions. The reproduction of
+the paper ("Analyzing different trajectory generation methods for serial
+manipulators") lives apart, in :mod:`armtraj.paper`.
 """
 
 from .frames import joint_origins
@@ -10,7 +11,6 @@ from .kinematics import Manipulator, articulated, cartesian
 from .limits import check_limits, trapezoid
 from .mapping import Motion, joint_to_task, task_to_joint
 from .metrics import abs_peaks, chord_deviation, max_step, path_length
-from .report import compare_printed, format_comparison, format_poly, format_trajectory, parse_poly, printed_trajectory
 from .trajectory import Segment, Trajectory, cubic, lspb, quintic
 from .via import lspb_via, polynomial_through, spline_through
 
@@ -27,12 +27,6 @@ __all__ = [
     "task_to_joint",
     "joint_to_task",
     "joint_origins",
-    "format_poly",
-    "parse_poly",
-    "format_trajectory",
-    "compare_printed",
-    "format_comparison",
-    "printed_trajectory",
     "abs_peaks",
     "path_length",
     "chord_deviation",

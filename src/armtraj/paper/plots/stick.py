@@ -12,9 +12,9 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .. import _validate
-from ..frames import joint_origins
-from ..kinematics import Manipulator
+from armtraj import _validate
+from armtraj.frames import joint_origins
+from armtraj.kinematics import Manipulator
 
 __all__ = ["plot_stick", "plot_stick_compare"]
 

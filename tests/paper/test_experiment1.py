@@ -11,13 +11,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import armtraj
-from armtraj import experiment1 as ex1
+from armtraj.paper import experiment1 as ex1
 from armtraj.frames import joint_origins
 from armtraj.metrics import abs_peaks, chord_deviation, max_step, path_length
 from armtraj.paper import EXPERIMENT_1, PRINTED_EXPERIMENT_1
-from armtraj.plots.profiles import plot_profiles
-from armtraj.plots.stick import plot_stick, plot_stick_compare
-from armtraj.report import (
+from armtraj.paper.plots.profiles import plot_profiles
+from armtraj.paper.plots.stick import plot_stick, plot_stick_compare
+from armtraj.paper.report import (
     compare_printed,
     format_comparison,
     format_poly,

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj.plots.beyond import (
+from armtraj.paper.plots.beyond import (
     plot_limit_check,
     plot_method_comparison,
     plot_velocity_profiles,

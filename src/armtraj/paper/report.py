@@ -25,9 +25,9 @@ from decimal import ROUND_HALF_UP, Decimal
 
 import numpy as np
 
-from . import _validate
-from .paper import PrintedEquations
-from .trajectory import Segment, Trajectory
+from armtraj import _validate
+from .data import PrintedEquations
+from armtraj.trajectory import Segment, Trajectory
 
 __all__ = [
     "format_vector",

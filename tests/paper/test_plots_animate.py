@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import armtraj
 from armtraj.frames import joint_origins
-from armtraj.plots.animate import MAX_FRAMES, animate_arm, animate_compare, animation_html, frame_samples
+from armtraj.paper.plots.animate import MAX_FRAMES, animate_arm, animate_compare, animation_html, frame_samples
 
 # the tests step through frames by hand instead of rendering every animation
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering anything")

@@ -16,13 +16,17 @@ import numpy as np
 __all__ = [
     "LINK_LENGTHS",
     "Experiment1",
+    "Experiment2",
+    "Experiment3",
     "EXPERIMENT_1",
     "EXPERIMENT_2",
     "EXPERIMENT_3",
     "PrintedEquations",
     "PRINTED_EXPERIMENT_1",
     "FIGURES",
+    "caption",
     "circle_point",
+    "printed_kinematics",
 ]
 
 #: Sec. V: l1 = l2 = l3 = 0.3 m for both manipulators.

@@ -3,8 +3,8 @@
 import numpy as np
 
 import armtraj
-from armtraj import conclusions as C
-from armtraj import experiment2 as ex2
+from armtraj.paper import conclusions as C
+from armtraj.paper import experiment2 as ex2
 from armtraj import via
 from armtraj.paper import EXPERIMENT_1
 

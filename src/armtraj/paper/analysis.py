@@ -1,6 +1,6 @@
 """Quantities the book reports about a robot or a plan (paper Sec. III): singularities, cost.
 
-Numbers only; the figures are drawn by :mod:`armtraj.plots`.
+Numbers only; the figures are drawn by :mod:`armtraj.paper.plots`.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from .kinematics import Manipulator
+from armtraj.kinematics import Manipulator
 
 __all__ = ["WorkspaceGrid", "manipulability_grid", "OperationCount", "operation_counts"]
 

@@ -5,11 +5,11 @@ from pathlib import Path
 
 import pytest
 
-from armtraj import experiment1 as ex1
+from armtraj.paper import experiment1 as ex1
 from armtraj.paper import PRINTED_EXPERIMENT_1
-from armtraj.report import compare_printed
+from armtraj.paper.report import compare_printed
 
-INTRO = Path(__file__).resolve().parents[1] / "book" / "intro.md"
+INTRO = Path(__file__).resolve().parents[2] / "book" / "intro.md"
 
 
 def intro_statuses():

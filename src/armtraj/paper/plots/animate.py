@@ -7,7 +7,7 @@ task-space plan of the same motion, paper Sec. V-C). Both return a
 into self-contained HTML (``to_jshtml``: the frames are embedded as PNG, the
 controls are plain buttons) that a notebook cell displays and the book embeds.
 The links are drawn between the DH frame origins of
-:func:`armtraj.frames.joint_origins`, as in :mod:`armtraj.plots.stick`.
+:func:`armtraj.frames.joint_origins`, as in :mod:`armtraj.paper.plots.stick`.
 
 In a notebook, make and embed the animation in one cell, e.g.
 ``HTML(animation_html(animate_arm(arm, q, t)))`` with ``IPython.display.HTML``:
@@ -30,8 +30,8 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 from PIL import Image
 
-from .. import _validate
-from ..frames import joint_origins
+from armtraj import _validate
+from armtraj.frames import joint_origins
 from .stick import LINK_COLOR, PATH_COLOR, _limits, _new_3d_axes, _poses, format_3d_axes
 
 __all__ = ["animate_arm", "animate_compare", "animation_html", "frame_samples", "MAX_FRAMES"]

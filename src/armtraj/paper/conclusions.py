@@ -15,9 +15,9 @@ import numpy as np
 
 from . import experiment1 as ex1
 from . import experiment2 as ex2
-from .paper import EXPERIMENT_1, EXPERIMENT_2
-from .trajectory import Trajectory
-from .via import acceleration_jumps, lspb_via, oscillation, polynomial_through, spline_through, zigzag_waypoints
+from .data import EXPERIMENT_1, EXPERIMENT_2
+from armtraj.trajectory import Trajectory
+from armtraj.via import acceleration_jumps, lspb_via, oscillation, polynomial_through, spline_through, zigzag_waypoints
 
 __all__ = [
     "Evidence",

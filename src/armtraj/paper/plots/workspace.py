@@ -13,10 +13,10 @@ def plot_manipulability(grid, curves=None, paths=None, ax=None, title=None):
 
     Parameters
     ----------
-    grid : armtraj.analysis.WorkspaceGrid
+    grid : armtraj.paper.analysis.WorkspaceGrid
         Values ``(nz, nr)`` over ``r`` (m) and ``z`` (m), masked out of reach.
     curves : dict, optional
-        ``{label: (r, z)}`` singular curves (:func:`armtraj.analysis.singular_curves`).
+        ``{label: (r, z)}`` singular curves (:func:`armtraj.paper.analysis.singular_curves`).
     paths : dict, optional
         ``{label: (N, 3) points}`` end-effector paths, drawn as their x-z projection.
     ax : matplotlib.axes.Axes, optional

@@ -108,7 +108,7 @@ def test_path_trajectory_bad_timing_and_circle_parameters():
 
 
 def test_experiment3_margins_report_the_reach_and_the_singularity_distance():
-    from armtraj import experiment3 as ex3
+    from armtraj.paper import experiment3 as ex3
 
     arm, traj = ex3.robot(), ex3.plan()
     t = traj.sample(401)

@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import Manipulator, articulated
-from .mapping import Motion
-from .paper import EXPERIMENT_3, LINK_LENGTHS, Experiment3
-from .path import PathTrajectory, circle_trajectory
+from armtraj.kinematics import Manipulator, articulated
+from armtraj.mapping import Motion
+from .data import EXPERIMENT_3, LINK_LENGTHS, Experiment3
+from armtraj.path import PathTrajectory, circle_trajectory
 
 __all__ = ["robot", "plan", "Margins", "margins"]
 

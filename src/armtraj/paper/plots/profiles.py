@@ -11,7 +11,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..mapping import Motion
+from armtraj.mapping import Motion
 
 __all__ = ["plot_profiles", "profile_units"]
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .experiment1 import both_spaces, robots
-from .kinematics import Manipulator
-from .paper import EXPERIMENT_2, Experiment2
-from .trajectory import Trajectory
-from .via import lspb_via, oscillation, polynomial_through, spline_through, waypoint_chord_deviation, zigzag_waypoints
+from armtraj.kinematics import Manipulator
+from .data import EXPERIMENT_2, Experiment2
+from armtraj.trajectory import Trajectory
+from armtraj.via import lspb_via, oscillation, polynomial_through, spline_through, waypoint_chord_deviation, zigzag_waypoints
 
 __all__ = [
     "SPACES",
