@@ -36,23 +36,32 @@ bibtex_bibfiles:
 sphinx:
   extra_extensions:
     - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
     - sphinx.ext.napoleon
   # book/_ext: offline_mathjax serves MathJax 3 from _static (no CDN) and strips remote
-  # assets (thebe's CDN loader); armtraj_api writes the API page from the package;
-  # keep_numfig makes `numfig: false` below stick (sphinx_jupyterbook_latex forces it on).
+  # assets (thebe's CDN loader); armtraj_autosummary gives autosummary the canonical name of
+  # every object and the API page's discovered tables (stubs in book/_generated, not
+  # committed); keep_numfig makes `numfig: false` below stick (sphinx_jupyterbook_latex
+  # forces it on).
   local_extensions:
     offline_mathjax: book/_ext
-    armtraj_api: book/_ext
+    armtraj_autosummary: book/_ext
     keep_numfig: book/_ext
   config:
     numfig: false
     html_show_copyright: true
-    suppress_warnings: ["mystnb.unknown_mime_type"]
+    suppress_warnings: ["mystnb.unknown_mime_type", "etoc.toctree"]
     mathjax_path: mathjax/tex-mml-chtml.js
     html_static_path: ["book/_static"]
     html_css_files: ["armtraj.css"]
     napoleon_google_docstring: false
     napoleon_numpy_docstring: true
     autodoc_member_order: bysource
+    templates_path: ["book/_templates"]
+    autosummary_generate: true
+    autosummary_ignore_module_all: false
+    autosummary_imported_members: false
+    autosummary_context:
+      separate: ["armtraj.paper"]
     bibtex_default_style: plain
     bibtex_reference_style: label

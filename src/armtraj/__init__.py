@@ -1,40 +1,81 @@
 """armtraj: kinematics and trajectory generation for serial manipulators.
 
 SymPy derives the DH kinematics and the interpolation coefficients; the
-numeric functions are lambdified from those expressions. The reproduction of
-the paper ("Analyzing different trajectory generation methods for serial
-manipulators") lives apart, in :mod:`armtraj.paper`.
+numeric functions are lambdified from those expressions. Everything here is
+the reusable library; the reproduction of the paper ("Analyzing different
+trajectory generation methods for serial manipulators") lives apart, in
+:mod:`armtraj.paper`.
+
+Where the names live: robots in :mod:`armtraj.kinematics`; the result type
+in :mod:`armtraj.trajectory`; point-to-point generators in
+:mod:`armtraj.generators`; paths through waypoints in :mod:`armtraj.via`;
+curves timed by a scalar in :mod:`armtraj.path`; mapping between spaces in
+:mod:`armtraj.mapping`; limits in :mod:`armtraj.limits`; measurements in
+:mod:`armtraj.metrics`; the SymPy layer in :mod:`armtraj.symbolic`.
 """
 
+from ._version import __version__
 from .frames import joint_origins
+from .generators import cubic, lspb, lspb_with_blend, quintic, trapezoid
 from .kinematics import Manipulator, articulated, cartesian
-from .limits import check_limits, trapezoid
+from .limits import AxisLimit, LimitReport, ProfilePeaks, check_limits, profile_peaks
 from .mapping import Motion, joint_to_task, task_to_joint
-from .metrics import abs_peaks, chord_deviation, max_step, path_length
-from .trajectory import Segment, Trajectory, cubic, lspb, quintic
-from .via import lspb_via, polynomial_through, spline_through
+from .metrics import (
+    abs_peaks,
+    acceleration_jumps,
+    chord_deviation,
+    max_step,
+    oscillation,
+    path_length,
+    waypoint_chord_deviation,
+    waypoint_miss,
+)
+from .path import PathTrajectory, circle_trajectory, path_trajectory
+from .trajectory import Samples, Segment, Trajectory, concatenate
+from .via import lspb_via, min_amax, polynomial_through, spline_through
 
 __all__ = [
+    "__version__",
+    # robots
     "Manipulator",
     "articulated",
     "cartesian",
+    "joint_origins",
+    # the result type and its ways out
     "Segment",
     "Trajectory",
+    "Samples",
+    "concatenate",
+    # point to point
     "cubic",
     "quintic",
     "lspb",
+    "lspb_with_blend",
+    "trapezoid",
+    # through waypoints
+    "polynomial_through",
+    "lspb_via",
+    "spline_through",
+    "min_amax",
+    # curves timed by a scalar, and mapping between spaces
+    "PathTrajectory",
+    "path_trajectory",
+    "circle_trajectory",
     "Motion",
     "task_to_joint",
     "joint_to_task",
-    "joint_origins",
+    # limits and measurements
+    "check_limits",
+    "LimitReport",
+    "AxisLimit",
+    "profile_peaks",
+    "ProfilePeaks",
     "abs_peaks",
     "path_length",
     "chord_deviation",
     "max_step",
-    "trapezoid",
-    "check_limits",
-    "polynomial_through",
-    "lspb_via",
-    "spline_through",
+    "waypoint_miss",
+    "waypoint_chord_deviation",
+    "acceleration_jumps",
+    "oscillation",
 ]
-__version__ = "0.1.0"

@@ -4,27 +4,154 @@ Every numeric function of armtraj comes from here (STYLE: symbolic once,
 numeric from it). Entries are lambdified one by one and assembled into an
 array here, so constant entries broadcast over samples (a lambdified
 ``Matrix`` with constant entries does not, under numpy 2).
+
+A disk cache keeps the generated source of every cached function, so a new
+Python process reuses it instead of deriving and lambdifying again (deriving a
+6-DoF arm takes seconds; loading its code takes milliseconds):
+
+- :func:`lambdify_entries` with ``cache=True`` keys the entry by the
+  expressions themselves (``srepr``);
+- :func:`cached_entries` keys it by a caller's description of what the
+  expressions are (e.g. a DH table), so the SymPy derivation, and even
+  ``import sympy``, only happen on a miss;
+- :func:`cached_lambdify` is the cached counterpart of plain ``sympy.lambdify``.
+
+The cache lives in ``$ARMTRAJ_CACHE_DIR``, else ``$XDG_CACHE_HOME/armtraj``,
+else ``~/.cache/armtraj``; ``ARMTRAJ_CACHE=0`` turns it off. Every entry is
+one Python module named by a SHA-256 of its key together with the armtraj,
+SymPy and NumPy versions and :data:`CODEGEN_VERSION`; it is written atomically
+(temporary file, then ``os.replace``) and carries a checksum of its body, so a
+truncated or edited entry is regenerated, never executed half-written. When the
+directory cannot be written, the code is used from memory only.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
+import os
+import tempfile
+from importlib import metadata
+from pathlib import Path
+from typing import Callable
+
 import numpy as np
-import sympy as sp
 
-__all__ = ["lambdify_entries"]
+__all__ = ["lambdify_entries", "cached_entries", "cached_lambdify", "cache_dir", "CODEGEN_VERSION"]
+
+#: Bumped whenever the generated code or a derivation feeding the cache changes meaning.
+CODEGEN_VERSION = "1"
+
+#: What every generated module starts with: the namespace ``lambdify(..., "numpy")`` gives its code.
+_PRELUDE = (
+    "import numpy\n"
+    "from numpy import *\n"
+    "from numpy.linalg import *\n"
+    "from functools import reduce\n"
+    "I = 1j\n"
+)
+
+_MEMO: dict[str, Callable] = {}
 
 
-def lambdify_entries(args, exprs, shape):
-    """Numeric ``f(*args) -> array (..., *shape)`` from a flat list of SymPy entries.
+def cache_dir() -> Path | None:
+    """The cache directory, or ``None`` when ``ARMTRAJ_CACHE=0`` turns the cache off.
 
-    Each entry is lambdified (``cse=True``) and the array is assembled here, so
-    constant entries broadcast over the samples (a lambdified ``Matrix`` with
-    constant entries does not, under numpy 2).
+    ``$ARMTRAJ_CACHE_DIR``, else ``$XDG_CACHE_HOME/armtraj``, else ``~/.cache/armtraj``.
     """
-    f = sp.lambdify(args, list(exprs), "numpy", cse=True)
+    if os.environ.get("ARMTRAJ_CACHE", "1").strip().lower() in ("0", "false", "no", "off"):
+        return None
+    explicit = os.environ.get("ARMTRAJ_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "armtraj"
 
+
+def _versions() -> str:
+    out = []
+    for dist in ("armtraj", "sympy", "numpy"):
+        try:
+            out.append(f"{dist}={metadata.version(dist)}")
+        except metadata.PackageNotFoundError:  # pragma: no cover - source checkout without metadata
+            out.append(f"{dist}=?")
+    return ";".join(out)
+
+
+def _digest(key: str) -> str:
+    return hashlib.sha256(f"{CODEGEN_VERSION}|{_versions()}|{key}".encode()).hexdigest()[:40]
+
+
+def _body_checksum(body: str) -> str:
+    return hashlib.sha256(body.encode()).hexdigest()
+
+
+def _load(path: Path, digest: str) -> Callable | None:
+    """The generated function stored at ``path``, or ``None`` if it is missing or corrupt."""
+    try:
+        text = path.read_text()
+        header, body = text.split("\n", 1)
+        tag, stored_digest, checksum = header.split()
+        if tag != "#armtraj-codegen" or stored_digest != digest or checksum != _body_checksum(body):
+            return None
+        spec = importlib.util.spec_from_file_location(f"armtraj_codegen_{digest}", path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)  # byte-compiled once into __pycache__ beside it
+        return module._lambdifygenerated
+    except Exception:  # any damage (unreadable, truncated, bad syntax): regenerate
+        return None
+
+
+def _store(directory: Path, digest: str, source: str) -> Path | None:
+    """Write ``source`` atomically as ``<digest>.py``; ``None`` if the directory is not writable."""
+    body = _PRELUDE + source
+    text = f"#armtraj-codegen {digest} {_body_checksum(body)}\n{body}"
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{digest}.", suffix=".tmp")
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        path = directory / f"{digest}.py"
+        os.replace(tmp, path)
+        return path
+    except OSError:
+        return None
+
+
+def _raw(key: str, build: Callable[[], tuple]) -> Callable:
+    """The raw generated function for ``key``: memory, then disk, then ``build() -> (args, expr)``."""
+    digest = _digest(key)
+    if digest in _MEMO:
+        return _MEMO[digest]
+    directory = cache_dir()
+    path = directory / f"{digest}.py" if directory is not None else None
+    fn = _load(path, digest) if path is not None else None
+    if fn is None:
+        args, expr = build()
+        fresh = _lambdify(args, expr)
+        fn = fresh
+        if directory is not None:
+            import inspect
+
+            stored = _store(directory, digest, inspect.getsource(fresh))
+            loaded = _load(stored, digest) if stored is not None else None
+            # the stored code must name only what the prelude provides: use the loaded copy,
+            # the one every later process runs, when it is complete
+            if loaded is not None and set(fresh.__code__.co_names) <= set(loaded.__globals__):
+                fn = loaded
+    _MEMO[digest] = fn
+    return fn
+
+
+def _lambdify(args, expr):
+    import sympy as sp
+
+    return sp.lambdify(args, expr, "numpy", cse=True)
+
+
+def _assemble(f, shape) -> Callable:
+    """``numeric(*values) -> array (..., *shape)`` from ``f`` returning a flat list of entries."""
     shape = tuple(shape)
-
     k = len(shape)
 
     def numeric(*values):
@@ -40,3 +167,115 @@ def lambdify_entries(args, exprs, shape):
         return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
 
     return numeric
+
+
+def _srepr_key(args, expr) -> str:
+    import sympy as sp
+
+    return f"{sp.srepr(tuple(args))}|{sp.srepr(expr)}"
+
+
+def lambdify_entries(args, exprs, shape, cache: bool = False):
+    """Numeric ``f(*args) -> array (..., *shape)`` from a flat list of SymPy entries.
+
+    Each entry is lambdified (``cse=True``) and the array is assembled here, so
+    constant entries broadcast over the samples (a lambdified ``Matrix`` with
+    constant entries does not, under numpy 2).
+
+    Parameters
+    ----------
+    args : sequence of sympy.Symbol
+        The arguments, in call order.
+    exprs : iterable of sympy.Expr
+        ``prod(shape)`` entries, row-major.
+    shape : tuple of int
+        Shape of one result.
+    cache : bool
+        Reuse the generated code across processes (module docstring), keyed by
+        ``srepr`` of ``args`` and ``exprs``.
+
+    Returns
+    -------
+    callable
+        ``f(*values)``: each value a scalar or an array, all broadcast together
+        to ``lead``; returns an array of shape ``lead + shape``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> f = lambdify_entries((x,), [x, 2 * x, 1, 0], (2, 2))
+    >>> f(np.array([1.0, 3.0])).shape
+    (2, 2, 2)
+    >>> f(np.array([1.0, 3.0]))[1].tolist()
+    [[3.0, 6.0], [1.0, 0.0]]
+    """
+    exprs = list(exprs)
+    if cache:
+        f = _raw("entries|" + _srepr_key(args, exprs), lambda: (args, exprs))
+    else:
+        f = _lambdify(args, exprs)
+    return _assemble(f, shape)
+
+
+def cached_entries(key: str, build: Callable[[], tuple], shape) -> Callable:
+    """:func:`lambdify_entries` with the disk cache, keyed by ``key`` instead of the expressions.
+
+    Parameters
+    ----------
+    key : str
+        A description that determines the expressions completely (e.g. the DH
+        table and what is derived from it, with the derivation's version). Two
+        different expressions must never share a key.
+    build : callable
+        ``build() -> (args, exprs)``, called only on a cache miss: this is
+        where the SymPy derivation happens.
+    shape : tuple of int
+        Shape of one result.
+
+    Returns
+    -------
+    callable
+        As :func:`lambdify_entries`.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> f = cached_entries("doctest: x, x^2", lambda: ((x,), [x, x**2]), (2,))
+    >>> f(np.array([2.0, 3.0])).tolist()
+    [[2.0, 4.0], [3.0, 9.0]]
+    """
+    return _assemble(_raw("keyed|" + str(key), lambda: _as_list(build())), shape)
+
+
+def _as_list(built):
+    args, exprs = built
+    return args, list(exprs)
+
+
+def cached_lambdify(args, expr) -> Callable:
+    """``sympy.lambdify(args, expr, "numpy", cse=True)``, its code reused across processes.
+
+    Parameters
+    ----------
+    args : sequence of sympy.Symbol or nested sequences of them
+        As for ``sympy.lambdify``.
+    expr : sympy.Expr or (nested) list of them
+        As for ``sympy.lambdify``; the result has the same nesting.
+
+    Returns
+    -------
+    callable
+        The same function ``sympy.lambdify`` returns (same results, same
+        nesting), loaded from the cache when this ``(args, expr)`` was seen before.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> a, b = sp.symbols("a b")
+    >>> f = cached_lambdify((a, b), [a + b, a * b])
+    >>> f(2.0, 3.0)
+    [5.0, 6.0]
+    """
+    return _raw("plain|" + _srepr_key(args, expr), lambda: (args, expr))

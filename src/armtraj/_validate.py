@@ -1,16 +1,39 @@
-"""Boundary checks shared by the public functions; each raises ``ValueError`` saying what was wrong."""
+"""Boundary checks shared by the public functions; each raises ``ValueError`` saying what was wrong.
+
+Every conversion of user input to numbers goes through :func:`array` (or the
+scalar fast path of :func:`scalar`), so ``None``, strings, ragged lists,
+complex numbers and integers too large for a float are a ``ValueError`` that
+names the argument, never a ``TypeError``/``OverflowError`` from inside numpy.
+"""
 
 from __future__ import annotations
 
+import math
+from numbers import Real
+
 import numpy as np
+
+_FLOATS = (float, int)
+
+
+def array(value, name: str) -> np.ndarray:
+    """``value`` as a float array (no finiteness check), or ``ValueError`` naming ``name``."""
+    if value is None:
+        raise ValueError(f"{name} must be numeric, got None")
+    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+        return value
+    if isinstance(value, (str, bytes, dict, set)):
+        raise ValueError(f"{name} must be numeric, got {type(value).__name__} {value!r:.60}")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise ValueError(f"{name} must be numeric (a number or an array of numbers), got {value!r:.80}") from exc
+    return arr
 
 
 def as_vectors(value, name: str, width: int | None = 3) -> np.ndarray:
     """``value`` as a float array whose last axis has ``width`` entries, all finite."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numeric, got {value!r}") from exc
+    arr = array(value, name)
     if width is not None and (arr.ndim == 0 or arr.shape[-1] != width):
         raise ValueError(f"{name} must have shape (..., {width}), got shape {arr.shape}")
     finite(arr, name)
@@ -19,38 +42,88 @@ def as_vectors(value, name: str, width: int | None = 3) -> np.ndarray:
 
 def finite(arr: np.ndarray, name: str) -> np.ndarray:
     """Raise if ``arr`` holds NaN or inf, naming the first bad entry."""
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         bad = np.argwhere(~np.isfinite(arr))[0]
         where = f" at index {tuple(int(i) for i in bad)}" if arr.ndim else ""
         raise ValueError(f"{name} must be finite, got {arr[tuple(bad)] if arr.ndim else arr}{where}")
     return arr
 
 
+def scalar(value, name: str) -> float:
+    """A finite real scalar (bools are refused: ``True`` is not a time or a length)."""
+    if type(value) in _FLOATS:  # the common case, without numpy
+        v = float(value)
+        if math.isfinite(v):
+            return v
+        raise ValueError(f"{name} must be finite, got {v}")
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    if isinstance(value, Real):
+        return scalar(float(value), name)
+    arr = array(value, name)
+    if arr.ndim != 0:
+        raise ValueError(f"{name} must be a scalar, got shape {arr.shape}")
+    return scalar(float(arr), name)
+
+
 def positive(value, name: str) -> float:
     """A finite scalar > 0."""
-    v = float(finite(np.asarray(value, dtype=float), name)) if np.ndim(value) == 0 else None
-    if v is None:
-        raise ValueError(f"{name} must be a scalar, got shape {np.shape(value)}")
+    v = scalar(value, name)
     if v <= 0:
         raise ValueError(f"{name} must be > 0, got {v}")
     return v
 
 
-def scalar(value, name: str) -> float:
-    """A finite scalar."""
-    if np.ndim(value) != 0:
-        raise ValueError(f"{name} must be a scalar, got shape {np.shape(value)}")
-    return float(finite(np.asarray(value, dtype=float), name))
+def vector(value, name: str, n: int) -> np.ndarray:
+    """A scalar (broadcast) or a length-``n`` vector of finite values, as a new ``(n,)`` array."""
+    if type(value) in _FLOATS:
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"{name} must be finite, got {v}")
+        return np.full(n, v)
+    arr = array(value, name)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    elif arr.shape != (n,):
+        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
+    return finite(arr, name)
 
 
-def per_axis(value, name: str, n_axes: int) -> np.ndarray:
-    """A scalar or a length-``n_axes`` vector of finite values > 0, as a vector."""
-    arr = np.asarray(value, dtype=float)
+def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarray:
+    """A scalar or a length-``n_axes`` vector of values > 0, as a vector.
+
+    With ``allow_inf``, ``inf`` is accepted and means "no limit" (NaN never is).
+    """
+    if type(value) in _FLOATS:
+        v = float(value)
+        if not (v > 0 and (allow_inf or math.isfinite(v))):
+            _bad_limit(np.array([v]), name, allow_inf)
+        return np.full(n_axes, v)
+    arr = array(value, name)
     if arr.ndim == 0:
         arr = np.full(n_axes, float(arr))
-    if arr.shape != (n_axes,):
+    elif arr.shape != (n_axes,):
         raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
-    finite(arr, name)
-    if np.any(arr <= 0):
-        raise ValueError(f"{name} must be > 0 on every axis, got {arr.tolist()}")
+    if not ((arr > 0).all() and (allow_inf or np.isfinite(arr).all())):
+        _bad_limit(arr, name, allow_inf)
     return arr
+
+
+def _bad_limit(arr, name, allow_inf):
+    if np.isnan(arr).any():
+        raise ValueError(f"{name} must not be NaN, got {arr.tolist()}")
+    if not allow_inf and np.isinf(arr).any():
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    raise ValueError(f"{name} must be > 0 on every axis, got {arr.tolist()}")
+
+
+def integer(value, name: str, minimum: int) -> int:
+    """An integer ``>= minimum`` (an integral float such as ``5.0`` is accepted; bools are not)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (Real, np.integer)):
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if isinstance(value, float) and not value.is_integer():
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    v = int(value)
+    if v < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {v}")
+    return v

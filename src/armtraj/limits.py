@@ -1,189 +1,28 @@
-"""Velocity and acceleration limits: the minimum-time trapezoid and limit checks.
+"""Velocity and acceleration limits: where a motion exceeds them, and the peaks of a trajectory.
 
-Beyond the paper. The paper's LSPB (Sec. IV-1) fixes the duration ``t_f`` and
-a maximum velocity and derives the blend time; a practitioner usually has the
-opposite data, the joint (or axis) velocity and acceleration limits, and
-wants the shortest motion that respects both. :func:`trapezoid` builds it from
-the same SymPy LSPB solution (:func:`armtraj.symbolic.lspb_solution`), and
-:func:`check_limits` reports where a sampled motion exceeds given limits.
+Beyond the paper: :func:`check_limits` reports where a sampled motion exceeds
+per-axis limits (and how much slower it would have to run);
+:func:`profile_peaks` gives the peak velocity, acceleration and jerk of a
+trajectory and its acceleration jumps. The minimum-time trapezoid that meets
+given limits is :func:`armtraj.trapezoid` (:mod:`armtraj.generators`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
-import sympy as sp
 
 from . import _validate
-from . import symbolic as S
-from .trajectory import Trajectory, lspb_with_blend
+from .trajectory import Trajectory
 
 __all__ = [
-    "trapezoid",
-    "minimum_time_solution",
     "check_limits",
     "LimitReport",
     "AxisLimit",
     "profile_peaks",
     "ProfilePeaks",
 ]
-
-
-# --- symbolic: the minimum duration of an LSPB under velocity and acceleration limits ---
-
-amax_sym = sp.Symbol("a_max", positive=True)
-vmax_sym = sp.Symbol("v_max", positive=True)
-
-
-@lru_cache(maxsize=None)
-def minimum_time_solution() -> dict[str, sp.Expr]:
-    """Blend time and duration of the fastest rest-to-rest LSPB, solved with SymPy.
-
-    The LSPB of :func:`armtraj.symbolic.lspb_solution` has cruise velocity
-    ``V(t_b) = (p_f - p_s) / (t_f - t_s - t_b)`` and blend acceleration
-    ``V / t_b``. For a move of length ``p_f - p_s > 0``:
-
-    - trapezoidal: the cruise velocity is ``v_max`` and the blend acceleration
-      ``a_max``; solving both for ``(t_b, t_f)`` gives the duration;
-    - triangular (``v_max`` is not reached, ``p_f - p_s < v_max^2 / a_max``):
-      ``t_b = (t_f - t_s) / 2`` and the blend acceleration is ``a_max``.
-
-    Returns a dict with ``"trapezoidal"`` and ``"triangular"``, each
-    ``{"t_b": ..., "t_f": ...}`` in ``p_s, p_f, t_s, v_max, a_max``, and
-    ``"switch"``: the distance ``v_max^2 / a_max`` below which the profile is
-    triangular (where the two solutions agree).
-
-    The closed forms of Spong, Hutchinson & Vidyasagar, Ch. 5, minimum-time LSPB (distance ``d = p_f - p_s``):
-
-    >>> from armtraj.symbolic import t0 as t_s, p0 as p_s, pf as p_f
-    >>> sol = minimum_time_solution()
-    >>> d = p_f - p_s
-    >>> sp.simplify(sol["trapezoidal"]["t_f"] - (t_s + d / vmax_sym + vmax_sym / amax_sym))
-    0
-    >>> sp.simplify(sol["triangular"]["t_f"] - (t_s + 2 * sp.sqrt(d / amax_sym)))
-    0
-    """
-    lspb = S.lspb_solution()
-    V_of_tb = lspb["V"]  # cruise velocity from t_b (paper's two blend tables + the linear segment)
-    tf, tb = S.tf, S.tb
-    dist = sp.Symbol("d", positive=True)  # p_f - p_s > 0, so that the square roots are real
-    on_dist = {S.pf: S.p0 + dist}
-    # trapezoidal: V(t_b) = v_max and V / t_b = a_max
-    trap = sp.solve([V_of_tb.subs(on_dist) - vmax_sym, vmax_sym / tb - amax_sym], [tb, tf], dict=True)[0]
-    # triangular: t_b = (t_f - t_s) / 2 and V(t_b) / t_b = a_max
-    tri_tb = (tf - S.t0) / 2
-    tri = sp.solve(sp.Eq((V_of_tb / tb).subs(tb, tri_tb).subs(on_dist), amax_sym), tf, dict=True)
-    tri = [s for s in tri if sp.simplify(s[tf] - S.t0).is_positive][0]
-    back = {dist: S.pf - S.p0}
-    tri_tf = sp.simplify(tri[tf].subs(back))
-    return {
-        "trapezoidal": {"t_b": sp.simplify(trap[tb]), "t_f": sp.expand(trap[tf].subs(back))},
-        "triangular": {"t_b": sp.simplify(tri_tb.subs(tf, tri_tf)), "t_f": tri_tf},
-        "switch": vmax_sym**2 / amax_sym,
-    }
-
-
-@lru_cache(maxsize=None)
-def _numeric():
-    """Lambdified: min-time ``(t_b, t_f)`` on the unit path (trapezoidal, triangular)."""
-    sol = minimum_time_solution()
-    unit = {S.p0: 0, S.pf: 1, S.t0: 0}
-    args = (vmax_sym, amax_sym)
-    trap = sp.lambdify(args, [sol["trapezoidal"][k].subs(unit) for k in ("t_b", "t_f")], cse=True)
-    tri = sp.lambdify(args, [sol["triangular"][k].subs(unit) for k in ("t_b", "t_f")], cse=True)
-    return trap, tri
-
-
-def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
-    """The minimum-time rest-to-rest trapezoidal (or triangular) velocity profile.
-
-    Each axis may move at most ``vmax`` and accelerate at most ``amax``
-    (scalars or one per axis, units of ``p`` per s and per s^2).
-
-    **Synchronisation.** All axes share one blend time ``t_b`` and one duration
-    ``t_f``, as in the paper's LSPB rule (one ``t_b`` for all axes, Sec. IV-1),
-    so the motion is a straight line in the planning space:
-    ``p(t) = p0 + (pf - p0) s(t)`` with one scalar profile ``s`` from 0 to 1.
-    ``s`` gets the tightest of the axis limits scaled by the axis distance,
-    ``v_s = min_i vmax_i / |pf_i - p0_i|`` and ``a_s = min_i amax_i / |pf_i - p0_i|``
-    (over the axes that move), and is the minimum-time profile under those:
-    trapezoidal, ``t_b = v_s / a_s`` and ``t_f - t0 = 1 / v_s + v_s / a_s``, when
-    ``v_s^2 <= a_s``; otherwise triangular, ``t_b = (t_f - t0) / 2 = 1 / sqrt(a_s)``
-    (:func:`minimum_time_solution`). So the slowest axis (the one whose limit
-    binds) runs at its limit and every other axis stays below its own; when the
-    velocity and the acceleration bind on different axes, ``t_f`` can exceed
-    the largest single-axis minimum time. This is the shortest synchronised
-    straight-line motion, not the shortest motion of independent axes.
-
-    Parameters
-    ----------
-    p0, pf : array_like, shape (n_axes,)
-        Start and end points (rad or m); at least one axis must move.
-    vmax, amax : float or array_like, shape (n_axes,)
-        Velocity (per s) and acceleration (per s^2) limits, > 0.
-    t0 : float
-        Start time (s).
-
-    Returns
-    -------
-    Trajectory
-        ``method="trapezoid"``. ``info`` holds ``blend_time`` (s),
-        ``duration`` (s), ``profile`` (``"trapezoidal"`` or ``"triangular"``),
-        ``velocity`` and ``acceleration`` (signed cruise velocity and blend
-        acceleration per axis), and ``limiting_axes``
-        (``{"velocity": i, "acceleration": j}``, the axes whose limits bind).
-
-    Examples
-    --------
-    >>> traj = trapezoid([0.0, 0.0], [1.0, -0.5], vmax=0.5, amax=1.0)
-    >>> traj.info["profile"], traj.info["blend_time"], traj.tf
-    ('trapezoidal', 0.5, 2.5)
-    >>> traj.info["velocity"].tolist(), traj.info["acceleration"].tolist()
-    ([0.5, -0.25], [1.0, -0.5])
-    >>> short = trapezoid([0.0], [0.1], vmax=0.5, amax=1.0)   # 0.1 < vmax^2/amax = 0.25
-    >>> short.info["profile"], round(short.tf, 6)
-    ('triangular', 0.632456)
-    """
-    p0 = np.atleast_1d(_validate.as_vectors(p0, "p0", width=None))
-    pf = np.atleast_1d(_validate.as_vectors(pf, "pf", width=None))
-    if p0.ndim != 1 or p0.shape != pf.shape:
-        raise ValueError(f"p0 and pf must be 1-D of the same length, got shapes {p0.shape} and {pf.shape}")
-    n = p0.size
-    vmax = _validate.per_axis(vmax, "vmax", n)
-    amax = _validate.per_axis(amax, "amax", n)
-    t0 = _validate.scalar(t0, "t0")
-    dist = np.abs(pf - p0)
-    moving = dist > 0
-    if not np.any(moving):
-        raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
-    # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
-    with np.errstate(over="ignore"):
-        v_ratio = np.where(moving, vmax / np.where(moving, dist, 1.0), np.inf)
-        a_ratio = np.where(moving, amax / np.where(moving, dist, 1.0), np.inf)
-    i_v, i_a = int(np.argmin(v_ratio)), int(np.argmin(a_ratio))
-    v_s, a_s = float(v_ratio[i_v]), float(a_ratio[i_a])
-    if not (np.isfinite(v_s) and np.isfinite(a_s)):
-        raise ValueError(
-            f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
-            f"floating-point resolution next to the limits; give a longer move"
-        )
-    trap, tri = _numeric()
-    if v_s <= np.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
-        profile, (tb, T) = "trapezoidal", trap(v_s, a_s)
-    else:
-        profile, (tb, T) = "triangular", tri(v_s, a_s)
-    tb, T = float(tb), float(T)
-    if not (t0 + T > t0 and tb > 0):
-        raise ValueError(
-            f"the move is too short to resolve in time: its minimum duration {T:.3g} s vanishes next to "
-            f"t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = {dist.max():.3g}) or t0 nearer 0"
-        )
-    info = {"duration": T, "profile": profile, "limiting_axes": {"velocity": i_v, "acceleration": i_a}}
-    traj = lspb_with_blend(p0, pf, t0 + T, tb, t0, method="trapezoid", info=info)
-    traj.info["acceleration"] = traj.info["velocity"] / tb  # the cruise velocity is reached in t_b
-    return traj
 
 
 # --- limit checks ---

@@ -1,7 +1,8 @@
-"""Numbers that quantify the paper's inferences: peaks of sampled profiles, path length, straightness.
+"""Numbers that quantify a motion: peaks of sampled profiles, path length, straightness, waypoint misses.
 
-These work on sampled curves in either space: task-space points in m, or
-joint vectors (rad for revolute joints, m for prismatic ones).
+These work on sampled curves or trajectories in either space: task-space
+points in m, or joint vectors (rad for revolute joints, m for prismatic
+ones). They put numbers on what the paper only states (Secs. V-VI).
 """
 
 from __future__ import annotations
@@ -11,8 +12,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate
+from .trajectory import Trajectory
+from .via import _times_points
 
-__all__ = ["Peak", "abs_peaks", "path_length", "chord_deviation", "max_step"]
+__all__ = [
+    "Peak",
+    "abs_peaks",
+    "path_length",
+    "chord_deviation",
+    "max_step",
+    "waypoint_miss",
+    "waypoint_chord_deviation",
+    "acceleration_jumps",
+    "oscillation",
+]
 
 
 def _curve(points, name="points"):
@@ -99,3 +112,109 @@ def max_step(points) -> float:
     """
     p = _curve(points)
     return float(np.max(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+
+
+# --- trajectories through path points (what paper Sec. VI-C infers) -------------------------
+
+
+def waypoint_miss(traj, times, points) -> np.ndarray:
+    """``traj(times) - points``, ``(m, n_axes)``: how far the trajectory passes from each path point at its time."""
+    times, pts = _times_points(times, points)
+    if traj.n_axes != pts.shape[1]:
+        raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
+    return traj(times) - pts
+
+
+def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, transform=None) -> np.ndarray:
+    """Largest distance of the path from the chord between consecutive path points, per interval ``(m-1,)``.
+
+    For each interval ``[times[k], times[k+1]]``, ``n`` samples of the
+    trajectory are compared with the straight segment from ``points[k]`` to
+    ``points[k+1]`` (Euclidean distance to the segment, units of the points).
+    ``transform`` (e.g. ``robot.fk``) maps the samples ``(N, n_axes)`` first,
+    so a joint-space plan can be measured in task space against task-space
+    ``points``. With ``linear_only`` only the samples on segments where every
+    axis is linear (no blend in progress) count; an interval without such a
+    sample gives NaN (documented, not an error: it has no linear part to measure).
+    """
+    times, pts = _times_points(times, points)
+    if transform is None and traj.n_axes != pts.shape[1]:
+        raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
+    if transform is not None and not callable(transform):
+        raise ValueError(f"transform must be callable (samples -> points), got {type(transform).__name__}")
+    out = np.zeros(times.size - 1)
+    for k in range(times.size - 1):
+        t = np.linspace(times[k], times[k + 1], int(n))
+        if linear_only:
+            lin = [s for s in traj.segments if np.all(s.coeffs[:, :-2] == 0)]
+            keep = np.zeros(t.size, bool)
+            for s in lin:
+                keep |= (t >= s.t_start) & (t <= s.t_end)
+            t = t[keep]
+            if t.size == 0:
+                out[k] = np.nan
+                continue
+        x = traj(t) if transform is None else np.asarray(transform(traj(t)), dtype=float)
+        a, b = pts[k], pts[k + 1]
+        d = b - a
+        L2 = float(d @ d)
+        u = np.clip((x - a) @ d / L2, 0.0, 1.0) if L2 > 0 else np.zeros(t.size)
+        out[k] = float(np.max(np.linalg.norm(x - (a + u[:, None] * d), axis=-1)))
+    return out
+
+
+def acceleration_jumps(traj) -> np.ndarray:
+    """``|a(t_k+) - a(t_k-)|`` at every joint between segments, ``(n_segments - 1, n_axes)``.
+
+    Exact, from the segment polynomials at their ends (units/s^2); zero rows
+    for a trajectory with continuous acceleration. Each blend of an LSPB starts
+    and ends with a jump of ``amax`` (from or to a linear part):
+
+    >>> import armtraj
+    >>> acceleration_jumps(armtraj.lspb_via([0, 1, 2], [[0.0], [1.0], [0.0]], 10.0))[:, 0].tolist()
+    [10.0, 10.0, 10.0, 10.0]
+    """
+    if not isinstance(traj, Trajectory):
+        raise ValueError(f"traj must be an armtraj Trajectory, got {type(traj).__name__}")
+    out = np.zeros((len(traj.segments) - 1, traj.n_axes))
+    for k, (left, right) in enumerate(zip(traj.segments[:-1], traj.segments[1:])):
+        end = left.t_end - left.t_start
+        a_left = np.array([np.polyval(np.polyder(c, 2), end) if c.size > 2 else 0.0 for c in left.local])
+        a_right = np.array([np.polyval(np.polyder(c, 2), 0.0) if c.size > 2 else 0.0 for c in right.local])
+        out[k] = np.abs(a_right - a_left)
+    return out
+
+
+def oscillation(traj, times, points, n=4001) -> dict[str, np.ndarray]:
+    """Measures of oscillation and peak rates of a trajectory through path points, sampled at ``n`` times.
+
+    Returns a dict of per-axis arrays ``(n_axes,)``:
+
+    - ``"sign_changes"``: number of sign changes of the velocity (samples with
+      ``|v| <= 1e-9`` of the peak are skipped);
+    - ``"reversals"``: the number of direction reversals in the point sequence
+      itself, the fewest sign changes any path through the points needs;
+    - ``"overshoot"``: how far the path leaves the range ``[min, max]`` of the
+      points (units of the points, 0 if it stays inside);
+    - ``"peak_velocity"``, ``"peak_acceleration"``: ``max |v|``, ``max |a|``.
+    """
+    times, pts = _times_points(times, points)
+    t = np.linspace(times[0], times[-1], int(n))
+    p, v, a = traj.evaluate(t)
+    peak_v = np.max(np.abs(v), axis=0)
+    changes = np.zeros(pts.shape[1], int)
+    reversals = np.zeros(pts.shape[1], int)
+    for i in range(pts.shape[1]):
+        sv = np.sign(v[np.abs(v[:, i]) > 1e-9 * max(peak_v[i], 1e-300), i])
+        changes[i] = int(np.count_nonzero(sv[1:] != sv[:-1]))
+        sd = np.sign(np.diff(pts[:, i]))
+        sd = sd[sd != 0]
+        reversals[i] = int(np.count_nonzero(sd[1:] != sd[:-1]))
+    over = np.maximum(p.max(axis=0) - pts.max(axis=0), pts.min(axis=0) - p.min(axis=0))
+    return {
+        "sign_changes": changes,
+        "reversals": reversals,
+        "overshoot": np.maximum(over, 0.0),
+        "peak_velocity": peak_v,
+        "peak_acceleration": np.max(np.abs(a), axis=0),
+    }

@@ -26,7 +26,8 @@ import numpy as np
 from . import _validate
 from .symbolic import via as SV
 from ._codegen import lambdify_entries
-from .trajectory import Trajectory, cubic
+from .generators import cubic
+from .trajectory import Trajectory
 
 __all__ = ["PathTrajectory", "path_trajectory", "circle", "circle_trajectory"]
 

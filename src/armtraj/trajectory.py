@@ -1,26 +1,41 @@
-"""Piecewise-polynomial trajectories: cubic, quintic and LSPB (paper Sec. IV).
+"""Piecewise-polynomial trajectories: the one result type of every generator, and its ways out of Python.
 
-The same functions serve joint space and task space: ``p0``/``pf`` are joint
-vectors or end-effector points. Coefficients are the lambdified SymPy
-solutions of :mod:`armtraj.symbolic`.
+A :class:`Trajectory` is a sequence of contiguous :class:`Segment` pieces, one
+polynomial per axis on each. It evaluates positions, velocities,
+accelerations and jerk at any times (Horner's rule on each piece, in place),
+converts to and from :class:`scipy.interpolate.PPoly`, samples itself at a
+control rate (:meth:`Trajectory.at_rate`, giving :class:`Samples` that write
+CSV and the ROS ``trajectory_msgs/JointTrajectory`` layout), joins with others
+(:func:`concatenate`) and plots itself (:meth:`Trajectory.plot`).
+
+Internally the pieces are one array of local coefficients
+``(n_segments, n_axes, degree + 1)`` (highest power first, in
+``tau = t - t_start``) and the breakpoints; :attr:`Trajectory.segments`
+builds the :class:`Segment` objects (with the absolute-time coefficients the
+paper prints) only when asked, so planning stays cheap.
 """
 
 from __future__ import annotations
 
+import csv
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from math import comb
+from os import PathLike
+from typing import Iterable, Sequence
 
 import numpy as np
-import sympy as sp
 
 from . import _validate
-from . import symbolic as S
 
-__all__ = ["Segment", "Trajectory", "cubic", "quintic", "lspb", "lspb_with_blend", "shift_coeffs", "piecewise"]
+__all__ = ["Segment", "Trajectory", "Samples", "concatenate", "shift_coeffs", "piecewise"]
 
 #: Relative slack (of the duration) allowed when evaluating at the end times.
 TIME_TOL = 1e-9
+#: Most samples :meth:`Trajectory.at_rate` produces (a guard against a rate in the wrong unit).
+MAX_SAMPLES = 50_000_000
+_EPS = np.finfo(float).eps
 
 
 def shift_coeffs(coeffs: np.ndarray, delta: float) -> np.ndarray:
@@ -36,8 +51,9 @@ def shift_coeffs(coeffs: np.ndarray, delta: float) -> np.ndarray:
     if delta == 0:
         return c.copy()
     binom, power = _shift_tables(c.shape[-1])
-    shift = np.where(power >= 0, binom * float(delta) ** np.maximum(power, 0), 0.0)
-    return (c[..., ::-1] @ shift)[..., ::-1]  # a' = a @ M, lowest power first
+    with np.errstate(over="ignore", invalid="ignore"):
+        shift = np.where(power >= 0, binom * float(delta) ** np.maximum(power, 0), 0.0)
+        return (c[..., ::-1] @ shift)[..., ::-1]  # a' = a @ M, lowest power first
 
 
 @lru_cache(maxsize=None)
@@ -56,13 +72,25 @@ def _derivative_coeffs(coeffs: np.ndarray) -> np.ndarray:
     return np.concatenate([np.zeros(coeffs.shape[:-1] + (1,)), d], axis=-1)
 
 
+def _coefficient_array(value, name) -> np.ndarray:
+    c = _validate.array(value, name)
+    if c.ndim == 1:
+        c = c[None, :]
+    if c.ndim != 2 or c.shape[0] < 1 or c.shape[1] < 1:
+        raise ValueError(f"{name} must have shape (n_axes, degree + 1) with both >= 1, got shape {np.shape(value)}")
+    return _validate.finite(c, name)
+
+
 @dataclass(frozen=True, eq=False)
 class Segment:
     """One polynomial piece for all axes on ``[t_start, t_end]``.
 
     ``coeffs`` is ``(n_axes, degree + 1)``, highest power first, in absolute
     time ``t`` (the form the paper prints); ``local`` is the same polynomial in
-    ``tau = t - t_start``, which is what :class:`Trajectory` evaluates.
+    ``tau = t - t_start``, which is what :class:`Trajectory` evaluates. Give
+    ``coeffs`` alone and ``local`` is derived; give both and they must have the
+    same shape (they are not cross-checked: :meth:`from_relative` computes both
+    from one polynomial).
     """
 
     t_start: float
@@ -71,23 +99,43 @@ class Segment:
     local: np.ndarray = field(default=None, repr=False)
 
     def __post_init__(self):
-        coeffs = np.atleast_2d(np.asarray(self.coeffs, dtype=float))
-        if coeffs.ndim != 2:
-            raise ValueError(f"coeffs must have shape (n_axes, degree + 1), got shape {coeffs.shape}")
-        _validate.finite(coeffs, "coeffs")
+        t_start = _validate.scalar(self.t_start, "t_start")
+        t_end = _validate.scalar(self.t_end, "t_end")
+        if not t_end > t_start:
+            raise ValueError(f"a segment needs t_end > t_start, got t_start = {t_start!r} s, t_end = {t_end!r} s")
+        coeffs = _coefficient_array(self.coeffs, "coeffs")
+        object.__setattr__(self, "t_start", t_start)
+        object.__setattr__(self, "t_end", t_end)
         object.__setattr__(self, "coeffs", coeffs)
         if self.local is None:  # given in absolute time only: derive the local form
-            object.__setattr__(self, "local", shift_coeffs(coeffs, float(self.t_start)))
+            local = shift_coeffs(coeffs, t_start)
+            if not np.isfinite(local).all():
+                raise ValueError(
+                    f"coeffs of degree {coeffs.shape[1] - 1} overflow when moved to t_start = {t_start:g} s; "
+                    f"give the local form too (Segment.from_relative)"
+                )
+        else:
+            local = _coefficient_array(self.local, "local")
+            if local.shape != coeffs.shape:
+                raise ValueError(f"local must have the shape of coeffs {coeffs.shape}, got {local.shape}")
+        object.__setattr__(self, "local", local)
 
     @classmethod
     def from_relative(cls, t_start, t_end, rel, origin):
         """Build from coefficients in ``r = t - origin`` (highest power first)."""
-        rel = np.atleast_2d(np.asarray(rel, dtype=float))
-        return cls(float(t_start), float(t_end), shift_coeffs(rel, -origin), shift_coeffs(rel, t_start - origin))
+        rel = _coefficient_array(rel, "rel")
+        origin = _validate.scalar(origin, "origin")
+        t_start = _validate.scalar(t_start, "t_start")
+        return cls(t_start, t_end, shift_coeffs(rel, -origin), shift_coeffs(rel, t_start - origin))
 
     @property
     def degree(self) -> int:
         return self.coeffs.shape[-1] - 1
+
+    @property
+    def duration(self) -> float:
+        """``t_end - t_start`` (s)."""
+        return self.t_end - self.t_start
 
 
 def _trim(c):
@@ -109,7 +157,15 @@ def _horner_into(out, coeffs, tau):
     return out
 
 
-@dataclass(frozen=True, eq=False)
+def _pad(local_list):
+    """Per-segment ``(n_axes, d_k + 1)`` arrays -> one ``(K, n_axes, max d + 1)`` array (leading zeros)."""
+    width = max(c.shape[1] for c in local_list)
+    out = np.zeros((len(local_list), local_list[0].shape[0], width))
+    for k, c in enumerate(local_list):
+        out[k, :, width - c.shape[1] :] = c
+    return out
+
+
 class Trajectory:
     """A piecewise-polynomial trajectory ``p(t)`` of ``n_axes`` axes.
 
@@ -119,6 +175,17 @@ class Trajectory:
     ``method`` names the generator; ``info`` holds its parameters
     (e.g. ``blend_time`` for LSPB).
 
+    Parameters
+    ----------
+    segments : sequence of Segment
+        Contiguous pieces (each starts where the previous one ends, exactly),
+        all with the same number of axes; degrees may differ.
+    method : str
+        Name of the generator.
+    info : dict, optional
+        The generator's parameters and results.
+
+    >>> from armtraj import cubic
     >>> traj = cubic([0.0], [1.0], tf=2.0)
     >>> traj.segments[0].coeffs
     array([[-0.25,  0.75,  0.  ,  0.  ]])
@@ -127,65 +194,155 @@ class Trajectory:
     ([0.0, 0.5, 1.0], [0.0, 0.75, 0.0])
     """
 
-    segments: tuple[Segment, ...]
-    method: str = "piecewise"
-    info: dict = field(default_factory=dict)
+    __slots__ = ("method", "info", "_breaks", "_coef", "_segments", "_tables")
 
-    def __post_init__(self):
-        if not self.segments:
+    def __init__(self, segments: Sequence[Segment], method: str = "piecewise", info: dict | None = None):
+        if isinstance(segments, Segment):
+            segments = (segments,)
+        if not isinstance(segments, (tuple, list)):
+            raise ValueError(f"segments must be a tuple or list of Segment, got {type(segments).__name__}")
+        if not segments:
             raise ValueError("a trajectory needs at least one segment")
-        for prev, nxt in zip(self.segments, self.segments[1:]):
-            if nxt.t_start != prev.t_end or not nxt.t_end > nxt.t_start:
+        for k, s in enumerate(segments):
+            if not isinstance(s, Segment):
+                raise ValueError(f"segments[{k}] must be a Segment, got {type(s).__name__}")
+        n = segments[0].local.shape[0]
+        for k, s in enumerate(segments):
+            if s.local.shape[0] != n:
+                raise ValueError(f"every segment must have {n} axes (as segments[0]), segments[{k}] has {s.local.shape[0]}")
+        for k, (prev, nxt) in enumerate(zip(segments, segments[1:])):
+            if nxt.t_start != prev.t_end:
                 raise ValueError(
-                    f"segments must be contiguous and of positive duration, got [{prev.t_start:g}, {prev.t_end!r}] "
-                    f"followed by [{nxt.t_start!r}, {nxt.t_end:g}]"
+                    f"segments must be contiguous: segments[{k}] ends at {prev.t_end!r} s but segments[{k + 1}] "
+                    f"starts at {nxt.t_start!r} s"
                 )
-        # per derivative order (0..3), per segment: local coefficients with leading
-        # all-zero columns dropped, so Horner runs over each polynomial's true degree
-        orders = []
-        current = [s.local for s in self.segments]
-        for _ in range(4):  # position, velocity, acceleration, jerk
-            orders.append(tuple(_trim(c) for c in current))
-            current = [_derivative_coeffs(c) for c in current]
-        object.__setattr__(self, "_local", tuple(orders))
-        object.__setattr__(self, "_starts", np.array([s.t_start for s in self.segments]))
+        breaks = np.array([s.t_start for s in segments] + [segments[-1].t_end])
+        self._init(breaks, _pad([s.local for s in segments]), method, info, tuple(segments))
+
+    def _init(self, breaks, coef, method, info, segments=None):
+        if not isinstance(method, str):
+            raise ValueError(f"method must be a string, got {type(method).__name__}")
+        if info is not None and not isinstance(info, dict):
+            raise ValueError(f"info must be a dict or None, got {type(info).__name__}")
+        self.method = method
+        self.info = {} if info is None else info
+        self._breaks = breaks
+        self._coef = coef
+        self._segments = segments
+        self._tables = None
+
+    @classmethod
+    def _from_local(cls, breaks, coef, method: str, info: dict | None = None) -> "Trajectory":
+        """The generators' fast path: breakpoints ``(K + 1,)`` and local coefficients ``(K, n_axes, d + 1)``.
+
+        Checks what a generator can get wrong on extreme inputs: finite
+        coefficients (an overflow is an error, never a NaN trajectory) and
+        breakpoints that strictly increase (a piece too short to resolve next
+        to its start time would otherwise vanish).
+        """
+        if not np.isfinite(coef).all():
+            raise ValueError(
+                f"{method}: the polynomial coefficients overflow for these inputs (a value beyond the float "
+                f"range); rescale the problem (other length or time units)"
+            )
+        if not (breaks[1:] > breaks[:-1]).all():
+            k = int(np.flatnonzero(~(breaks[1:] > breaks[:-1]))[0])
+            raise ValueError(
+                f"{method}: piece {k} would be shorter than the floating-point resolution of its start time "
+                f"({breaks[k]!r} s); the durations of this problem differ by more than float precision allows"
+            )
+        self = cls.__new__(cls)
+        self._init(breaks, coef, method, info)
+        return self
+
+    # --- the pieces ---
+    @property
+    def segments(self) -> tuple[Segment, ...]:
+        """The pieces, each with coefficients in absolute time and in local time."""
+        if self._segments is None:
+            segs = []
+            for k in range(self._coef.shape[0]):
+                local = _trim(self._coef[k])
+                a, b = float(self._breaks[k]), float(self._breaks[k + 1])
+                absolute = shift_coeffs(local, -a)
+                if not np.isfinite(absolute).all():
+                    raise ValueError(
+                        f"segment {k}: its coefficients in absolute time overflow at t_start = {a:g} s (degree "
+                        f"{local.shape[1] - 1}); evaluate the trajectory instead, which uses the local form"
+                    )
+                segs.append(Segment(a, b, absolute, local))
+            self._segments = tuple(segs)
+        return self._segments
 
     @property
     def t0(self) -> float:
-        return self.segments[0].t_start
+        """Start time (s)."""
+        return float(self._breaks[0])
 
     @property
     def tf(self) -> float:
-        return self.segments[-1].t_end
+        """End time (s)."""
+        return float(self._breaks[-1])
+
+    @property
+    def duration(self) -> float:
+        """``tf - t0`` (s)."""
+        return self.tf - self.t0
 
     @property
     def n_axes(self) -> int:
-        return self.segments[0].coeffs.shape[0]
+        return self._coef.shape[1]
+
+    @property
+    def degree(self) -> int:
+        """Highest polynomial degree over the pieces."""
+        return self._coef.shape[2] - 1
 
     @property
     def breakpoints(self) -> np.ndarray:
         """``[t0, t_1, ..., tf]``: where the segments meet."""
-        return np.append(self._starts, self.tf)
+        return self._breaks.copy()
+
+    def __repr__(self) -> str:
+        return (
+            f"Trajectory(method={self.method!r}, n_axes={self.n_axes}, t0={self.t0:g}, tf={self.tf:g}, "
+            f"segments={self._coef.shape[0]}, degree={self.degree})"
+        )
+
+    # --- evaluation ---
+    def _derivative_tables(self):
+        if self._tables is None:
+            orders = []
+            current = [self._coef[k] for k in range(self._coef.shape[0])]
+            for _ in range(4):  # position, velocity, acceleration, jerk
+                orders.append(tuple(_trim(c) for c in current))
+                current = [_derivative_coeffs(c) for c in current]
+            self._tables = tuple(orders)
+        return self._tables
 
     def _times(self, t):
         """``(t, is_sorted)`` after checking shape, finiteness and the time span."""
-        t = np.asarray(t, dtype=float)
+        if type(t) is not np.ndarray or t.dtype != np.float64:
+            t = _validate.array(t, "t")
         if t.ndim > 1:
             raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
         # sorted times (the usual case) need no full passes: a NaN anywhere breaks the
         # ordering test, and an inf can only sit at an end
-        is_sorted = t.ndim == 1 and t.size > 1 and bool(np.all(t[1:] >= t[:-1]))
+        is_sorted = t.ndim == 1 and t.size > 1 and bool((t[1:] >= t[:-1]).all())
         if t.size:
             if is_sorted:
-                _validate.finite(t[[0, -1]], "t")
-                lo, hi = t[0], t[-1]
+                lo, hi = float(t[0]), float(t[-1])
             else:
                 _validate.finite(t, "t")
-                lo, hi = t.min(), t.max()
-            slack = TIME_TOL * max(self.tf - self.t0, 1.0)
-            if lo < self.t0 - slack or hi > self.tf + slack:
+                lo, hi = float(t.min()), float(t.max())
+            if not (math.isfinite(lo) and math.isfinite(hi)):
+                _validate.finite(t, "t")
+            t0, tf = self._breaks[0], self._breaks[-1]
+            # relative slack: of the duration, and the rounding of the time values themselves
+            slack = TIME_TOL * (tf - t0) + 4 * _EPS * max(abs(t0), abs(tf))
+            if lo < t0 - slack or hi > tf + slack:
                 raise ValueError(
-                    f"t must lie in [t0, tf] = [{self.t0:g}, {self.tf:g}] s, got values in [{lo:g}, {hi:g}] s"
+                    f"t must lie in [t0, tf] = [{t0:g}, {tf:g}] s, got values in [{lo:g}, {hi:g}] s"
                 )
         return t, is_sorted
 
@@ -198,10 +355,12 @@ class Trajectory:
         would use.
         """
         t, is_sorted = self._times(t)
+        tables = self._derivative_tables()
         scalar = t.ndim == 0
         t1 = np.atleast_1d(t)
-        out = [np.empty((self.n_axes, t1.size)) for _ in which]
-        starts = self._starts
+        n = self.n_axes
+        out = [np.empty((n, t1.size)) for _ in which]
+        starts = self._breaks[:-1]
         if len(starts) == 1:
             pieces = [(slice(None), 0)]
         elif t1.size < 2 or is_sorted:
@@ -215,9 +374,9 @@ class Trajectory:
             tau = t1[sel] - starts[k] if starts[k] != 0 else t1[sel]
             for order, o in zip(which, out):
                 if isinstance(sel, slice):
-                    _horner_into(o[:, sel], self._local[order][k], tau)
+                    _horner_into(o[:, sel], tables[order][k], tau)
                 else:
-                    o[:, sel] = _horner_into(np.empty((self.n_axes, tau.size)), self._local[order][k], tau)
+                    o[:, sel] = _horner_into(np.empty((n, tau.size)), tables[order][k], tau)
         return [o[:, 0] for o in out] if scalar else [o.T for o in out]
 
     def __call__(self, t) -> np.ndarray:
@@ -234,9 +393,106 @@ class Trajectory:
 
     def sample(self, n: int = 501) -> np.ndarray:
         """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
-        if int(n) < 2:
-            raise ValueError(f"n must be >= 2, got {n}")
-        return np.linspace(self.t0, self.tf, int(n))
+        n = _validate.integer(n, "n", 2)
+        return np.linspace(self.t0, self.tf, n)
+
+    # --- the ecosystem ---
+    def to_ppoly(self):
+        """The same piecewise polynomial as a :class:`scipy.interpolate.PPoly` (values in ``(..., n_axes)``).
+
+        ``pp(t)`` equals ``traj(t)`` at every ``t`` in ``[t0, tf]`` (up to
+        rounding: both evaluate the same local coefficients); ``pp.derivative()``
+        gives the velocity. Raises ``ImportError`` without scipy.
+
+        >>> from armtraj import cubic
+        >>> traj = cubic([0.0, 1.0], [1.0, -1.0], tf=2.0)
+        >>> pp = traj.to_ppoly()
+        >>> pp.c.shape, bool(np.allclose(pp(0.5), traj(0.5)))
+        ((4, 1, 2), True)
+        """
+        from scipy.interpolate import PPoly
+
+        return PPoly(np.moveaxis(self._coef, 2, 0).copy(), self._breaks.copy(), extrapolate=False)
+
+    @classmethod
+    def from_ppoly(cls, pp, method: str = "ppoly") -> "Trajectory":
+        """A trajectory from a :class:`scipy.interpolate.PPoly` (or ``CubicSpline``, ``BPoly`` converted first).
+
+        ``pp.c`` must be ``(degree + 1, n_intervals)`` (one axis) or
+        ``(degree + 1, n_intervals, n_axes)``, with strictly increasing
+        breakpoints ``pp.x`` and finite coefficients.
+
+        >>> from scipy.interpolate import CubicSpline
+        >>> cs = CubicSpline([0.0, 1.0, 3.0], [[0.0, 1.0], [1.0, 0.0], [0.0, 2.0]], bc_type="clamped")
+        >>> traj = Trajectory.from_ppoly(cs)
+        >>> traj.n_axes, len(traj.segments), bool(np.allclose(traj(2.0), cs(2.0)))
+        (2, 2, True)
+        """
+        c = getattr(pp, "c", None)
+        x = getattr(pp, "x", None)
+        if c is None or x is None or not hasattr(pp, "axis"):
+            raise ValueError(f"pp must be a scipy.interpolate.PPoly (with .c and .x), got {type(pp).__name__}")
+        if type(pp).__name__ == "BPoly":
+            raise ValueError("pp is a BPoly (Bernstein basis); convert it first: PPoly.from_bernstein_basis(pp)")
+        if getattr(pp, "axis", 0) != 0:
+            raise ValueError(f"pp must interpolate along axis 0, got axis={pp.axis}")
+        c = _validate.finite(_validate.array(c, "pp.c"), "pp.c")
+        x = _validate.finite(_validate.array(x, "pp.x"), "pp.x")
+        if c.ndim == 2:
+            c = c[:, :, None]
+        if c.ndim != 3 or c.shape[1] != x.size - 1 or c.shape[1] < 1:
+            raise ValueError(
+                f"pp.c must be (degree + 1, n_intervals) or (degree + 1, n_intervals, n_axes) with n_intervals = "
+                f"len(pp.x) - 1 >= 1, got c of shape {np.shape(pp.c)} and x of length {x.size}"
+            )
+        if not (x[1:] > x[:-1]).all():
+            raise ValueError("pp.x must strictly increase (a PPoly with decreasing or repeated breakpoints is not a trajectory in time)")
+        return cls._from_local(x.copy(), np.ascontiguousarray(np.moveaxis(c, 0, 2)), method, {})
+
+    def at_rate(self, hz: float) -> "Samples":
+        """Samples on the control-rate grid ``t0 + k / hz``, plus ``tf`` itself if it is not on the grid.
+
+        Parameters
+        ----------
+        hz : float
+            Sample rate (1/s), > 0.
+
+        Returns
+        -------
+        Samples
+            ``t`` ``(K,)`` and ``q``, ``qd``, ``qdd`` ``(K, n_axes)``. A grid
+            point within ``1e-9 / hz`` of ``tf`` counts as ``tf`` (rounding).
+
+        >>> from armtraj import cubic
+        >>> s = cubic([0.0], [1.0], tf=0.25).at_rate(10)
+        >>> s.t.tolist()
+        [0.0, 0.1, 0.2, 0.25]
+        """
+        hz = _validate.positive(hz, "hz")
+        span = (self.tf - self.t0) * hz
+        if not span < MAX_SAMPLES:
+            raise ValueError(
+                f"hz = {hz:g} over {self.tf - self.t0:g} s gives {span:.3g} samples, more than {MAX_SAMPLES:.0e}; "
+                f"hz is a rate in 1/s (e.g. 1000 for a 1 kHz controller)"
+            )
+        k = np.arange(int(math.floor(span)) + 1, dtype=float)
+        t = self.t0 + k / hz
+        if t[-1] >= self.tf - 1e-9 / hz:
+            t[-1] = self.tf  # on the grid up to rounding
+        else:
+            t = np.append(t, self.tf)
+        q, qd, qdd = self.evaluate(t)
+        return Samples(t, q, qd, qdd, t0=self.t0)
+
+    def plot(self, n: int = 1000, names: Sequence[str] | None = None, unit: str = "", fig=None):
+        """Position, velocity and acceleration against time, one line per axis; returns the figure.
+
+        Needs matplotlib (``pip install armtraj[plot]``); see
+        :func:`armtraj.plotting.plot_trajectory` for the parameters.
+        """
+        from .plotting import plot_trajectory
+
+        return plot_trajectory(self, n=n, names=names, unit=unit, fig=fig)
 
 
 def piecewise(pieces, method="piecewise", info=None) -> Trajectory:
@@ -244,155 +500,163 @@ def piecewise(pieces, method="piecewise", info=None) -> Trajectory:
     return Trajectory(tuple(Segment.from_relative(*p) for p in pieces), method, dict(info or {}))
 
 
-# --- boundary checks shared by the generators ---
+# --- samples, and their export -----------------------------------------------------------
 
 
-def _endpoints(p0, pf):
-    p0 = np.atleast_1d(_validate.as_vectors(p0, "p0", width=None))
-    pf = np.atleast_1d(_validate.as_vectors(pf, "pf", width=None))
-    if p0.ndim != 1 or p0.shape != pf.shape:
-        raise ValueError(f"p0 and pf must be 1-D of the same length, got shapes {p0.shape} and {pf.shape}")
-    return p0, pf
+@dataclass(frozen=True, eq=False)
+class Samples:
+    """A trajectory sampled at times ``t`` ``(K,)`` (s): ``q``, ``qd``, ``qdd`` ``(K, n_axes)``.
 
-
-def _times(t0, tf):
-    t0 = _validate.scalar(t0, "t0")
-    tf = _validate.scalar(tf, "tf")
-    if not tf > t0:
-        raise ValueError(f"tf must be greater than t0, got t0={t0:g} s, tf={tf:g} s")
-    return t0, tf
-
-
-def _boundary(value, name, n):
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    if arr.shape != (n,):
-        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
-    return _validate.finite(arr, name)
-
-
-@lru_cache(maxsize=None)
-def _numeric(name):
-    """Lambdified SymPy solutions, in trajectory-relative time (t_s = 0)."""
-    if name == "cubic":
-        return sp.lambdify((S.tf, S.p0, S.pf, S.v0, S.vf), [c.subs(S.t0, 0) for c in S.cubic_solution()], cse=True)
-    if name == "quintic":
-        args = (S.tf, S.p0, S.pf, S.v0, S.vf, S.a0, S.af)
-        return sp.lambdify(args, [c.subs(S.t0, 0) for c in S.quintic_solution()], cse=True)
-    sol = S.lspb_solution()
-    if name == "lspb_tb":
-        return sp.lambdify((S.tf, S.p0, S.pf, S.V), sol["t_b"].subs(S.t0, 0), cse=True)
-    if name == "lspb_V":
-        return sp.lambdify((S.tf, S.p0, S.pf, S.tb), sol["V"].subs(S.t0, 0), cse=True)
-    args = (S.tf, S.p0, S.pf, S.tb, S.V)
-    return sp.lambdify(args, [[c.subs(S.t0, 0) for c in sol[k]] for k in ("blend1", "linear", "blend2")], cse=True)
-
-
-def _stack(coeffs, n):
-    """List of per-power arrays/scalars -> (n_axes, degree + 1)."""
-    out = np.empty((n, len(coeffs)))
-    for j, c in enumerate(coeffs):
-        out[:, j] = c
-    return out
-
-
-def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
-    """Cubic from ``p0`` at ``t0`` to ``pf`` at ``tf`` with end velocities ``v0``, ``vf`` (paper Sec. IV).
-
-    Coefficients solve the paper's constraint table
-    (:func:`armtraj.symbolic.cubic_solution`).
+    ``t0`` is the trajectory's start time, from which the ROS layout counts
+    ``time_from_start``.
     """
-    p0, pf = _endpoints(p0, pf)
-    t0, tf = _times(t0, tf)
-    n = p0.size
-    v0, vf = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
-    rel = _stack(_numeric("cubic")(tf - t0, p0, pf, v0, vf), n)
-    return piecewise([(t0, tf, rel, t0)], "cubic", {})
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    t0: float = 0.0
+
+    def __len__(self) -> int:
+        return self.t.size
+
+    @property
+    def n_axes(self) -> int:
+        return self.q.shape[1]
+
+    def _names(self, names, what="names"):
+        if names is None:
+            return [str(i + 1) for i in range(self.n_axes)]
+        if isinstance(names, str) or not isinstance(names, Iterable):
+            raise ValueError(f"{what} must be a sequence of {self.n_axes} strings, got {names!r}")
+        names = list(names)
+        if len(names) != self.n_axes or not all(isinstance(s, str) and s for s in names):
+            raise ValueError(f"{what} must be {self.n_axes} non-empty strings (one per axis), got {names!r}")
+        if len(set(names)) != len(names):
+            raise ValueError(f"{what} must be distinct, got {names!r}")
+        return names
+
+    def to_csv(self, path: str | PathLike, names: Sequence[str] | None = None) -> None:
+        """Write one row per sample: a header row ``t``, then per axis ``q_<name>, qd_<name>, qdd_<name>``.
+
+        ``names`` default to ``1, 2, ...`` (columns ``q_1, qd_1, qdd_1, q_2, ...``).
+        Values are written with 17 significant digits, so reading them back
+        gives the same floats.
+        """
+        names = self._names(names)
+        header = ["t"] + [f"{k}_{n}" for n in names for k in ("q", "qd", "qdd")]
+        data = np.empty((len(self), 1 + 3 * self.n_axes))
+        data[:, 0] = self.t
+        data[:, 1::3], data[:, 2::3], data[:, 3::3] = self.q, self.qd, self.qdd
+        with open(path, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(header)
+            writer.writerows([[f"{v:.17g}" for v in row] for row in data])
+
+    def to_ros(self, names: Sequence[str]) -> dict:
+        """The samples as a dict in the ``trajectory_msgs/JointTrajectory`` layout.
+
+        ``{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
+        "joint_names": names, "points": [{"positions", "velocities",
+        "accelerations", "effort": [], "time_from_start": {"sec", "nanosec"}}, ...]}``
+        with plain Python floats and ints (``json.dumps`` takes it; a ROS 2
+        node fills the message from it). ``time_from_start`` counts from the
+        trajectory's ``t0``, rounded to the nearest nanosecond.
+        """
+        names = self._names(names, "names")
+        dt = self.t - self.t0
+        ns = np.rint(dt * 1e9).astype(np.int64)
+        sec, nsec = np.divmod(ns, 1_000_000_000)
+        points = [
+            {
+                "positions": self.q[k].tolist(),
+                "velocities": self.qd[k].tolist(),
+                "accelerations": self.qdd[k].tolist(),
+                "effort": [],
+                "time_from_start": {"sec": int(sec[k]), "nanosec": int(nsec[k])},
+            }
+            for k in range(len(self))
+        ]
+        return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}, "joint_names": names, "points": points}
 
 
-def quintic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0, a0=0.0, af=0.0) -> Trajectory:
-    """Quintic with end positions, velocities and accelerations (Spong Sec. 5.5)."""
-    p0, pf = _endpoints(p0, pf)
-    t0, tf = _times(t0, tf)
-    n = p0.size
-    bc = [_boundary(v, name, n) for v, name in ((v0, "v0"), (vf, "vf"), (a0, "a0"), (af, "af"))]
-    rel = _stack(_numeric("quintic")(tf - t0, p0, pf, *bc), n)
-    return piecewise([(t0, tf, rel, t0)], "quintic", {})
+# --- joining --------------------------------------------------------------------------------
 
 
-def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
-    """Per-axis blend time of the paper's LSPB rule (Sec. IV-1).
+def concatenate(trajectories: Sequence[Trajectory], rtol: float = 1e-9) -> Trajectory:
+    """Join trajectories end to start: each one is shifted in time to begin where the previous one ends.
 
-    ``t_b = (p_s - p_f + V t_f) / V`` with ``V = sign(p_f - p_s) vmax``; where
-    that exceeds half the duration (vmax too large for the distance, or an axis
-    that does not move) the blend is triangular, ``t_b = t_f / 2``. Raises
-    ``ValueError`` where vmax cannot cover the distance in time.
+    Parameters
+    ----------
+    trajectories : sequence of Trajectory
+        At least one, all with the same number of axes.
+    rtol : float
+        Relative tolerance of the joints. At each joint, the position gap
+        ``|b(b.t0) - a(a.tf)|`` must not exceed ``rtol`` times the size of the
+        motion (the largest ``|position|`` at any breakpoint of the two), and the
+        velocity jump must not exceed ``rtol`` times the larger of the peak
+        breakpoint velocity and size / duration. Acceleration may jump (LSPB
+        pieces do).
+
+    Returns
+    -------
+    Trajectory
+        ``method="concatenated"``; ``info["parts"]`` holds the methods and
+        ``info["joints"]`` the times (s) where the parts meet.
+
+    Raises
+    ------
+    ValueError
+        Where a gap or a velocity jump exceeds the tolerance (naming the joint
+        and the sizes), or an element is not a Trajectory.
+
+    >>> from armtraj import cubic
+    >>> a = cubic([0.0], [1.0], tf=1.0)
+    >>> b = cubic([1.0], [0.0], tf=2.0)
+    >>> ab = concatenate([a, b])
+    >>> ab.tf, ab.info["joints"]
+    (3.0, [1.0])
     """
-    dist = pf - p0
-    need = np.abs(dist) / duration
-    bad = vmax <= need * (1 + 1e-12)
-    if np.any(bad):
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(
-            f"vmax is too small on axis {i}: {vmax[i]:g} cannot cover |pf - p0| = {abs(dist[i]):g} in "
-            f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need[i]:.6g} "
-            f"(at that value the blends vanish and the acceleration is infinite)"
-        )
-    V = np.where(dist >= 0, vmax, -vmax)
-    tb = np.asarray(_numeric("lspb_tb")(duration, p0, pf, V), dtype=float)
-    return np.where((dist == 0) | (tb > duration / 2), duration / 2, tb)
-
-
-def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
-    """Linear segment with parabolic blends from rest to rest (paper Sec. IV-1).
-
-    ``vmax`` (scalar or per axis) gives each axis a blend time
-    (:func:`lspb_blend_times`); the minimum over the axes is used for all of
-    them, so a point-to-point path is a straight line in the planning space.
-    ``info["blend_time"]`` is that ``t_b`` and ``info["velocity"]`` the cruise
-    velocity of each axis.
-
-    >>> traj = lspb([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5], tf=10, vmax=0.05)
-    >>> round(traj.info["blend_time"], 12)
-    2.0
-    >>> np.round(traj.segments[0].coeffs, 5)
-    array([[-0.0125 ,  0.     ,  0.2    ],
-           [ 0.     ,  0.     ,  0.01   ],
-           [-0.00625,  0.     ,  0.7    ]])
-    """
-    p0, pf = _endpoints(p0, pf)
-    t0, tf = _times(t0, tf)
-    n = p0.size
-    vmax = _validate.per_axis(vmax, "vmax", n)
-    T = tf - t0
-    tb_axes = lspb_blend_times(p0, pf, T, vmax)
-    tb = float(tb_axes.min())
-    return lspb_with_blend(p0, pf, tf, tb, t0, info={"blend_times_per_axis": tb_axes})
-
-
-def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) -> Trajectory:
-    """Rest-to-rest LSPB with one given blend time for all axes (paper Sec. IV-1 pieces).
-
-    The cruise velocity of each axis follows from the blend time
-    (:func:`armtraj.symbolic.lspb_solution` ``"V"``); ``blend_time`` must lie
-    in ``(0, (tf - t0) / 2]``, the upper end being the triangular profile.
-    ``info`` gains ``blend_time`` and ``velocity``.
-    """
-    p0, pf = _endpoints(p0, pf)
-    t0, tf = _times(t0, tf)
-    n, T = p0.size, tf - t0
-    tb = _validate.scalar(blend_time, "blend_time")
-    if not 0 < tb <= T / 2 * (1 + TIME_TOL):
-        raise ValueError(f"blend_time must lie in (0, (tf - t0)/2] = (0, {T / 2:g}] s, got {tb:g} s")
-    tb = min(tb, T / 2)
-    V = np.asarray(_numeric("lspb_V")(T, p0, pf, tb), dtype=float) * np.ones(n) + 0.0  # no -0.0 on still axes
-    b1, lin, b2 = (_stack(c, n) for c in _numeric("lspb")(T, p0, pf, tb, V))
-    end_blend1, start_blend2 = t0 + tb, tf - tb
-    pieces = [(t0, end_blend1, b1, t0)]
-    if T - 2 * tb > TIME_TOL * T:
-        pieces.append((end_blend1, start_blend2, lin, t0))
-    else:  # triangular: the blends meet, with no linear segment between them
-        start_blend2 = end_blend1
-    pieces.append((start_blend2, tf, b2, t0))
-    return piecewise(pieces, method, {**(info or {}), "blend_time": tb, "velocity": V})
+    if isinstance(trajectories, Trajectory) or not isinstance(trajectories, (list, tuple)):
+        raise ValueError(f"trajectories must be a list or tuple of Trajectory, got {type(trajectories).__name__}")
+    if not trajectories:
+        raise ValueError("trajectories must hold at least one Trajectory, got an empty sequence")
+    for k, tr in enumerate(trajectories):
+        if not isinstance(tr, Trajectory):
+            raise ValueError(f"trajectories[{k}] must be a Trajectory, got {type(tr).__name__}")
+    rtol = _validate.scalar(rtol, "rtol")
+    if rtol < 0:
+        raise ValueError(f"rtol must be >= 0, got {rtol}")
+    n = trajectories[0].n_axes
+    for k, tr in enumerate(trajectories):
+        if tr.n_axes != n:
+            raise ValueError(f"every trajectory must have {n} axes (as trajectories[0]), trajectories[{k}] has {tr.n_axes}")
+    width = max(tr.degree for tr in trajectories) + 1
+    breaks = [trajectories[0]._breaks]
+    coefs = [trajectories[0]._coef]
+    joints = []
+    end = trajectories[0].tf
+    for k, (a, b) in enumerate(zip(trajectories, trajectories[1:])):
+        pa, va, _ = a.evaluate(a.tf)
+        pb, vb, _ = b.evaluate(b.t0)
+        size = max(float(np.abs(a(a._breaks)).max()), float(np.abs(b(b._breaks)).max()))
+        vpeak = max(float(np.abs(a.evaluate(a._breaks)[1]).max()), float(np.abs(b.evaluate(b._breaks)[1]).max()))
+        vscale = max(vpeak, size / (a.duration + b.duration))
+        gap, jump = float(np.abs(pb - pa).max()), float(np.abs(vb - va).max())
+        if gap > rtol * size:
+            raise ValueError(
+                f"trajectories[{k + 1}] starts {gap:.3g} away from where trajectories[{k}] ends (at most "
+                f"rtol * {size:.3g} = {rtol * size:.3g} allowed): join motions that meet"
+            )
+        if jump > rtol * vscale:
+            raise ValueError(
+                f"the velocity jumps by {jump:.3g} where trajectories[{k}] meets trajectories[{k + 1}] (at most "
+                f"rtol * {vscale:.3g} = {rtol * vscale:.3g} allowed): end and start with the same velocity"
+            )
+        joints.append(end)
+        breaks.append(b._breaks[1:] - b.t0 + end)
+        coefs.append(b._coef)
+        end = float(breaks[-1][-1])
+    coef = np.concatenate([np.pad(c, ((0, 0), (0, 0), (width - c.shape[2], 0))) for c in coefs])
+    info = {"parts": [tr.method for tr in trajectories], "joints": joints}
+    return Trajectory._from_local(np.concatenate(breaks), coef, "concatenated", info)

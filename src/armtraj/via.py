@@ -16,8 +16,8 @@ axes):
 - :func:`spline_through`: the clamped cubic spline, the remedy the paper
   recommends against the oscillation of a high-degree polynomial (Sec. VI-C).
 
-The helpers :func:`waypoint_miss`, :func:`waypoint_chord_deviation` and
-:func:`oscillation` measure what Sec. VI-C infers.
+What Sec. VI-C infers about them is measured by :mod:`armtraj.metrics`
+(:func:`~armtraj.metrics.waypoint_miss`, :func:`~armtraj.metrics.oscillation`, ...).
 """
 
 from __future__ import annotations
@@ -31,19 +31,9 @@ from . import _validate
 from . import symbolic as S
 from .symbolic import via as SV
 from ._codegen import lambdify_entries
-from .trajectory import Segment, Trajectory, _boundary, cubic, piecewise, shift_coeffs
+from .trajectory import Segment, Trajectory, shift_coeffs
 
-__all__ = [
-    "polynomial_through",
-    "lspb_via",
-    "spline_through",
-    "min_amax",
-    "waypoint_miss",
-    "waypoint_chord_deviation",
-    "oscillation",
-    "acceleration_jumps",
-    "zigzag_waypoints",
-]
+__all__ = ["polynomial_through", "lspb_via", "spline_through", "min_amax"]
 
 #: Relative tolerance (of the total duration, or of a segment duration) for blend fits and time merging.
 FIT_TOL = 1e-10
@@ -89,14 +79,30 @@ def _polynomial_system(n_way: int):
     return a_num, b_num
 
 
+#: polynomial_through refuses when it misses a path point by more than this, relative to the points' size,
+POLY_RTOL = 1e-6
+#: or when the rounding error bound of evaluating it between the points exceeds this (relative).
+POLY_EVAL_RTOL = 1e-4
+
+
 def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     """The single polynomial of degree ``n + 3`` through ``n`` waypoints plus start and end (paper Sec. VI-A).
 
     Constraints: position at every path point, velocity ``v0`` at the start
     and ``vf`` at the end (the waypoint velocities are free). The system is
     :func:`armtraj.symbolic.polynomial_through_constraints`, lambdified and
-    solved in normalised time ``s = (t - t_0) / (t_f - t_0)`` (well
-    conditioned), then shifted to absolute time.
+    solved in normalised time ``s = (t - t_0) / (t_f - t_0)``, so that the
+    result does not depend on the time unit.
+
+    The monomial form is ill conditioned for many or clustered waypoints: the
+    solve loses about ``log10(cond)`` digits, and evaluating the polynomial
+    loses ``log10(sum_k |c_k| / max |p|)`` more. Rather than return a
+    polynomial that misses its waypoints, the function checks the result: it
+    evaluates it at every path point and refuses (``ValueError``, with the
+    numbers) when the miss exceeds ``POLY_RTOL`` or the bound of the
+    evaluation error between the points exceeds ``POLY_EVAL_RTOL``, both
+    relative to the size of the points. The remedy the paper recommends,
+    and the message names, is the piecewise cubic :func:`spline_through`.
 
     Parameters
     ----------
@@ -110,13 +116,19 @@ def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     Returns
     -------
     Trajectory
-        One segment of degree ``m + 1``; ``info["degree"]`` and
-        ``info["condition_number"]`` (2-norm condition number of the
-        normalised constraint matrix). The monomial form is ill conditioned
-        for many or clustered waypoints: the rounding error of evaluating it
-        is of the order of ``1e-16 * sum_k |c_k| s^k``, which grows with the
-        degree - one more reason for the spline (:func:`spline_through`).
+        One segment of degree ``m + 1``; ``info["degree"]``,
+        ``info["condition_number"]`` (2-norm condition number of the normalised
+        constraint matrix) and ``info["miss"]`` (largest ``|p(t_k) - p_k|``
+        over the path points, after the solve).
 
+    Raises
+    ------
+    ValueError
+        For bad input, and where the conditioning makes the polynomial
+        meaningless (the message gives the condition number and the miss).
+
+    Examples
+    --------
     >>> traj = polynomial_through([0, 10, 20, 30], [[0.2], [0.4], [-0.2], [-0.2]])
     >>> traj.segments[0].degree
     5
@@ -125,18 +137,43 @@ def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     """
     times, pts = _times_points(times, points)
     m, n = pts.shape
-    v0, vf = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
+    v0, vf = _validate.vector(v0, "v0", n), _validate.vector(vf, "vf", n)
     t0, T = times[0], times[-1] - times[0]
     s = (times[1:-1] - t0) / T
     a_num, b_num = _polynomial_system(m - 2)
     A = a_num(*s)
     b = b_num(*pts, T, v0, vf)  # (n, m + 2)
-    c = np.linalg.solve(A, b.T)  # (deg + 1, n), lowest power of s first
+    cond = float(np.linalg.cond(A))
     deg = m + 1
+    size = max(float(np.abs(pts).max()), float(np.abs(np.concatenate([v0, vf])).max()) * T)
+    hint = (
+        f"the single polynomial of degree {deg} through these {m} points is too ill-conditioned to be "
+        f"meaningful in floating point (condition number {cond:.3g})"
+    )
+    if not np.isfinite(cond) or cond * np.finfo(float).eps > 0.1:  # numerically singular: no digit left
+        raise ValueError(f"{hint}; use spline_through (one cubic per interval) instead")
+    c = np.linalg.solve(A, b.T)  # (deg + 1, n), lowest power of s first
+    # predicted rounding of evaluating sum c_k s^k on [0, 1] (Higham: ~ deg * eps * sum |c_k|)
+    amplification = float(np.abs(c).sum(axis=0).max()) / max(size, np.finfo(float).tiny)
+    if deg * amplification * np.finfo(float).eps > POLY_EVAL_RTOL:
+        raise ValueError(
+            f"{hint}: its coefficients are {amplification:.3g} times larger than the points, so evaluating it "
+            f"loses the points' precision; use spline_through (one cubic per interval) instead"
+        )
     # c_k s^k = (c_k / T^k) (t - t0)^k: coefficients in t - t0, highest power first
-    rel = np.stack([c[k] / T**k for k in range(deg, -1, -1)], axis=-1)
-    info = {"degree": deg, "condition_number": float(np.linalg.cond(A))}
-    return piecewise([(times[0], times[-1], rel, t0)], "polynomial", info)
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        local = np.stack([c[k] / T**k for k in range(deg, -1, -1)], axis=-1)
+    traj = Trajectory._from_local(np.array([times[0], times[-1]]), local[None], "polynomial", {})
+    p, v, _ = traj.evaluate(times)
+    miss = float(np.abs(p - pts).max())
+    vmiss = float(np.abs(v[[0, -1]] - np.stack([v0, vf])).max()) * T
+    if max(miss, vmiss) > POLY_RTOL * size:
+        raise ValueError(
+            f"{hint}: it misses a path point by {miss:.3g} (an end velocity by {vmiss / T:.3g}/s), more than "
+            f"{POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
+        )
+    traj.info.update({"degree": deg, "condition_number": cond, "miss": miss})
+    return traj
 
 
 # --- LSPB through via points (Craig Sec. 7.3) ---------------------------------------------
@@ -522,12 +559,21 @@ def lspb_via(times, points, amax, fake_waypoints=False) -> Trajectory:
 
 
 @lru_cache(maxsize=None)
-def _spline_row():
+def _spline_numeric():
+    """The knot condition's row and right-hand side, and the cubic's boundary map, lambdified."""
     sol = SV.spline_knot_condition()
     h0, h1, pp, pk, pn = sol["symbols"][:5]
-    row = lambdify_entries((h0, h1), list(sol["coefficients"]), (3,))
+    row = sp.lambdify((h0, h1), list(sol["coefficients"]), cse=True)
     rhs = sp.lambdify((h0, h1, pp, pk, pn), sol["rhs"], cse=True)
-    return row, rhs
+    M, _ = S.interpolation.boundary_map("cubic")
+    cubic_map = sp.lambdify((S.interpolation.T,), list(M), cse=True)
+    return row, rhs, cubic_map
+
+
+#: Below this many unknown knot velocities a dense solve is cheaper than the banded one (measured
+#: in benchmarks/bench.py's planning rows: 6 waypoints, dense 9 us against banded 35 us of overhead;
+#: at 1000 knots the banded solve is 30x faster).
+_DENSE_BELOW = 32
 
 
 def spline_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
@@ -562,155 +608,30 @@ def spline_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     """
     times, pts = _times_points(times, points)
     m, n = pts.shape
-    v0, vf = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
-    vel = np.zeros((m, n))
+    v0, vf = _validate.vector(v0, "v0", n), _validate.vector(vf, "vf", n)
+    row, rhs, cubic_map = _spline_numeric()
+    h = np.diff(times)
+    vel = np.empty((m, n))
     vel[0], vel[-1] = v0, vf
     if m > 2:
-        row, rhs = _spline_row()
-        h = np.diff(times)
-        M = np.zeros((m - 2, m - 2))
-        b = np.zeros((m - 2, n))
-        for k in range(1, m - 1):
-            c_prev, c_mid, c_next = row(h[k - 1], h[k])
-            b[k - 1] = rhs(h[k - 1], h[k], pts[k - 1], pts[k], pts[k + 1])
-            M[k - 1, k - 1] = c_mid
-            if k > 1:
-                M[k - 1, k - 2] = c_prev
-            else:
-                b[k - 1] -= c_prev * v0
-            if k < m - 2:
-                M[k - 1, k] = c_next
-            else:
-                b[k - 1] -= c_next * vf
-        vel[1:-1] = np.linalg.solve(M, b)
-    segments = tuple(
-        cubic(pts[k], pts[k + 1], times[k + 1], t0=times[k], v0=vel[k], vf=vel[k + 1]).segments[0]
-        for k in range(m - 1)
-    )
-    return Trajectory(segments, "spline", {"knot_velocities": vel})
+        h0, h1 = h[:-1], h[1:]
+        lower, diag, upper = (np.broadcast_to(np.asarray(c, dtype=float), h0.shape) for c in row(h0, h1))
+        b = np.asarray(rhs(h0[:, None], h1[:, None], pts[:-2], pts[1:-1], pts[2:]), dtype=float)
+        b = np.broadcast_to(b, (m - 2, n)).copy()
+        b[0] -= lower[0] * v0
+        b[-1] -= upper[-1] * vf
+        if m - 2 < _DENSE_BELOW:
+            A = np.diag(diag) + np.diag(lower[1:], -1) + np.diag(upper[:-1], 1)
+            vel[1:-1] = np.linalg.solve(A, b)
+        else:  # tridiagonal: LAPACK's banded solver
+            from scipy.linalg import solve_banded
 
-
-# --- measuring what the paper infers (Sec. VI-C) ------------------------------------------
-
-
-def waypoint_miss(traj, times, points) -> np.ndarray:
-    """``traj(times) - points``, ``(m, n_axes)``: how far the trajectory passes from each path point at its time."""
-    times, pts = _times_points(times, points)
-    if traj.n_axes != pts.shape[1]:
-        raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
-    return traj(times) - pts
-
-
-def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, transform=None) -> np.ndarray:
-    """Largest distance of the path from the chord between consecutive path points, per interval ``(m-1,)``.
-
-    For each interval ``[times[k], times[k+1]]``, ``n`` samples of the
-    trajectory are compared with the straight segment from ``points[k]`` to
-    ``points[k+1]`` (Euclidean distance to the segment, units of the points).
-    ``transform`` (e.g. ``robot.fk``) maps the samples ``(N, n_axes)`` first,
-    so a joint-space plan can be measured in task space against task-space
-    ``points``. With ``linear_only`` only the samples on segments where every
-    axis is linear (no blend in progress) count; an interval without such a
-    sample gives NaN (documented, not an error: it has no linear part to measure).
-    """
-    times, pts = _times_points(times, points)
-    if transform is None and traj.n_axes != pts.shape[1]:
-        raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
-    if transform is not None and not callable(transform):
-        raise ValueError(f"transform must be callable (samples -> points), got {type(transform).__name__}")
-    out = np.zeros(times.size - 1)
-    for k in range(times.size - 1):
-        t = np.linspace(times[k], times[k + 1], int(n))
-        if linear_only:
-            lin = [s for s in traj.segments if np.all(s.coeffs[:, :-2] == 0)]
-            keep = np.zeros(t.size, bool)
-            for s in lin:
-                keep |= (t >= s.t_start) & (t <= s.t_end)
-            t = t[keep]
-            if t.size == 0:
-                out[k] = np.nan
-                continue
-        x = traj(t) if transform is None else np.asarray(transform(traj(t)), dtype=float)
-        a, b = pts[k], pts[k + 1]
-        d = b - a
-        L2 = float(d @ d)
-        u = np.clip((x - a) @ d / L2, 0.0, 1.0) if L2 > 0 else np.zeros(t.size)
-        out[k] = float(np.max(np.linalg.norm(x - (a + u[:, None] * d), axis=-1)))
-    return out
-
-
-def acceleration_jumps(traj) -> np.ndarray:
-    """``|a(t_k+) - a(t_k-)|`` at every joint between segments, ``(n_segments - 1, n_axes)``.
-
-    Exact, from the segment polynomials at their ends (units/s^2); zero rows
-    for a trajectory with continuous acceleration. Each blend of an LSPB starts
-    and ends with a jump of ``amax`` (from or to a linear part):
-
-    >>> acceleration_jumps(lspb_via([0, 1, 2], [[0.0], [1.0], [0.0]], 10.0))[:, 0].tolist()
-    [10.0, 10.0, 10.0, 10.0]
-    """
-    if not isinstance(traj, Trajectory):
-        raise ValueError(f"traj must be an armtraj Trajectory, got {type(traj).__name__}")
-    out = np.zeros((len(traj.segments) - 1, traj.n_axes))
-    for k, (left, right) in enumerate(zip(traj.segments[:-1], traj.segments[1:])):
-        end = left.t_end - left.t_start
-        a_left = np.array([np.polyval(np.polyder(c, 2), end) if c.size > 2 else 0.0 for c in left.local])
-        a_right = np.array([np.polyval(np.polyder(c, 2), 0.0) if c.size > 2 else 0.0 for c in right.local])
-        out[k] = np.abs(a_right - a_left)
-    return out
-
-
-def oscillation(traj, times, points, n=4001) -> dict[str, np.ndarray]:
-    """Measures of oscillation and peak rates of a trajectory through path points, sampled at ``n`` times.
-
-    Returns a dict of per-axis arrays ``(n_axes,)``:
-
-    - ``"sign_changes"``: number of sign changes of the velocity (samples with
-      ``|v| <= 1e-9`` of the peak are skipped);
-    - ``"reversals"``: the number of direction reversals in the point sequence
-      itself, the fewest sign changes any path through the points needs;
-    - ``"overshoot"``: how far the path leaves the range ``[min, max]`` of the
-      points (units of the points, 0 if it stays inside);
-    - ``"peak_velocity"``, ``"peak_acceleration"``: ``max |v|``, ``max |a|``.
-    """
-    times, pts = _times_points(times, points)
-    t = np.linspace(times[0], times[-1], int(n))
-    p, v, a = traj.evaluate(t)
-    peak_v = np.max(np.abs(v), axis=0)
-    changes = np.zeros(pts.shape[1], int)
-    reversals = np.zeros(pts.shape[1], int)
-    for i in range(pts.shape[1]):
-        sv = np.sign(v[np.abs(v[:, i]) > 1e-9 * max(peak_v[i], 1e-300), i])
-        changes[i] = int(np.count_nonzero(sv[1:] != sv[:-1]))
-        sd = np.sign(np.diff(pts[:, i]))
-        sd = sd[sd != 0]
-        reversals[i] = int(np.count_nonzero(sd[1:] != sd[:-1]))
-    over = np.maximum(p.max(axis=0) - pts.max(axis=0), pts.min(axis=0) - p.min(axis=0))
-    return {
-        "sign_changes": changes,
-        "reversals": reversals,
-        "overshoot": np.maximum(over, 0.0),
-        "peak_velocity": peak_v,
-        "peak_acceleration": np.max(np.abs(a), axis=0),
-    }
-
-
-def zigzag_waypoints(n_waypoints, start=(0.2, 0.01, 0.7), end=(-0.2, 0.01, 0.5),
-                     a=(0.4, 0.20, 0.5), b=(-0.2, 0.20, 0.5), spacing=10.0):
-    """Experiment II extended to ``n_waypoints``: waypoints alternate ``a, b, a, ...`` every ``spacing`` s.
-
-    The defaults are the paper's Sec. VI start, end and two waypoints (m), 10 s
-    apart; with ``n_waypoints = 2`` this is exactly Experiment II.
-
-    Returns ``(times (n+2,), points (n+2, 3))``.
-
-    >>> t, p = zigzag_waypoints(2)
-    >>> t.tolist()
-    [0.0, 10.0, 20.0, 30.0]
-    """
-    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)) or n_waypoints < 0:
-        raise ValueError(f"n_waypoints must be an integer >= 0, got {n_waypoints!r}")
-    spacing = _validate.positive(spacing, "spacing")
-    way = [a if k % 2 == 0 else b for k in range(int(n_waypoints))]
-    pts = np.array([start, *way, end], dtype=float)
-    return spacing * np.arange(pts.shape[0], dtype=float), pts
+            ab = np.zeros((3, m - 2))
+            ab[0, 1:], ab[1], ab[2, :-1] = upper[:-1], diag, lower[1:]
+            vel[1:-1] = solve_banded((1, 1), ab, b)
+    # one cubic per interval: the paper's cubic between the knots, all intervals in one product
+    M = np.array([np.broadcast_to(np.asarray(e, dtype=float), h.shape) for e in cubic_map(h)])  # (16, m - 1)
+    M = M.reshape(4, 4, m - 1)
+    bnd = np.stack([pts[:-1], pts[1:], vel[:-1], vel[1:]])  # (4, m - 1, n)
+    local = np.einsum("ijk,jkn->kni", M, bnd)  # (m - 1, n, 4)
+    return Trajectory._from_local(times.copy(), np.ascontiguousarray(local), "spline", {"knot_velocities": vel})

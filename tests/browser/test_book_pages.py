@@ -3,7 +3,8 @@
 For each page: no console error (beyond the two messages every Jupyter Book 1
 page logs), no request that leaves the machine, no missing local file, every
 image loaded, every equation typeset by MathJax without error and no raw TeX
-left in the text. Over all pages: every figure of the paper's Secs. V-VII
+left in the text, and no code cell (input or output) wider than the text column at the
+default 1280 px window: nothing cut off or scrolling sideways. Over all pages: every figure of the paper's Secs. V-VII
 (Figs. 6-25) is in a figure caption carrying the paper's caption text
 (``armtraj.paper.FIGURES``, transcribed from the paper), with its image.
 
@@ -22,8 +23,6 @@ import pytest
 
 from armtraj.paper import FIGURES
 
-from book_browser import BUILD, required, unavailable
-
 #: Console messages seen on every Jupyter Book 1 page, not caused by this project (TOOLING.md).
 KNOWN_THEME_MESSAGES = (
     "Identifier 'THEBE_JS_URL' has already been declared",
@@ -33,23 +32,6 @@ KNOWN_THEME_MESSAGES = (
 PAPER_FIGURES = range(6, 26)
 LOCAL_SCHEMES = {"file", "data", "blob", "about"}
 LOCAL_HOSTS = {"localhost", "127.0.0.1", "::1", "[::1]"}
-SKIP_DIRS = {"_static", "_sources", "_images", "_downloads"}
-
-
-def _is_redirect(path: Path) -> bool:
-    return 'http-equiv="refresh"' in path.read_text(encoding="utf-8", errors="replace")[:2000].lower()
-
-
-def built_pages() -> list[Path]:
-    if not BUILD.is_dir():
-        return []
-    return sorted(
-        p for p in BUILD.rglob("*.html") if not SKIP_DIRS & set(p.relative_to(BUILD).parts) and not _is_redirect(p)
-    )
-
-
-PAGES = built_pages()
-PAGE_IDS = [p.relative_to(BUILD).as_posix() for p in PAGES]
 
 
 def is_local(url: str) -> bool:
@@ -68,6 +50,7 @@ class Visit:
     math: dict = field(default_factory=dict)
     broken_images: list[str] = field(default_factory=list)
     figures: list[dict] = field(default_factory=list)
+    overflowing: list[dict] = field(default_factory=list)
 
 
 # Wait for MathJax's first typeset (when the page has math), then report what is left untypeset.
@@ -136,11 +119,38 @@ FIGURES_JS = r"""
 """
 
 
+# Every element of a code cell's input and output that is wider than its own box
+# (scrollWidth > clientWidth + 2 px: content cut off or scrolling sideways), with the
+# collapsed cells (hide-input toggles) opened first. MathJax containers and what is inside
+# them are allowed to scroll: a wide SymPy matrix scrolls inside the page by design
+# (book/_static/armtraj.css), so they are not counted.
+OVERFLOW_JS = r"""
+() => {
+  document.querySelectorAll('details').forEach(d => { d.open = true; });
+  const allowed = 'mjx-container, .MathJax_Display, .MathJax, mjx-assistive-mml';
+  const cells = Array.from(document.querySelectorAll('.cell'));
+  const found = [];
+  for (const el of document.querySelectorAll('.cell_input, .cell_input *, .cell_output, .cell_output *')) {
+    if (el.closest(allowed) || el.querySelector(':scope > mjx-container')) continue;
+    if (el.clientWidth > 0 && el.scrollWidth > el.clientWidth + 2) {
+      const cell = el.closest('.cell');
+      const where = el.closest('.cell_input') ? 'input' : 'output';
+      const line = (el.textContent || '').split('\n').reduce((a, b) => (b.length > a.length ? b : a), '');
+      found.push({cell: cells.indexOf(cell), where, element: el.tagName.toLowerCase() + '.' +
+                  Array.from(el.classList).join('.'), scrollWidth: el.scrollWidth,
+                  clientWidth: el.clientWidth, longest: line.slice(0, 100)});
+    }
+  }
+  return found;
+}
+"""
+
+
 class Visitor:
     """One tab that visits pages and remembers what it saw."""
 
-    def __init__(self, browser):
-        self.context = browser.new_context(service_workers="block")
+    def __init__(self, browser, viewport: dict):
+        self.context = browser.new_context(service_workers="block", viewport=viewport)
         self.context.route("**/*", self._route)
         self.page = self.context.new_page()
         self.page.on("console", self._console)
@@ -177,60 +187,56 @@ class Visitor:
             self.current.math = self.page.evaluate(MATH_JS)
             self.current.broken_images = self.page.evaluate(IMAGES_JS)
             self.current.figures = self.page.evaluate(FIGURES_JS)
+            self.current.overflowing = self.page.evaluate(OVERFLOW_JS)  # last: opens the toggles
             self.visits[path] = self.current
         return self.visits[path]
 
 
 @pytest.fixture(scope="session")
-def visitor(browser):
-    v = Visitor(browser)
+def visitor(browser, book):
+    v = Visitor(browser, book.viewport)
     yield v
     v.context.close()
 
 
-def test_the_book_is_built():
-    if not PAGES:
-        if required():
-            pytest.fail(f"no pages in {BUILD}: run `make book` before the browser test", pytrace=False)
-        unavailable(f"no built pages in {BUILD}")
-    names = {p.name for p in PAGES}
+def test_the_book_is_built(book):
+    if not book.pages:
+        if book.required():
+            pytest.fail(f"no pages in {book.build}: run `make book` before the browser test", pytrace=False)
+        book.unavailable(f"no built pages in {book.build}")
+    names = {p.name for p in book.pages}
     assert {"api.html", "appendix.html", "references.html"} <= names, sorted(names)
 
 
-def test_redirect_pages_point_to_built_pages():
-    for path in BUILD.rglob("*.html") if BUILD.is_dir() else []:
-        if SKIP_DIRS & set(path.relative_to(BUILD).parts) or not _is_redirect(path):
+def test_redirect_pages_point_to_built_pages(book):
+    for page in book.build.rglob("*.html") if book.build.is_dir() else []:
+        if book.skip_dirs & set(page.relative_to(book.build).parts) or not book.is_redirect(page):
             continue
-        target = re.search(r'url=([^"\']+)', path.read_text(encoding="utf-8"), re.I)
-        assert target, f"{path} redirects nowhere"
-        assert (path.parent / target.group(1)).resolve().is_file(), f"{path} redirects to missing {target.group(1)}"
+        target = re.search(r'url=([^"\']+)', page.read_text(encoding="utf-8"), re.IGNORECASE)
+        assert target, f"{page} redirects nowhere"
+        assert (page.parent / target.group(1)).resolve().is_file(), f"{page} redirects to missing {target.group(1)}"
 
 
-@pytest.mark.parametrize("path", PAGES, ids=PAGE_IDS)
 def test_no_console_errors(visitor, path):
     errors = [e for e in visitor.visit(path).console_errors if not any(k in e for k in KNOWN_THEME_MESSAGES)]
     assert errors == [], f"console errors on {path.name}: {errors}"
 
 
-@pytest.mark.parametrize("path", PAGES, ids=PAGE_IDS)
 def test_no_request_leaves_the_machine(visitor, path):
     remote = visitor.visit(path).remote_requests
     assert remote == [], f"{path.name} asked the network for {remote}"
 
 
-@pytest.mark.parametrize("path", PAGES, ids=PAGE_IDS)
 def test_no_missing_local_files(visitor, path):
     failed = visitor.visit(path).failed_requests
     assert failed == [], f"{path.name} refers to files that are not in the build: {failed}"
 
 
-@pytest.mark.parametrize("path", PAGES, ids=PAGE_IDS)
 def test_every_image_loads(visitor, path):
     broken = visitor.visit(path).broken_images
     assert broken == [], f"images on {path.name} that did not load: {broken}"
 
 
-@pytest.mark.parametrize("path", PAGES, ids=PAGE_IDS)
 def test_math_is_typeset(visitor, path):
     math = visitor.visit(path).math
     if math["count"]:
@@ -241,6 +247,15 @@ def test_math_is_typeset(visitor, path):
     assert math["raw"] == [], f"{path.name}: raw TeX in the text: {math['raw']}"
 
 
+def test_code_cells_fit_the_text_column(visitor, book, path):
+    """No code cell input or output is cut off or scrolls sideways at a 1280 px window (math may)."""
+    wide = visitor.visit(path).overflowing
+    assert wide == [], (
+        f"{path.name}: code cells wider than the text column at {book.viewport['width']} px "
+        f"(shorten the code line to <= 88 characters or the printed line to <= 90): {wide[:5]}"
+    )
+
+
 def _normal(text: str) -> str:
     """Caption text compared loosely: whitespace collapsed, spaces around ':' and '(' unified, case kept."""
     text = re.sub(r"\s+", " ", text).strip()
@@ -248,21 +263,21 @@ def _normal(text: str) -> str:
     return re.sub(r"\s*\(\s*", " (", text).replace(" )", ")")
 
 
-def _figures_by_number(visitor) -> dict[int, list[tuple[str, dict]]]:
+def _figures_by_number(visitor, book) -> dict[int, list[tuple[str, dict]]]:
     found: dict[int, list[tuple[str, dict]]] = {}
-    for path in PAGES:
+    for path in book.pages:
         for fig in visitor.visit(path).figures:
             m = re.match(r"\s*Fig\.\s*(\d+)\b", fig["caption"])
             if m:
-                found.setdefault(int(m.group(1)), []).append((path.relative_to(BUILD).as_posix(), fig))
+                found.setdefault(int(m.group(1)), []).append((book.page_id(path), fig))
     return found
 
 
 @pytest.fixture(scope="session")
-def book_figures(visitor):
-    if not PAGES:
-        unavailable(f"no built pages in {BUILD}")
-    return _figures_by_number(visitor)
+def book_figures(visitor, book):
+    if not book.pages:
+        book.unavailable(f"no built pages in {book.build}")
+    return _figures_by_number(visitor, book)
 
 
 @pytest.mark.parametrize("number", PAPER_FIGURES, ids=[f"Fig. {n}" for n in PAPER_FIGURES])

@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 import armtraj
 from armtraj import paper
 from armtraj import symbolic as S
-from armtraj.limits import minimum_time_solution, profile_peaks
+from armtraj.limits import profile_peaks
+from armtraj.symbolic import minimum_time_solution
 
 coord = st.floats(-5, 5, allow_nan=False, allow_infinity=False)
 vec3 = st.lists(coord, min_size=3, max_size=3)

@@ -11,7 +11,8 @@ import armtraj
 from armtraj import paper
 from armtraj import symbolic as S
 from armtraj.symbolic import via as SV
-from armtraj import via
+from armtraj import metrics, via
+from armtraj.paper.experiment2 import zigzag_waypoints
 
 # --- random path data: hypothesis draws the sizes and a seed, numpy draws the numbers ---
 
@@ -51,20 +52,42 @@ def feasible_amax(times, points, rng, fake):
 
 @settings(max_examples=60, deadline=None)
 @given(m=n_points, n=n_axes, seed=seeds)
-def test_polynomial_passes_through_every_point_with_the_end_velocities(m, n, seed):
+def test_polynomial_passes_through_every_point_or_refuses(m, n, seed):
+    # the contract: a polynomial that passes every point to POLY_RTOL of their size, or a ValueError
+    # that says why (conditioning) and what to use instead; never a polynomial that misses
     times, points, rng = path_data(m, n, seed)
     v0, vf = rng.normal(size=(2, n))
-    traj = armtraj.polynomial_through(times, points, v0=v0, vf=vf)
+    try:
+        traj = armtraj.polynomial_through(times, points, v0=v0, vf=vf)
+    except ValueError as err:
+        assert "ill-conditioned" in str(err) and "spline_through" in str(err)
+        return
     assert len(traj.segments) == 1 and traj.segments[0].degree == m + 1  # n + 3 for n = m - 2 waypoints
     p, v, _ = traj.evaluate(times)
-    # rounding of a high-degree monomial: Horner's forward error is ~ eps * sum_k |c_k| tau^k (largest at the
-    # end, tau = T), and the solve adds as much again; clustered waypoints make that large (see the docstring)
     T = times[-1] - times[0]
-    mag = np.array([np.polyval(np.abs(c), T) for c in traj.segments[0].local])
-    mag_v = np.array([np.polyval(np.abs(np.polyder(c)), T) for c in traj.segments[0].local])
-    scale = 1 + np.abs(points).max() + np.abs(np.r_[v0, vf]).max()
-    np.testing.assert_allclose(p, points, atol=1e-9 * scale + 1e-13 * mag.max())
-    np.testing.assert_allclose(v[[0, -1]], [v0, vf], atol=1e-9 * scale + 1e-13 * mag_v.max())
+    size = max(np.abs(points).max(), np.abs(np.r_[v0, vf]).max() * T)
+    assert np.abs(p - points).max() <= via.POLY_RTOL * size
+    assert np.abs(v[[0, -1]] - [v0, vf]).max() * T <= via.POLY_RTOL * size
+
+
+def test_polynomial_refuses_many_clustered_waypoints_and_names_the_remedy():
+    times = np.r_[0.0, 1.0 + 1e-3 * np.arange(10), 20.0]
+    points = np.sin(times)[:, None]
+    with pytest.raises(ValueError, match="ill-conditioned.*spline_through"):
+        armtraj.polynomial_through(times, points)
+
+
+def test_polynomial_through_few_points_is_unit_free():
+    # scaled in space and stretched in time, the same problem gives the scaled polynomial
+    rng = np.random.default_rng(3)
+    times = np.sort(rng.uniform(0, 10, 5))
+    points = rng.normal(size=(5, 2))
+    base = armtraj.polynomial_through(times, points, v0=0.3, vf=-0.1)
+    s_grid = np.linspace(times[0], times[-1], 41)
+    for k_space, k_time in ((1e-6, 1e4), (1e5, 1e-3), (1.0, 1e6)):
+        t2 = times * k_time
+        traj = armtraj.polynomial_through(t2, points * k_space, v0=0.3 * k_space / k_time, vf=-0.1 * k_space / k_time)
+        np.testing.assert_allclose(traj(s_grid * k_time), base(s_grid) * k_space, rtol=1e-9, atol=1e-9 * k_space)
 
 
 def test_polynomial_coefficients_solve_the_sympy_constraints_by_subs():
@@ -146,7 +169,7 @@ def test_miss_without_fake_waypoints_is_craigs_closed_form(m, n, seed):
     t_blend = np.abs(dv) / amax
     # the blend centred on a via point passes it at dv * t_blend / 8 (derived in symbolic_via.blend_miss)
     expected = dv * t_blend / 8
-    miss = via.waypoint_miss(traj, times, points)
+    miss = metrics.waypoint_miss(traj, times, points)
     scale = 1 + np.abs(points).max()
     np.testing.assert_allclose(miss[1:-1], expected, atol=1e-9 * scale)
     np.testing.assert_allclose(miss[[0, -1]], 0.0, atol=1e-9 * scale)
@@ -261,9 +284,9 @@ def test_lspb_via_of_experiment_2_misses_the_waypoints_and_fake_waypoints_fix_it
     e = paper.EXPERIMENT_2
     plain = armtraj.lspb_via(e.times, e.points, e.amax_task)
     fake = armtraj.lspb_via(e.times, e.points, e.amax_task, fake_waypoints=True)
-    miss = via.waypoint_miss(plain, e.times, e.points)
+    miss = metrics.waypoint_miss(plain, e.times, e.points)
     assert np.linalg.norm(miss[1:-1], axis=1).min() > 1e-3  # paper Sec. VI-C: the blends miss the waypoints
-    np.testing.assert_allclose(via.waypoint_miss(fake, e.times, e.points), 0.0, atol=1e-12)
+    np.testing.assert_allclose(metrics.waypoint_miss(fake, e.times, e.points), 0.0, atol=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -341,27 +364,27 @@ def test_spline_of_two_points_is_the_cubic():
 
 def test_oscillation_of_a_monotone_cubic_is_nil():
     traj = armtraj.cubic([0.0, 1.0], [1.0, -1.0], tf=2.0)
-    osc = via.oscillation(traj, [0.0, 2.0], [[0.0, 1.0], [1.0, -1.0]])
+    osc = metrics.oscillation(traj, [0.0, 2.0], [[0.0, 1.0], [1.0, -1.0]])
     assert osc["sign_changes"].tolist() == [0, 0] and osc["reversals"].tolist() == [0, 0]
     np.testing.assert_allclose(osc["overshoot"], 0.0, atol=1e-12)
     np.testing.assert_allclose(osc["peak_velocity"], [0.75, 1.5], rtol=1e-6)  # 3 d / (2 T)
 
 
 def test_chord_deviation_is_zero_on_lspb_linear_parts_between_interior_via_points():
-    times, points = via.zigzag_waypoints(4)
+    times, points = zigzag_waypoints(4)
     traj = armtraj.lspb_via(times, points, 0.025)
-    lin = via.waypoint_chord_deviation(traj, times, points, linear_only=True)
+    lin = metrics.waypoint_chord_deviation(traj, times, points, linear_only=True)
     np.testing.assert_allclose(lin[1:-1], 0.0, atol=1e-12)  # lines aimed at both via points
     poly = armtraj.polynomial_through(times, points)
-    assert np.all(via.waypoint_chord_deviation(poly, times, points) > 1e-3)
+    assert np.all(metrics.waypoint_chord_deviation(poly, times, points) > 1e-3)
 
 
 def test_polynomial_oscillates_more_than_the_spline_as_waypoints_are_added():
     # the paper's Sec. VI-C claim, on the zigzag extension of Experiment II
     over_poly, over_spline = [], []
     for n in range(2, 9):
-        times, points = via.zigzag_waypoints(n)
-        over_poly.append(via.oscillation(armtraj.polynomial_through(times, points), times, points)["overshoot"].max())
-        over_spline.append(via.oscillation(armtraj.spline_through(times, points), times, points)["overshoot"].max())
+        times, points = zigzag_waypoints(n)
+        over_poly.append(metrics.oscillation(armtraj.polynomial_through(times, points), times, points)["overshoot"].max())
+        over_spline.append(metrics.oscillation(armtraj.spline_through(times, points), times, points)["overshoot"].max())
     assert np.all(np.diff(over_poly[1:]) > 0)  # grows with every waypoint added from 3 on
     assert over_poly[-1] > 10 * over_spline[-1]

@@ -5,7 +5,7 @@ import numpy as np
 import armtraj
 from armtraj.paper import conclusions as C
 from armtraj.paper import experiment2 as ex2
-from armtraj import via
+from armtraj import metrics, via
 from armtraj.paper import EXPERIMENT_1
 
 
@@ -29,7 +29,7 @@ def test_waypoint_evidence_is_the_largest_end_effector_miss():
     arm = ex2.robots()["articulated"]
     traj = ex2.plan(arm, "task", "lspb")
     times, pts = ex2.path_points(arm, "task")
-    own = np.linalg.norm(via.waypoint_miss(traj, times, pts), axis=1).max()
+    own = np.linalg.norm(metrics.waypoint_miss(traj, times, pts), axis=1).max()
     assert C.waypoint_evidence()["lspb"] >= own > 1e-3
 
 

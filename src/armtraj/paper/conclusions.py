@@ -17,7 +17,10 @@ from . import experiment1 as ex1
 from . import experiment2 as ex2
 from .data import EXPERIMENT_1, EXPERIMENT_2
 from armtraj.trajectory import Trajectory
-from armtraj.via import acceleration_jumps, lspb_via, oscillation, polynomial_through, spline_through, zigzag_waypoints
+from armtraj.metrics import acceleration_jumps, oscillation
+from armtraj.via import lspb_via, polynomial_through, spline_through
+
+from .experiment2 import zigzag_waypoints
 
 __all__ = [
     "Evidence",
@@ -126,7 +129,7 @@ def waypoint_evidence() -> dict[str, float]:
 
 
 def growth_evidence(ns=(2, 8), amax: float = EXPERIMENT_2.amax_task) -> dict[str, dict[int, dict[str, float]]]:
-    """Zigzag waypoints (:func:`armtraj.via.zigzag_waypoints`): overshoot (m), peak ``|v|`` (m/s) and ``|a|`` (m/s^2).
+    """Zigzag waypoints (:func:`armtraj.paper.experiment2.zigzag_waypoints`): overshoot (m), peak ``|v|`` (m/s) and ``|a|`` (m/s^2).
 
     For the single polynomial, the clamped spline and LSPB through the via
     points (with ``amax``), at each ``n`` in ``ns``.

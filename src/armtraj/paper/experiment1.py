@@ -13,7 +13,7 @@ from armtraj import _validate
 from armtraj.kinematics import Manipulator, articulated, cartesian
 from armtraj.mapping import Motion, joint_to_task, sample, task_to_joint
 from .data import EXPERIMENT_1, LINK_LENGTHS, PRINTED_EXPERIMENT_1, Experiment1, PrintedEquations
-from armtraj.trajectory import Trajectory, cubic, lspb
+from armtraj import Trajectory, cubic, lspb
 
 __all__ = ["AXIS_NAMES", "SPACES", "METHODS", "robots", "plan", "both_spaces", "printed_for"]
 

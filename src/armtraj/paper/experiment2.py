@@ -23,7 +23,9 @@ from .experiment1 import both_spaces, robots
 from armtraj.kinematics import Manipulator
 from .data import EXPERIMENT_2, Experiment2
 from armtraj.trajectory import Trajectory
-from armtraj.via import lspb_via, oscillation, polynomial_through, spline_through, waypoint_chord_deviation, zigzag_waypoints
+from armtraj import _validate
+from armtraj.metrics import oscillation, waypoint_chord_deviation
+from armtraj.via import lspb_via, polynomial_through, spline_through
 
 __all__ = [
     "SPACES",
@@ -118,7 +120,7 @@ def task_chord_deviation(robot: Manipulator, space: str, method: str, exp: Exper
 
     One value per interval ``(m - 1,)``; joint-space plans are mapped by the FK.
     ``linear_only`` restricts the samples to the segments where every axis
-    of the plan is linear (see :func:`armtraj.via.waypoint_chord_deviation`).
+    of the plan is linear (see :func:`armtraj.metrics.waypoint_chord_deviation`).
     """
     traj = plan(robot, space, method, exp)
     times = np.asarray(exp.times, dtype=float)
@@ -129,7 +131,7 @@ def task_chord_deviation(robot: Manipulator, space: str, method: str, exp: Exper
 
 @dataclass(frozen=True)
 class GrowthRow:
-    """Oscillation measures (:func:`armtraj.via.oscillation`) of one method through ``n_waypoints`` waypoints.
+    """Oscillation measures (:func:`armtraj.metrics.oscillation`) of one method through ``n_waypoints`` waypoints.
 
     ``overshoot`` (m) and the peaks are the largest over the three axes;
     ``excess_sign_changes`` is the number of velocity sign changes beyond the
@@ -159,7 +161,7 @@ def random_waypoints(n_waypoints: int, rng, exp: Experiment2 = EXPERIMENT_2, spa
 def growth_study(ns=range(2, 9), rule: str = "zigzag", draws: int = 20, seed: int = 0) -> list[GrowthRow]:
     """The single polynomial vs the clamped spline as waypoints are added (paper Sec. VI-C).
 
-    ``rule="zigzag"``: :func:`armtraj.via.zigzag_waypoints` (the paper's two
+    ``rule="zigzag"``: :func:`armtraj.paper.experiment2.zigzag_waypoints` (the paper's two
     waypoints repeated alternately, 10 s apart; ``n = 2`` is Experiment II).
     ``rule="random"``: ``draws`` sets of :func:`random_waypoints` per ``n``
     (``numpy.random.default_rng(seed + n)``), reported as medians over the draws.
@@ -181,3 +183,24 @@ def growth_study(ns=range(2, 9), rule: str = "zigzag", draws: int = 20, seed: in
             med = np.median(np.array(vals), axis=0)
             rows.append(GrowthRow(int(n), method, *(float(v) for v in med)))
     return rows
+
+
+def zigzag_waypoints(n_waypoints, start=(0.2, 0.01, 0.7), end=(-0.2, 0.01, 0.5),
+                     a=(0.4, 0.20, 0.5), b=(-0.2, 0.20, 0.5), spacing=10.0):
+    """Experiment II extended to ``n_waypoints``: waypoints alternate ``a, b, a, ...`` every ``spacing`` s.
+
+    The defaults are the paper's Sec. VI start, end and two waypoints (m), 10 s
+    apart; with ``n_waypoints = 2`` this is exactly Experiment II.
+
+    Returns ``(times (n+2,), points (n+2, 3))``.
+
+    >>> t, p = zigzag_waypoints(2)
+    >>> t.tolist()
+    [0.0, 10.0, 20.0, 30.0]
+    """
+    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)) or n_waypoints < 0:
+        raise ValueError(f"n_waypoints must be an integer >= 0, got {n_waypoints!r}")
+    spacing = _validate.positive(spacing, "spacing")
+    way = [a if k % 2 == 0 else b for k in range(int(n_waypoints))]
+    pts = np.array([start, *way, end], dtype=float)
+    return spacing * np.arange(pts.shape[0], dtype=float), pts

@@ -16,6 +16,9 @@ __all__ = [
     "quintic_constraints",
     "quintic_solution",
     "lspb_solution",
+    "boundary_map",
+    "lspb_local_map",
+    "minimum_time_solution",
     "polynomial_through_constraints",
 ]
 
@@ -166,3 +169,119 @@ def polynomial_through_constraints(n_waypoints: int):
     eqs += [f.subs(s, 1) - pw[-1], f.diff(s).subs(s, 1) - ve * T]
     A, bvec = sp.linear_eq_to_matrix(eqs, c)
     return A, bvec, sw, pw, T, vs, ve
+
+
+# --- the generators' numeric form: coefficients as linear maps of the boundary values ------
+
+T = sp.Symbol("T", positive=True)  # duration t_f - t_s
+
+
+def _linear_map(exprs, inputs):
+    """``exprs = M @ inputs`` exactly: the Jacobian ``M``, after checking nothing is left over."""
+    M = sp.Matrix(exprs).jacobian(sp.Matrix(inputs))
+    rest = sp.Matrix(exprs) - M * sp.Matrix(inputs)
+    if any(sp.simplify(e) != 0 for e in rest):
+        raise AssertionError("the coefficients are not linear in the boundary values")
+    return M
+
+
+@lru_cache(maxsize=None)
+def boundary_map(kind: str) -> tuple[sp.Matrix, tuple[sp.Symbol, ...]]:
+    """Cubic or quintic coefficients as a linear map of the boundary values: ``c = M(T) b``.
+
+    ``c`` are the coefficients highest power first in ``tau = t - t_s``
+    (:func:`cubic_solution`, :func:`quintic_solution` with ``t_s = 0``,
+    ``t_f = T``); ``b = (p_s, p_f, v_s, v_f)`` for ``"cubic"`` and
+    ``(p_s, p_f, v_s, v_f, a_s, a_f)`` for ``"quintic"``. Returns ``(M, b)``.
+    The map is exact (checked: ``c - M b = 0``); numerically it is one
+    matrix product for all axes at once.
+
+    >>> M, b = boundary_map("cubic")
+    >>> M[1, :]   # the tau^2 coefficient: 3 (p_f - p_s) / T^2 - (2 v_s + v_f) / T
+    Matrix([[-3/T**2, 3/T**2, -2/T, -1/T]])
+    """
+    if kind == "cubic":
+        coeffs, b = cubic_solution(), (p0, pf, v0, vf)
+    elif kind == "quintic":
+        coeffs, b = quintic_solution(), (p0, pf, v0, vf, a0, af)
+    else:
+        raise ValueError(f"kind must be 'cubic' or 'quintic', got {kind!r}")
+    local = [sp.expand(c.subs({t0: 0, tf: T})) for c in coeffs]
+    return _linear_map(local, b), b
+
+
+@lru_cache(maxsize=None)
+def lspb_local_map() -> sp.Matrix:
+    """The three LSPB pieces (:func:`lspb_solution`) in their own local times, as a map of ``(p_s, p_f)``.
+
+    With duration ``T`` and blend time ``t_b`` the cruise velocity is
+    ``V(t_b)`` (:func:`lspb_solution` ``"V"``); each piece is written in
+    ``tau = t - t_start`` of the piece (the first blend from ``t_s``, the linear
+    part from ``t_s + t_b``, the second blend from ``t_f - t_b``) and its three
+    coefficients (highest power first) are linear in ``(p_s, p_f)``. Returns the
+    ``9 x 2`` map ``M(T, t_b)``, rows piece by piece.
+
+    >>> M = lspb_local_map()
+    >>> M[0, :]   # first blend: (V / (2 t_b)) tau^2 with V = (p_f - p_s) / (T - t_b)
+    Matrix([[-1/(2*t_b*(T - t_b)), 1/(2*t_b*(T - t_b))]])
+    """
+    sol = lspb_solution()
+    tau = sp.Symbol("tau", real=True)
+    on = {t0: 0, tf: T}
+    V_tb = sol["V"].subs(on)
+    starts = {"blend1": 0, "linear": tb, "blend2": T - tb}
+    rows = []
+    for piece in ("blend1", "linear", "blend2"):
+        poly = sum(c.subs(on) * t ** (2 - i) for i, c in enumerate(sol[piece]))
+        local = sp.Poly(sp.expand(poly.subs(V, V_tb).subs(t, starts[piece] + tau)), tau)
+        rows += [sp.factor(local.coeff_monomial(tau**k)) for k in (2, 1, 0)]
+    return _linear_map(rows, (p0, pf))
+
+
+amax_sym = sp.Symbol("a_max", positive=True)
+vmax_sym = sp.Symbol("v_max", positive=True)
+
+
+@lru_cache(maxsize=None)
+def minimum_time_solution() -> dict[str, sp.Expr]:
+    """Blend time and duration of the fastest rest-to-rest LSPB, solved with SymPy.
+
+    The LSPB of :func:`lspb_solution` has cruise velocity
+    ``V(t_b) = (p_f - p_s) / (t_f - t_s - t_b)`` and blend acceleration
+    ``V / t_b``. For a move of length ``p_f - p_s > 0``:
+
+    - trapezoidal: the cruise velocity is ``v_max`` and the blend acceleration
+      ``a_max``; solving both for ``(t_b, t_f)`` gives the duration;
+    - triangular (``v_max`` is not reached, ``p_f - p_s < v_max^2 / a_max``):
+      ``t_b = (t_f - t_s) / 2`` and the blend acceleration is ``a_max``.
+
+    Returns a dict with ``"trapezoidal"`` and ``"triangular"``, each
+    ``{"t_b": ..., "t_f": ...}`` in ``p_s, p_f, t_s, v_max, a_max``, and
+    ``"switch"``: the distance ``v_max^2 / a_max`` below which the profile is
+    triangular (where the two solutions agree).
+
+    The closed forms of Spong, Hutchinson & Vidyasagar, Ch. 5, minimum-time LSPB (distance ``d = p_f - p_s``):
+
+    >>> sol = minimum_time_solution()
+    >>> d = pf - p0
+    >>> sp.simplify(sol["trapezoidal"]["t_f"] - (t0 + d / vmax_sym + vmax_sym / amax_sym))
+    0
+    >>> sp.simplify(sol["triangular"]["t_f"] - (t0 + 2 * sp.sqrt(d / amax_sym)))
+    0
+    """
+    V_of_tb = lspb_solution()["V"]  # cruise velocity from t_b (paper's two blend tables + the linear segment)
+    dist = sp.Symbol("d", positive=True)  # p_f - p_s > 0, so that the square roots are real
+    on_dist = {pf: p0 + dist}
+    # trapezoidal: V(t_b) = v_max and V / t_b = a_max
+    trap = sp.solve([V_of_tb.subs(on_dist) - vmax_sym, vmax_sym / tb - amax_sym], [tb, tf], dict=True)[0]
+    # triangular: t_b = (t_f - t_s) / 2 and V(t_b) / t_b = a_max
+    tri_tb = (tf - t0) / 2
+    tri = sp.solve(sp.Eq((V_of_tb / tb).subs(tb, tri_tb).subs(on_dist), amax_sym), tf, dict=True)
+    tri = [s for s in tri if sp.simplify(s[tf] - t0).is_positive][0]
+    back = {dist: pf - p0}
+    tri_tf = sp.simplify(tri[tf].subs(back))
+    return {
+        "trapezoidal": {"t_b": sp.simplify(trap[tb]), "t_f": sp.expand(trap[tf].subs(back))},
+        "triangular": {"t_b": sp.simplify(tri_tb.subs(tf, tri_tf)), "t_f": tri_tf},
+        "switch": vmax_sym**2 / amax_sym,
+    }

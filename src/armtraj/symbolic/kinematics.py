@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["DHRow", "dh_transform", "transforms", "position", "linear_jacobian", "jacobian_rate"]
+__all__ = ["DHRow", "dh_transform", "transforms", "position", "linear_jacobian", "jacobian_rate", "chain", "geometric_jacobian"]
 
 
 @dataclass(frozen=True)
@@ -92,3 +92,53 @@ def jacobian_rate(jac: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol,
     return sum((jac.diff(qk) * qdk for qk, qdk in zip(q, qd)), sp.zeros(*jac.shape))
 
 
+
+
+# --- Any DH table: the full pose and the 6 x n geometric Jacobian, unsimplified -------------
+#
+# For tables of 6-7 joints, simplification costs minutes; common-subexpression
+# elimination at lambdify time (cse=True) gives code as fast as a hand-written
+# chained-matrix product, so these are left as products.
+
+
+def chain(dh: tuple[DHRow, ...], base: sp.Matrix | None = None, tool: sp.Matrix | None = None):
+    """``([T_0^0, T_0^1, ..., T_0^n], T_tool)``: frame poses and the tool pose, unsimplified.
+
+    ``T_0^0 = base`` (identity when ``None``), ``T_0^i = T_0^{i-1} A_i`` with
+    ``A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)`` (:func:`dh_transform`; Spong et al.
+    2006, Sec. 3.2), and ``T_tool = T_0^n tool``.
+
+    >>> q = sp.Symbol("q")
+    >>> frames, T = chain((DHRow(q, 0, 1, 0, "R"),), tool=sp.Matrix(sp.BlockMatrix([[sp.eye(3), sp.Matrix([1, 0, 0])], [sp.zeros(1, 3), sp.ones(1, 1)]])))
+    >>> T[:3, 3].T
+    Matrix([[2*cos(q), 2*sin(q), 0]])
+    """
+    out = [sp.eye(4) if base is None else sp.Matrix(base)]
+    for row in dh:
+        out.append(out[-1] * dh_transform(row))
+    return out, out[-1] if tool is None else out[-1] * sp.Matrix(tool)
+
+
+def geometric_jacobian(dh: tuple[DHRow, ...], frames, tool_pose) -> sp.Matrix:
+    """The 6 x n geometric Jacobian at the tool point, rows ``(v; omega)`` in the base frame.
+
+    Spong et al. 2006, Sec. 4.6: revolute ``J_i = (z_{i-1} x (p - o_{i-1}); z_{i-1})``,
+    prismatic ``J_i = (z_{i-1}; 0)``, with ``z_{i-1}``, ``o_{i-1}`` read off
+    ``T_0^{i-1}`` and ``p`` the tool point (the convention of the Robotics
+    Toolbox's ``jacob0``).
+
+    >>> q1, q2 = sp.symbols("q1 q2")
+    >>> dh = (DHRow(q1, 0, 1, 0, "R"), DHRow(q2, 0, 1, 0, "R"))
+    >>> frames, T = chain(dh)
+    >>> sp.simplify(geometric_jacobian(dh, frames, T)[:2, 1].T)
+    Matrix([[-sin(q1 + q2), cos(q1 + q2)]])
+    """
+    p = tool_pose[:3, 3]
+    cols = []
+    for i, row in enumerate(dh):
+        z, o = frames[i][:3, 2], frames[i][:3, 3]
+        if row.joint == "P":
+            cols.append(sp.Matrix.vstack(z, sp.zeros(3, 1)))
+        else:
+            cols.append(sp.Matrix.vstack(z.cross(p - o), z))
+    return sp.Matrix.hstack(*cols)

@@ -1,0 +1,3 @@
+"""The one source of the version: ``pyproject.toml`` reads it from here (``[tool.setuptools.dynamic]``)."""
+
+__version__ = "0.2.0"

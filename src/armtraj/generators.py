@@ -1,0 +1,412 @@
+"""Point-to-point generators: cubic, quintic, LSPB (paper Sec. IV) and the minimum-time trapezoid.
+
+The same functions serve joint space and task space: ``p0``/``pf`` are joint
+vectors or end-effector points, any number of axes. Each returns a
+:class:`armtraj.Trajectory`.
+
+Numerically every generator is one small matrix product: the coefficients of
+each piece, in the piece's own local time, are a linear map of the boundary
+values whose matrix depends only on the durations
+(:func:`armtraj.symbolic.interpolation.boundary_map`,
+:func:`~armtraj.symbolic.interpolation.lspb_local_map`), derived and
+lambdified from the SymPy solutions of the paper's constraint tables. So a
+plan costs a few microseconds, with its inputs validated.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from . import _validate
+from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
+from .trajectory import TIME_TOL, Trajectory
+
+__all__ = ["cubic", "quintic", "lspb", "lspb_with_blend", "lspb_blend_times", "trapezoid"]
+
+
+# --- the lambdified maps -----------------------------------------------------------------------
+
+
+@lru_cache(maxsize=None)
+def _map(name):
+    """``f(*params) -> flat list`` of a linear map's entries (row-major), lambdified once per process."""
+
+    def derive():
+        from .symbolic import interpolation as S
+
+        if name in ("cubic", "quintic"):
+            M, _ = S.boundary_map(name)
+            return (S.T,), list(M)
+        if name == "lspb":
+            return (S.T, S.tb), list(S.lspb_local_map())
+        if name == "lspb_tb":  # paper Sec. IV-1: t_b = (p_s - p_f + V t_f) / V, expanded (no V t_f overflow)
+            import sympy as sp
+
+            expr = sp.expand(S.lspb_solution()["t_b"].subs(S.t0, 0))
+            return (S.tf, S.p0, S.pf, S.V), expr
+        if name == "min_time":  # (t_b, t_f) of the unit path: trapezoidal, then triangular
+            sol = S.minimum_time_solution()
+            unit = {S.p0: 0, S.pf: 1, S.t0: 0}
+            exprs = [sol[p][k].subs(unit) for p in ("trapezoidal", "triangular") for k in ("t_b", "t_f")]
+            return (S.vmax_sym, S.amax_sym), exprs
+        raise KeyError(name)
+
+    return keyed_lambdify(f"generators.{name}", derive)
+
+
+# --- input checks ------------------------------------------------------------------------------
+
+
+def _endpoints(p0, pf):
+    p0 = _validate.array(p0, "p0")
+    pf = _validate.array(pf, "pf")
+    if p0.ndim == 0:
+        p0 = p0.reshape(1)
+    if pf.ndim == 0:
+        pf = pf.reshape(1)
+    if p0.ndim != 1 or p0.shape != pf.shape or p0.size == 0:
+        raise ValueError(f"p0 and pf must be 1-D of the same length >= 1, got shapes {p0.shape} and {pf.shape}")
+    return p0, pf
+
+
+def _times(t0, tf):
+    t0 = _validate.scalar(t0, "t0")
+    tf = _validate.scalar(tf, "tf")
+    if not tf > t0:
+        raise ValueError(f"tf must be greater than t0, got t0={t0:g} s, tf={tf:g} s")
+    if not math.isfinite(tf - t0):
+        raise ValueError(f"tf - t0 overflows, got t0={t0:g} s, tf={tf:g} s")
+    return t0, tf
+
+
+def _fill(out, value, name):
+    """Write a boundary value (scalar or per axis) into the row ``out`` ``(n,)``."""
+    if type(value) is float or type(value) is int:
+        out[:] = value
+    else:
+        out[:] = _validate.vector(value, name, out.size)
+
+
+def _check_finite(b, names):
+    """One finiteness pass over the stacked inputs; on failure, name the input."""
+    if not np.isfinite(b).all():
+        row = int(np.argwhere(~np.isfinite(b))[0][0])
+        _validate.finite(b[row], names[row])
+
+
+# --- cubic and quintic ---------------------------------------------------------------------------
+
+
+def _polynomial(kind, names, values, t0, tf):
+    p0, pf = _endpoints(values[0], values[1])
+    t0, tf = _times(t0, tf)
+    n = p0.size
+    b = np.empty((len(names), n))
+    b[0], b[1] = p0, pf
+    for k in range(2, len(names)):
+        _fill(b[k], values[k], names[k])
+    _check_finite(b, names)
+    m = len(names)
+    M = np.array(_map(kind)(tf - t0), dtype=float).reshape(m, m)
+    coef = (M @ b).T[None]  # (1, n, degree + 1): local time tau = t - t0
+    return Trajectory._from_local(np.array([t0, tf]), coef, kind, {})
+
+
+def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
+    """Cubic from ``p0`` at ``t0`` to ``pf`` at ``tf`` with end velocities ``v0``, ``vf`` (paper Sec. IV).
+
+    Coefficients solve the paper's constraint table
+    (:func:`armtraj.symbolic.interpolation.cubic_solution`).
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,) or float
+        Start and end positions (m or rad).
+    tf : float
+        End time (s), > ``t0``.
+    t0 : float
+        Start time (s).
+    v0, vf : float or array_like, shape (n_axes,)
+        End velocities (units/s).
+
+    Returns
+    -------
+    Trajectory
+        One segment of degree 3, ``method="cubic"``.
+
+    Examples
+    --------
+    >>> traj = cubic([0.0, 1.0], [1.0, 3.0], tf=2.0)
+    >>> traj(1.0).tolist(), traj.evaluate(2.0)[1].tolist()
+    ([0.5, 2.0], [0.0, 0.0])
+    """
+    return _polynomial("cubic", ("p0", "pf", "v0", "vf"), (p0, pf, v0, vf), t0, tf)
+
+
+def quintic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0, a0=0.0, af=0.0) -> Trajectory:
+    """Quintic with end positions, velocities and accelerations (Spong Sec. 5.5).
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,) or float
+        Start and end positions (m or rad).
+    tf : float
+        End time (s), > ``t0``.
+    t0 : float
+        Start time (s).
+    v0, vf, a0, af : float or array_like, shape (n_axes,)
+        End velocities (units/s) and accelerations (units/s^2).
+
+    Returns
+    -------
+    Trajectory
+        One segment of degree 5, ``method="quintic"``.
+
+    Examples
+    --------
+    >>> traj = quintic([0.0], [1.0], tf=1.0)
+    >>> [round(float(x[0]), 12) for x in traj.evaluate(0.5)]
+    [0.5, 1.875, 0.0]
+    """
+    names = ("p0", "pf", "v0", "vf", "a0", "af")
+    return _polynomial("quintic", names, (p0, pf, v0, vf, a0, af), t0, tf)
+
+
+# --- LSPB --------------------------------------------------------------------------------------------
+
+
+def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
+    """Per-axis blend time of the paper's LSPB rule (Sec. IV-1).
+
+    ``t_b = (p_s - p_f + V t_f) / V`` with ``V = sign(p_f - p_s) vmax``; where
+    that exceeds half the duration (vmax too large for the distance, or an axis
+    that does not move) the blend is triangular, ``t_b = t_f / 2``.
+
+    Parameters
+    ----------
+    p0, pf : ndarray, shape (n_axes,)
+        Start and end positions.
+    duration : float
+        ``t_f - t_s`` (s), > 0.
+    vmax : ndarray, shape (n_axes,)
+        Velocity limits (> 0; ``inf`` is no limit).
+
+    Returns
+    -------
+    ndarray, shape (n_axes,)
+        Blend times (s).
+
+    Raises
+    ------
+    ValueError
+        Where vmax cannot cover the distance in time.
+    """
+    dist = pf - p0
+    need = np.abs(dist) / duration
+    bad = vmax <= need * (1 + 1e-12)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"vmax is too small on axis {i}: {vmax[i]:g} cannot cover |pf - p0| = {abs(dist[i]):g} in "
+            f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need[i]:.6g} "
+            f"(at that value the blends vanish and the acceleration is infinite)"
+        )
+    V = np.where(dist >= 0, vmax, -vmax)
+    tb = np.asarray(_map("lspb_tb")(duration, p0, pf, V), dtype=float)
+    return np.where((dist == 0) | (tb > duration / 2), duration / 2, tb)
+
+
+def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
+    """Linear segment with parabolic blends from rest to rest (paper Sec. IV-1).
+
+    ``vmax`` (scalar or per axis) gives each axis a blend time
+    (:func:`lspb_blend_times`); the minimum over the axes is used for all of
+    them, so a point-to-point path is a straight line in the planning space.
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,) or float
+        Start and end positions (m or rad).
+    tf : float
+        End time (s), > ``t0``.
+    vmax : float or array_like, shape (n_axes,)
+        Maximum velocity per axis (units/s), > 0; ``inf`` (no limit) gives the
+        triangular profile.
+    t0 : float
+        Start time (s).
+
+    Returns
+    -------
+    Trajectory
+        Three segments (two when triangular). ``info["blend_time"]`` is ``t_b``
+        (s), ``info["velocity"]`` the cruise velocity of each axis and
+        ``info["blend_times_per_axis"]`` the paper's rule per axis.
+
+    Examples
+    --------
+    >>> traj = lspb([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5], tf=10, vmax=0.05)
+    >>> round(traj.info["blend_time"], 12)
+    2.0
+    >>> np.round(traj.segments[0].coeffs, 5)
+    array([[-0.0125 ,  0.     ,  0.2    ],
+           [ 0.     ,  0.     ,  0.01   ],
+           [-0.00625,  0.     ,  0.7    ]])
+    """
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    n = p0.size
+    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
+    vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
+    T = tf - t0
+    tb_axes = lspb_blend_times(p0, pf, T, vmax)
+    tb = float(tb_axes.min())
+    return _lspb(p0, pf, t0, tf, tb, "lspb", {"blend_times_per_axis": tb_axes})
+
+
+def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) -> Trajectory:
+    """Rest-to-rest LSPB with one given blend time for all axes (paper Sec. IV-1 pieces).
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,) or float
+        Start and end positions (m or rad).
+    tf : float
+        End time (s), > ``t0``.
+    blend_time : float
+        ``t_b`` (s) in ``(0, (tf - t0) / 2]``; the upper end is the triangular
+        profile.
+    t0 : float
+        Start time (s).
+    method : str
+        Name recorded in the result.
+    info : dict, optional
+        Extra entries for ``info``.
+
+    Returns
+    -------
+    Trajectory
+        ``info`` gains ``blend_time`` and ``velocity`` (the cruise velocity of
+        each axis, :func:`armtraj.symbolic.interpolation.lspb_solution` ``"V"``).
+    """
+    p0, pf = _endpoints(p0, pf)
+    t0, tf = _times(t0, tf)
+    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
+    T = tf - t0
+    tb = _validate.scalar(blend_time, "blend_time")
+    if not 0 < tb <= T / 2 * (1 + TIME_TOL):
+        raise ValueError(f"blend_time must lie in (0, (tf - t0)/2] = (0, {T / 2:g}] s, got {tb:g} s")
+    return _lspb(p0, pf, t0, tf, min(tb, T / 2), method, info)
+
+
+def _lspb(p0, pf, t0, tf, tb, method, info):
+    T = tf - t0
+    M = np.array(_map("lspb")(T, tb), dtype=float).reshape(9, 2)
+    coef = (M @ np.stack([p0, pf])).reshape(3, 3, -1).transpose(0, 2, 1)  # (piece, axis, power)
+    V = (pf - p0) / (T - tb) + 0.0  # the cruise velocity (no -0.0 on still axes)
+    if T - 2 * tb > TIME_TOL * T:
+        breaks = np.array([t0, t0 + tb, tf - tb, tf])
+    else:  # triangular: the blends meet, with no linear segment between them
+        breaks, coef = np.array([t0, t0 + tb, tf]), coef[[0, 2]]
+    return Trajectory._from_local(breaks, np.ascontiguousarray(coef), method, {**(info or {}), "blend_time": tb, "velocity": V})
+
+
+# --- the minimum-time trapezoid ------------------------------------------------------------------
+
+
+def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
+    """The minimum-time rest-to-rest trapezoidal (or triangular) velocity profile.
+
+    Each axis may move at most ``vmax`` and accelerate at most ``amax``
+    (scalars or one per axis, units of ``p`` per s and per s^2).
+
+    **Synchronisation.** All axes share one blend time ``t_b`` and one duration
+    ``t_f``, as in the paper's LSPB rule (one ``t_b`` for all axes, Sec. IV-1),
+    so the motion is a straight line in the planning space:
+    ``p(t) = p0 + (pf - p0) s(t)`` with one scalar profile ``s`` from 0 to 1.
+    ``s`` gets the tightest of the axis limits scaled by the axis distance,
+    ``v_s = min_i vmax_i / |pf_i - p0_i|`` and ``a_s = min_i amax_i / |pf_i - p0_i|``
+    (over the axes that move), and is the minimum-time profile under those:
+    trapezoidal, ``t_b = v_s / a_s`` and ``t_f - t0 = 1 / v_s + v_s / a_s``, when
+    ``v_s^2 <= a_s``; otherwise triangular, ``t_b = (t_f - t0) / 2 = 1 / sqrt(a_s)``
+    (:func:`armtraj.symbolic.interpolation.minimum_time_solution`). So the
+    slowest axis (the one whose limit binds) runs at its limit and every other
+    axis stays below its own; when the velocity and the acceleration bind on
+    different axes, ``t_f`` can exceed the largest single-axis minimum time.
+    This is the shortest synchronised straight-line motion, not the shortest
+    motion of independent axes.
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,)
+        Start and end points (rad or m); at least one axis must move.
+    vmax : float or array_like, shape (n_axes,)
+        Velocity limits (per s), > 0; ``inf`` means no velocity limit
+        (the triangular profile).
+    amax : float or array_like, shape (n_axes,)
+        Acceleration limits (per s^2), finite and > 0.
+    t0 : float
+        Start time (s).
+
+    Returns
+    -------
+    Trajectory
+        ``method="trapezoid"``. ``info`` holds ``blend_time`` (s),
+        ``duration`` (s), ``profile`` (``"trapezoidal"`` or ``"triangular"``),
+        ``velocity`` and ``acceleration`` (signed cruise velocity and blend
+        acceleration per axis), and ``limiting_axes``
+        (``{"velocity": i, "acceleration": j}``, the axes with the tightest
+        limits relative to their distance; the velocity limit binds only in the
+        trapezoidal profile).
+
+    Examples
+    --------
+    >>> traj = trapezoid([0.0, 0.0], [1.0, -0.5], vmax=0.5, amax=1.0)
+    >>> traj.info["profile"], traj.info["blend_time"], traj.tf
+    ('trapezoidal', 0.5, 2.5)
+    >>> traj.info["velocity"].tolist(), traj.info["acceleration"].tolist()
+    ([0.5, -0.25], [1.0, -0.5])
+    >>> short = trapezoid([0.0], [0.1], vmax=0.5, amax=1.0)   # 0.1 < vmax^2/amax = 0.25
+    >>> short.info["profile"], round(short.tf, 6)
+    ('triangular', 0.632456)
+    """
+    p0, pf = _endpoints(p0, pf)
+    n = p0.size
+    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
+    vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
+    amax = _validate.per_axis(amax, "amax", n)
+    t0 = _validate.scalar(t0, "t0")
+    dist = np.abs(pf - p0)
+    moving = dist > 0
+    if not moving.any():
+        raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
+    # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
+    with np.errstate(over="ignore", divide="ignore"):
+        d = np.where(moving, dist, 1.0)
+        v_ratio = np.where(moving, vmax / d, np.inf)
+        a_ratio = np.where(moving, amax / d, np.inf)
+    i_v, i_a = int(np.argmin(v_ratio)), int(np.argmin(a_ratio))
+    v_s, a_s = float(v_ratio[i_v]), float(a_ratio[i_a])
+    if not math.isfinite(a_s):
+        raise ValueError(
+            f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
+            f"floating-point resolution next to amax; give a longer move"
+        )
+    with np.errstate(over="ignore"):  # the branch not taken may overflow for a huge vmax
+        trap_tb, trap_T, tri_tb, tri_T = (float(x) for x in _map("min_time")(min(v_s, 1e300), a_s))
+    if v_s <= math.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
+        profile, tb, T = "trapezoidal", trap_tb, trap_T
+    else:
+        profile, tb, T = "triangular", tri_tb, tri_T
+    if not (t0 + T > t0 and t0 + tb > t0 and T > 0):
+        raise ValueError(
+            f"the move is too short to resolve in time: its minimum duration {T:.3g} s (blend {tb:.3g} s) "
+            f"vanishes next to t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = "
+            f"{dist.max():.3g}), a smaller amax, or t0 nearer 0"
+        )
+    info = {"duration": T, "profile": profile, "limiting_axes": {"velocity": i_v, "acceleration": i_a}}
+    traj = _lspb(p0, pf, t0, t0 + T, min(tb, T / 2), "trapezoid", info)
+    traj.info["acceleration"] = traj.info["velocity"] / traj.info["blend_time"]  # cruise velocity reached in t_b
+    return traj

@@ -1,0 +1,226 @@
+"""Rigid-body poses: rotation vectors, SLERP and straight-line pose paths in task space.
+
+A pose path moves the tool point along the straight line from ``T0`` to ``Tf``
+and turns the tool about one fixed axis (spherical linear interpolation,
+SLERP; Shoemake 1985), both under one scalar time scaling ``s(t)`` from 0 to 1
+given by any armtraj generator (Spong et al. 2006, Sec. 5.6; paper Sec. III,
+Experiment I: a straight-line path in task space):
+
+.. math::
+
+    p(t) = p_0 + s(t) (p_f - p_0), \\qquad R(t) = \\exp(s(t) [w]_\\times) R_0,
+    \\qquad \\exp([w]_\\times) = R_f R_0^T,
+
+so the twist is ``V = (dot s (p_f - p_0); dot s w)`` and its rate
+``A = (ddot s (p_f - p_0); ddot s w)``, both in the base frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate
+from .trajectory import Trajectory
+
+__all__ = ["rotvec", "rotation_from_rotvec", "check_transform", "PosePath", "pose_path", "slerp"]
+
+#: Relative tolerance of rigid-transform checks: ``|R^T R - I|`` and the bottom row ``(0, 0, 0, 1)``.
+RIGID_TOL = 1e-9
+
+
+def check_transform(T, name: str) -> np.ndarray:
+    """``T`` as a float array ``(..., 4, 4)`` of rigid transforms, else ``ValueError`` naming ``name``."""
+    if T is None:
+        raise ValueError(f"{name} must be a 4x4 homogeneous transform (array_like, shape (..., 4, 4)), got None")
+    try:
+        arr = np.asarray(T, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a numeric array of shape (..., 4, 4), got {T!r}") from exc
+    if arr.ndim < 2 or arr.shape[-2:] != (4, 4):
+        raise ValueError(f"{name} must have shape (..., 4, 4), got shape {arr.shape}")
+    _validate.finite(arr, name)
+    R = arr[..., :3, :3]
+    gram = np.einsum("...ki,...kj->...ij", R, R) - np.eye(3)
+    bottom = np.abs(arr[..., 3, :] - [0.0, 0.0, 0.0, 1.0])
+    bad = (np.abs(gram).max(axis=(-1, -2)) > RIGID_TOL) | (bottom.max(axis=-1) > RIGID_TOL)
+    bad |= np.linalg.det(R) < 0
+    if np.any(bad):
+        i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
+        raise ValueError(
+            f"{name}{f' at index {i}' if i else ''} is not a rigid transform: its 3x3 block must be a rotation "
+            f"(R^T R = I within {RIGID_TOL:g}, det R = +1) and its last row (0, 0, 0, 1)"
+        )
+    return arr
+
+
+def rotvec(R) -> np.ndarray:
+    """Rotation vectors ``w`` ``(..., 3)`` (rad) with ``exp([w]_x) = R``, ``|w|`` in ``[0, pi]``.
+
+    The inverse of :func:`rotation_from_rotvec`, accurate at every angle: near
+    ``pi`` the axis comes from the symmetric part ``(R + R^T)/2 = c I + (1 - c) a a^T``.
+
+    >>> w = np.array([0.1, -0.2, 0.3])
+    >>> np.allclose(rotvec(rotation_from_rotvec(w)), w)
+    True
+    """
+    R = np.asarray(R, dtype=float)
+    vee = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    c = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
+    s = np.linalg.norm(vee, axis=-1) / 2.0
+    theta = np.arctan2(s, c)
+    small = s < 1e-6
+    with np.errstate(invalid="ignore", divide="ignore"):
+        factor = np.where(small, 0.5 * (1.0 + theta**2 / 6.0), theta / np.where(small, 1.0, 2.0 * s))
+    w = vee * factor[..., None]
+    wide = c < 0.0  # theta > pi/2: the axis from the symmetric part, then its sign from vee
+    if np.any(wide):
+        Rw, cw, tw, vw = R[wide], c[wide], theta[wide], vee[wide]
+        S = (Rw + np.swapaxes(Rw, -1, -2)) / 2.0 - cw[:, None, None] * np.eye(3)
+        k = np.argmax(np.diagonal(S, axis1=-2, axis2=-1), axis=-1)
+        col = np.take_along_axis(S, k[:, None, None], axis=-1)[..., 0]
+        axis = col / np.linalg.norm(col, axis=-1, keepdims=True)
+        sign = np.where(np.einsum("...i,...i->...", axis, vw) < 0, -1.0, 1.0)
+        w[wide] = axis * (sign * tw)[:, None]
+    return w
+
+
+def rotation_from_rotvec(w) -> np.ndarray:
+    """Rotation matrices ``exp([w]_x)`` ``(..., 3, 3)`` of rotation vectors ``w`` ``(..., 3)`` (Rodrigues).
+
+    >>> np.round(rotation_from_rotvec([0.0, 0.0, np.pi / 2]), 12) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    w = np.asarray(w, dtype=float)
+    theta = np.linalg.norm(w, axis=-1)
+    small = theta < 1e-6
+    safe = np.where(small, 1.0, theta)
+    a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(theta) / safe)
+    b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(theta)) / safe**2)
+    K = np.zeros(w.shape[:-1] + (3, 3))
+    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
+    K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
+    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def slerp(R0, Rf, s) -> np.ndarray:
+    """Spherical linear interpolation ``exp(s [w]_x) R0`` with ``exp([w]_x) = Rf R0^T`` (Shoemake 1985).
+
+    Parameters
+    ----------
+    R0, Rf : array_like, shape (3, 3)
+        Rotations at ``s = 0`` and ``s = 1``.
+    s : array_like, shape (N,) or scalar
+        Path parameters (dimensionless).
+
+    Returns
+    -------
+    ndarray, shape (N, 3, 3) (or (3, 3) for scalar ``s``)
+
+    Examples
+    --------
+    >>> Rz = rotation_from_rotvec([0.0, 0.0, 1.0])
+    >>> np.allclose(slerp(np.eye(3), Rz, 0.5), rotation_from_rotvec([0.0, 0.0, 0.5]))
+    True
+    """
+    R0 = np.asarray(R0, dtype=float)
+    Rf = np.asarray(Rf, dtype=float)
+    w = rotvec(Rf @ R0.T)
+    s = np.asarray(s, dtype=float)
+    return rotation_from_rotvec(s[..., None] * w) @ R0
+
+
+@dataclass(frozen=True, eq=False)
+class PosePath:
+    """A straight-line tool path with SLERP orientation under one time scaling (module docstring).
+
+    Built by :func:`pose_path`. ``path(t)`` gives poses; :meth:`evaluate`
+    gives ``(T, V, A)``: poses ``(N, 4, 4)``, twists ``(N, 6)`` ordered
+    ``(v; omega)`` in m/s and rad/s, and their rates ``(N, 6)`` in m/s^2 and
+    rad/s^2, all in the base frame.
+    """
+
+    T0: np.ndarray
+    Tf: np.ndarray
+    timing: Trajectory
+    axis_angle: np.ndarray  # w with exp([w]_x) = Rf R0^T, rad
+
+    @property
+    def t0(self) -> float:
+        return self.timing.t0
+
+    @property
+    def tf(self) -> float:
+        return self.timing.tf
+
+    def sample(self, n: int = 501) -> np.ndarray:
+        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        return self.timing.sample(n)
+
+    def _parts(self, t):
+        s, sd, sdd = (np.asarray(v)[..., 0] for v in self.timing.evaluate(t))
+        return s, sd, sdd
+
+    def evaluate(self, t):
+        """``(T, V, A)`` at times ``t`` (s): ``(N, 4, 4)``, ``(N, 6)``, ``(N, 6)`` (no ``N`` for scalar ``t``)."""
+        s, sd, sdd = self._parts(t)
+        dp = self.Tf[:3, 3] - self.T0[:3, 3]
+        w = self.axis_angle
+        T = np.zeros(np.shape(s) + (4, 4))
+        T[..., :3, :3] = rotation_from_rotvec(s[..., None] * w) @ self.T0[:3, :3]
+        T[..., :3, 3] = self.T0[:3, 3] + s[..., None] * dp
+        T[..., 3, 3] = 1.0
+        V = np.concatenate([sd[..., None] * dp, sd[..., None] * w], axis=-1)
+        A = np.concatenate([sdd[..., None] * dp, sdd[..., None] * w], axis=-1)
+        return T, V, A
+
+    def __call__(self, t) -> np.ndarray:
+        """Poses ``(N, 4, 4)`` at times ``t`` (s)."""
+        return self.evaluate(t)[0]
+
+
+def pose_path(T0, Tf, timing: Trajectory) -> PosePath:
+    """A straight-line pose path from ``T0`` to ``Tf`` timed by ``timing`` (module docstring).
+
+    Parameters
+    ----------
+    T0, Tf : array_like, shape (4, 4)
+        Start and end tool poses (rigid transforms, translations in m).
+    timing : Trajectory
+        A 1-axis trajectory ``s(t)`` from 0 at ``timing.t0`` to 1 at
+        ``timing.tf`` (e.g. ``armtraj.cubic([0], [1], tf)``, ``armtraj.lspb``,
+        ``armtraj.trapezoid``); its derivatives give the twist and its rate.
+
+    Returns
+    -------
+    PosePath
+
+    Examples
+    --------
+    >>> import armtraj
+    >>> T0 = np.eye(4)
+    >>> Tf = np.eye(4); Tf[:3, :3] = rotation_from_rotvec([0.0, 0.0, np.pi / 2]); Tf[:3, 3] = [1.0, 0.0, 0.0]
+    >>> path = pose_path(T0, Tf, armtraj.cubic([0.0], [1.0], tf=2.0))
+    >>> T, V, A = path.evaluate([0.0, 1.0, 2.0])
+    >>> np.round(T[1, :3, 3], 6).tolist(), np.round(V[1], 6).tolist()
+    ([0.5, 0.0, 0.0], [0.75, 0.0, 0.0, 0.0, 0.0, 1.178097])
+    """
+    T0 = check_transform(T0, "T0")
+    Tf = check_transform(Tf, "Tf")
+    if T0.shape != (4, 4) or Tf.shape != (4, 4):
+        raise ValueError(f"T0 and Tf must each be one 4x4 transform, got shapes {T0.shape} and {Tf.shape}")
+    if not isinstance(timing, Trajectory):
+        raise ValueError(
+            f"timing must be an armtraj Trajectory s(t) from 0 to 1 (e.g. armtraj.cubic([0], [1], tf)), "
+            f"got {type(timing).__name__}"
+        )
+    if timing.n_axes != 1:
+        raise ValueError(f"timing must have 1 axis (the path parameter s), got {timing.n_axes}")
+    s0, sf = float(timing(timing.t0)[0]), float(timing(timing.tf)[0])
+    if abs(s0) > 1e-9 or abs(sf - 1.0) > 1e-9:
+        raise ValueError(f"timing must run from s = 0 at t0 to s = 1 at tf, got s(t0) = {s0:g}, s(tf) = {sf:g}")
+    w = rotvec(Tf[:3, :3] @ T0[:3, :3].T)
+    return PosePath(T0.copy(), Tf.copy(), timing, w)

@@ -1,0 +1,877 @@
+"""A serial arm from a standard DH table of any length: pose, Jacobians and numeric IK.
+
+A robot is data (STYLE): a list of :class:`Revolute` / :class:`Prismatic` rows,
+``A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)`` (standard DH as in the paper, Spong et
+al. 2006 Sec. 3.2 and the Robotics Toolbox's ``DHRobot``), optional base and tool
+transforms, and values for any SymPy symbols the rows contain. SymPy derives
+``T_0^i``, the tool pose, the 6 x n geometric Jacobian and its time derivative
+(:mod:`armtraj.symbolic.kinematics`); the numeric functions are lambdified
+with ``cse=True`` and kept in the disk cache of :mod:`armtraj._codegen`, keyed
+by the table, so a robot derived once loads in milliseconds in every later
+process (and SymPy is only imported on a cache miss).
+
+Inverse kinematics is numeric (damped least squares with Levenberg-Marquardt
+damping, all targets iterated together as one batch, restarts from seeded
+random configurations); :class:`armtraj.Manipulator` keeps the paper's closed
+forms for its two arms.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import ClassVar
+
+import numpy as np
+
+from . import _validate
+from ._codegen import cached_entries
+from .poses import check_transform, rotvec
+
+__all__ = ["Revolute", "Prismatic", "Robot", "from_dh", "IKError", "SINGULAR_TOL", "IK_TOL"]
+
+#: Inverse condition number of the scaled Jacobian (:meth:`Robot.singularity_measure`) below which it is singular.
+SINGULAR_TOL = 1e-8
+
+#: Default IK tolerance: position error relative to the arm's size (:attr:`Robot.scale`), orientation error in rad.
+IK_TOL = 1e-9
+
+#: Version of the derivation below: part of every cache key.
+_DERIVATION = "robot-dh-1"
+
+
+def _is_sym(v) -> bool:
+    return hasattr(v, "free_symbols") and hasattr(v, "subs")
+
+
+def _entry(value, name):
+    """A DH entry: a finite float, or a SymPy expression (kept exact)."""
+    if _is_sym(value):
+        if not value.free_symbols:
+            try:
+                v = float(value)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{name} must be real, got {value}") from exc
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {value}")
+        return value
+    if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+        raise ValueError(f"{name} must be a number (m or rad) or a SymPy expression, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
+def _qlim(value, name):
+    if value is None:
+        return None
+    try:
+        lim = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be None or (lower, upper), got {value!r}") from exc
+    if lim.shape != (2,) or not np.all(np.isfinite(lim)) or not lim[0] < lim[1]:
+        raise ValueError(f"{name} must be None or (lower, upper) with finite lower < upper, got {value!r}")
+    return (float(lim[0]), float(lim[1]))
+
+
+@dataclass(frozen=True)
+class Revolute:
+    """A revolute DH row: ``theta = q + offset``; ``d``, ``a`` (m) and ``alpha`` (rad) fixed.
+
+    Entries are numbers or SymPy expressions; ``qlim = (lower, upper)`` (rad) or ``None``.
+
+    >>> Revolute(d=0.3, alpha=-np.pi / 2)
+    Revolute(d=0.3, a=0.0, alpha=-1.5707963267948966, offset=0.0, qlim=None)
+    """
+
+    d: float = 0.0
+    a: float = 0.0
+    alpha: float = 0.0
+    offset: float = 0.0
+    qlim: tuple[float, float] | None = None
+    joint: ClassVar[str] = "R"
+
+    def __post_init__(self):
+        for name in ("d", "a", "alpha", "offset"):
+            object.__setattr__(self, name, _entry(getattr(self, name), f"Revolute.{name}"))
+        object.__setattr__(self, "qlim", _qlim(self.qlim, "Revolute.qlim"))
+
+
+@dataclass(frozen=True)
+class Prismatic:
+    """A prismatic DH row: ``d = q + offset``; ``theta``, ``alpha`` (rad) and ``a`` (m) fixed.
+
+    Entries are numbers or SymPy expressions; ``qlim = (lower, upper)`` (m) or ``None``.
+
+    >>> Prismatic(theta=np.pi / 2, qlim=(0.0, 0.2)).qlim
+    (0.0, 0.2)
+    """
+
+    theta: float = 0.0
+    a: float = 0.0
+    alpha: float = 0.0
+    offset: float = 0.0
+    qlim: tuple[float, float] | None = None
+    joint: ClassVar[str] = "P"
+
+    def __post_init__(self):
+        for name in ("theta", "a", "alpha", "offset"):
+            object.__setattr__(self, name, _entry(getattr(self, name), f"Prismatic.{name}"))
+        object.__setattr__(self, "qlim", _qlim(self.qlim, "Prismatic.qlim"))
+
+
+def _key_of(v) -> str:
+    if _is_sym(v):
+        import sympy as sp
+
+        return "S:" + sp.srepr(v)
+    return "F:" + float(v).hex()
+
+
+def _exact_angle(v):
+    """A numeric angle as SymPy, exact when it is a multiple of pi/2 (so cos and sin are 0 or +-1)."""
+    import sympy as sp
+
+    if _is_sym(v):
+        return v
+    k = round(v / (math.pi / 2))
+    if abs(v - k * math.pi / 2) <= 1e-12 * max(1.0, abs(v)):
+        return sp.Rational(k, 2) * sp.pi
+    return sp.Float(v)
+
+
+def _exact_length(v):
+    import sympy as sp
+
+    if _is_sym(v):
+        return v
+    return sp.Integer(0) if v == 0 else sp.Float(v)
+
+
+def _exact_matrix(M):
+    import sympy as sp
+
+    return sp.Matrix(4, 4, [sp.Integer(int(x)) if x in (-1.0, 0.0, 1.0) else sp.Float(float(x)) for x in M.ravel()])
+
+
+@dataclass(frozen=True, eq=False)
+class IKError:
+    """Which targets an IK call could not solve (attached to the ``ValueError`` as ``.ik_error``)."""
+
+    failed: np.ndarray  # indices into the leading axes of the targets
+    position_residual: np.ndarray  # m, best found per failed target
+    angle_residual: np.ndarray  # rad (zeros for position-only IK)
+
+
+class Robot:
+    """A serial arm from a standard DH table of any length (module docstring).
+
+    Build it with :func:`from_dh`. Joint vectors ``q`` are ``(..., n)`` in rad
+    (revolute) or m (prismatic); every numeric method is vectorised over the
+    leading axes.
+
+    >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)], name="planar")
+    >>> arm.n, arm.joint_types
+    (2, 'RR')
+    >>> np.round(arm.fk([0.0, np.pi / 2]), 12) + 0.0
+    array([1., 1., 0.])
+    """
+
+    def __init__(self, rows, name: str = "robot", base=None, tool=None, params=None):
+        if rows is None or isinstance(rows, (str, bytes)) or not hasattr(rows, "__iter__"):
+            raise ValueError(f"rows must be a sequence of armtraj.Revolute / armtraj.Prismatic, got {rows!r}")
+        rows = tuple(rows)
+        if not rows:
+            raise ValueError("rows must hold at least one joint (armtraj.Revolute or armtraj.Prismatic)")
+        for i, r in enumerate(rows):
+            if not isinstance(r, (Revolute, Prismatic)):
+                raise ValueError(f"rows[{i}] must be an armtraj.Revolute or armtraj.Prismatic, got {type(r).__name__}")
+        if not isinstance(name, str):
+            raise ValueError(f"name must be a string, got {name!r}")
+        self._rows = rows
+        self._name = name
+        self._base = None if base is None else self._transform(base, "base")
+        self._tool = None if tool is None else self._transform(tool, "tool")
+        self._params = self._check_params(params)
+
+    @staticmethod
+    def _transform(T, name):
+        arr = check_transform(T, name)
+        if arr.shape != (4, 4):
+            raise ValueError(f"{name} must be one 4x4 transform or None, got shape {arr.shape}")
+        return arr
+
+    def _check_params(self, params):
+        free = set()
+        for r in self._rows:
+            for f in ("theta", "d", "a", "alpha", "offset"):
+                v = getattr(r, f, 0.0)
+                if _is_sym(v):
+                    free |= v.free_symbols
+        if params is None:
+            params = {}
+        if not hasattr(params, "items"):
+            raise ValueError(f"params must be a mapping {{symbol: value}}, got {params!r}")
+        by_name = {s.name: s for s in free}
+        out = {}
+        for k, v in params.items():
+            key = k if isinstance(k, str) else getattr(k, "name", None)
+            if key not in by_name:
+                raise ValueError(
+                    f"params names {k!r}, which no row uses; the rows' symbols are {sorted(by_name)}"
+                )
+            out[key] = _validate.scalar(v, f"params[{key!r}]")
+        missing = sorted(set(by_name) - set(out))
+        if missing:
+            raise ValueError(f"params must give a value to every symbol in the rows; missing {missing}")
+        return dict(sorted(out.items()))
+
+    # --- the table ---
+    @property
+    def rows(self) -> tuple:
+        """The DH rows (:class:`Revolute` / :class:`Prismatic`)."""
+        return self._rows
+
+    @property
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self._rows)
+
+    @property
+    def joint_types(self) -> str:
+        """One letter per joint, ``"R"`` or ``"P"``."""
+        return "".join(r.joint for r in self._rows)
+
+    @property
+    def base(self) -> np.ndarray:
+        """Base transform (4x4): world -> frame 0."""
+        return np.eye(4) if self._base is None else self._base.copy()
+
+    @property
+    def tool(self) -> np.ndarray:
+        """Tool transform (4x4): frame n -> tool."""
+        return np.eye(4) if self._tool is None else self._tool.copy()
+
+    @property
+    def params(self) -> dict:
+        """Values of the SymPy symbols in the rows, by symbol name."""
+        return dict(self._params)
+
+    @property
+    def qlim(self) -> np.ndarray:
+        """Joint limits ``(n, 2)``: ``(lower, upper)`` per joint, ``-inf, inf`` where none is given."""
+        return np.array([r.qlim if r.qlim is not None else (-np.inf, np.inf) for r in self._rows])
+
+    def _numeric_entry(self, v):
+        if not _is_sym(v):
+            return float(v)
+        return float(v.subs({s: self._params[s.name] for s in v.free_symbols}))
+
+    @cached_property
+    def scale(self) -> float:
+        """The arm's size (m): the sum of ``|a|`` and ``|d|`` over the rows, prismatic strokes and tool offset.
+
+        IK tolerances and the scaled Jacobian of :meth:`singularity_measure` are
+        relative to it, so results do not depend on the length unit.
+        """
+        total = 0.0
+        for r in self._rows:
+            total += abs(self._numeric_entry(r.a))
+            if r.joint == "R":
+                total += abs(self._numeric_entry(r.d))
+            else:
+                total += abs(self._numeric_entry(r.offset))
+                if r.qlim is not None:
+                    total += r.qlim[1] - r.qlim[0]
+        if self._tool is not None:
+            total += float(np.linalg.norm(self._tool[:3, 3]))
+        if not total > 0:
+            raise ValueError(f"robot {self._name!r} has no length at all (every a, d and the tool offset are 0)")
+        return total
+
+    @cached_property
+    def _key(self) -> str:
+        parts = [_DERIVATION]
+        for r in self._rows:
+            fields = ("theta", "a", "alpha", "offset") if r.joint == "P" else ("d", "a", "alpha", "offset")
+            parts.append(r.joint + ",".join(_key_of(getattr(r, f)) for f in fields))
+        for name, M in (("base", self._base), ("tool", self._tool)):
+            parts.append(name + ("-" if M is None else ",".join(float(x).hex() for x in M.ravel())))
+        parts.append("params" + ",".join(self._params))
+        return "|".join(parts)
+
+    def __repr__(self) -> str:
+        return f"Robot(name={self._name!r}, n={self.n}, joints={self.joint_types!r})"
+
+    def __eq__(self, other):
+        return type(other) is type(self) and other._key == self._key and other._params == self._params
+
+    def __hash__(self):
+        return hash((type(self), self._key, tuple(self._params.values())))
+
+    # --- the symbolic layer (imports SymPy; used only on a cache miss or by the book) ---
+    @cached_property
+    def symbols(self):
+        """``(q, qd, params)``: SymPy symbols of the joints, joint rates and row parameters."""
+        import sympy as sp
+
+        n = self.n
+        q = sp.symbols(f"q1:{n + 1}", real=True)
+        qd = sp.symbols(f"qd1:{n + 1}", real=True)
+        params = tuple(self._param_symbols())
+        return q, qd, params
+
+    def _param_symbols(self):
+        found = {}
+        for r in self._rows:
+            for f in ("theta", "d", "a", "alpha", "offset"):
+                v = getattr(r, f, 0.0)
+                if _is_sym(v):
+                    found.update({s.name: s for s in v.free_symbols})
+        return [found[k] for k in self._params]
+
+    @cached_property
+    def dh(self):
+        """The table as :class:`armtraj.symbolic.DHRow` rows ``(theta, d, a, alpha, joint)`` in ``q_i``."""
+        from .symbolic.kinematics import DHRow
+
+        q = self.symbols[0]
+        out = []
+        for qi, r in zip(q, self._rows):
+            if r.joint == "R":
+                out.append(DHRow(qi + _exact_angle(r.offset), _exact_length(r.d), _exact_length(r.a), _exact_angle(r.alpha), "R"))
+            else:
+                out.append(DHRow(_exact_angle(r.theta), qi + _exact_length(r.offset), _exact_length(r.a), _exact_angle(r.alpha), "P"))
+        return tuple(out)
+
+    @cached_property
+    def _chain_sym(self):
+        from .symbolic.kinematics import chain
+
+        base = None if self._base is None else _exact_matrix(self._base)
+        tool = None if self._tool is None else _exact_matrix(self._tool)
+        return chain(self.dh, base, tool)
+
+    @property
+    def transforms_sym(self) -> list:
+        """``[T_0^0, ..., T_0^n]`` (SymPy, unsimplified; ``T_0^0`` is the base transform)."""
+        return self._chain_sym[0]
+
+    @property
+    def pose_sym(self):
+        """The tool pose ``T_0^n tool`` (4x4 SymPy matrix)."""
+        return self._chain_sym[1]
+
+    @cached_property
+    def geometric_jacobian_sym(self):
+        """The 6 x n geometric Jacobian at the tool point, rows ``(v; omega)`` (SymPy)."""
+        from .symbolic.kinematics import geometric_jacobian
+
+        frames, tool_pose = self._chain_sym
+        return geometric_jacobian(self.dh, frames, tool_pose)
+
+    @cached_property
+    def geometric_jacobian_rate_sym(self):
+        """``dJ/dt = sum_k dJ/dq_k qd_k`` (6 x n SymPy matrix in ``q_i, qd_i``)."""
+        from .symbolic.kinematics import jacobian_rate
+
+        q, qd, _ = self.symbols
+        return jacobian_rate(self.geometric_jacobian_sym, q, qd)
+
+    # --- numeric functions, through the disk cache ---
+    def _build(self, what):
+        q, qd, p = self.symbols
+        if what == "pose":
+            return (*q, *p), list(self.pose_sym[:3, :])
+        if what == "jac":
+            return (*q, *p), list(self.geometric_jacobian_sym)
+        if what == "posejac":
+            return (*q, *p), list(self.pose_sym[:3, :]) + list(self.geometric_jacobian_sym)
+        if what == "jdot":
+            return (*q, *qd, *p), list(self.geometric_jacobian_rate_sym)
+        if what == "origins":
+            frames, tool_pose = self._chain_sym
+            pts = [T[i, 3] for T in frames for i in range(3)]
+            if self._tool is not None:
+                pts += [tool_pose[i, 3] for i in range(3)]
+            return (*q, *p), pts
+        raise AssertionError(what)
+
+    def _shape(self, what):
+        n = self.n
+        return {
+            "pose": (3, 4),
+            "jac": (6, n),
+            "posejac": (12 + 6 * n,),
+            "jdot": (6, n),
+            "origins": (n + 1 + (self._tool is not None), 3),
+        }[what]
+
+    @cached_property
+    def _fns(self) -> dict:
+        return {}
+
+    def _fn(self, what):
+        fns = self._fns
+        if what not in fns:
+            fns[what] = cached_entries(f"{what}|{self._key}", lambda: self._build(what), self._shape(what))
+        return fns[what]
+
+    def _cols(self, v, name="q"):
+        v = _validate.as_vectors(v, name, width=self.n)
+        return [v[..., i] for i in range(self.n)]
+
+    def _p(self):
+        return tuple(self._params.values())
+
+    # --- kinematics ---
+    def pose(self, q) -> np.ndarray:
+        """Tool poses ``(..., 4, 4)`` (base -> tool, translations in m) of joint vectors ``q`` ``(..., n)``.
+
+        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+        >>> np.round(arm.pose([np.pi / 2, 0.0])[:3, 3], 12) + 0.0
+        array([0., 2., 0.])
+        """
+        top = self._fn("pose")(*self._cols(q), *self._p())
+        out = np.empty(top.shape[:-2] + (4, 4))
+        out[..., :3, :] = top
+        out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        return out
+
+    def fk(self, q) -> np.ndarray:
+        """Tool positions ``(..., 3)`` (m) of joint vectors ``q`` ``(..., n)``."""
+        return self._fn("pose")(*self._cols(q), *self._p())[..., :, 3]
+
+    def geometric_jacobian(self, q) -> np.ndarray:
+        """Geometric Jacobian ``(..., 6, n)``: ``(v; omega) = J(q) qd``, base frame, at the tool point.
+
+        The convention of the Robotics Toolbox's ``jacob0``: rows ``v`` (m/s per
+        joint rate) then ``omega`` (rad/s per joint rate).
+        """
+        return self._fn("jac")(*self._cols(q), *self._p())
+
+    def jacobian(self, q) -> np.ndarray:
+        """Linear Jacobian ``J_v`` ``(..., 3, n)``: tool velocity ``v = J_v(q) qd``."""
+        return self.geometric_jacobian(q)[..., :3, :]
+
+    def geometric_jacobian_rate(self, q, qd) -> np.ndarray:
+        """``dJ/dt`` ``(..., 6, n)`` at joint positions ``q`` moving with joint rates ``qd``."""
+        return self._fn("jdot")(*self._cols(q), *self._cols(qd, "qd"), *self._p())
+
+    def jacobian_rate(self, q, qd) -> np.ndarray:
+        """``dJ_v/dt`` ``(..., 3, n)``."""
+        return self.geometric_jacobian_rate(q, qd)[..., :3, :]
+
+    def twist_bias(self, q, qd) -> np.ndarray:
+        """``(dJ/dt) qd`` ``(..., 6)``: the part of the tool's twist rate due to ``qd`` alone."""
+        jd = self.geometric_jacobian_rate(q, qd)
+        return np.einsum("...ij,...j->...i", jd, _validate.as_vectors(qd, "qd", width=self.n))
+
+    def velocity_bias(self, q, qd) -> np.ndarray:
+        """``(dJ_v/dt) qd`` ``(..., 3)``: ``a = J_v qdd + (dJ_v/dt) qd``."""
+        return self.twist_bias(q, qd)[..., :3]
+
+    def joint_origins(self, q) -> np.ndarray:
+        """Frame origins ``o_0 .. o_n`` (and the tool point when a tool is set) ``(..., n + 1 [+ 1], 3)`` in m."""
+        return self._fn("origins")(*self._cols(q), *self._p())
+
+    def _unit_scales(self):
+        """Joint scales: the arm's size for prismatic joints, 1 for revolute ones (for scale-free steps)."""
+        return np.array([self.scale if j == "P" else 1.0 for j in self.joint_types])
+
+    def _scaled(self, J):
+        Js = J * self._unit_scales()
+        Js[..., :3, :] /= self.scale
+        return Js
+
+    def singularity_measure(self, q) -> np.ndarray:
+        """Inverse condition number ``(...)`` in [0, 1] of the scaled geometric Jacobian: 0 is singular.
+
+        The velocity rows are divided by :attr:`scale` and prismatic columns
+        multiplied by it, so the measure is the same in any length unit.
+        """
+        sv = np.linalg.svd(self._scaled(self.geometric_jacobian(q)), compute_uv=False)
+        return sv[..., -1] / sv[..., 0] if self.n <= 6 else sv[..., 5] / sv[..., 0]
+
+    def manipulability(self, q) -> np.ndarray:
+        """Yoshikawa's ``sqrt(det(J J^T))`` ``(...)`` of the 6 x n geometric Jacobian (0 at singularities)."""
+        J = self.geometric_jacobian(q)
+        return np.sqrt(np.abs(np.linalg.det(J @ np.swapaxes(J, -1, -2))))
+
+    def joint_velocity(self, q, twist) -> np.ndarray:
+        """``qd = J(q)^-1 V`` ``(..., 6)`` for a 6-joint arm; ``ValueError`` at singularities."""
+        if self.n != 6:
+            raise ValueError(f"joint_velocity needs a 6-joint arm (square J), {self._name!r} has {self.n}")
+        V = _validate.as_vectors(twist, "twist", width=6)
+        J = self.geometric_jacobian(q)
+        return self.solve_jacobian(J, V)
+
+    def solve_jacobian(self, J, rhs, where: str = "sample") -> np.ndarray:
+        """``J^-1 rhs`` for square stacks ``(..., n, n)``, ``(..., n)``; ``ValueError`` where singular."""
+        measure = np.asarray(self._inverse_condition(J))
+        bad = measure < SINGULAR_TOL
+        if np.any(bad):
+            i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
+            raise ValueError(
+                f"the Jacobian of {self._name!r} is singular{f' at {where} {i}' if i else ''} (scaled inverse "
+                f"condition number {float(measure[i]):.2e} < {SINGULAR_TOL:g}): no finite joint rates give this twist"
+            )
+        rhs = np.broadcast_to(rhs, J.shape[:-1])
+        return np.linalg.solve(J, rhs[..., None])[..., 0]
+
+    def _inverse_condition(self, J):
+        sv = np.linalg.svd(self._scaled(J), compute_uv=False)
+        return sv[..., -1] / sv[..., 0]
+
+    # --- inverse kinematics ---
+    def ik(self, x, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100, seed: int = 0,
+           return_mask: bool = False):
+        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m), numerically.
+
+        Damped least squares (Levenberg-Marquardt) on all targets at once
+        (:meth:`ik_pose`), position only: for an arm with more than 3 joints
+        the solution is one of many. Each returned ``q`` satisfies
+        ``|fk(q) - x| <= tol * scale``; targets that fail after all restarts
+        raise ``ValueError`` naming them, or, with ``return_mask=True``, come
+        back as NaN rows with ``False`` in the mask.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Target tool positions, m.
+        q0 : array_like, shape (n,) or (..., n), optional
+            First guesses (rad / m); seeded random configurations when ``None``
+            and for the restarts.
+        tol : float
+            Position tolerance relative to :attr:`scale`.
+        max_iter : int
+            Iterations per attempt.
+        restarts : int
+            Attempts from new random seeds for targets that did not converge.
+        seed : int
+            Seed of the random first guesses (the result is deterministic).
+        return_mask : bool
+            Return ``(q, ok)`` instead of raising for failed targets.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Examples
+        --------
+        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+        >>> q = arm.ik([1.0, 1.0, 0.0])
+        >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
+        True
+        """
+        x = _validate.as_vectors(x, "x")
+        return self._ik(x, None, q0, tol, max_iter, restarts, seed, return_mask)
+
+    def ik_pose(self, T, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100, seed: int = 0,
+                return_mask: bool = False):
+        """Joint vectors ``(..., n)`` that give tool poses ``T`` ``(..., 4, 4)``, numerically.
+
+        Damped least squares with Levenberg-Marquardt damping (Wampler 1986;
+        Nakamura & Hanafusa 1986): with ``e`` the pose error (position error
+        over :attr:`scale`; orientation error the rotation vector of
+        ``R_target R^T``) and ``J_s`` the correspondingly scaled geometric
+        Jacobian, each step solves ``(J_s^T J_s + lambda I) du = J_s^T e`` for
+        all targets together (batched n x n solves); ``lambda`` shrinks after a
+        step that lowers ``|e|`` and grows after one that does not (that step
+        is rejected). Steps are projected onto ``qlim``. Targets that have not
+        converged after ``max_iter`` iterations restart from seeded random
+        configurations inside the limits, up to ``restarts`` times.
+
+        Every returned solution satisfies ``|p(q) - p_target| <= tol * scale``
+        and an orientation error ``<= tol`` rad, checked by a final FK.
+
+        Parameters
+        ----------
+        T : array_like, shape (..., 4, 4)
+            Target tool poses (rigid transforms, m).
+        q0, tol, max_iter, restarts, seed, return_mask
+            As :meth:`ik`; ``tol`` also bounds the orientation error in rad.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Examples
+        --------
+        >>> from armtraj.models import puma560
+        >>> robot = puma560()
+        >>> T = robot.pose([0.1, 0.7, -0.8, 0.2, 0.5, 0.3])
+        >>> q = robot.ik_pose(T)
+        >>> np.allclose(robot.pose(q), T)
+        True
+        """
+        T = check_transform(T, "T")
+        return self._ik(T[..., :3, 3], T[..., :3, :3], q0, tol, max_iter, restarts, seed, return_mask)
+
+    def _ik(self, p, R, q0, tol, max_iter, restarts, seed, return_mask):
+        tol = _validate.positive(tol, "tol")
+        for v, name in ((max_iter, "max_iter"), (restarts, "restarts")):
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if name == "max_iter" else 0):
+                raise ValueError(f"{name} must be an integer >= {1 if name == 'max_iter' else 0}, got {v!r}")
+        lead = p.shape[:-1]
+        P = p.reshape(-1, 3)
+        Rt = None if R is None else R.reshape(-1, 3, 3)
+        m = P.shape[0]
+        rng = np.random.default_rng(seed)
+        if q0 is None:
+            q = np.empty((m, self.n))
+        else:
+            q0 = _validate.as_vectors(q0, "q0", width=self.n)
+            try:
+                q = np.array(np.broadcast_to(q0, lead + (self.n,)), dtype=float).reshape(m, self.n)
+            except ValueError as exc:
+                raise ValueError(f"q0 must have shape ({self.n},) or {lead + (self.n,)}, got {q0.shape}") from exc
+            lo, hi = self.qlim.T
+            q = np.clip(q, lo, hi)
+        ok = np.zeros(m, dtype=bool)
+        budget = int(restarts) + 1  # first guesses per target, the first one included
+        used = 0
+        ranked = None
+        while used < budget:
+            idx = np.flatnonzero(~ok)
+            if idx.size == 0:
+                break
+            if used == 0 and q0 is not None:
+                q[idx], ok[idx] = self._lm(q[idx], P[idx], None if Rt is None else Rt[idx], tol, int(max_iter))
+                used = 1
+                continue
+            first_round = used == (q0 is not None)
+            if ranked is None or (not first_round and ranked.shape[1] == 1):
+                # seeds: the library configurations whose poses are nearest the targets,
+                # nearest first (:meth:`_ranked_seeds`); the first round needs only the nearest
+                ranked = self._ranked_seeds(P[idx], None if Rt is None else Rt[idx], 1 if first_round else budget)
+                ranked_for = idx
+            # the first round tries one seed per target, later rounds several at once:
+            # stragglers are few, and one batch of them costs what one of them does
+            k = min(1 if first_round else self._PARALLEL_SEEDS, budget - used)
+            rows = np.searchsorted(ranked_for, idx)
+            cols = np.arange(used - (q0 is not None), used - (q0 is not None) + k)
+            cand = np.full((idx.size, k, self.n), np.nan)
+            in_lib = cols < ranked.shape[1]
+            cand[:, in_lib] = self._library[0][ranked[rows][:, cols[in_lib]]]
+            if not np.all(in_lib):
+                cand[:, ~in_lib] = self._random_q(rng, idx.size * int((~in_lib).sum())).reshape(idx.size, -1, self.n)
+            rep = np.repeat(idx, k)
+            qc, okc = self._lm(cand.reshape(-1, self.n), P[rep], None if Rt is None else Rt[rep], tol, int(max_iter))
+            okc = okc.reshape(idx.size, k)
+            first = np.argmax(okc, axis=1)
+            hit = okc[np.arange(idx.size), first]
+            q[idx[hit]] = qc.reshape(idx.size, k, self.n)[np.flatnonzero(hit), first[hit]]
+            ok[idx[hit]] = True
+            used += k
+        q, inside = self._into_limits(q)
+        # the final, independent check: FK of what is returned
+        ep, ea = self._errors(q, P, Rt)
+        ok = (ep <= tol * self.scale) & (ea <= tol) & inside
+        if not np.all(ok) and not return_mask:
+            bad = np.flatnonzero(~ok)
+            where = [tuple(int(k) for k in np.unravel_index(i, lead)) if lead else () for i in bad[:5]]
+            details = ", ".join(
+                f"{w}: position {ep[i]:.3g} m ({ep[i] / self.scale:.2g} of the arm's size)"
+                + ("" if Rt is None else f", orientation {ea[i]:.3g} rad")
+                for w, i in zip(where, bad[:5])
+            )
+            err = ValueError(
+                f"IK failed for {bad.size} of {m} targets of {self._name!r} after {restarts} restarts "
+                f"(tolerance {tol:g} relative to the arm's size {self.scale:.4g} m"
+                f"{'' if Rt is None else f' and {tol:g} rad'}); best residuals at {details}"
+                f"{' ...' if bad.size > 5 else ''}: out of reach, outside the joint limits, or too close to "
+                f"a singularity; use return_mask=True to get the solvable ones"
+            )
+            err.ik_error = IKError(bad, ep[bad], ea[bad])
+            raise err
+        q[~ok] = np.nan
+        q = q.reshape(lead + (self.n,))
+        return (q, ok.reshape(lead)) if return_mask else q
+
+    #: First guesses tried at once per target after the first round.
+    _PARALLEL_SEEDS = 8
+
+    #: Size of the seed library of :meth:`_ranked_seeds`.
+    _LIBRARY_SIZE = 2048
+
+    @cached_property
+    def _library(self):
+        """Seeded random configurations inside the limits and their pose features: IK first guesses.
+
+        Features ``f = (p / scale, R.ravel())`` and ``|f|^2``, so that the distance
+        ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` of a target to every sample is
+        one matrix product.
+        """
+        q = self._random_q(np.random.default_rng(12345), self._LIBRARY_SIZE)
+        top = self._fn("pose")(*[q[:, i] for i in range(self.n)], *self._p())
+        feat = np.concatenate([top[:, :, 3] / self.scale, top[:, :, :3].reshape(-1, 9)], axis=1)
+        return q, feat, (feat * feat).sum(axis=1)
+
+    def _ranked_seeds(self, P, Rt, k):
+        """Indices ``(m, k)`` into the library: the ``k`` configurations whose poses are nearest each target.
+
+        Distance ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` (the second term is
+        ``4 (1 - cos angle)``), up to a per-target constant, by one matrix product.
+        """
+        _, feat, sq = self._library
+        if Rt is None:
+            feat, sq = feat[:, :3], (feat[:, :3] ** 2).sum(axis=1)
+            x = P / self.scale
+        else:
+            x = np.concatenate([P / self.scale, Rt.reshape(-1, 9)], axis=1)
+        d = sq - 2.0 * (x @ feat.T)
+        if k == 1:
+            return np.argmin(d, axis=1)[:, None]
+        k = min(k, d.shape[1])
+        part = np.argpartition(d, k - 1, axis=1)[:, :k] if k < d.shape[1] else np.tile(np.arange(d.shape[1]), (len(d), 1))
+        order = np.argsort(np.take_along_axis(d, part, axis=1), axis=1)
+        return np.take_along_axis(part, order, axis=1)
+
+    def _random_q(self, rng, m):
+        lim = self.qlim.copy()
+        for i, j in enumerate(self.joint_types):
+            lo, hi = lim[i]
+            if j == "R":
+                lim[i] = (max(lo, -np.pi), min(hi, np.pi)) if max(lo, -np.pi) < min(hi, np.pi) else (lo, hi)
+            elif not np.isfinite(lo) or not np.isfinite(hi):
+                lim[i] = (max(lo, -self.scale), min(hi, self.scale)) if max(lo, -self.scale) < min(hi, self.scale) else (
+                    (lo, lo + self.scale) if np.isfinite(lo) else (hi - self.scale, hi))
+        return rng.uniform(lim[:, 0], lim[:, 1], size=(m, self.n))
+
+    def _errors(self, q, P, Rt):
+        """Position error (m) and orientation error (rad) of ``q`` against the targets."""
+        top = self._fn("pose")(*[q[:, i] for i in range(self.n)], *self._p())
+        ep = np.linalg.norm(P - top[:, :, 3], axis=-1)
+        if Rt is None:
+            return ep, np.zeros_like(ep)
+        return ep, np.linalg.norm(rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2)), axis=-1)
+
+    def _residual(self, q, P, Rt):
+        """Scaled residual ``e`` ``(m, k)`` and scaled Jacobian ``(m, k, n)`` at ``q``."""
+        n, L = self.n, self.scale
+        flat = self._fn("posejac")(*[q[:, i] for i in range(n)], *self._p())
+        top = flat[:, :12].reshape(-1, 3, 4)
+        J = flat[:, 12:].reshape(-1, 6, n) * self._unit_scales()
+        J[:, :3, :] /= L
+        ep = (P - top[:, :, 3]) / L
+        if Rt is None:
+            return ep, J[:, :3, :]
+        eo = rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2))
+        return np.concatenate([ep, eo], axis=-1), J
+
+    def _lm(self, q, P, Rt, tol, max_iter):
+        """Levenberg-Marquardt on a batch: returns ``(q, converged)``, ``q`` inside the joint limits.
+
+        The iteration itself is unconstrained (projecting every step onto the
+        limits stalls it on their faces); a converged ``q`` is then moved into
+        the limits by whole turns of its revolute joints (:meth:`_into_limits`)
+        and counts as converged only if it lies inside them, as the Robotics
+        Toolbox's ``ik_LM`` does.
+        """
+        m, n = q.shape
+        scales = self._unit_scales()
+        e, J = self._residual(q, P, Rt)
+        E = np.einsum("ij,ij->i", e, e)
+        lam = np.full(m, 1e-3)
+        done = self._converged(e, tol, Rt is not None)
+        stuck = np.zeros(m, dtype=bool)
+        E_ref = E.copy()
+        eye = np.eye(n)
+        for it in range(max_iter):
+            act = np.flatnonzero(~done & ~stuck)
+            if act.size == 0:
+                break
+            Ja, ea = J[act], e[act]
+            JT = np.swapaxes(Ja, -1, -2)
+            A = JT @ Ja + lam[act, None, None] * eye
+            g = np.einsum("mij,mj->mi", JT, ea)
+            du = np.linalg.solve(A, g[..., None])[..., 0]
+            trial = q[act] + du * scales
+            e_new, J_new = self._residual(trial, P[act], None if Rt is None else Rt[act])
+            E_new = np.einsum("ij,ij->i", e_new, e_new)
+            better = E_new < E[act]
+            good = act[better]
+            q[good], e[good], J[good], E[good] = trial[better], e_new[better], J_new[better], E_new[better]
+            lam[good] = np.maximum(lam[good] * 0.3, 1e-12)
+            worse = act[~better]
+            lam[worse] *= 10.0
+            stuck[worse] = lam[worse] > 1e6  # a local minimum: restart from elsewhere
+            done[good] = self._converged(e[good], tol, Rt is not None)
+            if it % 6 == 5:
+                # stalled (less than a 10-fold drop of |e|^2 in 6 iterations): try another seed
+                stuck |= ~done & (E > 0.1 * E_ref)
+                E_ref = E.copy()
+        q, inside = self._into_limits(q)
+        return q, done & inside
+
+    def _into_limits(self, q):
+        """Revolute joints by whole turns into their limits (without limits: into (-pi, pi]).
+
+        Returns ``(q, inside)``: ``inside`` says which rows now lie within every joint's limits.
+        """
+        q = q.copy()
+        inside = np.ones(q.shape[0], dtype=bool)
+        for i, r in enumerate(self._rows):
+            if r.joint == "R" and r.qlim is None:
+                q[:, i] = np.pi - np.mod(np.pi - q[:, i], 2 * np.pi)
+                continue
+            if r.qlim is None:
+                continue
+            lo, hi = r.qlim
+            slack = 1e-12 * max(1.0, abs(lo), abs(hi))
+            if r.joint == "R":
+                q[:, i] += 2 * np.pi * np.ceil((lo - slack - q[:, i]) / (2 * np.pi))
+            inside &= (q[:, i] >= lo - slack) & (q[:, i] <= hi + slack)
+            q[:, i] = np.clip(q[:, i], lo, hi)  # only round-off moves here
+        return q, inside
+
+    @staticmethod
+    def _converged(e, tol, pose):
+        # a margin of 10 below the tolerance that the final FK check applies
+        ok = np.linalg.norm(e[:, :3], axis=-1) <= 0.1 * tol
+        if pose:
+            ok &= np.linalg.norm(e[:, 3:], axis=-1) <= 0.1 * tol
+        return ok
+
+
+def from_dh(rows, name: str = "robot", base=None, tool=None, params=None) -> Robot:
+    """A :class:`Robot` from standard DH rows, ``A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)``.
+
+    Parameters
+    ----------
+    rows : sequence of Revolute or Prismatic
+        One row per joint, base to tool. Entries are numbers (m, rad) or SymPy
+        expressions; angles within 1e-12 of a multiple of pi/2 are taken as
+        that exact multiple in the derivation (so cos and sin are 0 or +-1).
+    name : str
+        For messages and plots.
+    base : array_like, shape (4, 4), optional
+        World -> frame 0 (identity when ``None``).
+    tool : array_like, shape (4, 4), optional
+        Frame n -> tool (identity when ``None``); the Jacobian is taken at the tool point.
+    params : mapping, optional
+        ``{symbol or name: value}`` for every SymPy symbol the rows contain.
+
+    Returns
+    -------
+    Robot
+
+    Examples
+    --------
+    >>> robot = from_dh([Revolute(d=0.3, alpha=-np.pi / 2), Revolute(a=0.3), Prismatic()], name="my arm")
+    >>> robot.n, robot.joint_types
+    (3, 'RRP')
+    >>> robot.geometric_jacobian(np.zeros((5, 3))).shape
+    (5, 6, 3)
+    """
+    return Robot(rows, name=name, base=base, tool=tool, params=params)

@@ -1,0 +1,570 @@
+"""Jerk-limited ("S-curve", double-S) minimum-time profiles, beside Ruckig.
+
+Beyond the paper. The paper's LSPB (Sec. IV-1) and the minimum-time
+:func:`armtraj.trapezoid` jump in acceleration at every blend; :func:`scurve`
+also bounds the jerk. Its pieces are cubics with jerk ``+J``, ``0`` or ``-J``
+(up to seven phases per axis), derived in :mod:`armtraj.symbolic.scurve` and
+lambdified once (``cse=True``); at call time only plain float math runs.
+
+- **Rest to rest** (``v0 = vf = 0``): one scalar double-S ``s(t)`` from 0 to 1
+  moves every axis on the straight line ``p0 + (pf - p0) s``, with the
+  tightest of the axis limits scaled by the axis distances (as
+  :func:`armtraj.trapezoid` does), in closed form (Biagiotti & Melchiorri 2008,
+  Sec. 3.4).
+- **Boundary velocities**: each axis gets its time-optimal profile
+  ``v0 -> x -> vf`` through a peak velocity ``x`` (Ruckig's UDDU profiles,
+  Berscheid & Kroeger, RSS 2021, Sec. IV); the peaks are real roots of the
+  polynomials of :func:`armtraj.symbolic.scurve.peak_polynomials` (found
+  numerically, ``numpy.roots``, then polished by Newton's method on the
+  unsquared equation). Then, as Ruckig's time synchronisation (RSS 2021,
+  Sec. V), all axes end together at the earliest time every axis can make:
+  an axis may have *blocked* intervals of durations it cannot reach exactly
+  (between the second and third, fourth and fifth of its extremal profiles
+  sorted by duration), and the other axes are slowed to that time by a
+  cruise at a lower peak velocity.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from . import _validate
+from .symbolic import scurve as S
+from .trajectory import Segment, Trajectory, shift_coeffs
+
+__all__ = ["scurve"]
+
+#: Relative tolerance of the root polishing and of the profile checks.
+_RTOL = 1e-12
+_TRI, _TRAP = "triangular", "trapezoidal"
+#: The rest-to-rest cases of :func:`armtraj.symbolic.scurve.rest_to_rest`.
+_CASES = {"va": "velocity and acceleration limits reached", "v": "velocity limit reached",
+          "a": "acceleration limit reached, no cruise", "none": "jerk phases only"}
+
+
+# --- the lambdified SymPy layer (built once per process) ---
+
+
+@lru_cache(maxsize=None)
+def _numeric():
+    """Plain-float functions lambdified from :mod:`armtraj.symbolic.scurve` (``cse=True``)."""
+    vc = S.velocity_change()
+    dv = sp.Symbol("Delta_v", positive=True)
+    change = {c: sp.lambdify((dv, S.A, S.J), (vc[c]["t_j"], vc[c]["t_c"]), "math", cse=True) for c in (_TRI, _TRAP)}
+    r2r = S.rest_to_rest()
+    args = (S.D, S.V, S.A, S.J)
+    rest = {c: sp.lambdify(args, (r2r[c]["t_j"], r2r[c]["t_c"], r2r[c]["t_v"]), "math", cse=True) for c in ("va", "v", "a", "none")}
+    switch = sp.lambdify((S.V, S.A, S.J), (r2r["D_v"], r2r["D_v_tri"], r2r["D_a"]), "math", cse=True)
+    peaks = {}
+    for case, sol in S.peak_polynomials().items():
+        coeffs = sp.lambdify((S.v0, S.vf, S.D, S.A, S.J, S.K), sol["coeffs"], "math", cse=True)
+        dist = sp.lambdify((S.x, S.v0, S.vf, S.A, S.J), (sol["dist"], sp.diff(sol["dist"], S.x)), "math", cse=True)
+        to_x = sp.lambdify((sol["var"], S.v0, S.vf), sol["x"], "math")
+        peaks[case] = (coeffs, dist, to_x)
+    return change, rest, switch, peaks
+
+
+# --- one velocity change v_a -> v_b at zero acceleration on both ends ---
+
+
+def _change(delta, A, J, change):
+    """``(t_j, t_c)`` of the fastest velocity change by ``|delta|`` (:func:`armtraj.symbolic.scurve.velocity_change`)."""
+    d = abs(delta)
+    if d == 0.0:
+        return 0.0, 0.0
+    if d * J >= A * A:
+        tj, tc = change[_TRAP](d, A, J)
+        return tj, max(tc, 0.0)
+    return change[_TRI](d, A, J)
+
+
+def _dist(x, v0, vf, A, J, change):
+    """Distance and duration of ``v0 -> x -> vf`` without a cruise (each change symmetric: mean velocity times time)."""
+    tj1, tc1 = _change(x - v0, A, J, change)
+    tj2, tc2 = _change(vf - x, A, J, change)
+    t1, t2 = 2 * tj1 + tc1, 2 * tj2 + tc2
+    return 0.5 * (v0 + x) * t1 + 0.5 * (x + vf) * t2, t1 + t2
+
+
+# --- step 1: the extremal (time-optimal) profiles of one axis ---
+
+
+def _up_peaks(v0, vf, D, V, A, J, num):
+    """Peaks ``x`` in ``[max(v0, vf), V]`` with ``d(v0 -> x) + d(vf -> x) = D`` (RSS 2021 UDDU, no cruise)."""
+    change, _, _, peaks = num
+    m = max(v0, vf)
+    sw = A * A / J
+    cuts = sorted({m, V, *(b for b in (v0 + sw, vf + sw) if m < b < V)})
+    K = D * math.sqrt(J)
+    scale = abs(D) + (abs(v0) + abs(vf) + V) * (V / A + A / J + math.sqrt(V / J))
+    found = []
+    for lo, hi in zip(cuts, cuts[1:]):
+        mid = 0.5 * (lo + hi)
+        case = (_TRI if (mid - v0) * J < A * A else _TRAP, _TRI if (mid - vf) * J < A * A else _TRAP)
+        coeffs_f, dist_f, to_x = peaks[case]
+        coeffs = coeffs_f(v0, vf, D, A, J, K)
+        roots = np.roots(coeffs) if any(c != 0 for c in coeffs[:-1]) else ()
+        for r in roots:
+            if abs(r.imag) > 1e-7 * (abs(r.real) + math.sqrt(V)):
+                continue
+            var = r.real
+            if case != (_TRAP, _TRAP) and var < 0:
+                if var < -1e-7 * math.sqrt(V):
+                    continue
+                var = 0.0
+            xr = to_x(var, v0, vf)
+            width = 1e-7 * V
+            if not lo - width <= xr <= hi + width:
+                continue
+            xr = min(max(xr, m), V)
+            for _ in range(3):  # Newton on the unsquared equation, within the case's piece
+                try:
+                    d, slope = dist_f(xr, v0, vf, A, J)
+                except (ZeroDivisionError, ValueError):  # at a zero velocity change: the slope is infinite
+                    break
+                if not math.isfinite(slope) or slope == 0:
+                    break
+                step = (d - D) / slope
+                xn = min(max(xr - step, lo), hi)
+                if abs(xn - xr) <= 1e-16 * V:
+                    xr = xn
+                    break
+                xr = xn
+            d, T = _dist(xr, v0, vf, A, J, change)
+            if abs(d - D) <= 1e-9 * scale and not any(abs(xr - y) <= 1e-9 * V for y, _ in found):
+                found.append((xr, T))
+    return found
+
+
+def _extremal_profiles(v0, vf, D, V, A, J, num):
+    """All time-optimal-type profiles of one axis: ``[(T, x, t_cruise)]`` sorted by ``T``.
+
+    Peaks above both boundary velocities and their mirror images (velocity
+    down first), with no cruise, plus the cruise at ``+V`` or ``-V`` when the
+    move is long enough (RSS 2021, Sec. IV: the profiles Ruckig's step 1 keeps).
+    """
+    change = num[0]
+    out = []
+    for sgn in (1.0, -1.0):
+        a, b, d = sgn * v0, sgn * vf, sgn * D
+        for xr, T in _up_peaks(a, b, d, V, A, J, num):
+            out.append((T, sgn * xr, 0.0))
+        dV, TV = _dist(V, a, b, A, J, change)
+        tc = (d - dV) / V
+        if tc > 0:
+            out.append((TV + tc, sgn * V, tc))
+    out.sort()
+    unique = []
+    for p in out:  # the same profile found twice (at a case boundary): one entry
+        if not unique or p[0] - unique[-1][0] > 1e-12 * max(p[0], 1e-300) or abs(p[1] - unique[-1][1]) > 1e-7 * V:
+            unique.append(p)
+    return unique
+
+
+def _blocks(profiles):
+    """``(t_min, [(left, right), ...])``: the durations in ``(left, right)`` the axis cannot make (RSS 2021, Sec. V)."""
+    T = [p[0] for p in profiles]
+    if len(T) % 2 == 1:
+        return T[0], [(T[k], T[k + 1]) for k in range(1, len(T) - 1, 2)]
+    if len(T) == 2:  # as Ruckig: the fastest profile alone, then everything from the slower one on
+        return T[0], [(T[0], T[1])]
+    raise ValueError(
+        f"scurve: {len(T)} extremal profiles for one axis (durations {T}); this boundary case is not covered"
+    )
+
+
+# --- step 2: one axis slowed to a given duration ---
+
+
+def _slowed(v0, vf, D, V, A, J, T, change):
+    """A profile ``v0 -> x`` (fastest), cruise at ``x``, ``x -> vf`` (fastest) of duration ``T`` exactly.
+
+    One unknown, the peak ``x``: the cruise ``t_c = (D - d(x)) / x`` must be
+    ``>= 0``; ``T(x) = t_1(x) + t_2(x) + t_c(x)`` is solved for ``x`` by bisection
+    over brackets found on a grid of ``[-V, V]``. Returns ``(x, t_cruise)``.
+    """
+    def duration(xr):
+        d, t12 = _dist(xr, v0, vf, A, J, change)
+        if xr == 0.0:
+            return None
+        tc = (D - d) / xr
+        if tc < -1e-12 * T:
+            return None
+        return t12 + max(tc, 0.0) - T
+
+    # x = 0: stop, wait, go on (exact when the stops cover D)
+    d0, t0_ = _dist(0.0, v0, vf, A, J, change)
+    if abs(d0 - D) <= 1e-12 * (abs(D) + (abs(v0) + abs(vf)) * T) and t0_ <= T:
+        return 0.0, T - t0_
+    sw = A * A / J
+    grid = {-V, V, v0, vf, v0 + sw, v0 - sw, vf + sw, vf - sw}
+    grid.update(V * k / 16 for k in range(-16, 17) if k)
+    grid.update(s * V * 10.0**-k for k in range(2, 17) for s in (1.0, -1.0))
+    xs = sorted(g for g in grid if -V <= g <= V and g != 0.0)
+    vals = [duration(g) for g in xs]
+    # where the cruise time changes sign between two grid points, add the point where it is zero
+    edges = []
+    for k in range(len(xs) - 1):
+        a, b = xs[k], xs[k + 1]
+        if (vals[k] is None) == (vals[k + 1] is None) or a < 0 < b:
+            continue
+        good, bad = (a, b) if vals[k] is not None else (b, a)
+        for _ in range(200):
+            mid = 0.5 * (good + bad)
+            if mid in (good, bad):
+                break
+            if duration(mid) is None:
+                bad = mid
+            else:
+                good = mid
+        edges.append(good)
+    if edges:
+        xs = sorted(set(xs) | set(edges))
+        vals = [duration(g) for g in xs]
+    for k in range(len(xs) - 1):
+        a, b, fa, fb = xs[k], xs[k + 1], vals[k], vals[k + 1]
+        if fa is None or fb is None or (a < 0 < b) or (fa > 0) == (fb > 0):
+            continue
+        for _ in range(200):
+            mid = 0.5 * (a + b)
+            if mid in (a, b):
+                break
+            fm = duration(mid)
+            if fm is None:
+                break
+            if (fm > 0) == (fa > 0):
+                a, fa = mid, fm
+            else:
+                b, fb = mid, fm
+        xr = a if abs(fa) <= abs(fb) else b
+        d, t12 = _dist(xr, v0, vf, A, J, change)
+        tc = T - t12
+        if tc >= 0 and (D - d) * xr >= -1e-9 * abs(xr) * T * V:
+            return xr, tc
+    raise ValueError(
+        f"scurve: this boundary case is not covered: the synchronised duration {T!r} s needs, on an axis with "
+        f"v0={v0!r}, vf={vf!r}, distance {D!r}, a profile with a held non-zero acceleration (Ruckig's step 2), "
+        f"which is not implemented; only slowing down by a cruise at a lower peak velocity is"
+    )
+
+
+def _axis_phases(v0, x, tc, vf, A, J, change):
+    """Seven ``(duration, jerk)`` phases of ``v0 -> x``, cruise ``tc``, ``x -> vf``."""
+    tj1, tc1 = _change(x - v0, A, J, change)
+    tj2, tc2 = _change(vf - x, A, J, change)
+    j1 = J if x >= v0 else -J
+    j2 = J if vf >= x else -J
+    return [(tj1, j1), (tc1, 0.0), (tj1, -j1), (tc, 0.0), (tj2, j2), (tc2, 0.0), (tj2, -j2)]
+
+
+# --- assembling the trajectory ---
+
+
+def _build(breaks, local, info):
+    """Trajectory from breakpoints ``(K + 1,)`` and local cubic coefficients ``(K, n_axes, 4)``."""
+    fast = getattr(Trajectory, "_from_local", None)
+    if fast is not None:
+        return fast(breaks, local, "scurve", info)
+    segs = tuple(
+        Segment(float(breaks[k]), float(breaks[k + 1]), shift_coeffs(local[k], -float(breaks[k])), local[k])
+        for k in range(local.shape[0])
+    )
+    return Trajectory(segs, "scurve", info)
+
+
+def _integrate(phases, p, v, a):
+    """Start states ``(p, v, a)`` of each phase and the end state (exact cubic Taylor steps)."""
+    states = []
+    for T, j in phases:
+        states.append((p, v, a))
+        p, v, a = p + T * (v + T * (a / 2 + T * j / 6)), v + T * (a + T * j / 2), a + T * j
+    return states, (p, v, a)
+
+
+def _floats(value, name, n, what):
+    """``value`` (a number or ``n`` of them) as a list of ``n`` finite floats; ``what`` describes valid input."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        items = [float(value)] * n
+    else:
+        if value is None or isinstance(value, (str, bytes, bool, dict, set)):
+            raise ValueError(f"{name} must be {what}, got {value!r}")
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{name} must be {what}, got {value!r}") from exc
+        if arr.ndim == 0:
+            items = [float(arr)] * n
+        elif arr.shape == (n,):
+            items = arr.tolist()
+        else:
+            raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
+    for i, v in enumerate(items):
+        if not math.isfinite(v):
+            raise ValueError(f"{name} must be finite, got {v} at index {i}")
+    return items
+
+
+def _limits(value, name, n):
+    """A scalar or ``(n,)`` limit > 0, as a list of floats."""
+    items = _floats(value, name, n, f"a number > 0 or a sequence of {n} of them")
+    if any(v <= 0 for v in items):
+        raise ValueError(f"{name} must be > 0 on every axis, got {items}")
+    return items
+
+
+def _boundary(value, name, n):
+    return _floats(value, name, n, f"a number or a sequence of {n} numbers")
+
+
+def _start_time(t0):
+    if isinstance(t0, (int, float)) and not isinstance(t0, bool) and math.isfinite(t0):
+        return float(t0)
+    if t0 is None or isinstance(t0, (str, bytes, bool)) or np.ndim(t0) != 0:
+        raise ValueError(f"t0 must be a finite number (s), got {t0!r}")
+    return _validate.scalar(t0, "t0")
+
+
+def _points(p0, pf):
+    for value, name in ((p0, "p0"), (pf, "pf")):
+        if value is None or isinstance(value, (str, bytes, bool, dict, set)):
+            raise ValueError(f"{name} must be a point (a number or a 1-D sequence of numbers), got {value!r}")
+    try:
+        a = np.asarray(p0, dtype=float)
+        b = np.asarray(pf, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"p0 and pf must be numeric points of the same length, got {p0!r} and {pf!r}") from exc
+    if a.ndim == 0:
+        a = a.reshape(1)
+    if b.ndim == 0:
+        b = b.reshape(1)
+    if a.ndim != 1 or a.shape != b.shape or a.size == 0:
+        raise ValueError(f"p0 and pf must be 1-D of the same (non-zero) length, got shapes {a.shape} and {b.shape}")
+    a, b = a.tolist(), b.tolist()
+    for name, pts in (("p0", a), ("pf", b)):
+        for i, v in enumerate(pts):
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {v} at index {i}")
+    return a, b
+
+
+def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, num):
+    """Straight-line rest-to-rest double-S: breakpoints, local coefficients, info."""
+    _, rest, switch, _ = num
+    n = len(p0)
+    d = [b - a for a, b in zip(p0, pf)]
+    Vs = As = Js = math.inf
+    iv = ia = ij = -1
+    for i, di in enumerate(d):  # the path limits: min over moving axes of limit / |d_i| (as trapezoid)
+        if di != 0.0:
+            m = abs(di)
+            if vmax[i] / m < Vs:
+                Vs, iv = vmax[i] / m, i
+            if amax[i] / m < As:
+                As, ia = amax[i] / m, i
+            if jmax[i] / m < Js:
+                Js, ij = jmax[i] / m, i
+    if iv < 0:
+        raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
+    D_v, D_v_tri, D_a = switch(Vs, As, Js)
+    if Vs * Js >= As * As:  # A is reached on the way to V (Biagiotti & Melchiorri Sec. 3.4.1)
+        case = "va" if 1.0 >= D_v else ("a" if 1.0 >= D_a else "none")
+    else:
+        case = "v" if 1.0 >= D_v_tri else "none"
+    tj, tc, tv = rest[case](1.0, Vs, As, Js)
+    tc, tv = max(tc, 0.0), max(tv, 0.0)
+    phases = [(tj, Js), (tc, 0.0), (tj, -Js), (tv, 0.0), (tj, -Js), (tc, 0.0), (tj, Js)]
+    flat = []
+    breaks = [t0]
+    s = sd = sdd = 0.0
+    for T, j in phases:  # p_i = p0_i + d_i s(t), Taylor in local time; s advanced exactly
+        if T > 0:
+            j6, a2 = j / 6, sdd / 2
+            for di, pi in zip(d, p0):
+                flat += (di * j6, di * a2, di * sd, pi + di * s)
+            breaks.append(breaks[-1] + T)
+            s, sd, sdd = s + T * (sd + T * (a2 + T * j6)), sd + T * (sdd + T * j / 2), sdd + T * j
+    local = np.array(flat).reshape(len(breaks) - 1, n, 4)
+    duration = 4 * tj + 2 * tc + tv
+    breaks[-1] = t0 + duration
+    info = {
+        "duration": duration,
+        "synchronization": "straight line",
+        "profile": case,
+        "profile_description": _CASES[case],
+        "phase_durations": [tj, tc, tj, tv, tj, tc, tj],
+        "limiting_axes": {"velocity": iv, "acceleration": ia, "jerk": ij},
+        "path_limits": {"velocity": Vs, "acceleration": As, "jerk": Js},
+    }
+    return np.array(breaks), local, info
+
+
+def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
+    """Per-axis time-optimal profiles, time-synchronised as Ruckig (RSS 2021, Sec. V)."""
+    change = num[0]
+    n = len(p0)
+    for name, vel in (("v0", v0), ("vf", vf)):
+        for i in range(n):
+            if abs(vel[i]) > vmax[i]:
+                raise ValueError(
+                    f"|{name}[{i}]| = {abs(vel[i])!r} exceeds vmax[{i}] = {vmax[i]!r}; scurve plans only from and to "
+                    f"velocities within the limit (a braking pre-phase is not implemented)"
+                )
+    axes = []
+    for i in range(n):
+        D = pf[i] - p0[i]
+        if D == 0.0 and v0[i] == 0.0 and vf[i] == 0.0:
+            axes.append(None)  # at rest throughout
+            continue
+        profiles = _extremal_profiles(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], num)
+        if not profiles:
+            raise ValueError(f"scurve: no time-optimal profile found on axis {i}; this boundary case is not covered")
+        tmin, blocked = _blocks(profiles)
+        axes.append((D, profiles, tmin, blocked))
+    moving = [a for a in axes if a is not None]
+    if not moving:
+        raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
+    t_lower = max(a[2] for a in moving)
+    options = sorted({a[2] for a in moving} | {r for a in moving for _, r in a[3]})
+    T = None
+    for t in options:  # Ruckig's synchronisation: the earliest time no axis has blocked
+        if t >= t_lower and not any(lo < t < hi for a in moving for lo, hi in a[3]):
+            T = t
+            break
+    limiting = max(range(n), key=lambda i: -1.0 if axes[i] is None else axes[i][2])
+    phases_per_axis, cases = [], []
+    for i, ax in enumerate(axes):
+        if ax is None:
+            phases_per_axis.append([(T, 0.0)])
+            cases.append(None)
+            continue
+        D, profiles, tmin, blocked = ax
+        exact = [p for p in profiles if abs(p[0] - T) <= 1e-12 * T]
+        if exact:
+            _, x, tc = exact[0]
+            tc = tc + (T - exact[0][0])
+        else:
+            x, tc = _slowed(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], T, change)
+        phases_per_axis.append(_axis_phases(v0[i], x, tc, vf[i], amax[i], jmax[i], change))
+        cases.append(x)
+    # one common set of breakpoints: the union of every axis' phase boundaries
+    starts_per_axis = []
+    cuts = {0.0}
+    for phases in phases_per_axis:
+        acc, starts = 0.0, []
+        for Tk, _ in phases:
+            starts.append(acc)
+            acc += Tk
+            cuts.add(acc)
+        starts_per_axis.append(starts)
+    kept, last = [], t0
+    for c in sorted(cuts):  # pieces shorter than the resolution of the absolute time are dropped
+        if c < T and (not kept or t0 + c > last) and t0 + c < t0 + T:
+            kept.append(c)
+            last = t0 + c
+    cuts = kept
+    K = len(cuts)
+    local = np.zeros((K, n, 4))
+    for i, (phases, starts) in enumerate(zip(phases_per_axis, starts_per_axis)):
+        states, _ = _integrate(phases, p0[i], v0[i], 0.0)
+        k = 0
+        for m, c in enumerate(cuts):
+            while k + 1 < len(phases) and starts[k + 1] <= c:
+                k += 1
+            p, v, a = states[k]
+            j = phases[k][1]
+            tau = c - starts[k]
+            local[m, i] = (j / 6, (a + j * tau) / 2, v + tau * (a + tau * j / 2), p + tau * (v + tau * (a / 2 + tau * j / 6)))
+    breaks = np.array([t0 + c for c in cuts] + [t0 + T])
+    info = {
+        "duration": T,
+        "synchronization": "time",
+        "limiting_axis": limiting,
+        "peak_velocity": [0.0 if x is None else float(x) for x in cases],
+        "phase_durations": [[ph[0] for ph in phases] for phases in phases_per_axis],
+        "axis_min_durations": [0.0 if a is None else a[2] for a in axes],
+        "blocked_intervals": [[] if a is None else a[3] for a in axes],
+    }
+    return breaks, local, info
+
+
+def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
+    """The minimum-time jerk-limited (S-curve) profile from ``p0`` to ``pf``.
+
+    Piecewise cubic, up to seven phases per axis with jerk
+    ``+J, 0, -J, 0, -J, 0, +J``; zero acceleration at both ends. Beyond the
+    paper: the jerk-bounded sibling of :func:`armtraj.trapezoid`.
+
+    **Rest to rest** (``v0 = vf = 0``): the axes move on the straight line
+    ``p0 + (pf - p0) s(t)`` with one double-S ``s`` from 0 to 1 whose limits are
+    ``min_i vmax_i / |d_i|``, ``min_i amax_i / |d_i|``, ``min_i jmax_i / |d_i|``
+    (``d = pf - p0``, over the axes that move): the fastest straight-line motion
+    in which every axis keeps its limits (closed forms of
+    :func:`armtraj.symbolic.scurve.rest_to_rest`).
+
+    **Boundary velocities** (any non-zero): each axis has its own time-optimal
+    profile and all end together at the earliest time every axis can make,
+    as Ruckig's time synchronisation (Berscheid & Kroeger, RSS 2021). The
+    motion is then not a straight line.
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,)
+        Start and end points (rad or m).
+    vmax, amax, jmax : float or array_like, shape (n_axes,)
+        Velocity (per s), acceleration (per s^2) and jerk (per s^3) limits, > 0.
+    t0 : float
+        Start time (s).
+    v0, vf : float or array_like, shape (n_axes,)
+        Start and end velocities (per s), ``|v| <= vmax`` on each axis.
+
+    Returns
+    -------
+    Trajectory
+        ``method="scurve"``. ``info["duration"]`` (s) and
+        ``info["synchronization"]`` (``"straight line"`` or ``"time"``); for a
+        straight line also ``profile`` (``"va"``: velocity and acceleration
+        limits reached, ``"v"``, ``"a"``, ``"none"``), ``phase_durations`` (the
+        seven phase durations, s), ``limiting_axes`` and ``path_limits``; with
+        boundary velocities ``limiting_axis``, ``peak_velocity``, per-axis
+        ``phase_durations``, ``axis_min_durations`` and ``blocked_intervals``.
+
+    Raises
+    ------
+    ValueError
+        On malformed or non-finite input, limits <= 0, ``|v0|`` or ``|vf|``
+        above ``vmax``, a rest-to-rest move of length zero, or a boundary case
+        this implementation does not cover (never a profile that breaks a limit).
+
+    Examples
+    --------
+    >>> traj = scurve([0.0], [1.0], vmax=1.0, amax=1.0, jmax=1.0)
+    >>> traj.info["profile"], round(traj.tf, 6)        # 4 (D / 2J)^(1/3)
+    ('none', 3.174802)
+    >>> long = scurve([0.0, 0.0], [10.0, -5.0], vmax=1.0, amax=1.0, jmax=2.0)
+    >>> long.info["profile"], long.tf                   # D/V + V/A + A/J
+    ('va', 11.5)
+    >>> moving = scurve([0.0], [1.0], vmax=1.0, amax=1.0, jmax=1.0, v0=0.5)
+    >>> moving.info["synchronization"], round(moving.tf, 6)
+    ('time', 2.080084)
+    """
+    p0, pf = _points(p0, pf)
+    n = len(p0)
+    vmax, amax, jmax = (_limits(v, name, n) for v, name in ((vmax, "vmax"), (amax, "amax"), (jmax, "jmax")))
+    t0 = _start_time(t0)
+    v0 = _boundary(v0, "v0", n)
+    vf = _boundary(vf, "vf", n)
+    num = _numeric()
+    if any(v0) or any(vf):
+        breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num)
+    else:
+        breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, num)
+    if not breaks[-1] > breaks[0]:
+        raise ValueError(
+            f"the move is too short to resolve in time: its minimum duration {info['duration']:.3g} s vanishes next "
+            f"to t0 = {t0:g} s in floating point; give a longer move or t0 nearer 0"
+        )
+    return _build(breaks, local, info)

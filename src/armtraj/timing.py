@@ -1,0 +1,1017 @@
+"""Time-optimal path parameterisation by reachability analysis (TOPP-RA).
+
+Beyond the paper, which times its paths by a cubic or LSPB of a chosen
+duration (Secs. V, VII): given the *geometry* ``q(s)`` of a path and joint
+velocity and acceleration limits, find the fastest traversal ``s(t)``.
+The algorithm is the reachability analysis of Pham and Pham, "A New
+Approach to Time-Optimal Path Parameterization Based on Reachability
+Analysis", IEEE T-RO 34(3), 2018 (TOPP-RA), on a grid
+``s_0 < s_1 < ... < s_N`` of the path parameter:
+
+- variables per grid interval: ``x_i = s'(s_i)^2`` and a constant path
+  acceleration ``u_i = s''`` on ``[s_i, s_{i+1}]``, so that
+  ``x_{i+1} = x_i + 2 Delta_i u_i`` (Pham & Pham eq. 3) and ``s(t)`` is
+  piecewise quadratic in time;
+- joint velocity ``q' s'`` and acceleration ``q' s'' + q'' s'^2`` (their
+  eq. 1) are linear in ``(u, x)``: ``|q'_j| sqrt(x) <= vmax_j`` and
+  ``|q'_j u + q''_j x| <= amax_j``;
+- backward pass: the controllable sets ``K_i = [lo_i, hi_i]``, the speeds
+  from which the end speed ``sdf`` can still be reached (their Sec. IV-A,
+  eq. 12); forward pass: the greedy largest ``u_i`` that keeps
+  ``x_{i+1}`` in ``K_{i+1}`` (their Sec. IV-B, eq. 14). The result is
+  time-optimal for the discretised problem (their Theorem 3).
+
+The per-interval problems are linear programs in two variables; here they are
+solved in closed form (Fourier-Motzkin elimination of ``u``, vectorised over
+the grid with numpy), not by a generic LP solver.
+
+**Limits at every time, not only at the grid points.** Each interval's
+constraints are imposed at three points with the interval's own ``(u, x(s))``:
+its start (collocation), its end (``x_{i+1} = x_i + 2 Delta u``, toppra's
+"interpolation" scheme) and its midpoint (``x_i + Delta u``). The result is
+then verified on four more samples inside every interval; where a sample
+exceeds a limit by more than ``VERIFY_RTOL`` that interval's limits are
+tightened by the measured ratio and the problem is solved again (at most
+``MAX_TIGHTEN`` rounds). The limits thus hold exactly (to round-off) at the
+grid points and to ``VERIFY_RTOL`` on the verification samples; between
+samples 0.2 intervals apart a smooth excess grows by a further O(Delta^2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validate
+from .trajectory import TIME_TOL, Segment, Trajectory
+
+__all__ = [
+    "time_optimal",
+    "joint_path",
+    "straight_path",
+    "velocity_limit_curve",
+    "toppra_reference",
+    "toppra_path",
+    "TimeOptimal",
+    "JointPath",
+    "PathError",
+]
+
+#: Volume ratio |det J| / (||J||_F / sqrt(n))^n below which a Jacobian counts as singular
+#: (the same measure and threshold as :meth:`armtraj.Manipulator.singularity_measure`).
+SINGULAR_TOL = 1e-8
+#: Where inside each grid interval (fractions of its length) the result is verified.
+CHECK_FRACTIONS = (0.2, 0.4, 0.6, 0.8)
+#: Relative excess over a limit tolerated on the verification samples before tightening.
+VERIFY_RTOL = 1e-5
+#: Rounds of tighten-and-resolve at most.
+MAX_TIGHTEN = 12
+#: An interval whose samples exceed a limit by the ratio r has it scaled by r**-TIGHTEN_POWER.
+TIGHTEN_POWER = 2.0
+#: The limits are used internally as ``(1 - SAFETY) * limit``, so round-off never exceeds them.
+SAFETY = 1e-10
+#: Relative slack for round-off when testing membership of the controllable sets.
+SET_RTOL = 1e-9
+
+
+class PathError(ValueError):
+    """A path that cannot be evaluated at some parameter values (out of reach, singular).
+
+    ``index`` is the first bad sample (into the array that was evaluated) and
+    ``s`` its path parameter.
+    """
+
+    def __init__(self, message, index, s):
+        super().__init__(message)
+        self.index = index
+        self.s = s
+
+
+# --- paths ---------------------------------------------------------------------------
+
+
+def _check_path(path, name="path"):
+    """``(s0, sf, n_axes)`` of a duck-typed path (``evaluate``, ``t0``, ``tf``, ``n_axes``)."""
+    needed = ("evaluate", "t0", "tf", "n_axes")
+    if path is None or not all(hasattr(path, a) for a in needed):
+        raise ValueError(
+            f"{name} must be a trajectory read as a path (armtraj.Trajectory, armtraj.path.PathTrajectory "
+            f"or armtraj.timing.JointPath: evaluate(s), t0, tf, n_axes), got {type(path).__name__}"
+        )
+    s0, sf = float(path.t0), float(path.tf)
+    if not (math.isfinite(s0) and math.isfinite(sf) and sf > s0):
+        raise ValueError(f"{name} must have finite t0 < tf (its path-parameter range), got [{s0}, {sf}]")
+    n = int(path.n_axes)
+    if n < 1:
+        raise ValueError(f"{name} must have at least one axis, got n_axes = {n}")
+    return s0, sf, n
+
+
+def straight_path(p0, pf, s_end: float = 1.0) -> Trajectory:
+    """The straight line from ``p0`` (at ``s = 0``) to ``pf`` (at ``s = s_end``) as a path.
+
+    A one-segment degree-1 :class:`armtraj.Trajectory`, its time axis read as
+    the path parameter: ``q(s) = p0 + (pf - p0) s / s_end``, ``q' = (pf - p0) / s_end``,
+    ``q'' = 0``.
+
+    Parameters
+    ----------
+    p0, pf : array_like, shape (n_axes,)
+        End points (rad, m, any unit).
+    s_end : float
+        Length of the parameter range, > 0.
+
+    Returns
+    -------
+    Trajectory
+        ``method="line"``, on ``[0, s_end]``.
+
+    >>> line = straight_path([0.0, 1.0], [2.0, 1.0])
+    >>> q, dq, ddq = line.evaluate(0.5)
+    >>> q.tolist(), dq.tolist(), ddq.tolist()
+    ([1.0, 1.0], [2.0, 0.0], [0.0, 0.0])
+    """
+    p0 = np.atleast_1d(_validate.as_vectors(p0, "p0", width=None))
+    pf = np.atleast_1d(_validate.as_vectors(pf, "pf", width=None))
+    if p0.ndim != 1 or p0.shape != pf.shape:
+        raise ValueError(f"p0 and pf must be 1-D of the same length, got shapes {p0.shape} and {pf.shape}")
+    L = _validate.positive(s_end, "s_end")
+    coeffs = np.stack([(pf - p0) / L, p0], axis=1)  # highest power first: slope, offset
+    return Trajectory((Segment(0.0, L, coeffs),), "line", {})
+
+
+def _robot_dof(robot):
+    n = getattr(robot, "n", None)
+    if n is None:
+        n = len(robot.joint_types)
+    return int(n)
+
+
+def _singular_ratio(jac):
+    """``|det J| / (||J||_F / sqrt(n))^n`` for stacks ``(M, n, n)``: 0 singular, 1 a scaled rotation."""
+    n = jac.shape[-1]
+    det = np.linalg.det(jac)
+    scale = (np.einsum("...ij,...ij->...", jac, jac) / n) ** (n / 2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(scale > 0, np.abs(det) / np.where(scale > 0, scale, 1.0), 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class JointPath:
+    """A task-space path mapped through a robot's IK: ``q(s) = IK(x(s))``, with analytic ``q'``, ``q''``.
+
+    ``q' = J^-1 x'`` and ``q'' = J^-1 (x'' - Jdot(q, q') q')`` (the mapping of
+    :func:`armtraj.task_to_joint`, with the path parameter for time). Build it
+    with :func:`joint_path`. Same calling conventions as
+    :class:`armtraj.Trajectory` on the parameter range ``[t0, tf]``.
+    """
+
+    robot: object
+    task: object
+    elbow: str | None = "down"
+    _ref: tuple | None = field(default=None, repr=False)
+
+    @property
+    def t0(self) -> float:
+        return float(self.task.t0)
+
+    @property
+    def tf(self) -> float:
+        return float(self.task.tf)
+
+    @property
+    def n_axes(self) -> int:
+        return _robot_dof(self.robot)
+
+    def _ik(self, x, s):
+        ik = (lambda p: self.robot.ik(p)) if self.elbow is None else (lambda p: self.robot.ik(p, elbow=self.elbow))
+        try:
+            return np.asarray(ik(x), dtype=float)
+        except ValueError as exc:  # locate the first sample the IK refuses
+            for k in range(len(x)):
+                try:
+                    ik(x[k : k + 1])
+                except ValueError:
+                    raise PathError(f"the IK fails at s = {s[k]:.6g}: {exc}", k, float(s[k])) from exc
+            raise
+
+    def _branch(self, s, q):
+        """Put revolute angles on the branch continuous along the path (see :func:`joint_path`)."""
+        if self._ref is None:
+            return q
+        s_ref, q_ref, cols = self._ref
+        for j in cols:
+            ref = np.interp(s, s_ref, q_ref[:, j])
+            q[:, j] += 2 * np.pi * np.round((ref - q[:, j]) / (2 * np.pi))
+        return q
+
+    def _evaluate(self, s, order):
+        s = np.asarray(s, dtype=float)
+        scalar = s.ndim == 0
+        s1 = np.atleast_1d(s)
+        x, dx, ddx = (np.atleast_2d(np.asarray(v, dtype=float)) for v in self.task.evaluate(s1))
+        q = self._branch(s1, self._ik(x, s1))
+        if order == 0:
+            return (q[0] if scalar else q,)
+        jac = np.asarray(self.robot.jacobian(q), dtype=float)
+        ratio = _singular_ratio(jac)
+        bad = ~(ratio >= SINGULAR_TOL)
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise PathError(
+                f"the path meets a singular configuration at s = {s1[k]:.6g} (q = {np.round(q[k], 6).tolist()}, "
+                f"volume ratio of J = {ratio[k]:.2e} < {SINGULAR_TOL:g}): the joint rates q'(s) are unbounded there",
+                k,
+                float(s1[k]),
+            )
+        dq = np.linalg.solve(jac, dx[..., None])[..., 0]
+        bias = np.asarray(self.robot.velocity_bias(q, dq), dtype=float)
+        ddq = np.linalg.solve(jac, (ddx - bias)[..., None])[..., 0]
+        out = (q, dq, ddq)
+        return tuple(o[0] for o in out) if scalar else out
+
+    def __call__(self, s) -> np.ndarray:
+        """Joint positions ``(len(s), n)`` (``(n,)`` for scalar ``s``) at path parameters ``s``."""
+        return self._evaluate(s, 0)[0]
+
+    def evaluate(self, s):
+        """``(q, q', q'')`` at path parameters ``s``, each ``(len(s), n)``: derivatives with respect to ``s``."""
+        return self._evaluate(s, 2)
+
+    def sample(self, n: int = 501) -> np.ndarray:
+        """``n`` equally spaced path parameters from ``t0`` to ``tf``."""
+        if int(n) < 2:
+            raise ValueError(f"n must be >= 2, got {n}")
+        return np.linspace(self.t0, self.tf, int(n))
+
+
+#: Samples used once by :func:`joint_path` to fix the branch of revolute angles.
+_BRANCH_SAMPLES = 2049
+
+
+def joint_path(robot, task_path, elbow: str | None = "down") -> JointPath:
+    """A task-space path read through the robot's IK as a joint-space path ``q(s)``.
+
+    Parameters
+    ----------
+    robot : Manipulator
+        Anything with ``ik(x[, elbow])``, ``jacobian(q)`` ``(..., n, n)`` and
+        ``velocity_bias(q, qd)`` (``Jdot qd``), and ``n`` or ``joint_types``
+        (e.g. :func:`armtraj.articulated`).
+    task_path : Trajectory or armtraj.path.PathTrajectory
+        The end-effector path ``x(s)`` (m); its time axis is read as the path
+        parameter ``s``. Must have ``n`` axes (a square Jacobian).
+    elbow : str or None
+        IK branch passed to ``robot.ik`` (``"down"``, the paper's choice, or
+        ``"up"``); None calls ``robot.ik(x)``.
+
+    Returns
+    -------
+    JointPath
+        ``evaluate(s)`` gives ``(q, q', q'')`` ``(len(s), n)`` in rad or m per
+        unit of ``s``. Revolute angles are kept on the branch continuous along
+        the path: the path is sampled once at 2049 parameters, the angles are
+        unwrapped there, and every evaluation picks the ``2 pi`` multiple
+        nearest that reference.
+
+    Raises
+    ------
+    ValueError
+        Bad robot or path; a path point the IK cannot reach (a
+        :class:`PathError` naming ``s``).
+
+    >>> import armtraj
+    >>> arm = armtraj.articulated()
+    >>> path = joint_path(arm, straight_path([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5]))
+    >>> np.round(path(0.0), 4).tolist()
+    [0.05, -0.3772, -1.4589]
+    """
+    for attr in ("ik", "jacobian", "velocity_bias"):
+        if robot is None or not callable(getattr(robot, attr, None)):
+            raise ValueError(f"robot must have ik, jacobian and velocity_bias methods (e.g. armtraj.articulated()), "
+                             f"got {type(robot).__name__}")
+    if getattr(robot, "n", None) is None and getattr(robot, "joint_types", None) is None:
+        raise ValueError(f"robot must give its number of joints as robot.n or robot.joint_types, got {type(robot).__name__}")
+    s0, sf, n_task = _check_path(task_path, "task_path")
+    n = _robot_dof(robot)
+    if n_task != n:
+        raise ValueError(f"task_path must have {n} axes to drive a {n}-joint robot through its IK, got {n_task}")
+    if elbow is not None and not isinstance(elbow, str):
+        raise ValueError(f"elbow must be a string such as 'down' or 'up', or None, got {elbow!r}")
+    path = JointPath(robot, task_path, elbow)
+    types = str(getattr(robot, "joint_types", ""))
+    cols = tuple(j for j, kind in enumerate(types) if kind == "R")
+    if cols:
+        s_ref = np.linspace(s0, sf, _BRANCH_SAMPLES)
+        q_ref = path(s_ref)
+        if np.any(np.abs(np.diff(q_ref[:, list(cols)], axis=0)) > np.pi):
+            q_ref[:, list(cols)] = np.unwrap(q_ref[:, list(cols)], axis=0)
+            path = JointPath(robot, task_path, elbow, (s_ref, q_ref, cols))
+    return path
+
+
+# --- input checks ----------------------------------------------------------------------
+
+
+def _limits(value, name, n):
+    if value is None:
+        raise ValueError(f"{name} must be a positive scalar or a vector of {n} positive values, got None")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a positive scalar or a vector of {n} positive values, got {value!r}") from exc
+    return _validate.per_axis(arr, name, n)
+
+
+def _speed(value, name):
+    if value is None or np.ndim(value) != 0:
+        raise ValueError(f"{name} must be a finite scalar path speed >= 0, got {value!r}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a finite scalar path speed >= 0, got {value!r}") from exc
+    if not math.isfinite(v) or v < 0:
+        raise ValueError(f"{name} must be a finite scalar path speed >= 0, got {v}")
+    return v
+
+
+def _grid_size(n_grid):
+    if isinstance(n_grid, (bool, np.bool_)) or not isinstance(n_grid, (int, np.integer)):
+        raise ValueError(f"n_grid must be an integer >= 2 (the number of grid points), got {n_grid!r}")
+    if n_grid < 2:
+        raise ValueError(f"n_grid must be an integer >= 2 (the number of grid points), got {n_grid}")
+    return int(n_grid)
+
+
+def _derivs(path, s, what):
+    """``(q', q'')`` of ``path`` at ``s``, checked finite; ``what`` names the samples for messages."""
+    _, dq, ddq = path.evaluate(s)
+    dq, ddq = np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
+    for arr, name in ((dq, "q'"), (ddq, "q''")):
+        if not np.all(np.isfinite(arr)):
+            k = int(np.argwhere(~np.isfinite(arr))[0][0])
+            raise PathError(f"{name}(s) is not finite at s = {s[k]:.6g} ({what} {k}): the joint rates are unbounded there",
+                            k, float(s[k]))
+    return dq, ddq
+
+
+# --- the phase-plane limit curve ---------------------------------------------------------
+
+
+def _pair_caps(alpha, beta):
+    """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha - beta x``.
+
+    Fourier-Motzkin elimination of ``u`` over every (lower, upper) pair:
+    ``(beta_k - beta_j) x <= alpha_j + alpha_k``. ``alpha, beta`` ``(..., R)``.
+    """
+    num = alpha[..., :, None] + alpha[..., None, :]
+    den = beta[..., None, :] - beta[..., :, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cap = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.inf)
+    return cap.min(axis=(-1, -2))
+
+
+def _rows(a, b, c):
+    """``|a u + b x| <= c`` as ``(alpha, beta, xcap)``: ``u <= alpha - beta x`` and ``u >= -alpha - beta x``.
+
+    Rows with ``a = 0`` bound ``x`` alone (``x <= c / |b|``); they get
+    ``alpha = inf``, ``beta = 0``.
+    """
+    zero = a == 0
+    absa = np.where(zero, 1.0, np.abs(a))
+    alpha = np.where(zero, np.inf, c / absa)
+    beta = np.where(zero, 0.0, b / np.where(zero, 1.0, a))
+    with np.errstate(divide="ignore"):
+        xcap = np.where(zero & (b != 0), c / np.where(b != 0, np.abs(b), 1.0), np.inf)
+    return alpha, beta, xcap.min(axis=-1)
+
+
+def _velocity_cap(dq, vmax):
+    """``min_j (vmax_j / |q'_j|)^2`` ``(M,)``: the velocity bound on ``x = s'^2`` (inf where the path is still)."""
+    with np.errstate(divide="ignore"):
+        r = np.where(dq != 0, vmax / np.where(dq != 0, np.abs(dq), 1.0), np.inf)
+    return r.min(axis=-1) ** 2
+
+
+def velocity_limit_curve(path, vmax, amax, s) -> tuple[np.ndarray, np.ndarray]:
+    """The largest path speed ``s'`` allowed at each ``s`` by the velocity and by the acceleration limits.
+
+    The phase-plane boundary of time-optimal control (the "maximum velocity
+    curve" of Bobrow et al. 1985; Pham & Pham 2018 Sec. III): at ``s`` the
+    joint velocity ``q'(s) s'`` stays within ``vmax`` for
+    ``s' <= min_j vmax_j / |q'_j(s)|``, and some path acceleration ``s''``
+    keeps ``q'(s) s'' + q''(s) s'^2`` within ``amax`` for ``s'`` up to the
+    second curve. A time-optimal profile lies under both.
+
+    Parameters
+    ----------
+    path : Trajectory, PathTrajectory or JointPath
+        The joint-space path ``q(s)`` (its time axis read as ``s``).
+    vmax, amax : float or array_like, shape (n,)
+        Joint velocity (per s) and acceleration (per s^2) limits, > 0.
+    s : array_like, shape (M,)
+        Path parameters in ``[t0, tf]`` of the path.
+
+    Returns
+    -------
+    (sd_velocity, sd_acceleration) : ndarray, shape (M,)
+        Path-speed bounds (units of ``s`` per second); ``inf`` where a limit does not bound ``s'``.
+
+    >>> line = straight_path([0.0, 0.0], [1.0, 2.0])
+    >>> sd_v, sd_a = velocity_limit_curve(line, vmax=1.0, amax=1.0, s=[0.0, 0.5])
+    >>> sd_v.tolist(), sd_a.tolist()
+    ([0.5, 0.5], [inf, inf])
+    """
+    s0, sf, n = _check_path(path)
+    vmax, amax = _limits(vmax, "vmax", n), _limits(amax, "amax", n)
+    s = np.atleast_1d(_validate.as_vectors(s, "s", width=None))
+    if s.ndim != 1:
+        raise ValueError(f"s must be 1-D, got shape {s.shape}")
+    slack = TIME_TOL * max(sf - s0, 1.0)
+    if s.size and (s.min() < s0 - slack or s.max() > sf + slack):
+        raise ValueError(f"s must lie in the path's range [{s0:g}, {sf:g}], got values in [{s.min():g}, {s.max():g}]")
+    dq, ddq = _derivs(path, np.clip(s, s0, sf), "sample")
+    alpha, beta, xcap = _rows(dq, ddq, np.broadcast_to(amax, dq.shape))
+    x_acc = np.minimum(xcap, _pair_caps(alpha, beta))
+    return np.sqrt(_velocity_cap(dq, vmax)), np.sqrt(x_acc)
+
+
+# --- the solver ----------------------------------------------------------------------------
+
+
+@dataclass
+class _Problem:
+    """Path derivatives on the grid, at the interval midpoints and at the verification samples."""
+
+    grid: np.ndarray  # (N,)
+    delta: np.ndarray  # (M,) = diff(grid)
+    dq: np.ndarray  # (N, n)
+    ddq: np.ndarray
+    dq_mid: np.ndarray  # (M, n)
+    ddq_mid: np.ndarray
+    s_chk: np.ndarray  # (M, C)
+    dq_chk: np.ndarray  # (M, C, n)
+    ddq_chk: np.ndarray
+    vmax: np.ndarray
+    amax: np.ndarray
+
+
+def _located(exc, where):
+    """Re-raise a :class:`PathError` with the grid index of the failing sample."""
+    return ValueError(f"{exc} (grid index {where(exc.index)})")
+
+
+def _problem(path, grid, vmax, amax):
+    M = grid.size - 1
+    delta = np.diff(grid)
+    frac = np.asarray(CHECK_FRACTIONS)
+    mid = grid[:-1] + 0.5 * delta
+    s_chk = grid[:-1, None] + frac[None, :] * delta[:, None]
+    try:
+        dq, ddq = _derivs(path, grid, "grid point")
+    except PathError as exc:
+        raise _located(exc, lambda k: k) from exc
+    try:
+        dq_mid, ddq_mid = _derivs(path, mid, "interval")
+    except PathError as exc:
+        raise _located(exc, lambda k: f"between {k} and {k + 1}") from exc
+    try:
+        dq_c, ddq_c = _derivs(path, s_chk.ravel(), "sample")
+    except PathError as exc:
+        c = frac.size
+        raise _located(exc, lambda k: f"between {k // c} and {k // c + 1}") from exc
+    n = dq.shape[1]
+    C = frac.size
+    return _Problem(grid, delta, dq, ddq, dq_mid, ddq_mid, s_chk, dq_c.reshape(M, C, n), ddq_c.reshape(M, C, n),
+                    vmax, amax)
+
+
+@dataclass
+class _Rows:
+    """The interval LPs' rows before scaling: computed once per solve (:func:`_static_rows`)."""
+
+    alpha: np.ndarray  # (M, R) acceleration rows, u <= alpha - beta x and u >= -alpha - beta x, at fa = 1
+    beta: np.ndarray  # (M, R)
+    xcap: np.ndarray  # (M,) x bounds of rows with a = 0, at fa = 1
+    pairs: np.ndarray  # (M,) Fourier-Motzkin pair bound of the acceleration rows, at fa = 1
+    xv: np.ndarray  # (N,) velocity bound on x at the grid points
+    xv_mid: np.ndarray  # (M,) ... at the midpoints
+    cc: np.ndarray  # (M, R) 1 - 2 Delta beta
+
+
+def _static_rows(P):
+    d = P.delta[:, None]
+    amax = P.amax * (1 - SAFETY)
+    # acceleration |a u + b x_i| <= amax at the start, midpoint and end of each interval, with the
+    # interval's constant u and x(s) = x_i + 2 (s - s_i) u (Pham & Pham eqs. 1, 3; toppra's
+    # "interpolation" scheme adds the end point, the midpoint is ours)
+    a = np.concatenate([P.dq[:-1], P.dq_mid + d * P.ddq_mid, P.dq[1:] + 2 * d * P.ddq[1:]], axis=1)
+    b = np.concatenate([P.ddq[:-1], P.ddq_mid, P.ddq[1:]], axis=1)
+    alpha, beta, xcap = _rows(a, b, np.broadcast_to(np.tile(amax, 3), a.shape))
+    xv = _velocity_cap(P.dq, P.vmax * (1 - SAFETY))
+    xv_mid = _velocity_cap(P.dq_mid, P.vmax * (1 - SAFETY))
+    # the pair bound matters only where it can undercut the velocity bound: it is at least
+    # 2 min(alpha) / (max(beta) - min(beta))
+    spread = beta.max(axis=1) - beta.min(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        floor = np.where(spread > 0, 2 * alpha.min(axis=1) / np.where(spread > 0, spread, 1.0), np.inf)
+    pairs = np.full(alpha.shape[0], np.inf)
+    need = floor < np.minimum(xv[:-1], xv[1:] * 4)  # generous: tightening lowers xv by a little only
+    need = floor < np.inf if not np.isfinite(xv).all() else need
+    if need.any():
+        pairs[need] = _pair_caps(alpha[need], beta[need])
+    cc = 1 - 2 * d * beta
+    cc = np.where(cc == 0, 1e-16, cc)  # cc = 0 asks lo' <= 2 Delta alpha: kept as its limit
+    return _Rows(alpha, beta, xcap, pairs, xv, xv_mid, cc)
+
+
+def _prune(slope, icpt, z0, z1, ceiling):
+    """Which lines ``icpt + slope z`` (rows ``(M, R)``) can be the smallest one below ``ceiling`` on ``[z0, z1]``.
+
+    A line is dropped where it lies at or above ``ceiling`` at both ends, or at
+    or above the lower envelope of the two lines smallest at ``z0`` and at
+    ``z1`` (checked at both ends and at their crossing: the difference is
+    convex piecewise linear). Only lines that cannot bind are dropped.
+    """
+    M = slope.shape[0]
+    r = np.arange(M)
+    z0, z1, ceiling = z0[:, None], z1[:, None], ceiling[:, None]
+    with np.errstate(invalid="ignore", over="ignore"):
+        v0, v1 = icpt + slope * z0, icpt + slope * z1
+        j0, j1 = np.argmin(v0, axis=1), np.argmin(v1, axis=1)
+        s0, s1, c0, c1 = slope[r, j0], slope[r, j1], icpt[r, j0], icpt[r, j1]
+        ds = s0 - s1
+        zk = np.where(ds != 0, (c1 - c0) / np.where(ds != 0, ds, 1.0), z0[:, 0])
+        zk = np.clip(np.nan_to_num(zk, nan=z0[:, 0]), z0[:, 0], z1[:, 0])[:, None]
+        env_k = np.minimum(c0 + s0 * zk[:, 0], c1 + s1 * zk[:, 0])[:, None]
+        vk = icpt + slope * zk
+        dominated = (v0 >= v0[r, j0][:, None]) & (v1 >= v1[r, j1][:, None]) & (vk >= env_k)
+    cols = np.arange(slope.shape[1])[None, :]
+    dominated &= (cols != j0[:, None]) & (cols != j1[:, None])
+    above = (v0 >= ceiling) & (v1 >= ceiling)
+    return ~(dominated | above | np.isnan(v0) | np.isnan(v1))
+
+
+def _packed(keep, *arrays, fill):
+    """Rows ``(M, R)`` with the kept columns moved first and cut to the widest row, as nested lists."""
+    width = int(keep.sum(axis=1).max()) if keep.size else 0
+    order = np.argsort(~keep, axis=1, kind="stable")[:, :width]
+    out = []
+    for arr, f in zip(arrays, fill):
+        sel = np.take_along_axis(arr, order, axis=1)
+        sel = np.where(np.take_along_axis(keep, order, axis=1), sel, f)
+        out.append(sel.tolist())
+    return out
+
+
+def _infeasible(msg, i, grid):
+    return ValueError(f"{msg} at grid index {i} (s = {grid[i]:.6g})")
+
+
+def _backward(S, fa, gv, mv, P, xf):
+    """Controllable sets ``K_i = [lo_i, hi_i]`` (Pham & Pham Sec. IV-A, eq. 12), last to first.
+
+    ``K_i`` holds the ``x_i`` in the feasible set ``[0, cap_i]`` from which some
+    admissible ``u`` reaches ``K_{i+1}``. Eliminating ``u`` (Fourier-Motzkin)
+    leaves, with ``cc = 1 - 2 Delta beta`` per row:
+    ``x + 2 Delta L(x) <= hi'`` -> ``x <= hi' P + Q`` (rows with ``cc > 0``);
+    ``x + 2 Delta U(x) >= lo'`` -> ``x >= lo' P - Q`` (``cc > 0``) and
+    ``x <= Q2 - lo' P2`` (``cc < 0``).
+    """
+    grid, d = P.grid, P.delta[:, None]
+    N = grid.size
+    alpha = S.alpha * fa[:, None]
+    xv, xv_mid = S.xv * gv, S.xv_mid * mv
+    alpha_v, beta_v = xv_mid / P.delta, 1.0 / P.delta  # velocity at the midpoint: x + Delta u <= xv_mid
+    den_v = beta_v[:, None] - S.beta
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cap_v = np.where(den_v > 0, (alpha + alpha_v[:, None]) / np.where(den_v > 0, den_v, 1.0), np.inf).min(axis=1)
+    cap = np.minimum.reduce([xv[:-1], S.xcap * fa, S.pairs * fa, cap_v])
+    pos = S.cc > 0
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        Pp = np.where(pos, 1 / S.cc, 0.0)
+        Qp = np.nan_to_num(np.where(pos, 2 * d * alpha / S.cc, np.inf), nan=np.inf)
+        P2 = np.where(pos, 0.0, 1 / np.abs(S.cc))
+        Q2 = np.nan_to_num(np.where(pos, np.inf, 2 * d * alpha / np.abs(S.cc)), nan=np.inf)
+    # the velocity row has cc = 1 - 2 Delta / Delta = -1: x <= 2 xv_mid - lo'
+    P2 = np.concatenate([P2, np.ones((P2.shape[0], 1))], axis=1)
+    Q2 = np.concatenate([Q2, 2 * xv_mid[:, None]], axis=1)
+    capz = np.minimum(cap, Q2.min(axis=1))  # with lo' = 0 the bound Q2 - lo' P2 is fixed
+    if not np.all(np.isfinite(capz)):
+        i = int(np.flatnonzero(~np.isfinite(capz))[0])
+        raise _infeasible("the path does not move (q' = q'' = 0 in every joint), so its path speed is unbounded,",
+                          i, grid)
+    if xf > xv[-1] * (1 + SET_RTOL):
+        raise _infeasible(
+            f"sdf = {math.sqrt(xf):.6g} exceeds the largest path speed the velocity limits allow at the end, "
+            f"{math.sqrt(xv[-1]):.6g},", N - 1, grid)
+    # rows that can bind in the fast path (lo' = 0): x <= hi' P + Q for hi' in [0, capz_{i+1}]
+    H = np.append(capz[1:], xf)
+    keep = _prune(Pp, Qp, np.zeros_like(H), H, capz)
+    P_l, Q_l = _packed(keep, Pp, Qp, fill=(0.0, np.inf))
+    capz_l = capz.tolist()
+    full = None
+    lo = [0.0] * N
+    hi = [0.0] * N
+    lo[-1] = hi[-1] = xf
+    h, l = xf, xf
+    for i in range(N - 2, -1, -1):
+        hb = capz_l[i]
+        lb = 0.0
+        if l == 0.0:
+            for p, q in zip(P_l[i], Q_l[i]):
+                v = h * p + q
+                if v < hb:
+                    hb = v
+        else:  # lo' > 0 (sdf > 0): every row
+            if full is None:
+                full = (cap.tolist(), Pp.tolist(), Qp.tolist(), P2.tolist(), Q2.tolist())
+            hb = full[0][i]
+            for p, q in zip(full[1][i], full[2][i]):
+                v = h * p + q
+                if v < hb:
+                    hb = v
+                v = l * p - q
+                if v > lb:
+                    lb = v
+            for p, q in zip(full[3][i], full[4][i]):
+                v = q - l * p
+                if v < hb:
+                    hb = v
+        if not hb >= lb * (1 - SET_RTOL) or hb < 0:
+            raise _infeasible(
+                "the controllable set is empty: no path speed there can be brought to sdf = "
+                f"{math.sqrt(xf):.6g} within the limits", i, grid)
+        lb = min(lb, hb)
+        lo[i], hi[i] = lb, hb
+        h, l = hb, lb
+    return np.array(lo), np.array(hi), cap, alpha, alpha_v, beta_v
+
+
+def _forward(lo, hi, alpha, beta, alpha_v, beta_v, P, x0):
+    """The greedy pass (Pham & Pham Sec. IV-B, eq. 14): the largest ``u_i`` keeping ``x_{i+1}`` in ``K_{i+1}``.
+
+    ``x_{i+1} = min(hi_{i+1}, min_k (x_i + 2 Delta (alpha_k - beta_k x_i)))`` over the upper rows.
+    """
+    grid = P.grid
+    if not (lo[0] * (1 - SET_RTOL) <= x0 <= hi[0] * (1 + SET_RTOL)):
+        raise _infeasible(
+            f"sd0 = {math.sqrt(x0):.6g} is not controllable: from it the path speed cannot be brought to sdf within "
+            f"the limits; the start speeds that can lie in [{math.sqrt(lo[0]):.6g}, {math.sqrt(hi[0]):.6g}]", 0, grid)
+    d = P.delta[:, None]
+    slope = np.concatenate([1 - 2 * d * beta, np.full((beta.shape[0], 1), -1.0)], axis=1)
+    icpt = 2 * d * np.concatenate([alpha, alpha_v[:, None]], axis=1)
+    icpt = np.where(np.isnan(icpt), np.inf, icpt)
+    keep = _prune(slope, icpt, lo[:-1], hi[:-1], hi[1:])
+    S_l, I_l = _packed(keep, slope, icpt, fill=(0.0, np.inf))
+    lo_l, hi_l = lo.tolist(), hi.tolist()
+    x = [0.0] * grid.size
+    xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
+    for i in range(grid.size - 1):
+        nxt = hi_l[i + 1]
+        for sl, c in zip(S_l[i], I_l[i]):
+            v = c + sl * xi
+            if v < nxt:
+                nxt = v
+        if nxt < lo_l[i + 1]:
+            nxt = lo_l[i + 1]
+        x[i + 1] = xi = nxt
+    return np.array(x)
+
+
+def _excess(P, x, u):
+    """Per interval: largest ``|qd| / vmax`` and ``|qdd| / amax`` on the verification samples."""
+    f = np.asarray(CHECK_FRACTIONS)[None, :]
+    xs = np.maximum(x[:-1, None] + 2 * u[:, None] * f * P.delta[:, None], 0.0)  # x(s) is linear in s
+    qd = P.dq_chk * np.sqrt(xs)[..., None]
+    qdd = P.dq_chk * u[:, None, None] + P.ddq_chk * xs[..., None]
+    rv = (np.abs(qd) / P.vmax).max(axis=(1, 2))
+    ra = (np.abs(qdd) / P.amax).max(axis=(1, 2))
+    return rv, ra
+
+
+def _solve(P, x0, xf):
+    """Backward and forward passes, tightened where the verification samples exceed a limit."""
+    M = P.delta.size
+    S = _static_rows(P)
+    fa, gv, mv = np.ones(M), np.ones(M + 1), np.ones(M)
+    for rounds in range(MAX_TIGHTEN + 1):
+        lo, hi, cap, alpha, alpha_v, beta_v = _backward(S, fa, gv, mv, P, xf)
+        x = _forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, x0)
+        u = np.diff(x) / (2 * P.delta)
+        rv, ra = _excess(P, x, u)
+        over_v, over_a = rv > 1 + VERIFY_RTOL, ra > 1 + VERIFY_RTOL
+        if not (over_v.any() or over_a.any()):
+            return x, u, lo, hi, cap, rounds, float(max(rv.max(), ra.max()))
+        # tighten the offending intervals by the measured ratio, twice over, to converge in few rounds
+        fa = np.where(over_a, fa / ra**TIGHTEN_POWER, fa)
+        sv = np.where(over_v, rv ** (-2 * TIGHTEN_POWER), 1.0)
+        mv = mv * sv
+        gv[:-1] *= sv
+        gv[1:] *= sv
+    worst = int(np.argmax(np.maximum(rv, ra)))
+    raise ValueError(
+        f"the limits cannot be held between grid points {worst} and {worst + 1} (s in [{P.grid[worst]:.6g}, "
+        f"{P.grid[worst + 1]:.6g}]): after {MAX_TIGHTEN} rounds of tightening a sample still exceeds them by "
+        f"{max(rv[worst], ra[worst]) - 1:.2e}; the path's joint rates change too fast there (near a singularity?), "
+        f"increase n_grid"
+    )
+
+
+# --- the result -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class TimeOptimal:
+    """A path ``q(s)`` traversed by a time law ``s(t)``: piecewise constant ``s''`` between grid points.
+
+    Behaves as a trajectory: ``timed(t)`` gives ``q`` ``(len(t), n_axes)``
+    (``(n_axes,)`` for scalar ``t``), :meth:`evaluate` ``(q, qd, qdd)``,
+    :meth:`s` ``(s, s', s'')``; ``t0 = 0``, ``tf`` the duration (s).
+
+    Attributes
+    ----------
+    path : the joint path ``q(s)``.
+    grid : ndarray (N,)
+        Grid points ``s_i``.
+    x : ndarray (N,)
+        ``s'(s_i)^2`` ((units of s / s)^2).
+    u : ndarray (N - 1,)
+        ``s''`` on each interval.
+    times : ndarray (N,)
+        ``t(s_i)`` (s).
+    controllable : ndarray (N, 2)
+        The controllable sets as path-speed ranges ``[sqrt(lo_i), sqrt(hi_i)]``.
+    feasible : ndarray (N,)
+        The largest path speed feasible at each grid point with its interval's constraints.
+    vmax, amax : ndarray (n,)
+        The limits.
+    info : dict
+        ``rounds`` (tightening rounds), ``sample_ratio`` (largest limit ratio on the
+        verification samples), ``n_grid``, ``method``.
+    """
+
+    path: object
+    grid: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    times: np.ndarray
+    controllable: np.ndarray
+    feasible: np.ndarray
+    vmax: np.ndarray
+    amax: np.ndarray
+    method: str = "time_optimal"
+    info: dict = field(default_factory=dict)
+
+    @property
+    def t0(self) -> float:
+        return 0.0
+
+    @property
+    def tf(self) -> float:
+        return float(self.times[-1])
+
+    @property
+    def n_axes(self) -> int:
+        return int(self.path.n_axes)
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """``t(s_i)``: where ``s''`` may jump."""
+        return self.times
+
+    def _times(self, t):
+        try:
+            t = np.asarray(t, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"t must be numeric, got {t!r}") from exc
+        if t.ndim > 1:
+            raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
+        _validate.finite(t, "t")
+        slack = TIME_TOL * max(self.tf, 1.0)
+        if t.size and (t.min() < -slack or t.max() > self.tf + slack):
+            raise ValueError(f"t must lie in [t0, tf] = [0, {self.tf:g}] s, got values in [{t.min():g}, {t.max():g}] s")
+        return t
+
+    def s(self, t):
+        """``(s, s', s'')`` at times ``t`` (s): each ``(len(t),)``, or floats for scalar ``t``.
+
+        On ``[t_i, t_{i+1}]``: ``s = s_i + s'_i tau + u_i tau^2 / 2``, ``tau = t - t_i``
+        (at a grid time, the interval to the right; at ``tf``, the last one).
+        """
+        t = self._times(t)
+        scalar = t.ndim == 0
+        t1 = np.atleast_1d(t)
+        i = np.clip(np.searchsorted(self.times, t1, side="right") - 1, 0, self.u.size - 1)
+        tau = np.clip(t1 - self.times[i], 0.0, None)
+        sd_i = np.sqrt(self.x[i])
+        u = self.u[i]
+        s = np.clip(self.grid[i] + sd_i * tau + 0.5 * u * tau**2, self.grid[i], self.grid[i + 1])
+        sd = np.sqrt(np.maximum(self.x[i] + 2 * u * (s - self.grid[i]), 0.0))  # x is linear in s on the interval
+        if scalar:
+            return float(s[0]), float(sd[0]), float(u[0])
+        return s, sd, u.copy()
+
+    def __call__(self, t) -> np.ndarray:
+        """Joint positions ``q(s(t))``: ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
+        s, _, _ = self.s(t)
+        return np.asarray(self.path(s), dtype=float)
+
+    def evaluate(self, t):
+        """``(q, qd, qdd)`` at ``t``: ``qd = q'(s) s'``, ``qdd = q'(s) s'' + q''(s) s'^2`` (Pham & Pham eq. 1)."""
+        s, sd, sdd = self.s(t)
+        q, dq, ddq = (np.asarray(v, dtype=float) for v in self.path.evaluate(s))
+        sd, sdd = np.asarray(sd)[..., None], np.asarray(sdd)[..., None]
+        return q, dq * sd, dq * sdd + ddq * sd**2
+
+    def sample(self, n: int = 501) -> np.ndarray:
+        """``n`` equally spaced times from 0 to ``tf`` (s)."""
+        if int(n) < 2:
+            raise ValueError(f"n must be >= 2, got {n}")
+        return np.linspace(0.0, self.tf, int(n))
+
+    def limit_ratios(self, t):
+        """``(|qd| / vmax, |qdd| / amax)`` at times ``t``, each ``(len(t), n_axes)``: <= 1 within the limits."""
+        _, qd, qdd = self.evaluate(t)
+        return np.abs(qd) / self.vmax, np.abs(qdd) / self.amax
+
+    def active_limits(self, rtol: float = 1e-3) -> tuple[tuple[float, float, str], ...]:
+        """Which limit binds where: ``((t_start, t_end, label), ...)`` over the grid intervals, merged.
+
+        ``label`` is ``"velocity q<j>"`` or ``"acceleration q<j>"`` (joints
+        counted from 1) for the quantity with the largest ratio to its limit at
+        the interval's start, midpoint or end, if that ratio is at least
+        ``1 - rtol``; ``"none"`` otherwise (a transition between limits).
+        """
+        rtol = _validate.positive(rtol, "rtol")
+        g, u, x = self.grid, self.u, self.x
+        d = np.diff(g)
+        mid = g[:-1] + d / 2
+        _, dq, ddq = self.path.evaluate(g)
+        _, dqm, ddqm = self.path.evaluate(mid)
+        pts = [(dq[:-1], ddq[:-1], x[:-1]), (dqm, ddqm, x[:-1] + d * u), (dq[1:], ddq[1:], x[1:])]
+        vr = np.max([np.abs(a) * np.sqrt(np.maximum(xx, 0))[:, None] / self.vmax for a, _, xx in pts], axis=0)
+        ar = np.max([np.abs(a * u[:, None] + b * xx[:, None]) / self.amax for a, b, xx in pts], axis=0)
+        both = np.concatenate([vr, ar], axis=1)
+        k = np.argmax(both, axis=1)
+        best = both[np.arange(k.size), k]
+        n = self.n_axes
+        labels = [("velocity" if kk < n else "acceleration") + f" q{kk % n + 1}" if b >= 1 - rtol else "none"
+                  for kk, b in zip(k.tolist(), best.tolist())]
+        spans = []
+        for i, lab in enumerate(labels):
+            if spans and spans[-1][2] == lab:
+                spans[-1][1] = float(self.times[i + 1])
+            else:
+                spans.append([float(self.times[i]), float(self.times[i + 1]), lab])
+        return tuple(tuple(sp_) for sp_ in spans)
+
+
+def _durations(grid, x):
+    """``t(s_i)``: ``dt_i = 2 Delta_i / (s'_i + s'_{i+1})`` for constant ``s''`` on each interval."""
+    sd = np.sqrt(x)
+    den = sd[:-1] + sd[1:]
+    stuck = ~(den > 0)
+    if np.any(stuck):
+        i = int(np.flatnonzero(stuck)[0])
+        raise ValueError(
+            f"the path speed must be zero on the whole interval between grid index {i} and {i + 1} "
+            f"(s in [{grid[i]:.6g}, {grid[i + 1]:.6g}]): the limits allow no motion there (a singular point?)"
+        )
+    return np.concatenate([[0.0], np.cumsum(2 * np.diff(grid) / den)])
+
+
+def _result(path, grid, x, u, lo, hi, cap, vmax, amax, method, info):
+    times = _durations(grid, x)
+    cap_all = np.append(cap, hi[-1])
+    return TimeOptimal(path, grid, x, u, times, np.sqrt(np.stack([lo, hi], axis=1)), np.sqrt(np.maximum(cap_all, 0)),
+                       vmax, amax, method, info)
+
+
+def time_optimal(path, vmax, amax, n_grid: int = 200, sd0: float = 0.0, sdf: float = 0.0) -> TimeOptimal:
+    """The fastest traversal of a path under joint velocity and acceleration limits (TOPP-RA).
+
+    Pham and Pham, IEEE T-RO 2018: controllable sets by a backward pass, then a
+    greedy forward pass, on a uniform grid of ``n_grid`` points over the
+    path's parameter range; the 2-variable LPs in closed form (see the module
+    docstring). The limits hold at the grid points and, by tighten-and-verify,
+    between them.
+
+    Parameters
+    ----------
+    path : Trajectory, PathTrajectory or JointPath
+        The joint-space path ``q(s)``: any object with ``evaluate(s) -> (q,
+        q', q'')`` ``(len(s), n)``, ``t0``, ``tf`` and ``n_axes``; an
+        :class:`armtraj.Trajectory`'s time axis is read as ``s``. For a
+        task-space path use :func:`joint_path`.
+    vmax, amax : float or array_like, shape (n,)
+        Joint velocity (units per s) and acceleration (units per s^2) limits, > 0.
+    n_grid : int
+        Number of grid points, >= 2.
+    sd0, sdf : float
+        Path speed ``s'`` at the start and end (units of ``s`` per s), >= 0.
+
+    Returns
+    -------
+    TimeOptimal
+        ``tf`` is the minimum duration (s); ``timed(t)``, ``timed.evaluate(t)``,
+        ``timed.s(t)`` evaluate it.
+
+    Raises
+    ------
+    ValueError
+        Bad inputs (naming the argument); an infeasible problem (``sd0`` that
+        cannot be brought to ``sdf``, ``sdf`` beyond the velocity limits, a path
+        through a singularity), saying where along the path (``s`` and grid
+        index).
+
+    Examples
+    --------
+    A straight line of length 1 at ``vmax = 0.5``, ``amax = 1``: the
+    minimum-time trapezoid takes ``1 / 0.5 + 0.5 / 1 = 2.5`` s; with the switch
+    points ``s = 0.125`` and ``0.875`` on the grid the discrete optimum is exact.
+
+    >>> timed = time_optimal(straight_path([0.0], [1.0]), vmax=0.5, amax=1.0, n_grid=9)
+    >>> round(timed.tf, 6)
+    2.5
+    >>> s, sd, sdd = timed.s(1.25)
+    >>> round(s, 6), round(sd, 6), sdd
+    (0.5, 0.5, 0.0)
+    """
+    s0, sf, n = _check_path(path)
+    vmax = _limits(vmax, "vmax", n)
+    amax = _limits(amax, "amax", n)
+    N = _grid_size(n_grid)
+    x0, xf = _speed(sd0, "sd0") ** 2, _speed(sdf, "sdf") ** 2
+    grid = np.linspace(s0, sf, N)
+    grid[-1] = sf
+    P = _problem(path, grid, vmax, amax)
+    x, u, lo, hi, cap, rounds, ratio = _solve(P, x0, xf)
+    info = {"rounds": rounds, "sample_ratio": ratio, "n_grid": N}
+    return _result(path, grid, x, u, lo, hi, cap, vmax, amax, "time_optimal", info)
+
+
+# --- toppra, the reference implementation -----------------------------------------------------
+
+
+class _ToppraPath:
+    """The same geometry as a toppra path: ``__call__(s, order)``, ``dof``, ``path_interval``."""
+
+    def __init__(self, path):
+        self._path = path
+        self.dof = int(path.n_axes)
+        self.path_interval = np.array([float(path.t0), float(path.tf)])
+
+    def __call__(self, s, order=0):
+        return np.asarray(self._path.evaluate(s)[order], dtype=float)
+
+
+def toppra_path(path):
+    """``path`` as a toppra geometric path (``__call__(s, order)``, ``dof``, ``path_interval``), same geometry.
+
+    >>> tp = toppra_path(straight_path([0.0], [2.0]))
+    >>> tp.dof, tp.path_interval.tolist(), tp(np.array([0.5]), 1).tolist()
+    (1, [0.0, 1.0], [[2.0]])
+    """
+    _check_path(path)
+    return _ToppraPath(path)
+
+
+def toppra_reference(path, vmax, amax, n_grid: int = 200, sd0: float = 0.0, sdf: float = 0.0) -> TimeOptimal:
+    """The same problem solved by ``toppra`` (0.6.10, seidel solver), as a :class:`TimeOptimal`.
+
+    toppra's ``JointVelocityConstraint`` and ``JointAccelerationConstraint``
+    (its default "interpolation" discretisation) on the same uniform grid; its
+    path speeds ``sd_vec`` with constant ``s''`` between grid points (toppra's
+    ``ParametrizeConstAccel``), so durations and limit excesses compare with
+    :func:`time_optimal` one to one. ``controllable`` is toppra's ``K``;
+    ``feasible`` is left as ``inf``. Needs the optional package ``toppra``.
+
+    Raises
+    ------
+    ValueError
+        Bad inputs, or toppra finds no parameterisation.
+    """
+    s0, sf, n = _check_path(path)
+    vmax = _limits(vmax, "vmax", n)
+    amax = _limits(amax, "amax", n)
+    N = _grid_size(n_grid)
+    v0, vf = _speed(sd0, "sd0"), _speed(sdf, "sdf")
+    import toppra as ta  # optional: only the comparison needs it
+
+    grid = np.linspace(s0, sf, N)
+    grid[-1] = sf
+    cons = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+            ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
+    algo = ta.algorithm.TOPPRA(cons, _ToppraPath(path), gridpoints=grid, solver_wrapper="seidel",
+                               parametrizer="ParametrizeConstAccel")
+    _, sd, _, K = algo.compute_parameterization(v0, vf, return_data=True)  # (sdd, sd, v, K)
+    if sd is None:
+        raise ValueError(f"toppra finds no parameterisation ({algo.problem_data.return_code})")
+    x = np.asarray(sd, dtype=float) ** 2
+    u = np.diff(x) / (2 * np.diff(grid))
+    K = np.maximum(np.asarray(K, dtype=float), 0.0)
+    return _result(path, grid, x, u, K[:, 0], K[:, 1], np.full(N - 1, np.inf), vmax, amax, "toppra",
+                   {"n_grid": N})
