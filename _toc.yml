@@ -13,6 +13,7 @@ parts:
   - caption: Beyond the paper
     chapters:
       - file: book/beyond
+      - file: book/minimum_time
   - caption: Reference
     chapters:
       - file: book/api

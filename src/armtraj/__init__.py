@@ -31,6 +31,7 @@ from .metrics import (
     waypoint_miss,
 )
 from .path import PathTrajectory, circle_trajectory, path_trajectory
+from .scurve import scurve
 from .trajectory import Samples, Segment, Trajectory, concatenate
 from .via import lspb_via, min_amax, polynomial_through, spline_through
 
@@ -52,6 +53,7 @@ __all__ = [
     "lspb",
     "lspb_with_blend",
     "trapezoid",
+    "scurve",
     # through waypoints
     "polynomial_through",
     "lspb_via",

@@ -52,7 +52,10 @@ def finite(arr: np.ndarray, name: str) -> np.ndarray:
 def scalar(value, name: str) -> float:
     """A finite real scalar (bools are refused: ``True`` is not a time or a length)."""
     if type(value) in _FLOATS:  # the common case, without numpy
-        v = float(value)
+        try:
+            v = float(value)
+        except OverflowError:
+            raise ValueError(f"{name} must be numeric within the float range, got an integer of {len(str(value))} digits") from None
         if math.isfinite(v):
             return v
         raise ValueError(f"{name} must be finite, got {v}")
@@ -76,11 +79,10 @@ def positive(value, name: str) -> float:
 
 def vector(value, name: str, n: int) -> np.ndarray:
     """A scalar (broadcast) or a length-``n`` vector of finite values, as a new ``(n,)`` array."""
-    if type(value) in _FLOATS:
-        v = float(value)
-        if not math.isfinite(v):
-            raise ValueError(f"{name} must be finite, got {v}")
-        return np.full(n, v)
+    if type(value) is float:
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value}")
+        return np.full(n, value)
     arr = array(value, name)
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
@@ -94,8 +96,8 @@ def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarr
 
     With ``allow_inf``, ``inf`` is accepted and means "no limit" (NaN never is).
     """
-    if type(value) in _FLOATS:
-        v = float(value)
+    if type(value) is float:
+        v = value
         if not (v > 0 and (allow_inf or math.isfinite(v))):
             _bad_limit(np.array([v]), name, allow_inf)
         return np.full(n_axes, v)

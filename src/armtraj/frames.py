@@ -11,43 +11,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _validate
-from ._codegen import lambdify_entries
-from .kinematics import Manipulator
+from .robot import Robot
 
 __all__ = ["joint_origins"]
 
 
-#: one lambdified function per DH structure (robot.kind), built on first use
-_ORIGINS: dict = {}
-
-
-def _origins_num(robot: Manipulator):
-    """Numeric ``f(q1, q2, q3, l1, l2, l3) -> (..., n + 1, 3)`` for the robot's DH table."""
-    if robot.kind not in _ORIGINS:
-        q, _, _, l = robot.symbols
-        frames = robot.transforms_sym
-        entries = [T[i, 3] for T in frames for i in range(3)]  # o_i^0 = T_i^0[:3, 3]
-        _ORIGINS[robot.kind] = lambdify_entries((*q, *l), entries, (len(frames), 3))
-    return _ORIGINS[robot.kind]
-
-
-def joint_origins(robot: Manipulator, q) -> np.ndarray:
-    """Positions (m) of the frame origins ``o_0, o_1, o_2, o_3`` for joint vectors ``q``.
+def joint_origins(robot: Robot, q) -> np.ndarray:
+    """Positions (m) of the frame origins ``o_0, o_1, ..., o_n`` for joint vectors ``q``.
 
     Parameters
     ----------
-    robot : Manipulator
-        The arm (:func:`armtraj.articulated` or :func:`armtraj.cartesian`).
-    q : array_like, shape (..., 3)
+    robot : Robot
+        Any arm (:func:`armtraj.articulated`, :func:`armtraj.cartesian`,
+        :func:`armtraj.from_dh`, :mod:`armtraj.models`).
+    q : array_like, shape (..., n)
         Joint vectors, rad for revolute joints and m for prismatic ones.
 
     Returns
     -------
-    ndarray, shape (..., 4, 3)
+    ndarray, shape (..., n + 1, 3)
         ``out[..., i, :]`` is the origin of frame ``i`` in the base frame,
         ``(x, y, z)`` in m; ``out[..., 0, :]`` is the base and
-        ``out[..., -1, :]`` the end effector (equal to ``robot.fk(q)``).
+        ``out[..., -1, :]`` the end effector (equal to ``robot.fk(q)``). A
+        robot with a tool transform has one more row: the tool point.
 
     Examples
     --------
@@ -59,8 +45,7 @@ def joint_origins(robot: Manipulator, q) -> np.ndarray:
            [0.3, 0. , 0.3],
            [0.6, 0. , 0.3]])
     """
-    if not isinstance(robot, Manipulator):
-        raise ValueError(f"robot must be a Manipulator (armtraj.articulated() or armtraj.cartesian()), "
-                         f"got {type(robot).__name__}")
-    q = _validate.as_vectors(q, "q")
-    return _origins_num(robot)(q[..., 0], q[..., 1], q[..., 2], *robot.lengths)
+    if not isinstance(robot, Robot):
+        raise ValueError(f"robot must be an armtraj Robot (armtraj.articulated(), armtraj.from_dh(...), "
+                         f"armtraj.models.ur5(), ...), got {type(robot).__name__}")
+    return robot.joint_origins(q)

@@ -57,6 +57,17 @@ def _map(name):
     return keyed_lambdify(f"generators.{name}", derive)
 
 
+def _lambdified(f, method, *args):
+    """``f(*args)`` on plain floats, where an overflow (``T**-3`` of a tiny ``T``) is a ``ValueError``."""
+    try:
+        return f(*args)
+    except (OverflowError, ZeroDivisionError):
+        raise ValueError(
+            f"{method}: the polynomial coefficients overflow the float range for the durations {args} s; "
+            f"rescale the problem (other time units)"
+        ) from None
+
+
 # --- input checks ------------------------------------------------------------------------------
 
 
@@ -72,6 +83,18 @@ def _endpoints(p0, pf):
     return p0, pf
 
 
+def _checked(coef, names, values, method):
+    """``coef`` if finite; else the input that is not finite, named, or the overflow, explained."""
+    if np.isfinite(coef).all():
+        return coef
+    for name, value in zip(names, values):
+        _validate.finite(_validate.array(value, name), name)
+    raise ValueError(
+        f"{method}: the polynomial coefficients overflow for these inputs (a value beyond the float range); "
+        f"rescale the problem (other length or time units)"
+    )
+
+
 def _times(t0, tf):
     t0 = _validate.scalar(t0, "t0")
     tf = _validate.scalar(tf, "tf")
@@ -84,17 +107,10 @@ def _times(t0, tf):
 
 def _fill(out, value, name):
     """Write a boundary value (scalar or per axis) into the row ``out`` ``(n,)``."""
-    if type(value) is float or type(value) is int:
+    if type(value) is float and math.isfinite(value):
         out[:] = value
     else:
         out[:] = _validate.vector(value, name, out.size)
-
-
-def _check_finite(b, names):
-    """One finiteness pass over the stacked inputs; on failure, name the input."""
-    if not np.isfinite(b).all():
-        row = int(np.argwhere(~np.isfinite(b))[0][0])
-        _validate.finite(b[row], names[row])
 
 
 # --- cubic and quintic ---------------------------------------------------------------------------
@@ -104,15 +120,14 @@ def _polynomial(kind, names, values, t0, tf):
     p0, pf = _endpoints(values[0], values[1])
     t0, tf = _times(t0, tf)
     n = p0.size
-    b = np.empty((len(names), n))
-    b[0], b[1] = p0, pf
-    for k in range(2, len(names)):
-        _fill(b[k], values[k], names[k])
-    _check_finite(b, names)
     m = len(names)
-    M = np.array(_map(kind)(tf - t0), dtype=float).reshape(m, m)
-    coef = (M @ b).T[None]  # (1, n, degree + 1): local time tau = t - t0
-    return Trajectory._from_local(np.array([t0, tf]), coef, kind, {})
+    b = np.empty((m, n))
+    b[0], b[1] = p0, pf
+    for k in range(2, m):
+        _fill(b[k], values[k], names[k])
+    M = np.array(_lambdified(_map(kind), kind, tf - t0), dtype=float).reshape(m, m)
+    coef = _checked((M @ b).T[None], names, values, kind)  # (1, n, degree + 1): local time tau = t - t0
+    return Trajectory._from_local([t0, tf], coef, kind, {}, finite=True)
 
 
 def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
@@ -196,7 +211,7 @@ def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (n_axes,)
+    list of float, length n_axes
         Blend times (s).
 
     Raises
@@ -204,19 +219,20 @@ def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
     ValueError
         Where vmax cannot cover the distance in time.
     """
-    dist = pf - p0
-    need = np.abs(dist) / duration
-    bad = vmax <= need * (1 + 1e-12)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(
-            f"vmax is too small on axis {i}: {vmax[i]:g} cannot cover |pf - p0| = {abs(dist[i]):g} in "
-            f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need[i]:.6g} "
-            f"(at that value the blends vanish and the acceleration is infinite)"
-        )
-    V = np.where(dist >= 0, vmax, -vmax)
-    tb = np.asarray(_map("lspb_tb")(duration, p0, pf, V), dtype=float)
-    return np.where((dist == 0) | (tb > duration / 2), duration / 2, tb)
+    rule = _map("lspb_tb")
+    half = duration / 2
+    out = []
+    for i, (a, b, v) in enumerate(zip(np.asarray(p0).tolist(), np.asarray(pf).tolist(), np.asarray(vmax).tolist())):
+        need = abs(b - a) / duration
+        if v <= need * (1 + 1e-12):
+            raise ValueError(
+                f"vmax is too small on axis {i}: {v:g} cannot cover |pf - p0| = {abs(b - a):g} in "
+                f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need:.6g} "
+                f"(at that value the blends vanish and the acceleration is infinite)"
+            )
+        tb = float(rule(duration, a, b, v if b >= a else -v)) if b != a else half
+        out.append(half if tb > half else tb)
+    return out
 
 
 def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
@@ -258,12 +274,10 @@ def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
     p0, pf = _endpoints(p0, pf)
     t0, tf = _times(t0, tf)
     n = p0.size
-    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
     vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
     T = tf - t0
     tb_axes = lspb_blend_times(p0, pf, T, vmax)
-    tb = float(tb_axes.min())
-    return _lspb(p0, pf, t0, tf, tb, "lspb", {"blend_times_per_axis": tb_axes})
+    return _lspb(p0, pf, t0, tf, min(tb_axes), "lspb", {"blend_times_per_axis": np.array(tb_axes)})
 
 
 def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) -> Trajectory:
@@ -293,7 +307,6 @@ def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) ->
     """
     p0, pf = _endpoints(p0, pf)
     t0, tf = _times(t0, tf)
-    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
     T = tf - t0
     tb = _validate.scalar(blend_time, "blend_time")
     if not 0 < tb <= T / 2 * (1 + TIME_TOL):
@@ -303,14 +316,16 @@ def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) ->
 
 def _lspb(p0, pf, t0, tf, tb, method, info):
     T = tf - t0
-    M = np.array(_map("lspb")(T, tb), dtype=float).reshape(9, 2)
-    coef = (M @ np.stack([p0, pf])).reshape(3, 3, -1).transpose(0, 2, 1)  # (piece, axis, power)
+    M = np.array(_lambdified(_map("lspb"), method, T, tb), dtype=float).reshape(9, 2)
+    b = np.empty((2, p0.size))
+    b[0], b[1] = p0, pf
+    coef = _checked((M @ b).reshape(3, 3, -1).transpose(0, 2, 1), ("p0", "pf"), (p0, pf), method)  # (piece, axis, power)
     V = (pf - p0) / (T - tb) + 0.0  # the cruise velocity (no -0.0 on still axes)
     if T - 2 * tb > TIME_TOL * T:
-        breaks = np.array([t0, t0 + tb, tf - tb, tf])
+        breaks = [t0, t0 + tb, tf - tb, tf]
     else:  # triangular: the blends meet, with no linear segment between them
-        breaks, coef = np.array([t0, t0 + tb, tf]), coef[[0, 2]]
-    return Trajectory._from_local(breaks, np.ascontiguousarray(coef), method, {**(info or {}), "blend_time": tb, "velocity": V})
+        breaks, coef = [t0, t0 + tb, tf], coef[::2]
+    return Trajectory._from_local(breaks, coef, method, {**(info or {}), "blend_time": tb, "velocity": V}, finite=True)
 
 
 # --- the minimum-time trapezoid ------------------------------------------------------------------
@@ -373,38 +388,36 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
     ('triangular', 0.632456)
     """
     p0, pf = _endpoints(p0, pf)
+    _validate.finite(p0, "p0"), _validate.finite(pf, "pf")
     n = p0.size
-    _check_finite(np.stack([p0, pf]), ("p0", "pf"))
     vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
     amax = _validate.per_axis(amax, "amax", n)
     t0 = _validate.scalar(t0, "t0")
-    dist = np.abs(pf - p0)
-    moving = dist > 0
-    if not moving.any():
+    dist = [abs(b - a) for a, b in zip(p0.tolist(), pf.tolist())]
+    if not any(dist):
         raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
     # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
-    with np.errstate(over="ignore", divide="ignore"):
-        d = np.where(moving, dist, 1.0)
-        v_ratio = np.where(moving, vmax / d, np.inf)
-        a_ratio = np.where(moving, amax / d, np.inf)
-    i_v, i_a = int(np.argmin(v_ratio)), int(np.argmin(a_ratio))
-    v_s, a_s = float(v_ratio[i_v]), float(a_ratio[i_a])
+    # (plain floats: a quotient that overflows is inf, i.e. that axis does not bind)
+    inf = math.inf
+    v_ratio = [v / d if d > 0 else inf for v, d in zip(vmax.tolist(), dist)]
+    a_ratio = [a / d if d > 0 else inf for a, d in zip(amax.tolist(), dist)]
+    v_s, a_s = min(v_ratio), min(a_ratio)
+    i_v, i_a = v_ratio.index(v_s), a_ratio.index(a_s)
     if not math.isfinite(a_s):
         raise ValueError(
-            f"the move is too short to resolve in time: max |pf - p0| = {dist.max():.3g} is below "
+            f"the move is too short to resolve in time: max |pf - p0| = {max(dist):.3g} is below "
             f"floating-point resolution next to amax; give a longer move"
         )
-    with np.errstate(over="ignore"):  # the branch not taken may overflow for a huge vmax
-        trap_tb, trap_T, tri_tb, tri_T = (float(x) for x in _map("min_time")(min(v_s, 1e300), a_s))
-    if v_s <= math.sqrt(a_s):  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
-        profile, tb, T = "trapezoidal", trap_tb, trap_T
-    else:
-        profile, tb, T = "triangular", tri_tb, tri_T
+    trapezoidal = v_s <= math.sqrt(a_s)  # v_s^2 / a_s <= 1: the unit path is long enough to reach v_s
+    # paper Sec. IV-1 LSPB at the limits (minimum_time_solution), on the unit path
+    trap_tb, trap_T, tri_tb, tri_T = _map("min_time")(v_s if trapezoidal else 1.0, a_s)
+    profile, tb, T = ("trapezoidal", trap_tb, trap_T) if trapezoidal else ("triangular", tri_tb, tri_T)
+    tb, T = float(tb), float(T)
     if not (t0 + T > t0 and t0 + tb > t0 and T > 0):
         raise ValueError(
             f"the move is too short to resolve in time: its minimum duration {T:.3g} s (blend {tb:.3g} s) "
             f"vanishes next to t0 = {t0:g} s in floating point; give a longer move (max |pf - p0| = "
-            f"{dist.max():.3g}), a smaller amax, or t0 nearer 0"
+            f"{max(dist):.3g}), a smaller amax, or t0 nearer 0"
         )
     info = {"duration": T, "profile": profile, "limiting_axes": {"velocity": i_v, "acceleration": i_a}}
     traj = _lspb(p0, pf, t0, t0 + T, min(tb, T / 2), "trapezoid", info)

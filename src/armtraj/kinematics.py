@@ -7,28 +7,45 @@ and :func:`cartesian`; every numeric function here comes from
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
-from typing import Callable
+from math import pi
 
 import numpy as np
-import sympy as sp
 
 from . import _validate
-from ._codegen import lambdify_entries
-from .symbolic import DHRow, jacobian_rate, linear_jacobian, position, transforms
+from ._codegen import cached_entries
+from .robot import Prismatic, Revolute, Robot
 
 __all__ = ["Manipulator", "articulated", "cartesian", "ELBOWS"]
-
-q_sym = sp.symbols("q1:4", real=True)
-qd_sym = sp.symbols("qd1:4", real=True)
-x_sym = sp.symbols("x y z", real=True)
-l_sym = sp.symbols("l1:4", positive=True)
 
 ELBOWS = ("down", "up")
 
 #: Volume ratio |det J| / (||J||_F / sqrt(3))^3 below which J_v counts as singular.
 SINGULAR_TOL = 1e-8
+
+#: Version of the paper arms' derivations: part of their cache keys.
+_PAPER_DERIVATION = "paper-arms-1"
+
+
+@lru_cache(maxsize=None)
+def _symbols():
+    """``(q, qd, x, l)``: the SymPy symbols of the paper's arms (SymPy is imported on first use)."""
+    import sympy as sp
+
+    return (
+        sp.symbols("q1:4", real=True),
+        sp.symbols("qd1:4", real=True),
+        sp.symbols("x y z", real=True),
+        sp.symbols("l1:4", positive=True),
+    )
+
+
+def __getattr__(name):
+    # the module-level symbols of the earlier layout, now built lazily
+    index = {"q_sym": 0, "qd_sym": 1, "x_sym": 2, "l_sym": 3}
+    if name in index:
+        return _symbols()[index[name]]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # --- The two robots of the paper: DH tables and the paper's geometric IK ---------
@@ -36,8 +53,11 @@ SINGULAR_TOL = 1e-8
 
 def _articulated_dh():
     # Paper Fig. 3: theta = q_i, d = (l1, 0, 0), a = (0, l2, l3), alpha = (-90, 0, 0) deg.
-    q1, q2, q3 = q_sym
-    l1, l2, l3 = l_sym
+    import sympy as sp
+
+    from .symbolic import DHRow
+
+    (q1, q2, q3), _, _, (l1, l2, l3) = _symbols()
     return (
         DHRow(q1, l1, 0, -sp.pi / 2, "R"),
         DHRow(q2, 0, l2, 0, "R"),
@@ -48,8 +68,11 @@ def _articulated_dh():
 def _cartesian_dh():
     # Paper Fig. 2's table is missing from the text; this table reproduces its printed
     # FK (x = l2 + q2, y = -l3 - q3, z = l1 + q1) and J_v exactly (checked in the tests).
-    q1, q2, q3 = q_sym
-    l1, l2, l3 = l_sym
+    import sympy as sp
+
+    from .symbolic import DHRow
+
+    (q1, q2, q3), _, _, (l1, l2, l3) = _symbols()
     return (
         DHRow(sp.pi / 2, l1 + q1, 0, sp.pi / 2, "P"),
         DHRow(sp.pi / 2, l2 + q2, 0, -sp.pi / 2, "P"),
@@ -57,15 +80,16 @@ def _cartesian_dh():
     )
 
 
-def articulated_ik_sym(elbow: str = "down") -> sp.Matrix:
+def articulated_ik_sym(elbow: str = "down"):
     """The paper's geometric IK of the articulated arm (Sec. II-B), as SymPy.
 
     ``q3 = atan2(-+sqrt(1 - D^2), D)``: minus for ``"down"`` (the paper's choice).
     The square root's argument is guarded with ``Max(0, .)`` against round-off
     on the reach boundary; points beyond the reach are rejected before this runs.
     """
-    x, y, z = x_sym
-    l1, l2, l3 = l_sym
+    import sympy as sp
+
+    _, _, (x, y, z), (l1, l2, l3) = _symbols()
     sign = {"down": -1, "up": 1}[elbow]
     q1 = sp.atan2(y, x)
     x31 = sp.sqrt(x**2 + y**2)  # = x cos(q1) + y sin(q1)
@@ -77,10 +101,11 @@ def articulated_ik_sym(elbow: str = "down") -> sp.Matrix:
     return sp.Matrix([q1, q2, q3])
 
 
-def cartesian_ik_sym(elbow: str = "down") -> sp.Matrix:
+def cartesian_ik_sym(elbow: str = "down"):
     """The paper's IK of the cartesian arm: q1 = z - l1, q2 = x - l2, q3 = -l3 - y."""
-    x, y, z = x_sym
-    l1, l2, l3 = l_sym
+    import sympy as sp
+
+    _, _, (x, y, z), (l1, l2, l3) = _symbols()
     return sp.Matrix([z - l1, x - l2, -l3 - y])
 
 
@@ -95,67 +120,110 @@ def _out_of_reach(x, lengths):
     return (dist2 > (hi + tol) ** 2) | (dist2 < max(lo - tol, 0.0) ** 2), dist2, lo, hi
 
 
-@dataclass(frozen=True)
 class _Model:
-    """Symbolic kinematics of one DH structure and its lambdified numeric forms."""
+    """Symbolic kinematics of one of the paper's DH structures and its numeric forms (disk-cached)."""
 
-    name: str
-    dh: tuple[DHRow, ...]
-    ik_sym: Callable[[str], sp.Matrix]
-    has_elbow: bool
+    def __init__(self, kind: str, name: str, dh_fn, ik_sym, has_elbow: bool):
+        self.kind, self.name, self._dh_fn, self.ik_sym, self.has_elbow = kind, name, dh_fn, ik_sym, has_elbow
+
+    @cached_property
+    def dh(self):
+        return self._dh_fn()
 
     @cached_property
     def transforms(self):
+        from .symbolic import transforms
+
         return transforms(self.dh)
 
     @cached_property
-    def fk_sym(self) -> sp.Matrix:
+    def fk_sym(self):
+        from .symbolic import position
+
         return position(self.dh)
 
     @cached_property
-    def jacobian_sym(self) -> sp.Matrix:
+    def jacobian_sym(self):
+        from .symbolic import linear_jacobian
+
         return linear_jacobian(self.dh)
 
     @cached_property
-    def jacobian_rate_sym(self) -> sp.Matrix:
-        return jacobian_rate(self.jacobian_sym, q_sym, qd_sym)
+    def jacobian_rate_sym(self):
+        from .symbolic import jacobian_rate
+
+        q, qd, _, _ = _symbols()
+        return jacobian_rate(self.jacobian_sym, q, qd)
+
+    def _cached(self, what, build, shape):
+        return cached_entries(f"{_PAPER_DERIVATION}|{self.kind}|{what}", build, shape)
 
     @cached_property
     def fk_num(self):
-        return lambdify_entries((*q_sym, *l_sym), self.fk_sym, (3,))
+        return self._cached("fk", lambda: ((*_symbols()[0], *_symbols()[3]), self.fk_sym), (3,))
 
     @cached_property
     def jacobian_num(self):
-        return lambdify_entries((*q_sym, *l_sym), self.jacobian_sym, (3, 3))
+        return self._cached("jacobian", lambda: ((*_symbols()[0], *_symbols()[3]), self.jacobian_sym), (3, 3))
 
     @cached_property
     def jacobian_rate_num(self):
-        return lambdify_entries((*q_sym, *qd_sym, *l_sym), self.jacobian_rate_sym, (3, 3))
+        q, qd, _, l = _symbols()
+        return self._cached("jacobian_rate", lambda: ((*q, *qd, *l), self.jacobian_rate_sym), (3, 3))
 
     @cached_property
     def bias_num(self):
         # (dJ_v/dt) qd as one 3-vector: what the acceleration mapping needs, without the 3x3
-        return lambdify_entries((*q_sym, *qd_sym, *l_sym), self.jacobian_rate_sym * sp.Matrix(qd_sym), (3,))
+        def build():
+            import sympy as sp
+
+            q, qd, _, l = _symbols()
+            return (*q, *qd, *l), self.jacobian_rate_sym * sp.Matrix(qd)
+
+        return self._cached("bias", build, (3,))
+
+    @cached_property
+    def origins_num(self):
+        def build():
+            q, _, _, l = _symbols()
+            return (*q, *l), [T[i, 3] for T in self.transforms for i in range(3)]
+
+        return self._cached("origins", build, (4, 3))
 
     @lru_cache(maxsize=None)
     def ik_num(self, elbow):
-        return lambdify_entries((*x_sym, *l_sym), self.ik_sym(elbow), (3,))
+        def build():
+            _, _, x, l = _symbols()
+            return (*x, *l), self.ik_sym(elbow)
+
+        return self._cached(f"ik-{elbow}", build, (3,))
 
 
 @lru_cache(maxsize=None)
 def _model(kind: str) -> _Model:
     if kind == "articulated":
-        return _Model("articulated (RRR)", _articulated_dh(), articulated_ik_sym, True)
-    return _Model("cartesian (PPP)", _cartesian_dh(), cartesian_ik_sym, False)
+        return _Model(kind, "articulated (RRR)", _articulated_dh, articulated_ik_sym, True)
+    return _Model(kind, "cartesian (PPP)", _cartesian_dh, cartesian_ik_sym, False)
 
 
-@dataclass(frozen=True)
-class Manipulator:
-    """A 3-DoF serial manipulator: a DH table (symbolic) and its link lengths (m).
+def _paper_rows(kind, lengths):
+    """The paper's tables with their lengths, as :class:`Revolute`/:class:`Prismatic` rows."""
+    l1, l2, l3 = lengths
+    if kind == "articulated":  # paper Fig. 3
+        return [Revolute(d=l1, alpha=-pi / 2), Revolute(a=l2), Revolute(a=l3)]
+    # theta = (90, 90, 0) deg, d = q_i + l_i, alpha = (90, -90, 0) deg (see _cartesian_dh)
+    return [Prismatic(theta=pi / 2, offset=l1, alpha=pi / 2), Prismatic(theta=pi / 2, offset=l2, alpha=-pi / 2),
+            Prismatic(offset=l3)]
 
-    Joint vectors ``q`` are ``(..., 3)`` in rad (revolute) or m (prismatic);
-    task-space points are ``(..., 3)`` in m, ordered ``(x, y, z)``. Every
-    numeric method is vectorised over the leading axes.
+
+class Manipulator(Robot):
+    """One of the paper's 3-DoF arms: a DH table (symbolic) and its link lengths (m).
+
+    A :class:`armtraj.robot.Robot` (so ``pose``, ``geometric_jacobian``,
+    ``ik_pose`` work as for any arm) whose position kinematics and IK are the
+    paper's closed forms. Joint vectors ``q`` are ``(..., 3)`` in rad
+    (revolute) or m (prismatic); task-space points are ``(..., 3)`` in m,
+    ordered ``(x, y, z)``. Every numeric method is vectorised over the leading axes.
 
     >>> arm = articulated(0.3, 0.3, 0.3)
     >>> q = arm.ik([0.2, 0.01, 0.7])
@@ -165,64 +233,76 @@ class Manipulator:
     True
     """
 
-    kind: str
-    lengths: tuple[float, float, float]
-    _m: _Model = field(repr=False, compare=False, default=None)
-
-    def __post_init__(self):
-        if self.kind not in ("articulated", "cartesian"):
-            raise ValueError(f"kind must be 'articulated' or 'cartesian', got {self.kind!r}")
-        lengths = tuple(_validate.positive(v, f"l{i + 1}") for i, v in enumerate(self.lengths))
+    def __init__(self, kind: str, lengths):
+        if kind not in ("articulated", "cartesian"):
+            raise ValueError(f"kind must be 'articulated' or 'cartesian', got {kind!r}")
+        if lengths is None or np.ndim(lengths) != 1:
+            raise ValueError(f"lengths must be three link lengths (m), got {lengths!r}")
+        lengths = tuple(_validate.positive(v, f"l{i + 1}") for i, v in enumerate(lengths))
         if len(lengths) != 3:
             raise ValueError(f"need three link lengths, got {len(lengths)}")
-        object.__setattr__(self, "lengths", lengths)
-        object.__setattr__(self, "_m", _model(self.kind))
+        self._kind = kind
+        self._lengths = lengths
+        self._m = _model(kind)
+        super().__init__(_paper_rows(kind, lengths), name=self._m.name)
+
+    def __repr__(self) -> str:
+        return f"Manipulator(kind={self._kind!r}, lengths={self._lengths!r})"
+
+    def __eq__(self, other):
+        return type(other) is type(self) and (other._kind, other._lengths) == (self._kind, self._lengths)
+
+    def __hash__(self):
+        return hash((self._kind, self._lengths))
+
+    @property
+    def kind(self) -> str:
+        """``"articulated"`` or ``"cartesian"``."""
+        return self._kind
+
+    @property
+    def lengths(self) -> tuple[float, float, float]:
+        """``(l1, l2, l3)`` in m."""
+        return self._lengths
 
     # --- symbolic forms (for the book) ---
     @property
-    def name(self) -> str:
-        return self._m.name
-
-    @property
-    def dh(self) -> tuple[DHRow, ...]:
+    def dh(self):
         """The DH table, rows ``(theta, d, a, alpha, joint)`` with symbols ``q_i, l_i``."""
         return self._m.dh
 
-    def dh_table(self) -> sp.Matrix:
+    def dh_table(self):
         """The DH table as a SymPy matrix, one row per link: ``(theta, d, a, alpha)``, angles in rad."""
-        return sp.Matrix([[r.theta, r.d, r.a, r.alpha] for r in self.dh])
+        import sympy as sp
 
-    @property
-    def joint_types(self) -> str:
-        """``"RRR"`` or ``"PPP"``."""
-        return "".join(r.joint for r in self.dh)
+        return sp.Matrix([[r.theta, r.d, r.a, r.alpha] for r in self.dh])
 
     @property
     def symbols(self):
         """``(q, qd, x, l)``: the SymPy symbols the symbolic forms are written in."""
-        return q_sym, qd_sym, x_sym, l_sym
+        return _symbols()
 
     @property
-    def transforms_sym(self) -> list[sp.Matrix]:
+    def transforms_sym(self) -> list:
         """``[T_0^0, ..., T_0^3]`` in ``q_i, l_i``."""
         return self._m.transforms
 
     @property
-    def fk_sym(self) -> sp.Matrix:
+    def fk_sym(self):
         """End-effector position (3x1) in ``q_i, l_i``."""
         return self._m.fk_sym
 
     @property
-    def jacobian_sym(self) -> sp.Matrix:
+    def jacobian_sym(self):
         """Linear geometric Jacobian ``J_v`` (3x3) in ``q_i, l_i``."""
         return self._m.jacobian_sym
 
     @property
-    def jacobian_rate_sym(self) -> sp.Matrix:
+    def jacobian_rate_sym(self):
         """``dJ_v/dt`` (3x3) in ``q_i, qd_i, l_i``."""
         return self._m.jacobian_rate_sym
 
-    def ik_sym(self, elbow: str = "down") -> sp.Matrix:
+    def ik_sym(self, elbow: str = "down"):
         """The closed-form IK (3x1) in ``x, y, z, l_i``."""
         return self._m.ik_sym(self._elbow(elbow))
 
@@ -249,6 +329,10 @@ class Manipulator:
         ``xdd = J_v qdd + (dJ_v/dt) qd``, lambdified as one vector expression.
         """
         return self._m.bias_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
+
+    def joint_origins(self, q) -> np.ndarray:
+        """Frame origins ``o_0 .. o_3`` ``(..., 4, 3)`` (m), from the paper's simplified transforms."""
+        return self._m.origins_num(*self._joints(q), *self.lengths)
 
     def _elbow(self, elbow):
         if elbow not in ELBOWS:

@@ -196,6 +196,7 @@ class Robot:
         self._base = None if base is None else self._transform(base, "base")
         self._tool = None if tool is None else self._transform(tool, "tool")
         self._params = self._check_params(params)
+        self.scale  # checked now: an arm without any length is an error at construction
 
     @staticmethod
     def _transform(T, name):
@@ -317,9 +318,13 @@ class Robot:
         return hash((type(self), self._key, tuple(self._params.values())))
 
     # --- the symbolic layer (imports SymPy; used only on a cache miss or by the book) ---
-    @cached_property
+    @property
     def symbols(self):
         """``(q, qd, params)``: SymPy symbols of the joints, joint rates and row parameters."""
+        return self._gsymbols
+
+    @cached_property
+    def _gsymbols(self):
         import sympy as sp
 
         n = self.n
@@ -337,12 +342,16 @@ class Robot:
                     found.update({s.name: s for s in v.free_symbols})
         return [found[k] for k in self._params]
 
-    @cached_property
+    @property
     def dh(self):
         """The table as :class:`armtraj.symbolic.DHRow` rows ``(theta, d, a, alpha, joint)`` in ``q_i``."""
+        return self._gdh
+
+    @cached_property
+    def _gdh(self):
         from .symbolic.kinematics import DHRow
 
-        q = self.symbols[0]
+        q = self._gsymbols[0]
         out = []
         for qi, r in zip(q, self._rows):
             if r.joint == "R":
@@ -357,11 +366,14 @@ class Robot:
 
         base = None if self._base is None else _exact_matrix(self._base)
         tool = None if self._tool is None else _exact_matrix(self._tool)
-        return chain(self.dh, base, tool)
+        return chain(self._gdh, base, tool)
 
     @property
     def transforms_sym(self) -> list:
-        """``[T_0^0, ..., T_0^n]`` (SymPy, unsimplified; ``T_0^0`` is the base transform)."""
+        """``[T_0^0, ..., T_0^n]`` (SymPy, unsimplified; ``T_0^0`` is the base transform).
+
+        (:class:`armtraj.Manipulator` gives the paper's simplified forms instead.)
+        """
         return self._chain_sym[0]
 
     @property
@@ -375,19 +387,19 @@ class Robot:
         from .symbolic.kinematics import geometric_jacobian
 
         frames, tool_pose = self._chain_sym
-        return geometric_jacobian(self.dh, frames, tool_pose)
+        return geometric_jacobian(self._gdh, frames, tool_pose)
 
     @cached_property
     def geometric_jacobian_rate_sym(self):
         """``dJ/dt = sum_k dJ/dq_k qd_k`` (6 x n SymPy matrix in ``q_i, qd_i``)."""
         from .symbolic.kinematics import jacobian_rate
 
-        q, qd, _ = self.symbols
+        q, qd, _ = self._gsymbols
         return jacobian_rate(self.geometric_jacobian_sym, q, qd)
 
     # --- numeric functions, through the disk cache ---
     def _build(self, what):
-        q, qd, p = self.symbols
+        q, qd, p = self._gsymbols
         if what == "pose":
             return (*q, *p), list(self.pose_sym[:3, :])
         if what == "jac":
@@ -531,8 +543,20 @@ class Robot:
         return sv[..., -1] / sv[..., 0]
 
     # --- inverse kinematics ---
-    def ik(self, x, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100, seed: int = 0,
-           return_mask: bool = False):
+    def ik(self, x, q0=None, **options):
+        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m): :meth:`ik_numeric`.
+
+        (:class:`armtraj.Manipulator` overrides this with the paper's closed forms.)
+
+        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+        >>> q = arm.ik([1.0, 1.0, 0.0])
+        >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
+        True
+        """
+        return self.ik_numeric(x, q0, **options)
+
+    def ik_numeric(self, x, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100,
+                   seed: int = 0, return_mask: bool = False):
         """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m), numerically.
 
         Damped least squares (Levenberg-Marquardt) on all targets at once
@@ -547,8 +571,10 @@ class Robot:
         x : array_like, shape (..., 3)
             Target tool positions, m.
         q0 : array_like, shape (n,) or (..., n), optional
-            First guesses (rad / m); seeded random configurations when ``None``
-            and for the restarts.
+            First guesses (rad / m). Without them, and for the restarts, the
+            first guesses are the configurations of a seeded library of
+            random configurations inside the limits whose poses lie nearest
+            the target, nearest first.
         tol : float
             Position tolerance relative to :attr:`scale`.
         max_iter : int
@@ -556,7 +582,8 @@ class Robot:
         restarts : int
             Attempts from new random seeds for targets that did not converge.
         seed : int
-            Seed of the random first guesses (the result is deterministic).
+            Seed of the random first guesses used once the library is exhausted
+            (the result is deterministic).
         return_mask : bool
             Return ``(q, ok)`` instead of raising for failed targets.
 
@@ -568,8 +595,8 @@ class Robot:
         Examples
         --------
         >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
-        >>> q = arm.ik([1.0, 1.0, 0.0])
-        >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
+        >>> q = arm.ik_numeric([0.0, 1.5, 0.0])
+        >>> np.allclose(arm.fk(q), [0.0, 1.5, 0.0])
         True
         """
         x = _validate.as_vectors(x, "x")
@@ -640,6 +667,7 @@ class Robot:
         ok = np.zeros(m, dtype=bool)
         budget = int(restarts) + 1  # first guesses per target, the first one included
         used = 0
+        best = None  # per target: the smallest residual of the failed attempts
         ranked = None
         while used < budget:
             idx = np.flatnonzero(~ok)
@@ -647,6 +675,7 @@ class Robot:
                 break
             if used == 0 and q0 is not None:
                 q[idx], ok[idx] = self._lm(q[idx], P[idx], None if Rt is None else Rt[idx], tol, int(max_iter))
+                best = self._badness(q, P, Rt)
                 used = 1
                 continue
             first_round = used == (q0 is not None)
@@ -668,10 +697,24 @@ class Robot:
             rep = np.repeat(idx, k)
             qc, okc = self._lm(cand.reshape(-1, self.n), P[rep], None if Rt is None else Rt[rep], tol, int(max_iter))
             okc = okc.reshape(idx.size, k)
+            qc = qc.reshape(idx.size, k, self.n)
             first = np.argmax(okc, axis=1)
             hit = okc[np.arange(idx.size), first]
-            q[idx[hit]] = qc.reshape(idx.size, k, self.n)[np.flatnonzero(hit), first[hit]]
+            q[idx[hit]] = qc[np.flatnonzero(hit), first[hit]]
             ok[idx[hit]] = True
+            # for the targets still failing, keep the best attempt (reported in the error)
+            miss = np.flatnonzero(~hit)
+            if miss.size:
+                bad_c = self._badness(qc[miss].reshape(-1, self.n), P[np.repeat(idx[miss], k)],
+                                      None if Rt is None else Rt[np.repeat(idx[miss], k)]).reshape(miss.size, k)
+                j = np.argmin(bad_c, axis=1)
+                cur = best[idx[miss]] if best is not None else np.full(miss.size, np.inf)
+                improve = bad_c[np.arange(miss.size), j] < cur
+                rows_i = idx[miss][improve]
+                q[rows_i] = qc[miss[improve], j[improve]]
+                if best is None:
+                    best = np.full(m, np.inf)
+                best[rows_i] = bad_c[np.arange(miss.size), j][improve]
             used += k
         q, inside = self._into_limits(q)
         # the final, independent check: FK of what is returned
@@ -688,7 +731,7 @@ class Robot:
             err = ValueError(
                 f"IK failed for {bad.size} of {m} targets of {self._name!r} after {restarts} restarts "
                 f"(tolerance {tol:g} relative to the arm's size {self.scale:.4g} m"
-                f"{'' if Rt is None else f' and {tol:g} rad'}); best residuals at {details}"
+                f"{'' if Rt is None else f' and {tol:g} rad'}); smallest residuals found at {details}"
                 f"{' ...' if bad.size > 5 else ''}: out of reach, outside the joint limits, or too close to "
                 f"a singularity; use return_mask=True to get the solvable ones"
             )
@@ -702,7 +745,7 @@ class Robot:
     _PARALLEL_SEEDS = 8
 
     #: Size of the seed library of :meth:`_ranked_seeds`.
-    _LIBRARY_SIZE = 2048
+    _LIBRARY_SIZE = 1024
 
     @cached_property
     def _library(self):
@@ -748,6 +791,11 @@ class Robot:
                     (lo, lo + self.scale) if np.isfinite(lo) else (hi - self.scale, hi))
         return rng.uniform(lim[:, 0], lim[:, 1], size=(m, self.n))
 
+    def _badness(self, q, P, Rt):
+        """Scale-free residual ``|e_p| / scale + |e_angle|`` per row (for choosing among failed attempts)."""
+        ep, ea = self._errors(q, P, Rt)
+        return ep / self.scale + ea
+
     def _errors(self, q, P, Rt):
         """Position error (m) and orientation error (rad) of ``q`` against the targets."""
         top = self._fn("pose")(*[q[:, i] for i in range(self.n)], *self._p())
@@ -780,37 +828,48 @@ class Robot:
         """
         m, n = q.shape
         scales = self._unit_scales()
-        e, J = self._residual(q, P, Rt)
-        E = np.einsum("ij,ij->i", e, e)
+        pose = Rt is not None
+        q, done_out = q.copy(), np.zeros(m, dtype=bool)
+        # the working set holds only the rows still iterating; finished rows leave it
+        idx = np.arange(m)
+        qw, Pw, Rw = q, P, Rt
+        ew, Jw = self._residual(qw, Pw, Rw)
+        Ew = np.einsum("ij,ij->i", ew, ew)
         lam = np.full(m, 1e-3)
-        done = self._converged(e, tol, Rt is not None)
+        E_ref = Ew.copy()
+        done = self._converged(ew, tol, pose)
         stuck = np.zeros(m, dtype=bool)
-        E_ref = E.copy()
         eye = np.eye(n)
-        for it in range(max_iter):
-            act = np.flatnonzero(~done & ~stuck)
-            if act.size == 0:
+        for it in range(max_iter + 1):
+            leave = done | stuck
+            if np.any(leave):
+                q[idx[leave]], done_out[idx[leave]] = qw[leave], done[leave]
+                keep = ~leave
+                idx, qw, Pw, ew, Jw, Ew, lam, E_ref = (
+                    v[keep] for v in (idx, qw, Pw, ew, Jw, Ew, lam, E_ref))
+                Rw = None if Rw is None else Rw[keep]
+            if idx.size == 0 or it == max_iter:
                 break
-            Ja, ea = J[act], e[act]
-            JT = np.swapaxes(Ja, -1, -2)
-            A = JT @ Ja + lam[act, None, None] * eye
-            g = np.einsum("mij,mj->mi", JT, ea)
-            du = np.linalg.solve(A, g[..., None])[..., 0]
-            trial = q[act] + du * scales
-            e_new, J_new = self._residual(trial, P[act], None if Rt is None else Rt[act])
+            JT = np.swapaxes(Jw, -1, -2)
+            A = JT @ Jw
+            A += lam[:, None, None] * eye
+            g = np.einsum("mij,mj->mi", JT, ew)
+            trial = qw + np.linalg.solve(A, g[..., None])[..., 0] * scales
+            e_new, J_new = self._residual(trial, Pw, Rw)
             E_new = np.einsum("ij,ij->i", e_new, e_new)
-            better = E_new < E[act]
-            good = act[better]
-            q[good], e[good], J[good], E[good] = trial[better], e_new[better], J_new[better], E_new[better]
-            lam[good] = np.maximum(lam[good] * 0.3, 1e-12)
-            worse = act[~better]
-            lam[worse] *= 10.0
-            stuck[worse] = lam[worse] > 1e6  # a local minimum: restart from elsewhere
-            done[good] = self._converged(e[good], tol, Rt is not None)
+            better = E_new < Ew
+            b1, b3 = better[:, None], better[:, None, None]
+            qw, ew, Jw = np.where(b1, trial, qw), np.where(b1, e_new, ew), np.where(b3, J_new, Jw)
+            Ew = np.where(better, E_new, Ew)
+            lam = np.where(better, np.maximum(lam * 0.3, 1e-12), lam * 10.0)
+            stuck = ~better & (lam > 1e6)  # a local minimum: restart from elsewhere
+            done = better & self._converged(e_new, tol, pose)
             if it % 6 == 5:
                 # stalled (less than a 10-fold drop of |e|^2 in 6 iterations): try another seed
-                stuck |= ~done & (E > 0.1 * E_ref)
-                E_ref = E.copy()
+                stuck |= ~done & (Ew > 0.1 * E_ref)
+                E_ref = Ew.copy()
+        q[idx] = qw  # rows still iterating at max_iter: not converged
+        done = done_out
         q, inside = self._into_limits(q)
         return q, done & inside
 

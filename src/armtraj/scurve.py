@@ -36,7 +36,7 @@ from . import _validate
 from .symbolic import scurve as S
 from .trajectory import Segment, Trajectory, shift_coeffs
 
-__all__ = ["scurve"]
+__all__ = ["scurve", "ruckig_duration"]
 
 #: Relative tolerance of the root polishing and of the profile checks.
 _RTOL = 1e-12
@@ -549,7 +549,7 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     ('va', 11.5)
     >>> moving = scurve([0.0], [1.0], vmax=1.0, amax=1.0, jmax=1.0, v0=0.5)
     >>> moving.info["synchronization"], round(moving.tf, 6)
-    ('time', 2.080084)
+    ('time', 2.424581)
     """
     p0, pf = _points(p0, pf)
     n = len(p0)
@@ -568,3 +568,45 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
             f"to t0 = {t0:g} s in floating point; give a longer move or t0 nearer 0"
         )
     return _build(breaks, local, info)
+
+
+def ruckig_duration(p0, pf, vmax, amax, jmax, v0=0.0, vf=0.0, synchronization: str = "time") -> float:
+    """Ruckig's minimum duration (s) for the same problem, for comparisons (needs the ``ruckig`` package).
+
+    Parameters
+    ----------
+    p0, pf, vmax, amax, jmax, v0, vf : float or array_like, shape (n_axes,)
+        As :func:`scurve` (zero boundary accelerations).
+    synchronization : {"time", "phase", "none"}
+        Ruckig's ``Synchronization.Time`` (its default: all axes end together),
+        ``Phase`` (collinear profiles where it can) or ``No`` (the slowest axis'
+        own minimum).
+
+    Returns
+    -------
+    float
+        ``Trajectory.duration`` of ``ruckig.Ruckig(n).calculate``.
+
+    >>> round(ruckig_duration([0.0], [1.0], 1.0, 1.0, 1.0), 6)
+    3.174802
+    """
+    try:
+        import ruckig
+    except ImportError as exc:  # pragma: no cover - ruckig is in requirements.txt
+        raise ValueError("ruckig_duration needs the ruckig package (pip install ruckig)") from exc
+    modes = {"time": ruckig.Synchronization.Time, "phase": ruckig.Synchronization.Phase, "none": ruckig.Synchronization.No}
+    if synchronization not in modes:
+        raise ValueError(f"synchronization must be one of {sorted(modes)}, got {synchronization!r}")
+    p0, pf = _points(p0, pf)
+    n = len(p0)
+    otg, inp, out = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.target_position = p0, pf
+    inp.max_velocity = _limits(vmax, "vmax", n)
+    inp.max_acceleration = _limits(amax, "amax", n)
+    inp.max_jerk = _limits(jmax, "jmax", n)
+    inp.current_velocity, inp.target_velocity = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
+    inp.synchronization = modes[synchronization]
+    result = otg.calculate(inp, out)
+    if result != ruckig.Result.Working:
+        raise ValueError(f"Ruckig found no trajectory for this problem (result {result})")
+    return float(out.duration)

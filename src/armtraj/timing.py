@@ -26,15 +26,17 @@ solved in closed form (Fourier-Motzkin elimination of ``u``, vectorised over
 the grid with numpy), not by a generic LP solver.
 
 **Limits at every time, not only at the grid points.** Each interval's
-constraints are imposed at three points with the interval's own ``(u, x(s))``:
-its start (collocation), its end (``x_{i+1} = x_i + 2 Delta u``, toppra's
-"interpolation" scheme) and its midpoint (``x_i + Delta u``). The result is
-then verified on four more samples inside every interval; where a sample
-exceeds a limit by more than ``VERIFY_RTOL`` that interval's limits are
-tightened by the measured ratio and the problem is solved again (at most
-``MAX_TIGHTEN`` rounds). The limits thus hold exactly (to round-off) at the
-grid points and to ``VERIFY_RTOL`` on the verification samples; between
-samples 0.2 intervals apart a smooth excess grows by a further O(Delta^2).
+constraints are imposed at five points with the interval's own ``(u, x(s))``,
+``x(s) = x_i + 2 (s - s_i) u``: its start (collocation), its end
+(``x_{i+1}``, toppra's "interpolation" scheme) and the quarter points between
+(ours). The result is then verified at the odd eighths of every interval;
+where a sample exceeds a limit by more than ``VERIFY_RTOL`` (1e-5) that
+interval's limits are tightened by the measured ratio (to the power
+``TIGHTEN_POWER``) and the problem is solved again (at most ``MAX_TIGHTEN``
+rounds, else a ``ValueError``). So the limits hold exactly (to round-off) at
+the grid points and to 1e-5 on the verification samples; between samples an
+eighth of an interval apart a smooth excess grows by O(Delta^2) more (the
+tests measure under 1e-4 on dense samples at the default 200 points).
 """
 
 from __future__ import annotations
@@ -52,6 +54,7 @@ __all__ = [
     "joint_path",
     "straight_path",
     "velocity_limit_curve",
+    "limit_ratios",
     "toppra_reference",
     "toppra_path",
     "TimeOptimal",
@@ -62,14 +65,16 @@ __all__ = [
 #: Volume ratio |det J| / (||J||_F / sqrt(n))^n below which a Jacobian counts as singular
 #: (the same measure and threshold as :meth:`armtraj.Manipulator.singularity_measure`).
 SINGULAR_TOL = 1e-8
-#: Where inside each grid interval (fractions of its length) the result is verified.
-CHECK_FRACTIONS = (0.2, 0.4, 0.6, 0.8)
+#: Where inside each grid interval (fractions of its length) the limits are imposed, besides both ends.
+INNER_FRACTIONS = (0.25, 0.5, 0.75)
+#: Where inside each grid interval the result is verified (between the constrained points).
+CHECK_FRACTIONS = (0.125, 0.375, 0.625, 0.875)
 #: Relative excess over a limit tolerated on the verification samples before tightening.
 VERIFY_RTOL = 1e-5
 #: Rounds of tighten-and-resolve at most.
 MAX_TIGHTEN = 12
 #: An interval whose samples exceed a limit by the ratio r has it scaled by r**-TIGHTEN_POWER.
-TIGHTEN_POWER = 2.0
+TIGHTEN_POWER = 1.5
 #: The limits are used internally as ``(1 - SAFETY) * limit``, so round-off never exceeds them.
 SAFETY = 1e-10
 #: Relative slack for round-off when testing membership of the controllable sets.
@@ -363,14 +368,42 @@ def _derivs(path, s, what):
 def _pair_caps(alpha, beta):
     """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha - beta x``.
 
-    Fourier-Motzkin elimination of ``u`` over every (lower, upper) pair:
-    ``(beta_k - beta_j) x <= alpha_j + alpha_k``. ``alpha, beta`` ``(..., R)``.
+    The projection onto ``x`` of the rows' polytope in ``(u, x)`` (Fourier-Motzkin
+    elimination of ``u``: every pair needs ``(beta_k - beta_j) x <= alpha_j + alpha_k``),
+    found without forming the pairs: ``g(x) = min_k U_k(x) - max_j L_j(x)`` is concave and
+    piecewise linear with ``g(0) > 0``, so Newton's method started at an upper bound of its
+    root (the root of the two extreme-``beta`` rows) descends to the root in a few exact
+    steps. ``alpha, beta`` ``(M, R)``; rows with ``alpha = inf`` do not bind.
     """
-    num = alpha[..., :, None] + alpha[..., None, :]
-    den = beta[..., None, :] - beta[..., :, None]
+    M = alpha.shape[0]
+    if M == 0:
+        return np.zeros(0)
+    r = np.arange(M)
+    finite = np.isfinite(alpha)
+    bmax = np.where(finite, beta, -np.inf).max(axis=1)
+    bmin = np.where(finite, beta, np.inf).min(axis=1)
+    kk = np.argmax(np.where(finite, beta, -np.inf), axis=1)
+    jj = np.argmin(np.where(finite, beta, np.inf), axis=1)
+    spread = bmax - bmin
+    bounded = finite.any(axis=1) & (spread > 0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        cap = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.inf)
-    return cap.min(axis=(-1, -2))
+        x = np.where(bounded, (alpha[r, kk] + alpha[r, jj]) / np.where(bounded, spread, 1.0), np.inf)
+    todo = np.flatnonzero(bounded)
+    for _ in range(2 * alpha.shape[1] + 2):
+        if todo.size == 0:
+            break
+        a, b, xt = alpha[todo], beta[todo], x[todo][:, None]
+        up = a - b * xt
+        low = a + b * xt  # -L_j(x)
+        k, j = np.argmin(up, axis=1), np.argmin(low, axis=1)
+        rr = np.arange(todo.size)
+        g = up[rr, k] + low[rr, j]
+        scale = a[rr, k] + a[rr, j]
+        slope = b[rr, j] - b[rr, k]
+        go = (g < -1e-13 * scale) & (slope < 0)
+        x[todo[go]] = (xt[go, 0] - g[go] / slope[go])
+        todo = todo[go]
+    return x
 
 
 def _rows(a, b, c):
@@ -438,19 +471,47 @@ def velocity_limit_curve(path, vmax, amax, s) -> tuple[np.ndarray, np.ndarray]:
     return np.sqrt(_velocity_cap(dq, vmax)), np.sqrt(x_acc)
 
 
+def limit_ratios(vel, acc, vmax, amax) -> tuple[np.ndarray, np.ndarray]:
+    """``(|vel| / vmax, |acc| / amax)``: sampled joint rates as fractions of their limits (1 = at the limit).
+
+    For any timing of a path, e.g. the paper's (:func:`armtraj.task_to_joint` samples).
+
+    Parameters
+    ----------
+    vel, acc : array_like, shape (M, n)
+        Joint velocities (per s) and accelerations (per s^2).
+    vmax, amax : float or array_like, shape (n,)
+        The limits, > 0.
+
+    Returns
+    -------
+    (ndarray, ndarray), each (M, n)
+
+    >>> rv, ra = limit_ratios([[0.25, -1.0]], [[2.0, 0.0]], vmax=0.5, amax=[4.0, 1.0])
+    >>> rv.tolist(), ra.tolist()
+    ([[0.5, 2.0]], [[0.5, 0.0]])
+    """
+    vel = _validate.as_vectors(vel, "vel", width=None)
+    acc = _validate.as_vectors(acc, "acc", width=None)
+    if vel.ndim != 2 or acc.shape != vel.shape:
+        raise ValueError(f"vel and acc must both have shape (M, n), got {vel.shape} and {acc.shape}")
+    n = vel.shape[1]
+    return np.abs(vel) / _limits(vmax, "vmax", n), np.abs(acc) / _limits(amax, "amax", n)
+
+
 # --- the solver ----------------------------------------------------------------------------
 
 
 @dataclass
 class _Problem:
-    """Path derivatives on the grid, at the interval midpoints and at the verification samples."""
+    """Path derivatives on the grid, at the inner constrained points and at the verification samples."""
 
     grid: np.ndarray  # (N,)
     delta: np.ndarray  # (M,) = diff(grid)
     dq: np.ndarray  # (N, n)
     ddq: np.ndarray
-    dq_mid: np.ndarray  # (M, n)
-    ddq_mid: np.ndarray
+    dq_in: np.ndarray  # (M, F, n) at INNER_FRACTIONS
+    ddq_in: np.ndarray
     s_chk: np.ndarray  # (M, C)
     dq_chk: np.ndarray  # (M, C, n)
     ddq_chk: np.ndarray
@@ -466,26 +527,23 @@ def _located(exc, where):
 def _problem(path, grid, vmax, amax):
     M = grid.size - 1
     delta = np.diff(grid)
-    frac = np.asarray(CHECK_FRACTIONS)
-    mid = grid[:-1] + 0.5 * delta
-    s_chk = grid[:-1, None] + frac[None, :] * delta[:, None]
+    n = int(path.n_axes)
+    out = [grid]
+    for name, frac in (("inner", INNER_FRACTIONS), ("check", CHECK_FRACTIONS)):
+        f = np.asarray(frac)
+        pts = (grid[:-1, None] + f[None, :] * delta[:, None]).ravel()
+        try:
+            dq_f, ddq_f = _derivs(path, pts, "sample")
+        except PathError as exc:
+            c = f.size
+            raise _located(exc, lambda k: f"between {k // c} and {k // c + 1}") from exc
+        out.append((pts.reshape(M, f.size), dq_f.reshape(M, f.size, n), ddq_f.reshape(M, f.size, n)))
     try:
         dq, ddq = _derivs(path, grid, "grid point")
     except PathError as exc:
         raise _located(exc, lambda k: k) from exc
-    try:
-        dq_mid, ddq_mid = _derivs(path, mid, "interval")
-    except PathError as exc:
-        raise _located(exc, lambda k: f"between {k} and {k + 1}") from exc
-    try:
-        dq_c, ddq_c = _derivs(path, s_chk.ravel(), "sample")
-    except PathError as exc:
-        c = frac.size
-        raise _located(exc, lambda k: f"between {k // c} and {k // c + 1}") from exc
-    n = dq.shape[1]
-    C = frac.size
-    return _Problem(grid, delta, dq, ddq, dq_mid, ddq_mid, s_chk, dq_c.reshape(M, C, n), ddq_c.reshape(M, C, n),
-                    vmax, amax)
+    (_, dq_in, ddq_in), (s_chk, dq_c, ddq_c) = out[1], out[2]
+    return _Problem(grid, delta, dq, ddq, dq_in, ddq_in, s_chk, dq_c, ddq_c, vmax, amax)
 
 
 @dataclass
@@ -497,34 +555,29 @@ class _Rows:
     xcap: np.ndarray  # (M,) x bounds of rows with a = 0, at fa = 1
     pairs: np.ndarray  # (M,) Fourier-Motzkin pair bound of the acceleration rows, at fa = 1
     xv: np.ndarray  # (N,) velocity bound on x at the grid points
-    xv_mid: np.ndarray  # (M,) ... at the midpoints
+    xv_in: np.ndarray  # (M, F) ... at the inner points
     cc: np.ndarray  # (M, R) 1 - 2 Delta beta
 
 
 def _static_rows(P):
     d = P.delta[:, None]
     amax = P.amax * (1 - SAFETY)
-    # acceleration |a u + b x_i| <= amax at the start, midpoint and end of each interval, with the
-    # interval's constant u and x(s) = x_i + 2 (s - s_i) u (Pham & Pham eqs. 1, 3; toppra's
-    # "interpolation" scheme adds the end point, the midpoint is ours)
-    a = np.concatenate([P.dq[:-1], P.dq_mid + d * P.ddq_mid, P.dq[1:] + 2 * d * P.ddq[1:]], axis=1)
-    b = np.concatenate([P.ddq[:-1], P.ddq_mid, P.ddq[1:]], axis=1)
-    alpha, beta, xcap = _rows(a, b, np.broadcast_to(np.tile(amax, 3), a.shape))
+    # acceleration |q'(s) u + q''(s) x(s)| <= amax at the start, the inner points and the end of each
+    # interval, with the interval's constant u and x(s) = x_i + 2 (s - s_i) u (Pham & Pham eqs. 1, 3;
+    # toppra's "interpolation" scheme adds the end point, the inner points are ours): at the fraction f,
+    # (q'_f + 2 f Delta q''_f) u + q''_f x_i
+    f = np.asarray(INNER_FRACTIONS)[None, :, None]
+    a = np.concatenate([P.dq[:-1], (P.dq_in + 2 * f * d[:, :, None] * P.ddq_in).reshape(P.delta.size, -1),
+                        P.dq[1:] + 2 * d * P.ddq[1:]], axis=1)
+    b = np.concatenate([P.ddq[:-1], P.ddq_in.reshape(P.delta.size, -1), P.ddq[1:]], axis=1)
+    reps = a.shape[1] // P.amax.size
+    alpha, beta, xcap = _rows(a, b, np.broadcast_to(np.tile(amax, reps), a.shape))
     xv = _velocity_cap(P.dq, P.vmax * (1 - SAFETY))
-    xv_mid = _velocity_cap(P.dq_mid, P.vmax * (1 - SAFETY))
-    # the pair bound matters only where it can undercut the velocity bound: it is at least
-    # 2 min(alpha) / (max(beta) - min(beta))
-    spread = beta.max(axis=1) - beta.min(axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        floor = np.where(spread > 0, 2 * alpha.min(axis=1) / np.where(spread > 0, spread, 1.0), np.inf)
-    pairs = np.full(alpha.shape[0], np.inf)
-    need = floor < np.minimum(xv[:-1], xv[1:] * 4)  # generous: tightening lowers xv by a little only
-    need = floor < np.inf if not np.isfinite(xv).all() else need
-    if need.any():
-        pairs[need] = _pair_caps(alpha[need], beta[need])
+    xv_in = _velocity_cap(P.dq_in, P.vmax * (1 - SAFETY))
+    pairs = _pair_caps(alpha, beta)
     cc = 1 - 2 * d * beta
     cc = np.where(cc == 0, 1e-16, cc)  # cc = 0 asks lo' <= 2 Delta alpha: kept as its limit
-    return _Rows(alpha, beta, xcap, pairs, xv, xv_mid, cc)
+    return _Rows(alpha, beta, xcap, pairs, xv, xv_in, cc)
 
 
 def _prune(slope, icpt, z0, z1, ceiling):
@@ -583,21 +636,24 @@ def _backward(S, fa, gv, mv, P, xf):
     grid, d = P.grid, P.delta[:, None]
     N = grid.size
     alpha = S.alpha * fa[:, None]
-    xv, xv_mid = S.xv * gv, S.xv_mid * mv
-    alpha_v, beta_v = xv_mid / P.delta, 1.0 / P.delta  # velocity at the midpoint: x + Delta u <= xv_mid
-    den_v = beta_v[:, None] - S.beta
+    xv, xv_in = S.xv * gv, S.xv_in * mv[:, None]
+    # velocity at the inner fraction f: x_i + 2 f Delta u <= xv_f, an upper row u <= alpha_v - beta_v x_i
+    f = np.asarray(INNER_FRACTIONS)[None, :]
+    alpha_v, beta_v = xv_in / (2 * f * d), 1.0 / (2 * f * d)
+    den_v = beta_v[:, None, :] - S.beta[:, :, None]
     with np.errstate(invalid="ignore", divide="ignore"):
-        cap_v = np.where(den_v > 0, (alpha + alpha_v[:, None]) / np.where(den_v > 0, den_v, 1.0), np.inf).min(axis=1)
+        cap_v = np.where(den_v > 0, (alpha[:, :, None] + alpha_v[:, None, :]) / np.where(den_v > 0, den_v, 1.0),
+                         np.inf).min(axis=(1, 2))
     cap = np.minimum.reduce([xv[:-1], S.xcap * fa, S.pairs * fa, cap_v])
     pos = S.cc > 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         Pp = np.where(pos, 1 / S.cc, 0.0)
-        Qp = np.nan_to_num(np.where(pos, 2 * d * alpha / S.cc, np.inf), nan=np.inf)
+        Qp = np.nan_to_num(np.where(pos, 2 * d * alpha / S.cc, np.inf), nan=np.inf, posinf=np.inf)
         P2 = np.where(pos, 0.0, 1 / np.abs(S.cc))
-        Q2 = np.nan_to_num(np.where(pos, np.inf, 2 * d * alpha / np.abs(S.cc)), nan=np.inf)
-    # the velocity row has cc = 1 - 2 Delta / Delta = -1: x <= 2 xv_mid - lo'
-    P2 = np.concatenate([P2, np.ones((P2.shape[0], 1))], axis=1)
-    Q2 = np.concatenate([Q2, 2 * xv_mid[:, None]], axis=1)
+        Q2 = np.nan_to_num(np.where(pos, np.inf, 2 * d * alpha / np.abs(S.cc)), nan=np.inf, posinf=np.inf)
+    # the velocity rows have cc = 1 - 1 / f < 0: x <= xv_f / (1 - f) - lo' f / (1 - f)
+    P2 = np.concatenate([P2, np.broadcast_to(f / (1 - f), xv_in.shape)], axis=1)
+    Q2 = np.concatenate([Q2, xv_in / (1 - f)], axis=1)
     capz = np.minimum(cap, Q2.min(axis=1))  # with lo' = 0 the bound Q2 - lo' P2 is fixed
     if not np.all(np.isfinite(capz)):
         i = int(np.flatnonzero(~np.isfinite(capz))[0])
@@ -661,8 +717,8 @@ def _forward(lo, hi, alpha, beta, alpha_v, beta_v, P, x0):
             f"sd0 = {math.sqrt(x0):.6g} is not controllable: from it the path speed cannot be brought to sdf within "
             f"the limits; the start speeds that can lie in [{math.sqrt(lo[0]):.6g}, {math.sqrt(hi[0]):.6g}]", 0, grid)
     d = P.delta[:, None]
-    slope = np.concatenate([1 - 2 * d * beta, np.full((beta.shape[0], 1), -1.0)], axis=1)
-    icpt = 2 * d * np.concatenate([alpha, alpha_v[:, None]], axis=1)
+    slope = np.concatenate([1 - 2 * d * beta, 1 - 2 * d * beta_v], axis=1)
+    icpt = 2 * d * np.concatenate([alpha, alpha_v], axis=1)
     icpt = np.where(np.isnan(icpt), np.inf, icpt)
     keep = _prune(slope, icpt, lo[:-1], hi[:-1], hi[1:])
     S_l, I_l = _packed(keep, slope, icpt, fill=(0.0, np.inf))

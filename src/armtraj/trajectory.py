@@ -232,27 +232,34 @@ class Trajectory:
         self._tables = None
 
     @classmethod
-    def _from_local(cls, breaks, coef, method: str, info: dict | None = None) -> "Trajectory":
-        """The generators' fast path: breakpoints ``(K + 1,)`` and local coefficients ``(K, n_axes, d + 1)``.
+    def _from_local(cls, breaks, coef, method: str, info: dict | None = None, finite: bool = False) -> "Trajectory":
+        """The generators' fast path: breakpoints ``(K + 1,)`` (array or list) and local coefficients ``(K, n_axes, d + 1)``.
 
         Checks what a generator can get wrong on extreme inputs: finite
         coefficients (an overflow is an error, never a NaN trajectory) and
         breakpoints that strictly increase (a piece too short to resolve next
-        to its start time would otherwise vanish).
+        to its start time would otherwise vanish). Inputs are taken, not copied;
+        ``finite=True`` says the caller has checked the coefficients already.
         """
-        if not np.isfinite(coef).all():
+        if not finite and not np.isfinite(coef).all():
             raise ValueError(
                 f"{method}: the polynomial coefficients overflow for these inputs (a value beyond the float "
                 f"range); rescale the problem (other length or time units)"
             )
-        if not (breaks[1:] > breaks[:-1]).all():
+        if type(breaks) is list:  # a few Python floats: compare without numpy
+            ok = all(b > a for a, b in zip(breaks, breaks[1:]))
+            breaks = np.array(breaks)
+        else:
+            ok = bool((breaks[1:] > breaks[:-1]).all())
+        if not ok:
             k = int(np.flatnonzero(~(breaks[1:] > breaks[:-1]))[0])
             raise ValueError(
                 f"{method}: piece {k} would be shorter than the floating-point resolution of its start time "
                 f"({breaks[k]!r} s); the durations of this problem differ by more than float precision allows"
             )
         self = cls.__new__(cls)
-        self._init(breaks, coef, method, info)
+        self.method, self.info = method, {} if info is None else info
+        self._breaks, self._coef, self._segments, self._tables = breaks, coef, None, None
         return self
 
     # --- the pieces ---
@@ -563,6 +570,8 @@ class Samples:
         node fills the message from it). ``time_from_start`` counts from the
         trajectory's ``t0``, rounded to the nearest nanosecond.
         """
+        if names is None:
+            raise ValueError(f"names must be a sequence of {self.n_axes} joint names (ROS needs them), got None")
         names = self._names(names, "names")
         dt = self.t - self.t0
         ns = np.rint(dt * 1e9).astype(np.int64)

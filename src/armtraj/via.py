@@ -277,7 +277,7 @@ def _fake_points(times, theta, A, max_iter=60):
         return theta.copy()
     f = _craig_numeric()
     td = np.diff(times)
-    scale = 1.0 + float(np.max(np.abs(theta)))
+    scale = max(float(np.max(np.abs(theta))), np.finfo(float).tiny)  # the positions' own scale: no absolute floor
     tol = 1e-13 * scale
 
     def rate(D, T):
@@ -365,7 +365,8 @@ def min_amax(times, points, fake_waypoints=False) -> np.ndarray:
     than the segment; with ``fake_waypoints`` also: the pseudo via points
     exist) is decided per axis, since the axes are planned independently. The
     threshold is found by bisection between an infeasible value (0) and a
-    feasible one (doubling from 1), to a relative accuracy of
+    feasible one (doubling from Craig's two-point bound ``4 max |dp| / min T_d^2``
+    of the steepest segment, in the problem's own units), to a relative accuracy of
     ``BISECT_RTOL``; the value returned is on the feasible side. For two
     points it equals Craig's closed form ``4 |dp| / T^2`` (eq. 7.19). An axis
     that does not move gives 0 (every ``amax > 0`` works).
@@ -374,7 +375,14 @@ def min_amax(times, points, fake_waypoints=False) -> np.ndarray:
     1.0
     """
     times, pts = _times_points(times, points)
-    return np.array([_smallest_amax(times, pts[:, i], 1.0, fake_waypoints) for i in range(pts.shape[1])])
+    if not isinstance(fake_waypoints, (bool, np.bool_)):
+        raise ValueError(f"fake_waypoints must be True or False, got {fake_waypoints!r}")
+    td = np.diff(times)
+    out = []
+    for i in range(pts.shape[1]):
+        start = 4 * float(np.max(np.abs(np.diff(pts[:, i])) / td**2))  # Craig eq. 7.19 on the steepest segment
+        out.append(_smallest_amax(times, pts[:, i], start, fake_waypoints) if start > 0 else 0.0)
+    return np.array(out)
 
 
 def _round_up(x, digits=4):
@@ -411,17 +419,24 @@ def _pieces(times, phi, vel, tb, acc):
     return out
 
 
-def _join_equal(pieces, eps):
+def _join_equal(pieces, eps, size, span):
     """Drop pieces of zero length and join neighbours that are one polynomial (a via point the axis passes
-    without changing velocity, so it has no blend and no breakpoint)."""
+    without changing velocity, so it has no blend and no breakpoint).
+
+    Coefficients of ``tau^k`` are compared to ``1e-12 size / span^k`` (``size``: the positions' scale,
+    ``span``: the duration), a tolerance in the coefficient's own units, so the verdict does not depend
+    on the units of the problem."""
     out = []
+    tol = None
     for p in pieces:
         if p[1] - p[0] <= eps:
             continue
+        if tol is None:
+            tol = 1e-12 * size / span ** np.arange(p[2].size - 1, -1, -1.0)
         if out:
             start, _, c = out[-1]
             ahead = shift_coeffs(c, p[0] - start)
-            if np.allclose(ahead, p[2], rtol=1e-12, atol=1e-12 * (1 + np.abs(p[2]).max())):
+            if np.all(np.abs(ahead - p[2]) <= tol + 1e-12 * np.abs(p[2])):
                 out[-1] = (start, p[1], c)
                 continue
         out.append(p)
@@ -432,7 +447,9 @@ def _merge(times, axis_pieces):
     """One Segment per interval between the breakpoints of any axis."""
     span = times[-1] - times[0]
     eps = FIT_TOL * span
-    axis_pieces = [_join_equal(pieces, eps) for pieces in axis_pieces]
+    size = max(max(float(np.abs(c).max()) * span ** (c.size - 1 - np.argmax(np.abs(c))) for _, _, c in pieces)
+               for pieces in axis_pieces) or 1.0
+    axis_pieces = [_join_equal(pieces, eps, size, span) for pieces in axis_pieces]
     cuts = np.sort(np.concatenate([[p[0], p[1]] for pieces in axis_pieces for p in pieces]))
     cuts = cuts[(cuts > times[0] + eps) & (cuts < times[-1] - eps)]
     kept = [times[0]]

@@ -76,8 +76,12 @@ def velocity_change() -> dict:
     >>> sol = velocity_change()
     >>> sol["trapezoidal"]["T"], sol["triangular"]["T"]
     (A/J + Delta_v/A, 2*sqrt(Delta_v)/sqrt(J))
-    >>> sp.simplify(sol["distance"] - (2 * va + _dv) / 2 * (2 * _tj + _tc))
-    0
+    >>> for case in ("trapezoidal", "triangular"):
+    ...     c = sol[case]
+    ...     d = sol["distance"].subs({_tj: c["t_j"], _tc: c["t_c"]})
+    ...     print(case, sp.simplify(d - (2 * va + _dv) / 2 * c["T"]))
+    trapezoidal 0
+    triangular 0
     """
     p, v, a = integrate_phases(0, va, 0, [(J, _tj), (0, _tc), (-J, _tj)])
     assert sp.simplify(a) == 0
@@ -117,11 +121,13 @@ def rest_to_rest() -> dict:
     ``"D_v_tri"`` (the same when ``V J < A^2``) and ``"D_a"`` (shortest move that
     reaches ``A``).
 
+    The textbook closed forms (Biagiotti & Melchiorri, Eqs. 3.30-3.32 with ``q_1 - q_0 = D``):
+
     >>> sol = rest_to_rest()
-    >>> sol["va"]["T"]
-    A/J + V/A + D/V
-    >>> sol["none"]["T"]
-    2*2**(2/3)*D**(1/3)/J**(1/3)
+    >>> textbook = {"va": D / V + V / A + A / J, "v": D / V + 2 * sp.sqrt(V / J),
+    ...             "a": A / J + sp.sqrt(A**2 / J**2 + 4 * D / A), "none": 4 * sp.cbrt(D / (2 * J))}
+    >>> [sp.simplify(sol[c]["T"] - textbook[c]) for c in textbook]
+    [0, 0, 0, 0]
     """
     vc = velocity_change()
     out = {}

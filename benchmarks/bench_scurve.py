@@ -1,0 +1,199 @@
+"""S-curve benchmark: armtraj.scurve against Ruckig (durations, limits, planning cost) and evaluation cost.
+
+Run ``.venv/bin/python benchmarks/bench_scurve.py`` (prints markdown); ``section()``
+returns ``(markdown, data)`` for benchmarks/bench.py. In one run:
+
+- durations vs Ruckig on 1e4 seeded random problems of each kind (rest to rest
+  on one and three axes, with boundary velocities on one and three axes):
+  largest relative difference, problems not covered (a ``ValueError`` that
+  says so), limit violations beyond 1e-9 relative (exact, from the cubic
+  pieces' coefficients);
+- cost of one validated 3-axis plan, armtraj vs Ruckig (ratio);
+- evaluation of position, velocity and acceleration at 1e6 sorted samples:
+  ``Trajectory.evaluate`` vs tuned hand-written numpy of the same piecewise cubic.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import ruckig
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import measure  # noqa: E402
+
+from armtraj.scurve import scurve  # noqa: E402
+
+N_PROBLEMS = 10_000
+RTOL = 1e-9
+
+
+def _problem(rng, n, moving):
+    p0 = rng.uniform(-1, 1, n)
+    pf = rng.uniform(-1, 1, n)
+    if rng.random() < 0.2:  # short moves
+        pf = p0 + rng.uniform(-1, 1, n) * 1e-2
+    vmax, amax, jmax = rng.uniform(0.1, 2, n), rng.uniform(0.1, 2, n), rng.uniform(0.1, 5, n)
+    if not moving:
+        return p0, pf, vmax, amax, jmax, np.zeros(n), np.zeros(n)
+    v0 = rng.uniform(-1, 1, n) * vmax
+    vf = rng.uniform(-1, 1, n) * vmax if rng.random() < 0.8 else np.zeros(n)
+    return p0, pf, vmax, amax, jmax, v0, vf
+
+
+class _Ruckig:
+    """One Ruckig instance per axis count, reused (as a controller would)."""
+
+    def __init__(self, n):
+        self.otg, self.inp, self.out = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+
+    def duration(self, p0, pf, vmax, amax, jmax, v0, vf):
+        inp = self.inp
+        inp.current_position, inp.target_position = p0.tolist(), pf.tolist()
+        inp.current_velocity, inp.target_velocity = v0.tolist(), vf.tolist()
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = vmax.tolist(), amax.tolist(), jmax.tolist()
+        assert self.otg.calculate(inp, self.out) == ruckig.Result.Working
+        return self.out.duration
+
+
+def _violations(traj, vmax, amax, jmax):
+    """Number of (piece, axis, quantity) where |v|, |a| or |j| exceeds its limit by more than RTOL (exact extrema)."""
+    count = 0
+    breaks = traj.breakpoints
+    for k, seg in enumerate(traj.segments):
+        c = np.zeros((traj.n_axes, 4))
+        c[:, 4 - seg.local.shape[1]:] = seg.local
+        T = breaks[k + 1] - breaks[k]
+        c3, c2, c1 = c[:, 0], c[:, 1], c[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            vertex = np.clip(np.where(c3 != 0, -c2 / (3 * c3), 0.0), 0, T)
+        v = np.max([np.abs(3 * c3 * t**2 + 2 * c2 * t + c1) for t in (0.0, T, vertex)], axis=0)
+        a = np.maximum(np.abs(2 * c2), np.abs(6 * c3 * T + 2 * c2))
+        count += int(np.sum(v > vmax * (1 + RTOL)) + np.sum(a > amax * (1 + RTOL)) + np.sum(np.abs(6 * c3) > jmax * (1 + RTOL)))
+    return count
+
+
+def durations(n_problems=N_PROBLEMS):
+    """Per kind: problems, covered, max relative duration difference vs Ruckig, limit violations."""
+    kinds = {
+        "rest to rest, 1 axis": (1, False),
+        "rest to rest, 3 axes (straight line vs Ruckig's scaled 1-axis problem)": (3, False),
+        "boundary velocities, 1 axis": (1, True),
+        "boundary velocities, 3 axes (time synchronised)": (3, True),
+    }
+    out = {}
+    for seed, (kind, (n, moving)) in enumerate(kinds.items()):
+        rng = np.random.default_rng(1000 + seed)
+        ref, ref1 = _Ruckig(n), _Ruckig(1)
+        worst, covered, violations = 0.0, 0, 0
+        for _ in range(n_problems):
+            p0, pf, vmax, amax, jmax, v0, vf = _problem(rng, n, moving)
+            if not moving and n > 1:  # the straight line is Ruckig's one-axis problem on s in [0, 1]
+                d = np.abs(pf - p0)
+                lims = [np.array([np.min(lim / d)]) for lim in (vmax, amax, jmax)]
+                expected = ref1.duration(np.zeros(1), np.ones(1), *lims, np.zeros(1), np.zeros(1))
+            else:
+                expected = ref.duration(p0, pf, vmax, amax, jmax, v0, vf)
+            try:
+                traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+            except ValueError as exc:
+                assert "not covered" in str(exc), exc
+                continue
+            covered += 1
+            worst = max(worst, abs(traj.tf - expected) / expected)
+            violations += _violations(traj, vmax, amax, jmax)
+        out[kind] = {"problems": n_problems, "covered": covered, "max_rel_diff": worst, "violations": violations}
+    return out
+
+
+def plan_cost():
+    """Seconds per validated 3-axis plan, armtraj vs Ruckig, rest to rest and with boundary velocities."""
+    p0, pf = np.array([0.1, 0.2, 0.3]), np.array([1.0, -1.0, 2.0])
+    vmax, amax, jmax = np.array([1.0, 1.5, 2.0]), np.array([2.0, 2.0, 1.0]), np.array([3.0, 5.0, 4.0])
+    zero = np.zeros(3)
+    v0, vf = np.array([0.3, -0.5, 0.2]), np.array([0.0, 0.4, -0.1])
+    ref = _Ruckig(3)
+    scurve(p0, pf, vmax, amax, jmax)  # lambdify once, outside the timing
+    rows = {}
+    for label, a, b in (("rest to rest", zero, zero), ("boundary velocities", v0, vf)):
+        t = measure([
+            ("armtraj.scurve", lambda: scurve(p0, pf, vmax, amax, jmax, v0=a, vf=b)),
+            ("ruckig", lambda: ref.duration(p0, pf, vmax, amax, jmax, a, b)),
+        ])
+        rows[label] = {name: t[name].median for name in t}
+    return rows
+
+
+def _hand_evaluate(breaks, coef, t):
+    """Tuned hand-written numpy: sorted t, one slice per piece, in-place Horner for p, v, a (axis-major buffers)."""
+    n = coef.shape[1]
+    p, v, a = np.empty((n, t.size)), np.empty((n, t.size)), np.empty((n, t.size))
+    cuts = np.searchsorted(t, breaks[1:-1], side="left")
+    bounds = np.concatenate([[0], cuts, [t.size]])
+    for k in range(coef.shape[0]):
+        lo, hi = bounds[k], bounds[k + 1]
+        if hi <= lo:
+            continue
+        tau = t[lo:hi] - breaks[k]
+        c = coef[k]
+        c3, c2, c1, c0 = c[:, 0:1], c[:, 1:2], c[:, 2:3], c[:, 3:4]
+        pk, vk, ak = p[:, lo:hi], v[:, lo:hi], a[:, lo:hi]
+        np.multiply(tau, c3, out=pk)
+        pk += c2
+        pk *= tau
+        pk += c1
+        pk *= tau
+        pk += c0
+        np.multiply(tau, 3 * c3, out=vk)
+        vk += 2 * c2
+        vk *= tau
+        vk += c1
+        np.multiply(tau, 6 * c3, out=ak)
+        ak += 2 * c2
+    return p.T, v.T, a.T
+
+
+def evaluation_cost(n_samples=1_000_000):
+    traj = scurve([0.1, 0.2, 0.3], [1.0, -1.0, 2.0], [1.0, 1.5, 2.0], [2.0, 2.0, 1.0], [3.0, 5.0, 4.0])
+    t = np.linspace(traj.t0, traj.tf, n_samples)
+    breaks = traj.breakpoints
+    coef = np.stack([np.pad(s.local, ((0, 0), (4 - s.local.shape[1], 0))) for s in traj.segments])
+    mine, hand = traj.evaluate(t), _hand_evaluate(breaks, coef, t)
+    for x, y in zip(mine, hand):
+        assert np.allclose(x, y, rtol=1e-12, atol=1e-12 * np.abs(y).max())
+    res = measure([("Trajectory.evaluate", lambda: traj.evaluate(t)), ("hand numpy", lambda: _hand_evaluate(breaks, coef, t))])
+    return {name: res[name].median for name in res}
+
+
+def section(n_problems=N_PROBLEMS) -> tuple[str, dict]:
+    """Markdown and JSON-able data of the S-curve benchmark."""
+    dur = durations(n_problems)
+    cost = plan_cost()
+    ev = evaluation_cost()
+    lines = [
+        "## S-curve (armtraj.scurve) vs Ruckig",
+        "",
+        f"Durations on {n_problems} seeded random problems per kind (goal: equal within 1e-9 relative, no violations):",
+        "",
+        "| kind | covered | max relative difference | limit violations |",
+        "|---|---|---|---|",
+    ]
+    for kind, r in dur.items():
+        lines.append(f"| {kind} | {r['covered']} / {r['problems']} | {r['max_rel_diff']:.1e} | {r['violations']} |")
+    lines += ["", "Planning one validated 3-axis move (goal: <= 20x Ruckig, < 20 us):", "",
+              "| problem | armtraj.scurve (us) | Ruckig (us) | ratio |", "|---|---|---|---|"]
+    for label, r in cost.items():
+        a, b = r["armtraj.scurve"], r["ruckig"]
+        lines.append(f"| {label} | {a * 1e6:.1f} | {b * 1e6:.2f} | {a / b:.1f}x |")
+    a, b = ev["Trajectory.evaluate"], ev["hand numpy"]
+    lines += ["", "Evaluating p, v, a at 1e6 sorted samples (goal: <= 1.5x hand numpy):", "",
+              f"| Trajectory.evaluate (ms) | hand numpy (ms) | ratio |", "|---|---|---|",
+              f"| {a * 1e3:.1f} | {b * 1e3:.1f} | {a / b:.2f}x |"]
+    return "\n".join(lines) + "\n", {"durations": dur, "plan_cost_s": cost, "evaluation_s": ev}
+
+
+if __name__ == "__main__":
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else N_PROBLEMS
+    print(section(n)[0])

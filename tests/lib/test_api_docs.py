@@ -1,0 +1,73 @@
+"""The public API a user reads: every exported name documented (numpydoc), typed, and nothing paper-only in it."""
+
+import inspect
+
+import pytest
+
+import armtraj
+
+PUBLIC = sorted(n for n in armtraj.__all__ if n != "__version__")
+PAPER_ONLY = {"format_poly", "parse_poly", "format_trajectory", "compare_printed", "format_comparison",
+              "printed_trajectory", "EXPERIMENT_1", "FIGURES", "use_book_style"}
+
+
+def _callables():
+    for name in PUBLIC:
+        obj = getattr(armtraj, name)
+        if inspect.isclass(obj):
+            yield name, obj
+            for meth, fn in vars(obj).items():
+                if not meth.startswith("_") and inspect.isfunction(fn):
+                    yield f"{name}.{meth}", fn
+                elif isinstance(fn, classmethod) and not meth.startswith("_"):
+                    yield f"{name}.{meth}", fn.__func__
+        elif callable(obj):
+            yield name, obj
+
+
+CALLABLES = dict(_callables())
+
+
+def test_the_top_level_holds_the_library_only():
+    assert not PAPER_ONLY & set(armtraj.__all__)
+    assert not any(name.startswith("paper") for name in armtraj.__all__)
+    for name in armtraj.__all__:
+        assert hasattr(armtraj, name), name
+    # what used to hide in submodules is exported where a user looks for it
+    for name in ("PathTrajectory", "profile_peaks", "min_amax", "Motion", "Samples", "concatenate", "scurve"):
+        assert name in armtraj.__all__
+
+
+def test_the_library_does_not_import_the_paper():
+    import subprocess
+    import sys
+
+    code = "import sys, armtraj; print(any(m.startswith('armtraj.paper') for m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
+
+
+@pytest.mark.parametrize("name", sorted(CALLABLES))
+def test_every_public_callable_has_a_numpydoc_docstring(name):
+    obj = CALLABLES[name]
+    doc = inspect.getdoc(obj) or ""
+    assert len(doc.splitlines()[0]) > 10 if doc else False, f"{name} has no summary line"
+    if inspect.isclass(obj):
+        return  # the class docstring describes the object; its methods are checked one by one
+    params = [p for p in inspect.signature(obj).parameters.values() if p.name not in ("self", "cls")]
+    if params:
+        assert "Parameters\n----------" in doc, f"{name}: no numpydoc Parameters section"
+        for p in params:
+            if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+                continue
+            assert p.name in doc.split("Parameters\n----------", 1)[1], f"{name}: parameter {p.name} undocumented"
+    ret = inspect.signature(obj).return_annotation
+    if ret not in (None, "None", inspect.Signature.empty) or "return " in inspect.getsource(obj):
+        assert "Returns\n-------" in doc or "Yields\n------" in doc, f"{name}: no numpydoc Returns section"
+
+
+@pytest.mark.parametrize("name", sorted(n for n, o in CALLABLES.items() if inspect.isfunction(o)))
+def test_every_public_function_has_type_hints(name):
+    fn = CALLABLES[name]
+    sig = inspect.signature(fn)
+    assert sig.return_annotation is not inspect.Signature.empty, f"{name}: no return annotation"

@@ -1,0 +1,144 @@
+"""No input gives a wrong answer: hostile but legal inputs, bad inputs, and problems in other units.
+
+Every public generator either returns a correct, finite result or raises a
+``ValueError`` that names the argument. A problem scaled in space by ``k`` and
+stretched in time by ``c`` gives the scaled result, for factors far from 1 in
+both directions: no tolerance inside the library is absolute.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import armtraj
+
+SEEDS = st.integers(0, 2**31 - 1)
+# space and time factors far from 1 in both directions (a problem in um or km, in ms or hours)
+FACTORS = st.sampled_from([1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+
+
+def _scaled(traj, base, k, c, t_shift=0.0):
+    """``traj(t) = k * base((t - t_shift) / c)`` with rates scaled by ``k/c``, ``k/c^2``, at many times."""
+    u = np.linspace(base.t0, base.tf, 97)
+    # away from the joints, where the acceleration of a blend is one-sided
+    u = u[np.min(np.abs(u[:, None] - base.breakpoints[None, 1:-1]), axis=1, initial=np.inf) > 1e-6 * base.duration]
+    t = t_shift + c * u
+    assert traj.t0 == pytest.approx(t_shift + c * base.t0, rel=1e-12, abs=1e-12 * c)
+    assert traj.tf == pytest.approx(t_shift + c * base.tf, rel=1e-12, abs=1e-12 * c * abs(base.tf))
+    t = np.clip(t, traj.t0, traj.tf)
+    p, v, a = traj.evaluate(t)
+    P, V, A = base.evaluate(u)
+    for ours, theirs, unit in ((p, P, k), (v, V, k / c), (a, A, k / c**2)):
+        np.testing.assert_allclose(ours / unit, theirs, rtol=1e-7, atol=1e-7 * (np.abs(theirs).max() + 1e-300))
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(seed=SEEDS, k=FACTORS, c=FACTORS)
+def test_point_to_point_generators_scale_with_units(seed, k, c):
+    rng = np.random.default_rng(seed)
+    p0, pf, v0, vf, a0 = rng.normal(size=(5, 3))
+    T = float(rng.uniform(0.5, 10))
+    pairs = [
+        (armtraj.cubic(k * p0, k * pf, c * T, v0=k / c * v0, vf=k / c * vf), armtraj.cubic(p0, pf, T, v0=v0, vf=vf)),
+        (armtraj.quintic(k * p0, k * pf, c * T, a0=k / c**2 * a0), armtraj.quintic(p0, pf, T, a0=a0)),
+    ]
+    vmax = np.abs(pf - p0) / T * rng.uniform(1.05, 1.9, 3)
+    pairs.append((armtraj.lspb(k * p0, k * pf, c * T, vmax=k / c * vmax), armtraj.lspb(p0, pf, T, vmax=vmax)))
+    vm, am = rng.uniform(0.1, 3, 3), rng.uniform(0.1, 3, 3)
+    pairs.append((armtraj.trapezoid(k * p0, k * pf, k / c * vm, k / c**2 * am), armtraj.trapezoid(p0, pf, vm, am)))
+    for traj, base in pairs:
+        _scaled(traj, base, k, c)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(seed=SEEDS, k=FACTORS, c=FACTORS)
+def test_via_point_generators_scale_with_units(seed, k, c):
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(2, 7))
+    times = np.cumsum(np.r_[0.0, rng.uniform(0.5, 3, m - 1)])
+    pts = rng.normal(size=(m, 2))
+    _scaled(armtraj.spline_through(c * times, k * pts), armtraj.spline_through(times, pts), k, c)
+    amax = armtraj.min_amax(times, pts) * rng.uniform(1.2, 3) + 1e-3
+    np.testing.assert_allclose(armtraj.min_amax(c * times, k * pts), armtraj.min_amax(times, pts) * k / c**2, rtol=1e-6)
+    _scaled(armtraj.lspb_via(c * times, k * pts, k / c**2 * amax), armtraj.lspb_via(times, pts, amax), k, c)
+    if m <= 6:
+        base = armtraj.polynomial_through(times, pts)
+        _scaled(armtraj.polynomial_through(c * times, k * pts), base, k, c)
+
+
+@settings(max_examples=20, deadline=None, derandomize=True)
+@given(seed=SEEDS, t0=st.sampled_from([-1e6, -3.0, 0.0, 1e3, 1e7]))
+def test_a_late_start_time_gives_the_same_motion_shifted(seed, t0):
+    rng = np.random.default_rng(seed)
+    p0, pf = rng.normal(size=(2, 3))
+    for make in (lambda s: armtraj.cubic(p0, pf, s + 4.0, t0=s), lambda s: armtraj.quintic(p0, pf, s + 4.0, t0=s),
+                 lambda s: armtraj.trapezoid(p0, pf, 0.7, 1.3, t0=s)):
+        traj, base = make(t0), make(0.0)
+        u = np.linspace(0, base.tf, 41)
+        t = np.clip(t0 + u, traj.t0, traj.tf)
+        for ours, theirs in zip(traj.evaluate(t), base.evaluate(u)):
+            # the times themselves carry rounding of |t0| * eps; the motion is the same to that
+            np.testing.assert_allclose(ours, theirs, rtol=1e-6, atol=1e-6 * (np.abs(theirs).max() + 1))
+
+
+def test_huge_limits_mean_no_limit():
+    p0, pf = [0.0, 0.0], [1.0, -2.0]
+    no_v = armtraj.trapezoid(p0, pf, vmax=1e300, amax=1.0)
+    assert no_v.info["profile"] == "triangular"
+    assert no_v.tf == pytest.approx(2 * np.sqrt(2.0))  # the slower axis: d = 2 at amax 1, t = 2 sqrt(d / a)
+    inf_v = armtraj.trapezoid(p0, pf, vmax=np.inf, amax=1.0)
+    assert inf_v.tf == no_v.tf
+    tri = armtraj.lspb(p0, pf, 4.0, vmax=1e300)
+    assert tri.info["blend_time"] == 2.0  # triangular
+    np.testing.assert_allclose(tri(4.0), pf)
+    big_a = armtraj.trapezoid(p0, pf, vmax=1.0, amax=1e12)
+    assert big_a.tf == pytest.approx(2.0, rel=1e-9)  # the cruise alone: d / v = 2 s
+    for traj in (no_v, inf_v, tri, big_a):
+        assert all(np.isfinite(x).all() for x in traj.evaluate(traj.sample(201)))
+
+
+BAD_CALLS = [
+    # (callable, expected words in the message)
+    (lambda: armtraj.cubic(None, [1.0], 1.0), "p0 must be numeric"),
+    (lambda: armtraj.cubic([0.0], None, 1.0), "pf must be numeric"),
+    (lambda: armtraj.cubic([0.0], [1.0], None), "tf must be numeric"),
+    (lambda: armtraj.cubic([0.0], [1.0], "10"), "tf must be numeric"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0, v0=[1.0, 2.0]), "v0 must be a scalar or have shape"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0, t0=np.inf), "t0 must be finite"),
+    (lambda: armtraj.cubic([0.0], [1.0], 10**400), "tf must be numeric"),
+    (lambda: armtraj.cubic([0.0], [1.0], True), "tf must be a number"),
+    (lambda: armtraj.cubic([[0.0]], [[1.0]], 1.0), "1-D"),
+    (lambda: armtraj.cubic([], [], 1.0), "length >= 1"),
+    (lambda: armtraj.cubic([1e300], [-1e300], 1e-300), "overflow"),
+    (lambda: armtraj.quintic([0.0], [1.0], 1.0, af=np.nan), "af must be finite"),
+    (lambda: armtraj.lspb([0.0], [1.0], 1.0, vmax=None), "vmax must be numeric"),
+    (lambda: armtraj.lspb([0.0], [1.0], 1.0, vmax=np.nan), "vmax must not be NaN"),
+    (lambda: armtraj.lspb([0.0], [1.0], 1.0, vmax=0.5), "vmax is too small"),
+    (lambda: armtraj.lspb([0.0], [np.nan], 1.0, vmax=5.0), "pf must be finite"),
+    (lambda: armtraj.lspb_with_blend([0.0], [1.0], 1.0, 0.7), "blend_time must lie in"),
+    (lambda: armtraj.trapezoid([0.0], [1.0], 1.0, np.inf), "amax must be finite"),
+    (lambda: armtraj.trapezoid([0.0], [1.0], [1.0, 2.0], 1.0), "vmax must be a scalar or have shape"),
+    (lambda: armtraj.trapezoid([0.0], [0.0], 1.0, 1.0), "length zero"),
+    (lambda: armtraj.spline_through([0.0, 1.0], None), "points must be numeric"),
+    (lambda: armtraj.spline_through([0.0, 0.0], [[0.0], [1.0]]), "strictly increase"),
+    (lambda: armtraj.spline_through([0.0, 1.0, 2.0], [[0.0], [1.0]]), "points must have shape"),
+    (lambda: armtraj.lspb_via([0.0, 1.0], [[0.0], [1.0]], amax=-1.0), "amax must be > 0"),
+    (lambda: armtraj.lspb_via([0.0, 1.0], [[0.0], [1.0]], amax=1.0, fake_waypoints="yes"), "fake_waypoints"),
+    (lambda: armtraj.polynomial_through([0.0, 1.0], [[0.0], [np.inf]]), "points must be finite"),
+    (lambda: armtraj.min_amax([0.0], [[0.0]]), "at least 2"),
+    (lambda: armtraj.check_limits([0, 1], [[0.0], [1.0]], None, vmax=None, amax=None), "at least one"),
+    (lambda: armtraj.profile_peaks([1, 2, 3]), "Trajectory"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0)(None), "t must be numeric"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0)([0.5, np.nan]), "t must be finite"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0)(1.5), r"t must lie in \[t0, tf\]"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0).sample(1), "n must be an integer >= 2"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0).sample(2.5), "n must be an integer"),
+    (lambda: armtraj.waypoint_miss(armtraj.cubic([0.0], [1.0], 1.0), [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]]), "axes"),
+]
+
+
+@pytest.mark.parametrize("call, message", BAD_CALLS, ids=[m for _, m in BAD_CALLS])
+def test_bad_input_is_a_value_error_that_says_what_was_wrong(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()

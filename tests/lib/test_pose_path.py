@@ -1,0 +1,170 @@
+"""Pose paths: SLERP against scipy's ``Slerp``, twists against finite differences, scale and time invariance,
+and the 6-DoF task-to-joint mapping (IK along the path, qd = J^-1 V, qdd = J^-1 (A - Jd qd))."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation, Slerp
+
+import armtraj
+from armtraj.mapping import task_to_joint
+from armtraj.models import puma560, ur5
+from armtraj.poses import pose_path, rotation_from_rotvec, rotvec, slerp
+
+SEEDS = range(6)
+
+
+def random_pose(rng, size=1.0):
+    T = np.eye(4)
+    T[:3, :3] = Rotation.random(random_state=int(rng.integers(1 << 31))).as_matrix()
+    T[:3, 3] = rng.uniform(-size, size, 3)
+    return T
+
+
+def timing(tf, kind):
+    if kind == "cubic":
+        return armtraj.cubic([0.0], [1.0], tf)
+    if kind == "quintic":
+        return armtraj.quintic([0.0], [1.0], tf)
+    return armtraj.lspb([0.0], [1.0], tf, vmax=1.5 / tf)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_rotvec_inverts_rodrigues_at_every_angle(seed):
+    rng = np.random.default_rng(seed)
+    axis = rng.normal(size=(50, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    angle = np.concatenate([rng.uniform(0, np.pi, 46), [0.0, 1e-9, np.pi - 1e-9, np.pi - 1e-4]])
+    w = axis * angle[:, None]
+    R = rotation_from_rotvec(w)
+    np.testing.assert_allclose(R, Rotation.from_rotvec(w).as_matrix(), atol=1e-14)
+    back = rotvec(R)
+    np.testing.assert_allclose(rotation_from_rotvec(back), R, atol=1e-12)
+    np.testing.assert_allclose(back[:-2], w[:-2], atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("kind", ["cubic", "quintic", "lspb"])
+def test_pose_path_equals_scipy_slerp(seed, kind):
+    rng = np.random.default_rng(seed)
+    T0, Tf = random_pose(rng), random_pose(rng)
+    tf = float(rng.uniform(0.5, 10))
+    path = pose_path(T0, Tf, timing(tf, kind))
+    t = np.linspace(0, tf, 41)
+    T, V, A = path.evaluate(t)
+    s = timing(tf, kind)(t)[:, 0]
+    assert np.all((s > -1e-12) & (s < 1 + 1e-12))
+    s = np.clip(s, 0.0, 1.0)  # scipy rejects 1 + 1e-16 from round-off
+    ref = Slerp([0.0, 1.0], Rotation.from_matrix([T0[:3, :3], Tf[:3, :3]]))(s).as_matrix()
+    np.testing.assert_allclose(T[:, :3, :3], ref, atol=1e-12)
+    np.testing.assert_allclose(T[:, :3, 3], T0[:3, 3] + s[:, None] * (Tf[:3, 3] - T0[:3, 3]), atol=1e-14)
+    np.testing.assert_allclose(T[[0, -1]], [T0, Tf], atol=1e-12)
+    np.testing.assert_allclose(slerp(T0[:3, :3], Tf[:3, :3], s), ref, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_twist_and_its_rate_equal_finite_differences(seed):
+    rng = np.random.default_rng(seed)
+    tf = float(rng.uniform(1, 5))
+    path = pose_path(random_pose(rng), random_pose(rng), armtraj.quintic([0.0], [1.0], tf))
+    t = np.linspace(0.1, tf - 0.1, 9)
+    h = 1e-5 * tf
+    T, V, A = path.evaluate(t)
+    Tp, Vp, _ = path.evaluate(t + h)
+    Tm, Vm, _ = path.evaluate(t - h)
+    v_fd = (Tp[:, :3, 3] - Tm[:, :3, 3]) / (2 * h)
+    W = (Tp[:, :3, :3] - Tm[:, :3, :3]) / (2 * h) @ np.swapaxes(T[:, :3, :3], 1, 2)
+    w_fd = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=1)
+    scale = np.abs(V).max()
+    np.testing.assert_allclose(V, np.concatenate([v_fd, w_fd], axis=1), atol=1e-7 * scale)
+    np.testing.assert_allclose(A, (Vp - Vm) / (2 * h), atol=1e-6 * np.abs(A).max())
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_scaled_in_space_and_stretched_in_time(seed):
+    rng = np.random.default_rng(seed)
+    T0, Tf = random_pose(rng), random_pose(rng)
+    tf = float(rng.uniform(1, 5))
+    base = pose_path(T0, Tf, armtraj.cubic([0.0], [1.0], tf))
+    t = np.linspace(0, tf, 17)
+    T, V, A = base.evaluate(t)
+    for k, c in ((1e-4, 1e3), (1e4, 1e-3), (3.0, 7.0)):
+        S0, Sf = T0.copy(), Tf.copy()
+        S0[:3, 3] *= k
+        Sf[:3, 3] *= k
+        Ts, Vs, As = pose_path(S0, Sf, armtraj.cubic([0.0], [1.0], c * tf)).evaluate(c * t)
+        np.testing.assert_allclose(Ts[:, :3, 3], k * T[:, :3, 3], rtol=1e-12, atol=1e-14 * k)
+        np.testing.assert_allclose(Ts[:, :3, :3], T[:, :3, :3], atol=1e-13)
+        np.testing.assert_allclose(Vs[:, :3], k / c * V[:, :3], rtol=1e-10, atol=1e-13 * k / c * np.abs(V).max())
+        np.testing.assert_allclose(Vs[:, 3:], V[:, 3:] / c, rtol=1e-10, atol=1e-13 / c * np.abs(V).max())
+        np.testing.assert_allclose(As[:, 3:], A[:, 3:] / c**2, rtol=1e-9, atol=1e-12 / c**2 * np.abs(A).max())
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        ((None, np.eye(4), "cubic"), "T0 must be a 4x4"),
+        ((np.eye(4), np.ones((4, 4)), "cubic"), "Tf is not a rigid transform"),
+        ((np.eye(3), np.eye(4), "cubic"), r"T0 must have shape \(\.\.\., 4, 4\)"),
+        ((np.full((4, 4), np.nan), np.eye(4), "cubic"), "T0 must be finite"),
+        ((np.eye(4), np.eye(4), None), "timing must be an armtraj Trajectory"),
+        ((np.eye(4), np.eye(4), "two-axes"), "timing must have 1 axis"),
+        ((np.eye(4), np.eye(4), "not-0-to-1"), "timing must run from s = 0"),
+        ((np.stack([np.eye(4)] * 2), np.eye(4), "cubic"), "each be one 4x4"),
+    ],
+)
+def test_bad_pose_paths(args, match):
+    T0, Tf, kind = args
+    timings = {"cubic": armtraj.cubic([0.0], [1.0], 2.0), "two-axes": armtraj.cubic([0.0, 0.0], [1.0, 1.0], 2.0),
+               "not-0-to-1": armtraj.cubic([0.0], [2.0], 2.0), None: None}
+    with pytest.raises(ValueError, match=match):
+        pose_path(T0, Tf, timings[kind])
+
+
+def straight_path(robot, q0, qf, tf=3.0):
+    return pose_path(robot.pose(q0), robot.pose(qf), armtraj.quintic([0.0], [1.0], tf))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_task_to_joint_6dof_follows_the_pose_path(seed):
+    robot = ur5()
+    rng = np.random.default_rng(seed)
+    q0 = np.array([0.3, -1.2, 1.5, -0.8, -1.4, 0.2]) + rng.uniform(-0.2, 0.2, 6)
+    qf = q0 + rng.uniform(-0.5, 0.5, 6)
+    path = straight_path(robot, q0, qf)
+    t = np.linspace(0, 3.0, 301)
+    m = task_to_joint(robot, path, t, q0=q0)
+    T, V, A = path.evaluate(t)
+    np.testing.assert_allclose(robot.pose(m.pos), T, atol=1e-8 * robot.scale)
+    np.testing.assert_allclose(m.pos[0], q0, atol=1e-8)
+    J = robot.geometric_jacobian(m.pos)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", J, m.vel), V, atol=1e-10 * np.abs(V).max())
+    dt = t[1] - t[0]
+    # the analytic rates against central differences of the positions (second order in dt)
+    fd_v = (m.pos[2:] - m.pos[:-2]) / (2 * dt)
+    np.testing.assert_allclose(m.vel[1:-1], fd_v, atol=1e-3 * np.abs(m.vel).max())
+    fd_a = (m.vel[2:] - m.vel[:-2]) / (2 * dt)
+    np.testing.assert_allclose(m.acc[1:-1], fd_a, atol=1e-3 * np.abs(m.acc).max())
+
+
+def test_task_to_joint_6dof_stops_at_a_singularity():
+    robot = puma560()
+    q0 = np.array([0.2, 0.6, -0.4, 0.3, 0.0, 0.5])  # q5 = 0: the wrist singularity
+    path = straight_path(robot, q0, q0 + 0.3)
+    with pytest.raises(ValueError, match="singular"):
+        task_to_joint(robot, path, np.linspace(0, 3.0, 11), q0=q0)
+
+
+def test_task_to_joint_6dof_bad_input():
+    robot = ur5()
+    path = straight_path(robot, np.zeros(6) + 0.4, np.zeros(6) + 0.6)
+    with pytest.raises(ValueError, match="6-joint arm"):
+        task_to_joint(armtraj.articulated(), path, [0.0, 1.0])
+    with pytest.raises(ValueError, match="increasing"):
+        task_to_joint(robot, path, [1.0, 0.5])
+    with pytest.raises(ValueError, match="t must lie in"):
+        task_to_joint(robot, path, [0.0, 5.0])
+    far = pose_path(robot.pose(np.zeros(6) + 0.4), np.eye(4) + np.diag([0, 0, 0, 0]) @ np.eye(4) * 0
+                    + np.block([[np.zeros((3, 3)), np.array([[5.0], [0.0], [0.0]])], [np.zeros((1, 4))]]),
+                    armtraj.cubic([0.0], [1.0], 1.0))
+    with pytest.raises(ValueError, match="lost the path|no IK solution"):
+        task_to_joint(robot, far, np.linspace(0, 1, 21), q0=np.zeros(6) + 0.4)

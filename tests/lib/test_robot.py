@@ -1,0 +1,375 @@
+"""Any DH table: pose, geometric Jacobian and its rate, numeric IK, validation and the code cache.
+
+The reference is an independent chained-matrix implementation written here
+(numpy only, one 4x4 per row, multiplied out); derivatives are checked against
+central finite differences, with tolerances relative to the arm's size.
+"""
+
+import numpy as np
+import pytest
+
+from armtraj import _codegen
+from armtraj.kinematics import articulated, cartesian
+from armtraj.poses import rotation_from_rotvec, rotvec
+from armtraj.robot import Prismatic, Revolute, Robot, from_dh
+
+
+# --- an independent reference ---------------------------------------------------------
+
+
+def dh_matrix(theta, d, a, alpha):
+    """``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` as the product of the four elementary transforms."""
+    def rz(t):
+        c, s = np.cos(t), np.sin(t)
+        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+    def rx(t):
+        c, s = np.cos(t), np.sin(t)
+        return np.array([[1.0, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+    def tz(v):
+        m = np.eye(4)
+        m[2, 3] = v
+        return m
+
+    def tx(v):
+        m = np.eye(4)
+        m[0, 3] = v
+        return m
+
+    return rz(theta) @ tz(d) @ tx(a) @ rx(alpha)
+
+
+def reference_pose(rows, base, tool, q):
+    T = np.eye(4) if base is None else np.array(base)
+    for r, qi in zip(rows, q):
+        if r.joint == "R":
+            T = T @ dh_matrix(qi + r.offset, r.d, r.a, r.alpha)
+        else:
+            T = T @ dh_matrix(r.theta, qi + r.offset, r.a, r.alpha)
+    return T if tool is None else T @ tool
+
+
+def random_transform(rng, size):
+    T = np.eye(4)
+    T[:3, :3] = rotation_from_rotvec(rng.normal(size=3))
+    T[:3, 3] = rng.uniform(-size, size, 3)
+    return T
+
+
+def random_table(rng, n, size=1.0, with_frames=True):
+    rows = []
+    for _ in range(n):
+        alpha = rng.choice([0.0, np.pi / 2, -np.pi / 2, rng.uniform(-np.pi, np.pi)])
+        if rng.random() < 0.7:
+            rows.append(Revolute(d=rng.uniform(-size, size), a=rng.uniform(-size, size), alpha=alpha,
+                                 offset=rng.uniform(-1, 1)))
+        else:
+            rows.append(Prismatic(theta=rng.uniform(-np.pi, np.pi), a=rng.uniform(-size, size), alpha=alpha,
+                                  offset=rng.uniform(-size, size)))
+    base = random_transform(rng, size) if with_frames and rng.random() < 0.7 else None
+    tool = random_transform(rng, size) if with_frames and rng.random() < 0.7 else None
+    return rows, base, tool
+
+
+def random_q(rng, robot, m):
+    return rng.uniform(-np.pi, np.pi, (m, robot.n)) * np.where(np.array(list(robot.joint_types)) == "P", 0.3, 1.0)
+
+
+# few derivations (each table is derived once, then cached): 2..7 joints
+# (seed 4 with 6 joints is singular everywhere, J of rank 5: seed 5 instead, checked by
+# test_random_tables_are_not_degenerate)
+TABLES = [(0, 2), (1, 3), (2, 4), (3, 5), (5, 6), (5, 7)]
+
+
+@pytest.fixture(scope="module", params=TABLES, ids=[f"seed{s}-n{n}" for s, n in TABLES])
+def table(request):
+    seed, n = request.param
+    rng = np.random.default_rng(seed)
+    rows, base, tool = random_table(rng, n)
+    return rows, base, tool, from_dh(rows, name=f"random{seed}", base=base, tool=tool)
+
+
+def test_pose_equals_chained_matrices(table):
+    rows, base, tool, robot = table
+    rng = np.random.default_rng(100)
+    q = random_q(rng, robot, 20)
+    ours = robot.pose(q)
+    ref = np.array([reference_pose(rows, base, tool, qi) for qi in q])
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12 * robot.scale)
+    np.testing.assert_allclose(robot.fk(q), ref[:, :3, 3], rtol=0, atol=1e-12 * robot.scale)
+    # one configuration (no leading axis) and a 2-D batch
+    np.testing.assert_allclose(robot.pose(q[0]), ref[0], atol=1e-12 * robot.scale)
+    assert robot.pose(q.reshape(4, 5, -1)).shape == (4, 5, 4, 4)
+
+
+def fd_twist_jacobian(robot, q, h=1e-6):
+    """Columns ``(dp/dq_i; vee(dR/dq_i R^T))`` by central differences."""
+    J = np.zeros((6, robot.n))
+    T = robot.pose(q)
+    for i in range(robot.n):
+        dq = np.zeros(robot.n)
+        dq[i] = h * (robot.scale if robot.joint_types[i] == "P" else 1.0)
+        Tp, Tm = robot.pose(q + dq), robot.pose(q - dq)
+        J[:3, i] = (Tp[:3, 3] - Tm[:3, 3]) / (2 * dq[i])
+        W = (Tp[:3, :3] - Tm[:3, :3]) / (2 * dq[i]) @ T[:3, :3].T
+        J[3:, i] = [W[2, 1], W[0, 2], W[1, 0]]
+    return J
+
+
+def test_geometric_jacobian_equals_finite_differences(table):
+    *_, robot = table
+    rng = np.random.default_rng(101)
+    for q in random_q(rng, robot, 5):
+        J = robot.geometric_jacobian(q)
+        ref = fd_twist_jacobian(robot, q)
+        scale = np.abs(ref).max()
+        np.testing.assert_allclose(J, ref, atol=1e-7 * scale)
+        np.testing.assert_array_equal(robot.jacobian(q), J[:3])
+
+
+@pytest.mark.parametrize("seed, n", [(0, 2), (1, 3), (2, 4), (5, 6)])
+def test_jacobian_rate_equals_finite_differences(seed, n):
+    rng = np.random.default_rng(seed)
+    rows, base, tool = random_table(rng, n)
+    robot = from_dh(rows, base=base, tool=tool)
+    q, qd = random_q(rng, robot, 2)
+    h = 1e-6
+    ref = (robot.geometric_jacobian(q + h * qd) - robot.geometric_jacobian(q - h * qd)) / (2 * h)
+    Jd = robot.geometric_jacobian_rate(q, qd)
+    np.testing.assert_allclose(Jd, ref, atol=1e-6 * np.abs(ref).max())
+    np.testing.assert_allclose(robot.twist_bias(q, qd), Jd @ qd, atol=1e-12 * np.abs(Jd @ qd).max())
+
+
+def test_paper_arms_are_tables_among_robots():
+    rng = np.random.default_rng(3)
+    for arm in (articulated(0.25, 0.4, 0.35), cartesian(0.2, 0.5, 0.3)):
+        assert isinstance(arm, Robot) and arm.n == 3
+        q = rng.uniform(-1, 1, (10, 3))
+        # the generic pipeline (Revolute/Prismatic rows) agrees with the paper's simplified forms
+        np.testing.assert_allclose(arm.pose(q)[:, :3, 3], arm.fk(q), atol=1e-14)
+        np.testing.assert_allclose(arm.geometric_jacobian(q)[:, :3], arm.jacobian(q), atol=1e-14)
+        qd = rng.uniform(-1, 1, (10, 3))
+        np.testing.assert_allclose(Robot.velocity_bias(arm, q, qd), arm.velocity_bias(q, qd), atol=1e-13)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_scaled_robot_scaled_fk_same_ik(seed):
+    rng = np.random.default_rng(seed)
+    rows, base, tool = random_table(rng, 6, with_frames=True)
+    k = [1e-3, 1e3, 7.5, 0.02][seed]
+
+    def scaled(r):
+        if r.joint == "R":
+            return Revolute(d=r.d * k, a=r.a * k, alpha=r.alpha, offset=r.offset)
+        return Prismatic(theta=r.theta, a=r.a * k, alpha=r.alpha, offset=r.offset * k)
+
+    def scale_T(T):
+        if T is None:
+            return None
+        T = T.copy()
+        T[:3, 3] *= k
+        return T
+
+    robot = from_dh(rows, base=base, tool=tool)
+    big = from_dh([scaled(r) for r in rows], base=scale_T(base), tool=scale_T(tool))
+    q = random_q(rng, robot, 8)
+    qk = q * np.where(np.array(list(robot.joint_types)) == "P", k, 1.0)
+    T = robot.pose(q)
+    Tk = big.pose(qk)
+    np.testing.assert_allclose(Tk[:, :3, 3], k * T[:, :3, 3], rtol=0, atol=1e-12 * big.scale)
+    np.testing.assert_allclose(Tk[:, :3, :3], T[:, :3, :3], atol=1e-12)
+    sol, ok = robot.ik_pose(T, return_mask=True)
+    solk, okk = big.ik_pose(Tk, return_mask=True)
+    np.testing.assert_array_equal(ok, okk)
+    assert ok.mean() >= 0.75
+    prism = np.array(list(robot.joint_types)) == "P"
+    back = solk[okk] / np.where(prism, k, 1.0)
+    np.testing.assert_allclose(back, sol[ok], atol=1e-6)
+
+
+# --- numeric IK ------------------------------------------------------------------------
+
+
+def test_ik_pose_round_trip_on_random_tables(table):
+    *_, robot = table
+    rng = np.random.default_rng(7)
+    q = random_q(rng, robot, 40)
+    T = robot.pose(q)
+    if robot.n >= 6:
+        sol, ok = robot.ik_pose(T, return_mask=True)
+        assert ok.mean() >= 0.9
+        got = robot.pose(sol[ok])
+        np.testing.assert_allclose(got[:, :3, 3], T[ok, :3, 3], atol=1e-9 * robot.scale)
+        assert np.all(np.linalg.norm(rotvec(got[:, :3, :3] @ np.swapaxes(T[ok, :3, :3], 1, 2)), axis=-1) <= 1e-9)
+    else:
+        sol, ok = robot.ik(T[:, :3, 3], return_mask=True)
+        assert ok.mean() >= 0.9
+        np.testing.assert_allclose(robot.fk(sol[ok]), T[ok, :3, 3], atol=1e-9 * robot.scale)
+    assert np.all(np.isnan(sol[~ok]))
+
+
+def test_ik_respects_joint_limits_and_seeds():
+    lim = (-0.5, 0.5)
+    robot = from_dh([Revolute(a=1.0, qlim=lim), Revolute(a=1.0, qlim=(-2.0, 0.0))], name="limited")
+    rng = np.random.default_rng(0)
+    q = np.column_stack([rng.uniform(*lim, 30), rng.uniform(-2.0, 0.0, 30)])
+    sol = robot.ik(robot.fk(q))
+    assert np.all((sol[:, 0] >= lim[0]) & (sol[:, 0] <= lim[1]) & (sol[:, 1] >= -2.0) & (sol[:, 1] <= 0.0))
+    # the elbow-up mirror of each target is outside the limits: the solver must find this branch
+    np.testing.assert_allclose(sol, q, atol=1e-8)
+    # a first guess is used: from it, the nearest solution
+    np.testing.assert_allclose(robot.ik(robot.fk(q[0]), q0=q[0] + 0.01), q[0], atol=1e-9)
+
+
+def test_unreachable_targets_are_named():
+    robot = from_dh([Revolute(a=1.0), Revolute(a=1.0)], name="planar")
+    x = np.array([[1.0, 1.0, 0.0], [3.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.0, 0.0, 1.0]])
+    with pytest.raises(ValueError, match=r"IK failed for 2 of 4 targets of 'planar'.*\(1,\).*\(3,\)") as info:
+        robot.ik(x)
+    np.testing.assert_array_equal(info.value.ik_error.failed, [1, 3])
+    np.testing.assert_allclose(info.value.ik_error.position_residual, [1.0, 1.0], rtol=1e-3)
+    q, ok = robot.ik(x, return_mask=True)
+    np.testing.assert_array_equal(ok, [True, False, True, False])
+    assert np.all(np.isnan(q[~ok])) and np.all(np.isfinite(q[ok]))
+
+
+def test_ik_pose_rejects_orientation_it_cannot_reach():
+    robot = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+    T = robot.pose([0.3, 0.4])
+    T[:3, :3] = rotation_from_rotvec([0.2, 0.0, 0.0]) @ T[:3, :3]  # tilted out of the plane
+    with pytest.raises(ValueError, match="orientation"):
+        robot.ik_pose(T)
+
+
+# --- bad input ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: from_dh([Revolute(a=1.0), "R"]), r"rows\[1\] must be an armtraj.Revolute"),
+        (lambda: from_dh([]), "at least one joint"),
+        (lambda: from_dh(None), "rows must be a sequence"),
+        (lambda: Revolute(a=float("nan")), "Revolute.a must be finite"),
+        (lambda: Prismatic(theta="x"), "Prismatic.theta must be a number"),
+        (lambda: Revolute(d=None), "Revolute.d must be a number"),
+        (lambda: Revolute(qlim=(1.0, -1.0)), "qlim must be None or"),
+        (lambda: Revolute(qlim=(0.0, float("inf"))), "qlim"),
+        (lambda: from_dh([Revolute(a=1.0)], base=np.ones((4, 4))), "base is not a rigid transform"),
+        (lambda: from_dh([Revolute(a=1.0)], tool=np.eye(3)), r"tool must have shape \(\.\.\., 4, 4\)"),
+        (lambda: from_dh([Revolute()]), "no length"),
+    ],
+)
+def test_bad_tables(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
+
+
+def test_symbolic_rows_need_values():
+    sp = pytest.importorskip("sympy")
+    l1, l2 = sp.symbols("l1 l2", positive=True)
+    rows = [Revolute(a=l1), Revolute(a=l2)]
+    with pytest.raises(ValueError, match=r"missing \['l2'\]"):
+        from_dh(rows, params={"l1": 1.0})
+    with pytest.raises(ValueError, match="which no row uses"):
+        from_dh(rows, params={"l1": 1.0, "l2": 1.0, "l9": 2.0})
+    with pytest.raises(ValueError, match="finite"):
+        from_dh(rows, params={l1: np.nan, l2: 1.0})
+    robot = from_dh(rows, params={l1: 1.0, "l2": 0.5})
+    np.testing.assert_allclose(robot.fk([0.0, np.pi / 2]), [1.0, 0.5, 0.0], atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda r: r.pose([0.0, 0.0, 0.0]), r"q must have shape \(\.\.\., 2\)"),
+        (lambda r: r.pose([0.0, np.nan]), "q must be finite"),
+        (lambda r: r.pose(None), "q must be numeric"),
+        (lambda r: r.geometric_jacobian("ab"), "q must be numeric"),
+        (lambda r: r.geometric_jacobian_rate([0.0, 0.0], [1.0]), r"qd must have shape"),
+        (lambda r: r.ik([1.0, 0.0]), r"x must have shape \(\.\.\., 3\)"),
+        (lambda r: r.ik([1.0, np.inf, 0.0]), "x must be finite"),
+        (lambda r: r.ik_pose(np.zeros((4, 4))), "T is not a rigid transform"),
+        (lambda r: r.ik_pose(None), "T must be a 4x4"),
+        (lambda r: r.ik([1.0, 1.0, 0.0], tol=0.0), "tol must be > 0"),
+        (lambda r: r.ik([1.0, 1.0, 0.0], max_iter=0), "max_iter must be an integer >= 1"),
+        (lambda r: r.ik([1.0, 1.0, 0.0], restarts=-1), "restarts must be an integer >= 0"),
+        (lambda r: r.ik([[1.0, 1.0, 0.0]] * 2, q0=np.zeros((3, 2))), "q0 must have shape"),
+        (lambda r: r.joint_velocity([0.0, 0.0], np.zeros(6)), "needs a 6-joint arm"),
+    ],
+)
+def test_bad_calls(call, match):
+    robot = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+    with pytest.raises(ValueError, match=match):
+        call(robot)
+
+
+def test_singular_jacobian_is_an_error():
+    from armtraj.models import puma560
+
+    robot = puma560()
+    q = np.array([0.0, 0.5, -0.3, 0.2, 0.0, 0.4])  # q5 = 0: wrist axes 4 and 6 align
+    assert robot.singularity_measure(q) < 1e-12
+    with pytest.raises(ValueError, match="singular"):
+        robot.joint_velocity(q, np.ones(6))
+
+
+# --- the code cache -------------------------------------------------------------------------
+
+
+def test_cache_reuses_and_regenerates_corrupt_entries(tmp_path, monkeypatch):
+    sp = pytest.importorskip("sympy")
+    monkeypatch.setenv("ARMTRAJ_CACHE_DIR", str(tmp_path))
+    x = sp.Symbol("x")
+    calls = []
+
+    def build():
+        calls.append(1)
+        return (x,), [sp.sin(x), x**2]
+
+    key = f"test-cache-{np.random.default_rng().integers(1 << 60)}"
+    f = _codegen.cached_entries(key, build, (2,))
+    files = list(tmp_path.glob("*.py"))
+    assert len(files) == 1 and len(calls) == 1
+    np.testing.assert_allclose(f(np.array([0.5])), [[np.sin(0.5), 0.25]])
+    _codegen._MEMO.clear()  # as in a new process: from disk, no derivation
+    g = _codegen.cached_entries(key, build, (2,))
+    assert len(calls) == 1
+    np.testing.assert_array_equal(g(np.array([0.5])), f(np.array([0.5])))
+    # a truncated entry is regenerated, not executed
+    files[0].write_text(files[0].read_text()[:-20])
+    _codegen._MEMO.clear()
+    h = _codegen.cached_entries(key, build, (2,))
+    assert len(calls) == 2
+    np.testing.assert_array_equal(h(np.array([0.5])), f(np.array([0.5])))
+    # cached lambdify keeps sympy.lambdify's nesting
+    a, b = sp.symbols("a b")
+    k = _codegen.cached_lambdify((a, b), [[a + b], [a * b, 2]])
+    assert k(2.0, 3.0) == [[5.0], [6.0, 2]]
+
+
+def test_cache_can_be_turned_off(monkeypatch):
+    monkeypatch.setenv("ARMTRAJ_CACHE", "0")
+    assert _codegen.cache_dir() is None
+    sp = pytest.importorskip("sympy")
+    x = sp.Symbol("x")
+    f = _codegen.lambdify_entries((x,), [x + 1, 3], (2,), cache=True)
+    np.testing.assert_array_equal(f(np.array([1.0, 2.0])), [[2.0, 3.0], [3.0, 3.0]])
+
+
+def test_random_tables_are_not_degenerate(table):
+    *_, robot = table
+    q = random_q(np.random.default_rng(7), robot, 40)
+    assert np.median(robot.singularity_measure(q)) > 1e-3
+
+
+def test_reference_module_agrees(table):
+    """armtraj.reference (chained numpy products, used by the book and the benchmark) = the reference here."""
+    from armtraj.reference import chained_jacobian, chained_pose
+
+    rows, base, tool, robot = table
+    q = random_q(np.random.default_rng(9), robot, 6)
+    ref = np.array([reference_pose(rows, base, tool, qi) for qi in q])
+    np.testing.assert_allclose(chained_pose(robot, q), ref, atol=1e-12 * robot.scale)
+    np.testing.assert_allclose(chained_jacobian(robot, q), robot.geometric_jacobian(q), atol=1e-12 * robot.scale)

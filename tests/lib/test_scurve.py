@@ -1,0 +1,289 @@
+"""Jerk-limited S-curves (armtraj.scurve) against Ruckig, and their properties.
+
+Every profile is checked between samples too: on each cubic piece the
+velocity is a quadratic, the acceleration a line and the jerk a constant, so
+their extrema follow from the segment coefficients in closed form.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from armtraj.scurve import scurve
+
+ruckig = pytest.importorskip("ruckig")
+
+RTOL = 1e-9
+NOT_COVERED = "not covered"
+
+
+# --- helpers ---
+
+
+def ruckig_duration(p0, pf, vmax, amax, jmax, v0=None, vf=None, sync=None):
+    n = len(p0)
+    otg, inp, out = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.target_position = list(map(float, p0)), list(map(float, pf))
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (list(map(float, np.broadcast_to(x, n))) for x in (vmax, amax, jmax))
+    if v0 is not None:
+        inp.current_velocity = list(map(float, v0))
+    if vf is not None:
+        inp.target_velocity = list(map(float, vf))
+    if sync is not None:
+        inp.synchronization = sync
+    assert otg.calculate(inp, out) == ruckig.Result.Working
+    return out.duration
+
+
+def piece_extrema(traj):
+    """Per axis: max |v|, |a|, |j| over every piece, exact (closed form from the local coefficients)."""
+    breaks = traj.breakpoints
+    peaks = np.zeros((3, traj.n_axes))
+    for k, seg in enumerate(traj.segments):
+        c = np.zeros((traj.n_axes, 4))
+        c[:, 4 - seg.local.shape[1]:] = seg.local  # c3 tau^3 + c2 tau^2 + c1 tau + c0
+        T = breaks[k + 1] - breaks[k]
+        c3, c2, c1 = c[:, 0], c[:, 1], c[:, 2]
+        taus = [np.zeros_like(c3), np.full_like(c3, T)]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            vertex = np.where(c3 != 0, -c2 / (3 * c3), 0.0)
+        taus.append(np.clip(vertex, 0, T))
+        v = np.max([np.abs(3 * c3 * t**2 + 2 * c2 * t + c1) for t in taus], axis=0)
+        a = np.max([np.abs(6 * c3 * t + 2 * c2) for t in taus[:2]], axis=0)
+        peaks = np.maximum(peaks, [v, a, np.abs(6 * c3)])
+    return peaks
+
+
+def check_profile(traj, p0, pf, vmax, amax, jmax, v0=0.0, vf=0.0):
+    """Boundary conditions, continuity of p, v, a at every joint, limits everywhere (relative tolerances)."""
+    n = len(p0)
+    p0, pf = np.asarray(p0, float), np.asarray(pf, float)
+    vmax, amax, jmax, v0, vf = (np.broadcast_to(np.asarray(x, float), n) for x in (vmax, amax, jmax, v0, vf))
+    T = traj.tf - traj.t0
+    pscale = np.abs(pf - p0) + vmax * T + np.abs(p0) + np.abs(pf)
+    p, v, a = traj.evaluate([traj.t0, traj.tf])
+    np.testing.assert_allclose(p[0], p0, rtol=0, atol=1e-12 * pscale.max())
+    assert np.all(np.abs(p[1] - pf) <= RTOL * pscale)
+    assert np.all(np.abs(v[0] - v0) <= 1e-12 * vmax) and np.all(np.abs(v[1] - vf) <= RTOL * vmax)
+    assert np.all(np.abs(a) <= RTOL * amax)
+    # continuity: the end of each piece equals the start of the next
+    breaks = traj.breakpoints
+    segs = traj.segments
+    for k in range(len(segs) - 1):
+        tau = breaks[k + 1] - breaks[k]
+        c = segs[k].local
+        nxt = segs[k + 1].local
+        for order, scale in ((0, pscale), (1, vmax), (2, amax)):
+            end = np.array([np.polyval(np.polyder(row, order) if order else row, tau) for row in c])
+            start = np.array([np.polyval(np.polyder(row, order) if order else row, 0.0) for row in nxt])
+            assert np.all(np.abs(end - start) <= RTOL * scale), (k, order, end, start)
+    vp, ap, jp = piece_extrema(traj)
+    assert np.all(vp <= vmax * (1 + RTOL)), (vp, vmax)
+    assert np.all(ap <= amax * (1 + RTOL)), (ap, amax)
+    assert np.all(jp <= jmax * (1 + RTOL)), (jp, jmax)
+
+
+def random_problem(rng, n, moving=False):
+    p0 = rng.uniform(-1, 1, n)
+    pf = rng.uniform(-1, 1, n)
+    if rng.random() < 0.2:  # short moves: an axis may have to overshoot and come back
+        pf = p0 + rng.uniform(-1, 1, n) * 1e-2
+    vmax, amax, jmax = rng.uniform(0.1, 2, n), rng.uniform(0.1, 2, n), rng.uniform(0.1, 5, n)
+    if not moving:
+        return p0, pf, vmax, amax, jmax, np.zeros(n), np.zeros(n)
+    v0 = rng.uniform(-1, 1, n) * vmax
+    vf = rng.uniform(-1, 1, n) * vmax if rng.random() < 0.8 else np.zeros(n)
+    return p0, pf, vmax, amax, jmax, v0, vf
+
+
+# --- rest to rest: the straight line, against Ruckig on the scaled one-axis problem ---
+
+
+def test_rest_to_rest_single_axis_equals_ruckig():
+    rng = np.random.default_rng(11)
+    for _ in range(150):
+        p0, pf, vmax, amax, jmax, _, _ = random_problem(rng, 1)
+        traj = scurve(p0, pf, vmax, amax, jmax)
+        expected = ruckig_duration(p0, pf, vmax, amax, jmax)
+        assert traj.tf == pytest.approx(expected, rel=RTOL)
+        check_profile(traj, p0, pf, vmax, amax, jmax)
+
+
+def test_rest_to_rest_multi_axis_is_the_scaled_single_axis_problem():
+    """The straight line: one S-curve s in [0, 1] with limits min_i limit_i / |d_i|, as Ruckig solves it."""
+    rng = np.random.default_rng(12)
+    for _ in range(100):
+        p0, pf, vmax, amax, jmax, _, _ = random_problem(rng, 3)
+        traj = scurve(p0, pf, vmax, amax, jmax)
+        d = np.abs(pf - p0)
+        scaled = [float(np.min(lim / d)) for lim in (vmax, amax, jmax)]
+        assert traj.tf == pytest.approx(ruckig_duration([0.0], [1.0], *scaled), rel=RTOL)
+        # never faster than Ruckig's own (not straight-line) time synchronisation
+        assert traj.tf >= ruckig_duration(p0, pf, vmax, amax, jmax) * (1 - RTOL)
+        check_profile(traj, p0, pf, vmax, amax, jmax)
+        # the straight line: every axis is p0 + d s(t) with the same s
+        t = np.linspace(traj.t0, traj.tf, 50)
+        i = int(np.argmax(d))
+        s = (traj(t)[:, i] - p0[i]) / (pf[i] - p0[i])
+        scale = (np.abs(p0) + np.abs(pf)).max()
+        np.testing.assert_allclose(traj(t), p0 + np.outer(s, pf - p0), rtol=0, atol=1e-12 * scale)
+
+
+def test_rest_to_rest_one_binding_axis_equals_ruckig_time_sync():
+    """When one axis binds every limit, the straight line is also Ruckig's (synchronised) optimum."""
+    rng = np.random.default_rng(13)
+    for _ in range(50):
+        p0 = rng.uniform(-1, 1, 3)
+        d = rng.uniform(0.1, 1, 3) * rng.choice([-1, 1], 3)
+        d[0] = 2.0  # axis 0 is the longest and gets the smallest limits: it binds all three
+        vmax, amax, jmax = (np.full(3, x) for x in rng.uniform(0.2, 2, 3))
+        traj = scurve(p0, p0 + d, vmax, amax, jmax)
+        assert traj.info["limiting_axes"] == {"velocity": 0, "acceleration": 0, "jerk": 0}
+        assert traj.tf == pytest.approx(ruckig_duration(p0, p0 + d, vmax, amax, jmax), rel=RTOL)
+        phase = ruckig_duration(p0, p0 + d, vmax, amax, jmax, sync=ruckig.Synchronization.Phase)
+        assert traj.tf == pytest.approx(phase, rel=RTOL)
+
+
+@pytest.mark.parametrize(
+    "D, expected_case",
+    [(100.0, "va"), (0.5, "a"), (1e-3, "none")],
+)
+def test_rest_to_rest_cases(D, expected_case):
+    """Each case of the closed form is reached (V = A = 1, J = 2: V J >= A^2)."""
+    traj = scurve([0.0], [D], 1.0, 1.0, 2.0)
+    assert traj.info["profile"] == expected_case
+    assert traj.tf == pytest.approx(ruckig_duration([0.0], [D], 1.0, 1.0, 2.0), rel=RTOL)
+
+
+def test_rest_to_rest_velocity_only_case():
+    traj = scurve([0.0], [100.0], 1.0, 10.0, 1.0)  # V J < A^2: the acceleration limit is never reached
+    assert traj.info["profile"] == "v"
+    assert traj.tf == pytest.approx(ruckig_duration([0.0], [100.0], 1.0, 10.0, 1.0), rel=RTOL)
+
+
+@settings(deadline=None, derandomize=True, max_examples=60)
+@given(
+    st.lists(st.floats(-10, 10), min_size=1, max_size=4),
+    st.lists(st.floats(-10, 10), min_size=4, max_size=4),
+    st.floats(1e-2, 1e2), st.floats(1e-2, 1e2), st.floats(1e-2, 1e3),
+)
+def test_rest_to_rest_properties(p0, pf, vmax, amax, jmax):
+    pf = pf[: len(p0)]
+    if not any(a != b for a, b in zip(p0, pf)):
+        with pytest.raises(ValueError, match="length zero"):
+            scurve(p0, pf, vmax, amax, jmax)
+        return
+    traj = scurve(p0, pf, vmax, amax, jmax)
+    check_profile(traj, p0, pf, vmax, amax, jmax)
+    # the acceleration is continuous: no jumps anywhere, including the ends
+    assert traj.method == "scurve" and traj.info["duration"] == pytest.approx(traj.tf - traj.t0, rel=1e-12)
+
+
+# --- boundary velocities: time synchronisation, against Ruckig ---
+
+
+def _compare_moving(seed, n, count):
+    rng = np.random.default_rng(seed)
+    covered = 0
+    for _ in range(count):
+        p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, n, moving=True)
+        expected = ruckig_duration(p0, pf, vmax, amax, jmax, v0, vf)
+        try:
+            traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+        except ValueError as exc:  # the uncovered case says so; it never returns a bad profile
+            assert NOT_COVERED in str(exc)
+            continue
+        covered += 1
+        assert traj.tf == pytest.approx(expected, rel=RTOL)
+        check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
+    return covered
+
+
+def test_boundary_velocities_single_axis_equals_ruckig():
+    assert _compare_moving(21, 1, 200) == 200  # one axis: every case is covered
+
+
+def test_boundary_velocities_three_axes_equals_ruckig():
+    covered = _compare_moving(22, 3, 150)
+    assert covered >= 0.95 * 150  # measured in benchmarks/bench_scurve.py on 1e4 problems
+
+
+def test_short_move_overshoots_and_comes_back():
+    """Arriving fast at a near target: the axis has to pass it and return (velocity changes sign)."""
+    traj = scurve([0.0], [0.01], 1.0, 1.0, 1.0, v0=0.8, vf=0.0)
+    assert traj.tf == pytest.approx(ruckig_duration([0.0], [0.01], 1, 1, 1, [0.8], [0.0]), rel=RTOL)
+    t = np.linspace(traj.t0, traj.tf, 2001)
+    assert traj(t)[:, 0].max() > 0.01 * 10  # it goes well past the target
+    check_profile(traj, [0.0], [0.01], 1.0, 1.0, 1.0, 0.8, 0.0)
+
+
+def test_still_axis_stays_still_in_time_sync():
+    traj = scurve([0.0, 0.5], [1.0, 0.5], 1.0, 1.0, 1.0, v0=[0.5, 0.0])
+    p = traj(np.linspace(traj.t0, traj.tf, 101))
+    assert np.all(p[:, 1] == 0.5)
+
+
+# --- units: scaled in space and stretched in time ---
+
+
+@pytest.mark.parametrize("k", [1e-3, 1.0, 1e3])
+@pytest.mark.parametrize("c", [1e-2, 1.0, 1e2])
+def test_scaled_and_stretched_problems(k, c):
+    """p -> k p and t -> c t: limits v -> k v / c, a -> k a / c^2, j -> k j / c^3; durations scale by c."""
+    rng = np.random.default_rng(31)
+    for moving in (False, True):
+        for _ in range(6):
+            p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, 3, moving=moving)
+            try:
+                base = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+            except ValueError as exc:
+                assert NOT_COVERED in str(exc)
+                continue
+            scaled = scurve(k * p0, k * pf, k * vmax / c, k * amax / c**2, k * jmax / c**3, t0=0.0, v0=k * v0 / c, vf=k * vf / c)
+            assert scaled.tf == pytest.approx(c * base.tf, rel=RTOL)
+            t = np.linspace(0.0, base.tf, 41)
+            pscale = (np.abs(p0) + np.abs(pf) + vmax * base.tf).max()
+            np.testing.assert_allclose(scaled(c * t) / k, base(t), rtol=0, atol=RTOL * pscale)
+
+
+def test_start_time_shifts_the_trajectory():
+    a = scurve([0.0, 1.0], [1.0, -1.0], 1.0, 2.0, 5.0)
+    b = scurve([0.0, 1.0], [1.0, -1.0], 1.0, 2.0, 5.0, t0=3.0)
+    assert b.t0 == 3.0 and b.tf - b.t0 == pytest.approx(a.tf, rel=1e-12)
+    t = np.linspace(0, a.tf, 11)
+    np.testing.assert_allclose(b(t + 3.0), a(t), rtol=0, atol=1e-12)
+
+
+# --- bad input ---
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"p0": None}, "p0 must be"),
+        ({"pf": [1.0, 2.0]}, "same"),
+        ({"pf": [1.0, np.nan, 0.0]}, "pf must be finite"),
+        ({"p0": "abc"}, "p0 must be"),
+        ({"vmax": None}, "vmax must be"),
+        ({"vmax": -1.0}, "vmax must be > 0"),
+        ({"amax": 0.0}, "amax must be > 0"),
+        ({"jmax": [1.0, 2.0]}, r"jmax must be a scalar or have shape \(3,\)"),
+        ({"jmax": np.inf}, "jmax must be finite"),
+        ({"amax": [1.0, np.nan, 1.0]}, "amax must be finite"),
+        ({"t0": None}, "t0 must be"),
+        ({"t0": np.nan}, "t0 must be finite"),
+        ({"v0": [2.0, 0.0, 0.0]}, r"\|v0\[0\]\| = 2.0 exceeds vmax\[0\]"),
+        ({"vf": -5.0}, r"\|vf\[0\]\| = 5.0 exceeds vmax"),
+        ({"v0": [0.0, 0.0]}, r"v0 must be a scalar or have shape \(3,\)"),
+        ({"vf": "fast"}, "vf must be"),
+        ({"p0": [0.0, 0.0, 0.0], "pf": [0.0, 0.0, 0.0]}, "length zero"),
+    ],
+)
+def test_bad_input_raises_value_error(kwargs, match):
+    args = {"p0": [0.0, 0.0, 0.0], "pf": [1.0, -1.0, 0.5], "vmax": 1.0, "amax": 1.0, "jmax": 1.0}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        scurve(**args)
