@@ -10,8 +10,10 @@ given limits is :func:`armtraj.trapezoid` (:mod:`armtraj.generators`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _validate
 from .trajectory import Trajectory
@@ -37,6 +39,23 @@ class AxisLimit:
     ``|value|`` exceeds the limit, their ends interpolated linearly between
     the neighbouring samples (an interval touching the first or last sample
     ends there).
+
+    Attributes
+    ----------
+    quantity : str
+        ``"velocity"`` or ``"acceleration"``.
+    axis : int
+        Index of the axis, ``0 <= axis < n_axes``.
+    name : str
+        Name of the axis (e.g. ``"q1"``).
+    peak : float
+        ``max |value|`` over the samples (units/s or units/s^2).
+    t_peak : float
+        Time of the peak (s).
+    limit : float
+        The limit, > 0 (units/s or units/s^2).
+    intervals : tuple of (float, float)
+        ``(start, end)`` times (s) of every interval above the limit.
     """
 
     quantity: str
@@ -49,10 +68,12 @@ class AxisLimit:
 
     @property
     def ratio(self) -> float:
+        """``peak / limit`` (dimensionless): above 1 where the limit is exceeded."""
         return self.peak / self.limit
 
     @property
     def exceeded(self) -> bool:
+        """True when ``|value|`` exceeds the limit on some interval."""
         return bool(self.intervals)
 
     @property
@@ -88,7 +109,30 @@ class LimitReport:
         return tuple(c for c in self.checks if c.exceeded)
 
     def worst(self, quantity: str) -> AxisLimit:
-        """The check of ``quantity`` (``"velocity"`` or ``"acceleration"``) with the largest ratio."""
+        """The check of ``quantity`` (``"velocity"`` or ``"acceleration"``) with the largest ratio.
+
+        Parameters
+        ----------
+        quantity : str
+            ``"velocity"`` or ``"acceleration"``; it must have been checked.
+
+        Returns
+        -------
+        AxisLimit
+            The axis whose ``peak / limit`` of that quantity is largest.
+
+        Raises
+        ------
+        ValueError
+            If no limit of ``quantity`` was checked.
+
+        Examples
+        --------
+        >>> t = np.linspace(0.0, 1.0, 3)
+        >>> report = check_limits(t, [[1.0, 3.0], [2.0, 1.0], [0.0, 0.0]], None, vmax=[4.0, 2.0], amax=None)
+        >>> report.worst("velocity").name
+        'q2'
+        """
         found = [c for c in self.checks if c.quantity == quantity]
         if not found:
             raise ValueError(f"no {quantity!r} limits were checked; checked: {sorted({c.quantity for c in self.checks})}")
@@ -103,6 +147,22 @@ class LimitReport:
         ``qd = J^-1 xd`` and ``qdd = J^-1 (xdd - Jd qd)`` scale the same way), so
         ``k = max(ratio_v, sqrt(ratio_a))`` over the checks; below 1 the motion
         could be faster. Multiply the duration by ``k``.
+
+        Returns
+        -------
+        float
+            The factor ``k`` (dimensionless, > 0) by which to stretch the
+            duration.
+
+        Examples
+        --------
+        Velocity 1.5 times its limit and acceleration 4 times its limit need
+        ``k = max(1.5, sqrt(4)) = 2``:
+
+        >>> t = np.linspace(0.0, 1.0, 3)
+        >>> report = check_limits(t, [[0.0], [1.5], [0.0]], [[4.0], [0.0], [-4.0]], vmax=1.0, amax=1.0)
+        >>> report.time_scale()
+        2.0
         """
         return float(max(c.ratio if c.quantity == "velocity" else np.sqrt(c.ratio) for c in self.checks))
 
@@ -142,23 +202,34 @@ def _limit_vector(value, name, n):
     return _validate.per_axis(value, name, n)
 
 
-def check_limits(t, vel, acc, vmax, amax, names=None, rtol=1e-9) -> LimitReport:
+def check_limits(
+    t: npt.ArrayLike,
+    vel: npt.ArrayLike | None,
+    acc: npt.ArrayLike | None,
+    vmax: npt.ArrayLike | None,
+    amax: npt.ArrayLike | None,
+    names: Sequence[str] | None = None,
+    rtol: float = 1e-9,
+) -> LimitReport:
     """Where, and by how much, a sampled motion exceeds per-axis velocity/acceleration limits.
 
     Parameters
     ----------
     t : array_like, shape (N,)
         Sample times (s), strictly increasing, N >= 2.
-    vel, acc : array_like, shape (N, n_axes)
-        Velocities and accelerations at ``t`` (e.g. ``Motion.vel``,
-        ``Motion.acc``); ``acc`` may be ``None`` when ``amax`` is ``None``.
+    vel, acc : array_like, shape (N, n_axes) or (N,), or None
+        Velocities (units/s) and accelerations (units/s^2) at ``t`` (e.g.
+        ``Motion.vel``, ``Motion.acc``); either may be ``None`` when its
+        limit is ``None``.
     vmax, amax : float or array_like, shape (n_axes,), or None
-        Limits (> 0) per axis; ``None`` skips that quantity (not both).
+        Limits (> 0) per axis (units/s, units/s^2); ``None`` skips that
+        quantity (not both).
     names : sequence of str, optional
         Axis names for the report, default ``q1, q2, ...``.
     rtol : float
         A value counts as exceeding when ``|value| > limit (1 + rtol)``, so a
-        profile that runs exactly at its limit (:func:`trapezoid`) passes.
+        profile that runs exactly at its limit (:func:`trapezoid`) passes;
+        finite, >= 0.
 
     Returns
     -------
@@ -166,6 +237,15 @@ def check_limits(t, vel, acc, vmax, amax, names=None, rtol=1e-9) -> LimitReport:
         Per axis and quantity: the peak ``|value|``, its time, the limit, the
         ratio and the time intervals of violation (samples resolve them: the
         ends are interpolated linearly between neighbouring samples).
+
+    Raises
+    ------
+    ValueError
+        If ``t`` is not strictly increasing with ``N >= 2`` samples, both
+        limits are ``None``, a limit is given without its samples, the
+        samples do not have ``N`` rows or disagree in ``n_axes``, a limit is
+        not > 0 per axis, ``names`` does not have ``n_axes`` entries, or
+        ``rtol`` is negative or not finite.
 
     Examples
     --------
@@ -232,6 +312,18 @@ class ProfilePeaks:
     acceleration jumps the jerk is an impulse (unbounded), and
     ``acceleration_jump`` is the largest such jump, at the segment joints and
     at the two ends (the arm is at rest before ``t0`` and after ``tf``).
+
+    Attributes
+    ----------
+    method : str
+        The trajectory's ``method``.
+    duration : float
+        ``tf - t0`` (s).
+    velocity, acceleration, jerk : numpy.ndarray, shape (n_axes,)
+        Peak ``|v|`` (units/s), ``|a|`` (units/s^2), ``|j|`` inside the
+        segments (units/s^3).
+    acceleration_jump : numpy.ndarray, shape (n_axes,)
+        Largest acceleration jump, including from and to rest (units/s^2).
     """
 
     method: str
@@ -273,14 +365,25 @@ def profile_peaks(traj: Trajectory, n: int = 2001, jump_tol: float = 1e-12) -> P
     Parameters
     ----------
     traj : Trajectory
+        A piecewise polynomial trajectory (positions in m or rad).
     n : int
         Number of samples over the whole duration (>= 2).
     jump_tol : float
-        Relative tolerance (>= 0) below which an acceleration jump is round-off.
+        Relative tolerance (finite, >= 0) below which an acceleration jump is
+        round-off.
 
     Returns
     -------
     ProfilePeaks
+        Per axis ``(n_axes,)``: peak ``|v|`` (units/s), ``|a|`` (units/s^2),
+        ``|jerk|`` inside the segments (units/s^3) and the largest
+        acceleration jump (units/s^2); and the duration (s).
+
+    Raises
+    ------
+    ValueError
+        If ``traj`` is not a :class:`Trajectory`, ``n`` is not an integer
+        >= 2, or ``jump_tol`` is negative or not finite.
 
     Examples
     --------

@@ -8,12 +8,17 @@ ones). They put numbers on what the paper only states (Secs. V-VI).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _validate
 from .trajectory import Trajectory
 from .via import _times_points
+
+if TYPE_CHECKING:
+    from .path import PathTrajectory
 
 __all__ = [
     "Peak",
@@ -37,27 +42,45 @@ def _curve(points, name="points"):
 
 @dataclass(frozen=True)
 class Peak:
-    """Largest ``|value|`` of one axis: ``value`` (signed), at sample ``index`` and time ``t`` (s)."""
+    """Largest ``|value|`` of one axis: ``value`` (signed), at sample ``index`` and time ``t`` (s).
+
+    Attributes
+    ----------
+    value : float
+        The sample of largest magnitude, with its sign (units of the profile).
+    t : float
+        Its time (s).
+    index : int
+        Its sample index, ``0 <= index < N``.
+    """
 
     value: float
     t: float
     index: int
 
 
-def abs_peaks(t, values) -> list[Peak]:
+def abs_peaks(t: npt.ArrayLike, values: npt.ArrayLike) -> list[Peak]:
     """Per axis, the sample of largest magnitude.
 
     Parameters
     ----------
     t : array_like, shape (N,)
         Sample times (s).
-    values : array_like, shape (N, d)
-        Sampled profile (e.g. ``Motion.vel``).
+    values : array_like, shape (N, n_axes)
+        Sampled profile, ``N >= 2`` (e.g. ``Motion.vel``, units/s); any unit.
 
     Returns
     -------
     list of Peak
-        One per axis; the resolution is that of the sampling.
+        ``n_axes`` entries, one per axis: signed value (units of ``values``),
+        time (s) and index of the sample of largest ``|value|``; the
+        resolution is that of the sampling.
+
+    Raises
+    ------
+    ValueError
+        If ``values`` is not ``(N, n_axes)`` with ``N >= 2``, ``t`` is not
+        ``(N,)``, or either is not finite and numeric.
 
     Examples
     --------
@@ -73,11 +96,28 @@ def abs_peaks(t, values) -> list[Peak]:
     return [Peak(float(v[i, k]), float(t[i]), int(i)) for k, i in enumerate(idx)]
 
 
-def path_length(points) -> float:
-    """Length of the polyline through ``points`` ``(N, d)``: sum of ``|p_{k+1} - p_k|``.
+def path_length(points: npt.ArrayLike) -> float:
+    """Length of the polyline through ``points`` ``(N, n_axes)``: sum of ``|p_{k+1} - p_k|``.
 
     A straight line sampled anywhere gives the distance between its ends.
 
+    Parameters
+    ----------
+    points : array_like, shape (N, n_axes)
+        Sampled curve, ``N >= 2`` (m, or rad for joint vectors).
+
+    Returns
+    -------
+    float
+        Euclidean length of the polyline (units of ``points``).
+
+    Raises
+    ------
+    ValueError
+        If ``points`` is not a finite ``(N, n_axes)`` array with ``N >= 2``.
+
+    Examples
+    --------
     >>> path_length([[0.0, 0.0], [3.0, 4.0], [6.0, 8.0]])
     10.0
     """
@@ -85,11 +125,30 @@ def path_length(points) -> float:
     return float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
 
 
-def chord_deviation(points) -> float:
-    """Largest distance of ``points`` ``(N, d)`` from the straight segment between the first and last.
+def chord_deviation(points: npt.ArrayLike) -> float:
+    """Largest distance of ``points`` ``(N, n_axes)`` from the straight segment between the first and last.
 
     Zero for a straight path; same unit as the points.
 
+    Parameters
+    ----------
+    points : array_like, shape (N, n_axes)
+        Sampled curve, ``N >= 2`` (m, or rad for joint vectors).
+
+    Returns
+    -------
+    float
+        Largest Euclidean distance of a sample from the segment
+        ``points[0]``-``points[-1]`` (units of ``points``); if the two ends
+        coincide, the largest distance from that point.
+
+    Raises
+    ------
+    ValueError
+        If ``points`` is not a finite ``(N, n_axes)`` array with ``N >= 2``.
+
+    Examples
+    --------
     >>> chord_deviation([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]])
     1.0
     """
@@ -101,12 +160,29 @@ def chord_deviation(points) -> float:
     return float(np.max(np.linalg.norm(p - (a + s[:, None] * ab), axis=1)))
 
 
-def max_step(points) -> float:
-    """Largest distance between consecutive samples of ``points`` ``(N, d)``.
+def max_step(points: npt.ArrayLike) -> float:
+    """Largest distance between consecutive samples of ``points`` ``(N, n_axes)``.
 
     For poses sampled at equal time steps this is the largest distance moved
     in one step: the sparsest place of a stick model (paper Sec. V-C).
 
+    Parameters
+    ----------
+    points : array_like, shape (N, n_axes)
+        Sampled curve, ``N >= 2`` (m, or rad for joint vectors).
+
+    Returns
+    -------
+    float
+        ``max_k |p_{k+1} - p_k|`` (units of ``points``).
+
+    Raises
+    ------
+    ValueError
+        If ``points`` is not a finite ``(N, n_axes)`` array with ``N >= 2``.
+
+    Examples
+    --------
     >>> max_step([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]])
     2.0
     """
@@ -117,15 +193,56 @@ def max_step(points) -> float:
 # --- trajectories through path points (what paper Sec. VI-C infers) -------------------------
 
 
-def waypoint_miss(traj, times, points) -> np.ndarray:
-    """``traj(times) - points``, ``(m, n_axes)``: how far the trajectory passes from each path point at its time."""
+def waypoint_miss(traj: Trajectory | PathTrajectory, times: npt.ArrayLike, points: npt.ArrayLike) -> np.ndarray:
+    """``traj(times) - points``, ``(m, n_axes)``: how far the trajectory passes from each path point at its time.
+
+    Parameters
+    ----------
+    traj : Trajectory or PathTrajectory
+        The trajectory to measure, with ``n_axes`` axes.
+    times : array_like, shape (m,)
+        Strictly increasing times (s) of the path points, ``m >= 2``.
+    points : array_like, shape (m, n_axes) or (m,)
+        The path points (m or rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n_axes)
+        Signed miss ``traj(times[k]) - points[k]`` per point and axis
+        (units of ``points``).
+
+    Raises
+    ------
+    ValueError
+        If ``times`` do not strictly increase, ``points`` is not one row per
+        time, or the number of axes differs from the trajectory's.
+
+    Examples
+    --------
+    An LSPB blend misses its via point by ``dv |dv| / (8 amax)``, ``dv``
+    the change of the linear velocity there (Craig Sec. 7.3):
+
+    >>> import armtraj
+    >>> traj = armtraj.lspb_via([0, 1, 2], [[0.0], [1.0], [0.0]], 10.0)
+    >>> miss = waypoint_miss(traj, [0, 1, 2], [[0.0], [1.0], [0.0]])
+    >>> dv = float(np.diff(traj.info["velocities"][:, 0])[0])
+    >>> miss.shape, bool(np.isclose(miss[1, 0], dv * abs(dv) / (8 * 10.0)))
+    ((3, 1), True)
+    """
     times, pts = _times_points(times, points)
     if traj.n_axes != pts.shape[1]:
         raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
     return traj(times) - pts
 
 
-def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, transform=None) -> np.ndarray:
+def waypoint_chord_deviation(
+    traj: Trajectory | PathTrajectory,
+    times: npt.ArrayLike,
+    points: npt.ArrayLike,
+    n: int = 201,
+    linear_only: bool = False,
+    transform: Callable[[np.ndarray], npt.ArrayLike] | None = None,
+) -> np.ndarray:
     """Largest distance of the path from the chord between consecutive path points, per interval ``(m-1,)``.
 
     For each interval ``[times[k], times[k+1]]``, ``n`` samples of the
@@ -136,6 +253,44 @@ def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, tran
     ``points``. With ``linear_only`` only the samples on segments where every
     axis is linear (no blend in progress) count; an interval without such a
     sample gives NaN (documented, not an error: it has no linear part to measure).
+
+    Parameters
+    ----------
+    traj : Trajectory or PathTrajectory
+        The trajectory to measure (a :class:`Trajectory` when ``linear_only``).
+    times : array_like, shape (m,)
+        Strictly increasing times (s) of the path points, ``m >= 2``.
+    points : array_like, shape (m, n_axes) or (m,)
+        The path points (m or rad), in the space ``transform`` maps to.
+    n : int
+        Samples per interval, including both ends.
+    linear_only : bool
+        Count only samples on segments where every axis is linear.
+    transform : callable, optional
+        ``(N, n_axes) -> (N, d)`` applied to the samples before measuring
+        (e.g. ``robot.fk``: rad -> m); ``None`` measures the samples as they are.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m - 1,)
+        Per interval, the largest Euclidean distance of a sample from the
+        chord (units of ``points``); NaN where ``linear_only`` leaves no sample.
+
+    Raises
+    ------
+    ValueError
+        If ``times`` do not strictly increase, ``points`` is not one row per
+        time, ``transform`` is not callable, or (without ``transform``) the
+        number of axes differs from the trajectory's.
+
+    Examples
+    --------
+    A straight line has no deviation from its chord:
+
+    >>> import armtraj
+    >>> traj = armtraj.spline_through([0, 1], [[0.0, 0.0], [1.0, 2.0]])
+    >>> np.round(waypoint_chord_deviation(traj, [0, 1], [[0.0, 0.0], [1.0, 2.0]]), 12).tolist()
+    [0.0]
     """
     times, pts = _times_points(times, points)
     if transform is None and traj.n_axes != pts.shape[1]:
@@ -163,12 +318,33 @@ def waypoint_chord_deviation(traj, times, points, n=201, linear_only=False, tran
     return out
 
 
-def acceleration_jumps(traj) -> np.ndarray:
+def acceleration_jumps(traj: Trajectory) -> np.ndarray:
     """``|a(t_k+) - a(t_k-)|`` at every joint between segments, ``(n_segments - 1, n_axes)``.
 
     Exact, from the segment polynomials at their ends (units/s^2); zero rows
-    for a trajectory with continuous acceleration. Each blend of an LSPB starts
-    and ends with a jump of ``amax`` (from or to a linear part):
+    for a trajectory with continuous acceleration. The two ends (from and to
+    rest) are not joints: :func:`armtraj.profile_peaks` counts those too.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A piecewise polynomial trajectory.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_segments - 1, n_axes)
+        Magnitude of the acceleration jump at each interior breakpoint, per
+        axis (units/s^2).
+
+    Raises
+    ------
+    ValueError
+        If ``traj`` is not an armtraj :class:`Trajectory`.
+
+    Examples
+    --------
+    Each blend of an LSPB starts and ends with a jump of ``amax`` (from or to
+    a linear part):
 
     >>> import armtraj
     >>> acceleration_jumps(armtraj.lspb_via([0, 1, 2], [[0.0], [1.0], [0.0]], 10.0))[:, 0].tolist()
@@ -185,18 +361,52 @@ def acceleration_jumps(traj) -> np.ndarray:
     return out
 
 
-def oscillation(traj, times, points, n=4001) -> dict[str, np.ndarray]:
+def oscillation(
+    traj: Trajectory | PathTrajectory, times: npt.ArrayLike, points: npt.ArrayLike, n: int = 4001
+) -> dict[str, np.ndarray]:
     """Measures of oscillation and peak rates of a trajectory through path points, sampled at ``n`` times.
 
-    Returns a dict of per-axis arrays ``(n_axes,)``:
+    Parameters
+    ----------
+    traj : Trajectory or PathTrajectory
+        The trajectory through the path points, with ``n_axes`` axes.
+    times : array_like, shape (m,)
+        Strictly increasing times (s) of the path points, ``m >= 2``; the
+        samples span ``times[0]`` to ``times[-1]``.
+    points : array_like, shape (m, n_axes) or (m,)
+        The path points (m or rad).
+    n : int
+        Number of equally spaced samples from ``times[0]`` to ``times[-1]``.
 
-    - ``"sign_changes"``: number of sign changes of the velocity (samples with
-      ``|v| <= 1e-9`` of the peak are skipped);
-    - ``"reversals"``: the number of direction reversals in the point sequence
-      itself, the fewest sign changes any path through the points needs;
-    - ``"overshoot"``: how far the path leaves the range ``[min, max]`` of the
-      points (units of the points, 0 if it stays inside);
-    - ``"peak_velocity"``, ``"peak_acceleration"``: ``max |v|``, ``max |a|``.
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Per-axis arrays, each of shape ``(n_axes,)``:
+
+        - ``"sign_changes"`` (int): number of sign changes of the velocity
+          (samples with ``|v| <= 1e-9`` of the peak are skipped);
+        - ``"reversals"`` (int): the number of direction reversals in the
+          point sequence itself, the fewest sign changes any path through the
+          points needs;
+        - ``"overshoot"``: how far the path leaves the range ``[min, max]`` of
+          the points (units of the points, 0 if it stays inside);
+        - ``"peak_velocity"``, ``"peak_acceleration"``: ``max |v|`` (units/s),
+          ``max |a|`` (units/s^2) over the samples.
+
+    Raises
+    ------
+    ValueError
+        If ``times`` do not strictly increase or ``points`` is not one row
+        per time.
+
+    Examples
+    --------
+    A rest-to-rest move never reverses and stays inside its end points:
+
+    >>> import armtraj
+    >>> o = oscillation(armtraj.spline_through([0, 1], [[0.0], [1.0]]), [0, 1], [[0.0], [1.0]])
+    >>> o["sign_changes"].tolist(), o["reversals"].tolist(), o["overshoot"].tolist()
+    ([0], [0], [0.0])
     """
     times, pts = _times_points(times, points)
     t = np.linspace(times[0], times[-1], int(n))

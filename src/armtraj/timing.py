@@ -898,18 +898,21 @@ class TimeOptimal:
 
         ``label`` is ``"velocity q<j>"`` or ``"acceleration q<j>"`` (joints
         counted from 1) for the quantity with the largest ratio to its limit at
-        the interval's start, midpoint or end, if that ratio is at least
-        ``1 - rtol``; ``"none"`` otherwise (a transition between limits).
+        the points where the interval's limits are imposed (its ends and
+        ``INNER_FRACTIONS``), if that ratio is at least ``1 - rtol``; ``"none"``
+        otherwise (a transition between limits, or an interval whose limits were
+        tightened by more than ``rtol`` to hold them between the points).
         """
         rtol = _validate.positive(rtol, "rtol")
         g, u, x = self.grid, self.u, self.x
         d = np.diff(g)
-        mid = g[:-1] + d / 2
-        _, dq, ddq = self.path.evaluate(g)
-        _, dqm, ddqm = self.path.evaluate(mid)
-        pts = [(dq[:-1], ddq[:-1], x[:-1]), (dqm, ddqm, x[:-1] + d * u), (dq[1:], ddq[1:], x[1:])]
-        vr = np.max([np.abs(a) * np.sqrt(np.maximum(xx, 0))[:, None] / self.vmax for a, _, xx in pts], axis=0)
-        ar = np.max([np.abs(a * u[:, None] + b * xx[:, None]) / self.amax for a, b, xx in pts], axis=0)
+        vr = np.zeros((d.size, self.n_axes))
+        ar = np.zeros((d.size, self.n_axes))
+        for f in (0.0, *INNER_FRACTIONS, 1.0):
+            _, dq, ddq = self.path.evaluate(g[:-1] + f * d if f < 1 else g[1:])
+            xf = np.maximum(x[:-1] + 2 * f * d * u, 0.0) if f < 1 else x[1:]
+            vr = np.maximum(vr, np.abs(dq) * np.sqrt(xf)[:, None] / self.vmax)
+            ar = np.maximum(ar, np.abs(dq * u[:, None] + ddq * xf[:, None]) / self.amax)
         both = np.concatenate([vr, ar], axis=1)
         k = np.argmax(both, axis=1)
         best = both[np.arange(k.size), k]

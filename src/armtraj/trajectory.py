@@ -26,6 +26,7 @@ from os import PathLike
 from typing import Iterable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _validate
 
@@ -43,6 +44,17 @@ def shift_coeffs(coeffs: np.ndarray, delta: float) -> np.ndarray:
 
     A Taylor shift by one matrix product: with coefficients lowest power first,
     ``a'_k = sum_{j >= k} C(j, k) delta^(j - k) a_j``.
+
+    Parameters
+    ----------
+    coeffs : ndarray, shape (..., degree + 1)
+        Polynomial coefficients, highest power first.
+    delta : float
+        The shift, in the polynomial's variable.
+
+    Returns
+    -------
+    ndarray, shape (..., degree + 1)
 
     >>> shift_coeffs(np.array([1.0, 0.0, 0.0]), 2.0)   # (s + 2)^2
     array([1., 4., 4.])
@@ -121,8 +133,29 @@ class Segment:
         object.__setattr__(self, "local", local)
 
     @classmethod
-    def from_relative(cls, t_start, t_end, rel, origin):
-        """Build from coefficients in ``r = t - origin`` (highest power first)."""
+    def from_relative(cls, t_start: float, t_end: float, rel: npt.ArrayLike, origin: float) -> "Segment":
+        """Build a segment from coefficients in ``r = t - origin`` (highest power first).
+
+        Parameters
+        ----------
+        t_start, t_end : float
+            The segment's time span (s), ``t_end > t_start``.
+        rel : array_like, shape (n_axes, degree + 1)
+            Coefficients in ``r = t - origin``, highest power first.
+        origin : float
+            The time (s) the coefficients are measured from.
+
+        Returns
+        -------
+        Segment
+            With ``coeffs`` in absolute time and ``local`` in ``t - t_start``.
+
+        Examples
+        --------
+        >>> seg = Segment.from_relative(1.0, 2.0, [[1.0, 0.0]], origin=1.0)   # t - 1
+        >>> seg.coeffs.tolist(), seg.local.tolist()
+        ([[1.0, -1.0]], [[1.0, 0.0]])
+        """
         rel = _coefficient_array(rel, "rel")
         origin = _validate.scalar(origin, "origin")
         t_start = _validate.scalar(t_start, "t_start")
@@ -386,30 +419,73 @@ class Trajectory:
                     o[:, sel] = _horner_into(np.empty((n, tau.size)), tables[order][k], tau)
         return [o[:, 0] for o in out] if scalar else [o.T for o in out]
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Positions at times ``t`` (s): ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
         return self._eval(t, (0,))[0]
 
-    def evaluate(self, t):
-        """``(position, velocity, acceleration)`` at ``t``, each ``(len(t), n_axes)``."""
+    def evaluate(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration at times ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times (s) in ``[t0, tf]`` (a relative slack of ``TIME_TOL`` of the
+            duration is allowed at the ends); any order; a time outside is a
+            ``ValueError``, never a clipped or extrapolated value.
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(p, v, a)``, each ``(N, n_axes)`` (``(n_axes,)`` for scalar ``t``):
+            units, units/s, units/s^2. At a segment joint the later segment's
+            value is taken.
+        """
         return tuple(self._eval(t, (0, 1, 2)))
 
-    def jerk(self, t) -> np.ndarray:
-        """Third derivative at ``t``, ``(len(t), n_axes)``, one-sided at the segment joints."""
+    def jerk(self, t: npt.ArrayLike) -> np.ndarray:
+        """Third derivative at times ``t``, one-sided at the segment joints.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times (s) in ``[t0, tf]``.
+
+        Returns
+        -------
+        ndarray, shape (N, n_axes)
+            Jerk (units/s^3).
+        """
         return self._eval(t, (3,))[0]
 
     def sample(self, n: int = 501) -> np.ndarray:
-        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        """Equally spaced times over the trajectory.
+
+        Parameters
+        ----------
+        n : int
+            Number of times, >= 2.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            From ``t0`` to ``tf`` (s), both included.
+        """
         n = _validate.integer(n, "n", 2)
         return np.linspace(self.t0, self.tf, n)
 
     # --- the ecosystem ---
-    def to_ppoly(self):
-        """The same piecewise polynomial as a :class:`scipy.interpolate.PPoly` (values in ``(..., n_axes)``).
+    def to_ppoly(self) -> "scipy.interpolate.PPoly":  # noqa: F821
+        """The same piecewise polynomial as a :class:`scipy.interpolate.PPoly`.
 
-        ``pp(t)`` equals ``traj(t)`` at every ``t`` in ``[t0, tf]`` (up to
-        rounding: both evaluate the same local coefficients); ``pp.derivative()``
-        gives the velocity. Raises ``ImportError`` without scipy.
+        Returns
+        -------
+        scipy.interpolate.PPoly
+            ``c`` of shape ``(degree + 1, n_segments, n_axes)`` (highest power
+            first, local to each breakpoint), ``x`` the breakpoints (s),
+            ``extrapolate=False`` (NaN outside ``[t0, tf]``, as scipy does).
+            ``pp(t)`` equals ``traj(t)`` at every ``t`` in ``[t0, tf]`` (both
+            evaluate the same local coefficients); ``pp.derivative()`` gives the
+            velocity.
 
         >>> from armtraj import cubic
         >>> traj = cubic([0.0, 1.0], [1.0, -1.0], tf=2.0)
@@ -423,11 +499,22 @@ class Trajectory:
 
     @classmethod
     def from_ppoly(cls, pp, method: str = "ppoly") -> "Trajectory":
-        """A trajectory from a :class:`scipy.interpolate.PPoly` (or ``CubicSpline``, ``BPoly`` converted first).
+        """A trajectory from a :class:`scipy.interpolate.PPoly` (a ``CubicSpline`` is one).
 
-        ``pp.c`` must be ``(degree + 1, n_intervals)`` (one axis) or
-        ``(degree + 1, n_intervals, n_axes)``, with strictly increasing
-        breakpoints ``pp.x`` and finite coefficients.
+        Parameters
+        ----------
+        pp : scipy.interpolate.PPoly
+            ``pp.c`` of shape ``(degree + 1, n_intervals)`` (one axis) or
+            ``(degree + 1, n_intervals, n_axes)``, finite; ``pp.x`` strictly
+            increasing breakpoints (s); interpolation along axis 0. A ``BPoly``
+            must be converted first (``PPoly.from_bernstein_basis``).
+        method : str
+            Name recorded in the result.
+
+        Returns
+        -------
+        Trajectory
+            The same values at every ``t`` in ``[pp.x[0], pp.x[-1]]``.
 
         >>> from scipy.interpolate import CubicSpline
         >>> cs = CubicSpline([0.0, 1.0, 3.0], [[0.0, 1.0], [1.0, 0.0], [0.0, 2.0]], bc_type="clamped")
@@ -491,19 +578,47 @@ class Trajectory:
         q, qd, qdd = self.evaluate(t)
         return Samples(t, q, qd, qdd, t0=self.t0)
 
-    def plot(self, n: int = 1000, names: Sequence[str] | None = None, unit: str = "", fig=None):
-        """Position, velocity and acceleration against time, one line per axis; returns the figure.
+    def plot(self, n: int = 1000, names: Sequence[str] | None = None, unit: str = "", fig=None) -> "Figure":  # noqa: F821
+        """Position, velocity and acceleration against time, one line per axis (needs matplotlib).
 
-        Needs matplotlib (``pip install armtraj[plot]``); see
-        :func:`armtraj.plotting.plot_trajectory` for the parameters.
+        Parameters
+        ----------
+        n : int
+            Samples over the duration (the segment joints are added).
+        names : sequence of str, optional
+            Legend labels, one per axis (default ``q1, q2, ...``).
+        unit : str
+            Unit of the positions for the axis labels (``"rad"``, ``"m"``).
+        fig : matplotlib.figure.Figure, optional
+            Figure to draw in (cleared first).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Three axes sharing the time axis (:func:`armtraj.plotting.plot_trajectory`).
         """
         from .plotting import plot_trajectory
 
         return plot_trajectory(self, n=n, names=names, unit=unit, fig=fig)
 
 
-def piecewise(pieces, method="piecewise", info=None) -> Trajectory:
-    """Trajectory from ``[(t_start, t_end, rel_coeffs, origin), ...]`` (see :meth:`Segment.from_relative`)."""
+def piecewise(pieces, method: str = "piecewise", info: dict | None = None) -> Trajectory:
+    """A trajectory from pieces given in relative time.
+
+    Parameters
+    ----------
+    pieces : sequence of tuple
+        ``(t_start, t_end, rel_coeffs, origin)`` per segment, as
+        :meth:`Segment.from_relative` takes them, contiguous.
+    method : str
+        Name recorded in the result.
+    info : dict, optional
+        The generator's parameters.
+
+    Returns
+    -------
+    Trajectory
+    """
     return Trajectory(tuple(Segment.from_relative(*p) for p in pieces), method, dict(info or {}))
 
 
@@ -544,11 +659,22 @@ class Samples:
         return names
 
     def to_csv(self, path: str | PathLike, names: Sequence[str] | None = None) -> None:
-        """Write one row per sample: a header row ``t``, then per axis ``q_<name>, qd_<name>, qdd_<name>``.
+        """Write the samples as CSV: a header row, then one row per sample.
 
-        ``names`` default to ``1, 2, ...`` (columns ``q_1, qd_1, qdd_1, q_2, ...``).
-        Values are written with 17 significant digits, so reading them back
-        gives the same floats.
+        Parameters
+        ----------
+        path : str or path-like
+            File to write (overwritten).
+        names : sequence of str, optional
+            One distinct name per axis; default ``1, 2, ...``.
+
+        Returns
+        -------
+        None
+            The header is ``t`` then, per axis, ``q_<name>, qd_<name>,
+            qdd_<name>`` (``t, q_1, qd_1, qdd_1, q_2, ...`` by default); values
+            carry 17 significant digits, so reading them back gives the same
+            floats.
         """
         names = self._names(names)
         header = ["t"] + [f"{k}_{n}" for n in names for k in ("q", "qd", "qdd")]
@@ -563,12 +689,21 @@ class Samples:
     def to_ros(self, names: Sequence[str]) -> dict:
         """The samples as a dict in the ``trajectory_msgs/JointTrajectory`` layout.
 
-        ``{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
-        "joint_names": names, "points": [{"positions", "velocities",
-        "accelerations", "effort": [], "time_from_start": {"sec", "nanosec"}}, ...]}``
-        with plain Python floats and ints (``json.dumps`` takes it; a ROS 2
-        node fills the message from it). ``time_from_start`` counts from the
-        trajectory's ``t0``, rounded to the nearest nanosecond.
+        Parameters
+        ----------
+        names : sequence of str
+            The joint names, one distinct name per axis (ROS needs them).
+
+        Returns
+        -------
+        dict
+            ``{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
+            "joint_names": names, "points": [{"positions", "velocities",
+            "accelerations", "effort": [], "time_from_start": {"sec",
+            "nanosec"}}, ...]}`` with plain Python floats and ints
+            (``json.dumps`` takes it; a ROS 2 node fills the message from it).
+            ``time_from_start`` counts from the trajectory's ``t0``, rounded to
+            the nearest nanosecond; ``nanosec`` is in ``[0, 1e9)``.
         """
         if names is None:
             raise ValueError(f"names must be a sequence of {self.n_axes} joint names (ROS needs them), got None")

@@ -163,15 +163,16 @@ def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     # c_k s^k = (c_k / T^k) (t - t0)^k: coefficients in t - t0, highest power first
     with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
         local = np.stack([c[k] / T**k for k in range(deg, -1, -1)], axis=-1)
-    traj = Trajectory._from_local(np.array([times[0], times[-1]]), local[None], "polynomial", {})
-    p, v, _ = traj.evaluate(times)
-    miss = float(np.abs(p - pts).max())
-    vmiss = float(np.abs(v[[0, -1]] - np.stack([v0, vf])).max()) * T
-    if max(miss, vmiss) > POLY_RTOL * size:
+    # the polynomial at its own constraints (positions, and end velocities times T), evaluated in
+    # floating point: a backward-stable solve leaves only the rounding of evaluating it
+    resid = np.abs(A @ c - b.T)
+    miss = float(resid.max())
+    if miss > POLY_RTOL * size:
         raise ValueError(
-            f"{hint}: it misses a path point by {miss:.3g} (an end velocity by {vmiss / T:.3g}/s), more than "
-            f"{POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
+            f"{hint}: it misses its constraints by {miss:.3g} (positions, or end velocities times the duration), "
+            f"more than {POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
         )
+    traj = Trajectory._from_local([float(times[0]), float(times[-1])], local[None], "polynomial", {})
     traj.info.update({"degree": deg, "condition_number": cond, "miss": miss})
     return traj
 

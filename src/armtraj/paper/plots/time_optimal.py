@@ -71,7 +71,7 @@ def plot_phase_plane(s, sd_velocity, sd_acceleration, grid, controllable, profil
     return fig
 
 
-def plot_limit_ratios(curves, joint_names=("q1", "q2", "q3"), title=None, fig=None):
+def plot_limit_ratios(curves, joint_names=("q1", "q2", "q3"), title=None, ylim=None, fig=None):
     """Joint velocity and acceleration as fractions of their limits, against time, for several timings.
 
     Parameters
@@ -82,6 +82,8 @@ def plot_limit_ratios(curves, joint_names=("q1", "q2", "q3"), title=None, fig=No
     joint_names : sequence of str
         One name per joint.
     title : str, optional
+    ylim : (float, float), optional
+        Vertical range of both panels (e.g. to keep a far excess from flattening the rest).
     fig : matplotlib.figure.Figure, optional
         An empty figure to draw into.
 
@@ -104,6 +106,8 @@ def plot_limit_ratios(curves, joint_names=("q1", "q2", "q3"), title=None, fig=No
         ax.axhline(1.0, color="k", lw=0.9, ls="-.", label="limit")
         ax.set_ylabel(what)
         ax.set_xlabel("t (s)")
+        if ylim is not None:
+            ax.set_ylim(*ylim)
         ax.legend(loc="upper right", fontsize="x-small", ncol=2)
     if title:
         fig.suptitle(title)

@@ -1,0 +1,161 @@
+"""Benchmark: armtraj.timing.time_optimal against toppra (TOPP-RA, seidel solver) on the same paths.
+
+Rows: seeded random clamped-spline paths (end slopes = end chords, so q' never vanishes) of 3 and
+6 joints, and the paper's task-space line through the articulated arm's IK, at 100 and 1000 grid
+points. Per row: time per solve of each (from the path object to the path-speed profile, toppra's
+constraint and algorithm objects included) and their ratio; durations and their relative
+difference; the largest excess over the limits at the grid points and on 20001 samples in time
+(between grid points) for both. A second table says where armtraj's time goes.
+
+Timing: single-threaded BLAS and benchmarks/timing.py (contenders measured in turn, medians).
+
+Usage: ``.venv/bin/python benchmarks/bench_timing.py`` prints markdown; ``section()`` returns
+``(markdown, data)`` for benchmarks/bench.py.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import measure  # noqa: E402
+
+GRIDS = (100, 1000)
+SEED = 2024
+
+
+def _spline(rng, n, m=5):
+    import armtraj
+
+    pts = rng.uniform(-1.0, 1.0, (m, n))
+    h = 1.0 / (m - 1)
+    return armtraj.spline_through(np.linspace(0.0, 1.0, m), pts, v0=(pts[1] - pts[0]) / h,
+                                  vf=(pts[-1] - pts[-2]) / h)
+
+
+def cases():
+    """``[(name, path, vmax, amax)]``: the benchmark's seeded problems."""
+    import armtraj
+    from armtraj import paper
+    from armtraj.timing import joint_path, straight_path
+
+    rng = np.random.default_rng(SEED)
+    out = []
+    for n in (3, 6):
+        path = _spline(rng, n)
+        out.append((f"random spline, {n} joints", path, rng.uniform(0.5, 2.0, n), rng.uniform(0.5, 3.0, n)))
+    E1 = paper.EXPERIMENT_1
+    line = joint_path(armtraj.articulated(), straight_path(E1.x_start, E1.x_end))
+    out.append(("paper's line through IK, 3 joints", line, np.full(3, 0.5), np.full(3, 0.5)))
+    return out
+
+
+def _excess(timed):
+    """Largest relative excess over the limits: (at the grid times, on 20001 samples)."""
+    gv, ga = timed.limit_ratios(timed.times)
+    dv, da = timed.limit_ratios(timed.sample(20001))
+    return max(gv.max(), ga.max()) - 1.0, max(dv.max(), da.max()) - 1.0
+
+
+def _toppra_solve(path, vmax, amax, grid):
+    """toppra alone, as a user calls it: constraints, algorithm, parameterisation."""
+    import toppra as ta
+
+    from armtraj.timing import toppra_path
+
+    cons = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+            ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
+    algo = ta.algorithm.TOPPRA(cons, toppra_path(path), gridpoints=grid, solver_wrapper="seidel",
+                               parametrizer="ParametrizeConstAccel")
+    return algo.compute_parameterization(0.0, 0.0)
+
+
+def run(budget: float = 1.0):
+    import logging
+
+    from armtraj import timing as T
+
+    logging.getLogger("toppra").setLevel(logging.ERROR)
+    rows, phases = [], []
+    for name, path, vmax, amax in cases():
+        for n_grid in GRIDS:
+            grid = np.linspace(path.t0, path.tf, n_grid)
+            ours = T.time_optimal(path, vmax, amax, n_grid=n_grid)
+            ref = T.toppra_reference(path, vmax, amax, n_grid=n_grid)
+            t = measure([("armtraj", lambda: T.time_optimal(path, vmax, amax, n_grid=n_grid)),
+                         ("toppra", lambda: _toppra_solve(path, vmax, amax, grid))], budget=budget)
+            og, od = _excess(ours)
+            rg, rd = _excess(ref)
+            rows.append({
+                "case": name, "n_grid": n_grid,
+                "armtraj_s": t["armtraj"].median, "toppra_s": t["toppra"].median,
+                "ratio": t["toppra"].median / t["armtraj"].median,
+                "tf_armtraj": ours.tf, "tf_toppra": ref.tf, "tf_rel_diff": ours.tf / ref.tf - 1,
+                "rounds": ours.info["rounds"],
+                "excess_grid_armtraj": og, "excess_dense_armtraj": od,
+                "excess_grid_toppra": rg, "excess_dense_toppra": rd,
+            })
+            # where armtraj's time goes (one solve's phases, each timed alone)
+            P = T._problem(path, grid, T._limits(vmax, "vmax", path.n_axes), T._limits(amax, "amax", path.n_axes))
+            S = T._static_rows(P)
+            M = n_grid - 1
+            ones = (np.ones(M), np.ones(M + 1), np.ones(M))
+            lo, hi, _, alpha, alpha_v, beta_v = T._backward(S, *ones, P, 0.0)
+            x = T._forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, 0.0)
+            u = np.diff(x) / (2 * P.delta)
+            p = measure([
+                ("path derivatives", lambda: T._problem(path, grid, P.vmax, P.amax)),
+                ("rows + pair caps", lambda: T._static_rows(P)),
+                ("backward pass", lambda: T._backward(S, *ones, P, 0.0)),
+                ("forward pass", lambda: T._forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, 0.0)),
+                ("verification", lambda: T._excess(P, x, u)),
+            ], budget=budget / 3)
+            phases.append({"case": name, "n_grid": n_grid, "rounds": ours.info["rounds"],
+                           **{k: v.median for k, v in p.items()}})
+    return rows, phases
+
+
+def render(rows, phases) -> str:
+    lines = [
+        "## Time-optimal path parameterisation: armtraj.timing against toppra",
+        "",
+        "Same path object, uniform grid, joint velocity and acceleration limits, rest to rest. "
+        "Time per solve (median); ratio = toppra / armtraj (> 1: armtraj faster). Excess: largest "
+        "relative excess over a limit at the grid times and on 20001 samples in time.",
+        "",
+        "| case | grid | armtraj (ms) | toppra (ms) | ratio | tf armtraj (s) | tf toppra (s) | rel. diff "
+        "| rounds | excess grid armtraj / toppra | excess dense armtraj / toppra |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['case']} | {r['n_grid']} | {r['armtraj_s'] * 1e3:.2f} | {r['toppra_s'] * 1e3:.2f} | "
+            f"{r['ratio']:.2f} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | {r['tf_rel_diff']:+.3%} | "
+            f"{r['rounds']} | {r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
+            f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} |"
+        )
+    keys = ("path derivatives", "rows + pair caps", "backward pass", "forward pass", "verification")
+    lines += ["", "Where armtraj's time goes (ms, one round; a solve runs `rounds + 1` rounds of the "
+              "passes and the verification, the first two phases once):", "",
+              "| case | grid | rounds | " + " | ".join(keys) + " |", "|---|---:|---:|" + "---:|" * len(keys)]
+    for p in phases:
+        lines.append(f"| {p['case']} | {p['n_grid']} | {p['rounds']} | "
+                     + " | ".join(f"{p[k] * 1e3:.2f}" for k in keys) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def section() -> tuple[str, dict]:
+    """``(markdown, data)`` for benchmarks/bench.py."""
+    rows, phases = run()
+    return render(rows, phases), {"rows": rows, "phases": phases}
+
+
+if __name__ == "__main__":
+    print(section()[0])
