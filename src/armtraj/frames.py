@@ -46,6 +46,6 @@ def joint_origins(robot: Robot, q) -> np.ndarray:
            [0.6, 0. , 0.3]])
     """
     if not isinstance(robot, Robot):
-        raise ValueError(f"robot must be an armtraj Robot (armtraj.articulated(), armtraj.from_dh(...), "
+        raise ValueError(f"robot must be an armtraj Robot or Manipulator (armtraj.articulated(), armtraj.from_dh(...), "
                          f"armtraj.models.ur5(), ...), got {type(robot).__name__}")
     return robot.joint_origins(q)

@@ -9,8 +9,8 @@ given limits is :func:`armtraj.trapezoid` (:mod:`armtraj.generators`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -244,8 +244,8 @@ def check_limits(
         If ``t`` is not strictly increasing with ``N >= 2`` samples, both
         limits are ``None``, a limit is given without its samples, the
         samples do not have ``N`` rows or disagree in ``n_axes``, a limit is
-        not > 0 per axis, ``names`` does not have ``n_axes`` entries, or
-        ``rtol`` is negative or not finite.
+        not > 0 per axis, ``names`` does not have ``n_axes`` entries,
+        ``rtol`` is negative or not finite, or a value is not finite.
 
     Examples
     --------

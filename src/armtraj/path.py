@@ -22,6 +22,7 @@ from functools import lru_cache
 from typing import Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _validate
 from .symbolic import via as SV
@@ -41,6 +42,18 @@ class PathTrajectory:
     conventions as :class:`armtraj.Trajectory`: ``traj(t)`` gives positions
     ``(len(t), n_axes)`` (``(n_axes,)`` for scalar ``t``), :meth:`evaluate`
     ``(position, velocity, acceleration)``.
+
+    Attributes
+    ----------
+    curve, dcurve, ddcurve : callable
+        ``theta (N,) -> (N, n_axes)``: the curve (m) and its first and
+        second derivatives with respect to the parameter (m/rad, m/rad^2).
+    timing : Trajectory
+        The one-axis trajectory ``theta(t)`` (rad for an angle, t in s).
+    n_axes : int
+        Number of coordinates of a curve point.
+    method : str
+        A label.
     """
 
     curve: Callable
@@ -52,10 +65,12 @@ class PathTrajectory:
 
     @property
     def t0(self) -> float:
+        """Start time (s), the timing trajectory's."""
         return self.timing.t0
 
     @property
     def tf(self) -> float:
+        """End time (s), the timing trajectory's."""
         return self.timing.tf
 
     @property
@@ -63,8 +78,33 @@ class PathTrajectory:
         """The timing trajectory's segment joints (s)."""
         return self.timing.breakpoints
 
-    def parameter(self, t):
-        """``(theta, theta', theta'')`` at ``t``, each ``(len(t),)`` (or scalars for scalar ``t``)."""
+    def parameter(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(theta, theta', theta'')`` at ``t``, each ``(len(t),)`` (or scalars for scalar ``t``).
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times (s) in ``[t0, tf]``.
+
+        Returns
+        -------
+        theta, theta_dot, theta_ddot : numpy.ndarray, shape (N,)
+            The parameter (rad for an angle) and its first and second time
+            derivatives (rad/s, rad/s^2); 0-d arrays for scalar ``t``.
+
+        Raises
+        ------
+        ValueError
+            If ``t`` is not numeric, finite, scalar or 1-D, or lies outside
+            ``[t0, tf]``.
+
+        Examples
+        --------
+        >>> traj = circle_trajectory(0.1, (0.0, 0.5, 0.2), 0.0, 10.0)
+        >>> th, thd, thdd = traj.parameter([0.0, 5.0])
+        >>> np.round(th / np.pi, 12).tolist(), bool(np.isclose(thd[1], 3 * 2 * np.pi / 20))
+        ([0.0, 1.0], True)
+        """
         th, thd, thdd = self.timing.evaluate(t)
         return th[..., 0], thd[..., 0], thdd[..., 0]
 
@@ -73,24 +113,79 @@ class PathTrajectory:
         out = [np.asarray(f(th1), dtype=float) for f in which]
         return [o if np.ndim(th) else o[0] for o in out]
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Positions ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
         th, _, _ = self.parameter(t)
         return self._curves(th, (self.curve,))[0]
 
-    def evaluate(self, t):
-        """``(position, velocity, acceleration)`` at ``t`` by the chain rule, each ``(len(t), n_axes)``."""
+    def evaluate(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(position, velocity, acceleration)`` at ``t`` by the chain rule, each ``(len(t), n_axes)``.
+
+        ``x = C(theta)``, ``xd = C'(theta) thetad``,
+        ``xdd = C''(theta) thetad^2 + C'(theta) thetadd`` (paper Sec. VII).
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times (s) in ``[t0, tf]``.
+
+        Returns
+        -------
+        position, velocity, acceleration : numpy.ndarray, shape (N, n_axes)
+            In m, m/s, m/s^2 (units of the curve); ``(n_axes,)`` each for
+            scalar ``t``.
+
+        Raises
+        ------
+        ValueError
+            If ``t`` is not numeric, finite, scalar or 1-D, or lies outside
+            ``[t0, tf]``.
+
+        Examples
+        --------
+        >>> traj = circle_trajectory(0.1, (0.0, 0.5, 0.2), 0.0, 10.0)
+        >>> p, v, a = traj.evaluate([0.0, 10.0])
+        >>> p.shape, np.round(np.linalg.norm(v, axis=1), 12).tolist()
+        ((2, 3), [0.0, 0.0])
+        """
         th, thd, thdd = self.parameter(t)
         c, dc, ddc = self._curves(th, (self.curve, self.dcurve, self.ddcurve))
         thd, thdd = np.asarray(thd)[..., None], np.asarray(thdd)[..., None]
         return c, dc * thd, ddc * thd**2 + dc * thdd
 
     def sample(self, n: int = 501) -> np.ndarray:
-        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        """``n`` equally spaced times from ``t0`` to ``tf`` (s).
+
+        Parameters
+        ----------
+        n : int
+            Number of times, >= 2.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            From ``t0`` to ``tf`` (s), both included.
+
+        Raises
+        ------
+        ValueError
+            If ``n`` is not an integer >= 2.
+
+        Examples
+        --------
+        >>> circle_trajectory(0.1, (0.0, 0.5, 0.2), 0.0, 10.0).sample(3).tolist()
+        [0.0, 5.0, 10.0]
+        """
         return self.timing.sample(n)
 
 
-def path_trajectory(curve, dcurve, ddcurve, timing: Trajectory, method: str = "path") -> PathTrajectory:
+def path_trajectory(
+    curve: Callable[[np.ndarray], npt.ArrayLike],
+    dcurve: Callable[[np.ndarray], npt.ArrayLike],
+    ddcurve: Callable[[np.ndarray], npt.ArrayLike],
+    timing: Trajectory,
+    method: str = "path",
+) -> PathTrajectory:
     """Compose a curve ``C(theta)`` with a timing ``theta(t)`` (paper Sec. VII).
 
     Parameters
@@ -106,6 +201,8 @@ def path_trajectory(curve, dcurve, ddcurve, timing: Trajectory, method: str = "p
     Returns
     -------
     PathTrajectory
+        ``x(t) = curve(timing(t))`` on ``[timing.t0, timing.tf]`` (s), with
+        ``n_axes`` the width of the curve's points.
 
     Raises
     ------
@@ -113,6 +210,8 @@ def path_trajectory(curve, dcurve, ddcurve, timing: Trajectory, method: str = "p
         If a curve is not callable, ``timing`` is not a one-axis Trajectory,
         or the three curves do not give finite arrays of one shape ``(N, n)``.
 
+    Examples
+    --------
     >>> line = path_trajectory(lambda s: np.stack([s, 2 * s], -1), lambda s: np.stack([1 + 0 * s, 2 + 0 * s], -1),
     ...                        lambda s: np.zeros((len(s), 2)), cubic([0.0], [1.0], tf=1.0))
     >>> p, v, a = line.evaluate([0.5])
@@ -145,18 +244,36 @@ def _circle_numeric():
     return tuple(lambdify_entries(args, list(sol[k]), (3,)) for k in ("curve", "d1", "d2"))
 
 
-def circle(radius: float, center=(0.0, 0.5, 0.2)):
+def circle(
+    radius: float, center: npt.ArrayLike = (0.0, 0.5, 0.2)
+) -> tuple[Callable[[npt.ArrayLike], np.ndarray], Callable[[npt.ArrayLike], np.ndarray],
+           Callable[[npt.ArrayLike], np.ndarray]]:
     """The paper's circle in the x-z plane (Sec. VII) and its parameter derivatives.
 
     ``C(theta) = (c_x + r cos theta, c_y, c_z + r sin theta)``; the paper has
     ``r = 0.1`` m and centre ``(0, 0.5, 0.2)`` m. Lambdified from
     :func:`armtraj.symbolic.via.circle_curve`.
 
+    Parameters
+    ----------
+    radius : float
+        Radius ``r`` (m), > 0.
+    center : array_like, shape (3,)
+        Centre ``(c_x, c_y, c_z)`` (m).
+
     Returns
     -------
     (curve, dcurve, ddcurve)
-        Each ``theta (N,) -> (N, 3)`` (m, m/rad, m/rad^2).
+        Each ``theta (N,) -> (N, 3)`` (m, m/rad, m/rad^2), ``theta`` in rad.
 
+    Raises
+    ------
+    ValueError
+        If ``radius`` is not a finite number > 0 or ``center`` is not one
+        finite point of shape ``(3,)``.
+
+    Examples
+    --------
     >>> c, dc, ddc = circle(0.1)
     >>> np.round(c(np.array([0.0, np.pi / 2])), 12).tolist()
     [[0.1, 0.5, 0.2], [0.0, 0.5, 0.3]]
@@ -173,7 +290,7 @@ def circle(radius: float, center=(0.0, 0.5, 0.2)):
     return tuple(bind(f) for f in funcs)
 
 
-def circle_trajectory(radius: float, center, t0: float, tf: float, theta0: float = 0.0,
+def circle_trajectory(radius: float, center: npt.ArrayLike, t0: float, tf: float, theta0: float = 0.0,
                       thetaf: float = 2 * np.pi) -> PathTrajectory:
     """The circle timed by a rest-to-rest cubic ``theta(t)`` from ``theta0`` to ``thetaf`` (paper Sec. VII).
 
@@ -181,6 +298,31 @@ def circle_trajectory(radius: float, center, t0: float, tf: float, theta0: float
     zero angular velocity at both ends, hence a cubic (:func:`armtraj.cubic`
     on one axis).
 
+    Parameters
+    ----------
+    radius : float
+        Radius (m), > 0.
+    center : array_like, shape (3,)
+        Centre of the circle (m).
+    t0, tf : float
+        Start and end times (s), ``tf > t0``.
+    theta0, thetaf : float
+        Start and end angles (rad).
+
+    Returns
+    -------
+    PathTrajectory
+        Positions on the circle ``(N, 3)`` (m), ``method="circle"``; its
+        ``timing`` is the cubic ``theta(t)``.
+
+    Raises
+    ------
+    ValueError
+        If ``radius`` is not > 0, ``center`` is not ``(3,)``, ``tf <= t0``, or
+        a value is not finite.
+
+    Examples
+    --------
     At mid-time the cubic's angular rate peaks at ``3 (thetaf - theta0) / (2 (tf - t0))``,
     so the speed is ``r`` times that, ``0.1 * 3 * 2 pi / 20 = 0.03 pi`` m/s:
 

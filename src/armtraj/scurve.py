@@ -90,13 +90,101 @@ def _dist(x, v0, vf, A, J, change):
     return 0.5 * (v0 + x) * t1 + 0.5 * (x + vf) * t2, t1 + t2
 
 
+# --- real roots of the small polynomials (no companion matrix, no numpy) ---
+
+
+def _horner(c, t):
+    r = 0.0
+    for ck in c:
+        r = r * t + ck
+    return r
+
+
+def _bracketed(c, dc, a, b, fa):
+    """The root of ``c`` in ``[a, b]`` where ``c`` changes sign once: Newton steps kept inside a shrinking bracket."""
+    t = 0.5 * (a + b)
+    for _ in range(100):
+        f = _horner(c, t)
+        if f == 0.0:
+            return t
+        if (f > 0) == (fa > 0):
+            a, fa = t, f
+        else:
+            b = t
+        slope = _horner(dc, t)
+        tn = t - f / slope if slope != 0.0 else 0.5 * (a + b)
+        if not a < tn < b:
+            tn = 0.5 * (a + b)
+        if abs(tn - t) <= 2.2e-16 * max(abs(tn), abs(a), abs(b)) or tn == t:
+            return tn
+        t = tn
+    return t
+
+
+def _roots_in(c, lo, hi):
+    """Real roots in ``[lo, hi]`` of the polynomial ``c`` (highest power first), plus near-double roots.
+
+    Recursive bracketing: the roots of the derivative split ``[lo, hi]`` into
+    pieces where ``c`` is monotone, each with at most one root (found by
+    safeguarded Newton). A critical point where ``|c|`` nearly vanishes is
+    returned too (a double root that rounding lifted off zero); callers verify
+    every candidate on the unsquared equation.
+    """
+    k = 0
+    while k < len(c) - 1 and c[k] == 0.0:
+        k += 1
+    c = c[k:]
+    deg = len(c) - 1
+    if deg <= 0:
+        return []
+    if deg == 1:
+        r = -c[1] / c[0]
+        return [r] if lo <= r <= hi else []
+    if deg == 2:
+        a, b, cc = c
+        disc = b * b - 4 * a * cc
+        if disc < 0:
+            if -disc > 1e-12 * b * b:
+                return []
+            disc = 0.0
+        q = -0.5 * (b + math.copysign(math.sqrt(disc), b))
+        out = [q / a] + ([cc / q] if q != 0.0 else [])
+        return [r for r in out if lo <= r <= hi]
+    dc = [c[i] * (deg - i) for i in range(deg)]
+    crit = _roots_in(dc, lo, hi)
+    pts = [lo, *sorted(crit), hi]
+    vals = [_horner(c, t) for t in pts]
+    scale = max(abs(ck) for ck in c) * max(1.0, abs(lo), abs(hi)) ** deg
+    out = []
+    for i in range(len(pts) - 1):
+        a, b, fa, fb = pts[i], pts[i + 1], vals[i], vals[i + 1]
+        if fa == 0.0:
+            out.append(a)
+        elif (fa > 0) != (fb > 0) and fb != 0.0:
+            out.append(_bracketed(c, dc, a, b, fa))
+    if vals[-1] == 0.0:
+        out.append(hi)
+    out += [t for t, f in zip(pts[1:-1], vals[1:-1]) if f != 0.0 and abs(f) <= 1e-12 * scale]
+    return out
+
+
 # --- step 1: the extremal (time-optimal) profiles of one axis ---
 
 
 def _up_peaks(v0, vf, D, V, A, J, num):
-    """Peaks ``x`` in ``[max(v0, vf), V]`` with ``d(v0 -> x) + d(vf -> x) = D`` (RSS 2021 UDDU, no cruise)."""
+    """Peaks ``x`` in ``[max(v0, vf), V]`` with ``d(v0 -> x) + d(vf -> x) = D`` (RSS 2021 UDDU, no cruise).
+
+    On each piece of ``[max(v0, vf), V]`` where both velocity changes keep
+    their case (acceleration limit reached or not) the peaks are real roots of
+    one polynomial of :func:`armtraj.symbolic.scurve.peak_polynomials` (degree
+    2 or 4, in ``x`` or in ``u = sqrt(x - v0)``, ``w = sqrt(x - vf)``), found by
+    :func:`_roots_in`, then polished by Newton's method on the unsquared
+    equation ``d(x) = D`` and kept only if they satisfy it.
+    """
     change, _, _, peaks = num
     m = max(v0, vf)
+    if m > V:
+        return []
     sw = A * A / J
     cuts = sorted({m, V, *(b for b in (v0 + sw, vf + sw) if m < b < V)})
     K = D * math.sqrt(J)
@@ -104,33 +192,27 @@ def _up_peaks(v0, vf, D, V, A, J, num):
     found = []
     for lo, hi in zip(cuts, cuts[1:]):
         mid = 0.5 * (lo + hi)
-        case = (_TRI if (mid - v0) * J < A * A else _TRAP, _TRI if (mid - vf) * J < A * A else _TRAP)
-        coeffs_f, dist_f, to_x = peaks[case]
-        coeffs = coeffs_f(v0, vf, D, A, J, K)
-        roots = np.roots(coeffs) if any(c != 0 for c in coeffs[:-1]) else ()
-        for r in roots:
-            if abs(r.imag) > 1e-7 * (abs(r.real) + math.sqrt(V)):
-                continue
-            var = r.real
-            if case != (_TRAP, _TRAP) and var < 0:
-                if var < -1e-7 * math.sqrt(V):
-                    continue
-                var = 0.0
-            xr = to_x(var, v0, vf)
-            width = 1e-7 * V
-            if not lo - width <= xr <= hi + width:
-                continue
-            xr = min(max(xr, m), V)
-            for _ in range(3):  # Newton on the unsquared equation, within the case's piece
+        c1 = _TRI if (mid - v0) * J < A * A else _TRAP
+        c2 = _TRI if (mid - vf) * J < A * A else _TRAP
+        coeffs_f, dist_f, to_x = peaks[c1, c2]
+        if c2 == _TRAP and c1 == _TRAP:
+            vlo, vhi = lo, hi
+        elif c1 == _TRI:
+            vlo, vhi = math.sqrt(lo - v0), math.sqrt(hi - v0)
+        else:
+            vlo, vhi = math.sqrt(lo - vf), math.sqrt(hi - vf)
+        pad = 1e-9 * (vhi - vlo)
+        for var in _roots_in(list(coeffs_f(v0, vf, D, A, J, K)), vlo - pad, vhi + pad):
+            xr = min(max(to_x(min(max(var, vlo), vhi), v0, vf), lo), hi)
+            for _ in range(8):  # Newton on the unsquared equation, within the piece
                 try:
                     d, slope = dist_f(xr, v0, vf, A, J)
-                except (ZeroDivisionError, ValueError):  # at a zero velocity change: the slope is infinite
+                except (ZeroDivisionError, ValueError):  # at a zero velocity change the slope is infinite
                     break
                 if not math.isfinite(slope) or slope == 0:
                     break
-                step = (d - D) / slope
-                xn = min(max(xr - step, lo), hi)
-                if abs(xn - xr) <= 1e-16 * V:
+                xn = min(max(xr - (d - D) / slope, lo), hi)
+                if abs(xn - xr) <= 4e-16 * V:
                     xr = xn
                     break
                 xr = xn
@@ -177,88 +259,93 @@ def _blocks(profiles):
     )
 
 
-# --- step 2: one axis slowed to a given duration ---
+# --- step 2: one axis given the synchronised duration ---
 
 
-def _slowed(v0, vf, D, V, A, J, T, change):
-    """A profile ``v0 -> x`` (fastest), cruise at ``x``, ``x -> vf`` (fastest) of duration ``T`` exactly.
+def _pulse(v_from, v_to, A, J, change):
+    """Phases ``[(duration, jerk)] * 3`` of the fastest velocity change ``v_from -> v_to`` (zero acceleration at both ends)."""
+    tj, tc = _change(v_to - v_from, A, J, change)
+    j = J if v_to >= v_from else -J
+    return [(tj, j), (tc, 0.0), (tj, -j)]
 
-    One unknown, the peak ``x``: the cruise ``t_c = (D - d(x)) / x`` must be
-    ``>= 0``; ``T(x) = t_1(x) + t_2(x) + t_c(x)`` is solved for ``x`` by bisection
-    over brackets found on a grid of ``[-V, V]``. Returns ``(x, t_cruise)``.
+
+def _split(need, r, speeds, tol):
+    """Cruise durations at ``speeds`` (three velocities) summing to ``r`` and covering ``need``, or ``None``.
+
+    At most two are non-zero: a vertex of ``{t >= 0, sum t = r, speeds . t = need}``.
     """
-    def duration(xr):
-        d, t12 = _dist(xr, v0, vf, A, J, change)
-        if xr == 0.0:
-            return None
-        tc = (D - d) / xr
-        if tc < -1e-12 * T:
-            return None
-        return t12 + max(tc, 0.0) - T
+    out = [0.0, 0.0, 0.0]
+    if r <= 0.0:
+        return out if abs(need) <= tol else None
+    lo = min(range(3), key=lambda k: speeds[k])
+    hi = max(range(3), key=lambda k: speeds[k])
+    if not speeds[lo] * r - tol <= need <= speeds[hi] * r + tol:
+        return None
+    for k in (1, 0, 2):  # one cruise suffices (the middle one first: a 7-phase profile)
+        if abs(speeds[k] * r - need) <= tol:
+            out[k] = r
+            return out
+    mu = need / r
+    below = max((k for k in range(3) if speeds[k] <= mu), key=lambda k: (speeds[k], k == 1))
+    above = min((k for k in range(3) if speeds[k] >= mu), key=lambda k: (speeds[k], k != 1))
+    th = (need - speeds[below] * r) / (speeds[above] - speeds[below])
+    th = min(max(th, 0.0), r)
+    out[above], out[below] = th, r - th
+    return out
 
-    # x = 0: stop, wait, go on (exact when the stops cover D)
-    d0, t0_ = _dist(0.0, v0, vf, A, J, change)
-    if abs(d0 - D) <= 1e-12 * (abs(D) + (abs(v0) + abs(vf)) * T) and t0_ <= T:
-        return 0.0, T - t0_
+
+def _synchronised_axis(v0, vf, D, V, A, J, T, profiles, change):
+    """Phases ``[(duration, jerk)]`` of one axis that end at ``(D, vf)`` after exactly ``T``.
+
+    The family (RSS 2021 Sec. V needs *a* profile of duration ``T``; Ruckig's
+    step 2 enumerates closed forms, here one family covers them): a cruise at
+    ``v0``, the fastest change ``v0 -> x``, a cruise at ``x``, the fastest change
+    ``x -> vf``, a cruise at ``vf``. For a peak ``x`` the changes take
+    ``t12(x)`` and cover ``d(x)``; the cruises must fill ``r = T - t12(x) >= 0``
+    and ``D - d(x)``, which is possible iff ``(D - d(x)) / r`` lies between the
+    smallest and largest of ``v0, x, vf`` (two cruises then solve it exactly,
+    a linear split). Candidate peaks: ``vf`` and ``v0`` (one change, placed by
+    the cruises: the held-acceleration profiles of Ruckig's step 2 do the same
+    job), the step-1 peaks, ``0``, ``+-V``, the case switches and a grid.
+    """
+    tol = 1e-13 * (abs(D) + (abs(v0) + abs(vf) + V) * T)
     sw = A * A / J
-    grid = {-V, V, v0, vf, v0 + sw, v0 - sw, vf + sw, vf - sw}
-    grid.update(V * k / 16 for k in range(-16, 17) if k)
-    grid.update(s * V * 10.0**-k for k in range(2, 17) for s in (1.0, -1.0))
-    xs = sorted(g for g in grid if -V <= g <= V and g != 0.0)
-    vals = [duration(g) for g in xs]
-    # where the cruise time changes sign between two grid points, add the point where it is zero
-    edges = []
-    for k in range(len(xs) - 1):
-        a, b = xs[k], xs[k + 1]
-        if (vals[k] is None) == (vals[k + 1] is None) or a < 0 < b:
-            continue
-        good, bad = (a, b) if vals[k] is not None else (b, a)
-        for _ in range(200):
-            mid = 0.5 * (good + bad)
-            if mid in (good, bad):
-                break
-            if duration(mid) is None:
-                bad = mid
-            else:
-                good = mid
-        edges.append(good)
-    if edges:
-        xs = sorted(set(xs) | set(edges))
-        vals = [duration(g) for g in xs]
-    for k in range(len(xs) - 1):
-        a, b, fa, fb = xs[k], xs[k + 1], vals[k], vals[k + 1]
-        if fa is None or fb is None or (a < 0 < b) or (fa > 0) == (fb > 0):
-            continue
-        for _ in range(200):
-            mid = 0.5 * (a + b)
-            if mid in (a, b):
-                break
-            fm = duration(mid)
-            if fm is None:
-                break
-            if (fm > 0) == (fa > 0):
-                a, fa = mid, fm
-            else:
-                b, fb = mid, fm
-        xr = a if abs(fa) <= abs(fb) else b
-        d, t12 = _dist(xr, v0, vf, A, J, change)
-        tc = T - t12
-        if tc >= 0 and (D - d) * xr >= -1e-9 * abs(xr) * T * V:
-            return xr, tc
+    cands = [vf, v0, *(p[1] for p in profiles), 0.0, V, -V]
+    tried = set()
+
+    def attempt(x):
+        if x in tried or not -V <= x <= V:
+            return None
+        tried.add(x)
+        d, t12 = _dist(x, v0, vf, A, J, change)
+        r = T - t12
+        if r < -1e-13 * T:
+            return None
+        cr = _split(D - d, max(r, 0.0), (v0, x, vf), tol)
+        if cr is None:
+            return None
+        return [(cr[0], 0.0), *_pulse(v0, x, A, J, change), (cr[1], 0.0), *_pulse(x, vf, A, J, change), (cr[2], 0.0)]
+
+    for x in cands:
+        ph = attempt(x)
+        if ph is not None:
+            return ph, x
+    extra = sorted({*(b for b in (v0 + sw, v0 - sw, vf + sw, vf - sw) if -V < b < V), *(V * k / 32 for k in range(-31, 32))})
+    for x in extra:
+        ph = attempt(x)
+        if ph is not None:
+            return ph, x
+    # a narrow feasible set between grid points: refine between the closest misses
+    grid = sorted(tried)
+    for lo, hi in zip(grid, grid[1:]):
+        for k in range(1, 16):
+            ph = attempt(lo + (hi - lo) * k / 16)
+            if ph is not None:
+                return ph, lo + (hi - lo) * k / 16
     raise ValueError(
-        f"scurve: this boundary case is not covered: the synchronised duration {T!r} s needs, on an axis with "
-        f"v0={v0!r}, vf={vf!r}, distance {D!r}, a profile with a held non-zero acceleration (Ruckig's step 2), "
-        f"which is not implemented; only slowing down by a cruise at a lower peak velocity is"
+        f"scurve: this boundary case is not covered: no profile of the synchronised duration {T!r} s found on an "
+        f"axis with v0={v0!r}, vf={vf!r}, distance {D!r} (cruises around the fastest velocity changes through one peak)"
     )
-
-
-def _axis_phases(v0, x, tc, vf, A, J, change):
-    """Seven ``(duration, jerk)`` phases of ``v0 -> x``, cruise ``tc``, ``x -> vf``."""
-    tj1, tc1 = _change(x - v0, A, J, change)
-    tj2, tc2 = _change(vf - x, A, J, change)
-    j1 = J if x >= v0 else -J
-    j2 = J if vf >= x else -J
-    return [(tj1, j1), (tc1, 0.0), (tj1, -j1), (tc, 0.0), (tj2, j2), (tc2, 0.0), (tj2, -j2)]
 
 
 # --- assembling the trajectory ---
@@ -442,13 +529,8 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
             cases.append(None)
             continue
         D, profiles, tmin, blocked = ax
-        exact = [p for p in profiles if abs(p[0] - T) <= 1e-12 * T]
-        if exact:
-            _, x, tc = exact[0]
-            tc = tc + (T - exact[0][0])
-        else:
-            x, tc = _slowed(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], T, change)
-        phases_per_axis.append(_axis_phases(v0[i], x, tc, vf[i], amax[i], jmax[i], change))
+        phases, x = _synchronised_axis(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], T, profiles, change)
+        phases_per_axis.append([ph for ph in phases if ph[0] > 0.0] or [(T, 0.0)])
         cases.append(x)
     # one common set of breakpoints: the union of every axis' phase boundaries
     starts_per_axis = []

@@ -25,6 +25,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 import sympy as sp
 
 from . import _validate
@@ -85,7 +86,9 @@ POLY_RTOL = 1e-6
 POLY_EVAL_RTOL = 1e-4
 
 
-def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
+def polynomial_through(
+    times: npt.ArrayLike, points: npt.ArrayLike, v0: npt.ArrayLike = 0.0, vf: npt.ArrayLike = 0.0
+) -> Trajectory:
     """The single polynomial of degree ``n + 3`` through ``n`` waypoints plus start and end (paper Sec. VI-A).
 
     Constraints: position at every path point, velocity ``v0`` at the start
@@ -98,8 +101,9 @@ def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     solve loses about ``log10(cond)`` digits, and evaluating the polynomial
     loses ``log10(sum_k |c_k| / max |p|)`` more. Rather than return a
     polynomial that misses its waypoints, the function checks the result: it
-    evaluates it at every path point and refuses (``ValueError``, with the
-    numbers) when the miss exceeds ``POLY_RTOL`` or the bound of the
+    evaluates the polynomial at its own constraints (positions at the path
+    points, end velocities times the duration) and refuses (``ValueError``,
+    with the numbers) when the miss exceeds ``POLY_RTOL`` or the bound of the
     evaluation error between the points exceeds ``POLY_EVAL_RTOL``, both
     relative to the size of the points. The remedy the paper recommends,
     and the message names, is the piecewise cubic :func:`spline_through`.
@@ -118,14 +122,18 @@ def polynomial_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     Trajectory
         One segment of degree ``m + 1``; ``info["degree"]``,
         ``info["condition_number"]`` (2-norm condition number of the normalised
-        constraint matrix) and ``info["miss"]`` (largest ``|p(t_k) - p_k|``
-        over the path points, after the solve).
+        constraint matrix) and ``info["miss"]`` (largest residual of the
+        constraints after the solve: ``|p(t_k) - p_k|`` at the path points and
+        the end-velocity misses times the duration, units of the points).
 
     Raises
     ------
     ValueError
-        For bad input, and where the conditioning makes the polynomial
-        meaningless (the message gives the condition number and the miss).
+        For bad input (``times`` not strictly increasing or fewer than 2,
+        ``points`` not one row per time, ``v0``/``vf`` not scalar or
+        ``(n_axes,)``, non-finite values), and where the conditioning makes
+        the polynomial meaningless (the message gives the condition number
+        and the miss).
 
     Examples
     --------
@@ -358,7 +366,7 @@ def _smallest_amax(times, p, A, fake):
     return hi
 
 
-def min_amax(times, points, fake_waypoints=False) -> np.ndarray:
+def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool = False) -> np.ndarray:
     """Smallest blend acceleration per axis for which :func:`lspb_via` works, ``(n_axes,)``.
 
     Feasibility (the blends fit: every first/last-segment blend is real,
@@ -372,6 +380,31 @@ def min_amax(times, points, fake_waypoints=False) -> np.ndarray:
     points it equals Craig's closed form ``4 |dp| / T^2`` (eq. 7.19). An axis
     that does not move gives 0 (every ``amax > 0`` works).
 
+    Parameters
+    ----------
+    times : array_like, shape (m,)
+        Strictly increasing times (s) of start, via points and end, ``m >= 2``.
+    points : array_like, shape (m, n_axes) or (m,)
+        Positions at those times (m or rad).
+    fake_waypoints : bool
+        Decide feasibility for :func:`lspb_via` with ``fake_waypoints=True``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_axes,)
+        Smallest feasible blend acceleration per axis (units/s^2), on the
+        feasible side to relative accuracy ``BISECT_RTOL``; 0 for an axis
+        that does not move.
+
+    Raises
+    ------
+    ValueError
+        If ``times`` do not strictly increase, ``points`` is not one row per
+        time, ``fake_waypoints`` is not a bool, or no feasible value exists
+        below ``1e12`` times Craig's bound.
+
+    Examples
+    --------
     >>> round(float(min_amax([0, 2], [[0.0], [1.0]])[0]), 6)   # 4 * 1 / 2**2
     1.0
     """
@@ -471,7 +504,9 @@ def _merge(times, axis_pieces):
     return tuple(segments)
 
 
-def lspb_via(times, points, amax, fake_waypoints=False) -> Trajectory:
+def lspb_via(
+    times: npt.ArrayLike, points: npt.ArrayLike, amax: npt.ArrayLike, fake_waypoints: bool = False
+) -> Trajectory:
     """Linear segments with parabolic blends through via points (Craig Sec. 7.3; paper Sec. VI-B).
 
     Every axis is planned on its own (Craig): between two via points the
@@ -500,7 +535,7 @@ def lspb_via(times, points, amax, fake_waypoints=False) -> Trajectory:
     amax : float or array_like, shape (n_axes,)
         Blend acceleration magnitude per axis (units/s^2), > 0.
     fake_waypoints : bool
-        Place pseudo via points so the real ones are hit.
+        Place pseudo via points so the real ones are hit (True or False).
 
     Returns
     -------
@@ -517,11 +552,14 @@ def lspb_via(times, points, amax, fake_waypoints=False) -> Trajectory:
     Raises
     ------
     ValueError
-        If times do not strictly increase, shapes disagree, or ``amax`` is too
+        If times do not strictly increase, shapes disagree, ``amax`` is not
+        > 0 per axis, ``fake_waypoints`` is not a bool, or ``amax`` is too
         small on some axis for some segment; the message names the segment and
         axis and gives the smallest ``amax`` that works for that axis
         (:func:`min_amax`, bisection on the feasibility condition).
 
+    Examples
+    --------
     The x axis of Experiment II: the blend at 0.4 m (t = 10 s) has
     ``dv = -0.06 - 0.2 / (10 - t_1 / 2)`` with ``t_1 = 10 - sqrt(84)`` s, so it
     passes ``dv |dv| / (8 amax) = -0.0327`` m from the point; the one at
@@ -594,7 +632,9 @@ def _spline_numeric():
 _DENSE_BELOW = 32
 
 
-def spline_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
+def spline_through(
+    times: npt.ArrayLike, points: npt.ArrayLike, v0: npt.ArrayLike = 0.0, vf: npt.ArrayLike = 0.0
+) -> Trajectory:
     """The clamped cubic spline through every path point (the remedy of paper Sec. VI-C).
 
     One cubic per interval (the paper's cubic, :func:`armtraj.cubic`, between
@@ -616,8 +656,18 @@ def spline_through(times, points, v0=0.0, vf=0.0) -> Trajectory:
     Returns
     -------
     Trajectory
-        ``m - 1`` cubic segments; ``info["knot_velocities"]`` ``(m, n_axes)``.
+        ``m - 1`` cubic segments, ``method="spline"``;
+        ``info["knot_velocities"]`` ``(m, n_axes)`` (units/s).
 
+    Raises
+    ------
+    ValueError
+        If ``times`` do not strictly increase or are fewer than 2, ``points``
+        is not one row per time, ``v0``/``vf`` are not scalar or
+        ``(n_axes,)``, or a value is not finite.
+
+    Examples
+    --------
     >>> traj = spline_through([0, 1, 2], [[0.0], [1.0], [0.0]])
     >>> np.round(traj.info["knot_velocities"][:, 0], 12).tolist()
     [0.0, 0.0, 0.0]

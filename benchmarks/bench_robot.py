@@ -1,0 +1,186 @@
+"""Benchmark: any serial arm (issue 10). Prints markdown; ``section()`` serves benchmarks/bench.py.
+
+Rows, all ratios from one run (benchmarks/timing.py measures contenders in turn):
+
+1. ``pose`` and ``geometric_jacobian`` of a 6-DoF arm (Puma 560) over 1e5 configurations,
+   against a tuned chained-matrix numpy implementation written here and the Robotics
+   Toolbox's ``fkine``/``jacob0`` (per configuration, timed on a subset and scaled);
+2. numeric ``ik_pose`` on 1e3 reachable random targets, against the Toolbox's ``ikine_LM``
+   (Python) and ``ik_LM`` (C++), with success rates verified by our FK at one tolerance;
+3. cold start: a new process importing armtraj and doing its first pose/Jacobian of a
+   6-DoF arm, with the generated code in the disk cache and with an empty cache.
+
+Run: ``.venv/bin/python benchmarks/bench_robot.py`` (needs requirements-bench.txt for the
+Toolbox rows; they are skipped, saying so, without it).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import measure  # noqa: E402
+
+from armtraj.models import puma560  # noqa: E402
+from armtraj.poses import rotvec  # noqa: E402
+
+N_FK = 100_000
+N_IK = 1_000
+TOL = 1e-9  # success: position error <= TOL * arm size and orientation error <= TOL rad
+
+
+def numpy_chain(dh, q):
+    """Tuned chained-matrix numpy: per row only the 3x4 block, rotation and translation multiplied out."""
+    N = q.shape[0]
+    R = np.broadcast_to(np.eye(3), (N, 3, 3)).copy()
+    p = np.zeros((N, 3))
+    zs, os_ = [], []
+    for i, (d, a, alpha) in enumerate(dh):
+        zs.append(R[:, :, 2].copy())
+        os_.append(p.copy())
+        ct, st = np.cos(q[:, i]), np.sin(q[:, i])
+        ca, sa = np.cos(alpha), np.sin(alpha)
+        # A = [[ct, -st ca, st sa, a ct], [st, ct ca, -ct sa, a st], [0, sa, ca, d]]
+        c0 = R[:, :, 0] * ct[:, None] + R[:, :, 1] * st[:, None]
+        c1 = -R[:, :, 0] * st[:, None] + R[:, :, 1] * ct[:, None]
+        p = p + a * c0 + d * R[:, :, 2]
+        R = np.stack([c0, ca * c1 + sa * R[:, :, 2], -sa * c1 + ca * R[:, :, 2]], axis=2)
+    T = np.zeros((N, 4, 4))
+    T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R, p, 1.0
+    return T, np.stack(zs, 1), np.stack(os_, 1)
+
+
+def numpy_pose(dh, q):
+    return numpy_chain(dh, q)[0]
+
+
+def numpy_jacobian(dh, q):
+    T, z, o = numpy_chain(dh, q)
+    J = np.empty((q.shape[0], 6, q.shape[1]))
+    J[:, :3] = np.swapaxes(np.cross(z, T[:, None, :3, 3] - o), 1, 2)
+    J[:, 3:] = np.swapaxes(z, 1, 2)
+    return J
+
+
+def _rtb():
+    try:
+        import roboticstoolbox as rtb
+
+        return rtb
+    except ImportError:
+        return None
+
+
+def _success(robot, q, T):
+    got = robot.pose(q)
+    ep = np.linalg.norm(got[:, :3, 3] - T[:, :3, 3], axis=1)
+    ea = np.linalg.norm(rotvec(got[:, :3, :3] @ np.swapaxes(T[:, :3, :3], 1, 2)), axis=1)
+    lo, hi = robot.qlim.T
+    inside = np.all((q >= lo - 1e-9) & (q <= hi + 1e-9), axis=1)
+    return (ep <= TOL * robot.scale) & (ea <= TOL) & inside
+
+
+def rows_fk():
+    robot = puma560()
+    rng = np.random.default_rng(0)
+    q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (N_FK, 6))
+    dh = [(r.d, r.a, r.alpha) for r in robot.rows]
+    assert np.allclose(numpy_pose(dh, q[:100]), robot.pose(q[:100]), atol=1e-14)
+    assert np.allclose(numpy_jacobian(dh, q[:100]), robot.geometric_jacobian(q[:100]), atol=1e-14)
+    cols = [q[:, i].copy() for i in range(6)]  # noqa: F841  (same input for all)
+    out = {}
+    for what, ours, hand in (("pose", robot.pose, numpy_pose), ("geometric_jacobian", robot.geometric_jacobian,
+                                                                   numpy_jacobian)):
+        contenders = [("armtraj", lambda f=ours: f(q)), ("numpy chain", lambda f=hand: f(dh, q))]
+        rtb = _rtb()
+        sub = q[:500]
+        if rtb is not None:
+            p = rtb.models.DH.Puma560()
+            fn = p.fkine if what == "pose" else p.jacob0
+            contenders.append(("toolbox (500 configs)", lambda fn=fn: [fn(qi) for qi in sub]))
+        res = measure(contenders)
+        row = {"armtraj_s": res["armtraj"].median, "numpy_s": res["numpy chain"].median}
+        if rtb is not None:
+            row["toolbox_s"] = res["toolbox (500 configs)"].median * N_FK / len(sub)
+        out[what] = row
+    return out
+
+
+def rows_ik():
+    robot = puma560()
+    rng = np.random.default_rng(1)
+    q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (N_IK, 6))
+    T = robot.pose(q)
+    robot.ik_pose(T[:2])  # derive/load and build the seed library outside the timing
+    t0 = time.perf_counter()
+    sol, ok = robot.ik_pose(T, return_mask=True)
+    ours_s = time.perf_counter() - t0
+    out = {"armtraj_us": 1e6 * ours_s / N_IK, "armtraj_success": float(_success(robot, np.nan_to_num(sol), T)[ok].sum() / N_IK)}
+    rtb = _rtb()
+    if rtb is not None:
+        p = rtb.models.DH.Puma560()
+        # the same tolerance for everyone: the Toolbox's tol is on 0.5 e^T e, so ask for it squared
+        for name, fn, m in (("ik_LM", p.ik_LM, N_IK), ("ikine_LM", p.ikine_LM, 100)):
+            t0 = time.perf_counter()
+            sols = [fn(Ti, tol=(TOL * robot.scale) ** 2 * 0.5, joint_limits=True) for Ti in T[:m]]
+            dt = time.perf_counter() - t0
+            qs = np.array([s.q for s in sols])
+            succ = _success(robot, qs, T[:m]) & np.array([bool(s.success) for s in sols])
+            out[f"{name}_us"] = 1e6 * dt / m
+            out[f"{name}_success"] = float(succ.mean())
+    return out
+
+
+def _first_use(cache_dir):
+    code = ("import time; t = time.perf_counter(); import armtraj; from armtraj.models import puma560; "
+            "r = puma560(); r.pose([0.1] * 6); r.geometric_jacobian([0.1] * 6); "
+            "print(time.perf_counter() - t)")
+    env = dict(os.environ, ARMTRAJ_CACHE_DIR=str(cache_dir))
+    return float(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                                check=True).stdout.strip())
+
+
+def rows_cold_start():
+    with tempfile.TemporaryDirectory() as d:
+        first = _first_use(d)  # empty cache: derive, lambdify, write
+        warm = [_first_use(d) for _ in range(3)]
+    return {"first_derivation_s": first, "warm_first_use_s": float(np.median(warm))}
+
+
+def section() -> tuple[str, dict]:
+    fk, ik, cold = rows_fk(), rows_ik(), rows_cold_start()
+    lines = ["## Any serial arm (issue 10): Puma 560 from its DH table", ""]
+    lines += ["| 1e5 configurations | armtraj (ms) | numpy chain (ms) | numpy / armtraj | Toolbox (ms, scaled) "
+              "| Toolbox / armtraj |", "|---|---|---|---|---|---|"]
+    for what, r in fk.items():
+        tb = r.get("toolbox_s")
+        ours = r["armtraj_s"]
+        tb_ms = "-" if tb is None else f"{1e3 * tb:.0f}"
+        tb_ratio = "-" if tb is None else f"{tb / ours:.0f}"
+        lines.append(f"| `{what}` | {1e3 * ours:.1f} | {1e3 * r['numpy_s']:.1f} | "
+                     f"{r['numpy_s'] / ours:.2f} | {tb_ms} | {tb_ratio} |")
+    lines += ["", f"| `ik_pose`, {N_IK} reachable targets | us per target | success (FK within {TOL:g}) | "
+              "speed-up of armtraj |", "|---|---|---|---|"]
+    lines.append(f"| armtraj (batched LM) | {ik['armtraj_us']:.0f} | {ik['armtraj_success']:.1%} | 1 |")
+    for name in ("ik_LM", "ikine_LM"):
+        if f"{name}_us" in ik:
+            lines.append(f"| Toolbox `{name}` | {ik[f'{name}_us']:.0f} | {ik[f'{name}_success']:.1%} | "
+                         f"{ik[f'{name}_us'] / ik['armtraj_us']:.1f} |")
+    if "ik_LM_us" not in ik:
+        lines.append("| Toolbox | not installed: `pip install -r requirements-bench.txt` | | |")
+    lines += ["", "| new process: `import armtraj` + first pose and Jacobian of a 6-DoF arm | s |", "|---|---|",
+              f"| first derivation ever (empty cache) | {cold['first_derivation_s']:.2f} |",
+              f"| later processes (code from the disk cache), median of 3 | {cold['warm_first_use_s']:.2f} |"]
+    return "\n".join(lines), {"fk": fk, "ik": ik, "cold_start": cold}
+
+
+if __name__ == "__main__":
+    text, _ = section()
+    print(text)
