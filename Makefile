@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: book test unit notebooks build-check rebuild clean bench
+.PHONY: book test rebuild clean bench strip notebook
 
 $(STAMP): requirements.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV) || python3 -m venv $(VENV)
@@ -33,6 +33,15 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -r requirements-bench.txt
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench.py $(BENCH_ARGS)
+
+## make notebook NB=book/X.ipynb: re-execute one chapter in place, then keep only its text outputs
+notebook: $(STAMP)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/jupyter execute --inplace $(NB)
+	$(BIN)/python book/_tools/strip_outputs.py --collapse-setup $(NB)
+
+## make strip: keep only the text outputs nbval compares in every stored notebook (figures are rebuilt by the build)
+strip: $(STAMP)
+	$(BIN)/python book/_tools/strip_outputs.py --collapse-setup book/*.ipynb
 
 clean:
 	rm -rf _build

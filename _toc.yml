@@ -14,6 +14,9 @@ parts:
     chapters:
       - file: book/beyond
       - file: book/minimum_time
+        sections:
+          - file: book/minimum_time_path
+      - file: book/own_robot
   - caption: Reference
     chapters:
       - file: book/api

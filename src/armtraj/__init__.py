@@ -14,6 +14,7 @@ curves timed by a scalar in :mod:`armtraj.path`; mapping between spaces in
 :mod:`armtraj.metrics`; the SymPy layer in :mod:`armtraj.symbolic`.
 """
 
+from . import models
 from ._version import __version__
 from .frames import joint_origins
 from .generators import cubic, lspb, lspb_with_blend, quintic, trapezoid
@@ -31,13 +32,21 @@ from .metrics import (
     waypoint_miss,
 )
 from .path import PathTrajectory, circle_trajectory, path_trajectory
+from .poses import PosePath, pose_path
+from .robot import Prismatic, Revolute, Robot, from_dh
 from .scurve import scurve
+from .timing import joint_path, time_optimal
 from .trajectory import Samples, Segment, Trajectory, concatenate
 from .via import lspb_via, min_amax, polynomial_through, spline_through
 
 __all__ = [
     "__version__",
     # robots
+    "Robot",
+    "Revolute",
+    "Prismatic",
+    "from_dh",
+    "models",
     "Manipulator",
     "articulated",
     "cartesian",
@@ -63,9 +72,14 @@ __all__ = [
     "PathTrajectory",
     "path_trajectory",
     "circle_trajectory",
+    "PosePath",
+    "pose_path",
     "Motion",
     "task_to_joint",
     "joint_to_task",
+    # retiming along a path
+    "time_optimal",
+    "joint_path",
     # limits and measurements
     "check_limits",
     "LimitReport",

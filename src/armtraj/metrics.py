@@ -294,13 +294,16 @@ def waypoint_chord_deviation(
     [0.0]
     """
     times, pts = _times_points(times, points)
+    n = _validate.integer(n, "n", 2)
+    if linear_only and not isinstance(traj, Trajectory):
+        raise ValueError(f"linear_only=True needs a Trajectory (its segments tell where it is linear), got {type(traj).__name__}")
     if transform is None and traj.n_axes != pts.shape[1]:
         raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
     if transform is not None and not callable(transform):
         raise ValueError(f"transform must be callable (samples -> points), got {type(transform).__name__}")
     out = np.zeros(times.size - 1)
     for k in range(times.size - 1):
-        t = np.linspace(times[k], times[k + 1], int(n))
+        t = np.linspace(times[k], times[k + 1], n)
         if linear_only:
             lin = [s for s in traj.segments if np.all(s.coeffs[:, :-2] == 0)]
             keep = np.zeros(t.size, bool)
@@ -410,7 +413,10 @@ def oscillation(
     ([0], [0], [0.0])
     """
     times, pts = _times_points(times, points)
-    t = np.linspace(times[0], times[-1], int(n))
+    n = _validate.integer(n, "n", 2)
+    if traj.n_axes != pts.shape[1]:
+        raise ValueError(f"points have {pts.shape[1]} axes but the trajectory has {traj.n_axes}")
+    t = np.linspace(times[0], times[-1], n)
     p, v, a = traj.evaluate(t)
     peak_v = np.max(np.abs(v), axis=0)
     changes = np.zeros(pts.shape[1], int)

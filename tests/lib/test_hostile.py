@@ -142,3 +142,19 @@ BAD_CALLS = [
 def test_bad_input_is_a_value_error_that_says_what_was_wrong(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_measurements_refuse_mismatched_axes_and_bad_sample_counts():
+    traj = armtraj.spline_through([0.0, 1.0, 2.0], [[0.0, 1.0], [1.0, 0.0], [0.0, 2.0]])
+    pts1 = [[0.0], [1.0], [0.0]]
+    with pytest.raises(ValueError, match="axes"):
+        armtraj.oscillation(traj, [0.0, 1.0, 2.0], pts1)
+    pts = [[0.0, 1.0], [1.0, 0.0], [0.0, 2.0]]
+    for bad in (0, 1, 2.7):
+        with pytest.raises(ValueError, match="n must be an integer"):
+            armtraj.oscillation(traj, [0.0, 1.0, 2.0], pts, n=bad)
+        with pytest.raises(ValueError, match="n must be an integer"):
+            armtraj.waypoint_chord_deviation(traj, [0.0, 1.0, 2.0], pts, n=bad)
+    circle = armtraj.circle_trajectory(0.1, (0.0, 0.5, 0.2), 0.0, 10.0)
+    with pytest.raises(ValueError, match="linear_only=True needs a Trajectory"):
+        armtraj.waypoint_chord_deviation(circle, [0.0, 10.0], [[0.1, 0.5, 0.2], [0.1, 0.5, 0.2]], linear_only=True)
