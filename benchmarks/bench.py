@@ -266,11 +266,12 @@ def toolbox_arm(rtb, lengths):
 # --- group 3: start-up and book ----------------------------------------------------------------
 
 
-def fresh(code, runs=5):
-    """Median seconds printed by ``code`` in fresh interpreters."""
+def fresh(code, runs=5, env=None):
+    """Median seconds printed by ``code`` in fresh interpreters (``env``: extra environment variables)."""
     vals = []
     for _ in range(runs):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                             env={**os.environ, **(env or {})})
         vals.append(float(out.stdout.strip().splitlines()[-1]))
     return statistics.median(vals), vals
 
@@ -295,15 +296,44 @@ def group_planning(d):
     return [{"call": k, "median_s": v.median} for k, v in res.items()]
 
 
+#: The topic benchmarks, each a script of its own (``python benchmarks/bench_X.py``) with ``section()``.
+SECTIONS = {
+    "planning": "bench_planning",  # planning cost per call of every generator, against Ruckig, MR, RTB
+    "scurve": "bench_scurve",  # S-curve durations and limits against Ruckig, planning and evaluation cost
+    "timing": "bench_timing",  # time_optimal against toppra at 100 and 1000 grid points
+    "robot": "bench_robot",  # any DH arm: pose, geometric Jacobian, ik_pose against the Toolbox
+}
+
+
+def group_sections(names):
+    """``[{"name", "markdown", "data"}]`` of the topic benchmarks named (their ``section()``)."""
+    import importlib
+
+    out = []
+    for name in names:
+        print(f"section {name} ...", flush=True)
+        md, data = importlib.import_module(SECTIONS[name]).section()
+        out.append({"name": name, "markdown": md, "data": data})
+    return out
+
+
 def group_startup(with_book):
     rows = []
     stamp = "import time; t = time.perf_counter(); {}; print(time.perf_counter() - t)"
     rows.append(("import armtraj", *fresh(stamp.format("import armtraj"))))
-    rows.append((
-        "import armtraj + first fk, jacobian, ik, cubic (SymPy derivation + lambdify)",
-        *fresh(stamp.format("import armtraj; a = armtraj.articulated(); a.fk([0.1, -0.5, -1.0]); "
-                            "a.jacobian([0.1, -0.5, -1.0]); a.ik([0.2, 0.01, 0.7]); armtraj.cubic([0], [1], 1)")),
-    ))
+    first = ("import armtraj; a = armtraj.articulated(); a.fk([0.1, -0.5, -1.0]); "
+             "a.jacobian([0.1, -0.5, -1.0]); a.ik([0.2, 0.01, 0.7]); armtraj.cubic([0], [1], 1)")
+    six = "import armtraj; r = armtraj.models.puma560(); q = [0.1] * 6; r.pose(q); r.geometric_jacobian(q); r.fk(q)"
+    with tempfile.TemporaryDirectory() as cold:  # an empty code cache: what the very first process pays
+        env = {"ARMTRAJ_CACHE_DIR": cold}
+        rows.append(("first use ever (empty code cache): import + first fk, jacobian, ik, cubic of the paper's arm",
+                     *fresh(stamp.format(first), runs=1, env=env)))
+        rows.append(("first use ever (empty code cache): import + first pose, Jacobian of a Puma 560",
+                     *fresh(stamp.format(six), runs=1, env=env)))
+    rows.append(("import armtraj + first fk, jacobian, ik, cubic of the paper's arm (code cache warm)",
+                 *fresh(stamp.format(first))))
+    rows.append(("import armtraj + first pose, geometric Jacobian, fk of a Puma 560 (code cache warm)",
+                 *fresh(stamp.format(six))))
     rows.append(("import modern_robotics", *fresh(stamp.format("import modern_robotics"))))
     try:
         rows.append(("import roboticstoolbox", *fresh(stamp.format("import roboticstoolbox"), runs=3)))
@@ -465,9 +495,12 @@ def markdown(result):
         if ik is not None:
             extra = f" (armtraj on N = {ik['N']:.0e} poses, the peer on {ik['N_peer']}; times per pose)"
         lines.append(f"- {key[0]}: `{ours}` against `{theirs}`{extra}")
-    lines += ["", "**Planning (per trajectory, independent of N)**", "", "| call | median (us) |", "|---|---:|"]
-    for r in result["planning"]:
-        lines.append(f"| `{r['call']}` | {num(r['median_s'] * 1e6)} |")
+    if result["planning"]:
+        lines += ["", "**Planning (per trajectory, independent of N)**", "", "| call | median (us) |", "|---|---:|"]
+        for r in result["planning"]:
+            lines.append(f"| `{r['call']}` | {num(r['median_s'] * 1e6)} |")
+    for sec in result.get("sections", []):
+        lines += ["", sec["markdown"].strip()]
     lines += ["", "**Start-up**", "", "| what | median (s) | runs |", "|---|---:|---:|"]
     for r in result["startup"]:
         extra = f" (exit status {r['exit_status']})" if "exit_status" in r else ""
@@ -489,6 +522,8 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1e3,1e5,1e6", help="comma-separated sample counts (default 1e3,1e5,1e6)")
     ap.add_argument("--book", action="store_true", help="also time a clean book build (minutes)")
     ap.add_argument("--no-peers", action="store_true", help="skip the peer rows")
+    ap.add_argument("--sections", default=",".join(SECTIONS),
+                    help=f"comma-separated topic benchmarks to run (default all: {','.join(SECTIONS)}; '' for none)")
     ap.add_argument("--out", default=str(HERE), help="directory for results.md and results.json")
     ap.add_argument("--render-only", action="store_true",
                     help="rewrite results.md from the results.json in --out, measuring nothing")
@@ -518,7 +553,8 @@ def main(argv=None):
         if not args.no_peers:
             print(f"N = {n:.0e}: armtraj vs peers ...", flush=True)
             peer_rows += group_peers(d, notes if n == SIZES_RUN[-1] else [], rtb)
-    planning = group_planning(inputs(2, np.random.default_rng(0)))
+    sections = group_sections([x for x in args.sections.split(",") if x])
+    planning = [] if "planning" in args.sections else group_planning(inputs(2, np.random.default_rng(0)))
     print("start-up ...", flush=True)
     startup = group_startup(args.book)
     order = {}
@@ -526,7 +562,7 @@ def main(argv=None):
         order.setdefault(r["operation"], len(order))
     hand_rows.sort(key=lambda r: (order[r["operation"]], r["N"]))  # by operation, then N
     result = {"command": command, "machine": mach, "sizes": SIZES_RUN, "hand": hand_rows, "peers": peer_rows,
-              "planning": planning, "startup": startup, "notes": notes}
+              "planning": planning, "startup": startup, "notes": notes, "sections": sections}
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     text = markdown(result)
     (out / "results.md").write_text(text)

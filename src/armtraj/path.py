@@ -25,8 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _validate
-from .symbolic import via as SV
-from ._codegen import lambdify_entries
+from ._codegen import cached_entries
 from .generators import cubic
 from .trajectory import Trajectory
 
@@ -239,9 +238,18 @@ def path_trajectory(
 
 @lru_cache(maxsize=None)
 def _circle_numeric():
-    sol = SV.circle_curve()
-    args = sol["symbols"]
-    return tuple(lambdify_entries(args, list(sol[k]), (3,)) for k in ("curve", "d1", "d2"))
+    """``C``, ``dC/dtheta``, ``d2C/dtheta2`` of :func:`armtraj.symbolic.via.circle_curve`, lambdified (disk-cached)."""
+
+    def build(k):
+        def derive():
+            from .symbolic import via as SV  # SymPy only on a cache miss
+
+            sol = SV.circle_curve()
+            return sol["symbols"], list(sol[k])
+
+        return derive
+
+    return tuple(cached_entries(f"path.circle.{k}", build(k), (3,)) for k in ("curve", "d1", "d2"))
 
 
 def circle(

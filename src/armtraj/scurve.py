@@ -62,9 +62,9 @@ def _numeric():
     peaks = {}
     for case, sol in S.peak_polynomials().items():
         coeffs = sp.lambdify((S.v0, S.vf, S.D, S.A, S.J, S.K), sol["coeffs"], "math", cse=True)
-        dist = sp.lambdify((S.x, S.v0, S.vf, S.A, S.J), (sol["dist"], sp.diff(sol["dist"], S.x)), "math", cse=True)
-        to_x = sp.lambdify((sol["var"], S.v0, S.vf), sol["x"], "math")
-        peaks[case] = (coeffs, dist, to_x)
+        in_var = sol["dist"].subs(S.x, sol["x"])  # the distance in the polynomial's own unknown
+        dist = sp.lambdify((sol["var"], S.v0, S.vf, S.A, S.J), (in_var, sp.diff(in_var, sol["var"])), "math", cse=True)
+        peaks[case] = (coeffs, dist)
     return change, rest, switch, peaks
 
 
@@ -82,12 +82,17 @@ def _change(delta, A, J, change):
     return change[_TRI](d, A, J)
 
 
-def _dist(x, v0, vf, A, J, change):
-    """Distance and duration of ``v0 -> x -> vf`` without a cruise (each change symmetric: mean velocity times time)."""
-    tj1, tc1 = _change(x - v0, A, J, change)
-    tj2, tc2 = _change(vf - x, A, J, change)
+def _dist(v0, vf, e1, e2, A, J, change):
+    """Distance and duration of ``v0 -> x -> vf`` without a cruise, ``e1 = x - v0``, ``e2 = x - vf``.
+
+    Each change is symmetric in time, so it covers its mean velocity times its
+    duration; the peak enters only through ``e1``, ``e2`` (kept apart from ``x``:
+    a small change ``x - v0`` would lose digits in ``x``).
+    """
+    tj1, tc1 = _change(e1, A, J, change)
+    tj2, tc2 = _change(e2, A, J, change)
     t1, t2 = 2 * tj1 + tc1, 2 * tj2 + tc2
-    return 0.5 * (v0 + x) * t1 + 0.5 * (x + vf) * t2, t1 + t2
+    return (v0 + 0.5 * e1) * t1 + (vf + 0.5 * e2) * t2, t1 + t2
 
 
 # --- real roots of the small polynomials (no companion matrix, no numpy) ---
@@ -194,7 +199,7 @@ def _up_peaks(v0, vf, D, V, A, J, num):
         mid = 0.5 * (lo + hi)
         c1 = _TRI if (mid - v0) * J < A * A else _TRAP
         c2 = _TRI if (mid - vf) * J < A * A else _TRAP
-        coeffs_f, dist_f, to_x = peaks[c1, c2]
+        coeffs_f, dist_f = peaks[c1, c2]
         if c2 == _TRAP and c1 == _TRAP:
             vlo, vhi = lo, hi
         elif c1 == _TRI:
@@ -203,27 +208,36 @@ def _up_peaks(v0, vf, D, V, A, J, num):
             vlo, vhi = math.sqrt(lo - vf), math.sqrt(hi - vf)
         pad = 1e-9 * (vhi - vlo)
         for var in _roots_in(list(coeffs_f(v0, vf, D, A, J, K)), vlo - pad, vhi + pad):
-            xr = min(max(to_x(min(max(var, vlo), vhi), v0, vf), lo), hi)
-            for _ in range(8):  # Newton on the unsquared equation, within the piece
+            var = min(max(var, vlo), vhi)
+            for _ in range(8):  # Newton on the unsquared equation d(var) = D, within the piece
                 try:
-                    d, slope = dist_f(xr, v0, vf, A, J)
-                except (ZeroDivisionError, ValueError):  # at a zero velocity change the slope is infinite
+                    d, slope = dist_f(var, v0, vf, A, J)
+                except (ZeroDivisionError, ValueError):  # an infinite slope at a zero velocity change
                     break
                 if not math.isfinite(slope) or slope == 0:
                     break
-                xn = min(max(xr - (d - D) / slope, lo), hi)
-                if abs(xn - xr) <= 4e-16 * V:
-                    xr = xn
+                vn = min(max(var - (d - D) / slope, vlo), vhi)
+                if abs(vn - var) <= 4e-16 * max(abs(vn), abs(vhi)):
+                    var = vn
                     break
-                xr = xn
-            d, T = _dist(xr, v0, vf, A, J, change)
-            if abs(d - D) <= 1e-9 * scale and not any(abs(xr - y) <= 1e-9 * V for y, _ in found):
-                found.append((xr, T))
+                var = vn
+            if c1 == _TRAP and c2 == _TRAP:
+                e1, e2 = var - v0, var - vf
+            elif c1 == _TRI:
+                e1 = var * var
+                e2 = (v0 - vf) + e1
+            else:
+                e2 = var * var
+                e1 = (vf - v0) + e2
+            xr = v0 + e1
+            d, T = _dist(v0, vf, e1, e2, A, J, change)
+            if abs(d - D) <= 1e-9 * scale and not any(abs(xr - y[0]) <= 1e-9 * V for y in found):
+                found.append((xr, T, e1, e2))
     return found
 
 
 def _extremal_profiles(v0, vf, D, V, A, J, num):
-    """All time-optimal-type profiles of one axis: ``[(T, x, t_cruise)]`` sorted by ``T``.
+    """All time-optimal-type profiles of one axis: ``[(T, x, t_cruise, x - v0, x - vf)]`` sorted by ``T``.
 
     Peaks above both boundary velocities and their mirror images (velocity
     down first), with no cruise, plus the cruise at ``+V`` or ``-V`` when the
@@ -233,12 +247,12 @@ def _extremal_profiles(v0, vf, D, V, A, J, num):
     out = []
     for sgn in (1.0, -1.0):
         a, b, d = sgn * v0, sgn * vf, sgn * D
-        for xr, T in _up_peaks(a, b, d, V, A, J, num):
-            out.append((T, sgn * xr, 0.0))
-        dV, TV = _dist(V, a, b, A, J, change)
+        for xr, T, e1, e2 in _up_peaks(a, b, d, V, A, J, num):
+            out.append((T, sgn * xr, 0.0, sgn * e1, sgn * e2))
+        dV, TV = _dist(a, b, V - a, V - b, A, J, change)
         tc = (d - dV) / V
         if tc > 0:
-            out.append((TV + tc, sgn * V, tc))
+            out.append((TV + tc, sgn * V, tc, sgn * (V - a), sgn * (V - b)))
     out.sort()
     unique = []
     for p in out:  # the same profile found twice (at a case boundary): one entry
@@ -262,10 +276,10 @@ def _blocks(profiles):
 # --- step 2: one axis given the synchronised duration ---
 
 
-def _pulse(v_from, v_to, A, J, change):
-    """Phases ``[(duration, jerk)] * 3`` of the fastest velocity change ``v_from -> v_to`` (zero acceleration at both ends)."""
-    tj, tc = _change(v_to - v_from, A, J, change)
-    j = J if v_to >= v_from else -J
+def _pulse(delta, A, J, change):
+    """Phases ``[(duration, jerk)] * 3`` of the fastest velocity change by ``delta`` (zero acceleration at both ends)."""
+    tj, tc = _change(delta, A, J, change)
+    j = J if delta >= 0 else -J
     return [(tj, j), (tc, 0.0), (tj, -j)]
 
 
@@ -310,26 +324,30 @@ def _synchronised_axis(v0, vf, D, V, A, J, T, profiles, change):
     """
     tol = 1e-13 * (abs(D) + (abs(v0) + abs(vf) + V) * T)
     sw = A * A / J
-    cands = [vf, v0, *(p[1] for p in profiles), 0.0, V, -V]
+    cands = [(vf, vf - v0, 0.0), (v0, 0.0, v0 - vf), *(p[1:2] + p[3:] for p in profiles), 0.0, V, -V]
     tried = set()
 
     def attempt(x):
+        if isinstance(x, tuple):
+            x, e1, e2 = x
+        else:
+            e1, e2 = x - v0, x - vf
         if x in tried or not -V <= x <= V:
             return None
         tried.add(x)
-        d, t12 = _dist(x, v0, vf, A, J, change)
+        d, t12 = _dist(v0, vf, e1, e2, A, J, change)
         r = T - t12
         if r < -1e-13 * T:
             return None
         cr = _split(D - d, max(r, 0.0), (v0, x, vf), tol)
         if cr is None:
             return None
-        return [(cr[0], 0.0), *_pulse(v0, x, A, J, change), (cr[1], 0.0), *_pulse(x, vf, A, J, change), (cr[2], 0.0)]
+        return [(cr[0], 0.0), *_pulse(e1, A, J, change), (cr[1], 0.0), *_pulse(-e2, A, J, change), (cr[2], 0.0)]
 
     for x in cands:
         ph = attempt(x)
         if ph is not None:
-            return ph, x
+            return ph, x[0] if isinstance(x, tuple) else x
     extra = sorted({*(b for b in (v0 + sw, v0 - sw, vf + sw, vf - sw) if -V < b < V), *(V * k / 32 for k in range(-31, 32))})
     for x in extra:
         ph = attempt(x)
