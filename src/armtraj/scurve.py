@@ -195,7 +195,14 @@ def _up_peaks(v0, vf, D, V, A, J, num):
     K = D * math.sqrt(J)
     scale = abs(D) + (abs(v0) + abs(vf) + V) * (V / A + A / J + math.sqrt(V / J))
     found = []
-    for lo, hi in zip(cuts, cuts[1:]):
+    f_cut = [_dist(v0, vf, c - v0, c - vf, A, J, change)[0] - D for c in cuts]
+    for k in range(len(cuts) - 1):
+        lo, hi, flo, fhi = cuts[k], cuts[k + 1], f_cut[k], f_cut[k + 1]
+        # d(x) increases where v0 + x >= 0 and vf + x >= 0 (each change covers its mean velocity
+        # times a duration growing with x): there, no sign change means no root
+        monotone = v0 + lo >= 0 and vf + lo >= 0
+        if monotone and flo != 0.0 and fhi != 0.0 and (flo > 0) == (fhi > 0):
+            continue
         mid = 0.5 * (lo + hi)
         c1 = _TRI if (mid - v0) * J < A * A else _TRAP
         c2 = _TRI if (mid - vf) * J < A * A else _TRAP
@@ -206,17 +213,29 @@ def _up_peaks(v0, vf, D, V, A, J, num):
             vlo, vhi = math.sqrt(lo - v0), math.sqrt(hi - v0)
         else:
             vlo, vhi = math.sqrt(lo - vf), math.sqrt(hi - vf)
-        pad = 1e-9 * (vhi - vlo)
-        for var in _roots_in(list(coeffs_f(v0, vf, D, A, J, K)), vlo - pad, vhi + pad):
+        if monotone:  # one root, bracketed: no polynomial needed
+            starts = [vlo if flo == 0.0 else vhi if fhi == 0.0 else vlo + (vhi - vlo) * flo / (flo - fhi)]
+        else:
+            pad = 1e-9 * (vhi - vlo)
+            starts = _roots_in(list(coeffs_f(v0, vf, D, A, J, K)), vlo - pad, vhi + pad)
+        for var in starts:
             var = min(max(var, vlo), vhi)
-            for _ in range(8):  # Newton on the unsquared equation d(var) = D, within the piece
+            a_, b_ = vlo, vhi
+            for _ in range(30):  # Newton on the unsquared equation d(var) = D, kept inside the piece
                 try:
                     d, slope = dist_f(var, v0, vf, A, J)
                 except (ZeroDivisionError, ValueError):  # an infinite slope at a zero velocity change
                     break
+                if monotone:
+                    if d > D:
+                        b_ = var
+                    else:
+                        a_ = var
                 if not math.isfinite(slope) or slope == 0:
                     break
-                vn = min(max(var - (d - D) / slope, vlo), vhi)
+                vn = var - (d - D) / slope
+                if not a_ <= vn <= b_:
+                    vn = 0.5 * (a_ + b_) if monotone else min(max(vn, vlo), vhi)
                 if abs(vn - var) <= 4e-16 * max(abs(vn), abs(vhi)):
                     var = vn
                     break
@@ -567,18 +586,20 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
             last = t0 + c
     cuts = kept
     K = len(cuts)
-    local = np.zeros((K, n, 4))
+    per_axis = []
     for i, (phases, starts) in enumerate(zip(phases_per_axis, starts_per_axis)):
         states, _ = _integrate(phases, p0[i], v0[i], 0.0)
-        k = 0
-        for m, c in enumerate(cuts):
-            while k + 1 < len(phases) and starts[k + 1] <= c:
+        k, last_k, rows = 0, len(phases) - 1, []
+        for c in cuts:  # the state of the axis at each common breakpoint (exact cubic Taylor step in its phase)
+            while k < last_k and starts[k + 1] <= c:
                 k += 1
             p, v, a = states[k]
             j = phases[k][1]
             tau = c - starts[k]
-            local[m, i] = (j / 6, (a + j * tau) / 2, v + tau * (a + tau * j / 2), p + tau * (v + tau * (a / 2 + tau * j / 6)))
-    breaks = np.array([t0 + c for c in cuts] + [t0 + T])
+            rows.append((j / 6, (a + j * tau) / 2, v + tau * (a + tau * j / 2), p + tau * (v + tau * (a / 2 + tau * j / 6))))
+        per_axis.append(rows)
+    local = np.array(per_axis).transpose(1, 0, 2).copy() if K else np.zeros((0, n, 4))
+    breaks = [t0 + c for c in cuts] + [t0 + T]
     info = {
         "duration": T,
         "synchronization": "time",
