@@ -176,6 +176,17 @@ def _roots_in(c, lo, hi):
 # --- step 1: the extremal (time-optimal) profiles of one axis ---
 
 
+def _changes_of(var, c1, c2, v0, vf):
+    """``(x - v0, x - vf)`` from the unknown of :func:`armtraj.symbolic.scurve.peak_polynomials` (``x``, ``u`` or ``w``)."""
+    if c1 == _TRAP and c2 == _TRAP:
+        return var - v0, var - vf
+    if c1 == _TRI:
+        e1 = var * var
+        return e1, (v0 - vf) + e1
+    e2 = var * var
+    return (vf - v0) + e2, e2
+
+
 def _up_peaks(v0, vf, D, V, A, J, num):
     """Peaks ``x`` in ``[max(v0, vf), V]`` with ``d(v0 -> x) + d(vf -> x) = D`` (RSS 2021 UDDU, no cruise).
 
@@ -225,29 +236,25 @@ def _up_peaks(v0, vf, D, V, A, J, num):
                 try:
                     d, slope = dist_f(var, v0, vf, A, J)
                 except (ZeroDivisionError, ValueError):  # an infinite slope at a zero velocity change
-                    break
+                    d, slope = _dist(v0, vf, *_changes_of(var, c1, c2, v0, vf), A, J, change)[0], math.inf
                 if monotone:
                     if d > D:
                         b_ = var
                     else:
                         a_ = var
                 if not math.isfinite(slope) or slope == 0:
-                    break
-                vn = var - (d - D) / slope
+                    if not monotone:
+                        break
+                    vn = 0.5 * (a_ + b_)
+                else:
+                    vn = var - (d - D) / slope
                 if not a_ <= vn <= b_:
                     vn = 0.5 * (a_ + b_) if monotone else min(max(vn, vlo), vhi)
                 if abs(vn - var) <= 4e-16 * max(abs(vn), abs(vhi)):
                     var = vn
                     break
                 var = vn
-            if c1 == _TRAP and c2 == _TRAP:
-                e1, e2 = var - v0, var - vf
-            elif c1 == _TRI:
-                e1 = var * var
-                e2 = (v0 - vf) + e1
-            else:
-                e2 = var * var
-                e1 = (vf - v0) + e2
+            e1, e2 = _changes_of(var, c1, c2, v0, vf)
             xr = v0 + e1
             d, T = _dist(v0, vf, e1, e2, A, J, change)
             if abs(d - D) <= 1e-9 * scale and not any(abs(xr - y[0]) <= 1e-9 * V for y in found):
