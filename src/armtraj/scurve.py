@@ -108,7 +108,7 @@ def _horner(c, t):
 def _bracketed(c, dc, a, b, fa):
     """The root of ``c`` in ``[a, b]`` where ``c`` changes sign once: Newton steps kept inside a shrinking bracket."""
     t = 0.5 * (a + b)
-    for _ in range(100):
+    for _ in range(200):
         f = _horner(c, t)
         if f == 0.0:
             return t
@@ -117,10 +117,14 @@ def _bracketed(c, dc, a, b, fa):
         else:
             b = t
         slope = _horner(dc, t)
-        tn = t - f / slope if slope != 0.0 else 0.5 * (a + b)
-        if not a < tn < b:
-            tn = 0.5 * (a + b)
-        if abs(tn - t) <= 2.2e-16 * max(abs(tn), abs(a), abs(b)) or tn == t:
+        tn = 0.5 * (a + b)
+        if slope != 0.0:
+            step = f / slope
+            if abs(step) <= 4e-16 * abs(t):
+                return t - step if a <= t - step <= b else t
+            if a < t - step < b:
+                tn = t - step
+        if b - a <= 4e-16 * max(abs(a), abs(b)):
             return tn
         t = tn
     return t
