@@ -191,6 +191,15 @@ def group_peers(d, notes, rtb):
             "peer_call": peer_name, "peer_s": p, "peer_over_armtraj": p / a, "per_sample": per_sample,
         })
 
+    # scipy's PPoly on the same pieces: the evaluation core (Horner in place, axis-major) against the
+    # well-kept alternative, which Trajectory.to_ppoly() hands out; the reason the core is kept
+    spline = armtraj.spline_through(np.array(exp2.times), np.array(exp2.points))
+    ts = np.linspace(spline.t0, spline.tf, n)
+    pp = spline.to_ppoly()
+    dpp, ddpp = pp.derivative(), pp.derivative(2)
+    check("PPoly", spline.evaluate(ts), (pp(ts), dpp(ts), ddpp(ts)), 1e-9)
+    add("spline (Exp. II): evaluate (p, v, a)", "traj.evaluate(t)", lambda: spline.evaluate(ts),
+        "scipy PPoly: pp(t), pp.derivative()(t), pp.derivative(2)(t)", lambda: (pp(ts), dpp(ts), ddpp(ts)))
     # Modern Robotics: positions only
     for kind, method in (("cubic", 3), ("quintic", 5)):
         fn = getattr(armtraj, kind)

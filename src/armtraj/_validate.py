@@ -111,6 +111,16 @@ def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarr
     return arr
 
 
+def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> list[float]:
+    """:func:`per_axis` as a list of Python floats (for the scalar arithmetic of small problems)."""
+    if type(value) is float or type(value) is int:
+        v = float(value)
+        if not (v > 0 and (allow_inf or math.isfinite(v))):
+            _bad_limit(np.array([v]), name, allow_inf)
+        return [v] * n_axes
+    return per_axis(value, name, n_axes, allow_inf).tolist()
+
+
 def _bad_limit(arr, name, allow_inf):
     if np.isnan(arr).any():
         raise ValueError(f"{name} must not be NaN, got {arr.tolist()}")

@@ -320,7 +320,7 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
     b = np.empty((2, p0.size))
     b[0], b[1] = p0, pf
     coef = _checked((M @ b).reshape(3, 3, -1).transpose(0, 2, 1), ("p0", "pf"), (p0, pf), method)  # (piece, axis, power)
-    V = (pf - p0) / (T - tb) + 0.0  # the cruise velocity (no -0.0 on still axes)
+    V = coef[1, :, 1] + 0.0  # the cruise velocity: the linear piece's slope (no -0.0 on still axes)
     if T - 2 * tb > TIME_TOL * T:
         breaks = [t0, t0 + tb, tf - tb, tf]
     else:  # triangular: the blends meet, with no linear segment between them
@@ -388,19 +388,20 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
     ('triangular', 0.632456)
     """
     p0, pf = _endpoints(p0, pf)
-    _validate.finite(p0, "p0"), _validate.finite(pf, "pf")
     n = p0.size
-    vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
-    amax = _validate.per_axis(amax, "amax", n)
+    vmax = _validate.per_axis_list(vmax, "vmax", n, allow_inf=True)
+    amax = _validate.per_axis_list(amax, "amax", n)
     t0 = _validate.scalar(t0, "t0")
     dist = [abs(b - a) for a, b in zip(p0.tolist(), pf.tolist())]
+    if not all(map(math.isfinite, dist)):
+        _validate.finite(p0, "p0"), _validate.finite(pf, "pf")
     if not any(dist):
         raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
     # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
     # (plain floats: a quotient that overflows is inf, i.e. that axis does not bind)
     inf = math.inf
-    v_ratio = [v / d if d > 0 else inf for v, d in zip(vmax.tolist(), dist)]
-    a_ratio = [a / d if d > 0 else inf for a, d in zip(amax.tolist(), dist)]
+    v_ratio = [v / d if d > 0 else inf for v, d in zip(vmax, dist)]
+    a_ratio = [a / d if d > 0 else inf for a, d in zip(amax, dist)]
     v_s, a_s = min(v_ratio), min(a_ratio)
     i_v, i_a = v_ratio.index(v_s), a_ratio.index(a_s)
     if not math.isfinite(a_s):

@@ -43,7 +43,7 @@ def _numeric_rows(robot: Robot):
 
 
 def chained_frames(robot: Robot, q) -> np.ndarray:
-    """``T_0^0 .. T_0^n`` and the tool pose, ``(..., n + 2, 4, 4)``, by chained matrix products.
+    """The frames ``T_0^0``, ..., ``T_0^n`` and the tool pose, ``(..., n + 2, 4, 4)``, by chained matrix products.
 
     Parameters
     ----------

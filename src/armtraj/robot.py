@@ -650,72 +650,18 @@ class Robot:
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if name == "max_iter" else 0):
                 raise ValueError(f"{name} must be an integer >= {1 if name == 'max_iter' else 0}, got {v!r}")
         lead = p.shape[:-1]
-        P = p.reshape(-1, 3)
-        Rt = None if R is None else R.reshape(-1, 3, 3)
+        P = np.ascontiguousarray(p.reshape(-1, 3))
+        Rt = None if R is None else np.ascontiguousarray(R.reshape(-1, 3, 3))
         m = P.shape[0]
-        rng = np.random.default_rng(seed)
-        if q0 is None:
-            q = np.empty((m, self.n))
-        else:
+        if q0 is not None:
             q0 = _validate.as_vectors(q0, "q0", width=self.n)
             try:
-                q = np.array(np.broadcast_to(q0, lead + (self.n,)), dtype=float).reshape(m, self.n)
+                q0 = np.array(np.broadcast_to(q0, lead + (self.n,)), dtype=float).reshape(m, self.n)
             except ValueError as exc:
                 raise ValueError(f"q0 must have shape ({self.n},) or {lead + (self.n,)}, got {q0.shape}") from exc
             lo, hi = self.qlim.T
-            q = np.clip(q, lo, hi)
-        ok = np.zeros(m, dtype=bool)
-        budget = int(restarts) + 1  # first guesses per target, the first one included
-        used = 0
-        best = None  # per target: the smallest residual of the failed attempts
-        ranked = None
-        while used < budget:
-            idx = np.flatnonzero(~ok)
-            if idx.size == 0:
-                break
-            if used == 0 and q0 is not None:
-                q[idx], ok[idx] = self._lm(q[idx], P[idx], None if Rt is None else Rt[idx], tol, int(max_iter))
-                best = self._badness(q, P, Rt)
-                used = 1
-                continue
-            first_round = used == (q0 is not None)
-            if ranked is None or (not first_round and ranked.shape[1] == 1):
-                # seeds: the library configurations whose poses are nearest the targets,
-                # nearest first (:meth:`_ranked_seeds`); the first round needs only the nearest
-                ranked = self._ranked_seeds(P[idx], None if Rt is None else Rt[idx], 1 if first_round else budget)
-                ranked_for = idx
-            # the first round tries one seed per target, later rounds several at once:
-            # stragglers are few, and one batch of them costs what one of them does
-            k = min(1 if first_round else self._PARALLEL_SEEDS, budget - used)
-            rows = np.searchsorted(ranked_for, idx)
-            cols = np.arange(used - (q0 is not None), used - (q0 is not None) + k)
-            cand = np.full((idx.size, k, self.n), np.nan)
-            in_lib = cols < ranked.shape[1]
-            cand[:, in_lib] = self._library[0][ranked[rows][:, cols[in_lib]]]
-            if not np.all(in_lib):
-                cand[:, ~in_lib] = self._random_q(rng, idx.size * int((~in_lib).sum())).reshape(idx.size, -1, self.n)
-            rep = np.repeat(idx, k)
-            qc, okc = self._lm(cand.reshape(-1, self.n), P[rep], None if Rt is None else Rt[rep], tol, int(max_iter))
-            okc = okc.reshape(idx.size, k)
-            qc = qc.reshape(idx.size, k, self.n)
-            first = np.argmax(okc, axis=1)
-            hit = okc[np.arange(idx.size), first]
-            q[idx[hit]] = qc[np.flatnonzero(hit), first[hit]]
-            ok[idx[hit]] = True
-            # for the targets still failing, keep the best attempt (reported in the error)
-            miss = np.flatnonzero(~hit)
-            if miss.size:
-                bad_c = self._badness(qc[miss].reshape(-1, self.n), P[np.repeat(idx[miss], k)],
-                                      None if Rt is None else Rt[np.repeat(idx[miss], k)]).reshape(miss.size, k)
-                j = np.argmin(bad_c, axis=1)
-                cur = best[idx[miss]] if best is not None else np.full(miss.size, np.inf)
-                improve = bad_c[np.arange(miss.size), j] < cur
-                rows_i = idx[miss][improve]
-                q[rows_i] = qc[miss[improve], j[improve]]
-                if best is None:
-                    best = np.full(m, np.inf)
-                best[rows_i] = bad_c[np.arange(miss.size), j][improve]
-            used += k
+            q0 = np.clip(q0, lo, hi)
+        q = self._solve_batch(P, Rt, q0, tol, int(max_iter), int(restarts) + 1, np.random.default_rng(seed))
         q, inside = self._into_limits(q)
         # the final, independent check: FK of what is returned
         ep, ea = self._errors(q, P, Rt)
@@ -741,8 +687,16 @@ class Robot:
         q = q.reshape(lead + (self.n,))
         return (q, ok.reshape(lead)) if return_mask else q
 
-    #: First guesses tried at once per target after the first round.
+    #: Most first guesses iterated at once per target (when few targets are left).
     _PARALLEL_SEEDS = 8
+
+    #: Rows the solver keeps busy once few targets are left: each unsolved target
+    #: then iterates ``min(_PARALLEL_SEEDS, _BUSY_ROWS // unsolved)`` seeds at once
+    #: (a batch of a few rows costs what one row does).
+    _BUSY_ROWS = 256
+
+    #: Nearest library configurations tried per target before random ones.
+    _RANKED_SEEDS = 16
 
     #: Size of the seed library of :meth:`_ranked_seeds`.
     _LIBRARY_SIZE = 1024
@@ -760,27 +714,21 @@ class Robot:
         feat = np.concatenate([top[:, :, 3] / self.scale, top[:, :, :3].reshape(-1, 9)], axis=1)
         return q, feat, (feat * feat).sum(axis=1)
 
-    def _ranked_seeds(self, P, Rt, k):
-        """Indices ``(m, k)`` into the library: the ``k`` configurations whose poses are nearest each target.
-
-        Distance ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` (the second term is
-        ``4 (1 - cos angle)``), up to a per-target constant, by one matrix product.
-        """
+    def _seed_distances(self, P, Rt):
+        """``(m, library)``: ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` up to a per-target constant (one matmul)."""
         _, feat, sq = self._library
         if Rt is None:
-            feat, sq = feat[:, :3], (feat[:, :3] ** 2).sum(axis=1)
-            x = P / self.scale
-        else:
-            x = np.concatenate([P / self.scale, Rt.reshape(-1, 9)], axis=1)
-        d = sq - 2.0 * (x @ feat.T)
-        if k == 1:
-            return np.argmin(d, axis=1)[:, None]
-        k = min(k, d.shape[1])
-        part = np.argpartition(d, k - 1, axis=1)[:, :k] if k < d.shape[1] else np.tile(np.arange(d.shape[1]), (len(d), 1))
-        order = np.argsort(np.take_along_axis(d, part, axis=1), axis=1)
-        return np.take_along_axis(part, order, axis=1)
+            return (feat[:, :3] ** 2).sum(axis=1) - 2.0 * ((P / self.scale) @ feat[:, :3].T)
+        x = np.concatenate([P / self.scale, Rt.reshape(-1, 9)], axis=1)
+        return sq - 2.0 * (x @ feat.T)
 
     def _random_q(self, rng, m):
+        lo, hi = self._random_box
+        return rng.uniform(lo, hi, size=(m, self.n))
+
+    @cached_property
+    def _random_box(self):
+        """Where random first guesses are drawn: the limits, revolute joints within one turn, prismatic ones within :attr:`scale`."""
         lim = self.qlim.copy()
         for i, j in enumerate(self.joint_types):
             lo, hi = lim[i]
@@ -789,7 +737,7 @@ class Robot:
             elif not np.isfinite(lo) or not np.isfinite(hi):
                 lim[i] = (max(lo, -self.scale), min(hi, self.scale)) if max(lo, -self.scale) < min(hi, self.scale) else (
                     (lo, lo + self.scale) if np.isfinite(lo) else (hi - self.scale, hi))
-        return rng.uniform(lim[:, 0], lim[:, 1], size=(m, self.n))
+        return lim[:, 0].copy(), lim[:, 1].copy()
 
     def _badness(self, q, P, Rt):
         """Scale-free residual ``|e_p| / scale + |e_angle|`` per row (for choosing among failed attempts)."""
@@ -804,103 +752,273 @@ class Robot:
             return ep, np.zeros_like(ep)
         return ep, np.linalg.norm(rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2)), axis=-1)
 
+    @cached_property
+    def _jac_scale(self):
+        """``(6, n)`` factors of the scaled Jacobian: velocity rows over :attr:`scale`, prismatic columns times it."""
+        S = np.ones((6, self.n)) * self._unit_scales()
+        S[:3] /= self.scale
+        return S
+
     def _residual(self, q, P, Rt):
-        """Scaled residual ``e`` ``(m, k)`` and scaled Jacobian ``(m, k, n)`` at ``q``."""
+        """Scaled residual ``e`` ``(w, k)`` and scaled Jacobian ``(w, k, n)`` at ``q`` (one generated call).
+
+        ``e = ((p_target - p) / scale; w)``: for the orientation, ``w`` is the
+        rotation vector of ``R_target R^T`` from ``vee(E - E^T) = sum_k r_k x
+        rt_k`` (columns of ``R`` and ``R_target``) and ``tr E = sum R_target * R``
+        without forming ``E``; near ``pi`` its direction is poorly conditioned,
+        which only matters to the step, never to the result (the final check
+        uses :func:`armtraj.poses.rotvec`). Returns also ``cos`` of the angle.
+        """
         n, L = self.n, self.scale
         flat = self._fn("posejac")(*[q[:, i] for i in range(n)], *self._p())
-        top = flat[:, :12].reshape(-1, 3, 4)
-        J = flat[:, 12:].reshape(-1, 6, n) * self._unit_scales()
-        J[:, :3, :] /= L
-        ep = (P - top[:, :, 3]) / L
+        w = flat.shape[0]
+        top = flat[:, :12].reshape(w, 3, 4)
         if Rt is None:
-            return ep, J[:, :3, :]
-        eo = rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2))
-        return np.concatenate([ep, eo], axis=-1), J
+            J = flat[:, 12:12 + 3 * n].reshape(w, 3, n) * self._jac_scale[:3]
+            return (P - top[:, :, 3]) * (1.0 / L), J, None
+        J = flat[:, 12:].reshape(w, 6, n) * self._jac_scale
+        e = np.empty((w, 6))
+        np.multiply(P - top[:, :, 3], 1.0 / L, out=e[:, :3])
+        r, rt = top[:, :, :3], Rt
+        e[:, 3] = (r[:, 1] * rt[:, 2] - r[:, 2] * rt[:, 1]).sum(axis=-1)
+        e[:, 4] = (r[:, 2] * rt[:, 0] - r[:, 0] * rt[:, 2]).sum(axis=-1)
+        e[:, 5] = (r[:, 0] * rt[:, 1] - r[:, 1] * rt[:, 0]).sum(axis=-1)
+        v = e[:, 3:]
+        c = 0.5 * ((r * rt).sum(axis=(1, 2)) - 1.0)
+        s = 0.5 * np.sqrt(np.einsum("ij,ij->i", v, v))
+        theta = np.arctan2(s, c)
+        factor = np.where(s > 1e-7, theta / np.maximum(2.0 * s, 1e-300), 0.5)
+        v *= factor[:, None]
+        return e, J, c
 
-    def _lm(self, q, P, Rt, tol, max_iter):
-        """Levenberg-Marquardt on a batch: returns ``(q, converged)``, ``q`` inside the joint limits.
+    @staticmethod
+    def _solve_spd(A, b):
+        """``A^-1 b`` for a stack of symmetric positive definite ``A`` ``(w, d, d)``, ``b`` ``(w, d)``.
 
-        The iteration itself is unconstrained (projecting every step onto the
-        limits stalls it on their faces); a converged ``q`` is then moved into
-        the limits by whole turns of its revolute joints (:meth:`_into_limits`)
-        and counts as converged only if it lies inside them, as the Robotics
-        Toolbox's ``ik_LM`` does.
+        Large stacks: a Cholesky factorisation written out over the stack (one
+        vector operation per entry, ~d^3/6 of them), which beats LAPACK's
+        per-matrix calls of ``np.linalg.solve`` there; small stacks: ``np.linalg.solve``.
         """
-        m, n = q.shape
-        scales = self._unit_scales()
+        w, d = b.shape
+        if w < 400:
+            return np.linalg.solve(A, b[..., None])[..., 0]
+        a = np.ascontiguousarray(np.moveaxis(A, 0, -1))  # (d, d, w): contiguous entries
+        rhs = np.ascontiguousarray(b.T)
+        Lc = [[None] * d for _ in range(d)]
+        inv = [None] * d
+        for j in range(d):
+            s = a[j, j].copy()
+            for k in range(j):
+                s -= Lc[j][k] * Lc[j][k]
+            Ljj = np.sqrt(s)
+            inv[j] = 1.0 / Ljj
+            for i in range(j + 1, d):
+                t = a[i, j].copy()
+                for k in range(j):
+                    t -= Lc[i][k] * Lc[j][k]
+                Lc[i][j] = t * inv[j]
+        y = [None] * d
+        for i in range(d):
+            t = rhs[i].copy()
+            for k in range(i):
+                t -= Lc[i][k] * y[k]
+            y[i] = t * inv[i]
+        x = [None] * d
+        for i in reversed(range(d)):
+            t = y[i]
+            for k in range(i + 1, d):
+                t = t - Lc[k][i] * x[k]
+            x[i] = t * inv[i]
+        return np.stack(x, axis=1)
+
+    def _step(self, J, e, lam):
+        """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(w, n)`` (scaled units).
+
+        With more joints than task rows (``n > k``), the same step from the
+        smaller system, ``J^T (J J^T + lam I)^-1 e`` (push-through identity).
+        """
+        w, k, n = J.shape
+        JT = np.swapaxes(J, -1, -2)
+        if n <= k:
+            A = JT @ J
+            A.reshape(w, n * n)[:, :: n + 1] += lam[:, None]
+            return self._solve_spd(A, np.einsum("mij,mj->mi", JT, e))
+        B = J @ JT
+        B.reshape(w, k * k)[:, :: k + 1] += lam[:, None]
+        return np.einsum("mij,mj->mi", JT, self._solve_spd(B, e))
+
+    def _solve_batch(self, P, Rt, q0, tol, max_iter, budget, rng):
+        """Levenberg-Marquardt on every target at once, restarting failed attempts in the same batch.
+
+        One working set of rows ``(target, first guess)`` iterates together:
+        each iteration is one generated pose + Jacobian call and one batched
+        solve for all rows. A row leaves when it converges (its target is then
+        solved and every other row of that target leaves too), stalls (less
+        than a 10-fold drop of ``|e|^2`` in 6 iterations, or ``lambda > 1e6``)
+        or reaches ``max_iter``; a target still unsolved gets its next first
+        guess at once (``q0``, then the library configurations nearest its
+        pose, nearest first, then seeded random ones), up to ``budget`` per
+        target. When few targets are left each gets several rows at once.
+
+        The iteration is unconstrained (projecting every step onto the limits
+        stalls it on their faces); a converged row is moved into the limits by
+        whole turns of its revolute joints (:meth:`_into_limits`) and solves
+        its target only if it then lies inside them, as the Robotics Toolbox's
+        ``ik_LM`` does. Returns ``q`` ``(m, n)``: solutions, or for unsolved
+        targets the attempt with the smallest residual.
+        """
+        m, n = P.shape[0], self.n
         pose = Rt is not None
-        q, done_out = q.copy(), np.zeros(m, dtype=bool)
-        # the working set holds only the rows still iterating; finished rows leave it
-        idx = np.arange(m)
-        qw, Pw, Rw = q, P, Rt
-        ew, Jw = self._residual(qw, Pw, Rw)
-        Ew = np.einsum("ij,ij->i", ew, ew)
-        lam = np.full(m, 1e-3)
-        E_ref = Ew.copy()
-        done = self._converged(ew, tol, pose)
-        stuck = np.zeros(m, dtype=bool)
-        eye = np.eye(n)
-        for it in range(max_iter + 1):
-            leave = done | stuck
-            if np.any(leave):
-                q[idx[leave]], done_out[idx[leave]] = qw[leave], done[leave]
-                keep = ~leave
-                idx, qw, Pw, ew, Jw, Ew, lam, E_ref = (
-                    v[keep] for v in (idx, qw, Pw, ew, Jw, Ew, lam, E_ref))
-                Rw = None if Rw is None else Rw[keep]
-            if idx.size == 0 or it == max_iter:
-                break
-            JT = np.swapaxes(Jw, -1, -2)
-            A = JT @ Jw
-            A += lam[:, None, None] * eye
-            g = np.einsum("mij,mj->mi", JT, ew)
-            trial = qw + np.linalg.solve(A, g[..., None])[..., 0] * scales
-            e_new, J_new = self._residual(trial, Pw, Rw)
+        scales = self._unit_scales()
+        lib_q = self._library[0]
+        D = self._seed_distances(P, Rt)
+        n_q0 = 0 if q0 is None else 1
+        n_lib = min(self._RANKED_SEEDS, D.shape[1])
+        tol2 = (0.1 * tol) ** 2  # a margin of 10 below the tolerance of the final FK check
+
+        sol = np.zeros((m, n))
+        solved = np.zeros(m, dtype=bool)
+        best = np.full(m, np.inf)
+        attempts = np.zeros(m, dtype=int)
+
+        def seeds(tids, att, offs):
+            """First guesses for targets ``tids`` at attempt numbers ``att`` (vectorised).
+
+            ``offs`` numbers the rows of one target within this call; library
+            configurations are handed out nearest first, each once per target
+            (``D`` marks the used ones).
+            """
+            out = np.empty((tids.size, n))
+            a = att - n_q0
+            if n_q0:
+                use = a < 0
+                out[use] = q0[tids[use]]
+            lib = (a >= 0) & (a < n_lib)
+            if lib.any():
+                for r in range(int(offs[lib].max()) + 1):
+                    sel = np.flatnonzero(lib & (offs == r))
+                    if sel.size:
+                        t = tids[sel]
+                        j = np.argmin(D[t], axis=1)
+                        D[t, j] = np.inf
+                        out[sel] = lib_q[j]
+            rnd = a >= n_lib
+            if rnd.any():
+                out[rnd] = self._random_q(rng, int(rnd.sum()))
+            return out
+
+        # the working set
+        tid = np.arange(m)
+        q = seeds(tid, np.zeros(m, dtype=int), np.zeros(m, dtype=int))
+        attempts[:] = 1
+        w = m
+        e = np.zeros((w, 6 if pose else 3))
+        J = np.zeros((w, e.shape[1], n))
+        E = np.full(w, np.inf)
+        lam = np.full(w, 1e-3)
+        Eref = np.full(w, np.inf)
+        age = np.zeros(w, dtype=int)
+        fresh = np.ones(w, dtype=bool)
+        while w:
+            if np.all(fresh):
+                trial = q
+            else:
+                trial = q + self._step(J, e, lam) * scales
+                if np.any(fresh):
+                    trial[fresh] = q[fresh]
+            e_new, J_new, cos = self._residual(trial, P[tid], None if Rt is None else Rt[tid])
             E_new = np.einsum("ij,ij->i", e_new, e_new)
-            better = E_new < Ew
-            b1, b3 = better[:, None], better[:, None, None]
-            qw, ew, Jw = np.where(b1, trial, qw), np.where(b1, e_new, ew), np.where(b3, J_new, Jw)
-            Ew = np.where(better, E_new, Ew)
+            better = E_new < E
+            if np.all(better):
+                q, e, J, E = trial, e_new, J_new, E_new
+            else:
+                b = better[:, None]
+                np.copyto(q, trial, where=b)
+                np.copyto(e, e_new, where=b)
+                np.copyto(J, J_new, where=b[:, :, None])
+                np.copyto(E, E_new, where=better)
             lam = np.where(better, np.maximum(lam * 0.3, 1e-12), lam * 10.0)
-            stuck = ~better & (lam > 1e6)  # a local minimum: restart from elsewhere
-            done = better & self._converged(e_new, tol, pose)
-            if it % 6 == 5:
-                # stalled (less than a 10-fold drop of |e|^2 in 6 iterations): try another seed
-                stuck |= ~done & (Ew > 0.1 * E_ref)
-                E_ref = Ew.copy()
-        q[idx] = qw  # rows still iterating at max_iter: not converged
-        done = done_out
-        q, inside = self._into_limits(q)
-        return q, done & inside
+            Eref = np.where(fresh, E, Eref)
+            fresh[:] = False
+            age += 1
+            conv = better & ((e_new[:, :3] ** 2).sum(axis=1) <= tol2)
+            if pose:
+                conv &= ((e_new[:, 3:] ** 2).sum(axis=1) <= tol2) & (cos > 0.0)
+            fail = ~conv & ((~better & (lam > 1e6)) | (age >= max_iter))
+            check = (age % 6 == 0) & ~conv
+            if np.any(check):
+                fail |= check & (E > 0.1 * Eref)
+                Eref = np.where(check, E, Eref)
+            if np.any(conv):
+                ci = np.flatnonzero(conv)
+                qc, inside = self._into_limits(q[ci])
+                good = ci[inside]
+                # several rows of one target may converge together: any of them will do
+                sol[tid[good]] = qc[inside]
+                solved[tid[good]] = True
+                fail[ci[~inside]] = True
+            if np.any(fail):
+                fi = np.flatnonzero(fail & ~solved[tid])  # a sibling row may have solved the target
+                bad = np.sqrt(E[fi])
+                order = np.argsort(-bad)  # so that the smallest residual of a target is written last
+                fi, bad = fi[order], bad[order]
+                better_t = bad < best[tid[fi]]
+                best[tid[fi[better_t]]] = bad[better_t]
+                sol[tid[fi[better_t]]] = q[fi[better_t]]
+            keep = ~(fail | solved[tid])
+            if not np.all(keep):
+                tid, q, e, J, E, lam, Eref, age = (v[keep] for v in (tid, q, e, J, E, lam, Eref, age))
+            # refill: unsolved targets with first guesses left get new rows
+            open_t = np.flatnonzero(~solved & (attempts < budget))
+            if open_t.size:
+                active = np.bincount(tid, minlength=m)[open_t]
+                width = max(1, min(self._PARALLEL_SEEDS, self._BUSY_ROWS // max(1, open_t.size)))
+                add = np.minimum(np.maximum(width - active, 0), budget - attempts[open_t])
+                if np.any(add):
+                    new_t = np.repeat(open_t, add)
+                    start = np.repeat(attempts[open_t], add)
+                    offs = np.arange(new_t.size) - np.repeat(np.cumsum(add) - add, add)
+                    attempts[open_t] += add
+                    k = new_t.size
+                    tid = np.concatenate([tid, new_t])
+                    q = np.concatenate([q, seeds(new_t, start + offs, offs)])
+                    e = np.concatenate([e, np.zeros((k, e.shape[1]))])
+                    J = np.concatenate([J, np.zeros((k,) + J.shape[1:])])
+                    E = np.concatenate([E, np.full(k, np.inf)])
+                    lam = np.concatenate([lam, np.full(k, 1e-3)])
+                    Eref = np.concatenate([Eref, np.full(k, np.inf)])
+                    age = np.concatenate([age, np.zeros(k, dtype=int)])
+            w = tid.size
+            fresh = np.zeros(w, dtype=bool) if w == 0 else (age == 0)
+            if w:
+                lam = np.where(fresh, 1e-3, lam)
+        return sol
+
+    @cached_property
+    def _wrap_tables(self):
+        """Per joint: revolute without limits, revolute with limits, limits ``lo``/``hi`` and round-off slack."""
+        jt = np.array([r.joint for r in self._rows])
+        has = np.array([r.qlim is not None for r in self._rows])
+        lim = self.qlim
+        lo, hi = np.where(has, lim[:, 0], -np.inf), np.where(has, lim[:, 1], np.inf)
+        slack = np.where(has, 1e-12 * np.maximum(1.0, np.maximum(np.abs(np.where(has, lo, 0.0)),
+                                                                   np.abs(np.where(has, hi, 0.0)))), 0.0)
+        return (jt == "R") & ~has, (jt == "R") & has, lo, hi, slack
 
     def _into_limits(self, q):
         """Revolute joints by whole turns into their limits (without limits: into (-pi, pi]).
 
         Returns ``(q, inside)``: ``inside`` says which rows now lie within every joint's limits.
         """
-        q = q.copy()
-        inside = np.ones(q.shape[0], dtype=bool)
-        for i, r in enumerate(self._rows):
-            if r.joint == "R" and r.qlim is None:
-                q[:, i] = np.pi - np.mod(np.pi - q[:, i], 2 * np.pi)
-                continue
-            if r.qlim is None:
-                continue
-            lo, hi = r.qlim
-            slack = 1e-12 * max(1.0, abs(lo), abs(hi))
-            if r.joint == "R":
-                q[:, i] += 2 * np.pi * np.ceil((lo - slack - q[:, i]) / (2 * np.pi))
-            inside &= (q[:, i] >= lo - slack) & (q[:, i] <= hi + slack)
-            q[:, i] = np.clip(q[:, i], lo, hi)  # only round-off moves here
-        return q, inside
-
-    @staticmethod
-    def _converged(e, tol, pose):
-        # a margin of 10 below the tolerance that the final FK check applies
-        ok = np.linalg.norm(e[:, :3], axis=-1) <= 0.1 * tol
-        if pose:
-            ok &= np.linalg.norm(e[:, 3:], axis=-1) <= 0.1 * tol
-        return ok
+        free_r, lim_r, lo, hi, slack = self._wrap_tables
+        q = np.asarray(q, dtype=float)
+        two_pi = 2 * np.pi
+        if free_r.any():
+            q = np.where(free_r, np.pi - np.mod(np.pi - q, two_pi), q)
+        if lim_r.any():
+            q = np.where(lim_r, q + two_pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / two_pi), q)
+        inside = np.all((q >= lo - slack) & (q <= hi + slack), axis=-1)
+        return np.clip(q, lo, hi), inside  # the clip moves only round-off
 
 
 def from_dh(rows, name: str = "robot", base=None, tool=None, params=None) -> Robot:

@@ -14,14 +14,20 @@ lambdified once (``cse=True``); at call time only plain float math runs.
 - **Boundary velocities**: each axis gets its time-optimal profile
   ``v0 -> x -> vf`` through a peak velocity ``x`` (Ruckig's UDDU profiles,
   Berscheid & Kroeger, RSS 2021, Sec. IV); the peaks are real roots of the
-  polynomials of :func:`armtraj.symbolic.scurve.peak_polynomials` (found
-  numerically, ``numpy.roots``, then polished by Newton's method on the
-  unsquared equation). Then, as Ruckig's time synchronisation (RSS 2021,
-  Sec. V), all axes end together at the earliest time every axis can make:
-  an axis may have *blocked* intervals of durations it cannot reach exactly
-  (between the second and third, fourth and fifth of its extremal profiles
-  sorted by duration), and the other axes are slowed to that time by a
-  cruise at a lower peak velocity.
+  polynomials of :func:`armtraj.symbolic.scurve.peak_polynomials` (degree 2
+  or 4, found by recursive bracketing on the roots of their derivatives, no
+  companion matrix; where the distance is monotone in the peak, by a
+  bracketed Newton iteration directly), polished by Newton's method on the
+  unsquared equation in the polynomial's own unknown (``u = sqrt(x - v0)``
+  keeps the digits of a small velocity change). Then, as Ruckig's time
+  synchronisation (RSS 2021, Sec. V), all axes end together at the earliest
+  time every axis can make: an axis may have *blocked* intervals of durations
+  it cannot reach exactly, and the other axes are slowed to that time by
+  cruises at ``v0``, at a peak ``x`` and at ``vf`` around the fastest changes
+  ``v0 -> x -> vf`` (at most two cruises, a linear split; this one family
+  reaches every duration Ruckig's step-2 closed forms reach on 1e4 random
+  problems, see benchmarks/bench_scurve.py). A held-back axis may therefore
+  have up to eight phases (two cruises) instead of seven.
 """
 
 from __future__ import annotations
@@ -597,19 +603,26 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
             last = t0 + c
     cuts = kept
     K = len(cuts)
-    per_axis = []
+    # the state of every axis at every common breakpoint: an exact cubic Taylor step from the start of
+    # the phase it falls in (vectorised over axes and breakpoints)
+    m = max(len(ph) for ph in phases_per_axis)
+    rows = []
     for i, (phases, starts) in enumerate(zip(phases_per_axis, starts_per_axis)):
         states, _ = _integrate(phases, p0[i], v0[i], 0.0)
-        k, last_k, rows = 0, len(phases) - 1, []
-        for c in cuts:  # the state of the axis at each common breakpoint (exact cubic Taylor step in its phase)
-            while k < last_k and starts[k + 1] <= c:
-                k += 1
-            p, v, a = states[k]
-            j = phases[k][1]
-            tau = c - starts[k]
-            rows.append((j / 6, (a + j * tau) / 2, v + tau * (a + tau * j / 2), p + tau * (v + tau * (a / 2 + tau * j / 6))))
-        per_axis.append(rows)
-    local = np.array(per_axis).transpose(1, 0, 2).copy() if K else np.zeros((0, n, 4))
+        for (p, v, a), st, (_, j) in zip(states, starts, phases):
+            rows += (st, p, v, a, j)
+        rows += (math.inf, 0.0, 0.0, 0.0, 0.0) * (m - len(phases))
+    S = np.array(rows).reshape(n, m, 5)
+    cut_arr = np.array(cuts)
+    idx = (S[:, None, :, 0] <= cut_arr[None, :, None]).sum(axis=2) - 1
+    G = np.take_along_axis(S, idx[:, :, None], axis=1)
+    tau = cut_arr - G[:, :, 0]
+    p, v, a, j = G[:, :, 1], G[:, :, 2], G[:, :, 3], G[:, :, 4]
+    local = np.empty((K, n, 4))
+    local[:, :, 0] = (j / 6).T
+    local[:, :, 1] = ((a + j * tau) / 2).T
+    local[:, :, 2] = (v + tau * (a + tau * j / 2)).T
+    local[:, :, 3] = (p + tau * (v + tau * (a / 2 + tau * j / 6))).T
     breaks = [t0 + c for c in cuts] + [t0 + T]
     info = {
         "duration": T,

@@ -17,7 +17,6 @@ from armtraj.scurve import scurve
 ruckig = pytest.importorskip("ruckig")
 
 RTOL = 1e-9
-NOT_COVERED = "not covered"
 
 
 # --- helpers ---
@@ -185,30 +184,48 @@ def test_rest_to_rest_properties(p0, pf, vmax, amax, jmax):
 # --- boundary velocities: time synchronisation, against Ruckig ---
 
 
-def _compare_moving(seed, n, count):
+def _compare_moving(seed, n, count, rtol=RTOL):
+    """Durations equal to Ruckig's, every profile checked; returns how many problems needed a held-off axis."""
     rng = np.random.default_rng(seed)
-    covered = 0
+    slowed = 0
     for _ in range(count):
         p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, n, moving=True)
         expected = ruckig_duration(p0, pf, vmax, amax, jmax, v0, vf)
-        try:
-            traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
-        except ValueError as exc:  # the uncovered case says so; it never returns a bad profile
-            assert NOT_COVERED in str(exc)
-            continue
-        covered += 1
-        assert traj.tf == pytest.approx(expected, rel=RTOL)
+        traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)  # every case covered: no ValueError
+        assert traj.tf == pytest.approx(expected, rel=rtol)
         check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
-    return covered
+        slowed += any(t < traj.tf * (1 - 1e-9) for t in traj.info["axis_min_durations"])
+    return slowed
 
 
 def test_boundary_velocities_single_axis_equals_ruckig():
-    assert _compare_moving(21, 1, 200) == 200  # one axis: every case is covered
+    """One axis: Ruckig's step 1 (its fastest profile, or the end of a blocked interval), to 1e-11 relative.
+
+    Measured on 1e4 problems (benchmarks/bench_scurve.py): about 2e-13; the tolerance
+    is tighter than the 1e-9 goal so that losing digits on small velocity changes fails.
+    """
+    _compare_moving(21, 1, 200, rtol=1e-11)
 
 
 def test_boundary_velocities_three_axes_equals_ruckig():
-    covered = _compare_moving(22, 3, 150)
-    assert covered >= 0.95 * 150  # measured in benchmarks/bench_scurve.py on 1e4 problems
+    """Three axes, time synchronised: the faster axes are slowed to the common duration (step 2)."""
+    slowed = _compare_moving(22, 3, 200, rtol=1e-11)
+    assert slowed > 100  # most problems hold some axis back: step 2 is exercised
+
+
+def test_held_back_axis_with_a_single_velocity_change():
+    """A short slow axis beside a long one: it cannot cruise at a peak velocity, it must wait around one change.
+
+    (The case Ruckig's step 2 solves with a held acceleration: here a cruise at v0 and at vf
+    around the fastest change v0 -> vf, which reaches the same duration.)
+    """
+    p0, pf = [0.0, 0.0], [0.5097771532595066, 3.0]
+    v0, vf = [-0.7884575360200013, 0.0], [1.1068457764538142, 0.0]
+    vmax, amax, jmax = [1.255, 1.0], [1.635, 1.0], [1.584, 1.0]
+    traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+    assert traj.info["limiting_axis"] == 1
+    assert traj.tf == pytest.approx(ruckig_duration(p0, pf, vmax, amax, jmax, v0, vf), rel=1e-11)
+    check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
 
 
 def test_short_move_overshoots_and_comes_back():
@@ -237,11 +254,7 @@ def test_scaled_and_stretched_problems(k, c):
     for moving in (False, True):
         for _ in range(6):
             p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, 3, moving=moving)
-            try:
-                base = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
-            except ValueError as exc:
-                assert NOT_COVERED in str(exc)
-                continue
+            base = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
             scaled = scurve(k * p0, k * pf, k * vmax / c, k * amax / c**2, k * jmax / c**3, t0=0.0, v0=k * v0 / c, vf=k * vf / c)
             assert scaled.tf == pytest.approx(c * base.tf, rel=RTOL)
             t = np.linspace(0.0, base.tf, 41)

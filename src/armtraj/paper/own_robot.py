@@ -94,7 +94,7 @@ def singularity_sweep(robot: Robot, q_mid, joint: int, offsets, direction, lengt
     -------
     dict of ndarray
         ``offset`` (rad), ``measure`` (smallest singularity measure on the path),
-        ``peak_rate`` (largest |qd| over joints and samples, rad/s),
+        ``peak_rate`` (largest ``|qd|`` over joints and samples, rad/s),
         ``t`` (N,) and ``rates`` (len(offsets), N, n): the joint rates.
     """
     u = np.asarray(direction, dtype=float)
