@@ -43,7 +43,9 @@ def _spline(rng, n, m=5):
 def cases():
     """``[(name, path, vmax, amax)]``: the benchmark's seeded problems."""
     import armtraj
+    import armtraj.path
     from armtraj import paper
+    from armtraj.path import path_trajectory
     from armtraj.timing import joint_path, straight_path
 
     rng = np.random.default_rng(SEED)
@@ -51,9 +53,13 @@ def cases():
     for n in (3, 6):
         path = _spline(rng, n)
         out.append((f"random spline, {n} joints", path, rng.uniform(0.5, 2.0, n), rng.uniform(0.5, 3.0, n)))
-    E1 = paper.EXPERIMENT_1
-    line = joint_path(armtraj.articulated(), straight_path(E1.x_start, E1.x_end))
+    E1, E3 = paper.EXPERIMENT_1, paper.EXPERIMENT_3
+    arm = armtraj.articulated()
+    line = joint_path(arm, straight_path(E1.x_start, E1.x_end))
     out.append(("paper's line through IK, 3 joints", line, np.full(3, 0.5), np.full(3, 0.5)))
+    circle = joint_path(arm, path_trajectory(*armtraj.path.circle(E3.radius, E3.center),
+                                             straight_path([E3.theta0], [E3.thetaf])))
+    out.append(("paper's circle through IK, 3 joints", circle, np.full(3, 0.5), np.full(3, 0.5)))
     return out
 
 
@@ -102,20 +108,18 @@ def run(budget: float = 1.0):
                 "excess_grid_armtraj": og, "excess_dense_armtraj": od,
                 "excess_grid_toppra": rg, "excess_dense_toppra": rd,
             })
-            # where armtraj's time goes (one solve's phases, each timed alone)
+            # where armtraj's time goes (one solve's phases, each timed alone, on the problem as first built)
             P = T._problem(path, grid, T._limits(vmax, "vmax", path.n_axes), T._limits(amax, "amax", path.n_axes))
-            S = T._static_rows(P)
-            M = n_grid - 1
-            ones = (np.ones(M), np.ones(M + 1), np.ones(M))
-            lo, hi, _, alpha, alpha_v, beta_v = T._backward(S, *ones, P, 0.0)
-            x = T._forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, 0.0)
+            R = [T._group_rows(G, P) for G in P.groups]
+            lo, hi, _ = T._backward(R, P, 0.0)
+            x = T._forward(R, lo, hi, P, 0.0)
             u = np.diff(x) / (2 * P.delta)
             p = measure([
                 ("path derivatives", lambda: T._problem(path, grid, P.vmax, P.amax)),
-                ("rows + pair caps", lambda: T._static_rows(P)),
-                ("backward pass", lambda: T._backward(S, *ones, P, 0.0)),
-                ("forward pass", lambda: T._forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, 0.0)),
-                ("verification", lambda: T._excess(P, x, u)),
+                ("rows + caps", lambda: [T._group_rows(G, P) for G in P.groups]),
+                ("backward pass", lambda: T._backward(R, P, 0.0)),
+                ("forward pass", lambda: T._forward(R, lo, hi, P, 0.0)),
+                ("check", lambda: T._estimate(P, x, u)),
             ], budget=budget / 3)
             phases.append({"case": name, "n_grid": n_grid, "rounds": ours.info["rounds"],
                            **{k: v.median for k, v in p.items()}})
@@ -141,9 +145,9 @@ def render(rows, phases) -> str:
             f"{r['rounds']} | {r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
             f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} |"
         )
-    keys = ("path derivatives", "rows + pair caps", "backward pass", "forward pass", "verification")
-    lines += ["", "Where armtraj's time goes (ms, one round; a solve runs `rounds + 1` rounds of the "
-              "passes and the verification, the first two phases once):", "",
+    keys = ("path derivatives", "rows + caps", "backward pass", "forward pass", "check")
+    lines += ["", "Where armtraj's time goes (ms, the first round; a solve with `rounds` > 0 refines the intervals "
+              "whose check fails, evaluating the path there, and runs the last four phases again):", "",
               "| case | grid | rounds | " + " | ".join(keys) + " |", "|---|---:|---:|" + "---:|" * len(keys)]
     for p in phases:
         lines.append(f"| {p['case']} | {p['n_grid']} | {p['rounds']} | "

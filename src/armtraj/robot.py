@@ -38,6 +38,8 @@ SINGULAR_TOL = 1e-8
 #: Default IK tolerance: position error relative to the arm's size (:attr:`Robot.scale`), orientation error in rad.
 IK_TOL = 1e-9
 
+_STATS = None
+
 #: Version of the derivation below: part of every cache key.
 _DERIVATION = "robot-dh-1"
 
@@ -690,13 +692,36 @@ class Robot:
     #: Most first guesses iterated at once per target (when few targets are left).
     _PARALLEL_SEEDS = 8
 
+    #: First guesses per target for a restart after all its attempts failed.
+    _RESTART_SEEDS = 4
+
     #: Rows the solver keeps busy once few targets are left: each unsolved target
     #: then iterates ``min(_PARALLEL_SEEDS, _BUSY_ROWS // unsolved)`` seeds at once
     #: (a batch of a few rows costs what one row does).
     _BUSY_ROWS = 256
 
+    #: Without ``q0``: first guesses per target in the first round, and the iteration at which
+    #: each target keeps only its most promising one (:meth:`_solve_batch`).
+    _DUEL = 2
+    _DUEL_AGE = 3
+
+    #: An attempt whose ``|e|^2`` fell less than ``1 / _STALL_DROP``-fold in ``_STALL_AGE``
+    #: iterations has stalled (a local minimum, or too far): its place goes to a new first guess.
+    _STALL_AGE = 10
+    _STALL_DROP = 0.1
+
+    #: Damping ``lambda = mu |e|^2`` starts at ``mu = _MU0``; the step is at most ``_MAX_STEP``
+    #: long (rad, or scaled length).
+    _MU0 = 0.1
+    _MAX_STEP = 1.0
+
     #: Nearest library configurations tried per target before random ones.
-    _RANKED_SEEDS = 16
+    _RANKED_SEEDS = 4
+
+    #: An attempt whose ``|e|^2`` is below this and that lies outside the limits by more than
+    #: ``_NEAR_MARGIN |e|`` (rad, or scaled length) is abandoned before it converges there.
+    _NEAR_E = 1e-4
+    _NEAR_MARGIN = 10.0
 
     #: Size of the seed library of :meth:`_ranked_seeds`.
     _LIBRARY_SIZE = 1024
@@ -714,13 +739,25 @@ class Robot:
         feat = np.concatenate([top[:, :, 3] / self.scale, top[:, :, :3].reshape(-1, 9)], axis=1)
         return q, feat, (feat * feat).sum(axis=1)
 
-    def _seed_distances(self, P, Rt):
-        """``(m, library)``: ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` up to a per-target constant (one matmul)."""
+    @cached_property
+    def _library_rows(self):
+        """The library as one matrix ``(features + 1, library)``, float32: ``[x, 1] @ it`` is the distance (below)."""
         _, feat, sq = self._library
+        pos = np.concatenate([-2.0 * feat[:, :3], (feat[:, :3] ** 2).sum(axis=1, keepdims=True)], axis=1)
+        full = np.concatenate([-2.0 * feat, sq[:, None]], axis=1)
+        return np.ascontiguousarray(pos.T, dtype=np.float32), np.ascontiguousarray(full.T, dtype=np.float32)
+
+    def _seed_distances(self, P, Rt):
+        """``(m, library)``: ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` up to a per-target constant.
+
+        One float32 matrix product (it only ranks first guesses): ``[x, 1] @ [-2 f; |f|^2]``.
+        """
+        pos, full = self._library_rows
         if Rt is None:
-            return (feat[:, :3] ** 2).sum(axis=1) - 2.0 * ((P / self.scale) @ feat[:, :3].T)
-        x = np.concatenate([P / self.scale, Rt.reshape(-1, 9)], axis=1)
-        return sq - 2.0 * (x @ feat.T)
+            x = np.concatenate([P / self.scale, np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
+            return x @ pos
+        x = np.concatenate([P / self.scale, Rt.reshape(-1, 9), np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
+        return x @ full
 
     def _random_q(self, rng, m):
         lo, hi = self._random_box
@@ -899,7 +936,7 @@ class Robot:
                     sel = np.flatnonzero(lib & (offs == r))
                     if sel.size:
                         t = tids[sel]
-                        j = np.argmin(D[t], axis=1)
+                        j = np.argmin(D if t.size == m else D[t], axis=1)  # (all targets: in order, no copy)
                         D[t, j] = np.inf
                         out[sel] = lib_q[j]
             rnd = a >= n_lib
@@ -907,15 +944,21 @@ class Robot:
                 out[rnd] = self._random_q(rng, int(rnd.sum()))
             return out
 
-        # the working set
-        tid = np.arange(m)
-        q = seeds(tid, np.zeros(m, dtype=int), np.zeros(m, dtype=int))
-        attempts[:] = 1
-        w = m
+        # the working set; without q0, every target starts from its _DUEL nearest library
+        # configurations, and after _DUEL_AGE iterations keeps only the most promising of them
+        # (smallest |e| + 10 x distance outside the limits): a cheap look ahead that picks
+        # the branch that converges inside the limits far more often than the nearest seed
+        k0 = 1 if n_q0 else min(self._DUEL, budget, n_lib)
+        tid = np.repeat(np.arange(m), k0)
+        offs0 = np.tile(np.arange(k0), m)
+        q = seeds(tid, offs0, offs0)
+        attempts[:] = k0
+        w = tid.size
+        duel = np.full(w, k0 > 1)
         e = np.zeros((w, 6 if pose else 3))
         J = np.zeros((w, e.shape[1], n))
         E = np.full(w, np.inf)
-        lam = np.full(w, 1e-3)
+        lam = np.full(w, self._MU0)
         Eref = np.full(w, np.inf)
         age = np.zeros(w, dtype=int)
         fresh = np.ones(w, dtype=bool)
@@ -923,7 +966,13 @@ class Robot:
             if np.all(fresh):
                 trial = q
             else:
-                trial = q + self._step(J, e, lam) * scales
+                # damping mu |e|^2 (Yamashita & Fukushima 2001): quadratic convergence near a
+                # solution, and the step at most _MAX_STEP long (scaled units) far from one
+                du = self._step(J, e, lam * E + 1e-12)
+                long = np.einsum("ij,ij->i", du, du) > self._MAX_STEP**2
+                if np.any(long):
+                    du[long] *= (self._MAX_STEP / np.sqrt(np.einsum("ij,ij->i", du[long], du[long])))[:, None]
+                trial = q + du * scales
                 if np.any(fresh):
                     trial[fresh] = q[fresh]
             e_new, J_new, cos = self._residual(trial, P[tid], None if Rt is None else Rt[tid])
@@ -937,21 +986,29 @@ class Robot:
                 np.copyto(e, e_new, where=b)
                 np.copyto(J, J_new, where=b[:, :, None])
                 np.copyto(E, E_new, where=better)
-            lam = np.where(better, np.maximum(lam * 0.3, 1e-12), lam * 10.0)
+            lam = np.where(better, np.maximum(lam * 0.5, 1e-6), lam * 3.0)
             Eref = np.where(fresh, E, Eref)
             fresh[:] = False
             age += 1
             conv = better & ((e_new[:, :3] ** 2).sum(axis=1) <= tol2)
             if pose:
                 conv &= ((e_new[:, 3:] ** 2).sum(axis=1) <= tol2) & (cos > 0.0)
-            fail = ~conv & ((~better & (lam > 1e6)) | (age >= max_iter))
-            check = (age % 6 == 0) & ~conv
+            fail = ~conv & ((~better & (lam > 1e8)) | (age >= max_iter))
+            check = (age % self._STALL_AGE == 0) & ~conv
             if np.any(check):
-                fail |= check & (E > 0.1 * Eref)
+                fail |= check & (E > self._STALL_DROP * Eref)
                 Eref = np.where(check, E, Eref)
+            # a row about to converge outside the limits will not come back: free its place now
+            near = ~conv & (E < self._NEAR_E)
+            if np.any(near):
+                ni = np.flatnonzero(near)
+                over = self._violation(q[ni])
+                for b, sg in self._flips:  # a twin inside the limits will do
+                    over = np.minimum(over, self._violation(q[ni] * sg + b))
+                fail[ni[over > self._NEAR_MARGIN * np.sqrt(E[ni])]] = True
             if np.any(conv):
                 ci = np.flatnonzero(conv)
-                qc, inside = self._into_limits(q[ci])
+                qc, inside = self._flip_inside(q[ci])
                 good = ci[inside]
                 # several rows of one target may converge together: any of them will do
                 sol[tid[good]] = qc[inside]
@@ -965,15 +1022,43 @@ class Robot:
                 better_t = bad < best[tid[fi]]
                 best[tid[fi[better_t]]] = bad[better_t]
                 sol[tid[fi[better_t]]] = q[fi[better_t]]
+            if _STATS is not None:
+                cat = np.zeros(w, dtype=int)  # 0 running
+                cat[fail & (E > 0.1 * Eref) & check] = 1  # stalled
+                cat[fail & (age >= max_iter)] = 2
+                cat[fail & ~better & (lam > 1e6)] = 3
+                if np.any(conv):
+                    cat[ci[~inside]] = 4
+                    cat[good] = 5
+                near_f = fail & (cat == 0)
+                cat[near_f] = 6
+                cat[(cat == 0) & solved[tid] & ~conv] = 7  # sibling solved
+                for c in range(1, 8):
+                    _STATS[c] = _STATS.get(c, 0) + int(age[cat == c].sum())
+                    _STATS[(c, "n")] = _STATS.get((c, "n"), 0) + int((cat == c).sum())
             keep = ~(fail | solved[tid])
+            judge = duel & (age == self._DUEL_AGE) & keep
+            if np.any(judge):
+                ji = np.flatnonzero(judge)
+                score = np.sqrt(E[ji]) + 10.0 * self._violation(q[ji])
+                order = np.lexsort((score, tid[ji]))
+                ji = ji[order]
+                first = np.r_[True, tid[ji][1:] != tid[ji][:-1]]
+                keep[ji[~first]] = False
+                duel[ji] = False
             if not np.all(keep):
-                tid, q, e, J, E, lam, Eref, age = (v[keep] for v in (tid, q, e, J, E, lam, Eref, age))
+                tid, q, e, J, E, lam, Eref, age, duel = (v[keep] for v in (tid, q, e, J, E, lam, Eref, age, duel))
             # refill: unsolved targets with first guesses left get new rows
             open_t = np.flatnonzero(~solved & (attempts < budget))
             if open_t.size:
                 active = np.bincount(tid, minlength=m)[open_t]
-                width = max(1, min(self._PARALLEL_SEEDS, self._BUSY_ROWS // max(1, open_t.size)))
-                add = np.minimum(np.maximum(width - active, 0), budget - attempts[open_t])
+                # a target whose attempts all failed restarts from several first guesses at
+                # once (a second attempt fails as often as a first one did); when few targets
+                # are left, every one of them gets rows up to _BUSY_ROWS in all
+                width = min(self._PARALLEL_SEEDS, max(self._RESTART_SEEDS, self._BUSY_ROWS // max(1, open_t.size)))
+                add = np.where(active == 0, width, np.maximum(
+                    min(self._PARALLEL_SEEDS, self._BUSY_ROWS // max(1, open_t.size)) - active, 0))
+                add = np.minimum(add, budget - attempts[open_t])
                 if np.any(add):
                     new_t = np.repeat(open_t, add)
                     start = np.repeat(attempts[open_t], add)
@@ -985,13 +1070,14 @@ class Robot:
                     e = np.concatenate([e, np.zeros((k, e.shape[1]))])
                     J = np.concatenate([J, np.zeros((k,) + J.shape[1:])])
                     E = np.concatenate([E, np.full(k, np.inf)])
-                    lam = np.concatenate([lam, np.full(k, 1e-3)])
+                    lam = np.concatenate([lam, np.full(k, self._MU0)])
+                    duel = np.concatenate([duel, np.zeros(k, dtype=bool)])
                     Eref = np.concatenate([Eref, np.full(k, np.inf)])
                     age = np.concatenate([age, np.zeros(k, dtype=int)])
             w = tid.size
             fresh = np.zeros(w, dtype=bool) if w == 0 else (age == 0)
             if w:
-                lam = np.where(fresh, 1e-3, lam)
+                lam = np.where(fresh, self._MU0, lam)
         return sol
 
     @cached_property
@@ -1004,6 +1090,52 @@ class Robot:
         slack = np.where(has, 1e-12 * np.maximum(1.0, np.maximum(np.abs(np.where(has, lo, 0.0)),
                                                                    np.abs(np.where(has, hi, 0.0)))), 0.0)
         return (jt == "R") & ~has, (jt == "R") & has, lo, hi, slack
+
+    @cached_property
+    def _flips(self):
+        """Discrete symmetries of the arm: ``(b, s)`` pairs with ``pose(s * q + b) == pose(q)`` for every ``q``.
+
+        Looked for among the wrist flips ``(q_i + pi, -q_{i+1}, q_{i+2} + pi)`` of three
+        consecutive revolute joints (a spherical wrist has one: Spong et al. 2006,
+        Sec. 3.3.4) and checked at seeded random configurations, so they hold for this
+        table, whatever it is. IK uses them to move a solution that converged outside
+        the limits onto its twin, which may lie inside.
+        """
+        out = []
+        jt = self.joint_types
+        cands = []
+        for i in range(self.n - 2):
+            if jt[i:i + 3] == "RRR":
+                b, sg = np.zeros(self.n), np.ones(self.n)
+                b[i], b[i + 2], sg[i + 1] = np.pi, np.pi, -1.0
+                cands.append((b, sg))
+        if not cands:
+            return ()
+        q = self._random_q(np.random.default_rng(7), 8)
+        T = self.pose(q)
+        for b, sg in cands:
+            if np.allclose(self.pose(q * sg + b), T, rtol=0.0, atol=1e-12 * self.scale + 1e-12):
+                out.append((b, sg))
+        return tuple(out)
+
+    def _flip_inside(self, q):
+        """``(q', inside)``: each row, or the first of its twins under :attr:`_flips` that lies inside the limits."""
+        qc, inside = self._into_limits(q)
+        for b, sg in self._flips:
+            if inside.all():
+                break
+            out = np.flatnonzero(~inside)
+            qf, ins_f = self._into_limits(q[out] * sg + b)
+            qc[out[ins_f]] = qf[ins_f]
+            inside[out[ins_f]] = True
+        return qc, inside
+
+    def _violation(self, q):
+        """Largest distance ``(w,)`` of any joint outside its limits after whole turns of the revolute ones."""
+        free_r, lim_r, lo, hi, slack = self._wrap_tables
+        if lim_r.any():
+            q = np.where(lim_r, q + 2 * np.pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / (2 * np.pi)), q)
+        return np.maximum(np.maximum(lo - q, q - hi), 0.0).max(axis=-1)
 
     def _into_limits(self, q):
         """Revolute joints by whole turns into their limits (without limits: into (-pi, pi]).

@@ -65,16 +65,19 @@ __all__ = [
 #: Volume ratio |det J| / (||J||_F / sqrt(n))^n below which a Jacobian counts as singular
 #: (the same measure and threshold as :meth:`armtraj.Manipulator.singularity_measure`).
 SINGULAR_TOL = 1e-8
-#: Where inside each grid interval (fractions of its length) the limits are imposed, besides both ends.
+#: Each grid interval starts with ``2**LEVEL + 1`` equally spaced samples (both ends included); the limits
+#: are imposed at every other one (the ends and the quarter points) and estimated between all of them.
+LEVEL = 3
+#: An interval is refined (its samples halved in spacing) at most up to this level.
+MAX_LEVEL = 8
+#: Relative excess over a limit tolerated on the estimated between-sample peaks before refining.
+CHECK_RTOL = 2e-4
+#: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
+LOOKAHEAD_RTOL = 1e-3
+#: Golden-section steps of the forward pass's two-interval look-ahead (relative precision 0.618**steps).
+LOOKAHEAD_STEPS = 12
+#: Where inside each grid interval :meth:`TimeOptimal.active_limits` reads the ratios, besides both ends.
 INNER_FRACTIONS = (0.25, 0.5, 0.75)
-#: Where inside each grid interval the result is verified (between the constrained points).
-CHECK_FRACTIONS = (0.125, 0.375, 0.625, 0.875)
-#: Relative excess over a limit tolerated on the verification samples before tightening.
-VERIFY_RTOL = 1e-5
-#: Rounds of tighten-and-resolve at most.
-MAX_TIGHTEN = 12
-#: An interval whose samples exceed a limit by the ratio r has it scaled by r**-TIGHTEN_POWER.
-TIGHTEN_POWER = 1.5
 #: The limits are used internally as ``(1 - SAFETY) * limit``, so round-off never exceeds them.
 SAFETY = 1e-10
 #: Relative slack for round-off when testing membership of the controllable sets.
@@ -189,6 +192,12 @@ class JointPath:
     @property
     def n_axes(self) -> int:
         return _robot_dof(self.robot)
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The task path's breakpoints (where its derivatives may jump), or its ends."""
+        b = getattr(self.task, "breakpoints", None)
+        return np.asarray([self.t0, self.tf] if b is None else b, dtype=float)
 
     def _ik(self, x, s):
         ik = (lambda p: self.robot.ik(p)) if self.elbow is None else (lambda p: self.robot.ik(p, elbow=self.elbow))
@@ -365,7 +374,7 @@ def _derivs(path, s, what):
 # --- the phase-plane limit curve ---------------------------------------------------------
 
 
-def _pair_caps(alpha, beta):
+def _pair_caps(alpha, beta, au=None, bu=None):
     """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha - beta x``.
 
     The projection onto ``x`` of the rows' polytope in ``(u, x)`` (Fourier-Motzkin
@@ -373,33 +382,36 @@ def _pair_caps(alpha, beta):
     found without forming the pairs: ``g(x) = min_k U_k(x) - max_j L_j(x)`` is concave and
     piecewise linear with ``g(0) > 0``, so Newton's method started at an upper bound of its
     root (the root of the two extreme-``beta`` rows) descends to the root in a few exact
-    steps. ``alpha, beta`` ``(M, R)``; rows with ``alpha = inf`` do not bind.
+    steps. ``alpha, beta`` ``(M, R)``; rows with ``alpha = inf`` do not bind. ``au, bu``
+    ``(M, V)``: more upper rows ``u <= au - bu x`` without a lower counterpart.
     """
     M = alpha.shape[0]
     if M == 0:
         return np.zeros(0)
     r = np.arange(M)
-    finite = np.isfinite(alpha)
-    bmax = np.where(finite, beta, -np.inf).max(axis=1)
-    bmin = np.where(finite, beta, np.inf).min(axis=1)
-    kk = np.argmax(np.where(finite, beta, -np.inf), axis=1)
-    jj = np.argmin(np.where(finite, beta, np.inf), axis=1)
-    spread = bmax - bmin
-    bounded = finite.any(axis=1) & (spread > 0)
+    if au is None or au.shape[1] == 0:
+        au, bu = alpha, beta
+    else:
+        au, bu = np.concatenate([alpha, au], axis=1), np.concatenate([beta, bu], axis=1)
+    fin_l, fin_u = np.isfinite(alpha), np.isfinite(au)
+    ku = np.argmax(np.where(fin_u, bu, -np.inf), axis=1)
+    jl = np.argmin(np.where(fin_l, beta, np.inf), axis=1)
+    spread = bu[r, ku] - beta[r, jl]
+    bounded = fin_l.any(axis=1) & fin_u.any(axis=1) & (spread > 0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        x = np.where(bounded, (alpha[r, kk] + alpha[r, jj]) / np.where(bounded, spread, 1.0), np.inf)
+        x = np.where(bounded, (au[r, ku] + alpha[r, jl]) / np.where(bounded, spread, 1.0), np.inf)
     todo = np.flatnonzero(bounded)
-    for _ in range(2 * alpha.shape[1] + 2):
+    for _ in range(2 * au.shape[1] + 2):
         if todo.size == 0:
             break
-        a, b, xt = alpha[todo], beta[todo], x[todo][:, None]
-        up = a - b * xt
-        low = a + b * xt  # -L_j(x)
+        xt = x[todo][:, None]
+        up = au[todo] - bu[todo] * xt
+        low = alpha[todo] + beta[todo] * xt  # -L_j(x)
         k, j = np.argmin(up, axis=1), np.argmin(low, axis=1)
         rr = np.arange(todo.size)
         g = up[rr, k] + low[rr, j]
-        scale = a[rr, k] + a[rr, j]
-        slope = b[rr, j] - b[rr, k]
+        scale = au[todo, k] + alpha[todo, j]
+        slope = beta[todo, j] - bu[todo, k]
         go = (g < -1e-13 * scale) & (slope < 0)
         x[todo[go]] = (xt[go, 0] - g[go] / slope[go])
         todo = todo[go]
@@ -503,20 +515,28 @@ def limit_ratios(vel, acc, vmax, amax) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass
-class _Problem:
-    """Path derivatives on the grid, at the inner constrained points and at the verification samples."""
+class _Group:
+    """Intervals sampled at one level: ``2**level + 1`` equally spaced points each, both ends included."""
 
+    level: int
+    idx: np.ndarray  # (m,) interval indices
+    dq: np.ndarray  # (m, 2**level + 1, n)
+    ddq: np.ndarray
+    rows: object = None  # its _Rows, once computed
+
+
+@dataclass
+class _Problem:
+    """The path's derivatives where the limits are imposed and checked, and the limits."""
+
+    path: object
     grid: np.ndarray  # (N,)
     delta: np.ndarray  # (M,) = diff(grid)
-    dq: np.ndarray  # (N, n)
-    ddq: np.ndarray
-    dq_in: np.ndarray  # (M, F, n) at INNER_FRACTIONS
-    ddq_in: np.ndarray
-    s_chk: np.ndarray  # (M, C)
-    dq_chk: np.ndarray  # (M, C, n)
-    ddq_chk: np.ndarray
-    vmax: np.ndarray
+    vmax: np.ndarray  # (n,)
     amax: np.ndarray
+    xv: np.ndarray  # (N,) velocity bound on x = s'^2 at the grid points
+    groups: list  # of _Group: every interval in exactly one
+    extra: tuple  # path breakpoints inside intervals: (interval (E,), fraction (E,), dq (E, n), ddq (E, n))
 
 
 def _located(exc, where):
@@ -524,60 +544,121 @@ def _located(exc, where):
     return ValueError(f"{exc} (grid index {where(exc.index)})")
 
 
+def _inner_derivs(path, grid, idx, frac):
+    """``(q', q'')`` ``(len(idx), len(frac), n)`` at ``s_i + frac Delta_i`` for the intervals ``idx``."""
+    d = grid[idx + 1] - grid[idx]
+    pts = (grid[idx, None] + frac[None, :] * d[:, None]).ravel()
+    c = frac.size
+    try:
+        dq, ddq = _derivs(path, pts, "sample")
+    except PathError as exc:
+        raise _located(exc, lambda k: f"between {idx[k // c]} and {idx[k // c] + 1}") from exc
+    shape = (idx.size, c, dq.shape[-1])
+    return dq.reshape(shape), ddq.reshape(shape)
+
+
+def _breakpoints(path, grid):
+    """The path's own breakpoints strictly inside grid intervals (where ``q'''`` may jump): ``(interval, fraction)``."""
+    b = getattr(path, "breakpoints", None)
+    if b is None:
+        return np.zeros(0, dtype=int), np.zeros(0)
+    try:
+        b = np.asarray(b, dtype=float).ravel()
+    except (TypeError, ValueError):
+        return np.zeros(0, dtype=int), np.zeros(0)
+    k = np.clip(np.searchsorted(grid, b, side="right") - 1, 0, grid.size - 2)
+    f = (b - grid[k]) / (grid[k + 1] - grid[k])
+    inside = np.isfinite(b) & (f > 1e-6) & (f < 1 - 1e-6)
+    return k[inside], f[inside]
+
+
 def _problem(path, grid, vmax, amax):
+    """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints."""
     M = grid.size - 1
-    delta = np.diff(grid)
-    n = int(path.n_axes)
-    out = [grid]
-    for name, frac in (("inner", INNER_FRACTIONS), ("check", CHECK_FRACTIONS)):
-        f = np.asarray(frac)
-        pts = (grid[:-1, None] + f[None, :] * delta[:, None]).ravel()
-        try:
-            dq_f, ddq_f = _derivs(path, pts, "sample")
-        except PathError as exc:
-            c = f.size
-            raise _located(exc, lambda k: f"between {k // c} and {k // c + 1}") from exc
-        out.append((pts.reshape(M, f.size), dq_f.reshape(M, f.size, n), ddq_f.reshape(M, f.size, n)))
+    frac = np.arange(1, 2**LEVEL) / 2**LEVEL
+    dq_in, ddq_in = _inner_derivs(path, grid, np.arange(M), frac)
     try:
         dq, ddq = _derivs(path, grid, "grid point")
     except PathError as exc:
         raise _located(exc, lambda k: k) from exc
-    (_, dq_in, ddq_in), (s_chk, dq_c, ddq_c) = out[1], out[2]
-    return _Problem(grid, delta, dq, ddq, dq_in, ddq_in, s_chk, dq_c, ddq_c, vmax, amax)
+    G = _Group(LEVEL, np.arange(M), np.concatenate([dq[:-1, None], dq_in, dq[1:, None]], axis=1),
+               np.concatenate([ddq[:-1, None], ddq_in, ddq[1:, None]], axis=1))
+    ek, ef = _breakpoints(path, grid)
+    if ek.size:
+        order = np.argsort(ek, kind="stable")
+        ek, ef = ek[order], ef[order]
+        try:
+            edq, eddq = _derivs(path, grid[ek] + ef * (grid[ek + 1] - grid[ek]), "breakpoint")
+        except PathError as exc:
+            raise _located(exc, lambda k: f"between {ek[k]} and {ek[k] + 1}") from exc
+    else:
+        n = dq.shape[1]
+        edq, eddq = np.zeros((0, n)), np.zeros((0, n))
+    return _Problem(path, grid, np.diff(grid), vmax, amax, _velocity_cap(dq, vmax * (1 - SAFETY)), [G],
+                    (ek, ef, edq, eddq))
 
 
 @dataclass
 class _Rows:
-    """The interval LPs' rows before scaling: computed once per solve (:func:`_static_rows`)."""
+    """One group's interval LPs, padded to the same number of rows per interval (padding never binds).
 
-    alpha: np.ndarray  # (M, R) acceleration rows, u <= alpha - beta x and u >= -alpha - beta x, at fa = 1
-    beta: np.ndarray  # (M, R)
-    xcap: np.ndarray  # (M,) x bounds of rows with a = 0, at fa = 1
-    pairs: np.ndarray  # (M,) Fourier-Motzkin pair bound of the acceleration rows, at fa = 1
-    xv: np.ndarray  # (N,) velocity bound on x at the grid points
-    xv_in: np.ndarray  # (M, F) ... at the inner points
-    cc: np.ndarray  # (M, R) 1 - 2 Delta beta
+    Acceleration rows ``-alpha - beta x <= u <= alpha - beta x`` ``(m, Ra)``; velocity rows at
+    inner fractions ``fv``: ``x + 2 fv Delta u <= xvv`` ``(m, Rv)``; ``cap`` ``(m,)`` the largest
+    ``x_i`` for which some ``u`` satisfies all of interval ``i``'s rows.
+    """
+
+    idx: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+    fv: np.ndarray
+    xvv: np.ndarray
+    cap: np.ndarray
 
 
-def _static_rows(P):
-    d = P.delta[:, None]
+_ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap")
+
+
+def _group_rows(G, P):
+    """Rows of the group's intervals from their constraint points: every other sample, and the path's breakpoints.
+
+    Acceleration ``|q'(s) u + q''(s) x(s)| <= amax`` and velocity ``|q'(s)| sqrt(x(s)) <= vmax`` with the
+    interval's constant ``u`` and ``x(s) = x_i + 2 (s - s_i) u`` (Pham & Pham eqs. 1, 3): at the fraction
+    ``f``, ``(q'_f + 2 f Delta q''_f) u + q''_f x_i``. The ends are toppra's collocation and interpolation
+    points; the inner points are ours.
+    """
+    m, n = G.idx.size, P.vmax.size
+    c = 2 ** (G.level - 1) + 1
+    f = np.linspace(0.0, 1.0, c)
+    dq, ddq = G.dq[:, ::2], G.ddq[:, ::2]
+    d = P.delta[G.idx]
+    A = (dq + 2 * f[None, :, None] * d[:, None, None] * ddq).reshape(m, -1)
+    B = ddq.reshape(m, -1)
+    fv = np.broadcast_to(f[1:-1], (m, c - 2))
+    dqv = dq[:, 1:-1]
+    ek, ef, edq, eddq = P.extra
+    if ek.size:
+        loc = np.full(P.delta.size, -1)
+        loc[G.idx] = np.arange(m)
+        mine = loc[ek] >= 0
+        if mine.any():
+            ek, ef, edq, eddq = loc[ek[mine]], ef[mine], edq[mine], eddq[mine]
+            count = np.bincount(ek, minlength=m)
+            emax = int(count.max())
+            rank = np.arange(ek.size) - np.concatenate([[0], np.cumsum(count)[:-1]])[ek]
+            A2, B2 = np.zeros((m, emax, n)), np.zeros((m, emax, n))  # padding: q' = q'' = 0 never binds
+            fv2, dqv2 = np.full((m, emax), 0.5), np.zeros((m, emax, n))
+            A2[ek, rank] = edq + 2 * (ef * d[ek])[:, None] * eddq
+            B2[ek, rank] = eddq
+            fv2[ek, rank], dqv2[ek, rank] = ef, edq
+            A, B = np.concatenate([A, A2.reshape(m, -1)], axis=1), np.concatenate([B, B2.reshape(m, -1)], axis=1)
+            fv, dqv = np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1)
     amax = P.amax * (1 - SAFETY)
-    # acceleration |q'(s) u + q''(s) x(s)| <= amax at the start, the inner points and the end of each
-    # interval, with the interval's constant u and x(s) = x_i + 2 (s - s_i) u (Pham & Pham eqs. 1, 3;
-    # toppra's "interpolation" scheme adds the end point, the inner points are ours): at the fraction f,
-    # (q'_f + 2 f Delta q''_f) u + q''_f x_i
-    f = np.asarray(INNER_FRACTIONS)[None, :, None]
-    a = np.concatenate([P.dq[:-1], (P.dq_in + 2 * f * d[:, :, None] * P.ddq_in).reshape(P.delta.size, -1),
-                        P.dq[1:] + 2 * d * P.ddq[1:]], axis=1)
-    b = np.concatenate([P.ddq[:-1], P.ddq_in.reshape(P.delta.size, -1), P.ddq[1:]], axis=1)
-    reps = a.shape[1] // P.amax.size
-    alpha, beta, xcap = _rows(a, b, np.broadcast_to(np.tile(amax, reps), a.shape))
-    xv = _velocity_cap(P.dq, P.vmax * (1 - SAFETY))
-    xv_in = _velocity_cap(P.dq_in, P.vmax * (1 - SAFETY))
-    pairs = _pair_caps(alpha, beta)
-    cc = 1 - 2 * d * beta
-    cc = np.where(cc == 0, 1e-16, cc)  # cc = 0 asks lo' <= 2 Delta alpha: kept as its limit
-    return _Rows(alpha, beta, xcap, pairs, xv, xv_in, cc)
+    alpha, beta, xcap = _rows(A, B, np.broadcast_to(np.tile(amax, A.shape[1] // n), A.shape))
+    xvv = _velocity_cap(dqv, P.vmax * (1 - SAFETY))  # (m, Rv); inf where q' = 0 (padding)
+    # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
+    av, bv = xvv / (2 * fv * d[:, None]), 1.0 / (2 * fv * d[:, None])  # velocity rows as u <= av - bv x
+    cap = np.minimum.reduce([P.xv[G.idx], xcap, _pair_caps(alpha, beta, av, bv)])
+    return _Rows(G.idx, alpha, beta, fv, xvv, cap)
 
 
 def _prune(slope, icpt, z0, z1, ceiling):
@@ -607,172 +688,378 @@ def _prune(slope, icpt, z0, z1, ceiling):
     return ~(dominated | above | np.isnan(v0) | np.isnan(v1))
 
 
-def _packed(keep, *arrays, fill):
-    """Rows ``(M, R)`` with the kept columns moved first and cut to the widest row, as nested lists."""
-    width = int(keep.sum(axis=1).max()) if keep.size else 0
-    order = np.argsort(~keep, axis=1, kind="stable")[:, :width]
-    out = []
-    for arr, f in zip(arrays, fill):
-        sel = np.take_along_axis(arr, order, axis=1)
-        sel = np.where(np.take_along_axis(keep, order, axis=1), sel, f)
-        out.append(sel.tolist())
-    return out
+def _packed(M, parts):
+    """Lines of every interval as flat lists in interval order, and where each interval's lines start ``(M + 1,)``.
+
+    ``parts``: per group ``(idx (m,), keep (m, R), slope (m, R), icpt (m, R))``.
+    """
+    ids, sl, ic = [], [], []
+    for idx, keep, a, b in parts:
+        rows, cols = np.nonzero(keep)
+        ids.append(idx[rows])
+        sl.append(a[rows, cols])
+        ic.append(b[rows, cols])
+    ids, sl, ic = np.concatenate(ids), np.concatenate(sl), np.concatenate(ic)
+    if len(parts) > 1:
+        order = np.argsort(ids, kind="stable")
+        ids, sl, ic = ids[order], sl[order], ic[order]
+    return np.searchsorted(ids, np.arange(M + 1)).tolist(), sl.tolist(), ic.tolist()
 
 
 def _infeasible(msg, i, grid):
     return ValueError(f"{msg} at grid index {i} (s = {grid[i]:.6g})")
 
 
-def _backward(S, fa, gv, mv, P, xf):
+def _backward_lines(R, P):
+    """``x <= hi' P + Q`` (``cc > 0``) and ``x <= Q2 - lo' P2`` (``cc < 0`` and velocity rows) of one group."""
+    d = P.delta[R.idx][:, None]
+    cc = 1 - 2 * d * R.beta
+    pos, neg = cc > 0, cc < 0
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        Pp = np.where(pos, 1 / np.where(pos, cc, 1.0), 0.0)
+        Qp = np.nan_to_num(np.where(pos, 2 * d * R.alpha * Pp, np.inf), nan=np.inf, posinf=np.inf)
+        P2 = np.where(neg, 1 / np.where(neg, -cc, 1.0), 0.0)
+        Q2 = np.nan_to_num(np.where(neg, 2 * d * R.alpha * P2, np.inf), nan=np.inf, posinf=np.inf)
+    P2 = np.concatenate([P2, R.fv / (1 - R.fv)], axis=1)
+    Q2 = np.concatenate([Q2, R.xvv / (1 - R.fv)], axis=1)
+    return Pp, Qp, P2, Q2
+
+
+def _backward(rows, P, xf):
     """Controllable sets ``K_i = [lo_i, hi_i]`` (Pham & Pham Sec. IV-A, eq. 12), last to first.
 
     ``K_i`` holds the ``x_i`` in the feasible set ``[0, cap_i]`` from which some
-    admissible ``u`` reaches ``K_{i+1}``. Eliminating ``u`` (Fourier-Motzkin)
-    leaves, with ``cc = 1 - 2 Delta beta`` per row:
+    admissible ``u`` reaches ``K_{i+1} = [lo', hi']``. Eliminating ``u`` (Fourier-Motzkin)
+    leaves, with ``cc = 1 - 2 Delta beta`` per acceleration row:
     ``x + 2 Delta L(x) <= hi'`` -> ``x <= hi' P + Q`` (rows with ``cc > 0``);
     ``x + 2 Delta U(x) >= lo'`` -> ``x >= lo' P - Q`` (``cc > 0``) and
-    ``x <= Q2 - lo' P2`` (``cc < 0``).
+    ``x <= Q2 - lo' P2`` (``cc < 0``); a velocity row at ``f`` with
+    ``x_{i+1} >= lo'``: ``x <= (xv_f - f lo') / (1 - f)``.
     """
-    grid, d = P.grid, P.delta[:, None]
-    N = grid.size
-    alpha = S.alpha * fa[:, None]
-    xv, xv_in = S.xv * gv, S.xv_in * mv[:, None]
-    # velocity at the inner fraction f: x_i + 2 f Delta u <= xv_f, an upper row u <= alpha_v - beta_v x_i
-    f = np.asarray(INNER_FRACTIONS)[None, :]
-    alpha_v, beta_v = xv_in / (2 * f * d), 1.0 / (2 * f * d)
-    den_v = beta_v[:, None, :] - S.beta[:, :, None]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cap_v = np.where(den_v > 0, (alpha[:, :, None] + alpha_v[:, None, :]) / np.where(den_v > 0, den_v, 1.0),
-                         np.inf).min(axis=(1, 2))
-    cap = np.minimum.reduce([xv[:-1], S.xcap * fa, S.pairs * fa, cap_v])
-    pos = S.cc > 0
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        Pp = np.where(pos, 1 / S.cc, 0.0)
-        Qp = np.nan_to_num(np.where(pos, 2 * d * alpha / S.cc, np.inf), nan=np.inf, posinf=np.inf)
-        P2 = np.where(pos, 0.0, 1 / np.abs(S.cc))
-        Q2 = np.nan_to_num(np.where(pos, np.inf, 2 * d * alpha / np.abs(S.cc)), nan=np.inf, posinf=np.inf)
-    # the velocity rows have cc = 1 - 1 / f < 0: x <= xv_f / (1 - f) - lo' f / (1 - f)
-    P2 = np.concatenate([P2, np.broadcast_to(f / (1 - f), xv_in.shape)], axis=1)
-    Q2 = np.concatenate([Q2, xv_in / (1 - f)], axis=1)
-    capz = np.minimum(cap, Q2.min(axis=1))  # with lo' = 0 the bound Q2 - lo' P2 is fixed
+    grid = P.grid
+    N, M = grid.size, grid.size - 1
+    lines = [_backward_lines(R, P) for R in rows]
+    cap, capz = np.empty(M), np.empty(M)
+    for R, (_, _, _, Q2) in zip(rows, lines):
+        cap[R.idx] = R.cap
+        capz[R.idx] = np.minimum(R.cap, Q2.min(axis=1))  # with lo' = 0 the bounds Q2 - lo' P2 are fixed
     if not np.all(np.isfinite(capz)):
         i = int(np.flatnonzero(~np.isfinite(capz))[0])
         raise _infeasible("the path does not move (q' = q'' = 0 in every joint), so its path speed is unbounded,",
                           i, grid)
-    if xf > xv[-1] * (1 + SET_RTOL):
+    if xf > P.xv[-1] * (1 + SET_RTOL):
         raise _infeasible(
             f"sdf = {math.sqrt(xf):.6g} exceeds the largest path speed the velocity limits allow at the end, "
-            f"{math.sqrt(xv[-1]):.6g},", N - 1, grid)
-    # rows that can bind in the fast path (lo' = 0): x <= hi' P + Q for hi' in [0, capz_{i+1}]
-    H = np.append(capz[1:], xf)
-    keep = _prune(Pp, Qp, np.zeros_like(H), H, capz)
-    P_l, Q_l = _packed(keep, Pp, Qp, fill=(0.0, np.inf))
-    capz_l = capz.tolist()
-    full = None
+            f"{math.sqrt(P.xv[-1]):.6g},", N - 1, grid)
     lo = [0.0] * N
     hi = [0.0] * N
     lo[-1] = hi[-1] = xf
     h, l = xf, xf
-    for i in range(N - 2, -1, -1):
-        hb = capz_l[i]
-        lb = 0.0
-        if l == 0.0:
-            for p, q in zip(P_l[i], Q_l[i]):
-                v = h * p + q
+    if xf == 0.0:  # lo' = 0 all the way: only the rows x <= hi' P + Q that can bind for hi' in [0, capz_{i+1}]
+        H = np.append(capz[1:], xf)
+        parts = [(R.idx, _prune(Pp, Qp, np.zeros(R.idx.size), H[R.idx], capz[R.idx]), Pp, Qp)
+                 for R, (Pp, Qp, _, _) in zip(rows, lines)]
+        st, P_l, Q_l = _packed(M, parts)
+        capz_l = capz.tolist()
+        for i in range(N - 2, -1, -1):
+            hb = capz_l[i]
+            for r in range(st[i], st[i + 1]):
+                v = h * P_l[r] + Q_l[r]
                 if v < hb:
                     hb = v
-        else:  # lo' > 0 (sdf > 0): every row
-            if full is None:
-                full = (cap.tolist(), Pp.tolist(), Qp.tolist(), P2.tolist(), Q2.tolist())
-            hb = full[0][i]
-            for p, q in zip(full[1][i], full[2][i]):
+            hi[i] = h = hb
+    else:  # lo' > 0: every row
+        full = [None] * M
+        for R, (Pp, Qp, P2, Q2) in zip(rows, lines):
+            for k, a, b, c, e in zip(R.idx.tolist(), Pp.tolist(), Qp.tolist(), P2.tolist(), Q2.tolist()):
+                full[k] = (list(zip(a, b)), list(zip(c, e)))
+        cap_l = cap.tolist()
+        for i in range(N - 2, -1, -1):
+            hb, lb = cap_l[i], 0.0
+            for p, q in full[i][0]:
                 v = h * p + q
                 if v < hb:
                     hb = v
                 v = l * p - q
                 if v > lb:
                     lb = v
-            for p, q in zip(full[3][i], full[4][i]):
+            for p, q in full[i][1]:
                 v = q - l * p
                 if v < hb:
                     hb = v
-        if not hb >= lb * (1 - SET_RTOL) or hb < 0:
-            raise _infeasible(
-                "the controllable set is empty: no path speed there can be brought to sdf = "
-                f"{math.sqrt(xf):.6g} within the limits", i, grid)
-        lb = min(lb, hb)
-        lo[i], hi[i] = lb, hb
-        h, l = hb, lb
-    return np.array(lo), np.array(hi), cap, alpha, alpha_v, beta_v
+            if not hb >= lb * (1 - SET_RTOL) or hb < 0:
+                raise _infeasible(
+                    "the controllable set is empty: no path speed there can be brought to sdf = "
+                    f"{math.sqrt(xf):.6g} within the limits", i, grid)
+            lb = min(lb, hb)
+            lo[i], hi[i] = lb, hb
+            h, l = hb, lb
+    return np.array(lo), np.array(hi), cap
 
 
-def _forward(lo, hi, alpha, beta, alpha_v, beta_v, P, x0):
-    """The greedy pass (Pham & Pham Sec. IV-B, eq. 14): the largest ``u_i`` keeping ``x_{i+1}`` in ``K_{i+1}``.
+def _forward(rows, lo, hi, P, x0):
+    """The forward pass (Pham & Pham Sec. IV-B, eq. 14): the largest ``u_i`` keeping ``x_{i+1}`` in ``K_{i+1}``.
 
-    ``x_{i+1} = min(hi_{i+1}, min_k (x_i + 2 Delta (alpha_k - beta_k x_i)))`` over the upper rows.
+    ``x_{i+1} = min(hi_{i+1}, min_k (x_i + 2 Delta (alpha_k - beta_k x_i)))`` over the upper rows
+    (acceleration, and velocity at inner points: ``x_{i+1} <= (xv_f - (1 - f) x_i) / f``).
+
+    One change to the greedy choice, where it is not optimal: when the row that binds ``x_{i+2}`` in
+    the next interval *decreases* with ``x_{i+1}`` (an inner velocity row, or an acceleration row with
+    ``1 - 2 Delta beta < 0``), the largest ``x_{i+1}`` forces a smaller ``x_{i+2}`` (a zig-zag under a
+    convex velocity limit curve, which costs up to 0.5 % on the paper's line at 200 points). Where the
+    rows that increase with ``x_{i+1}`` would allow an ``x_{i+2}`` more than ``LOOKAHEAD_RTOL`` larger,
+    ``x_{i+1}`` minimises the time of the two intervals,
+    ``1 / (sqrt(x_i) + sqrt(x_{i+1})) + 1 / (sqrt(x_{i+1}) + sqrt(x_{i+2}(x_{i+1})))`` with
+    ``x_{i+2}`` the greedy choice from it: a convex function of ``x_{i+1}`` (``x_{i+2}`` is concave in
+    it), minimised by golden-section search over the admissible range. Every choice stays inside the
+    controllable sets, so feasibility is kept.
     """
     grid = P.grid
+    N, M = grid.size, grid.size - 1
     if not (lo[0] * (1 - SET_RTOL) <= x0 <= hi[0] * (1 + SET_RTOL)):
         raise _infeasible(
             f"sd0 = {math.sqrt(x0):.6g} is not controllable: from it the path speed cannot be brought to sdf within "
             f"the limits; the start speeds that can lie in [{math.sqrt(lo[0]):.6g}, {math.sqrt(hi[0]):.6g}]", 0, grid)
-    d = P.delta[:, None]
-    slope = np.concatenate([1 - 2 * d * beta, 1 - 2 * d * beta_v], axis=1)
-    icpt = 2 * d * np.concatenate([alpha, alpha_v], axis=1)
-    icpt = np.where(np.isnan(icpt), np.inf, icpt)
-    keep = _prune(slope, icpt, lo[:-1], hi[:-1], hi[1:])
-    S_l, I_l = _packed(keep, slope, icpt, fill=(0.0, np.inf))
+    parts, where = [], [None] * M
+    for g, R in enumerate(rows):
+        d = P.delta[R.idx][:, None]
+        with np.errstate(invalid="ignore", over="ignore"):
+            slope = np.concatenate([1 - 2 * d * R.beta, 1 - 1 / R.fv], axis=1)
+            icpt = np.concatenate([2 * d * R.alpha, R.xvv / R.fv], axis=1)
+        icpt = np.where(np.isnan(icpt), np.inf, icpt)
+        parts.append((R.idx, _prune(slope, icpt, lo[R.idx], hi[R.idx], hi[R.idx + 1]), slope, icpt))
+    st, S_l, I_l = _packed(M, parts)
     lo_l, hi_l = lo.tolist(), hi.tolist()
-    x = [0.0] * grid.size
-    xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
-    for i in range(grid.size - 1):
+    sqrt = math.sqrt
+
+    def reach(i, xi):  # the greedy x_{i+1} from x_i
         nxt = hi_l[i + 1]
-        for sl, c in zip(S_l[i], I_l[i]):
-            v = c + sl * xi
+        for r in range(st[i], st[i + 1]):
+            v = I_l[r] + S_l[r] * xi
             if v < nxt:
                 nxt = v
-        if nxt < lo_l[i + 1]:
-            nxt = lo_l[i + 1]
-        x[i + 1] = xi = nxt
+        return nxt if nxt >= lo_l[i + 1] else lo_l[i + 1]
+
+    x = [0.0] * N
+    xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
+    y = reach(0, xi)
+    for i in range(N - 2):
+        # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
+        z = up = hi_l[i + 2]
+        for r in range(st[i + 1], st[i + 2]):
+            v = I_l[r] + S_l[r] * y
+            if v < z:
+                z = v
+            if v < up and S_l[r] >= 0:
+                up = v
+        if z < lo_l[i + 2]:
+            z = lo_l[i + 2]
+        if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
+            y, z = _lookahead(i, xi, y, z, rows, P, lo_l, reach)
+        x[i + 1] = xi = y
+        y = z
+    x[N - 1] = y
     return np.array(x)
 
 
-def _excess(P, x, u):
-    """Per interval: largest ``|qd| / vmax`` and ``|qdd| / amax`` on the verification samples."""
-    f = np.asarray(CHECK_FRACTIONS)[None, :]
-    xs = np.maximum(x[:-1, None] + 2 * u[:, None] * f * P.delta[:, None], 0.0)  # x(s) is linear in s
-    qd = P.dq_chk * np.sqrt(xs)[..., None]
-    qdd = P.dq_chk * u[:, None, None] + P.ddq_chk * xs[..., None]
-    rv = (np.abs(qd) / P.vmax).max(axis=(1, 2))
-    ra = (np.abs(qdd) / P.amax).max(axis=(1, 2))
-    return rv, ra
+def _lookahead(i, xi, y, z, rows, P, lo_l, reach):
+    """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`_forward`)."""
+    low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
+    for R in rows:
+        k = int(np.searchsorted(R.idx, i))
+        if k < R.idx.size and R.idx[k] == i:
+            d2 = 2 * float(P.delta[i])
+            for al, be in zip(R.alpha[k].tolist(), R.beta[k].tolist()):
+                v = (1 - d2 * be) * xi - d2 * al
+                if v > low:
+                    low = v
+            break
+    a, b = low, y
+    if not a < b:
+        return y, z
+    sqrt = math.sqrt
+    sx = sqrt(xi)
+
+    def cost(v):
+        sv = sqrt(v)
+        sw = sqrt(reach(i + 1, v))
+        return 1 / (sx + sv) + 1 / (sv + sw) if sx + sv > 0 and sv + sw > 0 else math.inf
+
+    g = 0.6180339887498949
+    c1, c2 = b - g * (b - a), a + g * (b - a)
+    f1, f2 = cost(c1), cost(c2)
+    for _ in range(LOOKAHEAD_STEPS):
+        if f1 <= f2:
+            b, c2, f2 = c2, c1, f1
+            c1 = b - g * (b - a)
+            f1 = cost(c1)
+        else:
+            a, c1, f1 = c1, c2, f2
+            c2 = a + g * (b - a)
+            f2 = cost(c2)
+    best, fb = (c1, f1) if f1 <= f2 else (c2, f2)
+    sy = sqrt(y)
+    if fb < 1 / (sx + sy) + 1 / (sy + sqrt(z)):
+        return best, reach(i + 1, best)
+    return y, z
+
+
+def _ratios(G, P, x, u):
+    """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples: ``(m, S, 2 n)``."""
+    S = G.dq.shape[1]
+    f = np.linspace(0.0, 1.0, S)[None, :]
+    i = G.idx
+    xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)  # x(s) is linear in s
+    gv = G.dq * np.sqrt(xs)[..., None] / P.vmax
+    ga = (G.dq * u[i, None, None] + G.ddq * xs[..., None]) / P.amax
+    return np.concatenate([gv, ga], axis=2)
+
+
+def _estimate(P, x, u):
+    """Per interval, the largest limit ratio between its samples, estimated by parabolas through sample triples.
+
+    At the samples the ratios are exact; between them each signed ratio is
+    interpolated by the parabola through three neighbouring samples and its
+    extremum taken where it falls between them (the peak of a smooth
+    function is found to ``O(h^3)``, ``h`` the sample spacing). Triples
+    around one of the path's breakpoints (a kink of the ratio, and a
+    constraint point itself) are not interpolated.
+    """
+    est = np.zeros(P.delta.size)
+    ek, ef = P.extra[0], P.extra[1]
+    for G in P.groups:
+        g = _ratios(G, P, x, u)
+        gm, g0, gp = g[:, :-2], g[:, 1:-1], g[:, 2:]
+        c2 = gm - 2 * g0 + gp
+        b = 0.5 * (gp - gm)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inside = np.abs(b) <= np.abs(c2)  # the vertex -b / c2 lies within one spacing of the middle sample
+            peak = np.where(inside, np.abs(g0 - b * b / (2 * np.where(inside, c2, 1.0))), 0.0).max(axis=2)
+        if ek.size:
+            loc = np.full(P.delta.size, -1)
+            loc[G.idx] = np.arange(G.idx.size)
+            mine = loc[ek] >= 0
+            pos = ef[mine] * (g.shape[1] - 1)  # in sample spacings; triple j spans (j - 1, j + 1)
+            for j in (np.floor(pos), np.ceil(pos)):
+                j = j.astype(int)
+                ok = (j >= 1) & (j <= g.shape[1] - 2)
+                peak[loc[ek[mine]][ok], j[ok] - 1] = 0.0
+        est[G.idx] = np.maximum(np.abs(g).max(axis=(1, 2)), peak.max(axis=1))
+    return est
+
+
+def _refine(P, steps):
+    """Halve the sample spacing of each interval ``steps[i]`` times; its constraint points become its old samples.
+
+    The new samples of all intervals are evaluated in one call of the path. False if an interval
+    would pass ``MAX_LEVEL``.
+    """
+    plan, pts = [], []
+    groups = []
+    for G in P.groups:
+        k = steps[G.idx]
+        if not k.any():
+            groups.append(G)
+            continue
+        if G.level + k.max() > MAX_LEVEL:
+            return False
+        keep = k == 0
+        if keep.any():
+            rows = None if G.rows is None else _Rows(*(getattr(G.rows, f)[keep] for f in _ROW_FIELDS))
+            groups.append(_Group(G.level, G.idx[keep], G.dq[keep], G.ddq[keep], rows))
+        for kk in (int(k.max()),):  # one level for all (fewer groups: fewer numpy calls per round)
+            sel = k > 0
+            S_old, S_new = 2**G.level + 1, 2 ** (G.level + kk) + 1
+            new = np.arange(S_new) % 2**kk != 0  # the samples the old level does not have
+            idx = G.idx[sel]
+            frac = np.flatnonzero(new) / (S_new - 1)
+            d = P.grid[idx + 1] - P.grid[idx]
+            pts.append((P.grid[idx, None] + frac[None, :] * d[:, None]).ravel())
+            plan.append((G, sel, idx, kk, new, frac.size, S_old, S_new))
+    try:
+        dq_all, ddq_all = _derivs(P.path, np.concatenate(pts), "sample")
+    except PathError as exc:
+        raise _located(exc, lambda k: f"between grid points (s = {exc.s:.6g})") from exc
+    at = 0
+    for G, sel, idx, kk, new, c, S_old, S_new in plan:
+        m, n = idx.size, G.dq.shape[2]
+        dq, ddq = np.empty((m, S_new, n)), np.empty((m, S_new, n))
+        dq[:, :: 2**kk], ddq[:, :: 2**kk] = G.dq[sel], G.ddq[sel]
+        dq[:, new] = dq_all[at : at + m * c].reshape(m, c, n)
+        ddq[:, new] = ddq_all[at : at + m * c].reshape(m, c, n)
+        at += m * c
+        groups.append(_Group(G.level + kk, idx, dq, ddq))
+    P.groups = groups
+    return True
+
+
+def _steps(excess):
+    """How often to halve the constraint spacing where an interpolation excess ``excess`` ``(M,)`` (a relative
+    ratio, falling by 4 with each halving) exceeds ``CHECK_RTOL``: until it is a quarter of it."""
+    return np.where(excess > CHECK_RTOL, np.ceil(np.log(np.maximum(4 * excess / CHECK_RTOL, 1.0)) / np.log(4.0)), 0)
+
+
+def _velocity_excess(P, xmax):
+    """Per interval, the velocity excess at its check samples if ``x`` rode the velocity limit curve at its
+    constraint points (up to ``xmax`` ``(M,)``, the interval's largest feasible ``x``):
+    ``sqrt(((x_{k-1} + x_{k+1}) / 2) / xv_k) - 1``, ``x_k = min(xv_k, xmax)`` (``x`` is linear between them).
+
+    Known before solving; large where the velocity limit curve is sharply convex (a joint rate
+    ``|q'(s)|`` peaking, near a singularity) and the acceleration limits do not keep ``x`` below it."""
+    out = np.zeros(P.delta.size)
+    for G in P.groups:
+        xv = _velocity_cap(G.dq, P.vmax)  # (m, S)
+        xr = np.minimum(xv, xmax[G.idx, None])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = np.sqrt(0.5 * (xr[:, :-2:2] + xr[:, 2::2]) / xv[:, 1::2]) - 1
+        out[G.idx] = np.nan_to_num(r, nan=0.0, posinf=0.0).max(axis=1)
+    return out
 
 
 def _solve(P, x0, xf):
-    """Backward and forward passes, tightened where the verification samples exceed a limit."""
-    M = P.delta.size
-    S = _static_rows(P)
-    fa, gv, mv = np.ones(M), np.ones(M + 1), np.ones(M)
-    for rounds in range(MAX_TIGHTEN + 1):
-        lo, hi, cap, alpha, alpha_v, beta_v = _backward(S, fa, gv, mv, P, xf)
-        x = _forward(lo, hi, alpha, S.beta, alpha_v, beta_v, P, x0)
+    """Backward and forward passes; intervals whose estimated between-sample ratio exceeds the limit are refined.
+
+    Before the first forward pass, intervals where the velocity limit curve is so convex that a speed
+    riding it (up to the controllable sets' bounds) would exceed the limit between constraint points by
+    more than ``CHECK_RTOL`` are refined and the backward pass repeated (so that one forward pass
+    usually suffices); after each forward pass, those whose estimated excess is too large.
+    """
+    for rounds in range(MAX_LEVEL - LEVEL + 2):
+        for G in P.groups:
+            if G.rows is None:
+                G.rows = _group_rows(G, P)
+        rows = [G.rows for G in P.groups]
+        lo, hi, cap = _backward(rows, P, xf)
+        if rounds == 0:
+            steps = _steps(_velocity_excess(P, np.maximum(hi[:-1], hi[1:])))
+            if steps.any():
+                if not _refine(P, np.clip(steps, 0, MAX_LEVEL - LEVEL).astype(int)):
+                    raise AssertionError("unreachable: the first refinement stays within MAX_LEVEL")
+                for G in P.groups:
+                    if G.rows is None:
+                        G.rows = _group_rows(G, P)
+                rows = [G.rows for G in P.groups]
+                lo, hi, cap = _backward(rows, P, xf)
+        x = _forward(rows, lo, hi, P, x0)
         u = np.diff(x) / (2 * P.delta)
-        rv, ra = _excess(P, x, u)
-        over_v, over_a = rv > 1 + VERIFY_RTOL, ra > 1 + VERIFY_RTOL
-        if not (over_v.any() or over_a.any()):
-            return x, u, lo, hi, cap, rounds, float(max(rv.max(), ra.max()))
-        # tighten the offending intervals by the measured ratio, twice over, to converge in few rounds
-        fa = np.where(over_a, fa / ra**TIGHTEN_POWER, fa)
-        sv = np.where(over_v, rv ** (-2 * TIGHTEN_POWER), 1.0)
-        mv = mv * sv
-        gv[:-1] *= sv
-        gv[1:] *= sv
-    worst = int(np.argmax(np.maximum(rv, ra)))
+        est = _estimate(P, x, u)
+        bad = est > 1 + CHECK_RTOL
+        if not bad.any():
+            return x, u, lo, hi, cap, rounds, float(est.max())
+        # an interpolation excess falls by 4 with each halving of the constraint spacing: refine as often as
+        # that says (to a quarter of the tolerance), the neighbours of a refined interval as often (the new
+        # solution moves there too), so that usually one more round suffices
+        steps = _steps(est - 1)
+        steps[:-1] = np.maximum(steps[:-1], steps[1:])
+        steps[1:] = np.maximum(steps[1:], steps[:-1])
+        if not _refine(P, np.clip(steps, 0, MAX_LEVEL).astype(int)):
+            break
+    worst = int(np.argmax(est))
     raise ValueError(
         f"the limits cannot be held between grid points {worst} and {worst + 1} (s in [{P.grid[worst]:.6g}, "
-        f"{P.grid[worst + 1]:.6g}]): after {MAX_TIGHTEN} rounds of tightening a sample still exceeds them by "
-        f"{max(rv[worst], ra[worst]) - 1:.2e}; the path's joint rates change too fast there (near a singularity?), "
-        f"increase n_grid"
+        f"{P.grid[worst + 1]:.6g}]): with the limits imposed at {2 ** (MAX_LEVEL - 1) + 1} points of the interval "
+        f"a sample between them still exceeds them by {est[worst] - 1:.2e}; the path's joint rates change too fast "
+        f"there (near a singularity?), increase n_grid"
     )
 
 

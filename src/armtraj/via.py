@@ -18,20 +18,26 @@ axes):
 
 What Sec. VI-C infers about them is measured by :mod:`armtraj.metrics`
 (:func:`~armtraj.metrics.waypoint_miss`, :func:`~armtraj.metrics.oscillation`, ...).
+
+Numerically every formula comes from :mod:`armtraj.symbolic.via` and
+:mod:`armtraj.symbolic.interpolation`, lambdified once and kept in the disk
+cache of :mod:`armtraj._codegen` (keyed by name, so a new process loads the
+code without importing SymPy). Each function is evaluated on whole arrays:
+all axes (and, for the spline, all intervals) in one numpy pass, since Craig's
+plan of one axis does not depend on the others. Planning 3 axes through 6
+path points costs tens of microseconds (``benchmarks/bench_planning.py``).
 """
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
-import sympy as sp
 
 from . import _validate
-from . import symbolic as S
-from .symbolic import via as SV
-from ._codegen import lambdify_entries
+from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
 from .trajectory import Segment, Trajectory, shift_coeffs
 
 __all__ = ["polynomial_through", "lspb_via", "spline_through", "min_amax"]
@@ -41,43 +47,83 @@ FIT_TOL = 1e-10
 #: Relative accuracy of the bisection for the smallest feasible amax.
 BISECT_RTOL = 1e-8
 
+_TINY = np.finfo(float).tiny
+_EPS = np.finfo(float).eps
+
+
+# --- the lambdified derivations ----------------------------------------------------------------
+
+
+@lru_cache(maxsize=None)
+def _numeric(name: str):
+    """The lambdified function ``name``; SymPy derives it only when the disk cache misses.
+
+    Bump the version in a key whenever its derivation changes meaning.
+    """
+
+    def derive():
+        import sympy as sp
+
+        from .symbolic import interpolation as SI
+        from .symbolic import via as SV
+
+        if name == "end_blend":  # Craig eqs. 7.25-7.26: (t_1, |v| of the linear part) of an end segment
+            sol = SV.craig_end_blend()
+            return (SV.D, SV.Td, SV.A), [sol["t_blend"], sol["velocity"]]
+        if name == "end_rate":  # d|v|/dD of an end segment, for Newton's method on the pseudo via points
+            return (SV.D, SV.Td, SV.A), SV.craig_end_blend()["velocity_rate"]
+        if name == "two_point":  # Craig eq. 7.19: t_b of the rest-to-rest blend pair
+            return (SV.D, SV.Td, SV.A), SV.craig_point_to_point()["t_blend"]
+        if name == "miss":  # how far a blend centred on a via point passes from it: dv |dv| / (8 A)
+            dv = sp.Symbol("dv", real=True)
+            return (dv, SV.A), SV.blend_miss()["miss_of_acceleration"]
+        if name == "knot":  # one row of the spline's tridiagonal system and its right-hand side
+            sol = SV.spline_knot_condition()
+            return tuple(sol["symbols"][:5]), [*sol["coefficients"], sol["rhs"]]
+        if name == "cubic":  # the cubic's coefficients c = M(T) b, highest power first, in tau = t - t_s
+            M, b = SI.boundary_map("cubic")
+            return (SI.T, *b), list(M * sp.Matrix(b))
+        if name.startswith("poly_"):  # the single polynomial's system A(s) c = b(p, T, v_s, v_f)
+            kind, n_way = name[5:].split(".")
+            A, b, sw, pw, T, vs, ve = SI.polynomial_through_constraints(int(n_way))
+            return (tuple(sw), list(A)) if kind == "A" else ((*pw, T, vs, ve), list(b))
+        raise KeyError(name)
+
+    return keyed_lambdify(f"via.{name}.v1", derive)
+
 
 # --- input checks ---------------------------------------------------------------------
 
 
 def _times_points(times, points, min_points=2):
-    times = np.asarray(_validate.as_vectors(times, "times", width=None), dtype=float)
+    times = _validate.finite(_validate.array(times, "times"), "times")
     if times.ndim != 1:
         raise ValueError(f"times must be 1-D (one time per path point, s), got shape {times.shape}")
     if times.size < min_points:
         raise ValueError(f"need at least {min_points} path points (start and end), got {times.size}")
-    dt = np.diff(times)
-    if np.any(dt <= 0):
-        i = int(np.flatnonzero(dt <= 0)[0])
+    dt = times[1:] - times[:-1]
+    if not (dt > 0).all():
+        i = int(np.flatnonzero(~(dt > 0))[0])
         raise ValueError(
             f"times must strictly increase, got times[{i}] = {times[i]:g} s and times[{i + 1}] = "
             f"{times[i + 1]:g} s"
         )
-    pts = _validate.as_vectors(points, "points", width=None)
+    pts = _validate.finite(_validate.array(points, "points"), "points")
     if pts.ndim == 1:
         pts = pts[:, None]
     if pts.ndim != 2 or pts.shape[0] != times.size or pts.shape[1] < 1:
         raise ValueError(
             f"points must have shape ({times.size}, n_axes) (one row per time), got shape {np.shape(points)}"
         )
-    return times, np.array(pts, dtype=float)
+    return times, pts.copy()
 
 
 # --- the single polynomial (paper Sec. VI-A) -----------------------------------------------
 
 
-@lru_cache(maxsize=None)
 def _polynomial_system(n_way: int):
     """Lambdified ``A(s)`` and ``b(p, T, v_s, v_f)`` of :func:`armtraj.symbolic.polynomial_through_constraints`."""
-    A, b, sw, pw, T, vs, ve = S.polynomial_through_constraints(n_way)
-    a_num = lambdify_entries(tuple(sw), list(A), A.shape)
-    b_num = lambdify_entries((*pw, T, vs, ve), list(b), (b.shape[0],))
-    return a_num, b_num
+    return _numeric(f"poly_A.{n_way}"), _numeric(f"poly_b.{n_way}")
 
 
 #: polynomial_through refuses when it misses a path point by more than this, relative to the points' size,
@@ -149,221 +195,273 @@ def polynomial_through(
     t0, T = times[0], times[-1] - times[0]
     s = (times[1:-1] - t0) / T
     a_num, b_num = _polynomial_system(m - 2)
-    A = a_num(*s)
-    b = b_num(*pts, T, v0, vf)  # (n, m + 2)
-    cond = float(np.linalg.cond(A))
     deg = m + 1
-    size = max(float(np.abs(pts).max()), float(np.abs(np.concatenate([v0, vf])).max()) * T)
-    hint = (
-        f"the single polynomial of degree {deg} through these {m} points is too ill-conditioned to be "
-        f"meaningful in floating point (condition number {cond:.3g})"
-    )
-    if not np.isfinite(cond) or cond * np.finfo(float).eps > 0.1:  # numerically singular: no digit left
-        raise ValueError(f"{hint}; use spline_through (one cubic per interval) instead")
-    c = np.linalg.solve(A, b.T)  # (deg + 1, n), lowest power of s first
+    A = np.array(a_num(*s.tolist()), dtype=float).reshape(deg + 1, deg + 1)
+    b = np.array(b_num(*pts, T, v0, vf), dtype=float)  # (m + 2, n): positions, and end velocities times T
+    sv = np.linalg.svd(A, compute_uv=False)  # what np.linalg.cond(A) computes, without its wrapping
+    cond = float(sv[0] / sv[-1]) if sv[-1] > 0 else math.inf
+    if not math.isfinite(cond) or cond * _EPS > 0.1:  # numerically singular: no digit left
+        raise ValueError(f"{_ill(deg, m, cond)}; use spline_through (one cubic per interval) instead")
+    c = np.linalg.solve(A, b)  # (deg + 1, n), lowest power of s first
+    size = max(float(np.abs(pts).max()), float(max(np.abs(v0).max(), np.abs(vf).max())) * T)
     # predicted rounding of evaluating sum c_k s^k on [0, 1] (Higham: ~ deg * eps * sum |c_k|)
-    amplification = float(np.abs(c).sum(axis=0).max()) / max(size, np.finfo(float).tiny)
-    if deg * amplification * np.finfo(float).eps > POLY_EVAL_RTOL:
+    amplification = float(np.abs(c).sum(axis=0).max()) / max(size, _TINY)
+    if deg * amplification * _EPS > POLY_EVAL_RTOL:
         raise ValueError(
-            f"{hint}: its coefficients are {amplification:.3g} times larger than the points, so evaluating it "
-            f"loses the points' precision; use spline_through (one cubic per interval) instead"
+            f"{_ill(deg, m, cond)}: its coefficients are {amplification:.3g} times larger than the points, so "
+            f"evaluating it loses the points' precision; use spline_through (one cubic per interval) instead"
+        )
+    # the polynomial at its own constraints (positions, and end velocities times T), evaluated in
+    # floating point: a backward-stable solve leaves only the rounding of evaluating it
+    miss = float(np.abs(A @ c - b).max())
+    if miss > POLY_RTOL * size:
+        raise ValueError(
+            f"{_ill(deg, m, cond)}: it misses its constraints by {miss:.3g} (positions, or end velocities times "
+            f"the duration), more than {POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
         )
     # c_k s^k = (c_k / T^k) (t - t0)^k: coefficients in t - t0, highest power first
     with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
-        local = np.stack([c[k] / T**k for k in range(deg, -1, -1)], axis=-1)
-    # the polynomial at its own constraints (positions, and end velocities times T), evaluated in
-    # floating point: a backward-stable solve leaves only the rounding of evaluating it
-    resid = np.abs(A @ c - b.T)
-    miss = float(resid.max())
-    if miss > POLY_RTOL * size:
-        raise ValueError(
-            f"{hint}: it misses its constraints by {miss:.3g} (positions, or end velocities times the duration), "
-            f"more than {POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
-        )
-    traj = Trajectory._from_local([float(times[0]), float(times[-1])], local[None], "polynomial", {})
-    traj.info.update({"degree": deg, "condition_number": cond, "miss": miss})
-    return traj
+        local = (c[::-1] / (T ** np.arange(deg, -1.0, -1.0))[:, None]).T
+    info = {"degree": deg, "condition_number": cond, "miss": miss}
+    return Trajectory._from_local([float(times[0]), float(times[-1])], local[None], "polynomial", info)
+
+
+def _ill(deg, m, cond):
+    return (
+        f"the single polynomial of degree {deg} through these {m} points is too ill-conditioned to be "
+        f"meaningful in floating point (condition number {cond:.3g})"
+    )
 
 
 # --- LSPB through via points (Craig Sec. 7.3) ---------------------------------------------
+#
+# Every function below plans all axes at once: positions ``P`` are ``(m, n)``, the blend
+# accelerations ``A`` are ``(n,)``, and each axis's plan is Craig's, elementwise. Where an axis
+# does not fit, the functions do not raise: they report, per axis, the first segment that fails
+# (``fail``, -1 where none) and why (``why``, one of the codes below), so the caller can name the
+# axis and segment, and the bisection of min_amax can decide all axes in one pass.
+
+_TWO_POINT, _END_BLEND, _FIT, _STALLED, _NO_CONVERGENCE = 1, 2, 3, 4, 5
 
 
-@lru_cache(maxsize=None)
-def _craig_numeric():
-    eb = SV.craig_end_blend()
-    pp = SV.craig_point_to_point()
-    miss = SV.blend_miss()
-    args = (SV.D, SV.Td, SV.A)
-    dv = sp.Symbol("dv", real=True)
-    return {
-        "t1": sp.lambdify(args, eb["t_blend"], cse=True),
-        "v1": sp.lambdify(args, eb["velocity"], cse=True),
-        "dv1": sp.lambdify(args, eb["velocity_rate"], cse=True),
-        "tb2": sp.lambdify(args, pp["t_blend"], cse=True),
-        "miss": sp.lambdify((dv, SV.A), miss["miss_of_acceleration"], cse=True),
-    }
+def _mark(failure, mask, segment, code):
+    """Record failure ``code`` at ``segment`` (an int, or ``(n,)``) for the axes of ``mask`` without one yet.
 
-
-class _Infeasible(Exception):
-    """A plan of one axis that does not fit: ``segment`` is the first segment that fails."""
-
-    def __init__(self, segment, reason):
-        super().__init__(reason)
-        self.segment = segment
-        self.reason = reason
-
-
-def _axis_plan(times, p, A, check_fit=True):
-    """Craig's via-point LSPB of one axis through positions ``p`` ``(m,)`` with blend acceleration ``A``.
-
-    Returns ``(vel (m-1,), tb (m,), acc (m,))``: linear velocity of every
-    segment, blend duration at every point (the end blends lie inside the first
-    and last segments, the interior ones are centred on the via times) and the
-    signed blend acceleration. Raises :class:`_Infeasible` where an end blend
-    is not real, and (``check_fit``) where the blends do not fit.
+    ``failure`` is ``None`` (no axis has failed) or ``(fail (n,), why (n,))``; returns the updated pair.
     """
-    f = _craig_numeric()
-    m = p.size
-    td = np.diff(times)
-    dist = np.diff(p)
-    tb = np.zeros(m)
+    if failure is None:
+        failure = (np.full(mask.size, -1), np.zeros(mask.size, dtype=np.int8))
+    fail, why = failure
+    new = mask & (fail < 0)
+    fail[new] = segment if np.ndim(segment) == 0 else segment[new]
+    why[new] = code
+    return failure
+
+
+def _velocities(times, td, P, A):
+    """Craig's linear velocities ``(m-1, n)`` and end-blend durations of every axis, without the fit check.
+
+    Returns ``(vel, t_ends, failure)``: ``t_ends`` ``(2, n)`` are the durations of the
+    first and last blends; ``failure`` (see :func:`_mark`) marks the axes whose end blend is not
+    real (``|a| < 2 |dp| / T_d^2``, Craig eq. 7.25; two points: ``4 |dp| / T^2``, eq. 7.19).
+    """
+    m = P.shape[0]
+    dist = P[1:] - P[:-1]
+    failure = None
     if m == 2:
-        D, T = abs(dist[0]), td[0]
-        # Craig eq. 7.19: a real blend needs A >= 4 D / T^2
-        disc = A * T**2 - 4 * D
-        if disc < -FIT_TOL * A * T**2:
-            raise _Infeasible(0, f"the two blends need |a| >= 4 |dp| / T^2 = {4 * D / T**2:.6g}")
-        tb[:] = f["tb2"](D, T, A) if disc > 0 else T / 2
-        vel = np.array([np.sign(dist[0]) * A * tb[0]])
-        acc = np.array([np.sign(dist[0]) * A, -np.sign(dist[0]) * A])
-        return vel, tb, acc
-    vel = dist / td  # interior segments: the line joins the two via points (Craig eq. 7.20)
-    for s, end in ((0, 0), (m - 2, m - 1)):  # the special first and last segments (Craig eqs. 7.24-7.31)
-        D, T = abs(dist[s]), td[s]
-        disc = A * T**2 - 2 * D  # the radicand exactly as the lambdified expressions compute it
-        if disc < -FIT_TOL * A * T**2:
-            raise _Infeasible(s, f"the end blend needs |a| >= 2 |dp| / T_d^2 = {2 * D / T**2:.6g}")
-        if disc > 0:
-            tb[end] = f["t1"](D, T, A)
-            vel[s] = np.sign(dist[s]) * f["v1"](D, T, A)
-        else:  # the blend takes the whole segment
-            tb[end] = T
-            vel[s] = np.sign(dist[s]) * A * T
-    dv = np.diff(vel)
+        D, T = np.abs(dist[0]), td[0]
+        att = A * T**2
+        disc = att - 4 * D  # Craig eq. 7.19: a real blend needs A >= 4 D / T^2
+        if np.minimum.reduce(disc) > 0:  # the usual case: every blend real, none at the limit
+            tb = _numeric("two_point")(D, T, A)
+        else:  # where the radicand is 0 (or, infeasible, below) the blends meet in the middle
+            bad = disc < -FIT_TOL * att
+            if bad.any():
+                failure = _mark(None, bad, 0, _TWO_POINT)
+            real = disc > 0
+            tb = np.where(real, _numeric("two_point")(np.where(real, D, 0.0), T, A), T / 2)
+        return (np.sign(dist[0]) * A * tb)[None], np.stack([tb, tb]), failure
+    vel = dist / td[:, None]  # interior segments: the line joins the two via points (Craig eq. 7.20)
+    ends = slice(None, None, m - 2)  # rows 0 and m - 2: the special first and last segments (Craig
+    D, T = np.abs(dist[ends]), td[ends][:, None]  # eqs. 7.24-7.31), both at once
+    att = A * T**2
+    disc = att - 2 * D  # the radicand exactly as the lambdified expressions compute it
+    if np.minimum.reduce(disc, axis=None) > 0:  # the usual case: every end blend real, none filling its segment
+        t1, v1 = _numeric("end_blend")(D, T, A)
+    else:
+        bad = disc < -FIT_TOL * att
+        if bad.any():
+            failure = _mark(_mark(None, bad[0], 0, _END_BLEND), bad[1], m - 2, _END_BLEND)
+        real = disc > 0  # else the blend takes the whole segment
+        t1, v1 = _numeric("end_blend")(np.where(real, D, 0.0), T, A)
+        t1, v1 = np.where(real, t1, T), np.where(real, v1, A * T)
+    vel[ends] = np.sign(dist[ends]) * v1
+    return vel, t1, failure
+
+
+def _plan(times, td, P, A):
+    """Craig's via-point LSPB of every axis through positions ``P`` ``(m, n)`` with blend accelerations ``A`` ``(n,)``.
+
+    Returns ``(vel (m-1, n), tb (m, n), acc (m, n), failure)``: linear velocity of every
+    segment, blend duration at every point (the end blends lie inside the first and last
+    segments, the interior ones are centred on the via times), the signed blend acceleration,
+    and the axes that do not fit (:func:`_mark`: the first segment that fails and why; ``None``
+    when every axis fits).
+    """
+    vel, t_ends, failure = _velocities(times, td, P, A)
+    m, n = P.shape
+    tb = np.empty((m, n))
+    tb[0], tb[-1] = t_ends
+    if m == 2:  # Craig eq. 7.19: accelerate towards the end point, then brake; the blends always fit
+        acc = np.sign(P[1] - P[0]) * A
+        return vel, tb, np.stack([acc, -acc]), failure
+    dv = vel[1:] - vel[:-1]
     tb[1:-1] = np.abs(dv) / A  # Craig eq. 7.22: t_k = (v_kl - v_jk) / a_k, a_k = sgn(v_kl - v_jk) |a|
-    acc = np.zeros(m)
-    acc[0] = np.sign(vel[0]) * A
-    acc[-1] = -np.sign(vel[-1]) * A
-    acc[1:-1] = np.sign(dv) * A
-    if not check_fit:
-        return vel, tb, acc
+    acc = np.sign(np.concatenate([vel[:1], dv, vel[-1:]])) * A
+    acc[-1] = -acc[-1]  # the arm brakes to rest at the end point
     # the blends must fit inside each segment (Craig eqs. 7.23, 7.27, 7.31: linear durations >= 0)
-    half = tb[1:-1] / 2
-    left = np.concatenate(([tb[0]], half))
-    right = np.concatenate((half, [tb[-1]]))
-    linear = td - left - right
-    bad = linear < -FIT_TOL * td
-    if np.any(bad):
-        s = int(np.flatnonzero(bad)[0])
-        raise _Infeasible(
-            s, f"its blends last {left[s] + right[s]:.6g} s, longer than the segment ({td[s]:.6g} s)"
-        )
-    return vel, tb, acc
+    half = tb * 0.5
+    half[0], half[-1] = tb[0], tb[-1]
+    tdc = td[:, None]
+    bad = tdc - half[:-1] - half[1:] < -FIT_TOL * tdc
+    if np.logical_or.reduce(bad, axis=None):
+        failure = _mark(failure, bad.any(axis=0), np.argmax(bad, axis=0), _FIT)
+    return vel, tb, acc, failure
 
 
-def _fake_points(times, theta, A, max_iter=60):
-    """Pseudo via points of one axis so the blended path passes through ``theta`` at ``times``.
+def _reason(why, s, times, p, tb):
+    """The words for failure ``why`` at segment ``s`` of one axis (positions ``p``, blend durations ``tb``)."""
+    D, T = abs(float(p[s + 1] - p[s])), float(times[s + 1] - times[s])
+    if why == _TWO_POINT:
+        return f"the two blends need |a| >= 4 |dp| / T^2 = {4 * D / T**2:.6g}"
+    if why == _END_BLEND:
+        return f"the end blend needs |a| >= 2 |dp| / T_d^2 = {2 * D / T**2:.6g}"
+    if why == _FIT:
+        m = p.size
+        left = tb[s] if s == 0 else tb[s] / 2
+        right = tb[s + 1] if s + 1 == m - 1 else tb[s + 1] / 2
+        return f"its blends last {left + right:.6g} s, longer than the segment ({T:.6g} s)"
+    if why == _STALLED:
+        return "no pseudo via points exist with a real end blend (Newton's method stalled)"
+    return "no pseudo via points found (Newton's method did not converge)"
+
+
+def _fake_points(times, td, theta, A, max_iter=60):
+    """Pseudo via points of every axis so the blended path passes through ``theta`` ``(m, n)`` at ``times``.
 
     Newton's method on ``r(phi) = phi + dv |dv| / (8 A) - theta`` at the
     interior points (the blend at a via point passes ``dv |dv| / (8 A)``
     beyond the point its lines aim at, :func:`armtraj.symbolic.via.blend_miss`),
     with the analytic Jacobian and a backtracking line search; the start and
-    end stay at the real points. Raises :class:`_Infeasible` if it does not
-    converge or the result does not fit.
+    end stay at the real points. All axes iterate together, each with its own
+    iterate, step length and verdict (an axis stops when it converges or
+    fails). Returns ``(phi, failure)``: ``failure`` (:func:`_mark`) marks the
+    axes where no pseudo via points were found; whether the blends around them
+    fit is :func:`_plan`'s to say.
     """
-    m = theta.size
+    m, n = theta.shape
     if m == 2:
-        return theta.copy()
-    f = _craig_numeric()
-    td = np.diff(times)
-    scale = max(float(np.max(np.abs(theta))), np.finfo(float).tiny)  # the positions' own scale: no absolute floor
-    tol = 1e-13 * scale
+        return theta.copy(), None
+    fail = np.full(n, -1)
+    why = np.zeros(n, dtype=np.int8)
+    none = np.full(n, -1)  # no axis fails
+    miss, rate_fn = _numeric("miss"), _numeric("end_rate")
+    tol = 1e-13 * np.maximum(np.abs(theta).max(axis=0), _TINY)  # the positions' own scale: no absolute floor
+
+    def residual(phi):
+        vel, _, failure = _velocities(times, td, phi, A)
+        dv = vel[1:] - vel[:-1]
+        return phi[1:-1] + miss(dv, A) - theta[1:-1], dv, none if failure is None else failure[0]
 
     def rate(D, T):
         # d|vel|/dD of an end segment; it is infinite where the end blend fills the segment
         # (radicand A T^2 - 2 D = 0), so there the slope is taken just inside; only Newton's
         # step uses it, convergence is judged on the residual
-        return f["dv1"](min(D, A * T**2 * (1 - 1e-9) / 2), T, A)
-
-    def residual(phi):
-        vel, tb, _ = _axis_plan(times, phi, A, check_fit=False)
-        dv = np.diff(vel)
-        return phi[1:-1] + f["miss"](dv, A) - theta[1:-1], vel, dv
+        return rate_fn(np.minimum(D, A * T**2 * (1 - 1e-9) / 2), T, A)
 
     phi = theta.copy()
-    r, _, dv = residual(phi)
-    blocked = 0
-    for _ in range(max_iter):
-        norm = float(np.max(np.abs(r)))
-        if norm <= tol:
-            _axis_plan(times, phi, A)  # the blends around the pseudo via points must fit
-            return phi
-        # d vel / d phi (full index), then d dv / d phi at the interior points
-        G = np.zeros((m - 1, m))
-        for s in range(1, m - 2):
-            G[s, s], G[s, s + 1] = -1 / td[s], 1 / td[s]
-        G[0, 1] = rate(abs(phi[1] - phi[0]), td[0])
-        G[m - 2, m - 2] = -rate(abs(phi[m - 1] - phi[m - 2]), td[m - 2])
-        ddv = (G[1:] - G[:-1])[:, 1:-1]
-        J = np.eye(m - 2) + (np.abs(dv) / (4 * A))[:, None] * ddv
-        step = np.linalg.solve(J, -r)
-        lam = 1.0
-        while lam > 1e-6:
+    r, dv, bad = residual(phi)
+    fail[bad >= 0], why[bad >= 0] = bad[bad >= 0], _END_BLEND  # not even the real points have real end blends
+    active = bad < 0
+    blocked = np.zeros(n, dtype=int)
+    # d dv / d phi at the interior points: the chords' part is fixed, the end segments' slopes vary
+    k = m - 2
+    G = np.zeros((m - 1, m))
+    inner = np.arange(1, m - 2)
+    G[inner, inner], G[inner, inner + 1] = -1 / td[inner], 1 / td[inner]
+    for iteration in range(max_iter + 1):
+        norm = np.abs(r).max(axis=0)
+        active &= ~(norm <= tol)
+        if not active.any() or iteration == max_iter:
+            break
+        idx = np.flatnonzero(active)
+        Gs = np.broadcast_to(G, (idx.size, m - 1, m)).copy()
+        Gs[:, 0, 1] = rate(np.abs(phi[1] - phi[0]), td[0])[idx]
+        Gs[:, m - 2, m - 2] = -rate(np.abs(phi[m - 1] - phi[m - 2]), td[m - 2])[idx]
+        ddv = (Gs[:, 1:] - Gs[:, :-1])[:, :, 1:-1]
+        J = np.eye(k) + (np.abs(dv[:, idx]) / (4 * A[idx])).T[:, :, None] * ddv
+        step = np.zeros((k, n))
+        step[:, idx] = np.linalg.solve(J, -r[:, idx].T[:, :, None])[:, :, 0].T
+        lam = np.ones(n)
+        searching = active.copy()
+        while searching.any():
             trial = phi.copy()
             trial[1:-1] += lam * step
-            try:
-                r_t, _, dv_t = residual(trial)
-            except _Infeasible as err:  # an end blend would not be real
-                blocked = err.segment
-                lam /= 2
-                continue
-            if np.max(np.abs(r_t)) < (1 - 1e-4 * lam) * norm or np.max(np.abs(r_t)) <= tol:
-                phi, r, dv = trial, r_t, dv_t
-                break
-            lam /= 2
-        else:
-            raise _Infeasible(blocked, "no pseudo via points exist with a real end blend (Newton's method stalled)")
-    if float(np.max(np.abs(r))) <= tol:
-        _axis_plan(times, phi, A)
-        return phi
-    raise _Infeasible(blocked, "no pseudo via points found (Newton's method did not converge)")
+            r_t, dv_t, bad_t = residual(trial)
+            infeasible = searching & (bad_t >= 0)  # an end blend would not be real
+            blocked[infeasible] = bad_t[infeasible]
+            norm_t = np.abs(r_t).max(axis=0)
+            take = searching & ~infeasible & ((norm_t < (1 - 1e-4 * lam) * norm) | (norm_t <= tol))
+            phi[:, take], r[:, take], dv[:, take] = trial[:, take], r_t[:, take], dv_t[:, take]
+            searching &= ~take
+            lam[searching] /= 2
+            stalled = searching & ~(lam > 1e-6)
+            if stalled.any():
+                fail[stalled], why[stalled] = blocked[stalled], _STALLED
+                active &= ~stalled
+                searching &= ~stalled
+    lost = active  # still iterating after max_iter
+    fail[lost], why[lost] = blocked[lost], _NO_CONVERGENCE
+    return phi, (fail, why) if (fail >= 0).any() else None
 
 
-def _axis_feasible(times, p, A, fake):
-    try:
-        phi = _fake_points(times, p, A) if fake else p
-        _axis_plan(times, phi, A)
-        return True
-    except _Infeasible:
-        return False
+def _feasible(times, td, P, A, fake):
+    """Per axis: does :func:`lspb_via` work with blend accelerations ``A`` ``(n,)``."""
+    ok = np.ones(P.shape[1], dtype=bool)
+    if fake:
+        P, failure = _fake_points(times, td, P, A)
+        if failure is not None:
+            ok = failure[0] < 0
+    failure = _plan(times, td, P, A)[3]
+    return ok if failure is None else ok & (failure[0] < 0)
 
 
-def _smallest_amax(times, p, A, fake):
-    """Smallest feasible blend acceleration of one axis, by bisection between an infeasible and a feasible value."""
-    if np.all(p == p[0]):
-        return 0.0  # an axis that does not move: every amax > 0 works
-    lo, hi = 0.0, A
-    while not _axis_feasible(times, p, hi, fake):
-        lo, hi = hi, hi * 2
-        if hi > 1e12 * A:
+def _smallest_amax(times, td, P, A, fake):
+    """Smallest feasible blend acceleration of every axis of ``P`` ``(m, n)``, by bisection.
+
+    Between an infeasible value (0) and a feasible one (doubling from ``A`` ``(n,)``); each axis
+    bisects on its own, all axes in one pass.
+    """
+    out = np.zeros(P.shape[1])
+    moving = ~np.all(P == P[0], axis=0)  # an axis that does not move: every amax > 0 works
+    if not moving.any():
+        return out
+    P, A = P[:, moving], A[moving]
+    lo, hi = np.zeros(A.shape), A.copy()
+    bad = ~_feasible(times, td, P, hi, fake)
+    while bad.any():
+        lo, hi = np.where(bad, hi, lo), np.where(bad, hi * 2, hi)
+        if np.any(hi[bad] > 1e12 * A[bad]):
             raise ValueError("no feasible amax found below 1e12 times the given one")
-    while hi - lo > BISECT_RTOL * hi:
-        mid = (lo + hi) / 2
-        if _axis_feasible(times, p, mid, fake):
-            hi = mid
-        else:
-            lo = mid
-    return hi
+        bad &= ~_feasible(times, td, P, hi, fake)
+    going = hi - lo > BISECT_RTOL * hi
+    while going.any():
+        mid = np.where(going, (lo + hi) / 2, hi)
+        ok = _feasible(times, td, P, mid, fake)
+        hi, lo = np.where(going & ok, mid, hi), np.where(going & ~ok, mid, lo)
+        going = hi - lo > BISECT_RTOL * hi
+    out[moving] = hi
+    return out
 
 
 def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool = False) -> np.ndarray:
@@ -411,12 +509,13 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     times, pts = _times_points(times, points)
     if not isinstance(fake_waypoints, (bool, np.bool_)):
         raise ValueError(f"fake_waypoints must be True or False, got {fake_waypoints!r}")
-    td = np.diff(times)
-    out = []
-    for i in range(pts.shape[1]):
-        start = 4 * float(np.max(np.abs(np.diff(pts[:, i])) / td**2))  # Craig eq. 7.19 on the steepest segment
-        out.append(_smallest_amax(times, pts[:, i], start, fake_waypoints) if start > 0 else 0.0)
-    return np.array(out)
+    td = times[1:] - times[:-1]
+    start = 4 * np.max(np.abs(pts[1:] - pts[:-1]) / td[:, None] ** 2, axis=0)  # Craig eq. 7.19, steepest segment
+    out = np.zeros(pts.shape[1])
+    moving = start > 0
+    if moving.any():
+        out[moving] = _smallest_amax(times, td, pts[:, moving], start[moving], bool(fake_waypoints))
+    return out
 
 
 def _round_up(x, digits=4):
@@ -426,82 +525,156 @@ def _round_up(x, digits=4):
     return float(np.ceil(x / 10**e) * 10**e)
 
 
+def _shift2(c, d):
+    """Quadratics ``c`` ``(..., 3)`` (highest power first) moved to ``s -> p(s + d)``, ``d`` ``(...)``: a Taylor shift."""
+    out = np.empty(c.shape)
+    c2 = c[..., 0]
+    c2d = c2 * d
+    out[..., 0] = c2
+    out[..., 1] = c[..., 1] + 2 * c2d
+    out[..., 2] = (c[..., 1] + c2d) * d + c[..., 2]
+    return out
+
+
 def _pieces(times, phi, vel, tb, acc):
-    """Polynomial pieces ``[(start, end, (3,) coeffs in t - start, highest first)]`` of one axis."""
-    m = phi.size
-    out = []
+    """The ``2m - 1`` polynomial pieces of every axis: blend, line, blend, ..., line, blend.
 
-    def line_at(s, t):  # linear part of segment s, anchored where Craig aims it
-        if s == m - 2 and m > 2:
-            return phi[s] + vel[s] * (t - times[s])
-        if m == 2:
-            return phi[0] + acc[0] * tb[0] ** 2 / 2 + vel[0] * (t - times[0] - tb[0])
-        return phi[s + 1] + vel[s] * (t - times[s + 1])
-
-    # first blend, from rest at the start point
-    out.append((times[0], times[0] + tb[0], np.array([acc[0] / 2, 0.0, phi[0]])))
-    for s in range(m - 1):
-        a = times[s] + (tb[s] if s == 0 else tb[s] / 2)
-        b = times[s + 1] - (tb[s + 1] if s + 1 == m - 1 else tb[s + 1] / 2)
-        out.append((a, b, np.array([0.0, vel[s], line_at(s, a)])))
-        if s + 1 < m - 1:  # blend centred on via point s + 1
-            k = s + 1
-            start = times[k] - tb[k] / 2
-            out.append((start, times[k] + tb[k] / 2, np.array([acc[k] / 2, vel[s], line_at(s, start)])))
-    start = times[-1] - tb[-1]
-    out.append((start, times[-1], np.array([acc[-1] / 2, vel[-1], line_at(m - 2, start)])))
-    return out
-
-
-def _join_equal(pieces, eps, size, span):
-    """Drop pieces of zero length and join neighbours that are one polynomial (a via point the axis passes
-    without changing velocity, so it has no blend and no breakpoint).
-
-    Coefficients of ``tau^k`` are compared to ``1e-12 size / span^k`` (``size``: the positions' scale,
-    ``span``: the duration), a tolerance in the coefficient's own units, so the verdict does not depend
-    on the units of the problem."""
-    out = []
-    tol = None
-    for p in pieces:
-        if p[1] - p[0] <= eps:
-            continue
-        if tol is None:
-            tol = 1e-12 * size / span ** np.arange(p[2].size - 1, -1, -1.0)
-        if out:
-            start, _, c = out[-1]
-            ahead = shift_coeffs(c, p[0] - start)
-            if np.all(np.abs(ahead - p[2]) <= tol + 1e-12 * np.abs(p[2])):
-                out[-1] = (start, p[1], c)
-                continue
-        out.append(p)
-    return out
+    Returns ``(Q, C)``: piece ``j`` of axis ``i`` spans ``[Q[j, i], Q[j + 1, i]]`` (``Q`` is
+    ``(2m, n)``) and is ``C[j, i]`` ``(3,)`` in ``t - Q[j, i]``, highest power first. The
+    lines are where Craig aims them: the first at via point 1 (from the end blend), the
+    interior ones through both their via points, the last at via point ``m - 2``.
+    """
+    m, n = phi.shape
+    t = times[:, None]
+    half = tb * 0.5  # blend k spans [t_k - half_k, t_k + half_k] ...
+    half[0], half[-1] = tb[0], tb[-1]
+    Q = np.empty((2 * m, n))
+    Q[0::2] = t - half
+    Q[1::2] = t + half
+    Q[0], Q[-1] = times[0], times[-1]  # ... but the end blends lie inside the first and last segments
+    at = Q[1:-1].reshape(m - 1, 2, n)  # line s at its own start and where blend s + 1 leaves it
+    if m == 2:  # the line of the two-point LSPB starts where the first blend ends (Craig eq. 7.19)
+        value = phi[0] + acc[0] * tb[0] ** 2 / 2 + vel[0] * (at - times[0] - tb[0])
+    else:  # the first line is aimed at via point 1, the interior ones pass both, the last at via point m - 2
+        anchor = np.arange(1, m)
+        anchor[-1] = m - 2
+        value = phi[anchor][:, None] + vel[:, None] * (at - times[anchor][:, None, None])
+    C = np.zeros((2 * m - 1, n, 3))
+    C[0::2, :, 0] = acc * 0.5  # the blends: half their acceleration
+    C[1::2, :, 1] = vel  # line s and the blend leaving it start with its velocity
+    C[2::2, :, 1] = vel
+    C[0, :, 2] = phi[0]  # the first blend starts at rest at the start point
+    C[1:, :, 2] = value.reshape(2 * m - 2, n)
+    return Q, C
 
 
-def _merge(times, axis_pieces):
-    """One Segment per interval between the breakpoints of any axis."""
-    span = times[-1] - times[0]
+_ORDER = np.arange(2.0, -1.0, -1.0)  # the powers of a quadratic's coefficients, highest first
+
+
+def _merge(times, Q, C):
+    """Breakpoints ``(K + 1,)`` and local coefficients ``(K, n, 3)``: one piece per interval between the
+    breakpoints of any axis.
+
+    Pieces shorter than ``FIT_TOL`` of the duration are dropped, and a piece that is the same
+    polynomial as the one before it (a via point the axis passes without changing velocity, so it
+    has no blend and no breakpoint) is joined to it: coefficients of ``tau^k`` are compared to
+    ``1e-12 size / span^k`` (``size``: the positions' scale, ``span``: the duration), a tolerance in
+    the coefficient's own units, so the verdict does not depend on the units of the problem. The
+    breakpoints of all axes are merged by one sort; coincident ones (within ``FIT_TOL`` of the
+    duration) count once.
+    """
+    n_pieces, n, _ = C.shape
+    t0, tf = float(times[0]), float(times[-1])
+    span = tf - t0
     eps = FIT_TOL * span
-    size = max(max(float(np.abs(c).max()) * span ** (c.size - 1 - np.argmax(np.abs(c))) for _, _, c in pieces)
-               for pieces in axis_pieces) or 1.0
-    axis_pieces = [_join_equal(pieces, eps, size, span) for pieces in axis_pieces]
-    cuts = np.sort(np.concatenate([[p[0], p[1]] for pieces in axis_pieces for p in pieces]))
-    cuts = cuts[(cuts > times[0] + eps) & (cuts < times[-1] - eps)]
-    kept = [times[0]]
-    for c in cuts:
-        if c - kept[-1] > eps:
-            kept.append(float(c))
-    if times[-1] - kept[-1] <= eps:
-        kept.pop()
-    kept.append(times[-1])
-    segments = []
-    for a, b in zip(kept[:-1], kept[1:]):
-        mid = (a + b) / 2
-        rel = []
-        for pieces in axis_pieces:
-            start, _, c = next((p for p in pieces if p[0] <= mid <= p[1]), pieces[-1])
-            rel.append(shift_coeffs(c, a - start))
-        segments.append(Segment.from_relative(a, b, np.stack(rel), a))
-    return tuple(segments)
+    S = Q[:-1]
+    keep = Q[1:] - S > eps
+    absC = np.abs(C)
+    weight = span**_ORDER
+    # the usual case: no piece to drop, and no two neighbours alike (lines have no acceleration,
+    # blends an acceleration far above the tolerance, which the bound of the size makes sure of)
+    simple = bool(keep.all()) and absC[0::2, :, 0].min() * (1 - 1e-12) * weight[0] > 1e-12 * (absC * weight).max()
+    exact = simple  # every boundary of every axis is a breakpoint of its own
+    if simple:
+        flat = Q[1:-1].ravel()
+        order = flat.argsort(kind="stable")
+        cuts = flat[order]
+    else:
+        big = np.argmax(absC, axis=-1)
+        size = float((np.take_along_axis(absC, big[..., None], axis=-1)[..., 0] * weight[big]).max()) or 1.0
+        j = np.arange(n_pieces)[:, None]
+        axes = np.arange(n)
+        # the kept piece before each piece, and after it (-1 / n_pieces where none)
+        before = np.maximum.accumulate(np.where(keep, j, -1), axis=0)
+        before = np.vstack([np.full((1, n), -1), before[:-1]])
+        after = np.minimum.accumulate(np.where(keep, j, n_pieces)[::-1], axis=0)[::-1]
+        after = np.vstack([after[1:], np.full((1, n), n_pieces)])
+        prev = np.maximum(before, 0)
+        ahead = _shift2(C[prev, axes], S - S[prev, axes])
+        tol = 1e-12 * size / weight + 1e-12 * absC
+        joined = keep & (before >= 0) & np.all(np.abs(ahead - C) <= tol, axis=-1)
+        heads = keep & ~joined
+        tails = keep & ~np.where(after < n_pieces, joined[np.minimum(after, n_pieces - 1), axes], False)
+        cuts = np.unique(np.concatenate([S[heads], Q[1:][tails]]))
+        head_of = np.maximum.accumulate(np.where(heads, j, -1), axis=0)
+        head_of = np.where(head_of < 0, np.argmax(heads, axis=0), head_of)
+    # the breakpoints: where an axis's polynomial changes, all axes together, coincident ones once
+    if cuts.size and not (cuts[0] > t0 + eps and cuts[-1] < tf - eps):
+        cuts = cuts[(cuts > t0 + eps) & (cuts < tf - eps)]
+        exact = False
+    if cuts.size and (cuts[0] - t0 <= eps or tf - cuts[-1] <= eps or (cuts[1:] - cuts[:-1] <= eps).any()):
+        exact = False
+        kept = [t0]
+        for c in cuts.tolist():
+            if c - kept[-1] > eps:
+                kept.append(c)
+        if tf - kept[-1] <= eps:
+            kept.pop()
+        cuts = np.array(kept[1:])
+    breaks = np.concatenate([(t0,), cuts, (tf,)])
+    # on each interval, every axis's piece: the one that holds the interval's midpoint
+    axes = np.arange(n)
+    if exact:  # the sorted cuts say it: piece k of axis i follows k of its boundaries
+        piece = np.zeros((breaks.size - 1, n), dtype=np.intp)
+        np.cumsum(order[:, None] % n == axes, axis=0, out=piece[1:])
+    else:
+        mid = (breaks[:-1] + breaks[1:]) * 0.5
+        piece = (Q[1:-1] < mid[:, None, None]).sum(axis=1)  # (K, n)
+        if not simple:
+            piece = head_of[piece, axes]  # the piece a joined one belongs to
+    at = piece * n + axes  # flat indices into (pieces, n)
+    coef = _shift2(C.reshape(-1, 3).take(at, axis=0), breaks[:-1, None] - Q.ravel().take(at))
+    return breaks, coef
+
+
+class _Blended(Trajectory):
+    """:func:`lspb_via`'s result: a :class:`~armtraj.Trajectory` whose segments stay quadratic.
+
+    Every segment of Craig's path is a quadratic for all axes, also where every axis moves
+    linearly (leading coefficients 0); :attr:`segments` keeps that form (``degree == 2``,
+    ``coeffs[:, 0]`` is half the acceleration), as it always had, where the generic trajectory
+    would drop the zero column.
+    """
+
+    __slots__ = ()
+
+    @property
+    def segments(self) -> tuple[Segment, ...]:
+        """The pieces, each with coefficients in absolute time and in local time, ``(n_axes, 3)``."""
+        if self._segments is None:
+            segs = []
+            for k in range(self._coef.shape[0]):
+                local = self._coef[k]
+                a, b = float(self._breaks[k]), float(self._breaks[k + 1])
+                absolute = shift_coeffs(local, -a)
+                if not np.isfinite(absolute).all():
+                    raise ValueError(
+                        f"segment {k}: its coefficients in absolute time overflow at t_start = {a:g} s; "
+                        f"evaluate the trajectory instead, which uses the local form"
+                    )
+                segs.append(Segment(a, b, absolute, local.copy()))
+            self._segments = tuple(segs)
+        return self._segments
 
 
 def lspb_via(
@@ -578,25 +751,29 @@ def lspb_via(
     amax = _validate.per_axis(amax, "amax", n)
     if not isinstance(fake_waypoints, (bool, np.bool_)):
         raise ValueError(f"fake_waypoints must be True or False, got {fake_waypoints!r}")
-    vel, tb, acc, phi = (np.zeros((m - 1, n)), np.zeros((m, n)), np.zeros((m, n)), pts.copy())
-    for i in range(n):
-        try:
-            phi[:, i] = _fake_points(times, pts[:, i], amax[i]) if fake_waypoints else pts[:, i]
-            vel[:, i], tb[:, i], acc[:, i] = _axis_plan(times, phi[:, i], amax[i])
-        except _Infeasible as err:
-            need = _round_up(_smallest_amax(times, pts[:, i], amax[i], bool(fake_waypoints)))
-            s = err.segment
-            what = " with fake waypoints" if fake_waypoints else ""
-            raise ValueError(
-                f"amax = {amax[i]:g} is too small on axis {i} for segment {s} (t = {times[s]:g} to "
-                f"{times[s + 1]:g} s){what}: {err.reason}; the smallest amax that works on axis {i} "
-                f"is {need:.4g} (found by bisection on the feasibility condition)"
-            ) from None
-    f = _craig_numeric()
+    fake = bool(fake_waypoints)
+    td = times[1:] - times[:-1]
+    phi, failure = _fake_points(times, td, pts, amax) if fake else (pts.copy(), None)
+    vel, tb, acc, planned = _plan(times, td, phi, amax)
+    if failure is None:
+        failure = planned
+    elif planned is not None:  # where no pseudo via points were found, that is the reason (phi is theta there)
+        failure = (np.where(failure[0] >= 0, failure[0], planned[0]), np.where(failure[0] >= 0, failure[1], planned[1]))
+    if failure is not None:
+        i = int(np.flatnonzero(failure[0] >= 0)[0])  # the first axis that does not fit
+        s = int(failure[0][i])
+        reason = _reason(int(failure[1][i]), s, times, phi[:, i], tb[:, i])
+        need = _round_up(float(_smallest_amax(times, td, pts[:, [i]], amax[[i]], fake)[0]))
+        what = " with fake waypoints" if fake else ""
+        raise ValueError(
+            f"amax = {amax[i]:g} is too small on axis {i} for segment {s} (t = {times[s]:g} to "
+            f"{times[s + 1]:g} s){what}: {reason}; the smallest amax that works on axis {i} "
+            f"is {need:.4g} (found by bisection on the feasibility condition)"
+        )
     predicted = phi - pts
     if m > 2:
-        predicted[1:-1] += f["miss"](np.diff(vel, axis=0), amax[None, :])
-    segments = _merge(times, [_pieces(times, phi[:, i], vel[:, i], tb[:, i], acc[:, i]) for i in range(n)])
+        predicted[1:-1] += _numeric("miss")(vel[1:] - vel[:-1], amax)
+    breaks, coef = _merge(times, *_pieces(times, phi, vel, tb, acc))
     info = {
         "amax": amax,
         "velocities": vel,
@@ -604,34 +781,23 @@ def lspb_via(
         "blend_accelerations": acc,
         "via_points": phi,
         "predicted_miss": predicted,
-        "fake_waypoints": bool(fake_waypoints),
+        "fake_waypoints": fake,
         "times": times,
         "points": pts,
     }
-    return Trajectory(segments, "lspb_via", info)
+    return _Blended._from_local(breaks, coef, "lspb_via", info)
 
 
 # --- the clamped cubic spline -------------------------------------------------------------
 
 
-@lru_cache(maxsize=None)
-def _spline_numeric():
-    """The knot condition's row and right-hand side, and the cubic's boundary map, lambdified."""
-    sol = SV.spline_knot_condition()
-    h0, h1, pp, pk, pn = sol["symbols"][:5]
-    row = sp.lambdify((h0, h1), list(sol["coefficients"]), cse=True)
-    rhs = sp.lambdify((h0, h1, pp, pk, pn), sol["rhs"], cse=True)
-    M, _ = S.interpolation.boundary_map("cubic")
-    cubic_map = sp.lambdify((S.interpolation.T,), list(M), cse=True)
-    return row, rhs, cubic_map
-
-
-#: Below this many unknown knot velocities a dense solve is cheaper than the banded one (measured
-#: in benchmarks/bench.py's planning rows: 6 waypoints, dense 9 us against banded 35 us of overhead;
-#: at 1000 knots the banded solve is 30x faster).
+#: Below this many unknown knot velocities the dense solve of numpy is used, from it LAPACK's
+#: tridiagonal solver ``?gtsv`` (through ``scipy.linalg.lapack``). ``gtsv`` is the faster one at
+#: every size (measured here, 3 right-hand sides: 1.1 us against dense 6.5 us at 4 unknowns,
+#: 1.9 against 14.8 us at 32, 79 us against 0.45 s at 1000; scipy's ``solve_banded`` takes
+#: 20-22 us up to 64 unknowns, 133 us at 1000), but importing ``scipy.linalg`` costs
+#: 150-200 ms the first time: for small splines the 5 us are the better deal.
 _DENSE_BELOW = 32
-
-
 def spline_through(
     times: npt.ArrayLike, points: npt.ArrayLike, v0: npt.ArrayLike = 0.0, vf: npt.ArrayLike = 0.0
 ) -> Trajectory:
@@ -677,29 +843,27 @@ def spline_through(
     times, pts = _times_points(times, points)
     m, n = pts.shape
     v0, vf = _validate.vector(v0, "v0", n), _validate.vector(vf, "vf", n)
-    row, rhs, cubic_map = _spline_numeric()
-    h = np.diff(times)
+    h = (times[1:] - times[:-1])[:, None]
     vel = np.empty((m, n))
     vel[0], vel[-1] = v0, vf
     if m > 2:
-        h0, h1 = h[:-1], h[1:]
-        lower, diag, upper = (np.broadcast_to(np.asarray(c, dtype=float), h0.shape) for c in row(h0, h1))
-        b = np.asarray(rhs(h0[:, None], h1[:, None], pts[:-2], pts[1:-1], pts[2:]), dtype=float)
-        b = np.broadcast_to(b, (m - 2, n)).copy()
+        # the C2 condition at every interior knot, all knots and axes at once
+        lower, diag, upper, b = _numeric("knot")(h[:-1], h[1:], pts[:-2], pts[1:-1], pts[2:])
         b[0] -= lower[0] * v0
         b[-1] -= upper[-1] * vf
-        if m - 2 < _DENSE_BELOW:
-            A = np.diag(diag) + np.diag(lower[1:], -1) + np.diag(upper[:-1], 1)
+        k = m - 2
+        if k < _DENSE_BELOW:
+            A = np.zeros((k, k))
+            A.flat[:: k + 1] = diag[:, 0]
+            A.flat[1 :: k + 1] = upper[:-1, 0]
+            A.flat[k :: k + 1] = lower[1:, 0]
             vel[1:-1] = np.linalg.solve(A, b)
-        else:  # tridiagonal: LAPACK's banded solver
-            from scipy.linalg import solve_banded
+        else:  # tridiagonal: LAPACK's ?gtsv
+            from scipy.linalg import lapack
 
-            ab = np.zeros((3, m - 2))
-            ab[0, 1:], ab[1], ab[2, :-1] = upper[:-1], diag, lower[1:]
-            vel[1:-1] = solve_banded((1, 1), ab, b)
-    # one cubic per interval: the paper's cubic between the knots, all intervals in one product
-    M = np.array([np.broadcast_to(np.asarray(e, dtype=float), h.shape) for e in cubic_map(h)])  # (16, m - 1)
-    M = M.reshape(4, 4, m - 1)
-    bnd = np.stack([pts[:-1], pts[1:], vel[:-1], vel[1:]])  # (4, m - 1, n)
-    local = np.einsum("ijk,jkn->kni", M, bnd)  # (m - 1, n, 4)
-    return Trajectory._from_local(times.copy(), np.ascontiguousarray(local), "spline", {"knot_velocities": vel})
+            *_, vel[1:-1], info = lapack.dgtsv(lower[1:, 0], diag[:, 0], upper[:-1, 0], b)
+            if info != 0:  # pragma: no cover - the system is diagonally dominant
+                raise ValueError(f"spline_through: the knot system is singular (LAPACK info {info})")
+    # one cubic per interval: the paper's cubic between the knots, c = M(h) b for all intervals at once
+    local = np.stack(_numeric("cubic")(h, pts[:-1], pts[1:], vel[:-1], vel[1:]), axis=-1)  # (m - 1, n, 4)
+    return Trajectory._from_local(times.copy(), local, "spline", {"knot_velocities": vel})

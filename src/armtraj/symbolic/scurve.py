@@ -32,7 +32,10 @@ __all__ = [
     "integrate_phases",
     "velocity_change",
     "rest_to_rest",
-    "peak_polynomials",
+    "change_in_root",
+    "peak_family",
+    "slowed_change",
+    "CASES",
 ]
 
 J, A, V, D = sp.symbols("J A V D", positive=True)  # jerk, acceleration, velocity limits; distance
@@ -155,52 +158,164 @@ def rest_to_rest() -> dict:
     }
 
 
+
+# --- moves with boundary velocities: one family per side, written in square roots of the changes ---
+
+s, Q, R = sp.symbols("s Q R", nonnegative=True)  # sqrt(x - m), sqrt(x - m + d_v), s / Q
+r = sp.Symbol("r", nonnegative=True)  # the square root of one velocity change
+m = sp.Symbol("m", real=True)  # the higher of the two boundary velocities
+dv = sp.Symbol("d_v", nonnegative=True)  # |v_f - v_0|
+rJ = sp.Symbol("r_J", positive=True)  # sqrt(J)
+T = sp.Symbol("T", positive=True)  # a duration (the synchronised one in step 2)
+tau = sp.Symbol("tau", positive=True)  # the duration of one (slowed) velocity change
+alpha = sp.Symbol("alpha", positive=True)  # the acceleration plateau of a slowed change
+
+#: The three cases of the two changes ``m -> x`` (small) and ``m - d_v -> x`` (large): the large one
+#: reaches the acceleration limit first.
+CASES = (("triangular", "triangular"), ("triangular", "trapezoidal"), ("trapezoidal", "trapezoidal"))
+
+
 @lru_cache(maxsize=None)
-def peak_polynomials() -> dict:
-    """Peak velocities ``x >= max(v_0, v_f)`` of non-cruising profiles over a distance ``D``.
+def change_in_root() -> dict:
+    """:func:`velocity_change` for a change by ``r**2`` with ``J = r_J**2``: no square root left.
 
-    The move ``v_0 -> x -> v_f`` (velocity up to ``x``, then down to ``v_f``; the
-    UDDU profile with no cruise) covers
-    ``d(v_0 -> x) + d(v_f -> x)`` (the second change reversed in time covers the
-    same distance). Each change is triangular or trapezoidal, so four cases,
-    keyed ``(case_1, case_2)``. Each gives a polynomial in one unknown whose real
-    roots include every peak ``x`` that covers exactly ``D``:
+    ``{case: {"t_j", "t_c", "T", "distance"}}``; ``distance`` starts from ``v_a``.
+    Written in ``r`` (the square root of the change) the durations keep all their
+    digits for small changes.
 
-    - ``("trapezoidal", "trapezoidal")``: a quadratic in ``x``;
-    - ``("triangular", "trapezoidal")``: a quartic in ``u = sqrt(x - v_0)``;
-    - ``("trapezoidal", "triangular")``: a quartic in ``w = sqrt(x - v_f)``;
-    - ``("triangular", "triangular")``: ``(v_0 + x) u + (x + v_f) w = D sqrt(J)``,
-      squared once, a quartic in ``u`` (the sixth powers cancel; ``K = D sqrt(J)``);
-      squaring can add roots, so the numeric layer keeps only roots of the
-      unsquared equation.
-
-    Returns ``{case: {"var": symbol, "coeffs": [highest power first],
-    "x": x in terms of var, "dist": the distance as a function of x}}``.
-
-    >>> sol = peak_polynomials()
-    >>> sp.Poly(sum(c * x**k for k, c in enumerate(reversed(sol["trapezoidal", "trapezoidal"]["coeffs"]))), x).degree()
-    2
-    >>> [len(sol[c]["coeffs"]) - 1 for c in sol]
-    [2, 4, 4, 4]
+    >>> sol = change_in_root()
+    >>> sol["triangular"]["T"], sol["trapezoidal"]["T"]
+    (2*r/r_J, A/r_J**2 + r**2/A)
+    >>> sp.factor(sol["triangular"]["distance"])
+    r*(r**2 + 2*v_a)/r_J
     """
+    vc = velocity_change()
     out = {}
-    for c1 in ("trapezoidal", "triangular"):
-        for c2 in ("trapezoidal", "triangular"):
-            dist = _distance(v0, x, c1) + _distance(vf, x, c2)
-            if (c1, c2) == ("trapezoidal", "trapezoidal"):
-                var, x_of, eq = x, x, dist - D
-            elif c1 == "triangular" and c2 == "trapezoidal":
-                var, x_of = u, v0 + u**2
-                eq = dist.subs(x, x_of) - D
-            elif c1 == "trapezoidal":
-                var, x_of = w, vf + w**2
-                eq = dist.subs(x, x_of) - D
-            else:  # both triangular: isolate the second root and square
-                var, x_of = u, v0 + u**2
-                first = _distance(v0, x, c1).subs(x, x_of) * sp.sqrt(J)  # (v0 + x) u
-                second_sq = (x_of + vf) ** 2 * (x_of - vf)  # ((x + vf) w)^2
-                eq = sp.expand((K - first) ** 2 - second_sq)
-            eq = sp.expand(sp.simplify(eq))
-            poly = sp.Poly(eq, var)
-            out[c1, c2] = {"var": var, "coeffs": poly.all_coeffs(), "x": x_of, "dist": dist}
+    for case in ("triangular", "trapezoidal"):
+        sub = {_dv: r**2, J: rJ**2}
+        tj, tc = (sp.simplify(vc[case][k].subs(sub)) for k in ("t_j", "t_c"))
+        dist = vc["distance"].subs({_tj: tj, _tc: tc}).subs(sub)
+        out[case] = {"t_j": tj, "t_c": tc, "T": sp.expand(2 * tj + tc), "distance": sp.expand(sp.simplify(dist))}
     return out
+
+
+def _in_s(expr):
+    """``expr`` (polynomial in ``Q``) reduced with ``Q**2 = s**2 + d_v``: at most linear in ``Q``."""
+    poly = sp.Poly(sp.expand(expr), Q)
+    return sp.expand(sp.rem(poly, sp.Poly(Q**2 - s**2 - dv, Q)).as_expr())
+
+
+def _d_ds(expr):
+    """Total derivative in ``s`` of an expression in ``s`` and ``Q(s)``: ``dQ/ds = s / Q = R``."""
+    return sp.expand(sp.diff(expr, s) + sp.diff(expr, Q) * R)
+
+
+@lru_cache(maxsize=None)
+def peak_family() -> dict:
+    """The profiles ``v_0 -> x -> v_f`` through a peak ``x >= m = max(v_0, v_f)``, fastest changes.
+
+    Velocity up from each boundary velocity to ``x`` with jerk ``+J`` first (the
+    UDDU profiles of Berscheid & Kroeger, RSS 2021, Sec. IV), optionally a cruise
+    at ``x``. Both changes are the fastest (:func:`velocity_change`) and each is
+    symmetric in time, so the profile depends on the boundary velocities only
+    through ``m`` and ``d_v = |v_f - v_0|``: the small change is ``s**2 = x - m``,
+    the large one ``Q**2 = s**2 + d_v``. The down family (valley below
+    ``min(v_0, v_f)``) is this one mirrored (``v -> -v``, ``D -> -D``).
+
+    For each case of :data:`CASES`:
+
+    - ``"tau"``: duration without cruise; ``"g"``: distance without cruise; ``"dg"``: ``dg/ds``.
+      ``g(s) = D`` gives the step-1 (time-optimal) peaks; for ``x >= 0`` ``g`` increases,
+      for ``m <= 0`` it is convex in ``x`` (numeric layer);
+    - ``"h"``, ``"dh"``: distance with a cruise at ``x`` that fills a duration ``T``
+      (``g + x (T - tau)``) and its derivative: step 2, ``h(s) = D``; ``h`` increases in
+      ``s`` while the cruise is >= 0 (``dh/ds = 2 s (T - tau) + ...``, see the test);
+    - ``"s_of_T"``: the peak where ``tau = T`` (no cruise left), in the stable form.
+
+    ``Q`` and ``R = s / Q`` are arguments of the numeric functions (no square root of
+    a sum is taken inside them).
+
+    >>> fam = peak_family()
+    >>> tri = fam["triangular", "triangular"]
+    >>> tri["tau"], sp.factor(tri["g"].subs({Q: s, dv: 0}))
+    (2*Q/r_J + 2*s/r_J, 2*s*(2*m + s**2)/r_J)
+    >>> [sp.simplify(fam[c]["tau"].subs(s, fam[c]["s_of_T"]).subs(Q, sp.sqrt(fam[c]["s_of_T"]**2 + dv)) - T)
+    ...  for c in CASES[1:]]
+    [0, 0]
+    """
+    ch = change_in_root()
+    x = m + s**2
+    out = {}
+    for small, large in CASES:
+        d_small = ch[small]["distance"].subs({r: s, va: m})  # from m up to x
+        d_large = ch[large]["distance"].subs({r: Q, va: m - dv})  # from m - d_v up to x
+        g = _in_s(d_small + d_large)
+        tau_ = _in_s(ch[small]["T"].subs(r, s) + ch[large]["T"].subs(r, Q))
+        h = _in_s(g + x * (T - tau_))
+        case = {"tau": tau_, "g": g, "dg": _d_ds(g), "h": h, "dh": _d_ds(h)}
+        # tau = T: eliminate Q (tau is linear in it), a quadratic in s, its non-negative root
+        c1 = sp.diff(tau_, Q)
+        c0 = sp.expand(tau_ - c1 * Q)
+        eq = sp.expand((T - c0) ** 2 - c1**2 * (s**2 + dv)) if c1 != 0 else sp.expand(T - c0)
+        a2, a1, a0 = ([0, 0] + sp.Poly(eq, s).all_coeffs())[-3:]
+        if sp.sympify(a2).is_negative or (a2 == 0 and sp.sympify(a1).is_negative):
+            a2, a1, a0 = -a2, -a1, -a0  # leading coefficient > 0: the + root is the non-negative one
+        if a1 == 0:  # only s**2: s = sqrt(-a0 / a2)
+            root = sp.sqrt(sp.factor(-a0 / a2))
+        elif a2 == 0:  # linear
+            root = sp.factor(-a0 / a1)
+        else:  # the root with the + sign of the square root, written without cancellation
+            root = sp.factor(-2 * a0) / (a1 + sp.sqrt(sp.factor(a1**2 - 4 * a2 * a0)))
+        check = {T: 7, dv: sp.Rational(1, 3), A: 1, rJ: 1}
+        sv = root.subs(check)
+        assert sv.is_positive and sp.simplify(tau_.subs({s: sv, Q: sp.sqrt(sv**2 + dv)}).subs(check) - 7) == 0
+        case["s_of_T"] = root
+        out[small, large] = case
+    return out
+
+
+@lru_cache(maxsize=None)
+def slowed_change() -> dict:
+    """A velocity change by ``d_v > 0`` slowed to a duration ``tau``: its acceleration plateau below ``A``.
+
+    Jerk ``+J`` for ``t_j = alpha / J``, ``0`` for ``t_c``, ``-J`` for ``t_j``
+    (:func:`velocity_change` with a plateau ``alpha <= A``): ``d_v = alpha (t_j + t_c)``,
+    so ``tau = alpha / J + d_v / alpha``; the smaller root ``alpha(tau)`` (the one
+    with ``t_c >= 0``) in the stable form. Its distance is ``(2 v_a + d_v) tau / 2``
+    (symmetric in time), so the duration ``tau`` that covers ``D`` in ``T`` with a
+    cruise at the higher velocity ``m`` for the rest is ``"tau_high"``, with the
+    cruise at the lower one ``"tau_low"``.
+
+    This is how a held-back axis (step 2 of the time synchronisation) spends the
+    time between its two fastest single-change profiles without leaving the
+    seven-phase order: cruise, then the slowed change, or the change, then the cruise.
+
+    >>> sol = slowed_change()
+    >>> sp.simplify(sol["t_j"] * rJ**2 - alpha).subs(alpha, sol["alpha"]) == 0
+    True
+    >>> sp.simplify((2 * sol["t_j"] + sol["t_c"] - tau).subs(alpha, sol["alpha"]))
+    0
+    >>> sol["tau_high"], sol["tau_low"]
+    (2*(-D + T*m)/d_v, 2*(D - T*m + T*d_v)/d_v)
+    """
+    p, v, a = integrate_phases(0, va, 0, [(J, alpha / J), (0, _tc), (-J, alpha / J)])
+    assert sp.simplify(a) == 0
+    tc = sp.solve(sp.Eq(v - va, dv), _tc)[0]  # dv = alpha (t_j + t_c)
+    dur = sp.expand(2 * alpha / J + tc)
+    roots = sp.solve(sp.Eq(dur, tau), alpha)
+    small = [x for x in roots if x.subs({tau: 3, dv: 1, J: 1}) < 1][0]  # t_c >= 0: alpha <= sqrt(J d_v)
+    stable = 2 * J * dv / (J * tau + sp.sqrt(J**2 * tau**2 - 4 * J * dv))
+    assert sp.simplify(sp.radsimp(small - stable)) == 0
+    dist = sp.factor(p.subs(_tc, tc))
+    assert sp.simplify(dist - (2 * va + dv) / 2 * dur) == 0
+    tau_high = sp.solve(sp.Eq((2 * (m - dv) + dv) / 2 * tau + m * (T - tau), D), tau)[0]
+    tau_low = sp.solve(sp.Eq((2 * (m - dv) + dv) / 2 * tau + (m - dv) * (T - tau), D), tau)[0]
+    sub = {J: rJ**2}
+    tj = (stable / J).subs(sub)
+    return {
+        "alpha": stable.subs(sub),
+        "t_j": sp.simplify(tj),
+        "t_c": sp.simplify(tau - 2 * tj),  # so that the three phases sum to tau exactly
+        "tau_high": sp.factor(tau_high),
+        "tau_low": sp.factor(tau_low),
+    }
