@@ -119,9 +119,8 @@ def rows_ik():
     q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (N_IK, 6))
     T = robot.pose(q)
     robot.ik_pose(T[:2])  # derive/load and build the seed library outside the timing
-    t0 = time.perf_counter()
     sol, ok = robot.ik_pose(T, return_mask=True)
-    ours_s = time.perf_counter() - t0
+    ours_s = measure([("armtraj", lambda: robot.ik_pose(T, return_mask=True))])["armtraj"].median
     out = {"armtraj_us": 1e6 * ours_s / N_IK, "armtraj_success": float(_success(robot, np.nan_to_num(sol), T)[ok].sum() / N_IK)}
     rtb = _rtb()
     if rtb is not None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kinematics import Cramer, Manipulator
-from .poses import PosePath
+from .poses import PosePath, rotvec
 from .robot import Robot
 from .trajectory import Trajectory
 
@@ -134,40 +134,106 @@ def task_to_joint(robot: Robot, traj, t, elbow: str = "down", q0=None) -> Motion
     return Motion(t, q, qd, qdd, "joint")
 
 
+#: Samples solved one after the other, each from the previous one, before the rest of the path is
+#: filled in batches (:func:`_ik_along`).
+_COARSE = 16
+
+#: A midpoint on the branch of its neighbours lies within this fraction of their joint step
+#: from their chord (smooth paths: much closer; another branch: about half the step or more).
+_CHORD = 0.25
+
+
+def _wrap_step(robot, d):
+    """Joint differences ``d`` ``(..., n)`` with revolute entries wrapped into [-pi, pi)."""
+    rev = np.array([j == "R" for j in robot.joint_types])
+    return np.where(rev, (d + np.pi) % (2 * np.pi) - np.pi, d)
+
+
 def _ik_along(robot, P, R, t, q0):
-    """IK of every sample, each seeded with the previous sample's solution (continuation)."""
+    """IK of every sample along a path, keeping one continuous branch (continuation).
+
+    Sample 0 is solved with restarts (from ``q0`` if given); then ~``_COARSE``
+    samples spread along the path one after the other, each seeded with the
+    previous one's solution; then the samples between them by bisection, all
+    midpoints of one level in one batched call, each seeded with the linear
+    interpolation of its two solved neighbours. A midpoint must converge
+    from that seed to within ``_CHORD`` of the neighbours' joint step of it (a solution
+    on the same branch lies near the chord; another branch lies far from it):
+    where one does not, the path is solved sample by sample from the solved
+    neighbour before it to the end, each seeded with the previous solution, and
+    a sample that does not converge there is the error.
+    """
     n = robot.n
     N = P.shape[0]
     q = np.empty((N, n))
+    tt = np.ravel(t)
+    unit = robot._unit_scales()
 
-    def solve(k, seed, **options):
+    def solve(idx, seed, **options):
         if R is None:
-            return robot.ik_numeric(P[k], seed, return_mask=True, **options)
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = R[k], P[k]
+            return robot.ik_numeric(P[idx], seed, return_mask=True, **options)
+        T = np.zeros(np.shape(idx) + (4, 4))
+        T[..., :3, :3], T[..., :3, 3], T[..., 3, 3] = R[idx], P[idx], 1.0
         return robot.ik_pose(T, seed, return_mask=True, **options)
+
+    def lost(k):
+        return ValueError(
+            f"the IK lost the path at sample {k} (t = {float(tt[k]):g} s): from the previous sample's solution it "
+            f"does not converge, so the path leaves the reach or the joint limits there, or passes through "
+            f"a singularity where the joint rates are unbounded"
+        )
+
+    def sequential(a):
+        """Samples ``a + 1 ..`` one by one from ``q[a]`` (the original continuation)."""
+        for k in range(a + 1, N):
+            qk, ok = solve(k, q[k - 1], restarts=0)
+            if not ok:
+                raise lost(k)
+            q[k] = q[k - 1] + _wrap_step(robot, qk - q[k - 1])  # keep revolute joints continuous
 
     qk, ok = solve(0, q0)
     if not ok:
-        raise ValueError(f"no IK solution for the first sample of the path (t = {float(np.ravel(t)[0]):g} s): "
+        raise ValueError(f"no IK solution for the first sample of the path (t = {float(tt[0]):g} s): "
                          f"out of reach or outside the joint limits")
     q[0] = qk
-    for k in range(1, N):
-        qk, ok = solve(k, q[k - 1], restarts=0)
+    if N <= 2 * _COARSE:
+        sequential(0)
+        return q
+    # where along the path each sample lies (distance travelled, position over the arm's size plus
+    # turned angle): the seeds interpolate in it, not in the sample index (a time scaling that
+    # starts and stops smoothly puts many samples near the ends)
+    hop = np.linalg.norm(np.diff(P, axis=0), axis=1) / robot.scale
+    if R is not None:
+        hop = hop + np.linalg.norm(rotvec(R[1:] @ np.swapaxes(R[:-1], 1, 2)), axis=1)
+    u = np.concatenate([[0.0], np.cumsum(hop)])
+    if not u[-1] > 0:
+        u = np.arange(N, dtype=float)
+    known = np.unique(np.linspace(0, N - 1, _COARSE + 1).round().astype(int))
+    for a, b in zip(known[:-1], known[1:]):
+        qb, ok = solve(int(b), q[a], restarts=0)
         if not ok:
-            tk = float(np.ravel(t)[k])
-            raise ValueError(
-                f"the IK lost the path at sample {k} (t = {tk:g} s): from the previous sample's solution it "
-                f"does not converge, so the path leaves the reach or the joint limits there, or passes through "
-                f"a singularity where the joint rates are unbounded"
-            )
-        # keep revolute joints continuous: the solver wraps into (-pi, pi] or into the limits
-        step = qk - q[k - 1]
-        for i, j in enumerate(robot.joint_types):
-            if j == "R":
-                step[i] = (step[i] + np.pi) % (2 * np.pi) - np.pi
-        q[k] = q[k - 1] + step
-    return q
+            sequential(int(a))
+            return q
+        q[b] = q[a] + _wrap_step(robot, qb - q[a])
+    while True:
+        gap = np.diff(known) > 1
+        if not gap.any():
+            return q
+        a, b = known[:-1][gap], known[1:][gap]
+        mid = (a + b) // 2
+        span = u[b] - u[a]
+        frac = np.where(span > 0, (u[mid] - u[a]) / np.where(span > 0, span, 1.0), (mid - a) / (b - a))[:, None]
+        chord = q[b] - q[a]
+        seed = q[a] + frac * chord
+        qm, ok = solve(mid, seed, restarts=0)
+        step = _wrap_step(robot, np.where(ok[:, None], qm, seed) - seed)
+        near = np.max(np.abs(step) / unit, axis=1) <= _CHORD * np.max(np.abs(chord) / unit, axis=1) + 1e-6
+        good = ok & near
+        if not good.all():
+            sequential(int(a[np.argmin(good)]))
+            return q
+        q[mid] = seed + step
+        known = np.union1d(known, mid)
 
 
 def _pose_to_joint(robot, path, t, q0):

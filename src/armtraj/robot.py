@@ -38,8 +38,6 @@ SINGULAR_TOL = 1e-8
 #: Default IK tolerance: position error relative to the arm's size (:attr:`Robot.scale`), orientation error in rad.
 IK_TOL = 1e-9
 
-_STATS = None
-
 #: Version of the derivation below: part of every cache key.
 _DERIVATION = "robot-dh-1"
 
@@ -690,15 +688,15 @@ class Robot:
         return (q, ok.reshape(lead)) if return_mask else q
 
     #: Most first guesses iterated at once per target (when few targets are left).
-    _PARALLEL_SEEDS = 8
+    _PARALLEL_SEEDS = 64
 
     #: First guesses per target for a restart after all its attempts failed.
-    _RESTART_SEEDS = 4
+    _RESTART_SEEDS = 8
 
     #: Rows the solver keeps busy once few targets are left: each unsolved target
     #: then iterates ``min(_PARALLEL_SEEDS, _BUSY_ROWS // unsolved)`` seeds at once
     #: (a batch of a few rows costs what one row does).
-    _BUSY_ROWS = 256
+    _BUSY_ROWS = 512
 
     #: Without ``q0``: first guesses per target in the first round, and the iteration at which
     #: each target keeps only its most promising one (:meth:`_solve_batch`).
@@ -714,6 +712,9 @@ class Robot:
     #: long (rad, or scaled length).
     _MU0 = 0.1
     _MAX_STEP = 1.0
+
+    #: Rows count as converged at this fraction of the tolerance of the final FK check.
+    _TOL_MARGIN = 0.1
 
     #: Nearest library configurations tried per target before random ones.
     _RANKED_SEEDS = 4
@@ -754,10 +755,16 @@ class Robot:
         """
         pos, full = self._library_rows
         if Rt is None:
-            x = np.concatenate([P / self.scale, np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
-            return x @ pos
-        x = np.concatenate([P / self.scale, Rt.reshape(-1, 9), np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
-        return x @ full
+            x, F = np.concatenate([P / self.scale, np.ones((P.shape[0], 1))], axis=1).astype(np.float32), pos
+        else:
+            x = np.concatenate([P / self.scale, Rt.reshape(-1, 9), np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
+            F = full
+        # in blocks of 16 targets: small enough that OpenBLAS runs each product on one thread
+        # (its threads only contend with each other, and with anything else, on a busy machine)
+        D = np.empty((x.shape[0], F.shape[1]), dtype=np.float32)
+        for i in range(0, x.shape[0], 16):
+            np.matmul(x[i:i + 16], F, out=D[i:i + 16])
+        return D
 
     def _random_q(self, rng, m):
         lo, hi = self._random_box
@@ -796,67 +803,68 @@ class Robot:
         S[:3] /= self.scale
         return S
 
-    def _residual(self, q, P, Rt):
-        """Scaled residual ``e`` ``(w, k)`` and scaled Jacobian ``(w, k, n)`` at ``q`` (one generated call).
+    def _residual(self, q, Pt, Rtt):
+        """Scaled residual ``e`` ``(k, w)``, scaled Jacobian ``(k, n, w)`` and ``cos`` of the angle error at ``q`` ``(n, w)``.
 
-        ``e = ((p_target - p) / scale; w)``: for the orientation, ``w`` is the
-        rotation vector of ``R_target R^T`` from ``vee(E - E^T) = sum_k r_k x
-        rt_k`` (columns of ``R`` and ``R_target``) and ``tr E = sum R_target * R``
-        without forming ``E``; near ``pi`` its direction is poorly conditioned,
-        which only matters to the step, never to the result (the final check
-        uses :func:`armtraj.poses.rotvec`). Returns also ``cos`` of the angle.
+        Structure of arrays (one contiguous row of ``w`` values per entry, the layout
+        the generated code computes in): targets ``Pt`` ``(3, w)`` and ``Rtt``
+        ``(3, 3, w)`` (``None`` for position-only IK). ``e = ((p_target - p) /
+        scale; w)``; for the orientation, ``w`` is the rotation vector of
+        ``E = R_target R^T``, from ``vee(E - E^T) = sum_k r_k x rt_k`` (columns of
+        ``R`` and ``R_target``) and ``tr E = sum R_target * R`` without forming
+        ``E``. Near ``pi`` its direction is poorly conditioned, which only matters
+        to the step, never to the result (the final check uses
+        :func:`armtraj.poses.rotvec`).
         """
         n, L = self.n, self.scale
-        flat = self._fn("posejac")(*[q[:, i] for i in range(n)], *self._p())
-        w = flat.shape[0]
-        top = flat[:, :12].reshape(w, 3, 4)
-        if Rt is None:
-            J = flat[:, 12:12 + 3 * n].reshape(w, 3, n) * self._jac_scale[:3]
-            return (P - top[:, :, 3]) * (1.0 / L), J, None
-        J = flat[:, 12:].reshape(w, 6, n) * self._jac_scale
-        e = np.empty((w, 6))
-        np.multiply(P - top[:, :, 3], 1.0 / L, out=e[:, :3])
-        r, rt = top[:, :, :3], Rt
-        e[:, 3] = (r[:, 1] * rt[:, 2] - r[:, 2] * rt[:, 1]).sum(axis=-1)
-        e[:, 4] = (r[:, 2] * rt[:, 0] - r[:, 0] * rt[:, 2]).sum(axis=-1)
-        e[:, 5] = (r[:, 0] * rt[:, 1] - r[:, 1] * rt[:, 0]).sum(axis=-1)
-        v = e[:, 3:]
-        c = 0.5 * ((r * rt).sum(axis=(1, 2)) - 1.0)
-        s = 0.5 * np.sqrt(np.einsum("ij,ij->i", v, v))
+        flat = self._fn("posejac")(*q, *self._p())
+        B = np.ascontiguousarray(flat.T)  # (12 + 6 n, w): the generated code's own layout, no copy
+        w = B.shape[1]
+        top = B[:12].reshape(3, 4, w)
+        S = self._jac_scale[:, :, None]
+        if Rtt is None:
+            return (Pt - top[:, 3]) * (1.0 / L), B[12:12 + 3 * n].reshape(3, n, w) * S[:3], None
+        J = B[12:].reshape(6, n, w) * S
+        e = np.empty((6, w))
+        np.multiply(Pt - top[:, 3], 1.0 / L, out=e[:3])
+        r, rt = top[:, :3], Rtt  # r[i, j] is entry (i, j), a row of w
+        e[3] = (r[1] * rt[2] - r[2] * rt[1]).sum(axis=0)
+        e[4] = (r[2] * rt[0] - r[0] * rt[2]).sum(axis=0)
+        e[5] = (r[0] * rt[1] - r[1] * rt[0]).sum(axis=0)
+        v = e[3:]
+        c = 0.5 * ((r * rt).sum(axis=(0, 1)) - 1.0)
+        s = 0.5 * np.sqrt((v * v).sum(axis=0))
         theta = np.arctan2(s, c)
-        factor = np.where(s > 1e-7, theta / np.maximum(2.0 * s, 1e-300), 0.5)
-        v *= factor[:, None]
+        v *= np.where(s > 1e-7, theta / np.maximum(2.0 * s, 1e-300), 0.5)
         return e, J, c
 
     @staticmethod
     def _solve_spd(A, b):
-        """``A^-1 b`` for a stack of symmetric positive definite ``A`` ``(w, d, d)``, ``b`` ``(w, d)``.
+        """``A^-1 b`` for symmetric positive definite ``A`` ``(d, d, w)``, ``b`` ``(d, w)`` (structure of arrays).
 
-        Large stacks: a Cholesky factorisation written out over the stack (one
-        vector operation per entry, ~d^3/6 of them), which beats LAPACK's
-        per-matrix calls of ``np.linalg.solve`` there; small stacks: ``np.linalg.solve``.
+        Large batches: a Cholesky factorisation written out over the batch (one
+        vector operation per entry, ~d^3/6 of them, on contiguous rows), which
+        beats LAPACK's per-matrix calls of ``np.linalg.solve`` there; small
+        batches: ``np.linalg.solve``.
         """
-        w, d = b.shape
-        if w < 400:
-            return np.linalg.solve(A, b[..., None])[..., 0]
-        a = np.ascontiguousarray(np.moveaxis(A, 0, -1))  # (d, d, w): contiguous entries
-        rhs = np.ascontiguousarray(b.T)
+        d, w = b.shape
+        if w < 300:
+            return np.linalg.solve(np.moveaxis(A, -1, 0), b.T[..., None])[..., 0].T
         Lc = [[None] * d for _ in range(d)]
         inv = [None] * d
         for j in range(d):
-            s = a[j, j].copy()
+            s = A[j, j].copy()
             for k in range(j):
                 s -= Lc[j][k] * Lc[j][k]
-            Ljj = np.sqrt(s)
-            inv[j] = 1.0 / Ljj
+            inv[j] = 1.0 / np.sqrt(s)
             for i in range(j + 1, d):
-                t = a[i, j].copy()
+                t = A[i, j].copy()
                 for k in range(j):
                     t -= Lc[i][k] * Lc[j][k]
                 Lc[i][j] = t * inv[j]
         y = [None] * d
         for i in range(d):
-            t = rhs[i].copy()
+            t = b[i].copy()
             for k in range(i):
                 t -= Lc[i][k] * y[k]
             y[i] = t * inv[i]
@@ -866,52 +874,67 @@ class Robot:
             for k in range(i + 1, d):
                 t = t - Lc[k][i] * x[k]
             x[i] = t * inv[i]
-        return np.stack(x, axis=1)
+        return np.stack(x)
 
     def _step(self, J, e, lam):
-        """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(w, n)`` (scaled units).
+        """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(n, w)`` (scaled units, structure of arrays).
 
         With more joints than task rows (``n > k``), the same step from the
         smaller system, ``J^T (J J^T + lam I)^-1 e`` (push-through identity).
         """
-        w, k, n = J.shape
-        JT = np.swapaxes(J, -1, -2)
+        k, n, w = J.shape
         if n <= k:
-            A = JT @ J
-            A.reshape(w, n * n)[:, :: n + 1] += lam[:, None]
-            return self._solve_spd(A, np.einsum("mij,mj->mi", JT, e))
-        B = J @ JT
-        B.reshape(w, k * k)[:, :: k + 1] += lam[:, None]
-        return np.einsum("mij,mj->mi", JT, self._solve_spd(B, e))
+            A = np.einsum("kiw,kjw->ijw", J, J)
+            A.reshape(n * n, w)[:: n + 1] += lam
+            return self._solve_spd(A, np.einsum("kiw,kw->iw", J, e))
+        Bm = np.einsum("iaw,jaw->ijw", J, J)
+        Bm.reshape(k * k, w)[:: k + 1] += lam
+        return np.einsum("kiw,kw->iw", J, self._solve_spd(Bm, e))
 
     def _solve_batch(self, P, Rt, q0, tol, max_iter, budget, rng):
         """Levenberg-Marquardt on every target at once, restarting failed attempts in the same batch.
 
         One working set of rows ``(target, first guess)`` iterates together:
         each iteration is one generated pose + Jacobian call and one batched
-        solve for all rows. A row leaves when it converges (its target is then
-        solved and every other row of that target leaves too), stalls (less
-        than a 10-fold drop of ``|e|^2`` in 6 iterations, or ``lambda > 1e6``)
-        or reaches ``max_iter``; a target still unsolved gets its next first
-        guess at once (``q0``, then the library configurations nearest its
-        pose, nearest first, then seeded random ones), up to ``budget`` per
-        target. When few targets are left each gets several rows at once.
+        solve for all rows (structure of arrays: ``(entries, rows)``). Each step
+        solves ``(J_s^T J_s + mu |e|^2 I) du = J_s^T e`` (damping proportional to
+        ``|e|^2``: Yamashita & Fukushima 2001, quadratic convergence near a
+        solution), at most ``_MAX_STEP`` long; a step that does not lower
+        ``|e|`` is rejected and ``mu`` grows, one that does is taken and ``mu``
+        shrinks.
+
+        A row leaves when it converges (its target is then solved and every
+        other row of that target leaves too), stalls (:attr:`_STALL_AGE`),
+        heads for a solution outside the limits (:attr:`_NEAR_E`) or reaches
+        ``max_iter``; a target left without rows gets ``_RESTART_SEEDS`` new
+        first guesses at once (``q0``, then the library configurations nearest
+        its pose, nearest first, then seeded random ones), up to ``budget`` per
+        target; when few targets are left, each gets several rows at once.
+        Without ``q0`` every target starts from its ``_DUEL`` nearest library
+        configurations and after ``_DUEL_AGE`` iterations keeps the most
+        promising (smallest ``|e|`` + 10 x distance outside the limits): a look
+        ahead that finds the branch that converges inside the limits more often
+        than the nearest seed alone.
 
         The iteration is unconstrained (projecting every step onto the limits
         stalls it on their faces); a converged row is moved into the limits by
-        whole turns of its revolute joints (:meth:`_into_limits`) and solves
-        its target only if it then lies inside them, as the Robotics Toolbox's
-        ``ik_LM`` does. Returns ``q`` ``(m, n)``: solutions, or for unsolved
-        targets the attempt with the smallest residual.
+        whole turns of its revolute joints, or onto a twin under the arm's
+        discrete symmetries (:attr:`_flips`), and solves its target only if it
+        then lies inside them, as the Robotics Toolbox's ``ik_LM`` does.
+        Returns ``q`` ``(m, n)``: solutions, or for unsolved targets the attempt
+        with the smallest residual.
         """
         m, n = P.shape[0], self.n
         pose = Rt is not None
-        scales = self._unit_scales()
+        k_rows = 6 if pose else 3
+        scales = self._unit_scales()[:, None]
         lib_q = self._library[0]
         D = self._seed_distances(P, Rt)
         n_q0 = 0 if q0 is None else 1
         n_lib = min(self._RANKED_SEEDS, D.shape[1])
-        tol2 = (0.1 * tol) ** 2  # a margin of 10 below the tolerance of the final FK check
+        tol2 = (self._TOL_MARGIN * tol) ** 2  # a margin below the tolerance of the final FK check
+        PT = np.ascontiguousarray(P.T)
+        RT = None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1))
 
         sol = np.zeros((m, n))
         solved = np.zeros(m, dtype=bool)
@@ -919,7 +942,7 @@ class Robot:
         attempts = np.zeros(m, dtype=int)
 
         def seeds(tids, att, offs):
-            """First guesses for targets ``tids`` at attempt numbers ``att`` (vectorised).
+            """First guesses ``(n, rows)`` for targets ``tids`` at attempt numbers ``att``.
 
             ``offs`` numbers the rows of one target within this call; library
             configurations are handed out nearest first, each once per target
@@ -935,149 +958,130 @@ class Robot:
                 for r in range(int(offs[lib].max()) + 1):
                     sel = np.flatnonzero(lib & (offs == r))
                     if sel.size:
-                        t = tids[sel]
-                        j = np.argmin(D if t.size == m else D[t], axis=1)  # (all targets: in order, no copy)
+                        t = tids[sel]  # distinct and ascending: all of them is arange(m)
+                        j = np.argmin(D if t.size == m else D[t], axis=1)
                         D[t, j] = np.inf
                         out[sel] = lib_q[j]
             rnd = a >= n_lib
             if rnd.any():
                 out[rnd] = self._random_q(rng, int(rnd.sum()))
-            return out
+            return np.ascontiguousarray(out.T)
 
-        # the working set; without q0, every target starts from its _DUEL nearest library
-        # configurations, and after _DUEL_AGE iterations keeps only the most promising of them
-        # (smallest |e| + 10 x distance outside the limits): a cheap look ahead that picks
-        # the branch that converges inside the limits far more often than the nearest seed
         k0 = 1 if n_q0 else min(self._DUEL, budget, n_lib)
         tid = np.repeat(np.arange(m), k0)
         offs0 = np.tile(np.arange(k0), m)
         q = seeds(tid, offs0, offs0)
         attempts[:] = k0
         w = tid.size
-        duel = np.full(w, k0 > 1)
-        e = np.zeros((w, 6 if pose else 3))
-        J = np.zeros((w, e.shape[1], n))
+        e = np.zeros((k_rows, w))
+        J = np.zeros((k_rows, n, w))
         E = np.full(w, np.inf)
-        lam = np.full(w, self._MU0)
+        mu = np.full(w, self._MU0)
         Eref = np.full(w, np.inf)
         age = np.zeros(w, dtype=int)
+        duel = np.full(w, k0 > 1)
         fresh = np.ones(w, dtype=bool)
+        Pw, Rw = PT[:, tid], None if RT is None else RT[:, :, tid]
         while w:
-            if np.all(fresh):
+            if fresh.all():
                 trial = q
             else:
-                # damping mu |e|^2 (Yamashita & Fukushima 2001): quadratic convergence near a
-                # solution, and the step at most _MAX_STEP long (scaled units) far from one
-                du = self._step(J, e, lam * E + 1e-12)
-                long = np.einsum("ij,ij->i", du, du) > self._MAX_STEP**2
-                if np.any(long):
-                    du[long] *= (self._MAX_STEP / np.sqrt(np.einsum("ij,ij->i", du[long], du[long])))[:, None]
+                du = self._step(J, e, mu * E + 1e-12)
+                nrm2 = (du * du).sum(axis=0)
+                long = nrm2 > self._MAX_STEP**2
+                if long.any():
+                    du[:, long] *= self._MAX_STEP / np.sqrt(nrm2[long])
                 trial = q + du * scales
-                if np.any(fresh):
-                    trial[fresh] = q[fresh]
-            e_new, J_new, cos = self._residual(trial, P[tid], None if Rt is None else Rt[tid])
-            E_new = np.einsum("ij,ij->i", e_new, e_new)
+                if fresh.any():
+                    trial[:, fresh] = q[:, fresh]
+            e_new, J_new, cos = self._residual(trial, Pw, Rw)
+            E_new = (e_new * e_new).sum(axis=0)
             better = E_new < E
-            if np.all(better):
+            if better.all():
                 q, e, J, E = trial, e_new, J_new, E_new
             else:
-                b = better[:, None]
-                np.copyto(q, trial, where=b)
-                np.copyto(e, e_new, where=b)
-                np.copyto(J, J_new, where=b[:, :, None])
+                np.copyto(q, trial, where=better)
+                np.copyto(e, e_new, where=better)
+                np.copyto(J, J_new, where=better)
                 np.copyto(E, E_new, where=better)
-            lam = np.where(better, np.maximum(lam * 0.5, 1e-6), lam * 3.0)
+            mu = np.where(better, np.maximum(mu * 0.5, 1e-6), mu * 3.0)
             Eref = np.where(fresh, E, Eref)
             fresh[:] = False
             age += 1
-            conv = better & ((e_new[:, :3] ** 2).sum(axis=1) <= tol2)
+            conv = better & ((e_new[:3] ** 2).sum(axis=0) <= tol2)
             if pose:
-                conv &= ((e_new[:, 3:] ** 2).sum(axis=1) <= tol2) & (cos > 0.0)
-            fail = ~conv & ((~better & (lam > 1e8)) | (age >= max_iter))
+                conv &= ((e_new[3:] ** 2).sum(axis=0) <= tol2) & (cos > 0.0)
+            fail = ~conv & ((~better & (mu > 1e8)) | (age >= max_iter))
             check = (age % self._STALL_AGE == 0) & ~conv
-            if np.any(check):
+            if check.any():
                 fail |= check & (E > self._STALL_DROP * Eref)
                 Eref = np.where(check, E, Eref)
-            # a row about to converge outside the limits will not come back: free its place now
-            near = ~conv & (E < self._NEAR_E)
-            if np.any(near):
+            # a row about to converge outside the limits (and its twins) will not come back
+            near = ~conv & ~fail & (E < self._NEAR_E)
+            if near.any():
                 ni = np.flatnonzero(near)
-                over = self._violation(q[ni])
-                for b, sg in self._flips:  # a twin inside the limits will do
-                    over = np.minimum(over, self._violation(q[ni] * sg + b))
+                qn = q[:, ni].T
+                over = self._violation(qn)
+                for b, sg in self._flips:
+                    over = np.minimum(over, self._violation(qn * sg + b))
                 fail[ni[over > self._NEAR_MARGIN * np.sqrt(E[ni])]] = True
-            if np.any(conv):
+            if conv.any():
                 ci = np.flatnonzero(conv)
-                qc, inside = self._flip_inside(q[ci])
+                qc, inside = self._flip_inside(q[:, ci].T)
                 good = ci[inside]
-                # several rows of one target may converge together: any of them will do
-                sol[tid[good]] = qc[inside]
+                sol[tid[good]] = qc[inside]  # several rows of one target may converge together
                 solved[tid[good]] = True
                 fail[ci[~inside]] = True
-            if np.any(fail):
+            if fail.any():
                 fi = np.flatnonzero(fail & ~solved[tid])  # a sibling row may have solved the target
                 bad = np.sqrt(E[fi])
                 order = np.argsort(-bad)  # so that the smallest residual of a target is written last
                 fi, bad = fi[order], bad[order]
-                better_t = bad < best[tid[fi]]
-                best[tid[fi[better_t]]] = bad[better_t]
-                sol[tid[fi[better_t]]] = q[fi[better_t]]
-            if _STATS is not None:
-                cat = np.zeros(w, dtype=int)  # 0 running
-                cat[fail & (E > 0.1 * Eref) & check] = 1  # stalled
-                cat[fail & (age >= max_iter)] = 2
-                cat[fail & ~better & (lam > 1e6)] = 3
-                if np.any(conv):
-                    cat[ci[~inside]] = 4
-                    cat[good] = 5
-                near_f = fail & (cat == 0)
-                cat[near_f] = 6
-                cat[(cat == 0) & solved[tid] & ~conv] = 7  # sibling solved
-                for c in range(1, 8):
-                    _STATS[c] = _STATS.get(c, 0) + int(age[cat == c].sum())
-                    _STATS[(c, "n")] = _STATS.get((c, "n"), 0) + int((cat == c).sum())
+                imp = bad < best[tid[fi]]
+                best[tid[fi[imp]]] = bad[imp]
+                sol[tid[fi[imp]]] = q[:, fi[imp]].T
             keep = ~(fail | solved[tid])
             judge = duel & (age == self._DUEL_AGE) & keep
-            if np.any(judge):
+            if judge.any():
                 ji = np.flatnonzero(judge)
-                score = np.sqrt(E[ji]) + 10.0 * self._violation(q[ji])
-                order = np.lexsort((score, tid[ji]))
-                ji = ji[order]
+                score = np.sqrt(E[ji]) + 10.0 * self._violation(q[:, ji].T)
+                ji = ji[np.lexsort((score, tid[ji]))]
                 first = np.r_[True, tid[ji][1:] != tid[ji][:-1]]
                 keep[ji[~first]] = False
                 duel[ji] = False
-            if not np.all(keep):
-                tid, q, e, J, E, lam, Eref, age, duel = (v[keep] for v in (tid, q, e, J, E, lam, Eref, age, duel))
-            # refill: unsolved targets with first guesses left get new rows
+            if not keep.all():
+                tid, E, mu, Eref, age, duel = (v[keep] for v in (tid, E, mu, Eref, age, duel))
+                q, e, J, Pw = q[:, keep], e[:, keep], J[:, :, keep], Pw[:, keep]
+                Rw = None if Rw is None else Rw[:, :, keep]
+            # refill: a target whose attempts all failed restarts from several first guesses at
+            # once (a second attempt fails as often as a first one did); when few targets are
+            # left, every one of them gets rows up to _BUSY_ROWS in all
             open_t = np.flatnonzero(~solved & (attempts < budget))
             if open_t.size:
                 active = np.bincount(tid, minlength=m)[open_t]
-                # a target whose attempts all failed restarts from several first guesses at
-                # once (a second attempt fails as often as a first one did); when few targets
-                # are left, every one of them gets rows up to _BUSY_ROWS in all
-                width = min(self._PARALLEL_SEEDS, max(self._RESTART_SEEDS, self._BUSY_ROWS // max(1, open_t.size)))
-                add = np.where(active == 0, width, np.maximum(
-                    min(self._PARALLEL_SEEDS, self._BUSY_ROWS // max(1, open_t.size)) - active, 0))
+                fill = min(self._PARALLEL_SEEDS, self._BUSY_ROWS // open_t.size)
+                add = np.where(active == 0, max(self._RESTART_SEEDS, fill), np.maximum(fill - active, 0))
                 add = np.minimum(add, budget - attempts[open_t])
-                if np.any(add):
+                if add.any():
                     new_t = np.repeat(open_t, add)
                     start = np.repeat(attempts[open_t], add)
                     offs = np.arange(new_t.size) - np.repeat(np.cumsum(add) - add, add)
                     attempts[open_t] += add
                     k = new_t.size
                     tid = np.concatenate([tid, new_t])
-                    q = np.concatenate([q, seeds(new_t, start + offs, offs)])
-                    e = np.concatenate([e, np.zeros((k, e.shape[1]))])
-                    J = np.concatenate([J, np.zeros((k,) + J.shape[1:])])
+                    q = np.concatenate([q, seeds(new_t, start + offs, offs)], axis=1)
+                    e = np.concatenate([e, np.zeros((k_rows, k))], axis=1)
+                    J = np.concatenate([J, np.zeros((k_rows, n, k))], axis=2)
+                    Pw = np.concatenate([Pw, PT[:, new_t]], axis=1)
+                    if Rw is not None:
+                        Rw = np.concatenate([Rw, RT[:, :, new_t]], axis=2)
                     E = np.concatenate([E, np.full(k, np.inf)])
-                    lam = np.concatenate([lam, np.full(k, self._MU0)])
-                    duel = np.concatenate([duel, np.zeros(k, dtype=bool)])
+                    mu = np.concatenate([mu, np.full(k, self._MU0)])
                     Eref = np.concatenate([Eref, np.full(k, np.inf)])
                     age = np.concatenate([age, np.zeros(k, dtype=int)])
+                    duel = np.concatenate([duel, np.zeros(k, dtype=bool)])
             w = tid.size
-            fresh = np.zeros(w, dtype=bool) if w == 0 else (age == 0)
-            if w:
-                lam = np.where(fresh, self._MU0, lam)
+            fresh = age == 0
         return sol
 
     @cached_property
@@ -1148,7 +1152,11 @@ class Robot:
         if free_r.any():
             q = np.where(free_r, np.pi - np.mod(np.pi - q, two_pi), q)
         if lim_r.any():
-            q = np.where(lim_r, q + two_pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / two_pi), q)
+            # a joint already inside its limits stays where it is (limits wider than a turn
+            # hold several equivalent angles: keep the one found, e.g. next to a first guess)
+            out = lim_r & ((q < lo - slack) | (q > hi + slack))
+            if out.any():
+                q = np.where(out, q + two_pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / two_pi), q)
         inside = np.all((q >= lo - slack) & (q <= hi + slack), axis=-1)
         return np.clip(q, lo, hi), inside  # the clip moves only round-off
 

@@ -2,440 +2,447 @@
 
 Beyond the paper. The paper's LSPB (Sec. IV-1) and the minimum-time
 :func:`armtraj.trapezoid` jump in acceleration at every blend; :func:`scurve`
-also bounds the jerk. Its pieces are cubics with jerk ``+J``, ``0`` or ``-J``
-(up to seven phases per axis), derived in :mod:`armtraj.symbolic.scurve` and
-lambdified once (``cse=True``); at call time only plain float math runs.
+also bounds the jerk. Every axis follows seven phases with jerk
+``+j, 0, -j, 0, -j, 0, +j`` (``|j|`` the axis' jerk limit, some phases of
+length zero), derived in :mod:`armtraj.symbolic.scurve` and lambdified once
+(``cse=True``) through the disk cache of :mod:`armtraj._codegen`: importing
+this module does not import SymPy, and a plan runs plain float math only.
 
 - **Rest to rest** (``v0 = vf = 0``): one scalar double-S ``s(t)`` from 0 to 1
   moves every axis on the straight line ``p0 + (pf - p0) s``, with the
   tightest of the axis limits scaled by the axis distances (as
   :func:`armtraj.trapezoid` does), in closed form (Biagiotti & Melchiorri 2008,
   Sec. 3.4).
-- **Boundary velocities**: each axis gets its time-optimal profile
-  ``v0 -> x -> vf`` through a peak velocity ``x`` (Ruckig's UDDU profiles,
-  Berscheid & Kroeger, RSS 2021, Sec. IV); the peaks are real roots of the
-  polynomials of :func:`armtraj.symbolic.scurve.peak_polynomials` (degree 2
-  or 4, found by recursive bracketing on the roots of their derivatives, no
-  companion matrix; where the distance is monotone in the peak, by a
-  bracketed Newton iteration directly), polished by Newton's method on the
-  unsquared equation in the polynomial's own unknown (``u = sqrt(x - v0)``
-  keeps the digits of a small velocity change). Then, as Ruckig's time
-  synchronisation (RSS 2021, Sec. V), all axes end together at the earliest
-  time every axis can make: an axis may have *blocked* intervals of durations
-  it cannot reach exactly, and the other axes are slowed to that time by
-  cruises at ``v0``, at a peak ``x`` and at ``vf`` around the fastest changes
-  ``v0 -> x -> vf`` (at most two cruises, a linear split; this one family
-  reaches every duration Ruckig's step-2 closed forms reach on 1e4 random
-  problems, see benchmarks/bench_scurve.py). A held-back axis may therefore
-  have up to eight phases (two cruises) instead of seven.
+- **Boundary velocities**: time synchronisation as Ruckig (Berscheid &
+  Kroeger, RSS 2021). *Step 1*, per axis: the time-optimal-type profiles
+  ``v0 -> x -> vf`` through a peak ``x >= max(v0, vf)`` (jerk ``+J`` first)
+  or a valley ``x <= min(v0, vf)`` (jerk ``-J`` first) with the fastest
+  velocity changes and a cruise only at ``+-vmax``
+  (:func:`armtraj.symbolic.scurve.peak_family`). Their durations are the ends
+  of the axis' feasible durations: the fastest, and *blocked* intervals it
+  cannot make. The common duration is the earliest every axis can make.
+  *Step 2*, per held-back axis: a profile of exactly that duration, in the
+  same seven phases. The distances an axis can cover in a duration ``T`` form
+  one interval (the constraints are convex in the jerk), swept continuously by
+  four families: a peak ``x`` with a cruise at ``x``; one change
+  ``v0 -> vf`` slowed to a lower acceleration plateau, with a cruise at the
+  higher of ``v0, vf``; the same with the cruise at the lower one; a valley
+  with a cruise. Each is one monotone equation in one unknown, closed form or
+  a bracketed Newton iteration on a SymPy-derived function (no polynomial
+  companion matrix). Every profile is integrated and its boundary
+  conditions and limits are checked before it is returned.
 """
 
 from __future__ import annotations
 
 import math
+import types
 from functools import lru_cache
 
 import numpy as np
-import sympy as sp
 
 from . import _validate
-from .symbolic import scurve as S
-from .trajectory import Segment, Trajectory, shift_coeffs
+from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
+from .trajectory import Trajectory
 
 __all__ = ["scurve", "ruckig_duration"]
 
-#: Relative tolerance of the root polishing and of the profile checks.
-_RTOL = 1e-12
+#: Part of every cache key: bump when a derivation in armtraj.symbolic.scurve changes meaning.
+_DERIVATION = "scurve-3"
 _TRI, _TRAP = "triangular", "trapezoidal"
 #: The rest-to-rest cases of :func:`armtraj.symbolic.scurve.rest_to_rest`.
 _CASES = {"va": "velocity and acceleration limits reached", "v": "velocity limit reached",
           "a": "acceleration limit reached, no cruise", "none": "jerk phases only"}
+#: The contract's jerk order: phase k has jerk ``_ORDER[k] * j``.
+_ORDER = (1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0)
+#: Relative tolerances of the profile checks: boundary conditions, and limits.
+_BC_RTOL, _LIMIT_RTOL = 1e-10, 1e-12
 
 
-# --- the lambdified SymPy layer (built once per process) ---
+# --- the lambdified SymPy layer: loaded from the disk cache, derived only on a miss ---
+
+
+def _scalar(fn):
+    """``fn`` (generated for numpy) run on plain floats: ``sqrt`` is ``math.sqrt``, nothing else is global."""
+    names = set(fn.__code__.co_names)
+    if not names <= {"sqrt"}:
+        raise RuntimeError(f"scurve: generated code uses {sorted(names)}; only sqrt is provided")
+    return types.FunctionType(fn.__code__, {"sqrt": math.sqrt, "__builtins__": {}}, fn.__name__, fn.__defaults__)
+
+
+def _keyed(name, derive):
+    return _scalar(keyed_lambdify(f"{_DERIVATION}.{name}", derive))
+
+
+class _Fns:
+    """The plain-float functions of :mod:`armtraj.symbolic.scurve` (lists of entries, cse=True)."""
+
+    def __init__(self):
+        def S():
+            from .symbolic import scurve
+
+            return scurve
+
+        def r2r(case):
+            def derive():
+                sol = S().rest_to_rest()[case]
+                return (S().D, S().V, S().A, S().J), [sol["t_j"], sol["t_c"], sol["t_v"]]
+
+            return _keyed(f"rest.{case}", derive)
+
+        def switch():
+            sol = S().rest_to_rest()
+            return (S().V, S().A, S().J), [sol["D_v"], sol["D_v_tri"], sol["D_a"]]
+
+        def change(case):
+            def derive():
+                sol = S().change_in_root()[case]
+                return (S().r, S().A, S().rJ), [sol["t_j"], sol["t_c"]]
+
+            return _keyed(f"change.{case}", derive)
+
+        def peak(k, what):
+            def derive():
+                M = S()
+                fam = M.peak_family()[M.CASES[k]]
+                base = (M.s, M.Q, M.R, M.m, M.dv, M.A, M.rJ)
+                if what == "g":
+                    return base, [fam["g"], fam["dg"], fam["tau"]]
+                if what == "h":
+                    return base + (M.T,), [fam["h"], fam["dh"], fam["tau"]]
+                return (M.T, M.dv, M.A, M.rJ), fam["s_of_T"]
+
+            return _keyed(f"peak.{what}.{k}", derive)
+
+        def slowed():
+            M = S()
+            sol = M.slowed_change()
+            return (M.tau, M.dv, M.rJ), [sol["t_j"]]
+
+        self.rest = {c: r2r(c) for c in _CASES}
+        self.switch = _keyed("rest.switch", switch)
+        self.tri, self.trap = change(_TRI), change(_TRAP)
+        self.g = [peak(k, "g") for k in range(3)]
+        self.h = [peak(k, "h") for k in range(3)]
+        self.s_of_T = [peak(k, "s") for k in range(3)]
+        self.slowed = _keyed("slowed", slowed)
 
 
 @lru_cache(maxsize=None)
-def _numeric():
-    """Plain-float functions lambdified from :mod:`armtraj.symbolic.scurve` (``cse=True``)."""
-    vc = S.velocity_change()
-    dv = sp.Symbol("Delta_v", positive=True)
-    change = {c: sp.lambdify((dv, S.A, S.J), (vc[c]["t_j"], vc[c]["t_c"]), "math", cse=True) for c in (_TRI, _TRAP)}
-    r2r = S.rest_to_rest()
-    args = (S.D, S.V, S.A, S.J)
-    rest = {c: sp.lambdify(args, (r2r[c]["t_j"], r2r[c]["t_c"], r2r[c]["t_v"]), "math", cse=True) for c in ("va", "v", "a", "none")}
-    switch = sp.lambdify((S.V, S.A, S.J), (r2r["D_v"], r2r["D_v_tri"], r2r["D_a"]), "math", cse=True)
-    peaks = {}
-    for case, sol in S.peak_polynomials().items():
-        coeffs = sp.lambdify((S.v0, S.vf, S.D, S.A, S.J, S.K), sol["coeffs"], "math", cse=True)
-        in_var = sol["dist"].subs(S.x, sol["x"])  # the distance in the polynomial's own unknown
-        dist = sp.lambdify((sol["var"], S.v0, S.vf, S.A, S.J), (in_var, sp.diff(in_var, sol["var"])), "math", cse=True)
-        peaks[case] = (coeffs, dist)
-    return change, rest, switch, peaks
+def _fns() -> _Fns:
+    return _Fns()
 
 
-# --- one velocity change v_a -> v_b at zero acceleration on both ends ---
+# --- one velocity change, and the peak family in s = sqrt(x - m) ---
 
 
-def _change(delta, A, J, change):
-    """``(t_j, t_c)`` of the fastest velocity change by ``|delta|`` (:func:`armtraj.symbolic.scurve.velocity_change`)."""
-    d = abs(delta)
-    if d == 0.0:
+def _change(r, A, rJ, F):
+    """``(t_j, t_c)`` of the fastest change by ``r**2`` (:func:`armtraj.symbolic.scurve.change_in_root`)."""
+    if r == 0.0:
         return 0.0, 0.0
-    if d * J >= A * A:
-        tj, tc = change[_TRAP](d, A, J)
-        return tj, max(tc, 0.0)
-    return change[_TRI](d, A, J)
+    tj, tc = (F.tri if r * rJ < A else F.trap)(r, A, rJ)
+    return tj, (tc if tc > 0.0 else 0.0)
 
 
-def _dist(v0, vf, e1, e2, A, J, change):
-    """Distance and duration of ``v0 -> x -> vf`` without a cruise, ``e1 = x - v0``, ``e2 = x - vf``.
+class _Family:
+    """The peak family ``m -> x -> m - dv`` (x = m + s**2) of one axis: its case switches in ``s``."""
 
-    Each change is symmetric in time, so it covers its mean velocity times its
-    duration; the peak enters only through ``e1``, ``e2`` (kept apart from ``x``:
-    a small change ``x - v0`` would lose digits in ``x``).
+    __slots__ = ("m", "dv", "A", "rJ", "V", "sL", "sS", "sV", "F", "atV")
+
+    def __init__(self, m, dv, A, rJ, V, F):
+        self.m, self.dv, self.A, self.rJ, self.V, self.F = m, dv, A, rJ, V, F
+        sw = A * A / (rJ * rJ)  # A^2 / J: the change that just reaches the acceleration limit
+        self.sL = math.sqrt(sw - dv) if dv < sw else 0.0  # the large change switches first
+        self.sS = A / rJ
+        self.sV = math.sqrt(V - m) if V > m else 0.0
+        self.atV = None  # g(s_V), once evaluated
+
+    def case(self, s):
+        return 0 if s < self.sL else (1 if s < self.sS else 2)
+
+    def g(self, s):
+        """``[g, dg/ds, tau]``: distance and duration without a cruise (step 1)."""
+        Q = math.sqrt(s * s + self.dv)
+        return self.F.g[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ)
+
+    def h(self, s, T):
+        """``[h, dh/ds, tau]``: distance with a cruise at the peak that fills ``T`` (step 2)."""
+        Q = math.sqrt(s * s + self.dv)
+        return self.F.h[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ, T)
+
+
+def _root(fam, T, target, lo, hi, flo, fhi):
+    """``(s, [value, slope, tau])`` with ``g(s) = target`` (``T is None``) or ``h(s, T) = target`` in ``[lo, hi]``.
+
+    ``flo``, ``fhi``: the function minus ``target`` at ``lo``, ``hi``, of opposite
+    signs. Newton's method kept inside a shrinking bracket (bisection where a
+    step leaves it), to the last bit of ``s``; the function is C1 and monotone
+    there. The first point interpolates linearly in ``s**2`` for ``h`` (which
+    starts quadratically in ``s``), in ``s`` for ``g``.
     """
-    tj1, tc1 = _change(e1, A, J, change)
-    tj2, tc2 = _change(e2, A, J, change)
-    t1, t2 = 2 * tj1 + tc1, 2 * tj2 + tc2
-    return (v0 + 0.5 * e1) * t1 + (vf + 0.5 * e2) * t2, t1 + t2
-
-
-# --- real roots of the small polynomials (no companion matrix, no numpy) ---
-
-
-def _horner(c, t):
-    r = 0.0
-    for ck in c:
-        r = r * t + ck
-    return r
-
-
-def _bracketed(c, dc, a, b, fa):
-    """The root of ``c`` in ``[a, b]`` where ``c`` changes sign once: Newton steps kept inside a shrinking bracket."""
-    t = 0.5 * (a + b)
+    m, dv, A, rJ, sL, sS = fam.m, fam.dv, fam.A, fam.rJ, fam.sL, fam.sS
+    fns, extra = (fam.F.g, ()) if T is None else (fam.F.h, (T,))
+    sqrt = math.sqrt
+    if flo == 0.0 or fhi == 0.0:
+        s = lo if flo == 0.0 else hi
+        Q = sqrt(s * s + dv)
+        return s, fns[0 if s < sL else (1 if s < sS else 2)](s, Q, s / Q if Q > 0.0 else 1.0, m, dv, A, rJ, *extra)
+    if T is None or lo != 0.0:
+        s = lo - flo * (hi - lo) / (fhi - flo)
+    else:
+        s = hi * sqrt(flo / (flo - fhi))
     for _ in range(200):
-        f = _horner(c, t)
-        if f == 0.0:
-            return t
-        if (f > 0) == (fa > 0):
-            a, fa = t, f
+        Q = sqrt(s * s + dv)
+        res = fns[0 if s < sL else (1 if s < sS else 2)](s, Q, s / Q if Q > 0.0 else 1.0, m, dv, A, rJ, *extra)
+        val = res[0] - target
+        if val == 0.0:
+            return s, res
+        if (val < 0.0) == (flo < 0.0):
+            lo, flo = s, val
         else:
-            b = t
-        slope = _horner(dc, t)
-        tn = 0.5 * (a + b)
+            hi = s
+        slope = res[1]
         if slope != 0.0:
-            step = f / slope
-            if abs(step) <= 4e-16 * abs(t):
-                return t - step if a <= t - step <= b else t
-            if a < t - step < b:
-                tn = t - step
-        if b - a <= 4e-16 * max(abs(a), abs(b)):
-            return tn
-        t = tn
-    return t
+            step = val / slope
+            if abs(step) <= 4e-16 * s:  # converged: the next step is below the resolution of s
+                return s, res
+            new = s - step
+        else:
+            new = lo
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+            if hi - lo <= 4e-16 * hi:
+                return s, res
+        s = new
+    return s, res
 
 
-def _roots_in(c, lo, hi):
-    """Real roots in ``[lo, hi]`` of the polynomial ``c`` (highest power first), plus near-double roots.
+def _minimum(fam, lo, hi):
+    """``s`` in ``(lo, hi)`` where ``dg/ds`` changes sign from < 0 to > 0 (Illinois on the slope; g convex in x)."""
+    flo, fhi = fam.g(lo)[1], fam.g(hi)[1]
+    s = lo
+    side = 0
+    for _ in range(100):
+        s = hi - fhi * (hi - lo) / (fhi - flo) if fhi != flo else 0.5 * (lo + hi)
+        if not lo < s < hi:
+            s = 0.5 * (lo + hi)
+        f = fam.g(s)[1]
+        if f == 0.0 or hi - lo <= 1e-12 * hi:
+            return s
+        if (f < 0.0) == (flo < 0.0):
+            lo, flo = s, f
+            if side == -1:
+                fhi *= 0.5
+            side = -1
+        else:
+            hi, fhi = s, f
+            if side == 1:
+                flo *= 0.5
+            side = 1
+    return s
 
-    Recursive bracketing: the roots of the derivative split ``[lo, hi]`` into
-    pieces where ``c`` is monotone, each with at most one root (found by
-    safeguarded Newton). A critical point where ``|c|`` nearly vanishes is
-    returned too (a double root that rounding lifted off zero); callers verify
-    every candidate on the unsquared equation.
+
+# --- step 1: the extremal profiles of one axis ---
+
+
+def _extremals(fam, D, sign, out, T0):
+    """Append ``(T, sign, s, cruise)`` for every profile of ``fam`` with fastest changes covering ``D``.
+
+    ``g(s) = D`` without a cruise, or the cruise at ``vmax`` if ``D`` is beyond
+    ``g(s_V)`` (RSS 2021, Sec. IV: the profiles of Ruckig's step 1). ``g``
+    increases where ``x >= 0`` and is convex in ``x`` where ``m <= 0``
+    (:func:`armtraj.symbolic.scurve.peak_family`), so there are at most two
+    roots, each bracketed.
     """
-    k = 0
-    while k < len(c) - 1 and c[k] == 0.0:
-        k += 1
-    c = c[k:]
-    deg = len(c) - 1
-    if deg <= 0:
-        return []
-    if deg == 1:
-        r = -c[1] / c[0]
-        return [r] if lo <= r <= hi else []
-    if deg == 2:
-        a, b, cc = c
-        disc = b * b - 4 * a * cc
-        if disc < 0:
-            if -disc > 1e-12 * b * b:
-                return []
-            disc = 0.0
-        q = -0.5 * (b + math.copysign(math.sqrt(disc), b))
-        out = [q / a] + ([cc / q] if q != 0.0 else [])
-        return [r for r in out if lo <= r <= hi]
-    dc = [c[i] * (deg - i) for i in range(deg)]
-    crit = _roots_in(dc, lo, hi)
-    pts = [lo, *sorted(crit), hi]
-    vals = [_horner(c, t) for t in pts]
-    scale = max(abs(ck) for ck in c) * max(1.0, abs(lo), abs(hi)) ** deg
-    out = []
-    for i in range(len(pts) - 1):
-        a, b, fa, fb = pts[i], pts[i + 1], vals[i], vals[i + 1]
-        if fa == 0.0:
-            out.append(a)
-        elif (fa > 0) != (fb > 0) and fb != 0.0:
-            out.append(_bracketed(c, dc, a, b, fa))
-    if vals[-1] == 0.0:
-        out.append(hi)
-    out += [t for t, f in zip(pts[1:-1], vals[1:-1]) if f != 0.0 and abs(f) <= 1e-12 * scale]
-    return out
-
-
-# --- step 1: the extremal (time-optimal) profiles of one axis ---
-
-
-def _changes_of(var, c1, c2, v0, vf):
-    """``(x - v0, x - vf)`` from the unknown of :func:`armtraj.symbolic.scurve.peak_polynomials` (``x``, ``u`` or ``w``)."""
-    if c1 == _TRAP and c2 == _TRAP:
-        return var - v0, var - vf
-    if c1 == _TRI:
-        e1 = var * var
-        return e1, (v0 - vf) + e1
-    e2 = var * var
-    return (vf - v0) + e2, e2
-
-
-def _up_peaks(v0, vf, D, V, A, J, num):
-    """Peaks ``x`` in ``[max(v0, vf), V]`` with ``d(v0 -> x) + d(vf -> x) = D`` (RSS 2021 UDDU, no cruise).
-
-    On each piece of ``[max(v0, vf), V]`` where both velocity changes keep
-    their case (acceleration limit reached or not) the peaks are real roots of
-    one polynomial of :func:`armtraj.symbolic.scurve.peak_polynomials` (degree
-    2 or 4, in ``x`` or in ``u = sqrt(x - v0)``, ``w = sqrt(x - vf)``), found by
-    :func:`_roots_in`, then polished by Newton's method on the unsquared
-    equation ``d(x) = D`` and kept only if they satisfy it.
-    """
-    change, _, _, peaks = num
-    m = max(v0, vf)
+    m, dv, V = fam.m, fam.dv, fam.V
     if m > V:
-        return []
-    sw = A * A / J
-    cuts = sorted({m, V, *(b for b in (v0 + sw, vf + sw) if m < b < V)})
-    K = D * math.sqrt(J)
-    scale = abs(D) + (abs(v0) + abs(vf) + V) * (V / A + A / J + math.sqrt(V / J))
-    found = []
-    f_cut = [_dist(v0, vf, c - v0, c - vf, A, J, change)[0] - D for c in cuts]
-    for k in range(len(cuts) - 1):
-        lo, hi, flo, fhi = cuts[k], cuts[k + 1], f_cut[k], f_cut[k + 1]
-        # d(x) increases where v0 + x >= 0 and vf + x >= 0 (each change covers its mean velocity
-        # times a duration growing with x): there, no sign change means no root
-        monotone = v0 + lo >= 0 and vf + lo >= 0
-        if monotone and flo != 0.0 and fhi != 0.0 and (flo > 0) == (fhi > 0):
-            continue
-        mid = 0.5 * (lo + hi)
-        c1 = _TRI if (mid - v0) * J < A * A else _TRAP
-        c2 = _TRI if (mid - vf) * J < A * A else _TRAP
-        coeffs_f, dist_f = peaks[c1, c2]
-        if c2 == _TRAP and c1 == _TRAP:
-            vlo, vhi = lo, hi
-        elif c1 == _TRI:
-            vlo, vhi = math.sqrt(lo - v0), math.sqrt(hi - v0)
-        else:
-            vlo, vhi = math.sqrt(lo - vf), math.sqrt(hi - vf)
-        if monotone:  # one root, bracketed: no polynomial needed
-            starts = [vlo if flo == 0.0 else vhi if fhi == 0.0 else vlo + (vhi - vlo) * flo / (flo - fhi)]
-        else:
-            pad = 1e-9 * (vhi - vlo)
-            starts = _roots_in(list(coeffs_f(v0, vf, D, A, J, K)), vlo - pad, vhi + pad)
-        for var in starts:
-            var = min(max(var, vlo), vhi)
-            a_, b_ = vlo, vhi
-            for _ in range(30):  # Newton on the unsquared equation d(var) = D, kept inside the piece
-                try:
-                    d, slope = dist_f(var, v0, vf, A, J)
-                except (ZeroDivisionError, ValueError):  # an infinite slope at a zero velocity change
-                    d, slope = _dist(v0, vf, *_changes_of(var, c1, c2, v0, vf), A, J, change)[0], math.inf
-                if monotone:
-                    if d > D:
-                        b_ = var
-                    else:
-                        a_ = var
-                if not math.isfinite(slope) or slope == 0:
-                    if not monotone:
-                        break
-                    vn = 0.5 * (a_ + b_)
-                else:
-                    vn = var - (d - D) / slope
-                if not a_ <= vn <= b_:
-                    vn = 0.5 * (a_ + b_) if monotone else min(max(vn, vlo), vhi)
-                if abs(vn - var) <= 4e-16 * max(abs(vn), abs(vhi)):
-                    var = vn
-                    break
-                var = vn
-            e1, e2 = _changes_of(var, c1, c2, v0, vf)
-            xr = v0 + e1
-            d, T = _dist(v0, vf, e1, e2, A, J, change)
-            if abs(d - D) <= 1e-9 * scale and not any(abs(xr - y[0]) <= 1e-9 * V for y in found):
-                found.append((xr, T, e1, e2))
-    return found
+        return
+    G0 = (m - 0.5 * dv) * T0 - D  # s = 0: the single fastest change, its mean velocity times its duration T0
+    if m >= 0.0 and G0 > 0.0:  # g increases from g(0) > D: no root, no cruise
+        return
+    sV = fam.sV
+    gV, _, tauV = fam.atV = fam.g(sV)
+    GV = gV - D
+    if GV <= 0.0:  # the peak vmax and a cruise there
+        out.append((tauV - GV / V, sign, sV, -GV / V))
+    g = fam.g
+    if m >= 0.0 or GV < 0.0 or G0 < 0.0:  # at most one root, bracketed by [0, s_V]
+        if (G0 <= 0.0 < GV) or (G0 >= 0.0 > GV and m < 0.0):
+            s, res = _root(fam, None, D, 0.0, sV, G0, GV)
+            out.append((res[2], sign, s, 0.0))
+        return
+    # m < 0, G(0) >= 0, G(s_V) >= 0: none or two roots, around the minimum (at some x <= 0)
+    s0 = math.sqrt(-m)
+    g0, _, tau0 = g(s0)
+    if g0 - D >= 0.0:
+        if (2 * m - dv) * 0.5 * tau0 >= D:  # g >= (mean of the lowest velocities) * tau >= D on [0, s0]
+            return
+        s0 = _minimum(fam, 0.0, s0)
+        g0 = g(s0)[0]
+        if g0 - D >= 0.0:
+            return
+    for lo, hi, flo, fhi in ((0.0, s0, G0, g0 - D), (s0, sV, g0 - D, GV)):
+        s, res = _root(fam, None, D, lo, hi, flo, fhi)
+        out.append((res[2], sign, s, 0.0))
 
 
-def _extremal_profiles(v0, vf, D, V, A, J, num):
-    """All time-optimal-type profiles of one axis: ``[(T, x, t_cruise, x - v0, x - vf)]`` sorted by ``T``.
+def _frame(v0, vf, sign):
+    """``(m, dv)`` of the family with jerk ``sign * J`` first: velocities multiplied by ``sign``."""
+    a, b = sign * v0, sign * vf
+    return (a, a - b) if a >= b else (b, b - a)
 
-    Peaks above both boundary velocities and their mirror images (velocity
-    down first), with no cruise, plus the cruise at ``+V`` or ``-V`` when the
-    move is long enough (RSS 2021, Sec. IV: the profiles Ruckig's step 1 keeps).
-    """
-    change = num[0]
-    out = []
-    for sgn in (1.0, -1.0):
-        a, b, d = sgn * v0, sgn * vf, sgn * D
-        for xr, T, e1, e2 in _up_peaks(a, b, d, V, A, J, num):
-            out.append((T, sgn * xr, 0.0, sgn * e1, sgn * e2))
-        dV, TV = _dist(a, b, V - a, V - b, A, J, change)
-        tc = (d - dV) / V
-        if tc > 0:
-            out.append((TV + tc, sgn * V, tc, sgn * (V - a), sgn * (V - b)))
-    out.sort()
+
+def _axis_step1(v0, vf, D, V, A, rJ, F):
+    """``(profiles sorted by T, t_min, blocked intervals)`` of one axis (Ruckig's step 1 and its blocks)."""
+    prof = []
+    fams = {}
+    tj, tc = _change(math.sqrt(abs(vf - v0)), A, rJ, F)
+    T0 = 2 * tj + tc
+    for sign in (1.0, -1.0):
+        m, dv = _frame(v0, vf, sign)
+        fams[sign] = fam = _Family(m, dv, A, rJ, V, F)
+        _extremals(fam, sign * D, sign, prof, T0)
+    if len(prof) == 1:
+        return prof, fams, prof[0][0], [], T0
+    prof.sort()
     unique = []
-    for p in out:  # the same profile found twice (at a case boundary): one entry
-        if not unique or p[0] - unique[-1][0] > 1e-12 * max(p[0], 1e-300) or abs(p[1] - unique[-1][1]) > 1e-7 * V:
+    for p in prof:  # the single change found from both sides: one entry
+        if not unique or p[0] - unique[-1][0] > 1e-13 * p[0]:
             unique.append(p)
-    return unique
-
-
-def _blocks(profiles):
-    """``(t_min, [(left, right), ...])``: the durations in ``(left, right)`` the axis cannot make (RSS 2021, Sec. V)."""
-    T = [p[0] for p in profiles]
+    T = [p[0] for p in unique]
     if len(T) % 2 == 1:
-        return T[0], [(T[k], T[k + 1]) for k in range(1, len(T) - 1, 2)]
-    if len(T) == 2:  # as Ruckig: the fastest profile alone, then everything from the slower one on
-        return T[0], [(T[0], T[1])]
-    raise ValueError(
-        f"scurve: {len(T)} extremal profiles for one axis (durations {T}); this boundary case is not covered"
-    )
+        blocked = [(T[k], T[k + 1]) for k in range(1, len(T) - 1, 2)]
+    elif len(T) == 2:  # a tangency counted once: as Ruckig, the fastest alone, then from the slower one on
+        blocked = [(T[0], T[1])]
+    else:
+        raise ValueError(
+            f"scurve: {len(T)} extremal profiles for one axis (durations {T}); this boundary case is not covered"
+        )
+    return unique, fams, T[0], blocked, T0
 
 
-# --- step 2: one axis given the synchronised duration ---
+# --- step 2: a profile of a given duration ---
 
 
-def _pulse(delta, A, J, change):
-    """Phases ``[(duration, jerk)] * 3`` of the fastest velocity change by ``delta`` (zero acceleration at both ends)."""
-    tj, tc = _change(delta, A, J, change)
-    j = J if delta >= 0 else -J
-    return [(tj, j), (tc, 0.0), (tj, -j)]
+def _peak_phases(fam, v0, vf, sign, s, cruise):
+    """Seven phase durations of ``v0 -> x -> vf`` through ``x = sign (m + s**2)`` with a cruise at ``x``."""
+    Q = math.sqrt(s * s + fam.dv)
+    small_first = sign * v0 >= sign * vf  # the change from the boundary velocity at m is the small one
+    r1, r2 = (s, Q) if small_first else (Q, s)
+    tj1, tc1 = _change(r1, fam.A, fam.rJ, fam.F)
+    tj2, tc2 = _change(r2, fam.A, fam.rJ, fam.F)
+    return [tj1, tc1, tj1, cruise, tj2, tc2, tj2]
 
 
-def _split(need, r, speeds, tol):
-    """Cruise durations at ``speeds`` (three velocities) summing to ``r`` and covering ``need``, or ``None``.
+def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
+    """``(phases, sign, case)``: seven phases of one axis that cover ``D`` from ``v0`` to ``vf`` in exactly ``T``.
 
-    At most two are non-zero: a vertex of ``{t >= 0, sum t = r, speeds . t = need}``.
+    The distance ``D`` lies between the four families' ends at this ``T``
+    (module docstring): peak with cruise (``D`` above the fastest change
+    followed by a cruise at the higher velocity), slowed change with a cruise
+    (closed form, :func:`armtraj.symbolic.scurve.slowed_change`), valley with
+    cruise (``D`` below).
     """
-    out = [0.0, 0.0, 0.0]
-    if r <= 0.0:
-        return out if abs(need) <= tol else None
-    lo = min(range(3), key=lambda k: speeds[k])
-    hi = max(range(3), key=lambda k: speeds[k])
-    if not speeds[lo] * r - tol <= need <= speeds[hi] * r + tol:
-        return None
-    for k in (1, 0, 2):  # one cruise suffices (the middle one first: a 7-phase profile)
-        if abs(speeds[k] * r - need) <= tol:
-            out[k] = r
-            return out
-    mu = need / r
-    below = max((k for k in range(3) if speeds[k] <= mu), key=lambda k: (speeds[k], k == 1))
-    above = min((k for k in range(3) if speeds[k] >= mu), key=lambda k: (speeds[k], k != 1))
-    th = (need - speeds[below] * r) / (speeds[above] - speeds[below])
-    th = min(max(th, 0.0), r)
-    out[above], out[below] = th, r - th
-    return out
-
-
-def _synchronised_axis(v0, vf, D, V, A, J, T, profiles, change):
-    """Phases ``[(duration, jerk)]`` of one axis that end at ``(D, vf)`` after exactly ``T``.
-
-    The family (RSS 2021 Sec. V needs *a* profile of duration ``T``; Ruckig's
-    step 2 enumerates closed forms, here one family covers them): a cruise at
-    ``v0``, the fastest change ``v0 -> x``, a cruise at ``x``, the fastest change
-    ``x -> vf``, a cruise at ``vf``. For a peak ``x`` the changes take
-    ``t12(x)`` and cover ``d(x)``; the cruises must fill ``r = T - t12(x) >= 0``
-    and ``D - d(x)``, which is possible iff ``(D - d(x)) / r`` lies between the
-    smallest and largest of ``v0, x, vf`` (two cruises then solve it exactly,
-    a linear split). Candidate peaks: ``vf`` and ``v0`` (one change, placed by
-    the cruises: the held-acceleration profiles of Ruckig's step 2 do the same
-    job), the step-1 peaks, ``0``, ``+-V``, the case switches and a grid.
-    """
-    tol = 1e-13 * (abs(D) + (abs(v0) + abs(vf) + V) * T)
-    sw = A * A / J
-    cands = [(vf, vf - v0, 0.0), (v0, 0.0, v0 - vf), *(p[1:2] + p[3:] for p in profiles), 0.0, V, -V]
-    tried = set()
-
-    def attempt(x):
-        if isinstance(x, tuple):
-            x, e1, e2 = x
+    m, mn = (v0, vf) if v0 >= vf else (vf, v0)
+    dv = m - mn
+    if D > m * T - 0.5 * dv * T0 or D < mn * T + 0.5 * dv * T0:
+        sign = 1.0 if D > m * T - 0.5 * dv * T0 else -1.0
+        fam = fams[sign]
+        Df = sign * D
+        s_hi = fam.sV
+        tau_hi = (fam.atV or fam.g(s_hi))[2]
+        if tau_hi > T:  # the cruise would end before x reaches vmax: the peak where the changes fill T
+            k = 0 if fam.sL > 0.0 and T <= fam.g(fam.sL)[2] else (1 if T <= fam.g(fam.sS)[2] else 2)
+            s_hi = min(max(F.s_of_T[k](T, fam.dv, A, rJ), 0.0), fam.sV)
+        h0 = fam.m * T - 0.5 * fam.dv * T0 - Df
+        hi = fam.h(s_hi, T)[0] - Df
+        if hi < 0.0:  # beyond the farthest distance in T (rounding at a blocked interval's end)
+            if -hi > 1e-9 * (abs(D) + (abs(v0) + abs(vf) + V) * T):
+                return None
+            s, res = s_hi, fam.h(s_hi, T)
         else:
-            e1, e2 = x - v0, x - vf
-        if x in tried or not -V <= x <= V:
-            return None
-        tried.add(x)
-        d, t12 = _dist(v0, vf, e1, e2, A, J, change)
-        r = T - t12
-        if r < -1e-13 * T:
-            return None
-        cr = _split(D - d, max(r, 0.0), (v0, x, vf), tol)
-        if cr is None:
-            return None
-        return [(cr[0], 0.0), *_pulse(e1, A, J, change), (cr[1], 0.0), *_pulse(-e2, A, J, change), (cr[2], 0.0)]
+            s, res = _root(fam, T, Df, 0.0, s_hi, h0, hi)
+        cruise = T - res[2]
+        return _peak_phases(fam, v0, vf, sign, s, cruise if cruise > 0.0 else 0.0), sign, "peak" if sign > 0 else "valley"
+    if dv == 0.0:
+        return [0.0, 0.0, 0.0, T, 0.0, 0.0, 0.0], 1.0, "cruise"
+    high = D >= 0.5 * (m + mn) * T  # cruise at the higher velocity (the change covers less than the mean)
+    tau = 2 * (m * T - D) / dv if high else 2 * (D - mn * T) / dv  # slowed_change()["tau_high"/"tau_low"]
+    tau = min(max(tau, T0), T)
+    tj = F.slowed(tau, dv, rJ)[0]
+    tc = tau - 2 * tj
+    tc = tc if tc > 0.0 else 0.0
+    rise = vf > v0
+    sign = 1.0 if high else -1.0
+    change, cruise = [tj, tc, tj], [T - tau]
+    first = rise == high  # the change first, then the cruise (at vf)
+    phases = change + cruise + [0.0, 0.0, 0.0] if first else [0.0, 0.0, 0.0] + cruise + change
+    return phases, sign, "slowed change, cruise at " + ("vf" if first else "v0")
 
-    for x in cands:
-        ph = attempt(x)
-        if ph is not None:
-            return ph, x[0] if isinstance(x, tuple) else x
-    extra = sorted({*(b for b in (v0 + sw, v0 - sw, vf + sw, vf - sw) if -V < b < V), *(V * k / 32 for k in range(-31, 32))})
-    for x in extra:
-        ph = attempt(x)
-        if ph is not None:
-            return ph, x
-    # a narrow feasible set between grid points: refine between the closest misses
-    grid = sorted(tried)
-    for lo, hi in zip(grid, grid[1:]):
-        for k in range(1, 16):
-            ph = attempt(lo + (hi - lo) * k / 16)
-            if ph is not None:
-                return ph, lo + (hi - lo) * k / 16
-    raise ValueError(
-        f"scurve: this boundary case is not covered: no profile of the synchronised duration {T!r} s found on an "
-        f"axis with v0={v0!r}, vf={vf!r}, distance {D!r} (cruises around the fastest velocity changes through one peak)"
+
+def _check(phases, j, v0, vf, D, V, A, T, p_start, rows):
+    """Integrate ``phases`` exactly; append ``(start, p_start + p, v, a, j)`` of each non-empty phase; ``True`` if it holds.
+
+    Checks the end state ``(D, vf, 0)`` and the limits ``|v| <= V`` (at every
+    phase end and where the acceleration crosses zero inside a phase) and
+    ``|a| <= A``, with relative tolerances.
+    """
+    p, v, a, t = 0.0, v0, 0.0, 0.0
+    vhi = vlo = v0
+    ahi = alo = 0.0
+    for k in range(7):
+        dt = phases[k]
+        if dt <= 0.0:
+            if dt < 0.0:
+                return False
+            continue
+        jk = _ORDER[k] * j
+        rows.append((t, p_start + p, v, a, jk))
+        a1 = a + jk * dt
+        if a * a1 < 0.0:  # the acceleration crosses zero inside the phase: a velocity extremum there
+            ve = v - a * a / (2 * jk)
+            if ve > vhi:
+                vhi = ve
+            elif ve < vlo:
+                vlo = ve
+        p, v, a, t = p + dt * (v + dt * (0.5 * a + dt * jk / 6)), v + dt * (a + 0.5 * jk * dt), a1, t + dt
+        if v > vhi:
+            vhi = v
+        elif v < vlo:
+            vlo = v
+        if a > ahi:
+            ahi = a
+        elif a < alo:
+            alo = a
+    vlim, alim = V * (1 + _LIMIT_RTOL), A * (1 + _LIMIT_RTOL)
+    return (
+        abs(p - D) <= _BC_RTOL * (abs(D) + (abs(v0) + abs(vf) + V) * T)
+        and abs(v - vf) <= _BC_RTOL * V
+        and abs(a) <= _BC_RTOL * A
+        and -vlim <= vlo and vhi <= vlim
+        and -alim <= alo and ahi <= alim
+        and abs(t - T) <= 1e-12 * T
     )
 
 
-# --- assembling the trajectory ---
-
-
-def _build(breaks, local, info):
-    """Trajectory from breakpoints ``(K + 1,)`` and local cubic coefficients ``(K, n_axes, 4)``."""
-    fast = getattr(Trajectory, "_from_local", None)
-    if fast is not None:
-        return fast(breaks, local, "scurve", info)
-    segs = tuple(
-        Segment(float(breaks[k]), float(breaks[k + 1]), shift_coeffs(local[k], -float(breaks[k])), local[k])
-        for k in range(local.shape[0])
-    )
-    return Trajectory(segs, "scurve", info)
-
-
-def _integrate(phases, p, v, a):
-    """Start states ``(p, v, a)`` of each phase and the end state (exact cubic Taylor steps)."""
-    states = []
-    for T, j in phases:
-        states.append((p, v, a))
-        p, v, a = p + T * (v + T * (a / 2 + T * j / 6)), v + T * (a + T * j / 2), a + T * j
-    return states, (p, v, a)
+# --- input checks (plain Python for the usual small inputs) ---
 
 
 def _floats(value, name, n, what):
     """``value`` (a number or ``n`` of them) as a list of ``n`` finite floats; ``what`` describes valid input."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        items = [float(value)] * n
+    tp = type(value)
+    if tp is float:
+        items = [value] * n
+    elif tp is np.ndarray and value.dtype == np.float64 and value.shape == (n,):
+        items = value.tolist()
+    elif tp in (list, tuple) and len(value) == n and all(type(x) is float for x in value):
+        items = list(value)
     else:
         if value is None or isinstance(value, (str, bytes, bool, dict, set)):
             raise ValueError(f"{name} must be {what}, got {value!r}")
         try:
             arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, OverflowError) as exc:
             raise ValueError(f"{name} must be {what}, got {value!r}") from exc
         if arr.ndim == 0:
             items = [float(arr)] * n
@@ -443,58 +450,66 @@ def _floats(value, name, n, what):
             items = arr.tolist()
         else:
             raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
-    for i, v in enumerate(items):
-        if not math.isfinite(v):
-            raise ValueError(f"{name} must be finite, got {v} at index {i}")
+    _finite(items, name)
     return items
+
+
+def _finite(items, name):
+    """Raise if ``items`` holds NaN or inf (one sum for the usual case; overflow alone is no error)."""
+    if not math.isfinite(sum(items)):
+        for i, v in enumerate(items):
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {v} at index {i}")
 
 
 def _limits(value, name, n):
     """A scalar or ``(n,)`` limit > 0, as a list of floats."""
     items = _floats(value, name, n, f"a number > 0 or a sequence of {n} of them")
-    if any(v <= 0 for v in items):
+    if not min(items) > 0.0:
         raise ValueError(f"{name} must be > 0 on every axis, got {items}")
     return items
 
 
-def _boundary(value, name, n):
-    return _floats(value, name, n, f"a number or a sequence of {n} numbers")
-
-
 def _start_time(t0):
-    if isinstance(t0, (int, float)) and not isinstance(t0, bool) and math.isfinite(t0):
-        return float(t0)
+    if type(t0) is float and math.isfinite(t0):
+        return t0
     if t0 is None or isinstance(t0, (str, bytes, bool)) or np.ndim(t0) != 0:
         raise ValueError(f"t0 must be a finite number (s), got {t0!r}")
     return _validate.scalar(t0, "t0")
 
 
-def _points(p0, pf):
-    for value, name in ((p0, "p0"), (pf, "pf")):
+def _point(value, name):
+    tp = type(value)
+    if tp is np.ndarray and value.dtype == np.float64 and value.ndim == 1:
+        items = value.tolist()
+    elif tp in (list, tuple) and value and all(type(x) is float for x in value):
+        items = list(value)
+    else:
         if value is None or isinstance(value, (str, bytes, bool, dict, set)):
             raise ValueError(f"{name} must be a point (a number or a 1-D sequence of numbers), got {value!r}")
-    try:
-        a = np.asarray(p0, dtype=float)
-        b = np.asarray(pf, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"p0 and pf must be numeric points of the same length, got {p0!r} and {pf!r}") from exc
-    if a.ndim == 0:
-        a = a.reshape(1)
-    if b.ndim == 0:
-        b = b.reshape(1)
-    if a.ndim != 1 or a.shape != b.shape or a.size == 0:
-        raise ValueError(f"p0 and pf must be 1-D of the same (non-zero) length, got shapes {a.shape} and {b.shape}")
-    a, b = a.tolist(), b.tolist()
-    for name, pts in (("p0", a), ("pf", b)):
-        for i, v in enumerate(pts):
-            if not math.isfinite(v):
-                raise ValueError(f"{name} must be finite, got {v} at index {i}")
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError, OverflowError) as exc:
+            raise ValueError(f"{name} must be a numeric point (a number or a 1-D sequence of numbers), got {value!r}") from exc
+        if arr.ndim > 1:
+            raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
+        items = arr.reshape(-1).tolist()
+    _finite(items, name)
+    return items
+
+
+def _points(p0, pf):
+    a, b = _point(p0, "p0"), _point(pf, "pf")
+    if len(a) != len(b) or not a:
+        raise ValueError(f"p0 and pf must be 1-D of the same (non-zero) length, got lengths {len(a)} and {len(b)}")
     return a, b
 
 
-def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, num):
+# --- the two kinds of move ---
+
+
+def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F):
     """Straight-line rest-to-rest double-S: breakpoints, local coefficients, info."""
-    _, rest, switch, _ = num
     n = len(p0)
     d = [b - a for a, b in zip(p0, pf)]
     Vs = As = Js = math.inf
@@ -510,42 +525,43 @@ def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, num):
                 Js, ij = jmax[i] / m, i
     if iv < 0:
         raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
-    D_v, D_v_tri, D_a = switch(Vs, As, Js)
+    D_v, D_v_tri, D_a = F.switch(Vs, As, Js)
     if Vs * Js >= As * As:  # A is reached on the way to V (Biagiotti & Melchiorri Sec. 3.4.1)
         case = "va" if 1.0 >= D_v else ("a" if 1.0 >= D_a else "none")
     else:
         case = "v" if 1.0 >= D_v_tri else "none"
-    tj, tc, tv = rest[case](1.0, Vs, As, Js)
+    tj, tc, tv = F.rest[case](1.0, Vs, As, Js)
     tc, tv = max(tc, 0.0), max(tv, 0.0)
-    phases = [(tj, Js), (tc, 0.0), (tj, -Js), (tv, 0.0), (tj, -Js), (tc, 0.0), (tj, Js)]
-    flat = []
+    durations = [tj, tc, tj, tv, tj, tc, tj]
     breaks = [t0]
+    srows = []
     s = sd = sdd = 0.0
-    for T, j in phases:  # p_i = p0_i + d_i s(t), Taylor in local time; s advanced exactly
+    for k, T in enumerate(durations):  # s(t) advanced exactly, Taylor in local time
         if T > 0:
-            j6, a2 = j / 6, sdd / 2
-            for di, pi in zip(d, p0):
-                flat += (di * j6, di * a2, di * sd, pi + di * s)
+            j = _ORDER[k] * Js
+            srows.append((j / 6, 0.5 * sdd, sd, s))
             breaks.append(breaks[-1] + T)
-            s, sd, sdd = s + T * (sd + T * (a2 + T * j6)), sd + T * (sdd + T * j / 2), sdd + T * j
-    local = np.array(flat).reshape(len(breaks) - 1, n, 4)
+            s, sd, sdd = s + T * (sd + T * (0.5 * sdd + T * j / 6)), sd + T * (sdd + 0.5 * T * j), sdd + T * j
     duration = 4 * tj + 2 * tc + tv
     breaks[-1] = t0 + duration
+    # p_i = p0_i + d_i s(t): every coefficient scales by d_i, the constant one is offset by p0_i
+    local = np.array(srows)[:, None, :] * np.array(d)[None, :, None]
+    local[:, :, 3] += np.array(p0)
     info = {
         "duration": duration,
         "synchronization": "straight line",
         "profile": case,
         "profile_description": _CASES[case],
-        "phase_durations": [tj, tc, tj, tv, tj, tc, tj],
+        "phase_durations": durations,
+        "axis_jerk": [di * Js for di in d],
         "limiting_axes": {"velocity": iv, "acceleration": ia, "jerk": ij},
         "path_limits": {"velocity": Vs, "acceleration": As, "jerk": Js},
     }
-    return np.array(breaks), local, info
+    return breaks, local, info
 
 
-def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
+def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
     """Per-axis time-optimal profiles, time-synchronised as Ruckig (RSS 2021, Sec. V)."""
-    change = num[0]
     n = len(p0)
     for name, vel in (("v0", v0), ("vf", vf)):
         for i in range(n):
@@ -560,88 +576,109 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num):
         if D == 0.0 and v0[i] == 0.0 and vf[i] == 0.0:
             axes.append(None)  # at rest throughout
             continue
-        profiles = _extremal_profiles(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], num)
-        if not profiles:
-            raise ValueError(f"scurve: no time-optimal profile found on axis {i}; this boundary case is not covered")
-        tmin, blocked = _blocks(profiles)
-        axes.append((D, profiles, tmin, blocked))
+        rJ = math.sqrt(jmax[i])
+        axes.append((D, rJ) + _axis_step1(v0[i], vf[i], D, vmax[i], amax[i], rJ, F))
     moving = [a for a in axes if a is not None]
     if not moving:
         raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
-    t_lower = max(a[2] for a in moving)
-    options = sorted({a[2] for a in moving} | {r for a in moving for _, r in a[3]})
-    T = None
-    for t in options:  # Ruckig's synchronisation: the earliest time no axis has blocked
-        if t >= t_lower and not any(lo < t < hi for a in moving for lo, hi in a[3]):
-            T = t
-            break
-    limiting = max(range(n), key=lambda i: -1.0 if axes[i] is None else axes[i][2])
-    phases_per_axis, cases = [], []
+    T = t_lower = max(a[4] for a in moving)
+    if any(a[5] for a in moving):
+        for t in sorted({a[4] for a in moving} | {r for a in moving for _, r in a[5]}):
+            # Ruckig's synchronisation: the earliest time no axis has blocked
+            if t >= t_lower and not any(lo < t < hi for a in moving for lo, hi in a[5]):
+                T = t
+                break
+    rows_per_axis, durations, jerks, cases = [], [], [], []
     for i, ax in enumerate(axes):
+        rows = []
         if ax is None:
-            phases_per_axis.append([(T, 0.0)])
-            cases.append(None)
-            continue
-        D, profiles, tmin, blocked = ax
-        phases, x = _synchronised_axis(v0[i], vf[i], D, vmax[i], amax[i], jmax[i], T, profiles, change)
-        phases_per_axis.append([ph for ph in phases if ph[0] > 0.0] or [(T, 0.0)])
-        cases.append(x)
-    # one common set of breakpoints: the union of every axis' phase boundaries
-    starts_per_axis = []
-    cuts = {0.0}
-    for phases in phases_per_axis:
-        acc, starts = 0.0, []
-        for Tk, _ in phases:
-            starts.append(acc)
-            acc += Tk
-            cuts.add(acc)
-        starts_per_axis.append(starts)
-    kept, last = [], t0
-    for c in sorted(cuts):  # pieces shorter than the resolution of the absolute time are dropped
-        if c < T and (not kept or t0 + c > last) and t0 + c < t0 + T:
-            kept.append(c)
-            last = t0 + c
-    cuts = kept
-    K = len(cuts)
-    # the state of every axis at every common breakpoint: an exact cubic Taylor step from the start of
-    # the phase it falls in (vectorised over axes and breakpoints)
-    m = max(len(ph) for ph in phases_per_axis)
-    rows = []
-    for i, (phases, starts) in enumerate(zip(phases_per_axis, starts_per_axis)):
-        states, _ = _integrate(phases, p0[i], v0[i], 0.0)
-        for (p, v, a), st, (_, j) in zip(states, starts, phases):
-            rows += (st, p, v, a, j)
-        rows += (math.inf, 0.0, 0.0, 0.0, 0.0) * (m - len(phases))
-    S = np.array(rows).reshape(n, m, 5)
-    cut_arr = np.array(cuts)
-    idx = (S[:, None, :, 0] <= cut_arr[None, :, None]).sum(axis=2) - 1
-    G = np.take_along_axis(S, idx[:, :, None], axis=1)
-    tau = cut_arr - G[:, :, 0]
-    p, v, a, j = G[:, :, 1], G[:, :, 2], G[:, :, 3], G[:, :, 4]
-    local = np.empty((K, n, 4))
-    local[:, :, 0] = (j / 6).T
-    local[:, :, 1] = ((a + j * tau) / 2).T
-    local[:, :, 2] = (v + tau * (a + tau * j / 2)).T
-    local[:, :, 3] = (p + tau * (v + tau * (a / 2 + tau * j / 6))).T
-    breaks = [t0 + c for c in cuts] + [t0 + T]
+            phases, sign, case, ok = [0.0, 0.0, 0.0, T, 0.0, 0.0, 0.0], 1.0, "still", True
+            rows.append((0.0, p0[i], 0.0, 0.0, 0.0))
+        else:
+            D, rJ, profiles, fams, tmin, blocked, T0 = ax
+            own = [p for p in profiles if abs(p[0] - T) <= 1e-15 * T]
+            if own:  # this axis sets (or meets exactly) the common time: its extremal profile
+                Te, sign, s, cruise = own[0]
+                phases, case = _peak_phases(fams[sign], v0[i], vf[i], sign, s, cruise), "time-optimal"
+                Tc = Te
+            else:
+                got = _held(v0[i], vf[i], D, vmax[i], amax[i], rJ, T, fams, T0, F)
+                if got is None:
+                    raise ValueError(
+                        f"scurve: this boundary case is not covered: axis {i} (v0={v0[i]!r}, vf={vf[i]!r}, distance "
+                        f"{D!r}) cannot cover its distance in the synchronised duration {T!r} s"
+                    )
+                (phases, sign, case), Tc = got, T
+            ok = _check(phases, sign * jmax[i], v0[i], vf[i], D, vmax[i], amax[i], Tc, p0[i], rows)
+            if not ok:
+                raise ValueError(
+                    f"scurve: this boundary case is not covered: the profile of axis {i} (v0={v0[i]!r}, vf={vf[i]!r}, "
+                    f"distance {D!r}, duration {T!r} s) fails its boundary or limit check; no profile is returned"
+                )
+        rows_per_axis.append(rows)
+        durations.append(phases)
+        jerks.append(sign * jmax[i] if ax is not None else 0.0)
+        cases.append(case)
+    breaks, local = _assemble(rows_per_axis, T, t0)
     info = {
         "duration": T,
         "synchronization": "time",
-        "limiting_axis": limiting,
-        "peak_velocity": [0.0 if x is None else float(x) for x in cases],
-        "phase_durations": [[ph[0] for ph in phases] for phases in phases_per_axis],
-        "axis_min_durations": [0.0 if a is None else a[2] for a in axes],
-        "blocked_intervals": [[] if a is None else a[3] for a in axes],
+        "limiting_axis": max(range(n), key=lambda i: -1.0 if axes[i] is None else axes[i][4]),
+        "axis_profiles": cases,
+        "phase_durations": durations,
+        "axis_jerk": jerks,
+        "axis_min_durations": [0.0 if a is None else a[4] for a in axes],
+        "blocked_intervals": [[] if a is None else a[5] for a in axes],
     }
     return breaks, local, info
+
+
+def _assemble(rows_per_axis, T, t0):
+    """Common breakpoints (the union of every axis' phase starts) and local cubic coefficients ``(K, n, 4)``.
+
+    Each axis' state at a breakpoint is an exact cubic Taylor step from the
+    start of its phase there (plain floats: faster than numpy at these sizes).
+    """
+    starts = set()
+    for rows in rows_per_axis:
+        for r in rows:
+            starts.add(r[0])
+    cuts, last = [], None
+    for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
+        if c < T and (last is None or t0 + c > last) and t0 + c < t0 + T:
+            cuts.append(c)
+            last = t0 + c
+    out = []
+    for rows in rows_per_axis:
+        k, nr = 0, len(rows)
+        st, p, v, a, j = rows[0]
+        nxt = rows[1][0] if nr > 1 else T
+        j6 = j / 6
+        for c in cuts:
+            if c >= nxt:  # the next phase of this axis: the last one that starts at or before c
+                k += 1
+                while k + 1 < nr and rows[k + 1][0] <= c:
+                    k += 1
+                st, p, v, a, j = rows[k]
+                nxt = rows[k + 1][0] if k + 1 < nr else T
+                j6 = j / 6
+            tau = c - st
+            if tau == 0.0:
+                out += (j6, 0.5 * a, v, p)
+            else:
+                ja = j * tau
+                out += (j6, 0.5 * (a + ja), v + tau * (a + 0.5 * ja), p + tau * (v + tau * (0.5 * a + ja / 6)))
+    local = np.array(out).reshape(len(rows_per_axis), len(cuts), 4).transpose(1, 0, 2)
+    return [t0 + x for x in cuts] + [t0 + T], local
 
 
 def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     """The minimum-time jerk-limited (S-curve) profile from ``p0`` to ``pf``.
 
-    Piecewise cubic, up to seven phases per axis with jerk
-    ``+J, 0, -J, 0, -J, 0, +J``; zero acceleration at both ends. Beyond the
-    paper: the jerk-bounded sibling of :func:`armtraj.trapezoid`.
+    Piecewise cubic, seven phases per axis with jerk ``+j, 0, -j, 0, -j, 0, +j``
+    (``|j|`` the axis' jerk limit; some phases of length zero); zero
+    acceleration at both ends. Beyond the paper: the jerk-bounded sibling of
+    :func:`armtraj.trapezoid`.
 
     **Rest to rest** (``v0 = vf = 0``): the axes move on the straight line
     ``p0 + (pf - p0) s(t)`` with one double-S ``s`` from 0 to 1 whose limits are
@@ -650,10 +687,10 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     in which every axis keeps its limits (closed forms of
     :func:`armtraj.symbolic.scurve.rest_to_rest`).
 
-    **Boundary velocities** (any non-zero): each axis has its own time-optimal
-    profile and all end together at the earliest time every axis can make,
-    as Ruckig's time synchronisation (Berscheid & Kroeger, RSS 2021). The
-    motion is then not a straight line.
+    **Boundary velocities** (any non-zero): each axis has its own profile and
+    all end together at the earliest time every axis can make, as Ruckig's time
+    synchronisation (Berscheid & Kroeger, RSS 2021). The motion is then not a
+    straight line.
 
     Parameters
     ----------
@@ -669,13 +706,17 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     Returns
     -------
     Trajectory
-        ``method="scurve"``. ``info["duration"]`` (s) and
-        ``info["synchronization"]`` (``"straight line"`` or ``"time"``); for a
-        straight line also ``profile`` (``"va"``: velocity and acceleration
-        limits reached, ``"v"``, ``"a"``, ``"none"``), ``phase_durations`` (the
-        seven phase durations, s), ``limiting_axes`` and ``path_limits``; with
-        boundary velocities ``limiting_axis``, ``peak_velocity``, per-axis
-        ``phase_durations``, ``axis_min_durations`` and ``blocked_intervals``.
+        ``method="scurve"``. ``info["duration"]`` (s), ``info["synchronization"]``
+        (``"straight line"`` or ``"time"``) and ``info["axis_jerk"]`` (per
+        axis, the signed jerk ``j`` of the order above). For a straight line
+        also ``profile`` (``"va"``: velocity and acceleration limits reached,
+        ``"v"``, ``"a"``, ``"none"``), ``phase_durations`` (the seven phase
+        durations of ``s``, s), ``limiting_axes`` and ``path_limits``; with
+        boundary velocities ``limiting_axis``, per-axis ``phase_durations``
+        (seven each, s), ``axis_profiles`` (``"time-optimal"``, ``"peak"`` or
+        ``"valley"`` with a cruise, ``"slowed change, cruise at v0"`` or
+        ``"... at vf"``, ``"cruise"``, ``"still"``), ``axis_min_durations`` and
+        ``blocked_intervals``.
 
     Raises
     ------
@@ -698,21 +739,23 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     """
     p0, pf = _points(p0, pf)
     n = len(p0)
-    vmax, amax, jmax = (_limits(v, name, n) for v, name in ((vmax, "vmax"), (amax, "amax"), (jmax, "jmax")))
+    vmax = _limits(vmax, "vmax", n)
+    amax = _limits(amax, "amax", n)
+    jmax = _limits(jmax, "jmax", n)
     t0 = _start_time(t0)
-    v0 = _boundary(v0, "v0", n)
-    vf = _boundary(vf, "vf", n)
-    num = _numeric()
+    v0 = _floats(v0, "v0", n, f"a number or a sequence of {n} numbers")
+    vf = _floats(vf, "vf", n, f"a number or a sequence of {n} numbers")
+    F = _fns()
     if any(v0) or any(vf):
-        breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, num)
+        breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F)
     else:
-        breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, num)
+        breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F)
     if not breaks[-1] > breaks[0]:
         raise ValueError(
             f"the move is too short to resolve in time: its minimum duration {info['duration']:.3g} s vanishes next "
             f"to t0 = {t0:g} s in floating point; give a longer move or t0 nearer 0"
         )
-    return _build(breaks, local, info)
+    return Trajectory._from_local(breaks, local, "scurve", info)
 
 
 def ruckig_duration(p0, pf, vmax, amax, jmax, v0=0.0, vf=0.0, synchronization: str = "time") -> float:
@@ -749,7 +792,8 @@ def ruckig_duration(p0, pf, vmax, amax, jmax, v0=0.0, vf=0.0, synchronization: s
     inp.max_velocity = _limits(vmax, "vmax", n)
     inp.max_acceleration = _limits(amax, "amax", n)
     inp.max_jerk = _limits(jmax, "jmax", n)
-    inp.current_velocity, inp.target_velocity = _boundary(v0, "v0", n), _boundary(vf, "vf", n)
+    inp.current_velocity = _floats(v0, "v0", n, f"a number or a sequence of {n} numbers")
+    inp.target_velocity = _floats(vf, "vf", n, f"a number or a sequence of {n} numbers")
     inp.synchronization = modes[synchronization]
     result = otg.calculate(inp, out)
     if result != ruckig.Result.Working:

@@ -70,12 +70,16 @@ SINGULAR_TOL = 1e-8
 LEVEL = 3
 #: An interval is refined (its samples halved in spacing) at most up to this level.
 MAX_LEVEL = 8
+#: Rounds of refine-and-solve at most.
+MAX_ROUNDS = 12
 #: Relative excess over a limit tolerated on the estimated between-sample peaks before refining.
 CHECK_RTOL = 2e-4
 #: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
 LOOKAHEAD_RTOL = 1e-3
-#: Golden-section steps of the forward pass's two-interval look-ahead (relative precision 0.618**steps).
-LOOKAHEAD_STEPS = 12
+#: A refined interval's predicted excess is brought to ``CHECK_RTOL / REFINE_MARGIN``.
+REFINE_MARGIN = 4.0
+#: Bisection (or golden-section) steps of the forward pass's two-interval look-ahead.
+LOOKAHEAD_STEPS = 20
 #: Where inside each grid interval :meth:`TimeOptimal.active_limits` reads the ratios, besides both ends.
 INNER_FRACTIONS = (0.25, 0.5, 0.75)
 #: The limits are used internally as ``(1 - SAFETY) * limit``, so round-off never exceeds them.
@@ -157,10 +161,31 @@ def _robot_dof(robot):
     return int(n)
 
 
-def _singular_ratio(jac):
+def _det_adj(jac):
+    """``(det J, adj J)`` of stacks ``(M, n, n)``: closed-form cofactors for ``n = 3``, LAPACK otherwise.
+
+    ``J^-1 = adj J / det J``; one factorisation serves both right-hand sides of :class:`JointPath`.
+    """
+    n = jac.shape[-1]
+    if n != 3:
+        det = np.linalg.det(jac)
+        ok = det != 0
+        inv = np.linalg.inv(np.where(ok[:, None, None], jac, np.eye(n)))
+        return det, inv * det[:, None, None]
+    a, b, c = jac[:, 0, 0], jac[:, 0, 1], jac[:, 0, 2]
+    d, e, f = jac[:, 1, 0], jac[:, 1, 1], jac[:, 1, 2]
+    g, h, i = jac[:, 2, 0], jac[:, 2, 1], jac[:, 2, 2]
+    adj = np.empty_like(jac)
+    adj[:, 0, 0], adj[:, 0, 1], adj[:, 0, 2] = e * i - f * h, c * h - b * i, b * f - c * e
+    adj[:, 1, 0], adj[:, 1, 1], adj[:, 1, 2] = f * g - d * i, a * i - c * g, c * d - a * f
+    adj[:, 2, 0], adj[:, 2, 1], adj[:, 2, 2] = d * h - e * g, b * g - a * h, a * e - b * d
+    return a * adj[:, 0, 0] + b * adj[:, 1, 0] + c * adj[:, 2, 0], adj
+
+
+def _singular_ratio(jac, det=None):
     """``|det J| / (||J||_F / sqrt(n))^n`` for stacks ``(M, n, n)``: 0 singular, 1 a scaled rotation."""
     n = jac.shape[-1]
-    det = np.linalg.det(jac)
+    det = np.linalg.det(jac) if det is None else det
     scale = (np.einsum("...ij,...ij->...", jac, jac) / n) ** (n / 2)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(scale > 0, np.abs(det) / np.where(scale > 0, scale, 1.0), 0.0)
@@ -230,7 +255,8 @@ class JointPath:
         if order == 0:
             return (q[0] if scalar else q,)
         jac = np.asarray(self.robot.jacobian(q), dtype=float)
-        ratio = _singular_ratio(jac)
+        det, adj = _det_adj(jac)
+        ratio = _singular_ratio(jac, det)
         bad = ~(ratio >= SINGULAR_TOL)
         if np.any(bad):
             k = int(np.flatnonzero(bad)[0])
@@ -240,9 +266,10 @@ class JointPath:
                 k,
                 float(s1[k]),
             )
-        dq = np.linalg.solve(jac, dx[..., None])[..., 0]
+        inv_det = 1.0 / det
+        dq = np.einsum("mij,mj->mi", adj, dx) * inv_det[:, None]  # q' = J^-1 x'
         bias = np.asarray(self.robot.velocity_bias(q, dq), dtype=float)
-        ddq = np.linalg.solve(jac, (ddx - bias)[..., None])[..., 0]
+        ddq = np.einsum("mij,mj->mi", adj, ddx - bias) * inv_det[:, None]  # q'' = J^-1 (x'' - Jdot q')
         out = (q, dq, ddq)
         return tuple(o[0] for o in out) if scalar else out
 
@@ -573,29 +600,38 @@ def _breakpoints(path, grid):
 
 
 def _problem(path, grid, vmax, amax):
-    """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints."""
-    M = grid.size - 1
-    frac = np.arange(1, 2**LEVEL) / 2**LEVEL
-    dq_in, ddq_in = _inner_derivs(path, grid, np.arange(M), frac)
+    """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints.
+
+    One evaluation of the path for all of them (grid points first, so a failing grid point is
+    named as such).
+    """
+    N, M = grid.size, grid.size - 1
+    c = 2**LEVEL - 1
+    frac = np.arange(1, c + 1) / 2**LEVEL
+    ek, ef = _breakpoints(path, grid)
+    order = np.argsort(ek, kind="stable")
+    ek, ef = ek[order], ef[order]
+    delta = np.diff(grid)
+    pts = np.concatenate([grid, (grid[:-1, None] + frac[None, :] * delta[:, None]).ravel(), grid[ek] + ef * delta[ek]])
+
+    def where(k):
+        if k < N:
+            return k
+        k -= N
+        i = k // c if k < M * c else ek[k - M * c]
+        return f"between {i} and {i + 1}"
+
     try:
-        dq, ddq = _derivs(path, grid, "grid point")
+        dq_all, ddq_all = _derivs(path, pts, "sample")
     except PathError as exc:
-        raise _located(exc, lambda k: k) from exc
+        raise _located(exc, where) from exc
+    n = dq_all.shape[1]
+    dq, ddq = dq_all[:N], ddq_all[:N]
+    dq_in, ddq_in = dq_all[N : N + M * c].reshape(M, c, n), ddq_all[N : N + M * c].reshape(M, c, n)
     G = _Group(LEVEL, np.arange(M), np.concatenate([dq[:-1, None], dq_in, dq[1:, None]], axis=1),
                np.concatenate([ddq[:-1, None], ddq_in, ddq[1:, None]], axis=1))
-    ek, ef = _breakpoints(path, grid)
-    if ek.size:
-        order = np.argsort(ek, kind="stable")
-        ek, ef = ek[order], ef[order]
-        try:
-            edq, eddq = _derivs(path, grid[ek] + ef * (grid[ek + 1] - grid[ek]), "breakpoint")
-        except PathError as exc:
-            raise _located(exc, lambda k: f"between {ek[k]} and {ek[k] + 1}") from exc
-    else:
-        n = dq.shape[1]
-        edq, eddq = np.zeros((0, n)), np.zeros((0, n))
-    return _Problem(path, grid, np.diff(grid), vmax, amax, _velocity_cap(dq, vmax * (1 - SAFETY)), [G],
-                    (ek, ef, edq, eddq))
+    extra = (ek, ef, dq_all[N + M * c :], ddq_all[N + M * c :])
+    return _Problem(path, grid, delta, vmax, amax, _velocity_cap(dq, vmax * (1 - SAFETY)), [G], extra)
 
 
 @dataclass
@@ -674,6 +710,7 @@ def _prune(slope, icpt, z0, z1, ceiling):
     z0, z1, ceiling = z0[:, None], z1[:, None], ceiling[:, None]
     with np.errstate(invalid="ignore", over="ignore"):
         v0, v1 = icpt + slope * z0, icpt + slope * z1
+    with np.errstate(invalid="ignore", over="ignore"):
         j0, j1 = np.argmin(v0, axis=1), np.argmin(v1, axis=1)
         s0, s1, c0, c1 = slope[r, j0], slope[r, j1], icpt[r, j0], icpt[r, j1]
         ds = s0 - s1
@@ -820,8 +857,10 @@ def _forward(rows, lo, hi, P, x0):
         raise _infeasible(
             f"sd0 = {math.sqrt(x0):.6g} is not controllable: from it the path speed cannot be brought to sdf within "
             f"the limits; the start speeds that can lie in [{math.sqrt(lo[0]):.6g}, {math.sqrt(hi[0]):.6g}]", 0, grid)
-    parts, where = [], [None] * M
-    for g, R in enumerate(rows):
+    parts, owner = [], [None] * M
+    for R in rows:
+        for k, i in enumerate(R.idx.tolist()):
+            owner[i] = (R, k)
         d = P.delta[R.idx][:, None]
         with np.errstate(invalid="ignore", over="ignore"):
             slope = np.concatenate([1 - 2 * d * R.beta, 1 - 1 / R.fv], axis=1)
@@ -846,45 +885,71 @@ def _forward(rows, lo, hi, P, x0):
     for i in range(N - 2):
         # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
         z = up = hi_l[i + 2]
+        za = 0.0
         for r in range(st[i + 1], st[i + 2]):
             v = I_l[r] + S_l[r] * y
             if v < z:
-                z = v
+                z, za = v, S_l[r]
             if v < up and S_l[r] >= 0:
                 up = v
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, rows, P, lo_l, reach)
+            y, z = _lookahead(i, xi, y, z, za, owner[i], float(P.delta[i]), lo_l, reach)
         x[i + 1] = xi = y
         y = z
     x[N - 1] = y
     return np.array(x)
 
 
-def _lookahead(i, xi, y, z, rows, P, lo_l, reach):
-    """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`_forward`)."""
+def _lookahead(i, xi, y, z, za, owner, delta, lo_l, reach):
+    """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`_forward`).
+
+    ``y, z`` the greedy choices, ``za`` the slope of the line that binds ``z``. The two intervals' time
+    ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``: on the piece
+    where that line keeps binding, its root of ``T'`` by bisection; if another line binds there,
+    golden-section search on ``T`` itself.
+    """
+    R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
-    for R in rows:
-        k = int(np.searchsorted(R.idx, i))
-        if k < R.idx.size and R.idx[k] == i:
-            d2 = 2 * float(P.delta[i])
-            for al, be in zip(R.alpha[k].tolist(), R.beta[k].tolist()):
-                v = (1 - d2 * be) * xi - d2 * al
-                if v > low:
-                    low = v
-            break
-    a, b = low, y
-    if not a < b:
+    d2 = 2 * delta
+    for al, be in zip(R.alpha[k].tolist(), R.beta[k].tolist()):
+        v = (1 - d2 * be) * xi - d2 * al
+        if v > low:
+            low = v
+    if not low < y:
         return y, z
     sqrt = math.sqrt
     sx = sqrt(xi)
+    zc = z - za * y  # the binding line z = za v + zc
+
+    def slope(v):  # T'(v) on the piece
+        sv, w = sqrt(v), za * v + zc
+        if sv == 0 or w <= 0:
+            return -math.inf
+        sw = sqrt(w)
+        return -0.5 / (sv * (sx + sv) ** 2) - (0.5 / sv + 0.5 * za / sw) / (sv + sw) ** 2
 
     def cost(v):
         sv = sqrt(v)
         sw = sqrt(reach(i + 1, v))
         return 1 / (sx + sv) + 1 / (sv + sw) if sx + sv > 0 and sv + sw > 0 else math.inf
 
+    if slope(y) <= 0:
+        return y, z
+    a, b = low, y
+    if slope(a) < 0:
+        for _ in range(LOOKAHEAD_STEPS):
+            m = 0.5 * (a + b)
+            if slope(m) < 0:
+                a = m
+            else:
+                b = m
+        best = 0.5 * (a + b)
+        w = reach(i + 1, best)
+        if abs(w - (za * best + zc)) <= 1e-9 * max(w, z):  # still on the piece
+            return best, w
+        a, b = low, y
     g = 0.6180339887498949
     c1, c2 = b - g * (b - a), a + g * (b - a)
     f1, f2 = cost(c1), cost(c2)
@@ -949,20 +1014,16 @@ def _estimate(P, x, u):
 
 
 def _refine(P, steps):
-    """Halve the sample spacing of each interval ``steps[i]`` times; its constraint points become its old samples.
-
-    The new samples of all intervals are evaluated in one call of the path. False if an interval
-    would pass ``MAX_LEVEL``.
+    """Halve the sample spacing of each interval ``steps[i]`` times (up to ``MAX_LEVEL``); its constraint points
+    become its old samples. The new samples of all intervals are evaluated in one call of the path.
     """
     plan, pts = [], []
     groups = []
     for G in P.groups:
-        k = steps[G.idx]
+        k = np.minimum(steps[G.idx], MAX_LEVEL - G.level)
         if not k.any():
             groups.append(G)
             continue
-        if G.level + k.max() > MAX_LEVEL:
-            return False
         keep = k == 0
         if keep.any():
             rows = None if G.rows is None else _Rows(*(getattr(G.rows, f)[keep] for f in _ROW_FIELDS))
@@ -990,13 +1051,15 @@ def _refine(P, steps):
         at += m * c
         groups.append(_Group(G.level + kk, idx, dq, ddq))
     P.groups = groups
-    return True
 
 
-def _steps(excess):
+def _steps(excess, threshold=None, margin=None):
     """How often to halve the constraint spacing where an interpolation excess ``excess`` ``(M,)`` (a relative
-    ratio, falling by 4 with each halving) exceeds ``CHECK_RTOL``: until it is a quarter of it."""
-    return np.where(excess > CHECK_RTOL, np.ceil(np.log(np.maximum(4 * excess / CHECK_RTOL, 1.0)) / np.log(4.0)), 0)
+    ratio, falling by 4 with each halving) exceeds ``threshold`` (``CHECK_RTOL``): until it is
+    ``CHECK_RTOL / REFINE_MARGIN``."""
+    threshold = CHECK_RTOL if threshold is None else threshold
+    margin = REFINE_MARGIN if margin is None else margin
+    return np.where(excess > threshold, np.ceil(np.log(np.maximum(margin * excess / CHECK_RTOL, 1.0)) / np.log(4.0)), 0)
 
 
 def _velocity_excess(P, xmax):
@@ -1021,20 +1084,23 @@ def _solve(P, x0, xf):
 
     Before the first forward pass, intervals where the velocity limit curve is so convex that a speed
     riding it (up to the controllable sets' bounds) would exceed the limit between constraint points by
-    more than ``CHECK_RTOL`` are refined and the backward pass repeated (so that one forward pass
-    usually suffices); after each forward pass, those whose estimated excess is too large.
+    more than ``CHECK_RTOL`` are refined and the backward pass repeated (so that one solve usually
+    suffices, near a singularity too); after each forward pass, those whose estimated excess is too large.
     """
-    for rounds in range(MAX_LEVEL - LEVEL + 2):
+    (G,) = P.groups
+    G.rows = _group_rows(G, P)
+    cap = np.append(G.rows.cap, G.rows.cap[-1])
+    prior = _velocity_excess(P, np.maximum(cap[:-1], cap[1:])) > CHECK_RTOL  # with x up to the feasible bound
+    for rounds in range(MAX_ROUNDS + 1):
         for G in P.groups:
             if G.rows is None:
                 G.rows = _group_rows(G, P)
         rows = [G.rows for G in P.groups]
         lo, hi, cap = _backward(rows, P, xf)
-        if rounds == 0:
+        if rounds == 0 and prior.any():  # again with x up to the controllable sets' bound (tighter)
             steps = _steps(_velocity_excess(P, np.maximum(hi[:-1], hi[1:])))
             if steps.any():
-                if not _refine(P, np.clip(steps, 0, MAX_LEVEL - LEVEL).astype(int)):
-                    raise AssertionError("unreachable: the first refinement stays within MAX_LEVEL")
+                _refine(P, steps.astype(int))
                 for G in P.groups:
                     if G.rows is None:
                         G.rows = _group_rows(G, P)
@@ -1046,20 +1112,25 @@ def _solve(P, x0, xf):
         bad = est > 1 + CHECK_RTOL
         if not bad.any():
             return x, u, lo, hi, cap, rounds, float(est.max())
+        level = np.empty(P.delta.size, dtype=int)
+        for G in P.groups:
+            level[G.idx] = G.level
+        if np.any(bad & (level >= MAX_LEVEL)) or rounds == MAX_ROUNDS:
+            break
         # an interpolation excess falls by 4 with each halving of the constraint spacing: refine as often as
-        # that says (to a quarter of the tolerance), the neighbours of a refined interval as often (the new
-        # solution moves there too), so that usually one more round suffices
-        steps = _steps(est - 1)
+        # that says (to CHECK_RTOL / REFINE_MARGIN), also the intervals within half the tolerance and the
+        # neighbours of a refined interval (the new solution moves there too), so that usually one more
+        # round suffices
+        steps = _steps(est - 1, CHECK_RTOL / 2)
         steps[:-1] = np.maximum(steps[:-1], steps[1:])
         steps[1:] = np.maximum(steps[1:], steps[:-1])
-        if not _refine(P, np.clip(steps, 0, MAX_LEVEL).astype(int)):
-            break
-    worst = int(np.argmax(est))
+        _refine(P, steps.astype(int))
+    worst = int(np.argmax(np.where(bad, est, 0.0)))
     raise ValueError(
         f"the limits cannot be held between grid points {worst} and {worst + 1} (s in [{P.grid[worst]:.6g}, "
-        f"{P.grid[worst + 1]:.6g}]): with the limits imposed at {2 ** (MAX_LEVEL - 1) + 1} points of the interval "
-        f"a sample between them still exceeds them by {est[worst] - 1:.2e}; the path's joint rates change too fast "
-        f"there (near a singularity?), increase n_grid"
+        f"{P.grid[worst + 1]:.6g}]): with the limits imposed at {2 ** (level[worst] - 1) + 1} points of the "
+        f"interval (after {rounds} rounds of refinement) the estimated peak between them still exceeds them by "
+        f"{est[worst] - 1:.2e}; the path's joint rates change too fast there (near a singularity?), increase n_grid"
     )
 
 

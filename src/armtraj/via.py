@@ -118,6 +118,13 @@ def _times_points(times, points, min_points=2):
     return times, pts.copy()
 
 
+def _end_velocity(value, name, n):
+    """A finite Python float as it is (it broadcasts), else :func:`armtraj._validate.vector` ``(n,)``."""
+    if type(value) is float and math.isfinite(value):
+        return value
+    return _validate.vector(value, name, n)
+
+
 # --- the single polynomial (paper Sec. VI-A) -----------------------------------------------
 
 
@@ -302,19 +309,20 @@ def _velocities(times, td, P, A):
 def _plan(times, td, P, A):
     """Craig's via-point LSPB of every axis through positions ``P`` ``(m, n)`` with blend accelerations ``A`` ``(n,)``.
 
-    Returns ``(vel (m-1, n), tb (m, n), acc (m, n), failure)``: linear velocity of every
-    segment, blend duration at every point (the end blends lie inside the first and last
+    Returns ``(vel (m-1, n), tb (m, n), acc (m, n), half (m, n), failure)``: linear velocity of
+    every segment, blend duration at every point (the end blends lie inside the first and last
     segments, the interior ones are centred on the via times), the signed blend acceleration,
-    and the axes that do not fit (:func:`_mark`: the first segment that fails and why; ``None``
-    when every axis fits).
+    the part of each blend that lies in each of its segments (``tb / 2``; the whole ``tb`` for the
+    end blends), and the axes that do not fit (:func:`_mark`: the first segment that fails and
+    why; ``None`` when every axis fits).
     """
     vel, t_ends, failure = _velocities(times, td, P, A)
     m, n = P.shape
     tb = np.empty((m, n))
-    tb[0], tb[-1] = t_ends
+    tb[0], tb[-1] = t_ends[0], t_ends[1]
     if m == 2:  # Craig eq. 7.19: accelerate towards the end point, then brake; the blends always fit
         acc = np.sign(P[1] - P[0]) * A
-        return vel, tb, np.stack([acc, -acc]), failure
+        return vel, tb, np.stack([acc, -acc]), tb, failure
     dv = vel[1:] - vel[:-1]
     tb[1:-1] = np.abs(dv) / A  # Craig eq. 7.22: t_k = (v_kl - v_jk) / a_k, a_k = sgn(v_kl - v_jk) |a|
     acc = np.sign(np.concatenate([vel[:1], dv, vel[-1:]])) * A
@@ -326,7 +334,7 @@ def _plan(times, td, P, A):
     bad = tdc - half[:-1] - half[1:] < -FIT_TOL * tdc
     if np.logical_or.reduce(bad, axis=None):
         failure = _mark(failure, bad.any(axis=0), np.argmax(bad, axis=0), _FIT)
-    return vel, tb, acc, failure
+    return vel, tb, acc, half, failure
 
 
 def _reason(why, s, times, p, tb):
@@ -384,22 +392,30 @@ def _fake_points(times, td, theta, A, max_iter=60):
     fail[bad >= 0], why[bad >= 0] = bad[bad >= 0], _END_BLEND  # not even the real points have real end blends
     active = bad < 0
     blocked = np.zeros(n, dtype=int)
-    # d dv / d phi at the interior points: the chords' part is fixed, the end segments' slopes vary
+    # d dv / d phi at the interior points is tridiagonal: the chords contribute +-1/T_d (fixed), the
+    # end segments the slopes of their velocities (varying); J = I + diag(|dv| / (4 A)) d dv / d phi
     k = m - 2
-    G = np.zeros((m - 1, m))
-    inner = np.arange(1, m - 2)
-    G[inner, inner], G[inner, inner + 1] = -1 / td[inner], 1 / td[inner]
+    inv = (1 / td[1:-1])[:, None]  # the chords: segments 1 .. m - 3
+    rows, sub, sup = _tridiagonal(k)
+    ends = slice(None, None, m - 2)  # segments 0 and m - 2
     for iteration in range(max_iter + 1):
         norm = np.abs(r).max(axis=0)
         active &= ~(norm <= tol)
         if not active.any() or iteration == max_iter:
             break
-        idx = np.flatnonzero(active)
-        Gs = np.broadcast_to(G, (idx.size, m - 1, m)).copy()
-        Gs[:, 0, 1] = rate(np.abs(phi[1] - phi[0]), td[0])[idx]
-        Gs[:, m - 2, m - 2] = -rate(np.abs(phi[m - 1] - phi[m - 2]), td[m - 2])[idx]
-        ddv = (Gs[:, 1:] - Gs[:, :-1])[:, :, 1:-1]
-        J = np.eye(k) + (np.abs(dv[:, idx]) / (4 * A[idx])).T[:, :, None] * ddv
+        every = bool(active.all())
+        idx = slice(None) if every else np.flatnonzero(active)
+        slope = rate(np.abs(phi[1:] - phi[:-1])[ends], td[ends][:, None])  # (2, n)
+        diag = np.empty((k, n))  # d dv_r / d phi_r: the later segment's slope minus the earlier one's
+        diag[:-1] = -inv
+        diag[-1] = -slope[1]
+        diag[0] -= slope[0]
+        diag[1:] -= inv
+        w = (np.abs(dv) / (4 * A))[:, idx].T  # (active, k)
+        J = np.zeros((w.shape[0], k, k))
+        J[:, rows, rows] = 1 + w * diag[:, idx].T
+        J[:, sub, sub - 1] = w[:, 1:] * inv[:, 0]  # d dv_r / d phi_(r-1) = 1 / T_d of segment r
+        J[:, sup, sup + 1] = w[:, :-1] * inv[:, 0]  # d dv_r / d phi_(r+1) = 1 / T_d of segment r + 1
         step = np.zeros((k, n))
         step[:, idx] = np.linalg.solve(J, -r[:, idx].T[:, :, None])[:, :, 0].T
         lam = np.ones(n)
@@ -408,9 +424,14 @@ def _fake_points(times, td, theta, A, max_iter=60):
             trial = phi.copy()
             trial[1:-1] += lam * step
             r_t, dv_t, bad_t = residual(trial)
+            norm_t = np.abs(r_t).max(axis=0)
+            if every and lam[0] == 1.0 and bool(  # the usual case: every axis takes its full step
+                ((bad_t < 0) & ((norm_t < (1 - 1e-4) * norm) | (norm_t <= tol))).all()
+            ):
+                phi, r, dv = trial, r_t, dv_t
+                break
             infeasible = searching & (bad_t >= 0)  # an end blend would not be real
             blocked[infeasible] = bad_t[infeasible]
-            norm_t = np.abs(r_t).max(axis=0)
             take = searching & ~infeasible & ((norm_t < (1 - 1e-4 * lam) * norm) | (norm_t <= tol))
             phi[:, take], r[:, take], dv[:, take] = trial[:, take], r_t[:, take], dv_t[:, take]
             searching &= ~take
@@ -425,6 +446,13 @@ def _fake_points(times, td, theta, A, max_iter=60):
     return phi, (fail, why) if (fail >= 0).any() else None
 
 
+@lru_cache(maxsize=None)
+def _tridiagonal(k):
+    """Row indices of the diagonal, sub- and super-diagonal entries of a ``k x k`` matrix."""
+    rows = np.arange(k)
+    return rows, rows[1:], rows[:-1]
+
+
 def _feasible(times, td, P, A, fake):
     """Per axis: does :func:`lspb_via` work with blend accelerations ``A`` ``(n,)``."""
     ok = np.ones(P.shape[1], dtype=bool)
@@ -432,7 +460,7 @@ def _feasible(times, td, P, A, fake):
         P, failure = _fake_points(times, td, P, A)
         if failure is not None:
             ok = failure[0] < 0
-    failure = _plan(times, td, P, A)[3]
+    failure = _plan(times, td, P, A)[-1]
     return ok if failure is None else ok & (failure[0] < 0)
 
 
@@ -526,49 +554,65 @@ def _round_up(x, digits=4):
 
 
 def _shift2(c, d):
-    """Quadratics ``c`` ``(..., 3)`` (highest power first) moved to ``s -> p(s + d)``, ``d`` ``(...)``: a Taylor shift."""
-    out = np.empty(c.shape)
-    c2 = c[..., 0]
+    """Quadratics ``c = (c2, c1, c0)`` ``(3, ...)`` moved to ``s -> p(s + d)``, ``d`` ``(...)``: a Taylor shift.
+
+    Returns the coefficients ``(..., 3)``, highest power first.
+    """
+    c2, c1, c0 = c[0], c[1], c[2]
     c2d = c2 * d
+    out = np.empty(c2d.shape + (3,))
     out[..., 0] = c2
-    out[..., 1] = c[..., 1] + 2 * c2d
-    out[..., 2] = (c[..., 1] + c2d) * d + c[..., 2]
+    out[..., 1] = c1 + 2 * c2d
+    out[..., 2] = (c1 + c2d) * d + c0
     return out
 
 
-def _pieces(times, phi, vel, tb, acc):
+@lru_cache(maxsize=None)
+def _anchors(m):
+    """Where Craig aims the lines (``m > 2``): the first at via point 1, the interior ones through both their
+    via points (the later one), the last at via point ``m - 2``."""
+    anchor = np.arange(1, m)
+    anchor[-1] = m - 2
+    return anchor
+
+
+def _pieces(times, phi, vel, tb, acc, half):
     """The ``2m - 1`` polynomial pieces of every axis: blend, line, blend, ..., line, blend.
 
     Returns ``(Q, C)``: piece ``j`` of axis ``i`` spans ``[Q[j, i], Q[j + 1, i]]`` (``Q`` is
-    ``(2m, n)``) and is ``C[j, i]`` ``(3,)`` in ``t - Q[j, i]``, highest power first. The
-    lines are where Craig aims them: the first at via point 1 (from the end blend), the
-    interior ones through both their via points, the last at via point ``m - 2``.
+    ``(2m, n)``) and is ``C[:, j, i] = (c2, c1, c0)`` in ``t - Q[j, i]`` (``C`` is ``(3, 2m - 1, n)``).
     """
     m, n = phi.shape
     t = times[:, None]
-    half = tb * 0.5  # blend k spans [t_k - half_k, t_k + half_k] ...
-    half[0], half[-1] = tb[0], tb[-1]
-    Q = np.empty((2 * m, n))
+    Q = np.empty((2 * m, n))  # blend k spans [t_k - half_k, t_k + half_k] ...
     Q[0::2] = t - half
     Q[1::2] = t + half
     Q[0], Q[-1] = times[0], times[-1]  # ... but the end blends lie inside the first and last segments
     at = Q[1:-1].reshape(m - 1, 2, n)  # line s at its own start and where blend s + 1 leaves it
     if m == 2:  # the line of the two-point LSPB starts where the first blend ends (Craig eq. 7.19)
         value = phi[0] + acc[0] * tb[0] ** 2 / 2 + vel[0] * (at - times[0] - tb[0])
-    else:  # the first line is aimed at via point 1, the interior ones pass both, the last at via point m - 2
-        anchor = np.arange(1, m)
-        anchor[-1] = m - 2
-        value = phi[anchor][:, None] + vel[:, None] * (at - times[anchor][:, None, None])
-    C = np.zeros((2 * m - 1, n, 3))
-    C[0::2, :, 0] = acc * 0.5  # the blends: half their acceleration
-    C[1::2, :, 1] = vel  # line s and the blend leaving it start with its velocity
-    C[2::2, :, 1] = vel
-    C[0, :, 2] = phi[0]  # the first blend starts at rest at the start point
-    C[1:, :, 2] = value.reshape(2 * m - 2, n)
+    else:
+        anchor = _anchors(m)
+        value = phi.take(anchor, axis=0)[:, None] + vel[:, None] * (at - times.take(anchor)[:, None, None])
+    C = np.zeros((3, 2 * m - 1, n))
+    C[0, 0::2] = acc * 0.5  # the blends: half their acceleration
+    C[1, 1::2] = vel  # line s and the blend leaving it start with its velocity
+    C[1, 2::2] = vel
+    C[2, 0] = phi[0]  # the first blend starts at rest at the start point
+    C[2, 1:] = value.reshape(2 * m - 2, n)
     return Q, C
 
 
 _ORDER = np.arange(2.0, -1.0, -1.0)  # the powers of a quadratic's coefficients, highest first
+
+
+@lru_cache(maxsize=None)
+def _steps(n_bounds, n):
+    """``(n_bounds * n, n)``: row ``r * n + i`` (boundary ``r`` of axis ``i``) moves axis ``i`` one piece on."""
+    out = np.zeros((n_bounds, n, n), dtype=np.intp)
+    out[:, np.arange(n), np.arange(n)] = n
+    out.flags.writeable = False
+    return out.reshape(n_bounds * n, n)
 
 
 def _merge(times, Q, C):
@@ -583,25 +627,28 @@ def _merge(times, Q, C):
     breakpoints of all axes are merged by one sort; coincident ones (within ``FIT_TOL`` of the
     duration) count once.
     """
-    n_pieces, n, _ = C.shape
+    _, n_pieces, n = C.shape
     t0, tf = float(times[0]), float(times[-1])
     span = tf - t0
     eps = FIT_TOL * span
     S = Q[:-1]
     keep = Q[1:] - S > eps
     absC = np.abs(C)
-    weight = span**_ORDER
+    weight = (span**_ORDER)[:, None, None]
     # the usual case: no piece to drop, and no two neighbours alike (lines have no acceleration,
-    # blends an acceleration far above the tolerance, which the bound of the size makes sure of)
-    simple = bool(keep.all()) and absC[0::2, :, 0].min() * (1 - 1e-12) * weight[0] > 1e-12 * (absC * weight).max()
-    exact = simple  # every boundary of every axis is a breakpoint of its own
+    # blends an acceleration far above the tolerance, which this bound of the size makes sure of)
+    simple = bool(np.logical_and.reduce(keep, axis=None)) and (
+        np.minimum.reduce(absC[0, 0::2], axis=None) * (1 - 1e-12) * weight[0, 0, 0]
+        > 1e-12 * np.maximum.reduce(absC * weight, axis=None)
+    )
+    exact = simple  # every boundary of every axis is a breakpoint
     if simple:
         flat = Q[1:-1].ravel()
         order = flat.argsort(kind="stable")
         cuts = flat[order]
     else:
-        big = np.argmax(absC, axis=-1)
-        size = float((np.take_along_axis(absC, big[..., None], axis=-1)[..., 0] * weight[big]).max()) or 1.0
+        big = np.argmax(absC, axis=0)
+        size = float((np.take_along_axis(absC, big[None], axis=0)[0] * weight[big, 0, 0]).max()) or 1.0
         j = np.arange(n_pieces)[:, None]
         axes = np.arange(n)
         # the kept piece before each piece, and after it (-1 / n_pieces where none)
@@ -610,9 +657,9 @@ def _merge(times, Q, C):
         after = np.minimum.accumulate(np.where(keep, j, n_pieces)[::-1], axis=0)[::-1]
         after = np.vstack([after[1:], np.full((1, n), n_pieces)])
         prev = np.maximum(before, 0)
-        ahead = _shift2(C[prev, axes], S - S[prev, axes])
+        ahead = _shift2(C[:, prev, axes], S - S[prev, axes])  # (pieces, n, 3)
         tol = 1e-12 * size / weight + 1e-12 * absC
-        joined = keep & (before >= 0) & np.all(np.abs(ahead - C) <= tol, axis=-1)
+        joined = keep & (before >= 0) & np.all(np.abs(np.moveaxis(ahead, -1, 0) - C) <= tol, axis=0)
         heads = keep & ~joined
         tails = keep & ~np.where(after < n_pieces, joined[np.minimum(after, n_pieces - 1), axes], False)
         cuts = np.unique(np.concatenate([S[heads], Q[1:][tails]]))
@@ -634,16 +681,18 @@ def _merge(times, Q, C):
     breaks = np.concatenate([(t0,), cuts, (tf,)])
     # on each interval, every axis's piece: the one that holds the interval's midpoint
     axes = np.arange(n)
-    if exact:  # the sorted cuts say it: piece k of axis i follows k of its boundaries
-        piece = np.zeros((breaks.size - 1, n), dtype=np.intp)
-        np.cumsum(order[:, None] % n == axes, axis=0, out=piece[1:])
+    if exact:  # the sorted cuts say it: each cut moves its own axis to its next piece
+        at = np.empty((breaks.size - 1, n), dtype=np.intp)  # flat indices into (pieces, n)
+        at[0] = axes
+        np.add.accumulate(_steps(n_pieces - 1, n).take(order, axis=0), axis=0, out=at[1:])
+        at[1:] += axes
     else:
         mid = (breaks[:-1] + breaks[1:]) * 0.5
         piece = (Q[1:-1] < mid[:, None, None]).sum(axis=1)  # (K, n)
         if not simple:
             piece = head_of[piece, axes]  # the piece a joined one belongs to
-    at = piece * n + axes  # flat indices into (pieces, n)
-    coef = _shift2(C.reshape(-1, 3).take(at, axis=0), breaks[:-1, None] - Q.ravel().take(at))
+        at = piece * n + axes  # flat indices into (pieces, n)
+    coef = _shift2(C.reshape(3, -1).take(at, axis=1), breaks[:-1, None] - Q.ravel().take(at))
     return breaks, coef
 
 
@@ -754,7 +803,7 @@ def lspb_via(
     fake = bool(fake_waypoints)
     td = times[1:] - times[:-1]
     phi, failure = _fake_points(times, td, pts, amax) if fake else (pts.copy(), None)
-    vel, tb, acc, planned = _plan(times, td, phi, amax)
+    vel, tb, acc, half, planned = _plan(times, td, phi, amax)
     if failure is None:
         failure = planned
     elif planned is not None:  # where no pseudo via points were found, that is the reason (phi is theta there)
@@ -773,7 +822,7 @@ def lspb_via(
     predicted = phi - pts
     if m > 2:
         predicted[1:-1] += _numeric("miss")(vel[1:] - vel[:-1], amax)
-    breaks, coef = _merge(times, *_pieces(times, phi, vel, tb, acc))
+    breaks, coef = _merge(times, *_pieces(times, phi, vel, tb, acc, half))
     info = {
         "amax": amax,
         "velocities": vel,
@@ -842,7 +891,7 @@ def spline_through(
     """
     times, pts = _times_points(times, points)
     m, n = pts.shape
-    v0, vf = _validate.vector(v0, "v0", n), _validate.vector(vf, "vf", n)
+    v0, vf = _end_velocity(v0, "v0", n), _end_velocity(vf, "vf", n)
     h = (times[1:] - times[:-1])[:, None]
     vel = np.empty((m, n))
     vel[0], vel[-1] = v0, vf
@@ -865,5 +914,7 @@ def spline_through(
             if info != 0:  # pragma: no cover - the system is diagonally dominant
                 raise ValueError(f"spline_through: the knot system is singular (LAPACK info {info})")
     # one cubic per interval: the paper's cubic between the knots, c = M(h) b for all intervals at once
-    local = np.stack(_numeric("cubic")(h, pts[:-1], pts[1:], vel[:-1], vel[1:]), axis=-1)  # (m - 1, n, 4)
+    local = np.empty((m - 1, n, 4))
+    for k, c in enumerate(_numeric("cubic")(h, pts[:-1], pts[1:], vel[:-1], vel[1:])):
+        local[..., k] = c
     return Trajectory._from_local(times.copy(), local, "spline", {"knot_velocities": vel})

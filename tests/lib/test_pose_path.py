@@ -168,3 +168,56 @@ def test_task_to_joint_6dof_bad_input():
                     armtraj.cubic([0.0], [1.0], 1.0))
     with pytest.raises(ValueError, match="lost the path|no IK solution"):
         task_to_joint(robot, far, np.linspace(0, 1, 21), q0=np.zeros(6) + 0.4)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_batched_continuation_equals_sample_by_sample(seed, monkeypatch):
+    """The batched fill-in (coarse samples, then bisection) keeps the branch the sequential one keeps."""
+    from armtraj import mapping
+
+    robot = puma560() if seed % 2 else ur5()
+    rng = np.random.default_rng(seed)
+    q0 = rng.uniform(-1.0, 1.0, 6) + np.array([0.0, 0.5, -0.5, 0.0, 1.0, 0.0])
+    qf = q0 + rng.uniform(-1.0, 1.0, 6)
+    path = straight_path(robot, q0, qf)
+    t = np.linspace(0, 3.0, 401)
+    try:
+        batched = task_to_joint(robot, path, t, q0=q0)
+    except ValueError as exc:  # the path may leave the reach: then both must say where
+        monkeypatch.setattr(mapping, "_COARSE", 10**6)
+        with pytest.raises(ValueError, match=str(exc).split(" (")[0]):
+            task_to_joint(robot, path, t, q0=q0)
+        return
+    monkeypatch.setattr(mapping, "_COARSE", 10**6)  # every sample from the previous one
+    one_by_one = task_to_joint(robot, path, t, q0=q0)
+    T = path.evaluate(t)[0]
+    np.testing.assert_allclose(robot.pose(batched.pos), T, atol=1e-8 * robot.scale)
+    if robot.singularity_measure(one_by_one.pos).min() > 1e-2:
+        # away from singularities the branch is unique: the same joint motion (within the IK
+        # tolerance, amplified by the Jacobian's condition)
+        np.testing.assert_allclose(batched.pos, one_by_one.pos, atol=1e-6)
+        np.testing.assert_allclose(batched.vel, one_by_one.vel, atol=1e-5 * np.abs(one_by_one.vel).max())
+    else:  # across a (near) singularity both are continuations; neither jumps more than the other
+        assert np.abs(np.diff(batched.pos, axis=0)).max() <= np.abs(np.diff(one_by_one.pos, axis=0)).max() + 1e-6
+
+
+def test_batched_continuation_solves_a_smooth_path_in_batches(monkeypatch):
+    """A smooth path is filled in by levels of batched solves, not sample by sample."""
+    from armtraj import mapping
+
+    robot = ur5()
+    q0 = np.array([0.3, -1.2, 1.5, -0.8, -1.4, 0.2])
+    path = straight_path(robot, q0, q0 + 0.4)
+    t = np.linspace(0, 3.0, 200)
+    calls = []
+    real = mapping._ik_along.__globals__["_wrap_step"]
+
+    def spy(robot_, d):
+        calls.append(d.shape)
+        return real(robot_, d)
+
+    monkeypatch.setattr(mapping, "_wrap_step", spy)
+    m = task_to_joint(robot, path, t, q0=q0)
+    batched_calls = len(calls)
+    np.testing.assert_allclose(robot.pose(m.pos), path.evaluate(t)[0], atol=1e-8 * robot.scale)
+    assert batched_calls < 60  # 16 coarse steps and ~log2(200/16) levels, not 200 samples

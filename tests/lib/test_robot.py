@@ -373,3 +373,71 @@ def test_reference_module_agrees(table):
     ref = np.array([reference_pose(rows, base, tool, qi) for qi in q])
     np.testing.assert_allclose(chained_pose(robot, q), ref, atol=1e-12 * robot.scale)
     np.testing.assert_allclose(chained_jacobian(robot, q), robot.geometric_jacobian(q), atol=1e-12 * robot.scale)
+
+
+# --- the batched solver's parts ------------------------------------------------------------
+
+
+def test_wrist_flips_are_found_and_keep_the_pose():
+    from armtraj.models import puma560, ur5
+
+    puma, u = puma560(), ur5()
+    assert len(puma._flips) == 1  # the spherical wrist: (q4 + pi, -q5, q6 + pi)
+    b, sg = puma._flips[0]
+    np.testing.assert_array_equal(sg, [1, 1, 1, 1, -1, 1])
+    q = np.random.default_rng(3).uniform(-3, 3, (20, 6))
+    np.testing.assert_allclose(puma.pose(q * sg + b), puma.pose(q), atol=1e-12 * puma.scale)
+    assert u._flips == ()  # the UR5's last three axes do not intersect
+
+
+def test_lean_orientation_residual_equals_rotation_vector():
+    from armtraj.models import puma560
+
+    robot = puma560()
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-2, 2, (200, 6))
+    T = robot.pose(rng.uniform(-2, 2, (200, 6)))
+    e, J, cos = robot._residual(np.ascontiguousarray(q.T), np.ascontiguousarray(T[:, :3, 3].T),
+                                np.ascontiguousarray(np.moveaxis(T[:, :3, :3], 0, -1)))
+    top = robot.pose(q)
+    want = rotvec(T[:, :3, :3] @ np.swapaxes(top[:, :3, :3], 1, 2))
+    far = np.linalg.norm(want, axis=1) > 3.0  # near pi the lean form is only a direction
+    np.testing.assert_allclose(e[3:].T[~far], want[~far], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(e[:3].T * robot.scale, T[:, :3, 3] - top[:, :3, 3], rtol=1e-12, atol=1e-15)
+    Js = robot.geometric_jacobian(q) * robot._jac_scale
+    np.testing.assert_allclose(np.moveaxis(J, -1, 0), Js, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("d, w", [(3, 10), (6, 1000), (7, 500)])
+def test_batched_cholesky_equals_lapack(d, w):
+    rng = np.random.default_rng(d)
+    M = rng.normal(size=(w, d, d))
+    A = M @ np.swapaxes(M, 1, 2) + 1e-3 * np.eye(d)
+    b = rng.normal(size=(w, d))
+    got = Robot._solve_spd(np.ascontiguousarray(np.moveaxis(A, 0, -1)), np.ascontiguousarray(b.T)).T
+    np.testing.assert_allclose(got, np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
+
+
+def test_exact_first_guesses_come_back_unchanged():
+    from armtraj.models import puma560
+
+    robot = puma560()
+    q = np.random.default_rng(6).uniform(robot.qlim[:, 0], robot.qlim[:, 1], (50, 6))
+    sol = robot.ik_pose(robot.pose(q), q0=q)
+    np.testing.assert_allclose(sol, q, atol=1e-9)
+
+
+def test_puma_ik_batch_is_complete_and_verified():
+    """A seeded sample of the benchmark's sweep (benchmarks/bench_robot.py runs 1e3 targets)."""
+    from armtraj.models import puma560
+
+    robot = puma560()
+    q = np.random.default_rng(11).uniform(robot.qlim[:, 0], robot.qlim[:, 1], (200, 6))
+    T = robot.pose(q)
+    sol, ok = robot.ik_pose(T, return_mask=True)
+    assert ok.mean() >= 0.99
+    got = robot.pose(sol[ok])
+    assert np.all(np.linalg.norm(got[:, :3, 3] - T[ok, :3, 3], axis=1) <= 1e-9 * robot.scale)
+    assert np.all(np.linalg.norm(rotvec(got[:, :3, :3] @ np.swapaxes(T[ok, :3, :3], 1, 2)), axis=1) <= 1e-9)
+    lo, hi = robot.qlim.T
+    assert np.all((sol[ok] >= lo) & (sol[ok] <= hi))

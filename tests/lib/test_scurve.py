@@ -216,16 +216,86 @@ def test_boundary_velocities_three_axes_equals_ruckig():
 def test_held_back_axis_with_a_single_velocity_change():
     """A short slow axis beside a long one: it cannot cruise at a peak velocity, it must wait around one change.
 
-    (The case Ruckig's step 2 solves with a held acceleration: here a cruise at v0 and at vf
-    around the fastest change v0 -> vf, which reaches the same duration.)
+    (Ruckig's step 2 solves it with a held acceleration and a UDUD profile; here the change
+    v0 -> vf is slowed to a lower acceleration plateau and a cruise fills the rest, in the
+    seven-phase order.)
     """
     p0, pf = [0.0, 0.0], [0.5097771532595066, 3.0]
     v0, vf = [-0.7884575360200013, 0.0], [1.1068457764538142, 0.0]
     vmax, amax, jmax = [1.255, 1.0], [1.635, 1.0], [1.584, 1.0]
     traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
     assert traj.info["limiting_axis"] == 1
+    assert traj.info["axis_profiles"][0].startswith("slowed change")
     assert traj.tf == pytest.approx(ruckig_duration(p0, pf, vmax, amax, jmax, v0, vf), rel=1e-11)
     check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
+
+
+def check_seven_phases(traj, jmax):
+    """Every axis: seven phases with jerk j, 0, -j, 0, -j, 0, j (|j| <= jmax), durations >= 0 summing to the
+    duration, and the trajectory's own jerk on every piece equal to the jerk of the phase it lies in."""
+    n = traj.n_axes
+    jmax = np.broadcast_to(np.asarray(jmax, float), n)
+    T = traj.tf - traj.t0
+    info = traj.info
+    per_axis = info["phase_durations"] if info["synchronization"] == "time" else [info["phase_durations"]] * n
+    breaks = traj.breakpoints
+    mids = 0.5 * (breaks[1:] + breaks[:-1]) - traj.t0
+    jerk = np.array([6 * seg.local[:, 0] if seg.local.shape[1] == 4 else np.zeros(n) for seg in traj.segments])
+    for i in range(n):
+        durations, j = np.asarray(per_axis[i], float), info["axis_jerk"][i]
+        assert durations.shape == (7,) and np.all(durations >= 0)
+        assert durations.sum() == pytest.approx(T, rel=1e-12)
+        assert abs(j) <= jmax[i] * (1 + 1e-12)
+        order = j * np.array([1, 0, -1, 0, -1, 0, 1])
+        ends = np.cumsum(durations)
+        phase = np.minimum(np.searchsorted(ends, mids, side="right"), 6)
+        np.testing.assert_allclose(jerk[:, i], order[phase], rtol=1e-9, atol=1e-9 * jmax[i])
+
+
+def test_every_axis_has_seven_phases_in_the_contract_order():
+    """Rest to rest and time synchronised, on seeded problems: at most seven phases per axis, jerk +j, 0, -j, 0, -j, 0, +j."""
+    rng = np.random.default_rng(41)
+    seen = set()
+    for k in range(240):
+        p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, 3, moving=k % 4 != 0)
+        traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+        check_seven_phases(traj, jmax)
+        seen.update(traj.info.get("axis_profiles", ["straight line"]))
+    # every family of a held-back axis is exercised (step 2)
+    assert {"time-optimal", "peak", "valley", "slowed change, cruise at v0", "slowed change, cruise at vf",
+            "straight line"} <= seen, seen
+
+
+def test_step2_families_properties():
+    """What step 2 relies on, at seeded points of the lambdified SymPy functions: with a cruise >= 0 the
+    distance h increases in the peak, and the no-cruise distance g is convex in x = m + s^2 where m <= 0."""
+    import sys
+
+    S = sys.modules["armtraj.scurve"]
+    F = S._fns()
+    rng = np.random.default_rng(43)
+    for _ in range(300):
+        A, J, V = rng.uniform(0.1, 2), rng.uniform(0.1, 5), rng.uniform(0.1, 2)
+        m = rng.uniform(-V, V)
+        dv = rng.uniform(0, V + m)
+        fam = S._Family(m, dv, A, np.sqrt(J), V, F)
+        s = np.sort(rng.uniform(0, fam.sV, 3))
+        T = fam.g(s[-1])[2] * rng.uniform(1, 3)  # the cruise at every s is >= 0
+        assert all(fam.h(x, T)[1] >= -1e-12 * (1 + abs(T)) for x in s)
+        if m <= 0:
+            x = m + s**2
+            slope_x = [fam.g(v)[1] / (2 * v) for v in s]  # dg/dx
+            assert np.all(np.diff(slope_x) >= -1e-9 * (1 + np.abs(slope_x[:-1]))) or np.any(np.diff(x) < 1e-9)
+
+
+def test_import_does_not_import_sympy():
+    """SymPy runs only to fill the disk cache of generated code, never at import."""
+    import subprocess
+    import sys
+
+    code = "import sys; import armtraj.scurve; print('sympy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
 
 
 def test_short_move_overshoots_and_comes_back():

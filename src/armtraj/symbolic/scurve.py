@@ -291,12 +291,13 @@ def slowed_change() -> dict:
     seven-phase order: cruise, then the slowed change, or the change, then the cruise.
 
     >>> sol = slowed_change()
-    >>> sp.simplify(sol["t_j"] * rJ**2 - alpha).subs(alpha, sol["alpha"]) == 0
-    True
-    >>> sp.simplify((2 * sol["t_j"] + sol["t_c"] - tau).subs(alpha, sol["alpha"]))
+    >>> a = sol["alpha"]
+    >>> sp.simplify(sol["t_j"] * rJ**2 - a), sp.simplify(a / rJ**2 + dv / a - tau)  # t_j = alpha / J, tau(alpha)
+    (0, 0)
+    >>> sp.simplify(2 * sol["t_j"] + sol["t_c"] - tau)
     0
-    >>> sol["tau_high"], sol["tau_low"]
-    (2*(-D + T*m)/d_v, 2*(D - T*m + T*d_v)/d_v)
+    >>> sol["tau_high"], sp.simplify(sol["tau_low"] - 2 * (D - (m - dv) * T) / dv)
+    (2*(-D + T*m)/d_v, 0)
     """
     p, v, a = integrate_phases(0, va, 0, [(J, alpha / J), (0, _tc), (-J, alpha / J)])
     assert sp.simplify(a) == 0
