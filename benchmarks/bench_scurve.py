@@ -7,7 +7,9 @@ returns ``(markdown, data)`` for benchmarks/bench.py. In one run:
   on one and three axes, with boundary velocities on one and three axes):
   largest relative difference, problems not covered (a ``ValueError`` that
   says so), limit violations beyond 1e-9 relative (exact, from the cubic
-  pieces' coefficients);
+  pieces' coefficients), axes whose profile is not seven phases in the order
+  jerk +j, 0, -j, 0, -j, 0, +j (against the pieces' own jerk), and how often
+  each per-axis profile family was used;
 - cost of one validated 3-axis plan, armtraj vs Ruckig (ratio);
 - evaluation of position, velocity and acceleration at 1e6 sorted samples:
   ``Trajectory.evaluate`` vs tuned hand-written numpy of the same piecewise cubic.
@@ -75,8 +77,29 @@ def _violations(traj, vmax, amax, jmax):
     return count
 
 
+def _order_violations(traj):
+    """Axes whose profile is not seven phases with jerk j, 0, -j, 0, -j, 0, j (checked against the pieces' own jerk)."""
+    info, n = traj.info, traj.n_axes
+    T = traj.tf - traj.t0
+    per_axis = info["phase_durations"] if info["synchronization"] == "time" else [info["phase_durations"]] * n
+    breaks = traj.breakpoints
+    mids = 0.5 * (breaks[1:] + breaks[:-1]) - traj.t0
+    jerk = np.array([6 * s.local[:, 0] if s.local.shape[1] == 4 else np.zeros(n) for s in traj.segments])
+    bad = 0
+    for i in range(n):
+        d, j = np.asarray(per_axis[i], float), info["axis_jerk"][i]
+        if d.shape != (7,) or np.any(d < 0) or abs(d.sum() - T) > 1e-12 * T:
+            bad += 1
+            continue
+        phase = np.minimum(np.searchsorted(np.cumsum(d), mids, side="right"), 6)
+        expected = j * np.array([1, 0, -1, 0, -1, 0, 1])[phase]
+        bad += int(np.any(np.abs(jerk[:, i] - expected) > 1e-9 * (abs(j) + 1e-300)))
+    return bad
+
+
 def durations(n_problems=N_PROBLEMS):
-    """Per kind: problems, covered, max relative duration difference vs Ruckig, limit violations."""
+    """Per kind: problems, covered, max relative duration difference vs Ruckig, limit violations,
+    axes not in the seven-phase jerk order, and how often each per-axis profile family was used."""
     kinds = {
         "rest to rest, 1 axis": (1, False),
         "rest to rest, 3 axes (straight line vs Ruckig's scaled 1-axis problem)": (3, False),
@@ -87,7 +110,7 @@ def durations(n_problems=N_PROBLEMS):
     for seed, (kind, (n, moving)) in enumerate(kinds.items()):
         rng = np.random.default_rng(1000 + seed)
         ref, ref1 = _Ruckig(n), _Ruckig(1)
-        worst, covered, violations = 0.0, 0, 0
+        worst, covered, violations, order, families = 0.0, 0, 0, 0, {}
         for _ in range(n_problems):
             p0, pf, vmax, amax, jmax, v0, vf = _problem(rng, n, moving)
             if not moving and n > 1:  # the straight line is Ruckig's one-axis problem on s in [0, 1]
@@ -104,7 +127,11 @@ def durations(n_problems=N_PROBLEMS):
             covered += 1
             worst = max(worst, abs(traj.tf - expected) / expected)
             violations += _violations(traj, vmax, amax, jmax)
-        out[kind] = {"problems": n_problems, "covered": covered, "max_rel_diff": worst, "violations": violations}
+            order += _order_violations(traj)
+            for name in traj.info.get("axis_profiles", ["straight line"]):
+                families[name] = families.get(name, 0) + 1
+        out[kind] = {"problems": n_problems, "covered": covered, "max_rel_diff": worst, "violations": violations,
+                     "order_violations": order, "axis_profiles": dict(sorted(families.items()))}
     return out
 
 
@@ -177,11 +204,15 @@ def section(n_problems=N_PROBLEMS) -> tuple[str, dict]:
         "",
         f"Durations on {n_problems} seeded random problems per kind (goal: equal within 1e-9 relative, no violations):",
         "",
-        "| kind | covered | max relative difference | limit violations |",
-        "|---|---|---|---|",
+        "| kind | covered | max relative difference | limit violations | axes not in the 7-phase order |",
+        "|---|---|---|---|---|",
     ]
     for kind, r in dur.items():
-        lines.append(f"| {kind} | {r['covered']} / {r['problems']} | {r['max_rel_diff']:.1e} | {r['violations']} |")
+        lines.append(f"| {kind} | {r['covered']} / {r['problems']} | {r['max_rel_diff']:.1e} | {r['violations']} "
+                     f"| {r['order_violations']} |")
+    lines += ["", "Per-axis profiles used (boundary velocities: step 1 `time-optimal`, step 2 the other families):", ""]
+    for kind, r in dur.items():
+        lines.append(f"- {kind}: " + ", ".join(f"{k} {v}" for k, v in r["axis_profiles"].items()))
     lines += ["", "Planning one validated 3-axis move (goal: <= 20x Ruckig, < 20 us):", "",
               "| problem | armtraj.scurve (us) | Ruckig (us) | ratio |", "|---|---|---|---|"]
     for label, r in cost.items():

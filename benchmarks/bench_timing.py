@@ -1,11 +1,14 @@
 """Benchmark: armtraj.timing.time_optimal against toppra (TOPP-RA, seidel solver) on the same paths.
 
 Rows: seeded random clamped-spline paths (end slopes = end chords, so q' never vanishes) of 3 and
-6 joints, and the paper's task-space line through the articulated arm's IK, at 100 and 1000 grid
-points. Per row: time per solve of each (from the path object to the path-speed profile, toppra's
-constraint and algorithm objects included) and their ratio; durations and their relative
-difference; the largest excess over the limits at the grid points and on 20001 samples in time
-(between grid points) for both. A second table says where armtraj's time goes.
+6 joints, and the paper's task-space line (Experiment I, passing 1 cm from the shoulder singularity)
+and circle (Experiment III) through the articulated arm's IK, at 100 and 1000 grid points. Per row:
+time per solve of each (from the path object to the path-speed profile, toppra's constraint and
+algorithm objects included) and their ratio; durations and their relative difference; each
+duration against the certified lower bound of armtraj.timing.duration_lower_bound (no time law
+with constant s'' between the grid points that holds the limits is shorter: a result below it
+exceeds the limits somewhere); the largest excess over the limits at the grid points and on 20001
+samples in time (between grid points) for both. A second table says where armtraj's time goes.
 
 Timing: single-threaded BLAS and benchmarks/timing.py (contenders measured in turn, medians).
 
@@ -99,12 +102,15 @@ def run(budget: float = 1.0):
                          ("toppra", lambda: _toppra_solve(path, vmax, amax, grid))], budget=budget)
             og, od = _excess(ours)
             rg, rd = _excess(ref)
+            bound = T.duration_lower_bound(ours, n_points=17)
             rows.append({
                 "case": name, "n_grid": n_grid,
                 "armtraj_s": t["armtraj"].median, "toppra_s": t["toppra"].median,
                 "ratio": t["toppra"].median / t["armtraj"].median,
                 "tf_armtraj": ours.tf, "tf_toppra": ref.tf, "tf_rel_diff": ours.tf / ref.tf - 1,
-                "rounds": ours.info["rounds"],
+                "rounds": ours.info["rounds"], "refined": sum(v for k, v in ours.info["levels"].items() if k > 3),
+                "interpolated": ours.info["interpolated"],
+                "bound": bound, "armtraj_over_bound": ours.tf / bound - 1, "toppra_over_bound": ref.tf / bound - 1,
                 "excess_grid_armtraj": og, "excess_dense_armtraj": od,
                 "excess_grid_toppra": rg, "excess_dense_toppra": rd,
             })
@@ -135,14 +141,16 @@ def render(rows, phases) -> str:
         "relative excess over a limit at the grid times and on 20001 samples in time.",
         "",
         "| case | grid | armtraj (ms) | toppra (ms) | ratio | tf armtraj (s) | tf toppra (s) | rel. diff "
-        "| rounds | excess grid armtraj / toppra | excess dense armtraj / toppra |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| tf / bound - 1 armtraj / toppra | rounds (refined / interpolated intervals) | excess grid armtraj / toppra "
+        "| excess dense armtraj / toppra |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         lines.append(
             f"| {r['case']} | {r['n_grid']} | {r['armtraj_s'] * 1e3:.2f} | {r['toppra_s'] * 1e3:.2f} | "
             f"{r['ratio']:.2f} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | {r['tf_rel_diff']:+.3%} | "
-            f"{r['rounds']} | {r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
+            f"{r['armtraj_over_bound']:+.3%} / {r['toppra_over_bound']:+.3%} | {r['rounds']} ({r['refined']} / {r['interpolated']}) | "
+            f"{r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
             f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} |"
         )
     keys = ("path derivatives", "rows + caps", "backward pass", "forward pass", "check")

@@ -9,12 +9,16 @@ from __future__ import annotations
 
 from functools import cached_property, lru_cache
 from math import pi
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _validate
 from ._codegen import cached_entries
 from .robot import Prismatic, Revolute, Robot
+
+if TYPE_CHECKING:  # annotations only: SymPy is imported where a derivation needs it
+    import sympy
 
 __all__ = ["Manipulator", "articulated", "cartesian", "ELBOWS"]
 
@@ -271,8 +275,14 @@ class Manipulator(Robot):
         """The DH table, rows ``(theta, d, a, alpha, joint)`` with symbols ``q_i, l_i``."""
         return self._m.dh
 
-    def dh_table(self):
-        """The DH table as a SymPy matrix, one row per link: ``(theta, d, a, alpha)``, angles in rad."""
+    def dh_table(self) -> sympy.Matrix:
+        """The DH table as a SymPy matrix, one row per link: ``(theta, d, a, alpha)``, angles in rad.
+
+        Returns
+        -------
+        sympy.Matrix, shape (3, 4)
+            Entries in the symbols ``q_i`` (rad or m) and ``l_i`` (m).
+        """
         import sympy as sp
 
         return sp.Matrix([[r.theta, r.d, r.a, r.alpha] for r in self.dh])
@@ -302,8 +312,19 @@ class Manipulator(Robot):
         """``dJ_v/dt`` (3x3) in ``q_i, qd_i, l_i``."""
         return self._m.jacobian_rate_sym
 
-    def ik_sym(self, elbow: str = "down"):
-        """The closed-form IK (3x1) in ``x, y, z, l_i``."""
+    def ik_sym(self, elbow: str = "down") -> sympy.Matrix:
+        """The closed-form IK (3x1) in ``x, y, z, l_i``.
+
+        Parameters
+        ----------
+        elbow : {"down", "up"}
+            Branch of the articulated arm (the cartesian arm has one).
+
+        Returns
+        -------
+        sympy.Matrix, shape (3, 1)
+            ``(q1, q2, q3)`` in the symbols ``x, y, z`` (m) and ``l_i`` (m).
+        """
         return self._m.ik_sym(self._elbow(elbow))
 
     # --- numeric ---
@@ -312,26 +333,84 @@ class Manipulator(Robot):
         return (q[..., 0], q[..., 1], q[..., 2])
 
     def fk(self, q) -> np.ndarray:
-        """End-effector position ``(..., 3)`` (m) of joint vectors ``q`` ``(..., 3)``."""
+        """End-effector position ``(..., 3)`` (m) of joint vectors ``q`` ``(..., 3)`` (the paper's closed form).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Tool point ``(x, y, z)``, m.
+        """
         return self._m.fk_num(*self._joints(q), *self.lengths)
 
     def jacobian(self, q) -> np.ndarray:
-        """Linear Jacobian ``J_v`` ``(..., 3, 3)``: ``xdot = J_v(q) @ qdot``."""
+        """Linear Jacobian ``J_v`` ``(..., 3, 3)``: ``xdot = J_v(q) @ qdot``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (..., 3, 3)
+            m/s per rad/s (revolute columns) or per m/s (prismatic columns).
+        """
         return self._m.jacobian_num(*self._joints(q), *self.lengths)
 
     def jacobian_rate(self, q, qd) -> np.ndarray:
-        """``dJ_v/dt`` ``(..., 3, 3)`` at joint positions ``q`` moving with velocity ``qd``."""
+        """``dJ_v/dt`` ``(..., 3, 3)`` at joint positions ``q`` moving with velocity ``qd``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+        qd : array_like, shape (..., 3)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 3, 3)
+            Time derivative of :meth:`jacobian`, per second.
+        """
         return self._m.jacobian_rate_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
 
     def velocity_bias(self, q, qd) -> np.ndarray:
         """``(dJ_v/dt) qd`` ``(..., 3)``: the part of the end-effector acceleration due to ``qd`` alone.
 
         ``xdd = J_v qdd + (dJ_v/dt) qd``, lambdified as one vector expression.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+        qd : array_like, shape (..., 3)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            m/s^2.
         """
         return self._m.bias_num(*self._joints(q), *self._joints(qd, "qd"), *self.lengths)
 
     def joint_origins(self, q) -> np.ndarray:
-        """Frame origins ``o_0 .. o_3`` ``(..., 4, 3)`` (m), from the paper's simplified transforms."""
+        """Frame origins ``o_0 .. o_3`` ``(..., 4, 3)`` (m), from the paper's simplified transforms.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (..., 4, 3)
+            Origins of frames 0 to 3, m.
+        """
         return self._m.origins_num(*self._joints(q), *self.lengths)
 
     def _elbow(self, elbow):
@@ -340,14 +419,32 @@ class Manipulator(Robot):
         return elbow
 
     def reachable(self, x) -> np.ndarray:
-        """Boolean ``(...)``: which points of ``x`` ``(..., 3)`` the arm can reach."""
+        """Boolean ``(...)``: which points of ``x`` ``(..., 3)`` the arm can reach.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Tool points, m.
+
+        Returns
+        -------
+        ndarray of bool, shape (...)
+            ``True`` inside the articulated arm's reachable shell (always for the cartesian arm).
+        """
         x = _validate.as_vectors(x, "x")
         if self.kind != "articulated":
             return np.ones(x.shape[:-1], dtype=bool)
         return ~_out_of_reach(x, self.lengths)[0]
 
     def check_reach(self, x) -> None:
-        """Raise ``ValueError`` if any point of ``x`` ``(..., 3)`` is out of reach."""
+        """Raise ``ValueError`` if any point of ``x`` ``(..., 3)`` is out of reach.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Tool points, m. The message names the first point out of reach,
+            its distance from the shoulder and the reachable shell.
+        """
         self._check_reach(_validate.as_vectors(x, "x"))
 
     def _check_reach(self, x) -> None:
@@ -371,6 +468,18 @@ class Manipulator(Robot):
         Articulated arm: the paper's geometric solution, ``elbow="down"``
         (the paper's choice, q3 <= 0) or ``"up"``. Raises ``ValueError`` for a
         point out of reach, saying how far and what the reach is.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Tool points, m.
+        elbow : {"down", "up"}
+            Branch of the articulated arm.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Joint positions, rad (revolute) or m (prismatic).
         """
         elbow = self._elbow(elbow)
         x = _validate.as_vectors(x, "x")
@@ -378,7 +487,18 @@ class Manipulator(Robot):
         return self._m.ik_num(elbow)(x[..., 0], x[..., 1], x[..., 2], *self.lengths)
 
     def manipulability(self, q) -> np.ndarray:
-        """``|det J_v(q)|`` ``(...)``: zero on the singular surfaces."""
+        """``|det J_v(q)|`` ``(...)``: zero on the singular surfaces.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (...)
+            m^3 (articulated arm, per rad^3) or dimensionless (cartesian arm).
+        """
         return np.abs(np.linalg.det(self.jacobian(q)))
 
     def singularity_measure(self, q) -> np.ndarray:
@@ -389,6 +509,16 @@ class Manipulator(Robot):
         including the shoulder singularity on the z axis, where one column of
         ``J_v`` shrinks with the distance from the axis (a column-normalised
         ratio such as Hadamard's would cancel that and miss it).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (...)
+            Dimensionless, in [0, 1].
         """
         return _volume_ratio(self.jacobian(q))
 
@@ -398,6 +528,18 @@ class Manipulator(Robot):
         Raises ``ValueError`` where ``J_v`` is singular (volume ratio
         :meth:`singularity_measure` below ``SINGULAR_TOL``) instead of
         returning huge or NaN velocities.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 3)
+            Joint positions, rad or m.
+        xdot : array_like, shape (..., 3)
+            Tool-point velocities, m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Joint velocities, rad/s or m/s.
         """
         jac = self.jacobian(q)
         xdot = _validate.as_vectors(xdot, "xdot")
@@ -472,10 +614,44 @@ def solve_nonsingular(jac, rhs):
 
 
 def articulated(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:
-    """The paper's 3-DoF articulated (RRR) arm, DH table of Fig. 3, lengths in m."""
+    """The paper's 3-DoF articulated (RRR) arm, DH table of Fig. 3, lengths in m.
+
+    Parameters
+    ----------
+    l1, l2, l3 : float
+        Base height, upper-arm and forearm lengths, m (positive).
+
+    Returns
+    -------
+    Manipulator
+        With the paper's closed-form IK (``elbow="down"`` or ``"up"``).
+
+    Examples
+    --------
+    >>> arm = articulated()
+    >>> arm.kind, arm.n, arm.joint_types
+    ('articulated', 3, 'RRR')
+    """
     return Manipulator("articulated", (l1, l2, l3))
 
 
 def cartesian(l1: float = 0.3, l2: float = 0.3, l3: float = 0.3) -> Manipulator:
-    """The paper's 3-DoF cartesian (PPP) arm, lengths in m."""
+    """The paper's 3-DoF cartesian (PPP) arm, lengths in m.
+
+    Parameters
+    ----------
+    l1, l2, l3 : float
+        Offsets of the three prismatic joints, m (positive).
+
+    Returns
+    -------
+    Manipulator
+        With the paper's closed-form IK.
+
+    Examples
+    --------
+    >>> arm = cartesian()
+    >>> arm.kind, arm.joint_types
+    ('cartesian', 'PPP')
+    """
     return Manipulator("cartesian", (l1, l2, l3))

@@ -13,6 +13,7 @@ the path, ``qd = J^-1 V``, ``qdd = J^-1 (A - Jd qd)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -159,8 +160,9 @@ def _ik_along(robot, P, R, t, q0):
     interpolation of its two solved neighbours. A midpoint must converge
     from that seed to within ``_CHORD`` of the neighbours' joint step of it (a solution
     on the same branch lies near the chord; another branch lies far from it):
-    where one does not, the path is solved sample by sample from the solved
-    neighbour before it to the end, each seeded with the previous solution, and
+    where one does not, the path is solved sample by sample from the first
+    sample not yet followed by solved ones to the end, each seeded with the
+    previous solution (the original continuation, exactly), and
     a sample that does not converge there is the error.
     """
     n = robot.n
@@ -209,7 +211,7 @@ def _ik_along(robot, P, R, t, q0):
     if not u[-1] > 0:
         u = np.arange(N, dtype=float)
     known = np.unique(np.linspace(0, N - 1, _COARSE + 1).round().astype(int))
-    for a, b in zip(known[:-1], known[1:]):
+    for a, b in pairwise(known):
         qb, ok = solve(int(b), q[a], restarts=0)
         if not ok:
             sequential(int(a))
@@ -230,7 +232,7 @@ def _ik_along(robot, P, R, t, q0):
         near = np.max(np.abs(step) / unit, axis=1) <= _CHORD * np.max(np.abs(chord) / unit, axis=1) + 1e-6
         good = ok & near
         if not good.all():
-            sequential(int(a[np.argmin(good)]))
+            sequential(int(a[0]))  # from the first sample not yet followed by solved ones
             return q
         q[mid] = seed + step
         known = np.union1d(known, mid)
@@ -258,7 +260,29 @@ def _pose_to_joint(robot, path, t, q0):
 def joint_to_task(robot: Robot, traj: Trajectory, t) -> Motion:
     """End-effector positions, velocities and accelerations of a joint-space trajectory at ``t``.
 
-    ``traj`` has one axis per joint; the result is the tool point's motion, ``(N, 3)`` in m, m/s, m/s^2.
+    ``x = FK(q)``, ``xd = J_v qd``, ``xdd = J_v qdd + (dJ_v/dt) qd`` (paper Sec. III).
+
+    Parameters
+    ----------
+    robot : Robot
+        Any arm (the paper's, or from :func:`armtraj.from_dh`).
+    traj : Trajectory
+        One axis per joint, rad (revolute) or m (prismatic).
+    t : array_like, shape (N,)
+        Times, s.
+
+    Returns
+    -------
+    Motion
+        The tool point's motion: ``pos``, ``vel``, ``acc`` ``(N, 3)`` in m, m/s, m/s^2.
+
+    Examples
+    --------
+    >>> import armtraj
+    >>> arm = armtraj.articulated()
+    >>> plan = armtraj.cubic([0.0, -0.5, -1.0], [1.0, -0.5, -1.0], tf=2)
+    >>> joint_to_task(arm, plan, [0.0, 2.0]).pos.shape
+    (2, 3)
     """
     _check(robot, traj)
     if traj.n_axes != robot.n:

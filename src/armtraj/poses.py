@@ -157,15 +157,41 @@ class PosePath:
         return self.timing.tf
 
     def sample(self, n: int = 501) -> np.ndarray:
-        """``n`` equally spaced times from ``t0`` to ``tf`` (s)."""
+        """``n`` equally spaced times from ``t0`` to ``tf`` (s).
+
+        Parameters
+        ----------
+        n : int
+            Number of times (at least 2).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Times, s.
+        """
         return self.timing.sample(n)
 
     def _parts(self, t):
         s, sd, sdd = (np.asarray(v)[..., 0] for v in self.timing.evaluate(t))
         return s, sd, sdd
 
-    def evaluate(self, t):
-        """``(T, V, A)`` at times ``t`` (s): ``(N, 4, 4)``, ``(N, 6)``, ``(N, 6)`` (no ``N`` for scalar ``t``)."""
+    def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(T, V, A)`` at times ``t`` (s): ``(N, 4, 4)``, ``(N, 6)``, ``(N, 6)`` (no ``N`` for scalar ``t``).
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times, s, within ``[t0, tf]``.
+
+        Returns
+        -------
+        T : ndarray, shape (N, 4, 4)
+            Tool poses, base frame, m.
+        V : ndarray, shape (N, 6)
+            Twists ``(v; omega)``, m/s and rad/s, base frame.
+        A : ndarray, shape (N, 6)
+            Their rates, m/s^2 and rad/s^2.
+        """
         s, sd, sdd = self._parts(t)
         dp = self.Tf[:3, 3] - self.T0[:3, 3]
         w = self.axis_angle

@@ -62,7 +62,8 @@ def chained_frames(robot: Robot, q) -> np.ndarray:
     >>> np.round(chained_frames(planar2(), [0.0, np.pi / 2])[-1, :3, 3], 12) + 0.0
     array([1., 1., 0.])
     """
-    if not isinstance(robot, Robot):
+    # by its table, not its class: pytest's importlib mode may import this module's robot.py twice
+    if not all(hasattr(robot, k) for k in ("rows", "base", "tool", "params", "n")):
         raise ValueError(f"robot must be an armtraj Robot, got {type(robot).__name__}")
     q = _validate.as_vectors(q, "q", width=robot.n)
     lead = q.shape[:-1]

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
 
@@ -447,6 +447,18 @@ class Robot:
     def pose(self, q) -> np.ndarray:
         """Tool poses ``(..., 4, 4)`` (base -> tool, translations in m) of joint vectors ``q`` ``(..., n)``.
 
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., 4, 4)
+            Homogeneous transforms, base frame, m.
+
+        Examples
+        --------
         >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
         >>> np.round(arm.pose([np.pi / 2, 0.0])[:3, 3], 12) + 0.0
         array([0., 2., 0.])
@@ -458,7 +470,18 @@ class Robot:
         return out
 
     def fk(self, q) -> np.ndarray:
-        """Tool positions ``(..., 3)`` (m) of joint vectors ``q`` ``(..., n)``."""
+        """Tool positions ``(..., 3)`` (m) of joint vectors ``q`` ``(..., n)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Tool point in the base frame, m.
+        """
         return self._fn("pose")(*self._cols(q), *self._p())[..., :, 3]
 
     def geometric_jacobian(self, q) -> np.ndarray:
@@ -466,32 +489,118 @@ class Robot:
 
         The convention of the Robotics Toolbox's ``jacob0``: rows ``v`` (m/s per
         joint rate) then ``omega`` (rad/s per joint rate).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., 6, n)
+            Rows ``(v; omega)`` per unit joint rate.
         """
         return self._fn("jac")(*self._cols(q), *self._p())
 
     def jacobian(self, q) -> np.ndarray:
-        """Linear Jacobian ``J_v`` ``(..., 3, n)``: tool velocity ``v = J_v(q) qd``."""
+        """Linear Jacobian ``J_v`` ``(..., 3, n)``: tool velocity ``v = J_v(q) qd``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., 3, n)
+            m/s per unit joint rate.
+        """
         return self.geometric_jacobian(q)[..., :3, :]
 
     def geometric_jacobian_rate(self, q, qd) -> np.ndarray:
-        """``dJ/dt`` ``(..., 6, n)`` at joint positions ``q`` moving with joint rates ``qd``."""
+        """``dJ/dt`` ``(..., 6, n)`` at joint positions ``q`` moving with joint rates ``qd``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+        qd : array_like, shape (..., n)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 6, n)
+            Time derivative of :meth:`geometric_jacobian`, per second.
+        """
         return self._fn("jdot")(*self._cols(q), *self._cols(qd, "qd"), *self._p())
 
     def jacobian_rate(self, q, qd) -> np.ndarray:
-        """``dJ_v/dt`` ``(..., 3, n)``."""
+        """``dJ_v/dt`` ``(..., 3, n)``: the linear rows of :meth:`geometric_jacobian_rate`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+        qd : array_like, shape (..., n)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 3, n)
+            Per second.
+        """
         return self.geometric_jacobian_rate(q, qd)[..., :3, :]
 
     def twist_bias(self, q, qd) -> np.ndarray:
-        """``(dJ/dt) qd`` ``(..., 6)``: the part of the tool's twist rate due to ``qd`` alone."""
+        """``(dJ/dt) qd`` ``(..., 6)``: the part of the tool's twist rate due to ``qd`` alone.
+
+        ``A = J qdd + (dJ/dt) qd``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+        qd : array_like, shape (..., n)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 6)
+            ``(a; alpha)`` in m/s^2 and rad/s^2.
+        """
         jd = self.geometric_jacobian_rate(q, qd)
         return np.einsum("...ij,...j->...i", jd, _validate.as_vectors(qd, "qd", width=self.n))
 
     def velocity_bias(self, q, qd) -> np.ndarray:
-        """``(dJ_v/dt) qd`` ``(..., 3)``: ``a = J_v qdd + (dJ_v/dt) qd``."""
+        """``(dJ_v/dt) qd`` ``(..., 3)``: ``a = J_v qdd + (dJ_v/dt) qd``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+        qd : array_like, shape (..., n)
+            Joint velocities, rad/s or m/s.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            m/s^2.
+        """
         return self.twist_bias(q, qd)[..., :3]
 
     def joint_origins(self, q) -> np.ndarray:
-        """Frame origins ``o_0 .. o_n`` (and the tool point when a tool is set) ``(..., n + 1 [+ 1], 3)`` in m."""
+        """Frame origins ``o_0 .. o_n`` (and the tool point when a tool is set) ``(..., n + 1 [+ 1], 3)`` in m.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (..., n + 1, 3) or (..., n + 2, 3)
+            Base frame, m (for drawing the arm).
+        """
         return self._fn("origins")(*self._cols(q), *self._p())
 
     def _unit_scales(self):
@@ -508,17 +617,51 @@ class Robot:
 
         The velocity rows are divided by :attr:`scale` and prismatic columns
         multiplied by it, so the measure is the same in any length unit.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (...)
+            Dimensionless, in [0, 1] (for ``n > 6``: the 6th singular value over the first).
         """
         sv = np.linalg.svd(self._scaled(self.geometric_jacobian(q)), compute_uv=False)
         return sv[..., -1] / sv[..., 0] if self.n <= 6 else sv[..., 5] / sv[..., 0]
 
     def manipulability(self, q) -> np.ndarray:
-        """Yoshikawa's ``sqrt(det(J J^T))`` ``(...)`` of the 6 x n geometric Jacobian (0 at singularities)."""
+        """Yoshikawa's ``sqrt(det(J J^T))`` ``(...)`` of the 6 x n geometric Jacobian (0 at singularities).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        ndarray, shape (...)
+            In the units of ``J`` (m per rad for each velocity row of a revolute arm).
+        """
         J = self.geometric_jacobian(q)
         return np.sqrt(np.abs(np.linalg.det(J @ np.swapaxes(J, -1, -2))))
 
     def joint_velocity(self, q, twist) -> np.ndarray:
-        """``qd = J(q)^-1 V`` ``(..., 6)`` for a 6-joint arm; ``ValueError`` at singularities."""
+        """``qd = J(q)^-1 V`` ``(..., 6)`` for a 6-joint arm; ``ValueError`` at singularities.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad (revolute) or m (prismatic).
+        twist : array_like, shape (..., 6)
+            Tool twists ``(v; omega)``, m/s and rad/s, base frame.
+
+        Returns
+        -------
+        ndarray, shape (..., 6)
+            Joint rates, rad/s or m/s.
+        """
         if self.n != 6:
             raise ValueError(f"joint_velocity needs a 6-joint arm (square J), {self._name!r} has {self.n}")
         V = _validate.as_vectors(twist, "twist", width=6)
@@ -526,7 +669,22 @@ class Robot:
         return self.solve_jacobian(J, V)
 
     def solve_jacobian(self, J, rhs, where: str = "sample") -> np.ndarray:
-        """``J^-1 rhs`` for square stacks ``(..., n, n)``, ``(..., n)``; ``ValueError`` where singular."""
+        """``J^-1 rhs`` for square stacks ``(..., n, n)``, ``(..., n)``; ``ValueError`` where singular.
+
+        Parameters
+        ----------
+        J : ndarray, shape (..., n, n)
+            Geometric Jacobians of a 6-joint arm.
+        rhs : array_like, shape (..., n)
+            Twists or twist rates (m/s, rad/s or their rates).
+        where : str
+            Word for the leading index in the error message.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            Joint rates (or accelerations).
+        """
         measure = np.asarray(self._inverse_condition(J))
         bad = measure < SINGULAR_TOL
         if np.any(bad):
@@ -543,11 +701,27 @@ class Robot:
         return sv[..., -1] / sv[..., 0]
 
     # --- inverse kinematics ---
-    def ik(self, x, q0=None, **options):
+    def ik(self, x, q0=None, **options) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m): :meth:`ik_numeric`.
 
         (:class:`armtraj.Manipulator` overrides this with the paper's closed forms.)
 
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Target tool positions, m.
+        q0 : array_like, shape (n,) or (..., n), optional
+            First guesses (rad / m).
+        **options
+            ``tol``, ``max_iter``, ``restarts``, ``seed``, ``return_mask``: as :meth:`ik_numeric`.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Examples
+        --------
         >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
         >>> q = arm.ik([1.0, 1.0, 0.0])
         >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
@@ -556,7 +730,7 @@ class Robot:
         return self.ik_numeric(x, q0, **options)
 
     def ik_numeric(self, x, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100,
-                   seed: int = 0, return_mask: bool = False):
+                   seed: int = 0, return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m), numerically.
 
         Damped least squares (Levenberg-Marquardt) on all targets at once
@@ -580,7 +754,8 @@ class Robot:
         max_iter : int
             Iterations per attempt.
         restarts : int
-            Attempts from new random seeds for targets that did not converge.
+            Attempts from further first guesses per target after the first one
+            (as the Robotics Toolbox's ``slimit``, which counts the first).
         seed : int
             Seed of the random first guesses used once the library is exhausted
             (the result is deterministic).
@@ -603,7 +778,7 @@ class Robot:
         return self._ik(x, None, q0, tol, max_iter, restarts, seed, return_mask)
 
     def ik_pose(self, T, q0=None, *, tol: float = IK_TOL, max_iter: int = 30, restarts: int = 100, seed: int = 0,
-                return_mask: bool = False):
+                return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """Joint vectors ``(..., n)`` that give tool poses ``T`` ``(..., 4, 4)``, numerically.
 
         Damped least squares with Levenberg-Marquardt damping (Wampler 1986;
@@ -611,11 +786,14 @@ class Robot:
         over :attr:`scale`; orientation error the rotation vector of
         ``R_target R^T``) and ``J_s`` the correspondingly scaled geometric
         Jacobian, each step solves ``(J_s^T J_s + lambda I) du = J_s^T e`` for
-        all targets together (batched n x n solves); ``lambda`` shrinks after a
-        step that lowers ``|e|`` and grows after one that does not (that step
-        is rejected). Steps are projected onto ``qlim``. Targets that have not
-        converged after ``max_iter`` iterations restart from seeded random
-        configurations inside the limits, up to ``restarts`` times.
+        all targets together (batched n x n solves, structure of arrays), with
+        ``lambda = mu |e|^2`` (Yamashita & Fukushima 2001); ``mu`` shrinks after
+        a step that lowers ``|e|`` and grows after one that does not (that step
+        is rejected). An attempt that stalls, heads for a solution outside
+        ``qlim`` or reaches ``max_iter`` iterations gives its place to another
+        first guess (the seed library's configurations nearest the target
+        pose, then seeded random ones), up to ``restarts`` more per target,
+        several at once once few targets are left (:meth:`_solve_batch`).
 
         Every returned solution satisfies ``|p(q) - p_target| <= tol * scale``
         and an orientation error ``<= tol`` rad, checked by a final FK.
@@ -710,7 +888,7 @@ class Robot:
 
     #: Damping ``lambda = mu |e|^2`` starts at ``mu = _MU0``; the step is at most ``_MAX_STEP``
     #: long (rad, or scaled length).
-    _MU0 = 0.1
+    _MU0 = 0.03
     _MAX_STEP = 1.0
 
     #: Rows count as converged at this fraction of the tolerance of the final FK check.
@@ -721,11 +899,14 @@ class Robot:
 
     #: An attempt whose ``|e|^2`` is below this and that lies outside the limits by more than
     #: ``_NEAR_MARGIN |e|`` (rad, or scaled length) is abandoned before it converges there.
-    _NEAR_E = 1e-4
+    _NEAR_E = 1e-5
     _NEAR_MARGIN = 10.0
 
     #: Size of the seed library of :meth:`_ranked_seeds`.
     _LIBRARY_SIZE = 1024
+
+    #: Weight of the position (over :attr:`scale`) against the rotation in the seed distance.
+    _POS_WEIGHT = 6.0
 
     @cached_property
     def _library(self):
@@ -737,7 +918,7 @@ class Robot:
         """
         q = self._random_q(np.random.default_rng(12345), self._LIBRARY_SIZE)
         top = self._fn("pose")(*[q[:, i] for i in range(self.n)], *self._p())
-        feat = np.concatenate([top[:, :, 3] / self.scale, top[:, :, :3].reshape(-1, 9)], axis=1)
+        feat = np.concatenate([top[:, :, 3] * (self._POS_WEIGHT / self.scale), top[:, :, :3].reshape(-1, 9)], axis=1)
         return q, feat, (feat * feat).sum(axis=1)
 
     @cached_property
@@ -757,7 +938,7 @@ class Robot:
         if Rt is None:
             x, F = np.concatenate([P / self.scale, np.ones((P.shape[0], 1))], axis=1).astype(np.float32), pos
         else:
-            x = np.concatenate([P / self.scale, Rt.reshape(-1, 9), np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
+            x = np.concatenate([P * (self._POS_WEIGHT / self.scale), Rt.reshape(-1, 9), np.ones((P.shape[0], 1))], axis=1).astype(np.float32)
             F = full
         # in blocks of 16 targets: small enough that OpenBLAS runs each product on one thread
         # (its threads only contend with each other, and with anything else, on a busy machine)
@@ -1136,7 +1317,7 @@ class Robot:
 
     def _violation(self, q):
         """Largest distance ``(w,)`` of any joint outside its limits after whole turns of the revolute ones."""
-        free_r, lim_r, lo, hi, slack = self._wrap_tables
+        _, lim_r, lo, hi, slack = self._wrap_tables
         if lim_r.any():
             q = np.where(lim_r, q + 2 * np.pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / (2 * np.pi)), q)
         return np.maximum(np.maximum(lo - q, q - hi), 0.0).max(axis=-1)

@@ -48,7 +48,7 @@ from .trajectory import Trajectory
 __all__ = ["scurve", "ruckig_duration"]
 
 #: Part of every cache key: bump when a derivation in armtraj.symbolic.scurve changes meaning.
-_DERIVATION = "scurve-3"
+_DERIVATION = "scurve-4"
 _TRI, _TRAP = "triangular", "trapezoidal"
 #: The rest-to-rest cases of :func:`armtraj.symbolic.scurve.rest_to_rest`.
 _CASES = {"va": "velocity and acceleration limits reached", "v": "velocity limit reached",
@@ -107,9 +107,13 @@ class _Fns:
                 fam = M.peak_family()[M.CASES[k]]
                 base = (M.s, M.Q, M.R, M.m, M.dv, M.A, M.rJ)
                 if what == "g":
-                    return base, [fam["g"], fam["dg"], fam["tau"]]
+                    return base, [fam["g"], fam["dg"], fam["tau"], fam["dtau"]]
                 if what == "h":
-                    return base + (M.T,), [fam["h"], fam["dh"], fam["tau"]]
+                    return base + (M.T,), [fam["h"], fam["dh"], fam["tau"], fam["dtau"]]
+                if what == "g_y":
+                    return (M.m, M.dv, M.A, M.rJ, M.D), fam["g_y"]
+                if what == "h_y":
+                    return (M.m, M.dv, M.A, M.rJ, M.T, M.D), fam["h_y"]
                 return (M.T, M.dv, M.A, M.rJ), fam["s_of_T"]
 
             return _keyed(f"peak.{what}.{k}", derive)
@@ -125,6 +129,7 @@ class _Fns:
         self.g = [peak(k, "g") for k in range(3)]
         self.h = [peak(k, "h") for k in range(3)]
         self.s_of_T = [peak(k, "s") for k in range(3)]
+        self.g_y, self.h_y = peak(2, "g_y"), peak(2, "h_y")
         self.slowed = _keyed("slowed", slowed)
 
 
@@ -161,33 +166,59 @@ class _Family:
         return 0 if s < self.sL else (1 if s < self.sS else 2)
 
     def g(self, s):
-        """``[g, dg/ds, tau]``: distance and duration without a cruise (step 1)."""
+        """``[g, dg/ds, tau, dtau/ds]``: distance and duration without a cruise (step 1)."""
         Q = math.sqrt(s * s + self.dv)
         return self.F.g[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ)
 
     def h(self, s, T):
-        """``[h, dh/ds, tau]``: distance with a cruise at the peak that fills ``T`` (step 2)."""
+        """``[h, dh/ds, tau, dtau/ds]``: distance with a cruise at the peak that fills ``T`` (step 2)."""
         Q = math.sqrt(s * s + self.dv)
         return self.F.h[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ, T)
 
 
-def _root(fam, T, target, lo, hi, flo, fhi):
-    """``(s, [value, slope, tau])`` with ``g(s) = target`` (``T is None``) or ``h(s, T) = target`` in ``[lo, hi]``.
+def _quadratic_root(a, b, c, lo, hi):
+    """The real root of ``a y^2 + b y + c`` in (or nearest to) ``[lo, hi]``, clamped to it (stable formula)."""
+    disc = b * b - 4 * a * c
+    q = -0.5 * (b + math.copysign(math.sqrt(disc if disc > 0.0 else 0.0), b))
+    roots = [q / a] + ([c / q] if q != 0.0 else [])
+    y = min(roots, key=lambda r: 0.0 if lo <= r <= hi else min(abs(r - lo), abs(r - hi)))
+    return lo if y < lo else (hi if y > hi else y)
+
+
+def _root(fam, T, target, lo, hi, flo, fhi, dhi=0.0):
+    """``(s, [value, slope, tau, ...])`` with ``g(s) = target`` (``T is None``) or ``h(s, T) = target`` in ``[lo, hi]``.
 
     ``flo``, ``fhi``: the function minus ``target`` at ``lo``, ``hi``, of opposite
-    signs. Newton's method kept inside a shrinking bracket (bisection where a
-    step leaves it), to the last bit of ``s``; the function is C1 and monotone
-    there. The first point interpolates linearly in ``s**2`` for ``h`` (which
-    starts quadratically in ``s``), in ``s`` for ``g``.
+    signs; ``dhi``: the slope at ``hi`` if known (else 0). In the trapezoidal-trapezoidal piece ``s >= A / sqrt(J)`` the root
+    is a quadratic's in ``y = s**2`` (closed form, ``peak_family()[...]["g_y"]``);
+    elsewhere Newton's method kept inside a shrinking bracket (bisection where
+    a step leaves it), to the last bit of ``s``; the function is C1 and
+    monotone there. The first point interpolates linearly in ``s**2`` for ``h``
+    (which starts quadratically in ``s``), in ``s`` for ``g``.
     """
     m, dv, A, rJ, sL, sS = fam.m, fam.dv, fam.A, fam.rJ, fam.sL, fam.sS
-    fns, extra = (fam.F.g, ()) if T is None else (fam.F.h, (T,))
+    F = fam.F
+    fns, extra, quad = (F.g, (), F.g_y) if T is None else (F.h, (T,), F.h_y)
     sqrt = math.sqrt
     if flo == 0.0 or fhi == 0.0:
         s = lo if flo == 0.0 else hi
         Q = sqrt(s * s + dv)
         return s, fns[0 if s < sL else (1 if s < sS else 2)](s, Q, s / Q if Q > 0.0 else 1.0, m, dv, A, rJ, *extra)
-    if T is None or lo != 0.0:
+    if lo < sS < hi:  # split at the switch to the closed-form piece
+        Q = sqrt(sS * sS + dv)
+        res = fns[2](sS, Q, sS / Q, m, dv, A, rJ, *extra)
+        val = res[0] - target
+        if val == 0.0:
+            return sS, res
+        if (val < 0.0) == (flo < 0.0):
+            lo, flo = sS, val
+        else:
+            hi, fhi, dhi = sS, val, res[1]
+    if lo >= sS:
+        s = sqrt(_quadratic_root(*quad(m, dv, A, rJ, *extra, target), lo * lo, hi * hi))
+    elif dhi != 0.0 and lo < hi - fhi / dhi < hi:  # a Newton step from the known end
+        s = hi - fhi / dhi
+    elif T is None or lo != 0.0:
         s = lo - flo * (hi - lo) / (fhi - flo)
     else:
         s = hi * sqrt(flo / (flo - fhi))
@@ -204,8 +235,9 @@ def _root(fam, T, target, lo, hi, flo, fhi):
         slope = res[1]
         if slope != 0.0:
             step = val / slope
-            if abs(step) <= 4e-16 * s:  # converged: the next step is below the resolution of s
-                return s, res
+            if abs(step) <= 1e-8 * s:  # converged: this last step leaves an error ~ step^2, below the resolution
+                s -= step
+                return s, [target, slope, res[2] - res[3] * step]
             new = s - step
         else:
             new = lo
@@ -261,19 +293,19 @@ def _extremals(fam, D, sign, out, T0):
     if m >= 0.0 and G0 > 0.0:  # g increases from g(0) > D: no root, no cruise
         return
     sV = fam.sV
-    gV, _, tauV = fam.atV = fam.g(sV)
+    gV, dgV, tauV, _ = fam.atV = fam.g(sV)
     GV = gV - D
     if GV <= 0.0:  # the peak vmax and a cruise there
         out.append((tauV - GV / V, sign, sV, -GV / V))
     g = fam.g
     if m >= 0.0 or GV < 0.0 or G0 < 0.0:  # at most one root, bracketed by [0, s_V]
         if (G0 <= 0.0 < GV) or (G0 >= 0.0 > GV and m < 0.0):
-            s, res = _root(fam, None, D, 0.0, sV, G0, GV)
+            s, res = _root(fam, None, D, 0.0, sV, G0, GV, dgV)
             out.append((res[2], sign, s, 0.0))
         return
     # m < 0, G(0) >= 0, G(s_V) >= 0: none or two roots, around the minimum (at some x <= 0)
     s0 = math.sqrt(-m)
-    g0, _, tau0 = g(s0)
+    g0, _, tau0, _ = g(s0)
     if g0 - D >= 0.0:
         if (2 * m - dv) * 0.5 * tau0 >= D:  # g >= (mean of the lowest velocities) * tau >= D on [0, s0]
             return
@@ -334,6 +366,20 @@ def _peak_phases(fam, v0, vf, sign, s, cruise):
     return [tj1, tc1, tj1, cruise, tj2, tc2, tj2]
 
 
+def _s_of_T(fam, T):
+    """The peak ``s`` where the two fastest changes take ``T`` (tau increases in s): each case's closed form
+    (``peak_family()[case]["s_of_T"]``), from the trapezoidal end, kept where it falls in its own piece."""
+    F, dv, A, rJ = fam.F, fam.dv, fam.A, fam.rJ
+    for k, lo in ((2, fam.sS), (1, fam.sL), (0, 0.0)):
+        try:
+            s = F.s_of_T[k](T, dv, A, rJ)
+        except (ValueError, ZeroDivisionError):  # no real solution: T is below this piece
+            continue
+        if s >= lo or k == 0:
+            return min(max(s, 0.0), fam.sV)
+    return 0.0
+
+
 def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
     """``(phases, sign, case)``: seven phases of one axis that cover ``D`` from ``v0`` to ``vf`` in exactly ``T``.
 
@@ -352,14 +398,14 @@ def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
         s_hi = fam.sV
         tau_hi = (fam.atV or fam.g(s_hi))[2]
         if tau_hi > T:  # the cruise would end before x reaches vmax: the peak where the changes fill T
-            k = 0 if fam.sL > 0.0 and T <= fam.g(fam.sL)[2] else (1 if T <= fam.g(fam.sS)[2] else 2)
-            s_hi = min(max(F.s_of_T[k](T, fam.dv, A, rJ), 0.0), fam.sV)
+            s_hi = _s_of_T(fam, T)
         h0 = fam.m * T - 0.5 * fam.dv * T0 - Df
-        hi = fam.h(s_hi, T)[0] - Df
+        at_hi = fam.h(s_hi, T)
+        hi = at_hi[0] - Df
         if hi < 0.0:  # beyond the farthest distance in T (rounding at a blocked interval's end)
             if -hi > 1e-9 * (abs(D) + (abs(v0) + abs(vf) + V) * T):
                 return None
-            s, res = s_hi, fam.h(s_hi, T)
+            s, res = s_hi, at_hi
         else:
             s, res = _root(fam, T, Df, 0.0, s_hi, h0, hi)
         cruise = T - res[2]
@@ -378,51 +424,6 @@ def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
     first = rise == high  # the change first, then the cruise (at vf)
     phases = change + cruise + [0.0, 0.0, 0.0] if first else [0.0, 0.0, 0.0] + cruise + change
     return phases, sign, "slowed change, cruise at " + ("vf" if first else "v0")
-
-
-def _check(phases, j, v0, vf, D, V, A, T, p_start, rows):
-    """Integrate ``phases`` exactly; append ``(start, p_start + p, v, a, j)`` of each non-empty phase; ``True`` if it holds.
-
-    Checks the end state ``(D, vf, 0)`` and the limits ``|v| <= V`` (at every
-    phase end and where the acceleration crosses zero inside a phase) and
-    ``|a| <= A``, with relative tolerances.
-    """
-    p, v, a, t = 0.0, v0, 0.0, 0.0
-    vhi = vlo = v0
-    ahi = alo = 0.0
-    for k in range(7):
-        dt = phases[k]
-        if dt <= 0.0:
-            if dt < 0.0:
-                return False
-            continue
-        jk = _ORDER[k] * j
-        rows.append((t, p_start + p, v, a, jk))
-        a1 = a + jk * dt
-        if a * a1 < 0.0:  # the acceleration crosses zero inside the phase: a velocity extremum there
-            ve = v - a * a / (2 * jk)
-            if ve > vhi:
-                vhi = ve
-            elif ve < vlo:
-                vlo = ve
-        p, v, a, t = p + dt * (v + dt * (0.5 * a + dt * jk / 6)), v + dt * (a + 0.5 * jk * dt), a1, t + dt
-        if v > vhi:
-            vhi = v
-        elif v < vlo:
-            vlo = v
-        if a > ahi:
-            ahi = a
-        elif a < alo:
-            alo = a
-    vlim, alim = V * (1 + _LIMIT_RTOL), A * (1 + _LIMIT_RTOL)
-    return (
-        abs(p - D) <= _BC_RTOL * (abs(D) + (abs(v0) + abs(vf) + V) * T)
-        and abs(v - vf) <= _BC_RTOL * V
-        and abs(a) <= _BC_RTOL * A
-        and -vlim <= vlo and vhi <= vlim
-        and -alim <= alo and ahi <= alim
-        and abs(t - T) <= 1e-12 * T
-    )
 
 
 # --- input checks (plain Python for the usual small inputs) ---
@@ -563,44 +564,47 @@ def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F):
 def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
     """Per-axis time-optimal profiles, time-synchronised as Ruckig (RSS 2021, Sec. V)."""
     n = len(p0)
-    for name, vel in (("v0", v0), ("vf", vf)):
-        for i in range(n):
-            if abs(vel[i]) > vmax[i]:
-                raise ValueError(
-                    f"|{name}[{i}]| = {abs(vel[i])!r} exceeds vmax[{i}] = {vmax[i]!r}; scurve plans only from and to "
-                    f"velocities within the limit (a braking pre-phase is not implemented)"
-                )
     axes = []
+    t_lower, limiting, any_blocked = -1.0, 0, False
     for i in range(n):
+        V = vmax[i]
+        if not (-V <= v0[i] <= V and -V <= vf[i] <= V):
+            name, vel = ("v0", v0[i]) if abs(v0[i]) > V else ("vf", vf[i])
+            raise ValueError(
+                f"|{name}[{i}]| = {abs(vel)!r} exceeds vmax[{i}] = {V!r}; scurve plans only from and to "
+                f"velocities within the limit (a braking pre-phase is not implemented)"
+            )
         D = pf[i] - p0[i]
         if D == 0.0 and v0[i] == 0.0 and vf[i] == 0.0:
             axes.append(None)  # at rest throughout
             continue
         rJ = math.sqrt(jmax[i])
-        axes.append((D, rJ) + _axis_step1(v0[i], vf[i], D, vmax[i], amax[i], rJ, F))
-    moving = [a for a in axes if a is not None]
-    if not moving:
+        ax = (D, rJ) + _axis_step1(v0[i], vf[i], D, V, amax[i], rJ, F)
+        axes.append(ax)
+        if ax[4] > t_lower:
+            t_lower, limiting = ax[4], i
+        any_blocked = any_blocked or bool(ax[5])
+    if t_lower < 0.0:
         raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
-    T = t_lower = max(a[4] for a in moving)
-    if any(a[5] for a in moving):
+    T = t_lower
+    if any_blocked:
+        moving = [a for a in axes if a is not None]
         for t in sorted({a[4] for a in moving} | {r for a in moving for _, r in a[5]}):
             # Ruckig's synchronisation: the earliest time no axis has blocked
             if t >= t_lower and not any(lo < t < hi for a in moving for lo, hi in a[5]):
                 T = t
                 break
-    rows_per_axis, durations, jerks, cases = [], [], [], []
+    specs, durations, jerks, cases = [], [], [], []
+    tol = 1e-15 * T
     for i, ax in enumerate(axes):
-        rows = []
         if ax is None:
-            phases, sign, case, ok = [0.0, 0.0, 0.0, T, 0.0, 0.0, 0.0], 1.0, "still", True
-            rows.append((0.0, p0[i], 0.0, 0.0, 0.0))
+            phases, j, case, D, Tc = [0.0, 0.0, 0.0, T, 0.0, 0.0, 0.0], 0.0, "still", 0.0, T
         else:
             D, rJ, profiles, fams, tmin, blocked, T0 = ax
-            own = [p for p in profiles if abs(p[0] - T) <= 1e-15 * T]
-            if own:  # this axis sets (or meets exactly) the common time: its extremal profile
-                Te, sign, s, cruise = own[0]
-                phases, case = _peak_phases(fams[sign], v0[i], vf[i], sign, s, cruise), "time-optimal"
-                Tc = Te
+            for Te, sign, s, cruise in profiles:
+                if -tol <= Te - T <= tol:  # this axis sets (or meets exactly) the common time: its extremal profile
+                    phases, case, Tc = _peak_phases(fams[sign], v0[i], vf[i], sign, s, cruise), "time-optimal", Te
+                    break
             else:
                 got = _held(v0[i], vf[i], D, vmax[i], amax[i], rJ, T, fams, T0, F)
                 if got is None:
@@ -609,21 +613,16 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
                         f"{D!r}) cannot cover its distance in the synchronised duration {T!r} s"
                     )
                 (phases, sign, case), Tc = got, T
-            ok = _check(phases, sign * jmax[i], v0[i], vf[i], D, vmax[i], amax[i], Tc, p0[i], rows)
-            if not ok:
-                raise ValueError(
-                    f"scurve: this boundary case is not covered: the profile of axis {i} (v0={v0[i]!r}, vf={vf[i]!r}, "
-                    f"distance {D!r}, duration {T!r} s) fails its boundary or limit check; no profile is returned"
-                )
-        rows_per_axis.append(rows)
+            j = sign * jmax[i]
+        specs.append((phases, j, p0[i], v0[i], vf[i], D, vmax[i], amax[i], Tc))
         durations.append(phases)
-        jerks.append(sign * jmax[i] if ax is not None else 0.0)
+        jerks.append(j)
         cases.append(case)
-    breaks, local = _assemble(rows_per_axis, T, t0)
+    breaks, local = _build(specs, T, t0)
     info = {
         "duration": T,
         "synchronization": "time",
-        "limiting_axis": max(range(n), key=lambda i: -1.0 if axes[i] is None else axes[i][4]),
+        "limiting_axis": limiting,
         "axis_profiles": cases,
         "phase_durations": durations,
         "axis_jerk": jerks,
@@ -633,42 +632,91 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
     return breaks, local, info
 
 
-def _assemble(rows_per_axis, T, t0):
-    """Common breakpoints (the union of every axis' phase starts) and local cubic coefficients ``(K, n, 4)``.
+def _build(specs, T, t0):
+    """Check every axis' profile and assemble common breakpoints and local cubic coefficients ``(K, n, 4)``.
 
-    Each axis' state at a breakpoint is an exact cubic Taylor step from the
-    start of its phase there (plain floats: faster than numpy at these sizes).
+    ``specs``: per axis ``(phases, j, p0, v0, vf, D, V, A, T_axis)``. The
+    breakpoints are the union of every axis' phase starts. One pass per axis
+    integrates its seven phases exactly (Taylor steps of the cubic), writes its
+    coefficients at every breakpoint inside each phase, and checks the end
+    state ``(p0 + D, vf, 0)``, the limits ``|v| <= V`` (at every phase end and
+    where the acceleration crosses zero inside a phase) and ``|a| <= A`` with
+    relative tolerances: a profile that fails is a ``ValueError``, never returned.
+    Plain floats: faster than numpy at these sizes.
     """
     starts = set()
-    for rows in rows_per_axis:
-        for r in rows:
-            starts.add(r[0])
+    for spec in specs:
+        t = 0.0
+        for dt in spec[0]:
+            if dt > 0.0:
+                starts.add(t)
+                t += dt
     cuts, last = [], None
     for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
         if c < T and (last is None or t0 + c > last) and t0 + c < t0 + T:
             cuts.append(c)
             last = t0 + c
+    K = len(cuts)
     out = []
-    for rows in rows_per_axis:
-        k, nr = 0, len(rows)
-        st, p, v, a, j = rows[0]
-        nxt = rows[1][0] if nr > 1 else T
-        j6 = j / 6
-        for c in cuts:
-            if c >= nxt:  # the next phase of this axis: the last one that starts at or before c
-                k += 1
-                while k + 1 < nr and rows[k + 1][0] <= c:
-                    k += 1
-                st, p, v, a, j = rows[k]
-                nxt = rows[k + 1][0] if k + 1 < nr else T
-                j6 = j / 6
-            tau = c - st
-            if tau == 0.0:
-                out += (j6, 0.5 * a, v, p)
-            else:
-                ja = j * tau
-                out += (j6, 0.5 * (a + ja), v + tau * (a + 0.5 * ja), p + tau * (v + tau * (0.5 * a + ja / 6)))
-    local = np.array(out).reshape(len(rows_per_axis), len(cuts), 4).transpose(1, 0, 2)
+    for i, (phases, j, p0, v0, vf, D, V, A, Ta) in enumerate(specs):
+        p, v, a, t = 0.0, v0, 0.0, 0.0
+        vhi = vlo = v0
+        ahi = alo = 0.0
+        ci, bad = 0, False
+        last_k = max(k for k in range(7) if phases[k] > 0.0)
+        for k in range(7):
+            dt = phases[k]
+            if dt <= 0.0:
+                bad = bad or dt < 0.0
+                continue
+            jk = _ORDER[k] * j
+            end = t + dt
+            # the coefficients at the breakpoints in [t, end) (the last phase takes the rest)
+            j6, a2, pa = jk / 6, 0.5 * a, p0 + p
+            while ci < K and (cuts[ci] < end or k == last_k):
+                tau = cuts[ci] - t
+                if tau == 0.0:
+                    out += (j6, a2, v, pa)
+                else:
+                    ja = jk * tau
+                    out += (j6, a2 + 0.5 * ja, v + tau * (a + 0.5 * ja), pa + tau * (v + tau * (a2 + ja / 6)))
+                ci += 1
+            a1 = a + jk * dt
+            if a * a1 < 0.0:  # the acceleration crosses zero inside the phase: a velocity extremum there
+                ve = v - a * a / (2 * jk)
+                if ve > vhi:
+                    vhi = ve
+                elif ve < vlo:
+                    vlo = ve
+            p, v, a, t = p + dt * (v + dt * (a2 + dt * j6)), v + dt * (a + 0.5 * jk * dt), a1, end
+            if v > vhi:
+                vhi = v
+            elif v < vlo:
+                vlo = v
+            if a > ahi:
+                ahi = a
+            elif a < alo:
+                alo = a
+        vlim, alim = V * (1 + _LIMIT_RTOL), A * (1 + _LIMIT_RTOL)
+        if (
+            bad
+            or ci != K
+            or not abs(p - D) <= _BC_RTOL * (abs(D) + (abs(v0) + abs(vf) + V) * Ta)
+            or not abs(v - vf) <= _BC_RTOL * V
+            or not abs(a) <= _BC_RTOL * A
+            or not (-vlim <= vlo and vhi <= vlim and -alim <= alo and ahi <= alim)
+            or not abs(t - Ta) <= 1e-12 * Ta
+        ):
+            raise ValueError(
+                f"scurve: this boundary case is not covered: the profile of axis {i} (v0={v0!r}, vf={vf!r}, "
+                f"distance {D!r}, duration {Ta!r} s) fails its boundary or limit check; no profile is returned"
+            )
+    if not math.isfinite(sum(out)):
+        raise ValueError(
+            "scurve: the polynomial coefficients overflow for these inputs (a value beyond the float range); "
+            "rescale the problem (other length or time units)"
+        )
+    local = np.fromiter(out, float, len(out)).reshape(len(specs), K, 4).transpose(1, 0, 2)
     return [t0 + x for x in cuts] + [t0 + T], local
 
 
@@ -746,7 +794,8 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     v0 = _floats(v0, "v0", n, f"a number or a sequence of {n} numbers")
     vf = _floats(vf, "vf", n, f"a number or a sequence of {n} numbers")
     F = _fns()
-    if any(v0) or any(vf):
+    moving = any(v0) or any(vf)
+    if moving:  # the coefficients are checked finite in _build
         breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F)
     else:
         breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F)
@@ -755,7 +804,7 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
             f"the move is too short to resolve in time: its minimum duration {info['duration']:.3g} s vanishes next "
             f"to t0 = {t0:g} s in floating point; give a longer move or t0 nearer 0"
         )
-    return Trajectory._from_local(breaks, local, "scurve", info)
+    return Trajectory._from_local(breaks, local, "scurve", info, finite=moving)
 
 
 def ruckig_duration(p0, pf, vmax, amax, jmax, v0=0.0, vf=0.0, synchronization: str = "time") -> float:

@@ -18,25 +18,45 @@ Analysis", IEEE T-RO 34(3), 2018 (TOPP-RA), on a grid
 - backward pass: the controllable sets ``K_i = [lo_i, hi_i]``, the speeds
   from which the end speed ``sdf`` can still be reached (their Sec. IV-A,
   eq. 12); forward pass: the greedy largest ``u_i`` that keeps
-  ``x_{i+1}`` in ``K_{i+1}`` (their Sec. IV-B, eq. 14). The result is
-  time-optimal for the discretised problem (their Theorem 3).
+  ``x_{i+1}`` in ``K_{i+1}`` (their Sec. IV-B, eq. 14). With constraints
+  at the grid points only, the greedy result is time-optimal for the
+  discretised problem (their Theorem 3); with ours inside the intervals, see
+  below.
 
 The per-interval problems are linear programs in two variables; here they are
 solved in closed form (Fourier-Motzkin elimination of ``u``, vectorised over
 the grid with numpy), not by a generic LP solver.
 
 **Limits at every time, not only at the grid points.** Each interval's
-constraints are imposed at five points with the interval's own ``(u, x(s))``,
-``x(s) = x_i + 2 (s - s_i) u``: its start (collocation), its end
-(``x_{i+1}``, toppra's "interpolation" scheme) and the quarter points between
-(ours). The result is then verified at the odd eighths of every interval;
-where a sample exceeds a limit by more than ``VERIFY_RTOL`` (1e-5) that
-interval's limits are tightened by the measured ratio (to the power
-``TIGHTEN_POWER``) and the problem is solved again (at most ``MAX_TIGHTEN``
-rounds, else a ``ValueError``). So the limits hold exactly (to round-off) at
-the grid points and to 1e-5 on the verification samples; between samples an
-eighth of an interval apart a smooth excess grows by O(Delta^2) more (the
-tests measure under 1e-4 on dense samples at the default 200 points).
+constraints are imposed at points with the interval's own ``(u, x(s))``,
+``x(s) = x_i + 2 (s - s_i) u``: its start (collocation), its end (``x_{i+1}``,
+toppra's "interpolation" scheme), its quarter points and the path's own
+breakpoints inside it (ours). Every interval is sampled at its eighths; after a
+solve, each signed limit ratio is interpolated between neighbouring samples by a
+parabola and its peak estimated (exact at the samples, ``O(h^3)`` between them).
+Where an estimated peak exceeds a limit by more than ``CHECK_RTOL`` (2e-4), that
+interval is *refined*: its samples are halved in spacing (as often as the
+``h^2`` law of interpolation says), its constraint points become the old
+samples, and the problem is solved again. Intervals whose velocity limit curve
+is so convex that a speed riding it would exceed the limit between constraint
+points (a joint rate peaking near a singularity) get, before the first solve,
+velocity rows at finer points with ``q'`` from the cubic Hermite interpolant of
+the samples' ``q'`` and ``q''`` (no path evaluation), and their check reads
+the velocity on those points, so one solve usually suffices (every benchmark
+and test path here). The limits hold exactly (to
+round-off) at the constraint points, hence at the grid points, and to
+``CHECK_RTOL`` on the estimates between samples (the tests measure under 1e-3
+on dense samples). Nothing is tightened: the constraints are the limits
+themselves at more points, so holding them costs no more than necessary.
+
+**The forward pass, where greedy is not optimal.** A velocity limit inside an
+interval couples ``x_i`` and ``x_{i+1}`` with a negative slope
+(``(1 - f) x_i + f x_{i+1} <= xv(s_f)``), so the largest ``x_i`` can force a small
+``x_{i+1}``: under a convex velocity limit curve the greedy pass zig-zags
+(0.46 % too slow on the paper's line at 200 points). There the pass looks one
+interval ahead (see :func:`_forward`). :func:`duration_lower_bound` certifies
+how close a result is to the best time law of its class (within 0.05 % on the
+benchmark's paths).
 """
 
 from __future__ import annotations
@@ -50,16 +70,17 @@ from . import _validate
 from .trajectory import TIME_TOL, Segment, Trajectory
 
 __all__ = [
-    "time_optimal",
-    "joint_path",
-    "straight_path",
-    "velocity_limit_curve",
-    "limit_ratios",
-    "toppra_reference",
-    "toppra_path",
-    "TimeOptimal",
     "JointPath",
     "PathError",
+    "TimeOptimal",
+    "duration_lower_bound",
+    "joint_path",
+    "limit_ratios",
+    "straight_path",
+    "time_optimal",
+    "toppra_path",
+    "toppra_reference",
+    "velocity_limit_curve",
 ]
 
 #: Volume ratio |det J| / (||J||_F / sqrt(n))^n below which a Jacobian counts as singular
@@ -78,8 +99,12 @@ CHECK_RTOL = 2e-4
 LOOKAHEAD_RTOL = 1e-3
 #: A refined interval's predicted excess is brought to ``CHECK_RTOL / REFINE_MARGIN``.
 REFINE_MARGIN = 4.0
-#: Bisection (or golden-section) steps of the forward pass's two-interval look-ahead.
-LOOKAHEAD_STEPS = 20
+#: Before the first forward pass, intervals whose predicted velocity excess exceeds this are refined.
+PRIOR_RTOL = CHECK_RTOL
+#: ... to ``CHECK_RTOL / PRIOR_MARGIN`` (the prediction assumes the worst case, a speed riding the curve).
+PRIOR_MARGIN = 1.0
+#: Bisection steps of the forward pass's two-interval look-ahead (relative precision 2**-steps).
+LOOKAHEAD_STEPS = 16
 #: Where inside each grid interval :meth:`TimeOptimal.active_limits` reads the ratios, besides both ends.
 INNER_FRACTIONS = (0.25, 0.5, 0.75)
 #: The limits are used internally as ``(1 - SAFETY) * limit``, so round-off never exceeds them.
@@ -550,6 +575,7 @@ class _Group:
     dq: np.ndarray  # (m, 2**level + 1, n)
     ddq: np.ndarray
     rows: object = None  # its _Rows, once computed
+    fine: tuple | None = None  # (rows of idx, q' at 2**k + 1 ... points): interpolated velocity rows, if any
 
 
 @dataclass
@@ -848,7 +874,7 @@ def _forward(rows, lo, hi, P, x0):
     ``x_{i+1}`` minimises the time of the two intervals,
     ``1 / (sqrt(x_i) + sqrt(x_{i+1})) + 1 / (sqrt(x_{i+1}) + sqrt(x_{i+2}(x_{i+1})))`` with
     ``x_{i+2}`` the greedy choice from it: a convex function of ``x_{i+1}`` (``x_{i+2}`` is concave in
-    it), minimised by golden-section search over the admissible range. Every choice stays inside the
+    it), minimised by bisection on its derivative over the admissible range. Every choice stays inside the
     controllable sets, so feasibility is kept.
     """
     grid = P.grid
@@ -869,46 +895,45 @@ def _forward(rows, lo, hi, P, x0):
         parts.append((R.idx, _prune(slope, icpt, lo[R.idx], hi[R.idx], hi[R.idx + 1]), slope, icpt))
     st, S_l, I_l = _packed(M, parts)
     lo_l, hi_l = lo.tolist(), hi.tolist()
-    sqrt = math.sqrt
 
-    def reach(i, xi):  # the greedy x_{i+1} from x_i
-        nxt = hi_l[i + 1]
+    def reach_line(i, xi):  # the greedy x_{i+1} from x_i, and the slope of the line that binds it
+        nxt, sl = hi_l[i + 1], 0.0
         for r in range(st[i], st[i + 1]):
             v = I_l[r] + S_l[r] * xi
             if v < nxt:
-                nxt = v
-        return nxt if nxt >= lo_l[i + 1] else lo_l[i + 1]
+                nxt, sl = v, S_l[r]
+        return (nxt, sl) if nxt >= lo_l[i + 1] else (lo_l[i + 1], 0.0)
 
     x = [0.0] * N
     xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
-    y = reach(0, xi)
+    y = reach_line(0, xi)[0]
     for i in range(N - 2):
         # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
         z = up = hi_l[i + 2]
-        za = 0.0
         for r in range(st[i + 1], st[i + 2]):
             v = I_l[r] + S_l[r] * y
             if v < z:
-                z, za = v, S_l[r]
+                z = v
             if v < up and S_l[r] >= 0:
                 up = v
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, za, owner[i], float(P.delta[i]), lo_l, reach)
+            y, z = _lookahead(i, xi, y, z, owner[i], float(P.delta[i]), lo_l, reach_line)
         x[i + 1] = xi = y
         y = z
     x[N - 1] = y
     return np.array(x)
 
 
-def _lookahead(i, xi, y, z, za, owner, delta, lo_l, reach):
+def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
     """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`_forward`).
 
-    ``y, z`` the greedy choices, ``za`` the slope of the line that binds ``z``. The two intervals' time
-    ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``: on the piece
-    where that line keeps binding, its root of ``T'`` by bisection; if another line binds there,
-    golden-section search on ``T`` itself.
+    ``y, z`` the greedy choices. The two intervals' time
+    ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``
+    (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): bisection on the sign of its
+    derivative, taken with the line that binds ``z`` at ``v``, over the ``v`` that interval
+    ``i``'s rows allow.
     """
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
@@ -921,52 +946,26 @@ def _lookahead(i, xi, y, z, za, owner, delta, lo_l, reach):
         return y, z
     sqrt = math.sqrt
     sx = sqrt(xi)
-    zc = z - za * y  # the binding line z = za v + zc
 
-    def slope(v):  # T'(v) on the piece
-        sv, w = sqrt(v), za * v + zc
+    def slope(v):  # dT/dv
+        w, wa = reach_line(i + 1, v)
+        sv = sqrt(v)
         if sv == 0 or w <= 0:
             return -math.inf
         sw = sqrt(w)
-        return -0.5 / (sv * (sx + sv) ** 2) - (0.5 / sv + 0.5 * za / sw) / (sv + sw) ** 2
-
-    def cost(v):
-        sv = sqrt(v)
-        sw = sqrt(reach(i + 1, v))
-        return 1 / (sx + sv) + 1 / (sv + sw) if sx + sv > 0 and sv + sw > 0 else math.inf
+        return -0.5 / (sv * (sx + sv) ** 2) - (0.5 / sv + 0.5 * wa / sw) / (sv + sw) ** 2
 
     if slope(y) <= 0:
         return y, z
     a, b = low, y
-    if slope(a) < 0:
-        for _ in range(LOOKAHEAD_STEPS):
-            m = 0.5 * (a + b)
-            if slope(m) < 0:
-                a = m
-            else:
-                b = m
-        best = 0.5 * (a + b)
-        w = reach(i + 1, best)
-        if abs(w - (za * best + zc)) <= 1e-9 * max(w, z):  # still on the piece
-            return best, w
-        a, b = low, y
-    g = 0.6180339887498949
-    c1, c2 = b - g * (b - a), a + g * (b - a)
-    f1, f2 = cost(c1), cost(c2)
     for _ in range(LOOKAHEAD_STEPS):
-        if f1 <= f2:
-            b, c2, f2 = c2, c1, f1
-            c1 = b - g * (b - a)
-            f1 = cost(c1)
+        m = 0.5 * (a + b)
+        if slope(m) < 0:
+            a = m
         else:
-            a, c1, f1 = c1, c2, f2
-            c2 = a + g * (b - a)
-            f2 = cost(c2)
-    best, fb = (c1, f1) if f1 <= f2 else (c2, f2)
-    sy = sqrt(y)
-    if fb < 1 / (sx + sy) + 1 / (sy + sqrt(z)):
-        return best, reach(i + 1, best)
-    return y, z
+            b = m
+    best = 0.5 * (a + b)
+    return best, reach_line(i + 1, best)[0]
 
 
 def _ratios(G, P, x, u):
@@ -980,6 +979,28 @@ def _ratios(G, P, x, u):
     return np.concatenate([gv, ga], axis=2)
 
 
+def _peaks(g, P, idx):
+    """Largest ``|g|`` per row of ``g`` ``(m, S, C)`` (signed ratios at ``S`` equally spaced points of the
+    intervals ``idx``), between the points estimated by parabolas through neighbouring triples."""
+    gm, g0, gp = g[:, :-2], g[:, 1:-1], g[:, 2:]
+    c2 = gm - 2 * g0 + gp
+    b = 0.5 * (gp - gm)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inside = np.abs(b) <= np.abs(c2)  # the vertex -b / c2 lies within one spacing of the middle sample
+        peak = np.where(inside, np.abs(g0 - b * b / (2 * np.where(inside, c2, 1.0))), 0.0).max(axis=2)
+    ek, ef = P.extra[0], P.extra[1]
+    if ek.size:  # not across a breakpoint of the path (a kink; a constraint point itself)
+        loc = np.full(P.delta.size, -1)
+        loc[idx] = np.arange(idx.size)
+        mine = loc[ek] >= 0
+        pos = ef[mine] * (g.shape[1] - 1)  # in point spacings; triple j spans (j - 1, j + 1)
+        for j in (np.floor(pos), np.ceil(pos)):
+            j = j.astype(int)
+            ok = (j >= 1) & (j <= g.shape[1] - 2)
+            peak[loc[ek[mine]][ok], j[ok] - 1] = 0.0
+    return np.maximum(np.abs(g).max(axis=(1, 2)), peak.max(axis=1))
+
+
 def _estimate(P, x, u):
     """Per interval, the largest limit ratio between its samples, estimated by parabolas through sample triples.
 
@@ -988,28 +1009,24 @@ def _estimate(P, x, u):
     extremum taken where it falls between them (the peak of a smooth
     function is found to ``O(h^3)``, ``h`` the sample spacing). Triples
     around one of the path's breakpoints (a kink of the ratio, and a
-    constraint point itself) are not interpolated.
+    constraint point itself) are not interpolated. In intervals with
+    interpolated velocity rows (:func:`_interpolated_velocity_rows`), the
+    velocity ratio is read on their finer points, true samples and Hermite
+    interpolants of ``q'`` between them.
     """
     est = np.zeros(P.delta.size)
-    ek, ef = P.extra[0], P.extra[1]
+    n = P.vmax.size
     for G in P.groups:
         g = _ratios(G, P, x, u)
-        gm, g0, gp = g[:, :-2], g[:, 1:-1], g[:, 2:]
-        c2 = gm - 2 * g0 + gp
-        b = 0.5 * (gp - gm)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            inside = np.abs(b) <= np.abs(c2)  # the vertex -b / c2 lies within one spacing of the middle sample
-            peak = np.where(inside, np.abs(g0 - b * b / (2 * np.where(inside, c2, 1.0))), 0.0).max(axis=2)
-        if ek.size:
-            loc = np.full(P.delta.size, -1)
-            loc[G.idx] = np.arange(G.idx.size)
-            mine = loc[ek] >= 0
-            pos = ef[mine] * (g.shape[1] - 1)  # in sample spacings; triple j spans (j - 1, j + 1)
-            for j in (np.floor(pos), np.ceil(pos)):
-                j = j.astype(int)
-                ok = (j >= 1) & (j <= g.shape[1] - 2)
-                peak[loc[ek[mine]][ok], j[ok] - 1] = 0.0
-        est[G.idx] = np.maximum(np.abs(g).max(axis=(1, 2)), peak.max(axis=1))
+        e = _peaks(g[..., n:], P, G.idx)
+        ev = _peaks(g[..., :n], P, G.idx)
+        if G.fine is not None:
+            sel, dq_f = G.fine
+            i = G.idx[sel]
+            f = np.linspace(0.0, 1.0, dq_f.shape[1])[None, :]
+            xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)
+            ev[sel] = _peaks(dq_f * np.sqrt(xs)[..., None] / P.vmax, P, i)
+        est[G.idx] = np.maximum(e, ev)
     return est
 
 
@@ -1017,7 +1034,7 @@ def _refine(P, steps):
     """Halve the sample spacing of each interval ``steps[i]`` times (up to ``MAX_LEVEL``); its constraint points
     become its old samples. The new samples of all intervals are evaluated in one call of the path.
     """
-    plan, pts = [], []
+    plan, pts, owner = [], [], []
     groups = []
     for G in P.groups:
         k = np.minimum(steps[G.idx], MAX_LEVEL - G.level)
@@ -1027,22 +1044,29 @@ def _refine(P, steps):
         keep = k == 0
         if keep.any():
             rows = None if G.rows is None else _Rows(*(getattr(G.rows, f)[keep] for f in _ROW_FIELDS))
-            groups.append(_Group(G.level, G.idx[keep], G.dq[keep], G.ddq[keep], rows))
-        for kk in (int(k.max()),):  # one level for all (fewer groups: fewer numpy calls per round)
-            sel = k > 0
-            S_old, S_new = 2**G.level + 1, 2 ** (G.level + kk) + 1
-            new = np.arange(S_new) % 2**kk != 0  # the samples the old level does not have
-            idx = G.idx[sel]
-            frac = np.flatnonzero(new) / (S_new - 1)
-            d = P.grid[idx + 1] - P.grid[idx]
-            pts.append((P.grid[idx, None] + frac[None, :] * d[:, None]).ravel())
-            plan.append((G, sel, idx, kk, new, frac.size, S_old, S_new))
+            fine = None
+            if G.fine is not None and keep[G.fine[0]].any():
+                sel, dq_u = G.fine
+                kept = keep[sel]
+                fine = ((np.cumsum(keep) - 1)[sel[kept]], dq_u[kept])
+            groups.append(_Group(G.level, G.idx[keep], G.dq[keep], G.ddq[keep], rows, fine))
+        kk = int(k.max())  # one level for all refined intervals of the group (fewer groups, fewer numpy calls)
+        sel = k > 0
+        S_new = 2 ** (G.level + kk) + 1
+        new = np.arange(S_new) % 2**kk != 0  # the samples the old level does not have
+        idx = G.idx[sel]
+        frac = np.flatnonzero(new) / (S_new - 1)
+        d = P.grid[idx + 1] - P.grid[idx]
+        pts.append((P.grid[idx, None] + frac[None, :] * d[:, None]).ravel())
+        owner.append(np.repeat(idx, frac.size))
+        plan.append((G, sel, idx, kk, new, frac.size, S_new))
+    owner = np.concatenate(owner)
     try:
         dq_all, ddq_all = _derivs(P.path, np.concatenate(pts), "sample")
     except PathError as exc:
-        raise _located(exc, lambda k: f"between grid points (s = {exc.s:.6g})") from exc
+        raise _located(exc, lambda k: f"between {owner[k]} and {owner[k] + 1}") from exc
     at = 0
-    for G, sel, idx, kk, new, c, S_old, S_new in plan:
+    for G, sel, idx, kk, new, c, S_new in plan:
         m, n = idx.size, G.dq.shape[2]
         dq, ddq = np.empty((m, S_new, n)), np.empty((m, S_new, n))
         dq[:, :: 2**kk], ddq[:, :: 2**kk] = G.dq[sel], G.ddq[sel]
@@ -1079,33 +1103,73 @@ def _velocity_excess(P, xmax):
     return out
 
 
+def _hermite(dq, ddq, hD, frac):
+    """``q'`` ``(m, len(frac), n)`` at fractions ``frac`` of intervals sampled at ``S`` equal points
+    (``dq``, ``ddq`` ``(m, S, n)``, spacing ``hD`` ``(m,)`` in ``s``): the cubic Hermite interpolant of
+    ``q'`` with slopes ``q''`` on the sample interval holding each fraction."""
+    S = dq.shape[1]
+    a = np.minimum((frac * (S - 1)).astype(int), S - 2)
+    t = (frac * (S - 1) - a)[None, :, None]
+    h = hD[:, None, None]
+    h00, h10, h01, h11 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
+    return h00 * dq[:, a] + h10 * h * ddq[:, a] + h01 * dq[:, a + 1] + h11 * h * ddq[:, a + 1]
+
+
+def _interpolated_velocity_rows(G, P, flag, k):
+    """Velocity rows at ``2**k`` times the constraint density in the intervals ``flag`` of the group ``G``.
+
+    ``q'`` there is the cubic Hermite interpolant of the samples' ``q'`` and ``q''`` (its derivative), so
+    no path evaluation is needed (error ``O(h^4)``, ``h`` the sample spacing). The check after the solve
+    reads the velocity there on the same fine points (true samples where they are samples); an
+    interval whose estimate still exceeds the limits is refined with true samples.
+    """
+    R, S, L = G.rows, G.dq.shape[1], G.level
+    sel = np.flatnonzero(flag[G.idx])
+    dq, ddq = G.dq[sel], G.ddq[sel]
+    hD = P.delta[G.idx[sel]] / (S - 1)
+    U = 2 ** (L - 1 + k) + 1  # the fine points, constraint points among them
+    allf = np.linspace(0.0, 1.0, U)
+    coarse = np.round(allf * (S - 1)).astype(int)
+    on = np.abs(allf * (S - 1) - coarse) < 1e-9  # fine points that are samples
+    dq_u = np.empty((sel.size, U, dq.shape[2]))
+    dq_u[:, on] = dq[:, coarse[on]]
+    dq_u[:, ~on] = _hermite(dq, ddq, hD, allf[~on])
+    G.fine = (sel, dq_u)
+    # new velocity rows: the fine points that are not constraint points (every other sample) already
+    new = np.abs(allf * (2 ** (L - 1)) - np.round(allf * 2 ** (L - 1))) > 1e-9
+    fine, xv_f = allf[new], _velocity_cap(dq_u[:, new], P.vmax * (1 - SAFETY))
+    m, V = G.idx.size, fine.size
+    fv, xvv = np.full((m, V), 0.5), np.full((m, V), np.inf)
+    fv[sel], xvv[sel] = fine, xv_f
+    fv, xvv = np.concatenate([R.fv, fv], axis=1), np.concatenate([R.xvv, xvv], axis=1)
+    d = P.delta[G.idx[sel]][:, None]
+    cap_new = _pair_caps(R.alpha[sel], R.beta[sel], xvv[sel] / (2 * fv[sel] * d), 1.0 / (2 * fv[sel] * d))
+    cap = R.cap.copy()
+    cap[sel] = np.minimum(cap[sel], cap_new)
+    G.rows = _Rows(R.idx, R.alpha, R.beta, fv, xvv, cap)
+
+
 def _solve(P, x0, xf):
     """Backward and forward passes; intervals whose estimated between-sample ratio exceeds the limit are refined.
 
-    Before the first forward pass, intervals where the velocity limit curve is so convex that a speed
-    riding it (up to the controllable sets' bounds) would exceed the limit between constraint points by
-    more than ``CHECK_RTOL`` are refined and the backward pass repeated (so that one solve usually
-    suffices, near a singularity too); after each forward pass, those whose estimated excess is too large.
+    Before the first solve, intervals where the velocity limit curve is so convex that a speed riding it
+    (up to the interval's feasible bound) would exceed the limit between constraint points by more than
+    ``PRIOR_RTOL`` get interpolated velocity rows (:func:`_interpolated_velocity_rows`; so that one solve
+    usually suffices, near a singularity too); after each solve, the intervals whose estimated excess is
+    too large are refined with true samples.
     """
     (G,) = P.groups
     G.rows = _group_rows(G, P)
     cap = np.append(G.rows.cap, G.rows.cap[-1])
-    prior = _velocity_excess(P, np.maximum(cap[:-1], cap[1:])) > CHECK_RTOL  # with x up to the feasible bound
+    steps = _steps(_velocity_excess(P, np.maximum(cap[:-1], cap[1:])), PRIOR_RTOL, PRIOR_MARGIN)  # x <= cap
+    if steps.any():
+        _interpolated_velocity_rows(G, P, steps > 0, int(steps.max()))
     for rounds in range(MAX_ROUNDS + 1):
         for G in P.groups:
             if G.rows is None:
                 G.rows = _group_rows(G, P)
         rows = [G.rows for G in P.groups]
         lo, hi, cap = _backward(rows, P, xf)
-        if rounds == 0 and prior.any():  # again with x up to the controllable sets' bound (tighter)
-            steps = _steps(_velocity_excess(P, np.maximum(hi[:-1], hi[1:])))
-            if steps.any():
-                _refine(P, steps.astype(int))
-                for G in P.groups:
-                    if G.rows is None:
-                        G.rows = _group_rows(G, P)
-                rows = [G.rows for G in P.groups]
-                lo, hi, cap = _backward(rows, P, xf)
         x = _forward(rows, lo, hi, P, x0)
         u = np.diff(x) / (2 * P.delta)
         est = _estimate(P, x, u)
@@ -1163,8 +1227,10 @@ class TimeOptimal:
     vmax, amax : ndarray (n,)
         The limits.
     info : dict
-        ``rounds`` (tightening rounds), ``sample_ratio`` (largest limit ratio on the
-        verification samples), ``n_grid``, ``method``.
+        ``rounds`` (refine-and-solve rounds after the first solve), ``sample_ratio``
+        (the largest limit ratio estimated between the samples), ``n_grid``,
+        ``levels`` (intervals per refinement level: ``{3: ..., 4: ...}``, 3 = eighths),
+        ``interpolated`` (intervals with interpolated velocity rows).
     """
 
     path: object
@@ -1258,8 +1324,8 @@ class TimeOptimal:
         counted from 1) for the quantity with the largest ratio to its limit at
         the points where the interval's limits are imposed (its ends and
         ``INNER_FRACTIONS``), if that ratio is at least ``1 - rtol``; ``"none"``
-        otherwise (a transition between limits, or an interval whose limits were
-        tightened by more than ``rtol`` to hold them between the points).
+        otherwise (a transition between limits, or an interval whose binding
+        point lies between those fractions).
         """
         rtol = _validate.positive(rtol, "rtol")
         g, u, x = self.grid, self.u, self.x
@@ -1311,10 +1377,10 @@ def time_optimal(path, vmax, amax, n_grid: int = 200, sd0: float = 0.0, sdf: flo
     """The fastest traversal of a path under joint velocity and acceleration limits (TOPP-RA).
 
     Pham and Pham, IEEE T-RO 2018: controllable sets by a backward pass, then a
-    greedy forward pass, on a uniform grid of ``n_grid`` points over the
-    path's parameter range; the 2-variable LPs in closed form (see the module
-    docstring). The limits hold at the grid points and, by tighten-and-verify,
-    between them.
+    forward pass (greedy, with a one-interval look-ahead where greedy is not
+    optimal), on a uniform grid of ``n_grid`` points over the path's parameter
+    range; the 2-variable LPs in closed form (see the module docstring). The
+    limits hold at the grid points and, by estimate-and-refine, between them.
 
     Parameters
     ----------
@@ -1366,8 +1432,102 @@ def time_optimal(path, vmax, amax, n_grid: int = 200, sd0: float = 0.0, sdf: flo
     grid[-1] = sf
     P = _problem(path, grid, vmax, amax)
     x, u, lo, hi, cap, rounds, ratio = _solve(P, x0, xf)
-    info = {"rounds": rounds, "sample_ratio": ratio, "n_grid": N}
+    levels, interpolated = {}, 0
+    for G in P.groups:
+        levels[G.level] = levels.get(G.level, 0) + int(G.idx.size)
+        interpolated += 0 if G.fine is None else int(G.fine[0].size)
+    info = {"rounds": rounds, "sample_ratio": ratio, "n_grid": N, "levels": dict(sorted(levels.items())),
+            "interpolated": interpolated}
     return _result(path, grid, x, u, lo, hi, cap, vmax, amax, "time_optimal", info)
+
+
+def duration_lower_bound(timed: TimeOptimal, n_points: int = 17) -> float:
+    """A certified lower bound on the duration of any traversal of ``timed``'s path that holds the limits.
+
+    Among all time laws with a constant path acceleration between ``timed``'s grid
+    points (the class of TOPP-RA's and toppra's results), the same boundary speeds,
+    and the limits held at ``n_points`` equally spaced points of every grid interval
+    (so every such time law that holds them at every time), none is shorter than the
+    returned duration. With ``x_i = s'(s_i)^2`` the duration
+    ``f(x) = sum_i 2 Delta_i / (sqrt(x_i) + sqrt(x_{i+1}))`` is convex (``1/t`` is
+    convex decreasing, ``sqrt(x_i) + sqrt(x_{i+1})`` concave) and the limits at the
+    points are linear inequalities in ``x`` (Pham & Pham eqs. 1, 3), so for the
+    profile ``x^`` of ``timed`` and every feasible ``x``
+    ``f(x) >= f(x^) + grad f(x^) . (x - x^)``: minimising the right side is a linear
+    program (scipy's HiGHS). The bound is tight when ``x^`` is optimal, so
+    ``timed.tf / bound - 1`` says how far ``timed`` is from the best such time law.
+
+    Parameters
+    ----------
+    timed : TimeOptimal
+        A result of :func:`time_optimal` (or :func:`toppra_reference`), its path speed
+        positive at every inner grid point.
+    n_points : int
+        Points per grid interval where the limits are imposed, both ends included, >= 2.
+
+    Returns
+    -------
+    float
+        Duration (s), ``<= timed.tf`` up to the solver's tolerance when ``timed`` holds the limits.
+
+    Raises
+    ------
+    ValueError
+        ``timed`` not a :class:`TimeOptimal`, ``n_points < 2``, a zero path speed at an
+        inner grid point, or an infeasible linear program.
+
+    >>> line = straight_path([0.0], [1.0])
+    >>> timed = time_optimal(line, vmax=0.5, amax=1.0, n_grid=9)
+    >>> round(duration_lower_bound(timed), 6), round(timed.tf, 6)
+    (2.5, 2.5)
+    """
+    if not isinstance(timed, TimeOptimal):
+        raise ValueError(f"timed must be a TimeOptimal (from time_optimal), got {type(timed).__name__}")
+    if isinstance(n_points, (bool, np.bool_)) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
+        raise ValueError(f"n_points must be an integer >= 2 (points per grid interval), got {n_points!r}")
+    K = int(n_points) - 1
+    from scipy import sparse
+    from scipy.optimize import linprog  # optional: only the bound needs it
+
+    g, x_hat = timed.grid, np.asarray(timed.x, dtype=float)
+    N, M = g.size, g.size - 1
+    if np.any(~(x_hat[1:-1] > 0)):
+        i = int(np.flatnonzero(~(x_hat[1:-1] > 0))[0]) + 1
+        raise ValueError(f"timed must have a positive path speed at its inner grid points, got 0 at grid index {i}")
+    d = np.diff(g)
+    f = np.linspace(0.0, 1.0, K + 1)
+    idx = np.repeat(np.arange(M), K + 1)
+    F = np.tile(f, M)
+    D = d[idx]
+    s = np.minimum(g[idx] + F * D, g[-1])
+    dq, ddq = _derivs(timed.path, s, "sample")
+    n = dq.shape[1]
+    rows = np.arange(s.size)
+    ri, ci, val, rhs = [rows, rows], [idx, idx + 1], [1 - F, F], [_velocity_cap(dq, timed.vmax)]
+    # velocity: x(s_f) = (1 - f) x_i + f x_{i+1} <= (vmax / |q'|)^2; acceleration:
+    # |q' (x_{i+1} - x_i) / (2 Delta) + q'' x(s_f)| <= amax (Pham & Pham eqs. 1, 3)
+    for sign in (1.0, -1.0):
+        for j in range(n):
+            r = rows + len(ri) // 2 * s.size
+            ri += [r, r]
+            ci += [idx, idx + 1]
+            val += [sign * (-dq[:, j] / (2 * D) + ddq[:, j] * (1 - F)), sign * (dq[:, j] / (2 * D) + ddq[:, j] * F)]
+            rhs.append(np.full(s.size, timed.amax[j]))
+    rhs = np.concatenate(rhs)
+    finite = np.isfinite(rhs)
+    A = sparse.csr_matrix((np.concatenate(val), (np.concatenate(ri), np.concatenate(ci))), shape=(rhs.size, N))
+    sq = np.sqrt(x_hat)
+    den = sq[:-1] + sq[1:]
+    grad = np.zeros(N)
+    with np.errstate(divide="ignore"):
+        c = -d / den**2  # d/dx_i of 2 Delta / (sqrt(x_i) + sqrt(x_{i+1})) is -Delta / (den^2 sqrt(x_i))
+        grad[:-1] += np.where(sq[:-1] > 0, c / np.where(sq[:-1] > 0, sq[:-1], 1.0), 0.0)
+        grad[1:] += np.where(sq[1:] > 0, c / np.where(sq[1:] > 0, sq[1:], 1.0), 0.0)
+    bounds = [(x_hat[0], x_hat[0])] + [(0.0, None)] * (N - 2) + [(x_hat[-1], x_hat[-1])]
+    res = linprog(grad, A_ub=A[finite], b_ub=rhs[finite], bounds=bounds, method="highs")
+    if res.status != 0:
+        raise ValueError(f"the bound's linear program has no solution ({res.message})")
+    return float(np.sum(2 * d / den) + grad @ (res.x - x_hat))
 
 
 # --- toppra, the reference implementation -----------------------------------------------------

@@ -417,19 +417,23 @@ def _fake_points(times, td, theta, A, max_iter=60):
         J[:, sub, sub - 1] = w[:, 1:] * inv[:, 0]  # d dv_r / d phi_(r-1) = 1 / T_d of segment r
         J[:, sup, sup + 1] = w[:, :-1] * inv[:, 0]  # d dv_r / d phi_(r+1) = 1 / T_d of segment r + 1
         step = np.zeros((k, n))
+        # numpy's batched dense LU: J is tridiagonal, but LAPACK's ?gtsv has no batched form in numpy
+        # and would import scipy.linalg (150-200 ms the first time) for k = m - 2 of a few unknowns
         step[:, idx] = np.linalg.solve(J, -r[:, idx].T[:, :, None])[:, :, 0].T
         lam = np.ones(n)
         searching = active.copy()
+        first = every
         while searching.any():
             trial = phi.copy()
             trial[1:-1] += lam * step
             r_t, dv_t, bad_t = residual(trial)
             norm_t = np.abs(r_t).max(axis=0)
-            if every and lam[0] == 1.0 and bool(  # the usual case: every axis takes its full step
+            if first and bool(  # the usual case: every axis takes its full step at once
                 ((bad_t < 0) & ((norm_t < (1 - 1e-4) * norm) | (norm_t <= tol))).all()
             ):
                 phi, r, dv = trial, r_t, dv_t
                 break
+            first = False
             infeasible = searching & (bad_t >= 0)  # an end blend would not be real
             blocked[infeasible] = bad_t[infeasible]
             take = searching & ~infeasible & ((norm_t < (1 - 1e-4 * lam) * norm) | (norm_t <= tol))
@@ -483,13 +487,33 @@ def _smallest_amax(times, td, P, A, fake):
             raise ValueError("no feasible amax found below 1e12 times the given one")
         bad &= ~_feasible(times, td, P, hi, fake)
     going = hi - lo > BISECT_RTOL * hi
+    levels = 2**_LOOKAHEAD - 1
     while going.any():
-        mid = np.where(going, (lo + hi) / 2, hi)
-        ok = _feasible(times, td, P, mid, fake)
-        hi, lo = np.where(going & ok, mid, hi), np.where(going & ~ok, mid, lo)
-        going = hi - lo > BISECT_RTOL * hi
+        # the next _LOOKAHEAD steps of every axis's bisection, for either outcome of each, decided in
+        # one evaluation: the midpoints of the tree of brackets (heap order: the feasible outcome
+        # (lo, mid) left, the infeasible one (mid, hi) right). Walking it with the verdicts is the
+        # bisection itself, step by step, in fewer (wider) evaluations.
+        los, his, mids = lo[:, None], hi[:, None], []
+        for _ in range(_LOOKAHEAD):
+            mid = (los + his) / 2
+            mids.append(mid)
+            los = np.stack([los, mid], axis=-1).reshape(lo.size, -1)
+            his = np.stack([mid, his], axis=-1).reshape(lo.size, -1)
+        mids = np.concatenate(mids, axis=1)  # (axes, levels)
+        ok = _feasible(times, td, np.repeat(P, levels, axis=1), mids.ravel(), fake).reshape(mids.shape)
+        node = np.zeros(lo.size, dtype=np.intp)
+        axes = np.arange(lo.size)
+        for _ in range(_LOOKAHEAD):
+            mid, feasible = mids[axes, node], ok[axes, node]
+            hi, lo = np.where(going & feasible, mid, hi), np.where(going & ~feasible, mid, lo)
+            node = 2 * node + 1 + ~feasible
+            going = hi - lo > BISECT_RTOL * hi
     out[moving] = hi
     return out
+
+
+#: Bisection steps decided per evaluation in _smallest_amax (2**_LOOKAHEAD - 1 candidates per axis).
+_LOOKAHEAD = 4
 
 
 def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool = False) -> np.ndarray:
@@ -573,6 +597,7 @@ def _anchors(m):
     via points (the later one), the last at via point ``m - 2``."""
     anchor = np.arange(1, m)
     anchor[-1] = m - 2
+    anchor.flags.writeable = False
     return anchor
 
 

@@ -397,7 +397,7 @@ def test_lean_orientation_residual_equals_rotation_vector():
     rng = np.random.default_rng(4)
     q = rng.uniform(-2, 2, (200, 6))
     T = robot.pose(rng.uniform(-2, 2, (200, 6)))
-    e, J, cos = robot._residual(np.ascontiguousarray(q.T), np.ascontiguousarray(T[:, :3, 3].T),
+    e, J, _ = robot._residual(np.ascontiguousarray(q.T), np.ascontiguousarray(T[:, :3, 3].T),
                                 np.ascontiguousarray(np.moveaxis(T[:, :3, :3], 0, -1)))
     top = robot.pose(q)
     want = rotvec(T[:, :3, :3] @ np.swapaxes(top[:, :3, :3], 1, 2))
@@ -441,3 +441,27 @@ def test_puma_ik_batch_is_complete_and_verified():
     assert np.all(np.linalg.norm(rotvec(got[:, :3, :3] @ np.swapaxes(T[ok, :3, :3], 1, 2)), axis=1) <= 1e-9)
     lo, hi = robot.qlim.T
     assert np.all((sol[ok] >= lo) & (sol[ok] <= hi))
+
+
+def test_singularity_helpers_of_the_chapter():
+    """The chapter's singularity numbers: a found singular value is singular, rates grow as 1/offset."""
+    from armtraj.models import ur5
+    from armtraj.paper.own_robot import approach_sweep, singular_joint_value, worst_line_rate
+
+    robot = ur5()
+    q = np.array([0.8, -1.2, 1.4, -1.0, 1.2, 0.3])
+    v, measure = singular_joint_value(robot, q, joint=1, guess=0.8)
+    assert measure < 1e-10
+    qs = q.copy()
+    qs[1] = v
+    eps = np.array([1e-2, 1e-3, 1e-4])
+    Q = np.tile(qs, (3, 1))
+    Q[:, 1] += eps
+    r = worst_line_rate(robot, Q) * eps
+    np.testing.assert_allclose(r, r[-1], rtol=2e-2)  # the 1/offset law
+    # along real lines: halving the offset doubles the peak rate (same arrival speed)
+    qe = q.copy()
+    qe[2] = 0.0
+    sweep = approach_sweep(robot, qe, 2, [0.04, 0.02], length=0.05, tf=1.0, n=201)
+    np.testing.assert_allclose(sweep["speed"], 0.075, rtol=1e-9)
+    assert 1.8 < sweep["peak_rate"][1] / sweep["peak_rate"][0] < 2.2

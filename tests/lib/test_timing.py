@@ -11,9 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import armtraj
+import armtraj.timing as timing_module
 from armtraj.path import circle, path_trajectory
 from armtraj.timing import (
     TimeOptimal,
+    duration_lower_bound,
     joint_path,
     straight_path,
     time_optimal,
@@ -142,6 +144,10 @@ def test_durations_match_toppra_and_limits_hold(seed):
     assert gv <= 1 + GRID_RTOL and ga <= 1 + GRID_RTOL
     dv, da = dense_ratios(ours)
     assert dv <= 1 + BETWEEN_RTOL and da <= 1 + BETWEEN_RTOL
+    # near-optimal in its class: within 0.1 % of the certified bound on any time law with constant s''
+    # between these grid points that holds the limits (and never below it)
+    bound = duration_lower_bound(ours)
+    assert bound * (1 - 1e-9) <= ours.tf <= bound * (1 + 1e-3)
 
 
 def test_toppra_agreement_at_coarse_and_fine_grids():
@@ -197,8 +203,8 @@ def test_task_path_through_ik_stays_on_the_line_and_matches_toppra():
     assert np.all(np.diff(lam) >= -1e-12)
     # the line passes 1 cm from the base axis, where q1 turns by pi within a few grid steps: toppra's
     # result exceeds the velocity limit there (by about 1 % at 200 points), so ours is longer than
-    # toppra's but never longer than toppra's stretched until it holds the limits; on a finer grid the
-    # two agree to 0.5 %
+    # toppra's but never longer than toppra's stretched until it holds the limits (the next test shows
+    # the gap is inherent); on a finer grid the two agree to 0.5 %
     ref = toppra_reference(path, 0.5, 0.5)
     rv, ra = dense_ratios(ref, 50001)
     assert rv > 1 + BETWEEN_RTOL  # toppra does exceed here: the case is a real test of the stretch bound
@@ -206,6 +212,59 @@ def test_task_path_through_ik_stays_on_the_line_and_matches_toppra():
     assert max(dense_ratios(timed, 50001)) <= 1 + BETWEEN_RTOL
     fine = time_optimal(path, 0.5, 0.5, n_grid=1000)
     assert fine.tf == pytest.approx(toppra_reference(path, 0.5, 0.5, n_grid=1000).tf, rel=5e-3)
+
+
+def test_line_gap_to_toppra_is_inherent_toppra_exceeds_the_limits(monkeypatch):
+    # The paper's line at the default 200 points: ours is more than 0.5 % longer than toppra's raw result.
+    # That gap is not the method's: no time law with a constant s'' between the same grid points (toppra's
+    # own class) that holds the limits at 33 points of every interval -- let alone at every time -- is
+    # within 0.5 % of toppra's duration (a certified bound, convexity + LP), because toppra's result
+    # exceeds the velocity limit by 1 % between its grid points. Ours is within 0.05 % of that bound;
+    # the plain greedy forward pass (no look-ahead) is 0.46 % above it (checked at the end).
+    arm = armtraj.articulated()
+    path = joint_path(arm, straight_path([0.2, 0.01, 0.7], [-0.2, 0.01, 0.5]))
+    ours, ref = time_optimal(path, 0.5, 0.5), toppra_reference(path, 0.5, 0.5)
+    bound = duration_lower_bound(ours, n_points=33)
+    assert bound > ref.tf * 1.005
+    assert bound * (1 - 1e-9) <= ours.tf <= bound * (1 + 5e-4)
+    rv, _ = dense_ratios(ref, 50001)
+    assert rv > 1.01
+    # toppra stretched until it holds the limits is slower than ours
+    assert ref.tf * rv > ours.tf
+    monkeypatch.setattr(timing_module, "LOOKAHEAD_RTOL", np.inf)
+    assert time_optimal(path, 0.5, 0.5).tf > bound * 1.003
+
+
+def test_duration_lower_bound_is_exact_on_a_line_and_bounds_slower_profiles():
+    # unit line, switch points on the grid: the grid optimum is the trapezoid, and the bound equals it
+    timed = time_optimal(straight_path([0.0], [1.0]), vmax=0.5, amax=1.0, n_grid=17)
+    assert duration_lower_bound(timed) == pytest.approx(2.5, rel=1e-7)
+    # the bound does not depend on the profile it linearises at: a feasible slower profile gives a
+    # valid (lower) bound, below the optimum
+    rng = np.random.default_rng(8)
+    path = random_spline(rng, 3)
+    vmax, amax = random_limits(rng, 3)
+    ours = time_optimal(path, vmax, amax)
+    slow = TimeOptimal(ours.path, ours.grid, 0.7 * ours.x, 0.7 * ours.u, ours.times / np.sqrt(0.7),
+                       ours.controllable, ours.feasible, ours.vmax, ours.amax)
+    assert duration_lower_bound(slow) <= duration_lower_bound(ours) * (1 + 1e-9) <= ours.tf * (1 + 1e-9)
+    for bad, match in ((None, "timed must be a TimeOptimal"), (path, "timed must be a TimeOptimal")):
+        with pytest.raises(ValueError, match=match):
+            duration_lower_bound(bad)
+    for bad in (1, 2.5, True):
+        with pytest.raises(ValueError, match="n_points must be an integer >= 2"):
+            duration_lower_bound(ours, n_points=bad)
+
+
+def test_closed_form_inverse_matches_lapack():
+    from armtraj.timing import _det_adj
+
+    rng = np.random.default_rng(4)
+    for n in (3, 4):
+        jac = rng.normal(size=(50, n, n))
+        det, adj = _det_adj(jac)
+        np.testing.assert_allclose(det, np.linalg.det(jac), rtol=1e-10)
+        np.testing.assert_allclose(adj / det[:, None, None], np.linalg.inv(jac), rtol=1e-8, atol=1e-10)
 
 
 def test_joint_path_derivatives_match_finite_differences():

@@ -224,13 +224,16 @@ def peak_family() -> dict:
 
     For each case of :data:`CASES`:
 
-    - ``"tau"``: duration without cruise; ``"g"``: distance without cruise; ``"dg"``: ``dg/ds``.
+    - ``"tau"``: duration without cruise, ``"dtau"`` its derivative; ``"g"``: distance without
+      cruise; ``"dg"``: ``dg/ds``.
       ``g(s) = D`` gives the step-1 (time-optimal) peaks; for ``x >= 0`` ``g`` increases,
       for ``m <= 0`` it is convex in ``x`` (numeric layer);
     - ``"h"``, ``"dh"``: distance with a cruise at ``x`` that fills a duration ``T``
       (``g + x (T - tau)``) and its derivative: step 2, ``h(s) = D``; ``h`` increases in
       ``s`` while the cruise is >= 0 (``dh/ds = 2 s (T - tau) + ...``, see the test);
-    - ``"s_of_T"``: the peak where ``tau = T`` (no cruise left), in the stable form.
+    - ``"s_of_T"``: the peak where ``tau = T`` (no cruise left), in the stable form;
+    - trapezoidal-trapezoidal only: ``"g_y"``, ``"h_y"``: coefficients (highest power first)
+      of ``g - D`` and ``h - D`` as quadratics in ``y = s**2``, solved in closed form.
 
     ``Q`` and ``R = s / Q`` are arguments of the numeric functions (no square root of
     a sum is taken inside them).
@@ -252,7 +255,7 @@ def peak_family() -> dict:
         g = _in_s(d_small + d_large)
         tau_ = _in_s(ch[small]["T"].subs(r, s) + ch[large]["T"].subs(r, Q))
         h = _in_s(g + x * (T - tau_))
-        case = {"tau": tau_, "g": g, "dg": _d_ds(g), "h": h, "dh": _d_ds(h)}
+        case = {"tau": tau_, "dtau": _d_ds(tau_), "g": g, "dg": _d_ds(g), "h": h, "dh": _d_ds(h)}
         # tau = T: eliminate Q (tau is linear in it), a quadratic in s, its non-negative root
         c1 = sp.diff(tau_, Q)
         c0 = sp.expand(tau_ - c1 * Q)
@@ -270,6 +273,12 @@ def peak_family() -> dict:
         sv = root.subs(check)
         assert sv.is_positive and sp.simplify(tau_.subs({s: sv, Q: sp.sqrt(sv**2 + dv)}).subs(check) - 7) == 0
         case["s_of_T"] = root
+        if large == "trapezoidal" and small == "trapezoidal":  # g - D, h - D: quadratics in y = s**2 (closed form)
+            y = sp.Symbol("y", nonnegative=True)
+            for name in ("g", "h"):
+                poly = sp.Poly(sp.expand(case[name] - D).subs(s**2, y), y)
+                assert poly.degree() == 2 and not poly.free_symbols_in_domain & {s, Q}
+                case[name + "_y"] = [sp.factor(c) for c in poly.all_coeffs()]
         out[small, large] = case
     return out
 

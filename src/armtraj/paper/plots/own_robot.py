@@ -12,7 +12,7 @@ import numpy as np
 
 from .style import use_book_style
 
-__all__ = ["plot_joint_rates", "plot_line_distance", "plot_singularity_sweep"]
+__all__ = ["plot_approach_sweeps", "plot_joint_rates", "plot_line_distance", "plot_singularity_sweep"]
 
 
 def plot_joint_rates(t, rates: dict, title: str = "Joint rates of both plans", fig=None):
@@ -72,6 +72,31 @@ def plot_singularity_sweep(offset, peak_rate, measure, title: str = "Joint rates
     ax.set_xlabel("closest approach to the singular configuration, offset of $q_5$ (rad)")
     ax.set_ylabel("peak rate (rad/s) / measure (1)")
     ax.legend(loc="center right")
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def plot_approach_sweeps(sweeps: dict, title: str = "Joint rates on lines that run into a singularity", ax=None):
+    """Peak joint rate (rad/s) against the offset from each singular configuration (rad), log-log.
+
+    ``sweeps`` maps a label (e.g. ``"elbow (q3 = 0)"``) to a dict with ``offset`` and
+    ``peak_rate`` arrays (:func:`armtraj.paper.own_robot.approach_sweep`). A dotted line
+    of slope -1 through each first point shows the ``1 / offset`` law.
+    """
+    use_book_style()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7.5, 3.6))
+    else:
+        fig = ax.figure
+    for k, (label, sweep) in enumerate(sweeps.items()):
+        eps = np.abs(np.asarray(sweep["offset"], dtype=float))
+        peak = np.asarray(sweep["peak_rate"], dtype=float)
+        ax.loglog(eps, peak, "o-", color=f"C{k}", label=label)
+        ax.loglog(eps, peak[0] * eps[0] / eps, ":", color=f"C{k}", linewidth=1.0)
+    ax.set_xlabel("offset of the joint from its singular value (rad)")
+    ax.set_ylabel("peak |joint rate| (rad/s)")
+    ax.legend(loc="upper right", title="dotted: slope -1")
     ax.set_title(title)
     fig.tight_layout()
     return fig
