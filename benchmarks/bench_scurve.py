@@ -146,8 +146,8 @@ def plan_cost():
     rows = {}
     for label, a, b in (("rest to rest", zero, zero), ("boundary velocities", v0, vf)):
         t = measure([
-            ("armtraj.scurve", lambda: scurve(p0, pf, vmax, amax, jmax, v0=a, vf=b)),
-            ("ruckig", lambda: ref.duration(p0, pf, vmax, amax, jmax, a, b)),
+            ("armtraj.scurve", lambda a=a, b=b: scurve(p0, pf, vmax, amax, jmax, v0=a, vf=b)),
+            ("ruckig", lambda a=a, b=b: ref.duration(p0, pf, vmax, amax, jmax, a, b)),
         ])
         rows[label] = {name: t[name].median for name in t}
     return rows
@@ -220,7 +220,7 @@ def section(n_problems=N_PROBLEMS) -> tuple[str, dict]:
         lines.append(f"| {label} | {a * 1e6:.1f} | {b * 1e6:.2f} | {a / b:.1f}x |")
     a, b = ev["Trajectory.evaluate"], ev["hand numpy"]
     lines += ["", "Evaluating p, v, a at 1e6 sorted samples (goal: <= 1.5x hand numpy):", "",
-              f"| Trajectory.evaluate (ms) | hand numpy (ms) | ratio |", "|---|---|---|",
+              "| Trajectory.evaluate (ms) | hand numpy (ms) | ratio |", "|---|---|---|",
               f"| {a * 1e3:.1f} | {b * 1e3:.1f} | {a / b:.2f}x |"]
     return "\n".join(lines) + "\n", {"durations": dur, "plan_cost_s": cost, "evaluation_s": ev}
 

@@ -19,7 +19,8 @@ Python process reuses it instead of deriving and lambdifying again (deriving a
 The cache lives in ``$ARMTRAJ_CACHE_DIR``, else ``$XDG_CACHE_HOME/armtraj``,
 else ``~/.cache/armtraj``; ``ARMTRAJ_CACHE=0`` turns it off. Every entry is
 one Python module named by a SHA-256 of its key together with the armtraj,
-SymPy and NumPy versions and :data:`CODEGEN_VERSION`; it is written atomically
+SymPy and NumPy versions, a hash of the package's own source (so an edited derivation
+is never served stale) and :data:`CODEGEN_VERSION`; it is written atomically
 (temporary file, then ``os.replace``) and carries a checksum of its body, so a
 truncated or edited entry is regenerated, never executed half-written. When the
 directory cannot be written, the code is used from memory only.
@@ -28,6 +29,7 @@ directory cannot be written, the code is used from memory only.
 from __future__ import annotations
 
 import hashlib
+from functools import lru_cache
 import importlib.util
 import os
 import tempfile
@@ -68,8 +70,26 @@ def cache_dir() -> Path | None:
     return (Path(xdg) if xdg else Path.home() / ".cache") / "armtraj"
 
 
+@lru_cache(maxsize=None)
+def _source_hash() -> str:
+    """SHA-256 of the package's own source (the library, not ``armtraj.paper``), read once per process.
+
+    A derivation that changes (a SymPy expression edited in ``armtraj.symbolic``, a key's ``derive``
+    rewritten) changes this hash, so a stale cache entry is never served: no version to bump by hand.
+    """
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        if "paper" in path.relative_to(root).parts:
+            continue
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+@lru_cache(maxsize=None)
 def _versions() -> str:
-    out = []
+    out = [f"source={_source_hash()}"]
     for dist in ("armtraj", "sympy", "numpy"):
         try:
             out.append(f"{dist}={metadata.version(dist)}")

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 import types
+from bisect import bisect_left
 from functools import lru_cache
 
 import numpy as np
@@ -180,8 +181,11 @@ def _quadratic_root(a, b, c, lo, hi):
     """The real root of ``a y^2 + b y + c`` in (or nearest to) ``[lo, hi]``, clamped to it (stable formula)."""
     disc = b * b - 4 * a * c
     q = -0.5 * (b + math.copysign(math.sqrt(disc if disc > 0.0 else 0.0), b))
-    roots = [q / a] + ([c / q] if q != 0.0 else [])
-    y = min(roots, key=lambda r: 0.0 if lo <= r <= hi else min(abs(r - lo), abs(r - hi)))
+    y = q / a
+    if q != 0.0 and not lo <= y <= hi:
+        y2 = c / q
+        if lo <= y2 <= hi or min(abs(y2 - lo), abs(y2 - hi)) < min(abs(y - lo), abs(y - hi)):
+            y = y2
     return lo if y < lo else (hi if y > hi else y)
 
 
@@ -330,8 +334,11 @@ def _axis_step1(v0, vf, D, V, A, rJ, F):
     fams = {}
     tj, tc = _change(math.sqrt(abs(vf - v0)), A, rJ, F)
     T0 = 2 * tj + tc
-    for sign in (1.0, -1.0):
-        m, dv = _frame(v0, vf, sign)
+    for sign, a, b in ((1.0, v0, vf), (-1.0, -v0, -vf)):
+        m, dv = (a, a - b) if a >= b else (b, b - a)  # _frame
+        if m >= 0.0 and (m - 0.5 * dv) * T0 > sign * D:  # g increases from g(0) > D: no profile on this side
+            fams[sign] = (m, dv)  # built if step 2 needs it
+            continue
         fams[sign] = fam = _Family(m, dv, A, rJ, V, F)
         _extremals(fam, sign * D, sign, prof, T0)
     if len(prof) == 1:
@@ -370,14 +377,15 @@ def _s_of_T(fam, T):
     """The peak ``s`` where the two fastest changes take ``T`` (tau increases in s): each case's closed form
     (``peak_family()[case]["s_of_T"]``), from the trapezoidal end, kept where it falls in its own piece."""
     F, dv, A, rJ = fam.F, fam.dv, fam.A, fam.rJ
-    for k, lo in ((2, fam.sS), (1, fam.sL), (0, 0.0)):
-        try:
-            s = F.s_of_T[k](T, dv, A, rJ)
-        except (ValueError, ZeroDivisionError):  # no real solution: T is below this piece
-            continue
-        if s >= lo or k == 0:
-            return min(max(s, 0.0), fam.sV)
-    return 0.0
+    k = 0
+    for case, sw in ((2, fam.sS), (1, fam.sL)):
+        if sw > 0.0:
+            tj1, tc1 = _change(sw, A, rJ, F)
+            tj2, tc2 = _change(math.sqrt(sw * sw + dv), A, rJ, F)
+            if T >= 2 * (tj1 + tj2) + tc1 + tc2:  # tau at the piece's start: T falls in this piece
+                k = case
+                break
+    return min(max(F.s_of_T[k](T, dv, A, rJ), 0.0), fam.sV)
 
 
 def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
@@ -394,6 +402,8 @@ def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
     if D > m * T - 0.5 * dv * T0 or D < mn * T + 0.5 * dv * T0:
         sign = 1.0 if D > m * T - 0.5 * dv * T0 else -1.0
         fam = fams[sign]
+        if type(fam) is tuple:
+            fams[sign] = fam = _Family(*fam, A, rJ, V, F)
         Df = sign * D
         s_hi = fam.sV
         tau_hi = (fam.atV or fam.g(s_hi))[2]
@@ -511,7 +521,6 @@ def _points(p0, pf):
 
 def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F):
     """Straight-line rest-to-rest double-S: breakpoints, local coefficients, info."""
-    n = len(p0)
     d = [b - a for a, b in zip(p0, pf)]
     Vs = As = Js = math.inf
     iv = ia = ij = -1
@@ -600,7 +609,7 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
         if ax is None:
             phases, j, case, D, Tc = [0.0, 0.0, 0.0, T, 0.0, 0.0, 0.0], 0.0, "still", 0.0, T
         else:
-            D, rJ, profiles, fams, tmin, blocked, T0 = ax
+            D, rJ, profiles, fams, _, _, T0 = ax
             for Te, sign, s, cruise in profiles:
                 if -tol <= Te - T <= tol:  # this axis sets (or meets exactly) the common time: its extremal profile
                     phases, case, Tc = _peak_phases(fams[sign], v0[i], vf[i], sign, s, cruise), "time-optimal", Te
@@ -644,18 +653,19 @@ def _build(specs, T, t0):
     relative tolerances: a profile that fails is a ``ValueError``, never returned.
     Plain floats: faster than numpy at these sizes.
     """
-    starts = set()
+    starts = []
     for spec in specs:
         t = 0.0
         for dt in spec[0]:
             if dt > 0.0:
-                starts.add(t)
+                starts.append(t)
                 t += dt
-    cuts, last = [], None
-    for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
-        if c < T and (last is None or t0 + c > last) and t0 + c < t0 + T:
+    cuts, last, tf = [], -math.inf, t0 + T
+    for c in sorted(set(starts)):  # pieces shorter than the resolution of the absolute time are dropped
+        tc = t0 + c
+        if last < tc < tf:
             cuts.append(c)
-            last = t0 + c
+            last = tc
     K = len(cuts)
     out = []
     for i, (phases, j, p0, v0, vf, D, V, A, Ta) in enumerate(specs):
@@ -663,24 +673,31 @@ def _build(specs, T, t0):
         vhi = vlo = v0
         ahi = alo = 0.0
         ci, bad = 0, False
-        last_k = max(k for k in range(7) if phases[k] > 0.0)
-        for k in range(7):
+        last_k = 6
+        while phases[last_k] <= 0.0:
+            last_k -= 1
+        for k, jk in enumerate((j, 0.0, -j, 0.0, -j, 0.0, j)):  # the contract's order, _ORDER
             dt = phases[k]
             if dt <= 0.0:
                 bad = bad or dt < 0.0
                 continue
-            jk = _ORDER[k] * j
             end = t + dt
-            # the coefficients at the breakpoints in [t, end) (the last phase takes the rest)
             j6, a2, pa = jk / 6, 0.5 * a, p0 + p
-            while ci < K and (cuts[ci] < end or k == last_k):
-                tau = cuts[ci] - t
-                if tau == 0.0:
+            # the coefficients at the breakpoints in [t, end) (the last phase takes the rest)
+            hi = K if k == last_k else bisect_left(cuts, end, ci)
+            if ci < hi:
+                if cuts[ci] == t:  # this phase's own start
                     out += (j6, a2, v, pa)
+                    ci += 1
+                if jk == 0.0 and a == 0.0:  # a cruise: another axis' breakpoints inside it
+                    for c in cuts[ci:hi]:
+                        out += (0.0, 0.0, v, pa + (c - t) * v)
                 else:
-                    ja = jk * tau
-                    out += (j6, a2 + 0.5 * ja, v + tau * (a + 0.5 * ja), pa + tau * (v + tau * (a2 + ja / 6)))
-                ci += 1
+                    for c in cuts[ci:hi]:  # another axis' breakpoints inside this phase: a Taylor step
+                        tau = c - t
+                        ja = jk * tau
+                        out += (j6, a2 + 0.5 * ja, v + tau * (a + 0.5 * ja), pa + tau * (v + tau * (a2 + ja / 6)))
+                ci = hi
             a1 = a + jk * dt
             if a * a1 < 0.0:  # the acceleration crosses zero inside the phase: a velocity extremum there
                 ve = v - a * a / (2 * jk)

@@ -103,7 +103,7 @@ REFINE_MARGIN = 4.0
 PRIOR_RTOL = CHECK_RTOL
 #: ... to ``CHECK_RTOL / PRIOR_MARGIN`` (the prediction assumes the worst case, a speed riding the curve).
 PRIOR_MARGIN = 1.0
-#: Bisection steps of the forward pass's two-interval look-ahead (relative precision 2**-steps).
+#: Root-finding steps at most of the forward pass's two-interval look-ahead.
 LOOKAHEAD_STEPS = 16
 #: Where inside each grid interval :meth:`TimeOptimal.active_limits` reads the ratios, besides both ends.
 INNER_FRACTIONS = (0.25, 0.5, 0.75)
@@ -575,7 +575,7 @@ class _Group:
     dq: np.ndarray  # (m, 2**level + 1, n)
     ddq: np.ndarray
     rows: object = None  # its _Rows, once computed
-    fine: tuple | None = None  # (rows of idx, q' at 2**k + 1 ... points): interpolated velocity rows, if any
+    fine: tuple | None = None  # interpolated velocity rows, if any: (positions in idx, q' (len, U, n) at U fine points)
 
 
 @dataclass
@@ -595,19 +595,6 @@ class _Problem:
 def _located(exc, where):
     """Re-raise a :class:`PathError` with the grid index of the failing sample."""
     return ValueError(f"{exc} (grid index {where(exc.index)})")
-
-
-def _inner_derivs(path, grid, idx, frac):
-    """``(q', q'')`` ``(len(idx), len(frac), n)`` at ``s_i + frac Delta_i`` for the intervals ``idx``."""
-    d = grid[idx + 1] - grid[idx]
-    pts = (grid[idx, None] + frac[None, :] * d[:, None]).ravel()
-    c = frac.size
-    try:
-        dq, ddq = _derivs(path, pts, "sample")
-    except PathError as exc:
-        raise _located(exc, lambda k: f"between {idx[k // c]} and {idx[k // c] + 1}") from exc
-    shape = (idx.size, c, dq.shape[-1])
-    return dq.reshape(shape), ddq.reshape(shape)
 
 
 def _breakpoints(path, grid):
@@ -883,10 +870,11 @@ def _forward(rows, lo, hi, P, x0):
         raise _infeasible(
             f"sd0 = {math.sqrt(x0):.6g} is not controllable: from it the path speed cannot be brought to sdf within "
             f"the limits; the start speeds that can lie in [{math.sqrt(lo[0]):.6g}, {math.sqrt(hi[0]):.6g}]", 0, grid)
-    parts, owner = [], [None] * M
+    parts, gid, pos = [], np.empty(M, dtype=int), np.empty(M, dtype=int)
+    for g, R in enumerate(rows):
+        gid[R.idx], pos[R.idx] = g, np.arange(R.idx.size)
+    gid_l, pos_l = gid.tolist(), pos.tolist()
     for R in rows:
-        for k, i in enumerate(R.idx.tolist()):
-            owner[i] = (R, k)
         d = P.delta[R.idx][:, None]
         with np.errstate(invalid="ignore", over="ignore"):
             slope = np.concatenate([1 - 2 * d * R.beta, 1 - 1 / R.fv], axis=1)
@@ -919,7 +907,7 @@ def _forward(rows, lo, hi, P, x0):
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, owner[i], float(P.delta[i]), lo_l, reach_line)
+            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), float(P.delta[i]), lo_l, reach_line)
         x[i + 1] = xi = y
         y = z
     x[N - 1] = y
@@ -932,8 +920,8 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
     ``y, z`` the greedy choices. The two intervals' time
     ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``
     (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): bisection on the sign of its
-    derivative, taken with the line that binds ``z`` at ``v``, over the ``v`` that interval
-    ``i``'s rows allow.
+    derivative, taken with the line that binds ``z`` at ``v`` (regula falsi), over the ``v`` that
+    interval ``i``'s rows allow.
     """
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
@@ -955,28 +943,44 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
         sw = sqrt(w)
         return -0.5 / (sv * (sx + sv) ** 2) - (0.5 / sv + 0.5 * wa / sw) / (sv + sw) ** 2
 
-    if slope(y) <= 0:
+    fb = slope(y)
+    if fb <= 0:
         return y, z
     a, b = low, y
-    for _ in range(LOOKAHEAD_STEPS):
-        m = 0.5 * (a + b)
-        if slope(m) < 0:
-            a = m
+    fa = slope(a)
+    if fa >= 0:
+        return a, reach_line(i + 1, a)[0]
+    side = 0
+    for _ in range(LOOKAHEAD_STEPS):  # regula falsi (Illinois) on the increasing T', bisection where T' = -inf
+        m = b - fb * (b - a) / (fb - fa) if math.isfinite(fa) else 0.5 * (a + b)
+        if not a < m < b:
+            m = 0.5 * (a + b)
+        fm = slope(m)
+        if fm < 0:
+            a, fa = m, fm
+            if side == -1:
+                fb *= 0.5
+            side = -1
         else:
-            b = m
+            b, fb = m, fm
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        if b - a <= 1e-9 * b:
+            break
     best = 0.5 * (a + b)
     return best, reach_line(i + 1, best)[0]
 
 
 def _ratios(G, P, x, u):
-    """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples: ``(m, S, 2 n)``."""
+    """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples: each ``(m, S, n)``."""
     S = G.dq.shape[1]
     f = np.linspace(0.0, 1.0, S)[None, :]
     i = G.idx
     xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)  # x(s) is linear in s
     gv = G.dq * np.sqrt(xs)[..., None] / P.vmax
     ga = (G.dq * u[i, None, None] + G.ddq * xs[..., None]) / P.amax
-    return np.concatenate([gv, ga], axis=2)
+    return gv, ga
 
 
 def _peaks(g, P, idx):
@@ -1015,11 +1019,10 @@ def _estimate(P, x, u):
     interpolants of ``q'`` between them.
     """
     est = np.zeros(P.delta.size)
-    n = P.vmax.size
     for G in P.groups:
-        g = _ratios(G, P, x, u)
-        e = _peaks(g[..., n:], P, G.idx)
-        ev = _peaks(g[..., :n], P, G.idx)
+        gv, ga = _ratios(G, P, x, u)
+        e = _peaks(ga, P, G.idx)
+        ev = _peaks(gv, P, G.idx)
         if G.fine is not None:
             sel, dq_f = G.fine
             i = G.idx[sel]

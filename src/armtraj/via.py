@@ -96,13 +96,21 @@ def _numeric(name: str):
 
 
 def _times_points(times, points, min_points=2):
-    times = _validate.finite(_validate.array(times, "times"), "times")
+    times = _validate.array(times, "times")
+    if times.ndim == 1 and times.size >= min_points:
+        dt = times[1:] - times[:-1]
+        # strictly increasing leaves no NaN anywhere (it fails every comparison) and an inf only at an end
+        ok = bool((dt > 0).all()) and math.isfinite(times[0]) and math.isfinite(times[-1])
+    else:
+        ok = False
+    if not ok:  # say what is wrong, in this order
+        times = _validate.finite(times, "times")
     if times.ndim != 1:
         raise ValueError(f"times must be 1-D (one time per path point, s), got shape {times.shape}")
     if times.size < min_points:
         raise ValueError(f"need at least {min_points} path points (start and end), got {times.size}")
-    dt = times[1:] - times[:-1]
-    if not (dt > 0).all():
+    if not ok:
+        dt = times[1:] - times[:-1]
         i = int(np.flatnonzero(~(dt > 0))[0])
         raise ValueError(
             f"times must strictly increase, got times[{i}] = {times[i]:g} s and times[{i + 1}] = "
@@ -210,7 +218,7 @@ def polynomial_through(
     if not math.isfinite(cond) or cond * _EPS > 0.1:  # numerically singular: no digit left
         raise ValueError(f"{_ill(deg, m, cond)}; use spline_through (one cubic per interval) instead")
     c = np.linalg.solve(A, b)  # (deg + 1, n), lowest power of s first
-    size = max(float(np.abs(pts).max()), float(max(np.abs(v0).max(), np.abs(vf).max())) * T)
+    size = float(np.abs(b).max())  # the points and the end velocities times T: the rows of b
     # predicted rounding of evaluating sum c_k s^k on [0, 1] (Higham: ~ deg * eps * sum |c_k|)
     amplification = float(np.abs(c).sum(axis=0).max()) / max(size, _TINY)
     if deg * amplification * _EPS > POLY_EVAL_RTOL:
@@ -227,8 +235,12 @@ def polynomial_through(
             f"the duration), more than {POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
         )
     # c_k s^k = (c_k / T^k) (t - t0)^k: coefficients in t - t0, highest power first
-    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+    top = float(np.abs(c).max())
+    if top > 0 and deg * abs(math.log10(T)) + math.log10(top) < 300:  # nothing can overflow
         local = (c[::-1] / (T ** np.arange(deg, -1.0, -1.0))[:, None]).T
+    else:  # an overflow is refused below, by Trajectory._from_local
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            local = (c[::-1] / (T ** np.arange(deg, -1.0, -1.0))[:, None]).T
     info = {"degree": deg, "condition_number": cond, "miss": miss}
     return Trajectory._from_local([float(times[0]), float(times[-1])], local[None], "polynomial", info)
 

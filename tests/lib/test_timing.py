@@ -145,9 +145,29 @@ def test_durations_match_toppra_and_limits_hold(seed):
     dv, da = dense_ratios(ours)
     assert dv <= 1 + BETWEEN_RTOL and da <= 1 + BETWEEN_RTOL
     # near-optimal in its class: within 0.1 % of the certified bound on any time law with constant s''
-    # between these grid points that holds the limits (and never below it)
+    # between these grid points that holds the limits; not below it once stretched to hold them exactly
+    # (ours may exceed them by up to CHECK_RTOL between its constraint points)
     bound = duration_lower_bound(ours)
-    assert bound * (1 - 1e-9) <= ours.tf <= bound * (1 + 1e-3)
+    assert bound <= ours.tf * max(1.0, dv, np.sqrt(da)) * (1 + 1e-9)
+    assert ours.tf <= bound * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_limits_hold_on_other_grids_and_boundary_speeds(seed):
+    # coarser and finer grids than the default, moving start and end: the limits still hold between the
+    # grid points, and no time law of the class that holds them beats ours stretched to hold them exactly
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(1, 7))
+    path = random_spline(rng, n)
+    vmax, amax = random_limits(rng, n)
+    n_grid = int(rng.choice([50, 333]))
+    sd0, sdf = rng.uniform(0.0, 0.2, 2)
+    ours = time_optimal(path, vmax, amax, n_grid=n_grid, sd0=sd0, sdf=sdf)
+    dv, da = dense_ratios(ours)
+    assert max(dv, da) <= 1 + BETWEEN_RTOL
+    assert duration_lower_bound(ours) <= ours.tf * max(1.0, dv, np.sqrt(da)) * (1 + 1e-9)
+    assert ours.tf == pytest.approx(toppra_reference(path, vmax, amax, n_grid=n_grid, sd0=sd0, sdf=sdf).tf,
+                                    rel=5e-3)
 
 
 def test_toppra_agreement_at_coarse_and_fine_grids():
@@ -226,7 +246,9 @@ def test_line_gap_to_toppra_is_inherent_toppra_exceeds_the_limits(monkeypatch):
     ours, ref = time_optimal(path, 0.5, 0.5), toppra_reference(path, 0.5, 0.5)
     bound = duration_lower_bound(ours, n_points=33)
     assert bound > ref.tf * 1.005
-    assert bound * (1 - 1e-9) <= ours.tf <= bound * (1 + 5e-4)
+    ov, oa = dense_ratios(ours, 50001)
+    assert bound <= ours.tf * max(1.0, ov, np.sqrt(oa)) * (1 + 1e-9)
+    assert ours.tf <= bound * (1 + 5e-4)
     rv, _ = dense_ratios(ref, 50001)
     assert rv > 1.01
     # toppra stretched until it holds the limits is slower than ours
@@ -254,6 +276,22 @@ def test_duration_lower_bound_is_exact_on_a_line_and_bounds_slower_profiles():
     for bad in (1, 2.5, True):
         with pytest.raises(ValueError, match="n_points must be an integer >= 2"):
             duration_lower_bound(ours, n_points=bad)
+
+
+def test_hermite_interpolant_of_the_joint_rates_is_exact_for_cubics():
+    # the interpolated velocity rows read q' from its samples and q'' (its derivative): exact for a cubic q'
+    from armtraj.timing import _hermite
+
+    rng = np.random.default_rng(9)
+    c = rng.normal(size=(4, 2))  # q'_j(s) = c0 + c1 s + c2 s^2 + c3 s^3 on an interval [0, 0.3]
+    S, L = 9, 0.3
+    s = np.linspace(0.0, L, S)
+    powers = s[:, None] ** np.arange(4)
+    dq = (powers @ c)[None]
+    ddq = ((s[:, None] ** np.arange(3) * np.arange(1, 4)) @ c[1:])[None]
+    frac = rng.uniform(0.0, 1.0, 50)
+    expected = (frac[:, None] * L) ** np.arange(4) @ c
+    np.testing.assert_allclose(_hermite(dq, ddq, np.array([L / (S - 1)]), frac)[0], expected, rtol=1e-12, atol=1e-12)
 
 
 def test_closed_form_inverse_matches_lapack():

@@ -12,13 +12,17 @@ Ruckig). With zero acceleration at both ends every profile is built from
   (:func:`velocity_change`);
 - a *cruise* at constant velocity.
 
-A move from ``(p_0, v_0)`` to ``(p_f, v_f)`` is ``v_0 -> x -> v_f`` through a peak
-velocity ``x`` with an optional cruise at ``x`` (the UDDU profiles of Ruckig, Sec. IV
-of the RSS paper). :func:`rest_to_rest` solves the rest-to-rest cases in closed form;
-:func:`peak_polynomials` gives, for each case of the two velocity changes
-(acceleration limit reached or not), the polynomial whose real roots are the peak
-velocities of the time-optimal profiles that do not cruise (the numeric layer finds
-those roots).
+A move from ``(p_0, v_0)`` to ``(p_f, v_f)`` in the order ``+j, 0, -j, 0, -j, 0, +j``
+is ``v_0 -> x -> v_f`` through a peak (``j = +J``) or valley (``j = -J``) velocity ``x``,
+with a cruise at ``x`` in the middle phase (the UDDU profiles of Ruckig, Sec. IV of the
+RSS paper); the zero-jerk phases 2 and 6 hold an acceleration, or cruise where the
+acceleration is zero. :func:`rest_to_rest` solves the rest-to-rest cases in closed form;
+:func:`peak_family` gives the distance and duration of the peak profiles with the
+fastest changes, in the square root ``s`` of the smaller change (step 1: the
+time-optimal peaks; step 2: the peak whose cruise fills a given duration), and
+:func:`slowed_change` the single change slowed to a given duration (step 2, where the
+distance lies between the two fastest single-change profiles). The numeric layer
+(:mod:`armtraj.scurve`) lambdifies these and solves the one-unknown equations.
 """
 
 from __future__ import annotations
@@ -28,7 +32,8 @@ from functools import lru_cache
 import sympy as sp
 
 __all__ = [
-    "J", "A", "V", "D", "va", "vb", "v0", "vf", "x", "u", "w", "K",
+    "J", "A", "V", "D", "va", "vb", "v0", "vf", "x",
+    "s", "Q", "R", "r", "m", "dv", "rJ", "T", "tau", "alpha",
     "integrate_phases",
     "velocity_change",
     "rest_to_rest",
@@ -40,8 +45,6 @@ __all__ = [
 
 J, A, V, D = sp.symbols("J A V D", positive=True)  # jerk, acceleration, velocity limits; distance
 va, vb, v0, vf, x = sp.symbols("v_a v_b v_0 v_f x", real=True)  # x: the peak velocity
-u, w = sp.symbols("u w", nonnegative=True)  # square roots of the velocity changes
-K = sp.Symbol("K", real=True)  # D sqrt(J), the distance in the triangular-triangular case
 _tj, _tc, _tv = sp.symbols("t_j t_c t_v", nonnegative=True)
 _dv = sp.Symbol("Delta_v", positive=True)
 
