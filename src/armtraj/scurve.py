@@ -379,12 +379,14 @@ def _s_of_T(fam, T):
     F, dv, A, rJ = fam.F, fam.dv, fam.A, fam.rJ
     k = 0
     for case, sw in ((2, fam.sS), (1, fam.sL)):
-        if sw > 0.0:
-            tj1, tc1 = _change(sw, A, rJ, F)
-            tj2, tc2 = _change(math.sqrt(sw * sw + dv), A, rJ, F)
-            if T >= 2 * (tj1 + tj2) + tc1 + tc2:  # tau at the piece's start: T falls in this piece
-                k = case
-                break
+        if sw == 0.0:  # the piece starts at s = 0 (no piece below it): T >= tau(0) = T0 falls in it
+            k = case
+            break
+        tj1, tc1 = _change(sw, A, rJ, F)
+        tj2, tc2 = _change(math.sqrt(sw * sw + dv), A, rJ, F)
+        if T >= 2 * (tj1 + tj2) + tc1 + tc2:  # tau at the piece's start: T falls in this piece
+            k = case
+            break
     return min(max(F.s_of_T[k](T, dv, A, rJ), 0.0), fam.sV)
 
 

@@ -96,7 +96,7 @@ MAX_ROUNDS = 12
 #: Relative excess over a limit tolerated on the estimated between-sample peaks before refining.
 CHECK_RTOL = 2e-4
 #: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
-LOOKAHEAD_RTOL = 1e-3
+LOOKAHEAD_RTOL = 2e-3
 #: A refined interval's predicted excess is brought to ``CHECK_RTOL / REFINE_MARGIN``.
 REFINE_MARGIN = 4.0
 #: Before the first forward pass, intervals whose predicted velocity excess exceeds this are refined.
@@ -861,7 +861,7 @@ def _forward(rows, lo, hi, P, x0):
     ``x_{i+1}`` minimises the time of the two intervals,
     ``1 / (sqrt(x_i) + sqrt(x_{i+1})) + 1 / (sqrt(x_{i+1}) + sqrt(x_{i+2}(x_{i+1})))`` with
     ``x_{i+2}`` the greedy choice from it: a convex function of ``x_{i+1}`` (``x_{i+2}`` is concave in
-    it), minimised by bisection on its derivative over the admissible range. Every choice stays inside the
+    it), minimised by regula falsi on its derivative over the admissible range. Every choice stays inside the
     controllable sets, so feasibility is kept.
     """
     grid = P.grid
@@ -919,9 +919,9 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
 
     ``y, z`` the greedy choices. The two intervals' time
     ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``
-    (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): bisection on the sign of its
-    derivative, taken with the line that binds ``z`` at ``v`` (regula falsi), over the ``v`` that
-    interval ``i``'s rows allow.
+    (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): regula falsi on its derivative
+    (increasing), taken with the line that binds ``z`` at ``v``, over the ``v`` that interval ``i``'s
+    rows allow.
     """
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
@@ -966,7 +966,7 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
             if side == 1:
                 fa *= 0.5
             side = 1
-        if b - a <= 1e-9 * b:
+        if b - a <= 1e-6 * b:
             break
     best = 0.5 * (a + b)
     return best, reach_line(i + 1, best)[0]

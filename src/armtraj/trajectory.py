@@ -227,7 +227,7 @@ class Trajectory:
     ([0.0, 0.5, 1.0], [0.0, 0.75, 0.0])
     """
 
-    __slots__ = ("method", "info", "_breaks", "_coef", "_segments", "_tables")
+    __slots__ = ("method", "info", "_breaks", "_coef", "_widths", "_segments", "_tables")
 
     def __init__(self, segments: Sequence[Segment], method: str = "piecewise", info: dict | None = None):
         if isinstance(segments, Segment):
@@ -251,8 +251,9 @@ class Trajectory:
                 )
         breaks = np.array([s.t_start for s in segments] + [segments[-1].t_end])
         self._init(breaks, _pad([s.local for s in segments]), method, info, tuple(segments))
+        self._widths = tuple(s.local.shape[1] for s in segments)
 
-    def _init(self, breaks, coef, method, info, segments=None):
+    def _init(self, breaks, coef, method, info, segments=None, widths=None):
         if not isinstance(method, str):
             raise ValueError(f"method must be a string, got {type(method).__name__}")
         if info is not None and not isinstance(info, dict):
@@ -261,6 +262,7 @@ class Trajectory:
         self.info = {} if info is None else info
         self._breaks = breaks
         self._coef = coef
+        self._widths = widths  # each segment's own degree + 1 (None: the array's width for all)
         self._segments = segments
         self._tables = None
 
@@ -292,17 +294,24 @@ class Trajectory:
             )
         self = cls.__new__(cls)
         self.method, self.info = method, {} if info is None else info
-        self._breaks, self._coef, self._segments, self._tables = breaks, coef, None, None
+        self._breaks, self._coef, self._widths, self._segments, self._tables = breaks, coef, None, None, None
         return self
 
     # --- the pieces ---
     @property
     def segments(self) -> tuple[Segment, ...]:
-        """The pieces, each with coefficients in absolute time and in local time."""
+        """The pieces, each with coefficients in absolute time and in local time.
+
+        Each segment keeps the degree its generator gave it (an LSPB's linear
+        piece is written as a quadratic with a zero leading coefficient, as the
+        paper prints it).
+        """
         if self._segments is None:
             segs = []
+            width = self._coef.shape[2]
             for k in range(self._coef.shape[0]):
-                local = _trim(self._coef[k])
+                w = width if self._widths is None else self._widths[k]
+                local = np.ascontiguousarray(self._coef[k][:, width - w :])
                 a, b = float(self._breaks[k]), float(self._breaks[k + 1])
                 absolute = shift_coeffs(local, -a)
                 if not np.isfinite(absolute).all():
@@ -803,4 +812,6 @@ def concatenate(trajectories: Sequence[Trajectory], rtol: float = 1e-9) -> Traje
         end = float(breaks[-1][-1])
     coef = np.concatenate([np.pad(c, ((0, 0), (0, 0), (width - c.shape[2], 0))) for c in coefs])
     info = {"parts": [tr.method for tr in trajectories], "joints": joints}
-    return Trajectory._from_local(np.concatenate(breaks), coef, "concatenated", info)
+    out = Trajectory._from_local(np.concatenate(breaks), coef, "concatenated", info)
+    out._widths = tuple(w for tr in trajectories for w in (tr._widths or (tr._coef.shape[2],) * tr._coef.shape[0]))
+    return out

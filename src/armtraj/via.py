@@ -733,36 +733,6 @@ def _merge(times, Q, C):
     return breaks, coef
 
 
-class _Blended(Trajectory):
-    """:func:`lspb_via`'s result: a :class:`~armtraj.Trajectory` whose segments stay quadratic.
-
-    Every segment of Craig's path is a quadratic for all axes, also where every axis moves
-    linearly (leading coefficients 0); :attr:`segments` keeps that form (``degree == 2``,
-    ``coeffs[:, 0]`` is half the acceleration), as it always had, where the generic trajectory
-    would drop the zero column.
-    """
-
-    __slots__ = ()
-
-    @property
-    def segments(self) -> tuple[Segment, ...]:
-        """The pieces, each with coefficients in absolute time and in local time, ``(n_axes, 3)``."""
-        if self._segments is None:
-            segs = []
-            for k in range(self._coef.shape[0]):
-                local = self._coef[k]
-                a, b = float(self._breaks[k]), float(self._breaks[k + 1])
-                absolute = shift_coeffs(local, -a)
-                if not np.isfinite(absolute).all():
-                    raise ValueError(
-                        f"segment {k}: its coefficients in absolute time overflow at t_start = {a:g} s; "
-                        f"evaluate the trajectory instead, which uses the local form"
-                    )
-                segs.append(Segment(a, b, absolute, local.copy()))
-            self._segments = tuple(segs)
-        return self._segments
-
-
 def lspb_via(
     times: npt.ArrayLike, points: npt.ArrayLike, amax: npt.ArrayLike, fake_waypoints: bool = False
 ) -> Trajectory:
@@ -871,7 +841,7 @@ def lspb_via(
         "times": times,
         "points": pts,
     }
-    return _Blended._from_local(breaks, coef, "lspb_via", info)
+    return Trajectory._from_local(breaks, coef, "lspb_via", info)
 
 
 # --- the clamped cubic spline -------------------------------------------------------------
@@ -884,6 +854,8 @@ def lspb_via(
 #: 20-22 us up to 64 unknowns, 133 us at 1000), but importing ``scipy.linalg`` costs
 #: 150-200 ms the first time: for small splines the 5 us are the better deal.
 _DENSE_BELOW = 32
+
+
 def spline_through(
     times: npt.ArrayLike, points: npt.ArrayLike, v0: npt.ArrayLike = 0.0, vf: npt.ArrayLike = 0.0
 ) -> Trajectory:

@@ -230,6 +230,19 @@ def test_held_back_axis_with_a_single_velocity_change():
     check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
 
 
+def test_held_back_axis_whose_large_change_reaches_the_acceleration_limit():
+    """Step 2 with the peak where the two fastest changes fill the duration, when even the smallest peak has a
+    trapezoidal large change (no triangular-triangular piece): found once in the 1e4-problem sweep."""
+    p0, pf = [0.5359003068204493, 0.012869055704923804, 0.18106709510141972], [-0.012101349484416213, 0.5398975237404169, -0.13568989715191648]
+    vmax, amax = [0.27448795750946886, 0.8916512001890539, 1.0940194770145053], [1.9269497729035314, 0.2257217460057979, 1.250101123623163]
+    jmax = [0.3211713280198525, 0.6403848566037563, 0.3301751709065174]
+    v0, vf = [-0.16957130325447878, 0.5358474423037187, -0.5790722384378758], [0.23334485386728038, -0.5414481543594408, 1.0350263757557805]
+    traj = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+    assert traj.tf == pytest.approx(ruckig_duration(p0, pf, vmax, amax, jmax, v0, vf), rel=1e-11)
+    check_profile(traj, p0, pf, vmax, amax, jmax, v0, vf)
+    check_seven_phases(traj, jmax)
+
+
 def check_seven_phases(traj, jmax):
     """Every axis: seven phases with jerk j, 0, -j, 0, -j, 0, j (|j| <= jmax), durations >= 0 summing to the
     duration, and the trajectory's own jerk on every piece equal to the jerk of the phase it lies in."""
