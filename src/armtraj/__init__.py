@@ -35,7 +35,7 @@ from .path import PathTrajectory, circle_trajectory, path_trajectory
 from .poses import PosePath, pose_path
 from .robot import Prismatic, Revolute, Robot, from_dh
 from .scurve import scurve
-from .timing import joint_path, time_optimal
+from .timing import duration_lower_bound, joint_path, time_optimal
 from .trajectory import Samples, Segment, Trajectory, concatenate
 from .via import lspb_via, min_amax, polynomial_through, spline_through
 
@@ -80,6 +80,7 @@ __all__ = [
     # retiming along a path
     "time_optimal",
     "joint_path",
+    "duration_lower_bound",
     # limits and measurements
     "check_limits",
     "LimitReport",
