@@ -27,9 +27,14 @@ this module does not import SymPy, and a plan runs plain float math only.
   four families: a peak ``x`` with a cruise at ``x``; one change
   ``v0 -> vf`` slowed to a lower acceleration plateau, with a cruise at the
   higher of ``v0, vf``; the same with the cruise at the lower one; a valley
-  with a cruise. Each is one monotone equation in one unknown, closed form or
-  a bracketed Newton iteration on a SymPy-derived function (no polynomial
-  companion matrix). Every profile is integrated and its boundary
+  with a cruise. The farthest distance in ``T`` is the peak with the fastest
+  changes (the ends of the sweep are the two extremal distances), so every
+  duration step 1 leaves open is reached. Each family is one monotone
+  equation in one unknown, closed form or a bracketed Newton iteration on a
+  SymPy-derived function (no polynomial companion matrix). Ruckig's step 2
+  reaches the same durations with other profiles too (UDUD, jerk
+  ``+j, 0, -j, 0, +j, 0, -j``, and reduced jerk); the slowed change keeps the
+  order above instead. Every profile is integrated and its boundary
   conditions and limits are checked before it is returned.
 """
 
@@ -322,12 +327,6 @@ def _extremals(fam, D, sign, out, T0):
         out.append((res[2], sign, s, 0.0))
 
 
-def _frame(v0, vf, sign):
-    """``(m, dv)`` of the family with jerk ``sign * J`` first: velocities multiplied by ``sign``."""
-    a, b = sign * v0, sign * vf
-    return (a, a - b) if a >= b else (b, b - a)
-
-
 def _axis_step1(v0, vf, D, V, A, rJ, F):
     """``(profiles sorted by T, t_min, blocked intervals)`` of one axis (Ruckig's step 1 and its blocks)."""
     prof = []
@@ -335,7 +334,7 @@ def _axis_step1(v0, vf, D, V, A, rJ, F):
     tj, tc = _change(math.sqrt(abs(vf - v0)), A, rJ, F)
     T0 = 2 * tj + tc
     for sign, a, b in ((1.0, v0, vf), (-1.0, -v0, -vf)):
-        m, dv = (a, a - b) if a >= b else (b, b - a)  # _frame
+        m, dv = (a, a - b) if a >= b else (b, b - a)  # the family's frame: velocities times sign
         if m >= 0.0 and (m - 0.5 * dv) * T0 > sign * D:  # g increases from g(0) > D: no profile on this side
             fams[sign] = (m, dv)  # built if step 2 needs it
             continue

@@ -297,17 +297,42 @@ def compare_printed(traj: Trajectory, printed: PrintedEquations, names, digits: 
 
 
 def format_comparison(rows, digits: int = 4) -> str:
-    """A fixed-width text table of :func:`compare_printed` rows, ``DISAGREES`` in the flag column."""
+    """A fixed-width text table of :func:`compare_printed` rows, ``DISAGREES`` in the flag column.
+
+    The computed value is shown with ``digits + 4`` decimals, the rounded and
+    the paper's with ``digits``; with the default 4 digits a row of the paper's
+    cases is at most 90 characters wide (the book's text column).
+
+    Parameters
+    ----------
+    rows : sequence of CoefficientRow
+        As returned by :func:`compare_printed`.
+    digits : int
+        Decimals the paper prints (4).
+
+    Returns
+    -------
+    str
+        A header, a rule, then one line per row.
+
+    Examples
+    --------
+    >>> row = CoefficientRow("Fig. 8 cartesian joint cubic", 0, "q1", 3, 0.0004, 0.0004, -0.0004, False)
+    >>> print(format_comparison([row]))
+    equation set                   seg axis term       computed  rounded    paper  flag
+    -----------------------------------------------------------------------------------
+    Fig. 8 cartesian joint cubic     1   q1  t^3     0.00040000   0.0004  -0.0004  DISAGREES
+    """
     digits = _check_digits(digits)
-    w = digits + 8
-    head = (f"{'equation set':<30} {'seg':>3} {'axis':>4} {'term':>5} {'computed':>{w + 4}} "
+    w = digits + 4  # a space, sign, integer digit and point before the decimals of a rounded number
+    head = (f"{'equation set':<30} {'seg':>3} {'axis':>4} {'term':>4} {'computed':>{w + 6}} "
             f"{'rounded':>{w}} {'paper':>{w}}  flag")
     lines = [head, "-" * len(head)]
     for r in rows:
         term = "t_b" if r.power is None else ("1" if r.power == 0 else "t" if r.power == 1 else f"t^{r.power}")
         seg = "" if r.segment < 0 else str(r.segment + 1)
         lines.append(
-            f"{r.equation:<30} {seg:>3} {r.axis:>4} {term:>5} {r.computed:>{w + 4}.{digits + 4}f} "
+            f"{r.equation:<30} {seg:>3} {r.axis:>4} {term:>4} {r.computed:>{w + 6}.{digits + 4}f} "
             f"{r.rounded:>{w}.{digits}f} {r.printed:>{w}.{digits}f}  {'' if r.agrees else 'DISAGREES'}"
         )
     return "\n".join(lines)
