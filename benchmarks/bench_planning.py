@@ -231,18 +231,23 @@ def section() -> tuple[str, dict]:
         f"(fake waypoints may be slower). Ruckig is a jerk-limited 3-axis rest-to-rest plan, the scale of one plan "
         f"of a compiled planner; the peers compute the same thing (checked) or, where marked, less or more.",
         "",
-        "| generator | armtraj (us) | Ruckig (us) | armtraj / Ruckig | peer | peer (us) | armtraj / peer |",
-        "|---|---|---|---|---|---|---|",
+        "| generator | armtraj (us) | Ruckig (us) | armtraj / Ruckig |",
+        "|---|---:|---:|---:|",
     ]
+
+    def short(g):  # table labels that fit the book's column
+        return (g.replace(" path points (6 waypoints + start and end)", " points (6 waypoints)")
+                .replace(" path points", " points").replace("lspb_via with fake waypoints", "lspb_via, fake waypoints"))
+
+    peer_lines = []
     for r in table:
         c = r["contenders"]
         ours, ruck = c[r["ours"]], c["Ruckig per plan"]
-        peers = [k for k in c if k not in (r["ours"], "Ruckig per plan")] or [None]
-        for i, p in enumerate(peers):
-            head = (f"| {r['generator']} | {ours * 1e6:.1f} | {ruck * 1e6:.2f} | {ours / ruck:.0f}x"
-                    if i == 0 else "| | | |")
-            tail = f" | {p} | {c[p] * 1e6:.1f} | {ours / c[p]:.2f}x |" if p else " | | | |"
-            lines.append(head + tail)
+        lines.append(f"| {short(r['generator'])} | {ours * 1e6:.1f} | {ruck * 1e6:.2f} | {ours / ruck:.0f}x |")
+        for p in (k for k in c if k not in (r["ours"], "Ruckig per plan")):
+            peer_lines.append(f"| {short(r['generator'])} | {p} | {c[p] * 1e6:.1f} | {ours / c[p]:.2f}x |")
+    lines += ["", "The same generators against peers (and hand-written numpy) doing the same job:", "",
+              "| generator | peer | peer (us) | armtraj / peer |", "|---|---|---:|---:|", *peer_lines]
     goal = [r for r in table if r["generator"].split(",")[0] in ("polynomial_through", "lspb_via", "spline_through")
             and "6 path points" in r["generator"] and "(6 waypoints" not in r["generator"]]
     met = all(r["contenders"][r["ours"]] < GOAL_S for r in goal)

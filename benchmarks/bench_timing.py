@@ -140,26 +140,35 @@ def render(rows, phases) -> str:
         "Time per solve (median); ratio = toppra / armtraj (> 1: armtraj faster). Excess: largest "
         "relative excess over a limit at the grid times and on 20001 samples in time.",
         "",
-        "| case | grid | armtraj (ms) | toppra (ms) | ratio | tf armtraj (s) | tf toppra (s) | rel. diff "
-        "| tf / bound - 1 armtraj / toppra | rounds (refined / interpolated intervals) | excess grid armtraj / toppra "
-        "| excess dense armtraj / toppra |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| case | grid | armtraj (ms) | toppra (ms) | ratio |",
+        "|---|---:|---:|---:|---:|",
     ]
     for r in rows:
-        lines.append(
-            f"| {r['case']} | {r['n_grid']} | {r['armtraj_s'] * 1e3:.2f} | {r['toppra_s'] * 1e3:.2f} | "
-            f"{r['ratio']:.2f} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | {r['tf_rel_diff']:+.3%} | "
-            f"{r['armtraj_over_bound']:+.3%} / {r['toppra_over_bound']:+.3%} | {r['rounds']} ({r['refined']} / {r['interpolated']}) | "
-            f"{r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
-            f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} |"
-        )
+        lines.append(f"| {r['case']} | {r['n_grid']} | {r['armtraj_s'] * 1e3:.2f} | {r['toppra_s'] * 1e3:.2f} | "
+                     f"{r['ratio']:.2f} |")
+    lines += ["", "Durations (s), and each against the certified lower bound of its class "
+              "(`duration_lower_bound`: no time law that holds the limits is shorter):", "",
+              "| case | grid | armtraj | toppra | rel. diff | over bound, armtraj / toppra |",
+              "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['n_grid']} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | "
+                     f"{r['tf_rel_diff']:+.3%} | {r['armtraj_over_bound']:+.3%} / {r['toppra_over_bound']:+.3%} |")
+    lines += ["", "Limit excess (relative; negative: within the limits) at the grid times and on the dense samples, "
+              "and the refinement rounds (refined / interpolated intervals):", "",
+              "| case | grid | grid, armtraj / toppra | dense, armtraj / toppra | rounds |",
+              "|---|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['n_grid']} | {r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
+                     f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} | "
+                     f"{r['rounds']} ({r['refined']} / {r['interpolated']}) |")
     keys = ("path derivatives", "rows + caps", "backward pass", "forward pass", "check")
-    lines += ["", "Where armtraj's time goes (ms, the first round; a solve with `rounds` > 0 refines the intervals "
-              "whose check fails, evaluating the path there, and runs the last four phases again):", "",
-              "| case | grid | rounds | " + " | ".join(keys) + " |", "|---|---:|---:|" + "---:|" * len(keys)]
+    short = ("path", "rows", "backward", "forward", "check")
+    lines += ["", "Where armtraj's time goes (ms, the first round: path derivatives, constraint rows and caps, the "
+              "backward and forward passes, the check between grid points; a solve with rounds > 0 refines the "
+              "intervals whose check fails and runs the last four phases again):", "",
+              "| case | grid | " + " | ".join(short) + " |", "|---|---:|" + "---:|" * len(keys)]
     for p in phases:
-        lines.append(f"| {p['case']} | {p['n_grid']} | {p['rounds']} | "
-                     + " | ".join(f"{p[k] * 1e3:.2f}" for k in keys) + " |")
+        lines.append(f"| {p['case']} | {p['n_grid']} | " + " | ".join(f"{p[k] * 1e3:.2f}" for k in keys) + " |")
     return "\n".join(lines) + "\n"
 
 
