@@ -285,26 +285,6 @@ def fresh(code, runs=5, env=None):
     return statistics.median(vals), vals
 
 
-def group_planning(d):
-    """Seconds to build each trajectory (independent of N): lambdified coefficients + validation + segments."""
-    import armtraj
-
-    exp1, exp2 = d["exp1"], d["exp2"]
-    calls = {
-        "armtraj.cubic(p0, pf, tf)": lambda: armtraj.cubic(exp1.x_start, exp1.x_end, exp1.tf),
-        "armtraj.quintic(p0, pf, tf)": lambda: armtraj.quintic(exp1.x_start, exp1.x_end, exp1.tf),
-        "armtraj.lspb(p0, pf, tf, vmax)": lambda: armtraj.lspb(exp1.x_start, exp1.x_end, exp1.tf, vmax=exp1.vmax_task),
-        "armtraj.trapezoid(p0, pf, vmax, amax)": lambda: armtraj.trapezoid(exp1.x_start, exp1.x_end, exp1.vmax_task,
-                                                                            exp2.amax_task),
-    }
-    lspb_via = find_lspb_via()
-    if lspb_via is not None:
-        calls["armtraj.lspb_via(times, points, amax)  (Exp. II)"] = lambda: lspb_via(exp2.times, exp2.points,
-                                                                                        amax=exp2.amax_task)
-    res = measure(list(calls.items()), budget=0.5)
-    return [{"call": k, "median_s": v.median} for k, v in res.items()]
-
-
 #: The topic benchmarks, each a script of its own (``python benchmarks/bench_X.py``) with ``section()``.
 SECTIONS = {
     "planning": "bench_planning",  # planning cost per call of every generator, against Ruckig, MR, RTB
@@ -504,10 +484,6 @@ def markdown(result):
         if ik is not None:
             extra = f" (armtraj on N = {ik['N']:.0e} poses, the peer on {ik['N_peer']}; times per pose)"
         lines.append(f"- {key[0]}: `{ours}` against `{theirs}`{extra}")
-    if result["planning"]:
-        lines += ["", "**Planning (per trajectory, independent of N)**", "", "| call | median (us) |", "|---|---:|"]
-        for r in result["planning"]:
-            lines.append(f"| `{r['call']}` | {num(r['median_s'] * 1e6)} |")
     for sec in result.get("sections", []):
         lines += ["", sec["markdown"].strip()]
     lines += ["", "**Start-up**", "", "| what | median (s) | runs |", "|---|---:|---:|"]
@@ -563,7 +539,6 @@ def main(argv=None):
             print(f"N = {n:.0e}: armtraj vs peers ...", flush=True)
             peer_rows += group_peers(d, notes if n == SIZES_RUN[-1] else [], rtb)
     sections = group_sections([x for x in args.sections.split(",") if x])
-    planning = [] if "planning" in args.sections else group_planning(inputs(2, np.random.default_rng(0)))
     print("start-up ...", flush=True)
     startup = group_startup(args.book)
     order = {}
@@ -571,7 +546,7 @@ def main(argv=None):
         order.setdefault(r["operation"], len(order))
     hand_rows.sort(key=lambda r: (order[r["operation"]], r["N"]))  # by operation, then N
     result = {"command": command, "machine": mach, "sizes": SIZES_RUN, "hand": hand_rows, "peers": peer_rows,
-              "planning": planning, "startup": startup, "notes": notes, "sections": sections}
+              "startup": startup, "notes": notes, "sections": sections}
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     text = markdown(result)
     (out / "results.md").write_text(text)

@@ -250,8 +250,8 @@ class Trajectory:
                     f"starts at {nxt.t_start!r} s"
                 )
         breaks = np.array([s.t_start for s in segments] + [segments[-1].t_end])
-        self._init(breaks, _pad([s.local for s in segments]), method, info, tuple(segments))
-        self._widths = tuple(s.local.shape[1] for s in segments)
+        widths = tuple(s.local.shape[1] for s in segments)
+        self._init(breaks, _pad([s.local for s in segments]), method, info, tuple(segments), widths)
 
     def _init(self, breaks, coef, method, info, segments=None, widths=None):
         if not isinstance(method, str):
@@ -267,14 +267,17 @@ class Trajectory:
         self._tables = None
 
     @classmethod
-    def _from_local(cls, breaks, coef, method: str, info: dict | None = None, finite: bool = False) -> "Trajectory":
+    def _from_local(
+        cls, breaks, coef, method: str, info: dict | None = None, finite: bool = False, widths=None
+    ) -> "Trajectory":
         """The generators' fast path: breakpoints ``(K + 1,)`` (array or list) and local coefficients ``(K, n_axes, d + 1)``.
 
         Checks what a generator can get wrong on extreme inputs: finite
         coefficients (an overflow is an error, never a NaN trajectory) and
         breakpoints that strictly increase (a piece too short to resolve next
         to its start time would otherwise vanish). Inputs are taken, not copied;
-        ``finite=True`` says the caller has checked the coefficients already.
+        ``finite=True`` says the caller has checked the coefficients already;
+        ``widths`` (one per segment) keeps each segment's own degree + 1.
         """
         if not finite and not np.isfinite(coef).all():
             raise ValueError(
@@ -294,7 +297,7 @@ class Trajectory:
             )
         self = cls.__new__(cls)
         self.method, self.info = method, {} if info is None else info
-        self._breaks, self._coef, self._widths, self._segments, self._tables = breaks, coef, None, None, None
+        self._breaks, self._coef, self._widths, self._segments, self._tables = breaks, coef, widths, None, None
         return self
 
     # --- the pieces ---
@@ -812,6 +815,5 @@ def concatenate(trajectories: Sequence[Trajectory], rtol: float = 1e-9) -> Traje
         end = float(breaks[-1][-1])
     coef = np.concatenate([np.pad(c, ((0, 0), (0, 0), (width - c.shape[2], 0))) for c in coefs])
     info = {"parts": [tr.method for tr in trajectories], "joints": joints}
-    out = Trajectory._from_local(np.concatenate(breaks), coef, "concatenated", info)
-    out._widths = tuple(w for tr in trajectories for w in (tr._widths or (tr._coef.shape[2],) * tr._coef.shape[0]))
-    return out
+    widths = tuple(w for tr in trajectories for w in (tr._widths or (tr._coef.shape[2],) * tr._coef.shape[0]))
+    return Trajectory._from_local(np.concatenate(breaks), coef, "concatenated", info, widths=widths)
