@@ -118,7 +118,15 @@ def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> lis
         if not (v > 0 and (allow_inf or math.isfinite(v))):
             _bad_limit(np.array([v]), name, allow_inf)
         return [v] * n_axes
-    return per_axis(value, name, n_axes, allow_inf).tolist()
+    arr = array(value, name)
+    if arr.ndim == 0:
+        return per_axis_list(float(arr), name, n_axes, allow_inf)
+    if arr.shape != (n_axes,):
+        raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
+    vals = arr.tolist()  # a few axes: Python comparisons beat numpy reductions
+    if not (all(map((0.0).__lt__, vals)) and (allow_inf or all(map(math.isfinite, vals)))):
+        _bad_limit(arr, name, allow_inf)
+    return vals
 
 
 def _bad_limit(arr, name, allow_inf):

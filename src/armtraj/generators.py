@@ -85,7 +85,9 @@ def _endpoints(p0, pf):
 
 def _checked(coef, names, values, method):
     """``coef`` if finite; else the input that is not finite, named, or the overflow, explained."""
-    if np.isfinite(coef).all():
+    # one reduction first: a sum is finite only if every entry is (a finite sum that overflows
+    # falls through to the entrywise check, which decides)
+    if math.isfinite(np.add.reduce(coef, None)) or np.isfinite(coef).all():
         return coef
     for name, value in zip(names, values):
         _validate.finite(_validate.array(value, name), name)
@@ -105,6 +107,11 @@ def _times(t0, tf):
     return t0, tf
 
 
+def _floats(x) -> list:
+    """``x`` as a list of Python floats (a few axes: scalar arithmetic beats numpy's call overhead)."""
+    return x if type(x) is list else np.asarray(x, dtype=float).tolist()
+
+
 def _fill(out, value, name):
     """Write a boundary value (scalar or per axis) into the row ``out`` ``(n,)``."""
     if type(value) is float and math.isfinite(value):
@@ -119,15 +126,14 @@ def _fill(out, value, name):
 def _polynomial(kind, names, values, t0, tf):
     p0, pf = _endpoints(values[0], values[1])
     t0, tf = _times(t0, tf)
-    n = p0.size
     m = len(names)
-    b = np.empty((m, n))
+    b = np.empty((m, p0.size))
     b[0], b[1] = p0, pf
     for k in range(2, m):
         _fill(b[k], values[k], names[k])
     M = np.array(_lambdified(_map(kind), kind, tf - t0), dtype=float).reshape(m, m)
-    coef = _checked((M @ b).T[None], names, values, kind)  # (1, n, degree + 1): local time tau = t - t0
-    return Trajectory._from_local([t0, tf], coef, kind, {}, finite=True)
+    coef = _checked(M.dot(b), names, values, kind)  # (degree + 1, n): local time tau = t - t0
+    return Trajectory._from_local([t0, tf], coef.T[None], kind, {}, finite=True)
 
 
 def cubic(p0, pf, tf, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
@@ -202,11 +208,11 @@ def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
 
     Parameters
     ----------
-    p0, pf : ndarray, shape (n_axes,)
+    p0, pf : ndarray or list of float, shape (n_axes,)
         Start and end positions.
     duration : float
         ``t_f - t_s`` (s), > 0.
-    vmax : ndarray, shape (n_axes,)
+    vmax : ndarray or list of float, shape (n_axes,)
         Velocity limits (> 0; ``inf`` is no limit).
 
     Returns
@@ -222,7 +228,7 @@ def lspb_blend_times(p0, pf, duration, vmax) -> np.ndarray:
     rule = _map("lspb_tb")
     half = duration / 2
     out = []
-    for i, (a, b, v) in enumerate(zip(np.asarray(p0).tolist(), np.asarray(pf).tolist(), np.asarray(vmax).tolist())):
+    for i, (a, b, v) in enumerate(zip(_floats(p0), _floats(pf), _floats(vmax))):
         need = abs(b - a) / duration
         if v <= need * (1 + 1e-12):
             raise ValueError(
@@ -274,9 +280,9 @@ def lspb(p0, pf, tf, vmax, t0=0.0) -> Trajectory:
     p0, pf = _endpoints(p0, pf)
     t0, tf = _times(t0, tf)
     n = p0.size
-    vmax = _validate.per_axis(vmax, "vmax", n, allow_inf=True)
+    vmax = _validate.per_axis_list(vmax, "vmax", n, allow_inf=True)
     T = tf - t0
-    tb_axes = lspb_blend_times(p0, pf, T, vmax)
+    tb_axes = lspb_blend_times(p0.tolist(), pf.tolist(), T, vmax)
     return _lspb(p0, pf, t0, tf, min(tb_axes), "lspb", {"blend_times_per_axis": np.array(tb_axes)})
 
 
@@ -319,8 +325,11 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
     M = np.array(_lambdified(_map("lspb"), method, T, tb), dtype=float).reshape(9, 2)
     b = np.empty((2, p0.size))
     b[0], b[1] = p0, pf
-    coef = _checked((M @ b).reshape(3, 3, -1).transpose(0, 2, 1), ("p0", "pf"), (p0, pf), method)  # (piece, axis, power)
-    V = coef[1, :, 1] + 0.0  # the cruise velocity: the linear piece's slope (no -0.0 on still axes)
+    c = M.dot(b)  # rows: (piece, power)
+    if not math.isfinite(np.add.reduce(c, None)):
+        _checked(c, ("p0", "pf"), (p0, pf), method)
+    coef = c.reshape(3, 3, -1).transpose(0, 2, 1)  # (piece, axis, power)
+    V = c[4] + 0.0  # the cruise velocity: the linear piece's slope (no -0.0 on still axes)
     if T - 2 * tb > TIME_TOL * T:
         breaks = [t0, t0 + tb, tf - tb, tf]
     else:  # triangular: the blends meet, with no linear segment between them

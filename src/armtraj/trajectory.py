@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import csv
 import math
+import operator
 from dataclasses import dataclass, field
 from functools import lru_cache
 from math import comb
@@ -285,7 +286,7 @@ class Trajectory:
                 f"range); rescale the problem (other length or time units)"
             )
         if type(breaks) is list:  # a few Python floats: compare without numpy
-            ok = all(b > a for a, b in zip(breaks, breaks[1:]))
+            ok = all(map(operator.lt, breaks, breaks[1:]))
             breaks = np.array(breaks)
         else:
             ok = bool((breaks[1:] > breaks[:-1]).all())
