@@ -176,3 +176,36 @@ def test_frames_are_drawn_at_the_figure_resolution_whatever_the_savefig_dpi():
     png = base64.b64decode(data.replace("\\\n", ""))
     width, height = struct.unpack(">II", png[16:24])  # the PNG header (IHDR) holds the size in px
     assert width == round(width_px)
+
+
+def test_blitted_frames_match_a_full_redraw_of_the_same_frame():
+    """The frames are blitted (background once, moving artists on top); each must look like the whole
+    figure drawn at that frame (under 0.2% of the pixels differ, where the arm crosses a still artist),
+    and much more like it than like any other frame (which differ where the arm moved)."""
+    import io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from armtraj.paper.plots.animate import _blitted_frames
+
+    robot = ROBOTS[0]
+    q, t = _motion(robot, n=6, seed=3)
+    anim = animate_compare(robot, q, 0.5 * q, t)
+    frames = list(anim.new_frame_seq())
+    blitted = [np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int) for png in _blitted_frames(anim)]
+    assert len(blitted) == len(frames)
+    fig = anim._fig
+    canvas = FigureCanvasAgg(fig)
+    full = []
+    for k in frames:
+        for artist in anim._func(k):
+            artist.set_animated(False)
+        canvas.draw()
+        full.append(np.asarray(canvas.buffer_rgba())[..., :3].astype(int))
+    plt.close(fig)
+    for i, fast in enumerate(blitted):
+        assert fast.shape == full[i].shape
+        differ = [(np.abs(fast - f).sum(axis=-1) > 60).mean() for f in full]  # palette rounding is far below 60
+        assert differ[i] < 0.002, (i, differ)
+        assert differ[i] < 0.25 * min(d for j, d in enumerate(differ) if j != i), (i, differ)

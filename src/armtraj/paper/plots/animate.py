@@ -4,7 +4,7 @@
 :func:`animate_compare` moves two plans side by side (e.g. a joint-space and a
 task-space plan of the same motion, paper Sec. V-C). Both return a
 :class:`matplotlib.animation.FuncAnimation`; :func:`animation_html` turns it
-into self-contained HTML (``to_jshtml``: the frames are embedded as PNG, the
+into self-contained HTML (matplotlib's JavaScript player, its frames blitted and embedded as PNG, the
 controls are plain buttons) that a notebook cell displays and the book embeds.
 The links are drawn between the DH frame origins of
 :func:`armtraj.frames.joint_origins`, as in :mod:`armtraj.paper.plots.stick`.
@@ -23,11 +23,13 @@ import base64
 import hashlib
 import io
 import re
+from pathlib import Path
+from tempfile import TemporaryDirectory
 
-import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.animation import FuncAnimation
+from matplotlib.animation import FuncAnimation, HTMLWriter
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
 from armtraj import _validate
@@ -252,15 +254,38 @@ _ICON = re.compile(r"<i class=\"fa ([a-z\- ]+)\"></i>")
 _FRAME = re.compile(r'(frames\[\d+\] = "data:image/png;base64,)(.*?)(")', re.S)
 
 
-def _palette_png(match) -> str:
-    """One embedded frame re-encoded as a palette PNG of :data:`PALETTE_COLORS` colours."""
-    raw = base64.b64decode(match.group(2).replace("\\\n", ""))
-    image = Image.open(io.BytesIO(raw)).convert("RGB")
+def _palette_png(rgba) -> bytes:
+    """One frame (an ``(h, w, 4)`` RGBA buffer) as a palette PNG of :data:`PALETTE_COLORS` colours."""
+    image = Image.fromarray(np.asarray(rgba)[..., :3])
     out = io.BytesIO()
     image.quantize(PALETTE_COLORS, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(
         out, "PNG", optimize=True)
-    data = base64.encodebytes(out.getvalue()).decode("ascii").replace("\n", "\\\n")
-    return match.group(1) + data + match.group(3)
+    return out.getvalue()
+
+
+def _blitted_frames(anim: FuncAnimation) -> list[bytes]:
+    """Every frame of ``anim`` as PNG bytes: the still parts drawn once, the moving artists on top.
+
+    The update function returns the artists a frame changes (the links, the
+    path so far, the clock); they are drawn onto a copy of the background for
+    each frame, so a frame costs a few line draws instead of a whole 3-D
+    figure (``to_jshtml`` draws the figure twice per frame, about 10x slower).
+    """
+    fig = anim._fig
+    canvas = FigureCanvasAgg(fig)  # the raster canvas, whatever the session's backend
+    frames = list(anim.new_frame_seq())
+    moving = anim._func(frames[0])
+    for artist in moving:
+        artist.set_animated(True)  # a full draw leaves them out: the background
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    pngs = []
+    for k in frames:
+        canvas.restore_region(background)
+        for artist in anim._func(k):
+            fig.draw_artist(artist)
+        pngs.append(_palette_png(canvas.buffer_rgba()))
+    return pngs
 
 
 def _offline(html: str) -> str:
@@ -279,9 +304,10 @@ def _offline(html: str) -> str:
 
 
 def animation_html(anim: FuncAnimation, default_mode: str = "loop") -> str:
-    """Self-contained HTML of an animation: ``anim.to_jshtml()`` made to work offline.
+    """Self-contained HTML of an animation: matplotlib's JavaScript player (``to_jshtml``), offline.
 
-    The Font Awesome stylesheet that matplotlib's template loads from a CDN is
+    The frames are drawn by blitting (:func:`_blitted_frames`), at the
+    figure's own resolution, and embedded as palette PNGs. The Font Awesome stylesheet that matplotlib's template loads from a CDN is
     removed and its button icons replaced by characters; the element ids,
     random in matplotlib's output, are replaced by a hash of the content, so
     the same animation gives the same HTML on every run. The animation's
@@ -307,15 +333,20 @@ def animation_html(anim: FuncAnimation, default_mode: str = "loop") -> str:
         raise ValueError(f"default_mode must be 'loop', 'once' or 'reflect', got {default_mode!r}")
     fig = anim._fig
     try:
-        with mpl.rc_context({"savefig.dpi": "figure"}):  # frames at the figure's own resolution
-            html = anim.to_jshtml(default_mode=default_mode)
+        pngs = _blitted_frames(anim)
+        # matplotlib's own JavaScript player (HTMLWriter, as to_jshtml uses it), fed the frames
+        writer = HTMLWriter(fps=1000 / anim._interval, embed_frames=True, default_mode=default_mode)
+        with TemporaryDirectory() as tmp:
+            path = Path(tmp, "animation.html")
+            writer.setup(fig, path, dpi=fig.dpi)
+            writer._saved_frames = [base64.encodebytes(png).decode("ascii") for png in pngs]
+            writer.finish()
+            html = path.read_text()
     finally:
         plt.close(fig)
-    expected = len(list(anim.new_frame_seq()))
-    html, found = _FRAME.subn(_palette_png, html)
-    if found != expected:
-        raise ValueError(f"the animation has {expected} frames but its HTML embeds {found}: matplotlib stops "
-                         f"embedding at rcParams['animation.embed_limit'] MB; draw fewer frames (max_frames)")
+    found = len(_FRAME.findall(html))
+    if found != len(pngs):
+        raise ValueError(f"the animation has {len(pngs)} frames but its HTML embeds {found}")
     ids = set(re.findall(r"_anim_img([0-9a-f]{32})", html))
     if len(ids) != 1:
         raise ValueError(f"expected one animation id in matplotlib's HTML, found {len(ids)}")
