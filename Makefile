@@ -12,12 +12,14 @@ $(STAMP): requirements.txt constraints.txt pyproject.toml
 	$(BIN)/python -m pip install -q -r requirements.txt
 	@touch $(STAMP)
 
-## make book: build the HTML book from clean, every notebook executed (_build/html)
+## make book: build the HTML book from clean, every notebook executed (_build/html): the notebooks
+## run in parallel into the build's execution cache first (book/_tools/preexecute.py), then the build
 book: $(STAMP)
 	rm -rf _build
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python book/_tools/preexecute.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/jupyter-book build . -W --keep-going
 
-## make rebuild: incremental rebuild (only changed pages are re-executed)
+## make rebuild: incremental rebuild (only changed pages are re-read; a notebook whose code changed is re-executed)
 rebuild: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/jupyter-book build . -W --keep-going
 

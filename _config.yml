@@ -6,7 +6,10 @@ only_build_toc_files: true
 exclude_patterns: [".venv", "venv", "_build", "src", "tests", "benchmarks", "README.md", "**/.ipynb_checkpoints", ".pytest_cache", ".hypothesis"]
 
 execute:
-  execute_notebooks: force
+  # cache: `make book` starts from an empty _build and first executes every notebook, in
+  # parallel, into _build/.jupyter_cache (book/_tools/preexecute.py); the build then takes the
+  # outputs from there. A notebook whose code changed since is executed again by the build.
+  execute_notebooks: cache
   timeout: 300
   allow_errors: false
 

@@ -335,22 +335,27 @@ def group_startup(with_book):
 
 
 def book_build():
-    """Clean build of the committed book (a fresh clone of HEAD), with the project's .venv."""
+    """``make book`` (the README's command) on a fresh clone of HEAD, with the project's .venv.
+
+    The clone uses this checkout's environment (``VENV``, its install stamp taken as up to
+    date), so the time is the build's: parallel pre-execution of the notebooks, then
+    ``jupyter-book build . -W``.
+    """
     tmp = Path(tempfile.mkdtemp(prefix="armtraj-book-"))
     try:
         subprocess.run(["git", "clone", "-q", str(ROOT), str(tmp / "repo")], check=True)
-        env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-        jb = Path(sys.executable).parent / "jupyter-book"
+        venv = Path(sys.executable).parent.parent
         t0 = time.perf_counter()
-        proc = subprocess.run([str(jb), "build", ".", "-W", "--keep-going"], cwd=tmp / "repo", env=env,
+        proc = subprocess.run(["make", "book", f"VENV={venv}", "-o", str(venv / ".installed")], cwd=tmp / "repo",
                               capture_output=True, text=True)
         dt = time.perf_counter() - t0
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=tmp / "repo", capture_output=True,
                                 text=True).stdout.strip()
-        per_page = [line.strip().replace(f"{tmp / 'repo'}/", "") for line in (proc.stdout + proc.stderr).splitlines()
-                    if "Executed notebook in" in line]
-        return {"what": f"clean book build (jupyter-book build . -W, fresh clone of {commit})", "median_s": dt,
-                "runs": [dt], "exit_status": proc.returncode, "notebooks": per_page}
+        log = proc.stdout + proc.stderr
+        per_page = [line.strip().replace(f"{tmp / 'repo'}/", "") for line in log.splitlines()
+                    if line.startswith(("executed ", "pre-executed")) or "Executed notebook in" in line]
+        return {"what": f"clean book build (make book: parallel pre-execution + jupyter-book build . -W, fresh clone of "
+                        f"{commit})", "median_s": dt, "runs": [dt], "exit_status": proc.returncode, "notebooks": per_page}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -492,7 +497,7 @@ def markdown(result):
         lines.append(f"| {r['what']}{extra} | {r['median_s']:.2f} | {len(r['runs'])} |")
     for r in result["startup"]:
         if r.get("notebooks"):
-            lines += ["", "Notebook execution times in that build (myst-nb's log):", ""]
+            lines += ["", "Notebook execution times in that build (book/_tools/preexecute.py, two at a time):", ""]
             lines += [f"- `{line.split('/repo/')[-1]}`" for line in r["notebooks"]]
     if result["notes"]:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in result["notes"]]

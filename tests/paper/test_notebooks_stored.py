@@ -2,7 +2,7 @@
 
 nbval compares the stored text outputs with a fresh run, so a notebook stored without
 outputs (or executed out of order) passes nbval without checking anything. The build
-regenerates every figure and animation (``execute_notebooks: force``), so the stored
+regenerates every figure and animation (``make book`` executes every notebook), so the stored
 files keep only the text nbval compares: no ``image/*``, no ``<script>`` (refresh one
 with ``jupyter execute --inplace book/X.ipynb`` then ``book/_tools/strip_outputs.py``).
 
