@@ -106,7 +106,8 @@ def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarr
         arr = np.full(n_axes, float(arr))
     elif arr.shape != (n_axes,):
         raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
-    if not ((arr > 0).all() and (allow_inf or np.isfinite(arr).all())):
+    # two reductions: a NaN makes both comparisons false, so it is refused too
+    if not (np.minimum.reduce(arr) > 0 and (allow_inf or np.maximum.reduce(arr) < math.inf)):
         _bad_limit(arr, name, allow_inf)
     return arr
 
