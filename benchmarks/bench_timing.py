@@ -115,17 +115,32 @@ def run(budget: float = 1.0):
                 "excess_grid_toppra": rg, "excess_dense_toppra": rd,
             })
             # where armtraj's time goes (one solve's phases, each timed alone, on the problem as first built)
-            P = T._problem(path, grid, T._limits(vmax, "vmax", path.n_axes), T._limits(amax, "amax", path.n_axes))
-            R = [T._group_rows(G, P) for G in P.groups]
-            lo, hi, _ = T._backward(R, P, 0.0)
+            vm, am = T._limits(vmax, "vmax", path.n_axes), T._limits(amax, "amax", path.n_axes)
+            P = T._problem(path, grid, vm, am)
+            (G,) = P.groups
+            G.rows = R0 = T._group_rows(G, P)
+            cap0 = np.append(R0.cap, R0.cap[-1])
+            xmax = np.maximum(cap0[:-1], cap0[1:])
+
+            def prior():  # time_optimal's step before the first solve: interpolated velocity rows where needed
+                G.rows, G.fine = R0, None
+                steps = T._steps(T._velocity_excess(P, xmax), T.PRIOR_RTOL, T.PRIOR_MARGIN)
+                if steps.any():
+                    T._interpolated_velocity_rows(G, P, steps > 0, int(steps.max()))
+
+            prior()
+            R = [G.rows]
+            lo, hi, cap = T._backward(R, P, 0.0)
             x = T._forward(R, lo, hi, P, 0.0)
             u = np.diff(x) / (2 * P.delta)
             p = measure([
                 ("path derivatives", lambda: T._problem(path, grid, P.vmax, P.amax)),
-                ("rows + caps", lambda: [T._group_rows(G, P) for G in P.groups]),
+                ("rows + caps", lambda: T._group_rows(G, P)),
+                ("interpolated rows", prior),
                 ("backward pass", lambda: T._backward(R, P, 0.0)),
                 ("forward pass", lambda: T._forward(R, lo, hi, P, 0.0)),
                 ("check", lambda: T._estimate(P, x, u)),
+                ("result", lambda: T._result(path, grid, x, u, lo, hi, cap, vm, am, "time_optimal", {})),
             ], budget=budget / 3)
             phases.append({"case": name, "n_grid": n_grid, "rounds": ours.info["rounds"],
                            **{k: v.median for k, v in p.items()}})
@@ -161,11 +176,13 @@ def render(rows, phases) -> str:
         lines.append(f"| {r['case']} | {r['n_grid']} | {r['excess_grid_armtraj']:+.1e} / {r['excess_grid_toppra']:+.1e} | "
                      f"{r['excess_dense_armtraj']:+.1e} / {r['excess_dense_toppra']:+.1e} | "
                      f"{r['rounds']} ({r['refined']} / {r['interpolated']}) |")
-    keys = ("path derivatives", "rows + caps", "backward pass", "forward pass", "check")
-    short = ("path", "rows", "backward", "forward", "check")
+    keys = ("path derivatives", "rows + caps", "interpolated rows", "backward pass", "forward pass", "check", "result")
+    short = ("path", "rows", "interp.", "backward", "forward", "check", "result")
     lines += ["", "Where armtraj's time goes (ms, the first round: path derivatives, constraint rows and caps, the "
-              "backward and forward passes, the check between grid points; a solve with rounds > 0 refines the "
-              "intervals whose check fails and runs the last four phases again):", "",
+              "interpolated velocity rows of the intervals that need them (and the test of which do), the "
+              "backward and forward passes, the check between grid points, the result object; a solve with "
+              "rounds > 0 refines the intervals whose check fails and runs the backward pass to the check "
+              "again):", "",
               "| case | grid | " + " | ".join(short) + " |", "|---|---:|" + "---:|" * len(keys)]
     for p in phases:
         lines.append(f"| {p['case']} | {p['n_grid']} | " + " | ".join(f"{p[k] * 1e3:.2f}" for k in keys) + " |")

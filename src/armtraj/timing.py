@@ -61,6 +61,7 @@ benchmark's paths).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -452,21 +453,22 @@ def _pair_caps(alpha, beta, au=None, bu=None):
     bounded = fin_l.any(axis=1) & fin_u.any(axis=1) & (spread > 0)
     with np.errstate(invalid="ignore", divide="ignore"):
         x = np.where(bounded, (au[r, ku] + alpha[r, jl]) / np.where(bounded, spread, 1.0), np.inf)
-    todo = np.flatnonzero(bounded)
-    for _ in range(2 * au.shape[1] + 2):
-        if todo.size == 0:
-            break
-        xt = x[todo][:, None]
-        up = au[todo] - bu[todo] * xt
-        low = alpha[todo] + beta[todo] * xt  # -L_j(x)
-        k, j = np.argmin(up, axis=1), np.argmin(low, axis=1)
-        rr = np.arange(todo.size)
-        g = up[rr, k] + low[rr, j]
-        scale = au[todo, k] + alpha[todo, j]
-        slope = beta[todo, j] - bu[todo, k]
-        go = (g < -1e-13 * scale) & (slope < 0)
-        x[todo[go]] = (xt[go, 0] - g[go] / slope[go])
-        todo = todo[go]
+    if not bounded.any():
+        return x
+    # Newton steps on every row at once (fewer numpy calls than shrinking the set): a row stops moving, for
+    # good, once its step is not downhill; unbounded rows (x = inf) never move
+    go = bounded
+    with np.errstate(invalid="ignore", over="ignore"):
+        for _ in range(2 * au.shape[1] + 2):
+            up = au - bu * x[:, None]
+            low = alpha + beta * x[:, None]  # -L_j(x)
+            k, j = np.argmin(up, axis=1), np.argmin(low, axis=1)
+            slope = beta[r, j] - bu[r, k]
+            g = up[r, k] + low[r, j]
+            go = go & (g < -1e-13 * (au[r, k] + alpha[r, j])) & (slope < 0)
+            if not go.any():
+                break
+            x[go] = x[go] - g[go] / slope[go]
     return x
 
 
@@ -476,19 +478,25 @@ def _rows(a, b, c):
     Rows with ``a = 0`` bound ``x`` alone (``x <= c / |b|``); they get
     ``alpha = inf``, ``beta = 0``.
     """
-    zero = a == 0
-    absa = np.where(zero, 1.0, np.abs(a))
-    alpha = np.where(zero, np.inf, c / absa)
-    beta = np.where(zero, 0.0, b / np.where(zero, 1.0, a))
-    with np.errstate(divide="ignore"):
-        xcap = np.where(zero & (b != 0), c / np.where(b != 0, np.abs(b), 1.0), np.inf)
-    return alpha, beta, xcap.min(axis=-1)
+    absa = np.abs(a)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = c / absa  # inf where a = 0 (c > 0)
+        beta = b / a
+    zero = absa == 0
+    xcap = np.full(a.shape[:-1], np.inf)
+    if zero.any():
+        beta[zero] = 0.0
+        only_x = zero & (b != 0)
+        if only_x.any():
+            with np.errstate(divide="ignore"):
+                xcap = np.where(only_x, c / np.abs(b), np.inf).min(axis=-1)
+    return alpha, beta, xcap
 
 
 def _velocity_cap(dq, vmax):
     """``min_j (vmax_j / |q'_j|)^2`` ``(M,)``: the velocity bound on ``x = s'^2`` (inf where the path is still)."""
     with np.errstate(divide="ignore"):
-        r = np.where(dq != 0, vmax / np.where(dq != 0, np.abs(dq), 1.0), np.inf)
+        r = vmax / np.abs(dq)  # inf where q' = 0 (vmax > 0)
     return r.min(axis=-1) ** 2
 
 
@@ -615,16 +623,62 @@ def _breakpoints(path, grid):
 def _problem(path, grid, vmax, amax):
     """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints.
 
-    One evaluation of the path for all of them (grid points first, so a failing grid point is
-    named as such).
+    One evaluation of the path for all of them, in increasing ``s`` (a sorted evaluation is the
+    paths' fast case). Should it fail, the path is evaluated again in the order grid points first,
+    so that the error names the first failing grid point as such (:func:`_problem_errors`).
     """
     N, M = grid.size, grid.size - 1
-    c = 2**LEVEL - 1
-    frac = np.arange(1, c + 1) / 2**LEVEL
+    S = 2**LEVEL
+    frac = np.arange(S) / S  # 0, 1/8, ..., 7/8
     ek, ef = _breakpoints(path, grid)
     order = np.argsort(ek, kind="stable")
     ek, ef = ek[order], ef[order]
     delta = np.diff(grid)
+    main = np.empty((M, S))
+    main[:, 0] = grid[:-1]
+    main[:, 1:] = grid[:-1, None] + frac[None, 1:] * delta[:, None]
+    main = np.append(main.ravel(), grid[-1])  # grid point i at i * S, sorted
+    bp = grid[ek] + ef * delta[ek]
+    if bp.size:
+        ob = np.argsort(bp, kind="stable")
+        pos = np.searchsorted(main, bp[ob], side="right")
+        ins = pos + np.arange(pos.size)  # where np.insert puts them
+        pts = np.insert(main, pos, bp[ob])
+    else:
+        pts = main
+    try:
+        dq_all, ddq_all = _derivs(path, pts, "sample")
+    except PathError:
+        _problem_errors(path, grid, ek, ef, delta)
+        raise
+    n = dq_all.shape[1]
+    if bp.size:
+        keep = np.ones(pts.size, dtype=bool)
+        keep[ins] = False
+        edq, eddq = np.empty((bp.size, n)), np.empty((bp.size, n))
+        edq[ob], eddq[ob] = dq_all[ins], ddq_all[ins]
+        dq_all, ddq_all = dq_all[keep], ddq_all[keep]
+    else:
+        edq, eddq = np.zeros((0, n)), np.zeros((0, n))
+    # joint-major memory (as the paths return them): reductions over the joints are then elementwise
+    dq, ddq = np.empty((n, M, S + 1)), np.empty((n, M, S + 1))
+    for buf, v in ((dq, dq_all.T), (ddq, ddq_all.T)):
+        buf[:, :, :S] = v[:, :-1].reshape(n, M, S)
+        buf[:, :, S] = v[:, S::S]
+    G = _Group(LEVEL, np.arange(M), dq.transpose(1, 2, 0), ddq.transpose(1, 2, 0))
+    return _Problem(path, grid, delta, vmax, amax, _velocity_cap(dq_all[::S], vmax * (1 - SAFETY)), [G],
+                    (ek, ef, edq, eddq))
+
+
+def _problem_errors(path, grid, ek, ef, delta):
+    """Raise the error of evaluating the points of :func:`_problem` grid points first, with the grid index.
+
+    The grid points, then the inner points interval by interval, then the breakpoints: the first
+    failing sample in that order is named (a grid point by its index, any other by its interval).
+    """
+    N, M = grid.size, grid.size - 1
+    c = 2**LEVEL - 1
+    frac = np.arange(1, c + 1) / 2**LEVEL
     pts = np.concatenate([grid, (grid[:-1, None] + frac[None, :] * delta[:, None]).ravel(), grid[ek] + ef * delta[ek]])
 
     def where(k):
@@ -635,16 +689,9 @@ def _problem(path, grid, vmax, amax):
         return f"between {i} and {i + 1}"
 
     try:
-        dq_all, ddq_all = _derivs(path, pts, "sample")
+        _derivs(path, pts, "sample")
     except PathError as exc:
         raise _located(exc, where) from exc
-    n = dq_all.shape[1]
-    dq, ddq = dq_all[:N], ddq_all[:N]
-    dq_in, ddq_in = dq_all[N : N + M * c].reshape(M, c, n), ddq_all[N : N + M * c].reshape(M, c, n)
-    G = _Group(LEVEL, np.arange(M), np.concatenate([dq[:-1, None], dq_in, dq[1:, None]], axis=1),
-               np.concatenate([ddq[:-1, None], ddq_in, ddq[1:, None]], axis=1))
-    extra = (ek, ef, dq_all[N + M * c :], ddq_all[N + M * c :])
-    return _Problem(path, grid, delta, vmax, amax, _velocity_cap(dq, vmax * (1 - SAFETY)), [G], extra)
 
 
 @dataclass
@@ -667,6 +714,14 @@ class _Rows:
 _ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap")
 
 
+@functools.lru_cache(maxsize=32)
+def _fractions(count):
+    """``np.linspace(0, 1, count)``, computed once per count (read-only)."""
+    f = np.linspace(0.0, 1.0, count)
+    f.flags.writeable = False
+    return f
+
+
 def _group_rows(G, P):
     """Rows of the group's intervals from their constraint points: every other sample, and the path's breakpoints.
 
@@ -677,12 +732,13 @@ def _group_rows(G, P):
     """
     m, n = G.idx.size, P.vmax.size
     c = 2 ** (G.level - 1) + 1
-    f = np.linspace(0.0, 1.0, c)
+    f = _fractions(c)
     dq, ddq = G.dq[:, ::2], G.ddq[:, ::2]
     d = P.delta[G.idx]
     A = (dq + 2 * f[None, :, None] * d[:, None, None] * ddq).reshape(m, -1)
     B = ddq.reshape(m, -1)
-    fv = np.broadcast_to(f[1:-1], (m, c - 2))
+    fv = np.empty((m, c - 2))
+    fv[:] = f[1:-1]
     dqv = dq[:, 1:-1]
     ek, ef, edq, eddq = P.extra
     if ek.size:
@@ -702,11 +758,12 @@ def _group_rows(G, P):
             A, B = np.concatenate([A, A2.reshape(m, -1)], axis=1), np.concatenate([B, B2.reshape(m, -1)], axis=1)
             fv, dqv = np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1)
     amax = P.amax * (1 - SAFETY)
-    alpha, beta, xcap = _rows(A, B, np.broadcast_to(np.tile(amax, A.shape[1] // n), A.shape))
+    alpha, beta, xcap = _rows(A, B, np.tile(amax, A.shape[1] // n))
     xvv = _velocity_cap(dqv, P.vmax * (1 - SAFETY))  # (m, Rv); inf where q' = 0 (padding)
     # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
-    av, bv = xvv / (2 * fv * d[:, None]), 1.0 / (2 * fv * d[:, None])  # velocity rows as u <= av - bv x
-    cap = np.minimum.reduce([P.xv[G.idx], xcap, _pair_caps(alpha, beta, av, bv)])
+    fd2 = 2 * fv * d[:, None]
+    av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
+    cap = np.minimum(np.minimum(P.xv[G.idx], xcap), _pair_caps(alpha, beta, av, bv))
     return _Rows(G.idx, alpha, beta, fv, xvv, cap)
 
 
@@ -728,7 +785,8 @@ def _prune(slope, icpt, z0, z1, ceiling):
         s0, s1, c0, c1 = slope[r, j0], slope[r, j1], icpt[r, j0], icpt[r, j1]
         ds = s0 - s1
         zk = np.where(ds != 0, (c1 - c0) / np.where(ds != 0, ds, 1.0), z0[:, 0])
-        zk = np.clip(np.nan_to_num(zk, nan=z0[:, 0]), z0[:, 0], z1[:, 0])[:, None]
+        zk = np.where(np.isnan(zk), z0[:, 0], zk)
+        zk = np.minimum(np.maximum(zk, z0[:, 0]), z1[:, 0])[:, None]
         env_k = np.minimum(c0 + s0 * zk[:, 0], c1 + s1 * zk[:, 0])[:, None]
         vk = icpt + slope * zk
         dominated = (v0 >= v0[r, j0][:, None]) & (v1 >= v1[r, j1][:, None]) & (vk >= env_k)
@@ -767,9 +825,11 @@ def _backward_lines(R, P):
     pos, neg = cc > 0, cc < 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         Pp = np.where(pos, 1 / np.where(pos, cc, 1.0), 0.0)
-        Qp = np.nan_to_num(np.where(pos, 2 * d * R.alpha * Pp, np.inf), nan=np.inf, posinf=np.inf)
+        Qp = np.where(pos, 2 * d * R.alpha * Pp, np.inf)  # alpha > 0, P > 0: never -inf
         P2 = np.where(neg, 1 / np.where(neg, -cc, 1.0), 0.0)
-        Q2 = np.nan_to_num(np.where(neg, 2 * d * R.alpha * P2, np.inf), nan=np.inf, posinf=np.inf)
+        Q2 = np.where(neg, 2 * d * R.alpha * P2, np.inf)
+    Qp[np.isnan(Qp)] = np.inf
+    Q2[np.isnan(Q2)] = np.inf
     P2 = np.concatenate([P2, R.fv / (1 - R.fv)], axis=1)
     Q2 = np.concatenate([Q2, R.xvv / (1 - R.fv)], axis=1)
     return Pp, Qp, P2, Q2
@@ -907,17 +967,20 @@ def _forward(rows, lo, hi, P, x0):
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), float(P.delta[i]), lo_l, reach_line)
+            a, b = st[i + 1], st[i + 2]
+            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), float(P.delta[i]), lo_l,
+                              (list(zip(I_l[a:b], S_l[a:b])), hi_l[i + 2], lo_l[i + 2]))
         x[i + 1] = xi = y
         y = z
     x[N - 1] = y
     return np.array(x)
 
 
-def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
+def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`_forward`).
 
-    ``y, z`` the greedy choices. The two intervals' time
+    ``y, z`` the greedy choices; ``nxt`` ``(lines, hi_{i+2}, lo_{i+2})``: interval ``i + 1``'s upper rows
+    ``x_{i+2} <= icpt + slope x_{i+1}`` as ``(icpt, slope)`` pairs, and its controllable set. The two intervals' time
     ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``
     (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): regula falsi on its derivative
     (increasing), taken with the line that binds ``z`` at ``v``, over the ``v`` that interval ``i``'s
@@ -934,9 +997,18 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
         return y, z
     sqrt = math.sqrt
     sx = sqrt(xi)
+    lines, hi2, lo2 = nxt
+
+    def reach_line(v):  # the greedy x_{i+2} from v, and the slope of the line that binds it (as _forward's)
+        w, sl = hi2, 0.0
+        for c, m in lines:
+            t = c + m * v
+            if t < w:
+                w, sl = t, m
+        return (w, sl) if w >= lo2 else (lo2, 0.0)
 
     def slope(v):  # dT/dv
-        w, wa = reach_line(i + 1, v)
+        w, wa = reach_line(v)
         sv = sqrt(v)
         if sv == 0 or w <= 0:
             return -math.inf
@@ -949,7 +1021,7 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
     a, b = low, y
     fa = slope(a)
     if fa >= 0:
-        return a, reach_line(i + 1, a)[0]
+        return a, reach_line(a)[0]
     side = 0
     for _ in range(LOOKAHEAD_STEPS):  # regula falsi (Illinois) on the increasing T', bisection where T' = -inf
         m = b - fb * (b - a) / (fb - fa) if math.isfinite(fa) else 0.5 * (a + b)
@@ -969,40 +1041,81 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, reach_line):
         if b - a <= 1e-6 * b:
             break
     best = 0.5 * (a + b)
-    return best, reach_line(i + 1, best)[0]
+    return best, reach_line(best)[0]
 
 
 def _ratios(G, P, x, u):
-    """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples: each ``(m, S, n)``."""
-    S = G.dq.shape[1]
-    f = np.linspace(0.0, 1.0, S)[None, :]
+    """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples, side by side:
+    ``(m, S, 2 n)``, velocity first (joint-major in memory, so that reductions over joints are elementwise)."""
+    m, S, n = G.dq.shape
+    f = _fractions(S)[None, :]
     i = G.idx
     xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)  # x(s) is linear in s
-    gv = G.dq * np.sqrt(xs)[..., None] / P.vmax
-    ga = (G.dq * u[i, None, None] + G.ddq * xs[..., None]) / P.amax
-    return gv, ga
+    dq, ddq = G.dq.transpose(2, 0, 1), G.ddq.transpose(2, 0, 1)  # (n, m, S)
+    g = np.empty((2 * n, m, S))
+    np.multiply(dq, np.sqrt(xs), out=g[:n])
+    g[:n] /= P.vmax[:, None, None]
+    np.multiply(dq, u[i, None], out=g[n:])
+    g[n:] += ddq * xs
+    g[n:] /= P.amax[:, None, None]
+    return g.transpose(1, 2, 0)
 
 
-def _peaks(g, P, idx):
+#: Intervals per block in :func:`_peaks`.
+_PEAK_BLOCK = 128
+
+
+def _peaks(g, P, idx, split=None):
     """Largest ``|g|`` per row of ``g`` ``(m, S, C)`` (signed ratios at ``S`` equally spaced points of the
-    intervals ``idx``), between the points estimated by parabolas through neighbouring triples."""
-    gm, g0, gp = g[:, :-2], g[:, 1:-1], g[:, 2:]
-    c2 = gm - 2 * g0 + gp
-    b = 0.5 * (gp - gm)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        inside = np.abs(b) <= np.abs(c2)  # the vertex -b / c2 lies within one spacing of the middle sample
-        peak = np.where(inside, np.abs(g0 - b * b / (2 * np.where(inside, c2, 1.0))), 0.0).max(axis=2)
+    intervals ``idx``), between the points estimated by parabolas through neighbouring triples.
+
+    With ``split``, the largest of the columns ``[:split]`` and of ``[split:]`` apart: two ``(m,)``.
+    """
+    m, S, C = g.shape
+    if m > _PEAK_BLOCK:  # in blocks of intervals: the temporaries stay small (in cache) on fine grids
+        parts = [_peaks(g[a : a + _PEAK_BLOCK], P, idx[a : a + _PEAK_BLOCK], split) for a in range(0, m, _PEAK_BLOCK)]
+        if split is None:
+            return np.concatenate(parts)
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+    gT = np.ascontiguousarray(g.transpose(2, 0, 1))  # (C, m, S): free for the joint-major arrays used here
+    flat = gT.reshape(-1)
+    # every sample's triple (its neighbours in memory; the ends of each interval's samples are discarded below)
+    c2, b = np.zeros(flat.size), np.zeros(flat.size)
+    c2[1:-1] = flat[:-2] - 2 * flat[1:-1] + flat[2:]
+    b[1:-1] = 0.5 * (flat[2:] - flat[:-2])
+    # the vertex -b / c2 lies within one spacing of the middle sample (c2 = 0: a line, its peak at a sample)
+    inside = (np.abs(b) <= np.abs(c2)) & (c2 != 0)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        peak = np.abs(flat - b * b / (2 * c2))
+    peak[~inside] = 0.0
+    peak = peak.reshape(C, m, S)
+    peak[:, :, 0] = peak[:, :, -1] = 0.0  # no triple around an interval's end samples
+    rows, cols = _kinks(P, idx, S)
+    if rows.size:  # not across a breakpoint of the path (a kink; a constraint point itself)
+        peak[:, rows, cols + 1] = 0.0
+    top = np.maximum(np.abs(gT), peak)  # (C, m, S)
+    if split is None:
+        return top.max(axis=0).max(axis=1)
+    return top[:split].max(axis=0).max(axis=1), top[split:].max(axis=0).max(axis=1)
+
+
+def _kinks(P, idx, S):
+    """``(rows, cols)`` of the sample triples of ``_peaks`` (intervals ``idx``, ``S`` samples each) that straddle
+    one of the path's breakpoints."""
     ek, ef = P.extra[0], P.extra[1]
-    if ek.size:  # not across a breakpoint of the path (a kink; a constraint point itself)
-        loc = np.full(P.delta.size, -1)
-        loc[idx] = np.arange(idx.size)
-        mine = loc[ek] >= 0
-        pos = ef[mine] * (g.shape[1] - 1)  # in point spacings; triple j spans (j - 1, j + 1)
-        for j in (np.floor(pos), np.ceil(pos)):
-            j = j.astype(int)
-            ok = (j >= 1) & (j <= g.shape[1] - 2)
-            peak[loc[ek[mine]][ok], j[ok] - 1] = 0.0
-    return np.maximum(np.abs(g).max(axis=(1, 2)), peak.max(axis=1))
+    if not ek.size:
+        return ek, ek
+    loc = np.full(P.delta.size, -1)
+    loc[idx] = np.arange(idx.size)
+    mine = loc[ek] >= 0
+    pos = ef[mine] * (S - 1)  # in point spacings; triple j spans (j - 1, j + 1)
+    rows, cols = [], []
+    for j in (np.floor(pos), np.ceil(pos)):
+        j = j.astype(int)
+        ok = (j >= 1) & (j <= S - 2)
+        rows.append(loc[ek[mine]][ok])
+        cols.append(j[ok] - 1)
+    return np.concatenate(rows), np.concatenate(cols)
 
 
 def _estimate(P, x, u):
@@ -1020,15 +1133,15 @@ def _estimate(P, x, u):
     """
     est = np.zeros(P.delta.size)
     for G in P.groups:
-        gv, ga = _ratios(G, P, x, u)
-        e = _peaks(ga, P, G.idx)
-        ev = _peaks(gv, P, G.idx)
-        if G.fine is not None:
-            sel, dq_f = G.fine
-            i = G.idx[sel]
-            f = np.linspace(0.0, 1.0, dq_f.shape[1])[None, :]
-            xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)
-            ev[sel] = _peaks(dq_f * np.sqrt(xs)[..., None] / P.vmax, P, i)
+        if G.fine is None:  # velocity and acceleration ratios side by side: one pass
+            est[G.idx] = _peaks(_ratios(G, P, x, u), P, G.idx)
+            continue
+        ev, e = _peaks(_ratios(G, P, x, u), P, G.idx, split=P.vmax.size)
+        sel, dq_f = G.fine
+        i = G.idx[sel]
+        f = _fractions(dq_f.shape[1])[None, :]
+        xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)
+        ev[sel] = _peaks(dq_f * np.sqrt(xs)[..., None] / P.vmax, P, i)
         est[G.idx] = np.maximum(e, ev)
     return est
 
@@ -1131,7 +1244,7 @@ def _interpolated_velocity_rows(G, P, flag, k):
     dq, ddq = G.dq[sel], G.ddq[sel]
     hD = P.delta[G.idx[sel]] / (S - 1)
     U = 2 ** (L - 1 + k) + 1  # the fine points, constraint points among them
-    allf = np.linspace(0.0, 1.0, U)
+    allf = _fractions(U)
     coarse = np.round(allf * (S - 1)).astype(int)
     on = np.abs(allf * (S - 1) - coarse) < 1e-9  # fine points that are samples
     dq_u = np.empty((sel.size, U, dq.shape[2]))

@@ -152,6 +152,24 @@ def test_durations_match_toppra_and_limits_hold(seed):
     assert ours.tf <= bound * (1 + 1e-3)
 
 
+@pytest.mark.parametrize("seed", [2, 17])
+def test_limits_hold_with_a_joint_that_does_not_move(seed):
+    # a still joint has zero limit ratios, constant over every interval: the between-sample check must still
+    # estimate the other joints (its parabola through a constant triple once gave NaN and disabled the check,
+    # and on a coarse grid these paths then exceeded the limits by about 0.2 % between grid points)
+    rng = np.random.default_rng(seed)
+    m, n = 4, 3
+    pts = rng.uniform(-1.0, 1.0, (m, n))
+    pts[:, 2] = 0.3
+    h = 1.0 / (m - 1)
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, m), pts, v0=(pts[1] - pts[0]) / h, vf=(pts[-1] - pts[-2]) / h)
+    vmax, amax = random_limits(rng, n)
+    timed = time_optimal(path, vmax, amax, n_grid=30)
+    assert np.isfinite(timed.info["sample_ratio"]) and timed.info["sample_ratio"] <= 1 + timing_module.CHECK_RTOL
+    dv, da = dense_ratios(timed)
+    assert max(dv, da) <= 1 + BETWEEN_RTOL
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_limits_hold_on_other_grids_and_boundary_speeds(seed):
     # coarser and finer grids than the default, moving start and end: the limits still hold between the
