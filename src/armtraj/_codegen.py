@@ -14,7 +14,9 @@ Python process reuses it instead of deriving and lambdifying again (deriving a
 - :func:`cached_entries` keys it by a caller's description of what the
   expressions are (e.g. a DH table), so the SymPy derivation, and even
   ``import sympy``, only happen on a miss;
-- :func:`cached_lambdify` is the cached counterpart of plain ``sympy.lambdify``.
+- :func:`cached_lambdify` is the cached counterpart of plain ``sympy.lambdify``;
+- :func:`scalar_function` runs a generated function on plain Python floats (``math.sqrt``,
+  small integer powers as products), for the scalar arithmetic of small problems.
 
 The cache lives in ``$ARMTRAJ_CACHE_DIR``, else ``$XDG_CACHE_HOME/armtraj``,
 else ``~/.cache/armtraj``; ``ARMTRAJ_CACHE=0`` turns it off. Every entry is
@@ -28,18 +30,23 @@ directory cannot be written, the code is used from memory only.
 
 from __future__ import annotations
 
+import ast
 import hashlib
 from functools import lru_cache
 import importlib.util
+import inspect
+import math
 import os
 import tempfile
+import textwrap
+import types
 from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-__all__ = ["lambdify_entries", "cached_entries", "cached_lambdify", "cache_dir", "CODEGEN_VERSION"]
+__all__ = ["lambdify_entries", "cached_entries", "cached_lambdify", "scalar_function", "cache_dir", "CODEGEN_VERSION"]
 
 #: Bumped whenever the generated code or a derivation feeding the cache changes meaning.
 CODEGEN_VERSION = "1"
@@ -299,3 +306,81 @@ def cached_lambdify(args, expr) -> Callable:
     [5.0, 6.0]
     """
     return _raw("plain|" + _srepr_key(args, expr), lambda: (args, expr))
+
+
+# --- plain-float execution of generated code ------------------------------------------------------
+
+
+class _Products(ast.NodeTransformer):
+    """``x**2``, ``x**3``, ``x**4`` as products and ``x**(-1.0)`` as ``1.0 / x``, for a plain name ``x``.
+
+    A float ``**`` is a call of C ``pow`` (about four multiplications' time in CPython);
+    code that ``lambdify(..., cse=True)`` generates is mostly such powers of its arguments
+    and ``cse`` temporaries. The values agree to within an ulp or two.
+    """
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        if not (isinstance(node.op, ast.Pow) and isinstance(node.left, ast.Name)):
+            return node
+        e = node.right
+        if isinstance(e, ast.UnaryOp) and isinstance(e.op, ast.USub) and isinstance(e.operand, ast.Constant):
+            k = -e.operand.value
+        elif isinstance(e, ast.Constant):
+            k = e.value
+        else:
+            return node
+        if type(k) not in (int, float) or k not in (2, 3, 4, -1):
+            return node
+        name = node.left.id
+
+        def x():
+            return ast.Name(name, ast.Load())
+
+        def mul(a, b):
+            return ast.BinOp(a, ast.Mult(), b)
+
+        if k == -1:
+            return ast.copy_location(ast.BinOp(ast.Constant(1.0), ast.Div(), x()), node)
+        if k == 4:
+            return ast.copy_location(mul(mul(x(), x()), mul(x(), x())), node)
+        out = mul(x(), x())
+        return ast.copy_location(out if k == 2 else mul(out, x()), node)
+
+
+def _products(fn):
+    """The code of ``fn`` with :class:`_Products` applied (its own code if its source is not available)."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(fn)))
+    except (OSError, TypeError, SyntaxError):  # pragma: no cover - generated code keeps its source
+        return fn.__code__
+    module = compile(ast.fix_missing_locations(_Products().visit(tree)), fn.__code__.co_filename, "exec")
+    for const in module.co_consts:
+        if isinstance(const, types.CodeType) and const.co_name == fn.__name__:
+            return const
+    return fn.__code__  # pragma: no cover
+
+
+def scalar_function(fn: Callable, owner: str = "armtraj") -> Callable:
+    """A generated function ``fn`` (made for numpy) as plain-float code.
+
+    Its only global is ``sqrt`` (``math.sqrt``); small integer powers of names
+    are products (:class:`_Products`). For callers that plan a few axes with
+    Python floats, where numpy's per-call overhead would dominate.
+
+    Parameters
+    ----------
+    fn : callable
+        From :func:`_raw` or ``sympy.lambdify(..., "numpy")``, using no numpy function but ``sqrt``.
+    owner : str
+        Named in the error when ``fn`` needs more than ``sqrt``.
+
+    Returns
+    -------
+    callable
+        The same signature and results, on floats.
+    """
+    names = set(fn.__code__.co_names)
+    if not names <= {"sqrt"}:
+        raise RuntimeError(f"{owner}: generated code uses {sorted(names)}; only sqrt is provided")
+    return types.FunctionType(_products(fn), {"sqrt": math.sqrt, "__builtins__": {}}, fn.__name__, fn.__defaults__)

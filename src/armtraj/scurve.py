@@ -6,7 +6,8 @@ also bounds the jerk. Every axis follows seven phases with jerk
 ``+j, 0, -j, 0, -j, 0, +j`` (``|j|`` the axis' jerk limit, some phases of
 length zero), derived in :mod:`armtraj.symbolic.scurve` and lambdified once
 (``cse=True``) through the disk cache of :mod:`armtraj._codegen`: importing
-this module does not import SymPy, and a plan runs plain float math only.
+this module does not import SymPy, and a plan runs plain float math only
+(:func:`armtraj._codegen.scalar_function`: small integer powers as products).
 
 - **Rest to rest** (``v0 = vf = 0``): one scalar double-S ``s(t)`` from 0 to 1
   moves every axis on the straight line ``p0 + (pf - p0) s``, with the
@@ -41,14 +42,13 @@ this module does not import SymPy, and a plan runs plain float math only.
 from __future__ import annotations
 
 import math
-import types
-from bisect import bisect_left
 from functools import lru_cache
 
 import numpy as np
 
 from . import _validate
 from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
+from ._codegen import scalar_function
 from .trajectory import Trajectory
 
 __all__ = ["scurve", "ruckig_duration"]
@@ -63,21 +63,14 @@ _CASES = {"va": "velocity and acceleration limits reached", "v": "velocity limit
 _ORDER = (1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0)
 #: Relative tolerances of the profile checks: boundary conditions, and limits.
 _BC_RTOL, _LIMIT_RTOL = 1e-10, 1e-12
+_INF = math.inf
 
 
 # --- the lambdified SymPy layer: loaded from the disk cache, derived only on a miss ---
 
 
-def _scalar(fn):
-    """``fn`` (generated for numpy) run on plain floats: ``sqrt`` is ``math.sqrt``, nothing else is global."""
-    names = set(fn.__code__.co_names)
-    if not names <= {"sqrt"}:
-        raise RuntimeError(f"scurve: generated code uses {sorted(names)}; only sqrt is provided")
-    return types.FunctionType(fn.__code__, {"sqrt": math.sqrt, "__builtins__": {}}, fn.__name__, fn.__defaults__)
-
-
 def _keyed(name, derive):
-    return _scalar(keyed_lambdify(f"{_DERIVATION}.{name}", derive))
+    return scalar_function(keyed_lambdify(f"{_DERIVATION}.{name}", derive), "scurve")
 
 
 class _Fns:
@@ -173,13 +166,17 @@ class _Family:
 
     def g(self, s):
         """``[g, dg/ds, tau, dtau/ds]``: distance and duration without a cruise (step 1)."""
-        Q = math.sqrt(s * s + self.dv)
-        return self.F.g[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ)
+        dv = self.dv
+        Q = math.sqrt(s * s + dv)
+        k = 0 if s < self.sL else (1 if s < self.sS else 2)  # self.case(s), inlined
+        return self.F.g[k](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ)
 
     def h(self, s, T):
         """``[h, dh/ds, tau, dtau/ds]``: distance with a cruise at the peak that fills ``T`` (step 2)."""
-        Q = math.sqrt(s * s + self.dv)
-        return self.F.h[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, self.dv, self.A, self.rJ, T)
+        dv = self.dv
+        Q = math.sqrt(s * s + dv)
+        k = 0 if s < self.sL else (1 if s < self.sS else 2)  # self.case(s), inlined
+        return self.F.h[k](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ, T)
 
 
 def _quadratic_root(a, b, c, lo, hi):
@@ -207,15 +204,18 @@ def _root(fam, T, target, lo, hi, flo, fhi, dhi=0.0):
     """
     m, dv, A, rJ, sL, sS = fam.m, fam.dv, fam.A, fam.rJ, fam.sL, fam.sS
     F = fam.F
-    fns, extra, quad = (F.g, (), F.g_y) if T is None else (F.h, (T,), F.h_y)
+    g = T is None  # the two kinds differ only in the trailing argument T (no *args call: it costs more)
+    f0, f1, f2 = F.g if g else F.h
     sqrt = math.sqrt
     if flo == 0.0 or fhi == 0.0:
         s = lo if flo == 0.0 else hi
         Q = sqrt(s * s + dv)
-        return s, fns[0 if s < sL else (1 if s < sS else 2)](s, Q, s / Q if Q > 0.0 else 1.0, m, dv, A, rJ, *extra)
+        f = f0 if s < sL else (f1 if s < sS else f2)
+        R = s / Q if Q > 0.0 else 1.0
+        return s, (f(s, Q, R, m, dv, A, rJ) if g else f(s, Q, R, m, dv, A, rJ, T))
     if lo < sS < hi:  # split at the switch to the closed-form piece
         Q = sqrt(sS * sS + dv)
-        res = fns[2](sS, Q, sS / Q, m, dv, A, rJ, *extra)
+        res = f2(sS, Q, sS / Q, m, dv, A, rJ) if g else f2(sS, Q, sS / Q, m, dv, A, rJ, T)
         val = res[0] - target
         if val == 0.0:
             return sS, res
@@ -224,21 +224,25 @@ def _root(fam, T, target, lo, hi, flo, fhi, dhi=0.0):
         else:
             hi, fhi, dhi = sS, val, res[1]
     if lo >= sS:
-        s = sqrt(_quadratic_root(*quad(m, dv, A, rJ, *extra, target), lo * lo, hi * hi))
+        quad = F.g_y(m, dv, A, rJ, target) if g else F.h_y(m, dv, A, rJ, T, target)
+        s = sqrt(_quadratic_root(*quad, lo * lo, hi * hi))
     elif dhi != 0.0 and lo < hi - fhi / dhi < hi:  # a Newton step from the known end
         s = hi - fhi / dhi
-    elif T is None or lo != 0.0:
+    elif g or lo != 0.0:
         s = lo - flo * (hi - lo) / (fhi - flo)
     else:
         s = hi * sqrt(flo / (flo - fhi))
+    neg = flo < 0.0
     for _ in range(200):
         Q = sqrt(s * s + dv)
-        res = fns[0 if s < sL else (1 if s < sS else 2)](s, Q, s / Q if Q > 0.0 else 1.0, m, dv, A, rJ, *extra)
+        f = f0 if s < sL else (f1 if s < sS else f2)
+        R = s / Q if Q > 0.0 else 1.0
+        res = f(s, Q, R, m, dv, A, rJ) if g else f(s, Q, R, m, dv, A, rJ, T)
         val = res[0] - target
         if val == 0.0:
             return s, res
-        if (val < 0.0) == (flo < 0.0):
-            lo, flo = s, val
+        if (val < 0.0) == neg:
+            lo = s
         else:
             hi = s
         slope = res[1]
@@ -331,8 +335,12 @@ def _axis_step1(v0, vf, D, V, A, rJ, F):
     """``(profiles sorted by T, t_min, blocked intervals)`` of one axis (Ruckig's step 1 and its blocks)."""
     prof = []
     fams = {}
-    tj, tc = _change(math.sqrt(abs(vf - v0)), A, rJ, F)
-    T0 = 2 * tj + tc
+    r = math.sqrt(abs(vf - v0))
+    if r == 0.0:  # _change(r, A, rJ, F), inlined
+        T0 = 0.0
+    else:
+        tj, tc = (F.tri if r * rJ < A else F.trap)(r, A, rJ)
+        T0 = 2 * tj + (tc if tc > 0.0 else 0.0)
     for sign, a, b in ((1.0, v0, vf), (-1.0, -v0, -vf)):
         m, dv = (a, a - b) if a >= b else (b, b - a)  # the family's frame: velocities times sign
         if m >= 0.0 and (m - 0.5 * dv) * T0 > sign * D:  # g increases from g(0) > D: no profile on this side
@@ -364,11 +372,23 @@ def _axis_step1(v0, vf, D, V, A, rJ, F):
 
 def _peak_phases(fam, v0, vf, sign, s, cruise):
     """Seven phase durations of ``v0 -> x -> vf`` through ``x = sign (m + s**2)`` with a cruise at ``x``."""
+    A, rJ, F = fam.A, fam.rJ, fam.F
     Q = math.sqrt(s * s + fam.dv)
     small_first = sign * v0 >= sign * vf  # the change from the boundary velocity at m is the small one
     r1, r2 = (s, Q) if small_first else (Q, s)
-    tj1, tc1 = _change(r1, fam.A, fam.rJ, fam.F)
-    tj2, tc2 = _change(r2, fam.A, fam.rJ, fam.F)
+    # _change(r1, ...), _change(r2, ...), inlined
+    if r1 == 0.0:
+        tj1 = tc1 = 0.0
+    else:
+        tj1, tc1 = (F.tri if r1 * rJ < A else F.trap)(r1, A, rJ)
+        if not tc1 > 0.0:
+            tc1 = 0.0
+    if r2 == 0.0:
+        tj2 = tc2 = 0.0
+    else:
+        tj2, tc2 = (F.tri if r2 * rJ < A else F.trap)(r2, A, rJ)
+        if not tc2 > 0.0:
+            tc2 = 0.0
     return [tj1, tc1, tj1, cruise, tj2, tc2, tj2]
 
 
@@ -440,8 +460,9 @@ def _held(v0, vf, D, V, A, rJ, T, fams, T0, F):
 # --- input checks (plain Python for the usual small inputs) ---
 
 
-def _floats(value, name, n, what):
-    """``value`` (a number or ``n`` of them) as a list of ``n`` finite floats; ``what`` describes valid input."""
+def _floats(value, name, n, what="a number or a sequence of {n} numbers"):
+    """``value`` (a number or ``n`` of them) as a list of ``n`` finite floats; ``what`` describes valid input
+    (``{n}`` in it is filled in only when an error message is built)."""
     tp = type(value)
     if tp is float:
         items = [value] * n
@@ -450,6 +471,7 @@ def _floats(value, name, n, what):
     elif tp in (list, tuple) and len(value) == n and all(type(x) is float for x in value):
         items = list(value)
     else:
+        what = what.format(n=n)
         if value is None or isinstance(value, (str, bytes, bool, dict, set)):
             raise ValueError(f"{name} must be {what}, got {value!r}")
         try:
@@ -476,7 +498,7 @@ def _finite(items, name):
 
 def _limits(value, name, n):
     """A scalar or ``(n,)`` limit > 0, as a list of floats."""
-    items = _floats(value, name, n, f"a number > 0 or a sequence of {n} of them")
+    items = _floats(value, name, n, "a number > 0 or a sequence of {n} of them")
     if not min(items) > 0.0:
         raise ValueError(f"{name} must be > 0 on every axis, got {items}")
     return items
@@ -595,6 +617,11 @@ def _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F):
             t_lower, limiting = ax[4], i
         any_blocked = any_blocked or bool(ax[5])
     if t_lower < 0.0:
+        if any(a is not None for a in axes):  # an axis moves, but no minimum duration compares: NaN from an overflow
+            raise ValueError(
+                "scurve: the minimum durations overflow for these inputs (a value beyond the float range); "
+                "rescale the problem (other length or time units)"
+            )
         raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero has no minimum time; give pf != p0")
     T = t_lower
     if any_blocked:
@@ -654,51 +681,59 @@ def _build(specs, T, t0):
     relative tolerances: a profile that fails is a ``ValueError``, never returned.
     Plain floats: faster than numpy at these sizes.
     """
-    starts = []
+    starts = set()
     for spec in specs:
         t = 0.0
         for dt in spec[0]:
             if dt > 0.0:
-                starts.append(t)
+                starts.add(t)
                 t += dt
-    cuts, last, tf = [], -math.inf, t0 + T
-    for c in sorted(set(starts)):  # pieces shorter than the resolution of the absolute time are dropped
+    cuts, last, tf = [], -_INF, t0 + T
+    for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
         tc = t0 + c
         if last < tc < tf:
             cuts.append(c)
             last = tc
     K = len(cuts)
+    cuts.append(_INF)  # a sentinel: no bounds checks in the walk below
     out = []
     for i, (phases, j, p0, v0, vf, D, V, A, Ta) in enumerate(specs):
-        p, v, a, t = 0.0, v0, 0.0, 0.0
-        vhi = vlo = v0
+        p = a = t = 0.0
+        v = vhi = vlo = v0
         ahi = alo = 0.0
-        ci, bad = 0, False
+        ci = 0
         last_k = 6
         while phases[last_k] <= 0.0:
             last_k -= 1
-        for k, jk in enumerate((j, 0.0, -j, 0.0, -j, 0.0, j)):  # the contract's order, _ORDER
+        bad = min(phases) < 0.0
+        jn = -j
+        jerks = (j, 0.0, jn, 0.0, jn, 0.0, j)  # the contract's order, _ORDER
+        for k in range(last_k + 1):
             dt = phases[k]
             if dt <= 0.0:
-                bad = bad or dt < 0.0
                 continue
-            end = t + dt
-            j6, a2, pa = jk / 6, 0.5 * a, p0 + p
-            # the coefficients at the breakpoints in [t, end) (the last phase takes the rest)
-            hi = K if k == last_k else bisect_left(cuts, end, ci)
-            if ci < hi:
-                if cuts[ci] == t:  # this phase's own start
+            jk = jerks[k]
+            end = t + dt if k != last_k else _INF  # the last phase takes the rest
+            j6, a2 = jk / 6, 0.5 * a
+            c = cuts[ci]
+            if c < end:
+                pa = p0 + p
+                if c == t:  # this phase's own start
                     out += (j6, a2, v, pa)
                     ci += 1
+                    c = cuts[ci]
                 if jk == 0.0 and a == 0.0:  # a cruise: another axis' breakpoints inside it
-                    for c in cuts[ci:hi]:
+                    while c < end:
                         out += (0.0, 0.0, v, pa + (c - t) * v)
+                        ci += 1
+                        c = cuts[ci]
                 else:
-                    for c in cuts[ci:hi]:  # another axis' breakpoints inside this phase: a Taylor step
+                    while c < end:  # another axis' breakpoints inside this phase: a Taylor step
                         tau = c - t
                         ja = jk * tau
                         out += (j6, a2 + 0.5 * ja, v + tau * (a + 0.5 * ja), pa + tau * (v + tau * (a2 + ja / 6)))
-                ci = hi
+                        ci += 1
+                        c = cuts[ci]
             a1 = a + jk * dt
             if a * a1 < 0.0:  # the acceleration crosses zero inside the phase: a velocity extremum there
                 ve = v - a * a / (2 * jk)
@@ -706,7 +741,7 @@ def _build(specs, T, t0):
                     vhi = ve
                 elif ve < vlo:
                     vlo = ve
-            p, v, a, t = p + dt * (v + dt * (a2 + dt * j6)), v + dt * (a + 0.5 * jk * dt), a1, end
+            p, v, a, t = p + dt * (v + dt * (a2 + dt * j6)), v + dt * (a + 0.5 * jk * dt), a1, t + dt
             if v > vhi:
                 vhi = v
             elif v < vlo:
@@ -734,6 +769,7 @@ def _build(specs, T, t0):
             "scurve: the polynomial coefficients overflow for these inputs (a value beyond the float range); "
             "rescale the problem (other length or time units)"
         )
+    del cuts[K]
     local = np.fromiter(out, float, len(out)).reshape(len(specs), K, 4).transpose(1, 0, 2)
     return [t0 + x for x in cuts] + [t0 + T], local
 
@@ -809,8 +845,8 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     amax = _limits(amax, "amax", n)
     jmax = _limits(jmax, "jmax", n)
     t0 = _start_time(t0)
-    v0 = _floats(v0, "v0", n, f"a number or a sequence of {n} numbers")
-    vf = _floats(vf, "vf", n, f"a number or a sequence of {n} numbers")
+    v0 = _floats(v0, "v0", n)
+    vf = _floats(vf, "vf", n)
     F = _fns()
     moving = any(v0) or any(vf)
     if moving:  # the coefficients are checked finite in _build

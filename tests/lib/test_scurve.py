@@ -331,6 +331,26 @@ def test_lambdified_equals_sympy_at_seeded_points():
         assert alpha / rJ**2 + (dv + 0.1) / alpha == pytest.approx(tau, rel=1e-12)
 
 
+def test_generated_powers_as_products_keep_the_values():
+    """armtraj.scurve runs the generated code with x**2, x**3, x**4 as products and x**(-1.0) as 1.0 / x
+    (faster in CPython): the same values to rounding at seeded points, no such power left, others kept."""
+    import dis
+
+    import sympy as sp
+
+    from armtraj._codegen import scalar_function
+    x, y, z = sp.symbols("x y z", positive=True)
+    exprs = [x**2 / y + x**3 - y**4 * z, sp.sqrt(x + y) / z**2 + (x + y) ** 3, x ** sp.Rational(3, 2) + z**5]
+    raw = sp.lambdify((x, y, z), exprs, "numpy", cse=True)
+    fast = scalar_function(raw)
+    pows = [i.argrepr for i in dis.get_instructions(fast) if i.opname == "BINARY_OP" and "**" in i.argrepr]
+    assert len(pows) == 2  # x**(3/2) and z**5 stay powers ((x + y)**3 is a cse temporary's cube)
+    rng = np.random.default_rng(45)
+    for _ in range(50):
+        args = rng.uniform(0.01, 100, 3)
+        np.testing.assert_allclose(fast(*args.tolist()), raw(*args), rtol=4e-16 * 8)
+
+
 def test_import_does_not_import_sympy():
     """SymPy runs only to fill the disk cache of generated code, never at import."""
     import subprocess
@@ -375,12 +395,43 @@ def test_scaled_and_stretched_problems(k, c):
             np.testing.assert_allclose(scaled(c * t) / k, base(t), rtol=0, atol=RTOL * pscale)
 
 
+@pytest.mark.parametrize("k, c", [(1e-30, 1e-100), (1e150, 1e-10), (1e200, 1.0), (1e300, 1e10), (1e300, 1e100)])
+def test_extreme_scales_plan_or_raise_value_error(k, c):
+    """Scaled towards the ends of the float range (where powers in the generated code overflow): a plan with the
+    scaled duration, or a ValueError, never an OverflowError from inside the float arithmetic."""
+    rng = np.random.default_rng(32)
+    for _ in range(4):
+        p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, 3, moving=True)
+        base = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+        try:
+            with np.errstate(all="ignore"):
+                traj = scurve(k * p0, k * pf, k * vmax / c, k * amax / c**2, k * jmax / c**3, v0=k * v0 / c, vf=k * vf / c)
+        except ValueError as exc:
+            assert "rescale" in str(exc) or "not covered" in str(exc) or "resolve" in str(exc), exc
+            continue
+        assert traj.tf == pytest.approx(c * base.tf, rel=RTOL)
+
+
 def test_start_time_shifts_the_trajectory():
     a = scurve([0.0, 1.0], [1.0, -1.0], 1.0, 2.0, 5.0)
     b = scurve([0.0, 1.0], [1.0, -1.0], 1.0, 2.0, 5.0, t0=3.0)
     assert b.t0 == 3.0 and b.tf - b.t0 == pytest.approx(a.tf, rel=1e-12)
     t = np.linspace(0, a.tf, 11)
     np.testing.assert_allclose(b(t + 3.0), a(t), rtol=0, atol=1e-12)
+
+
+def test_start_time_shifts_the_synchronised_trajectory():
+    """With boundary velocities too: t0 moves every breakpoint (both paths of the breakpoint union, t0 = 0 and not)."""
+    rng = np.random.default_rng(33)
+    for t0 in (3.0, -1e3, 1e-7):
+        p0, pf, vmax, amax, jmax, v0, vf = random_problem(rng, 3, moving=True)
+        a = scurve(p0, pf, vmax, amax, jmax, v0=v0, vf=vf)
+        b = scurve(p0, pf, vmax, amax, jmax, t0=t0, v0=v0, vf=vf)
+        assert b.t0 == t0 and b.tf - b.t0 == pytest.approx(a.tf, rel=1e-12)
+        assert b.info["phase_durations"] == a.info["phase_durations"]
+        t = np.linspace(0, a.tf, 23)
+        scale = (np.abs(p0) + np.abs(pf) + vmax * a.tf).max()
+        np.testing.assert_allclose(b(t + t0), a(t), rtol=0, atol=1e-9 * scale)
 
 
 # --- bad input ---
