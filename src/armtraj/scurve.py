@@ -49,6 +49,7 @@ import numpy as np
 from . import _validate
 from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
 from ._codegen import scalar_function
+from ._roots import illinois
 from .trajectory import Trajectory
 
 __all__ = ["scurve", "ruckig_duration"]
@@ -263,28 +264,9 @@ def _root(fam, T, target, lo, hi, flo, fhi, dhi=0.0):
 
 
 def _minimum(fam, lo, hi):
-    """``s`` in ``(lo, hi)`` where ``dg/ds`` changes sign from < 0 to > 0 (Illinois on the slope; g convex in x)."""
-    flo, fhi = fam.g(lo)[1], fam.g(hi)[1]
-    s = lo
-    side = 0
-    for _ in range(100):
-        s = hi - fhi * (hi - lo) / (fhi - flo) if fhi != flo else 0.5 * (lo + hi)
-        if not lo < s < hi:
-            s = 0.5 * (lo + hi)
-        f = fam.g(s)[1]
-        if f == 0.0 or hi - lo <= 1e-12 * hi:
-            return s
-        if (f < 0.0) == (flo < 0.0):
-            lo, flo = s, f
-            if side == -1:
-                fhi *= 0.5
-            side = -1
-        else:
-            hi, fhi = s, f
-            if side == 1:
-                flo *= 0.5
-            side = 1
-    return s
+    """``s`` in ``(lo, hi)`` where ``dg/ds`` changes sign from < 0 to > 0 (g convex in x), to 1e-12 relative."""
+    slope = lambda s: fam.g(s)[1]  # noqa: E731
+    return illinois(slope, lo, hi, slope(lo), slope(hi), 1e-12, 100)[2]
 
 
 # --- step 1: the extremal profiles of one axis ---

@@ -68,6 +68,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validate
+from ._roots import illinois
 from .trajectory import TIME_TOL, Segment, Trajectory
 
 __all__ = [
@@ -1022,24 +1023,7 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     fa = slope(a)
     if fa >= 0:
         return a, reach_line(a)[0]
-    side = 0
-    for _ in range(LOOKAHEAD_STEPS):  # regula falsi (Illinois) on the increasing T', bisection where T' = -inf
-        m = b - fb * (b - a) / (fb - fa) if math.isfinite(fa) else 0.5 * (a + b)
-        if not a < m < b:
-            m = 0.5 * (a + b)
-        fm = slope(m)
-        if fm < 0:
-            a, fa = m, fm
-            if side == -1:
-                fb *= 0.5
-            side = -1
-        else:
-            b, fb = m, fm
-            if side == 1:
-                fa *= 0.5
-            side = 1
-        if b - a <= 1e-6 * b:
-            break
+    a, b, _ = illinois(slope, a, b, fa, fb, 1e-6, LOOKAHEAD_STEPS)  # bisection where T' = -inf
     best = 0.5 * (a + b)
     return best, reach_line(best)[0]
 
