@@ -6,12 +6,13 @@ Rows, all ratios from one run (benchmarks/timing.py measures contenders in turn)
    against a tuned chained-matrix numpy implementation written here and the Robotics
    Toolbox's ``fkine``/``jacob0`` (per configuration, timed on a subset and scaled);
 2. numeric ``ik_pose`` on 1e3 reachable random targets, against the Toolbox's ``ikine_LM``
-   (Python) and ``ik_LM`` (C++), with success rates verified by our FK at one tolerance;
+   (Python, on the first 100) and ``ik_LM`` (C++), with success rates verified by our FK at one
+   tolerance, all three timed in turn in one ``measure`` call;
 3. cold start: a new process importing armtraj and doing its first pose/Jacobian of a
    6-DoF arm, with the generated code in the disk cache and with an empty cache.
 
 Run: ``.venv/bin/python benchmarks/bench_robot.py`` (needs requirements-bench.txt for the
-Toolbox rows; they are skipped, saying so, without it).
+Toolbox rows; they are skipped, saying so, without it); ``--ik`` prints only the IK rows.
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -120,20 +120,25 @@ def rows_ik():
     T = robot.pose(q)
     robot.ik_pose(T[:2])  # derive/load and build the seed library outside the timing
     sol, ok = robot.ik_pose(T, return_mask=True)
-    ours_s = measure([("armtraj", lambda: robot.ik_pose(T, return_mask=True))])["armtraj"].median
-    out = {"armtraj_us": 1e6 * ours_s / N_IK, "armtraj_success": float(_success(robot, np.nan_to_num(sol), T)[ok].sum() / N_IK)}
+    out = {"armtraj_success": float(_success(robot, np.nan_to_num(sol), T)[ok].sum() / N_IK)}
+    contenders = [("armtraj", lambda: robot.ik_pose(T, return_mask=True))]
+    sizes = {"armtraj": N_IK}
     rtb = _rtb()
     if rtb is not None:
         p = rtb.models.DH.Puma560()
         # the same tolerance for everyone: the Toolbox's tol is on 0.5 e^T e, so ask for it squared
+        tb_tol = (TOL * robot.scale) ** 2 * 0.5
         for name, fn, m in (("ik_LM", p.ik_LM, N_IK), ("ikine_LM", p.ikine_LM, 100)):
-            t0 = time.perf_counter()
-            sols = [fn(Ti, tol=(TOL * robot.scale) ** 2 * 0.5, joint_limits=True) for Ti in T[:m]]
-            dt = time.perf_counter() - t0
+            sols = [fn(Ti, tol=tb_tol, joint_limits=True) for Ti in T[:m]]
             qs = np.array([s.q for s in sols])
             succ = _success(robot, qs, T[:m]) & np.array([bool(s.success) for s in sols])
-            out[f"{name}_us"] = 1e6 * dt / m
             out[f"{name}_success"] = float(succ.mean())
+            contenders.append((name, lambda fn=fn, m=m: [fn(Ti, tol=tb_tol, joint_limits=True) for Ti in T[:m]]))
+            sizes[name] = m
+    # all contenders timed in turn, repeat after repeat (benchmarks/timing.py): their ratios share the machine's state
+    res = measure(contenders)
+    for name, m in sizes.items():
+        out[f"{name}_us"] = 1e6 * res[name].median / m
     return out
 
 
@@ -180,6 +185,22 @@ def section() -> tuple[str, dict]:
     return "\n".join(lines), {"fk": fk, "ik": ik, "cold_start": cold}
 
 
+def _ik_only() -> str:
+    """Only the IK rows (``--ik``): a quick check of the ``ik_pose`` goal without the FK and cold-start rows."""
+    ik = rows_ik()
+    lines = [(f"| `ik_pose`, {N_IK} reachable targets | us per target | success (FK within {TOL:g}) | "
+              "speed-up of armtraj |"), "|---|---|---|---|",
+             f"| armtraj (batched LM) | {ik['armtraj_us']:.1f} | {ik['armtraj_success']:.1%} | 1 |"]
+    for name in ("ik_LM", "ikine_LM"):
+        if f"{name}_us" in ik:
+            lines.append(f"| Toolbox `{name}` | {ik[f'{name}_us']:.0f} | {ik[f'{name}_success']:.1%} | "
+                         f"{ik[f'{name}_us'] / ik['armtraj_us']:.1f} |")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
-    text, _ = section()
-    print(text)
+    if "--ik" in sys.argv[1:]:
+        print(_ik_only())
+    else:
+        text, _ = section()
+        print(text)

@@ -38,6 +38,9 @@ SINGULAR_TOL = 1e-8
 #: Default IK tolerance: position error relative to the arm's size (:attr:`Robot.scale`), orientation error in rad.
 IK_TOL = 1e-9
 
+#: Row permutations for the cross products of the orientation residual (:meth:`Robot._residual`).
+_NEXT, _PREV = np.array([1, 2, 0]), np.array([2, 0, 1])
+
 #: Version of the derivation below: part of every cache key.
 _DERIVATION = "robot-dh-1"
 
@@ -895,7 +898,12 @@ class Robot:
     _TOL_MARGIN = 0.1
 
     #: Nearest library configurations tried per target before random ones.
-    _RANKED_SEEDS = 4
+    _RANKED_SEEDS = 64
+
+    #: Rows for targets that still have some (the top-ups to ``_BUSY_ROWS``) are added only
+    #: once they make this fraction of the working set, or with a target that has none left:
+    #: a refill costs about as much for a few rows as for many.
+    _TOP_UP = 0.25
 
     #: An attempt whose ``|e|^2`` is below this and that lies outside the limits by more than
     #: ``_NEAR_MARGIN |e|`` (rad, or scaled length) is abandoned before it converges there.
@@ -922,6 +930,11 @@ class Robot:
         return q, feat, (feat * feat).sum(axis=1)
 
     @cached_property
+    def _library_posejac(self):
+        """:meth:`_posejac_scaled` (all 6 Jacobian rows) at every library configuration ``(12 + 6 n, library)``."""
+        return self._posejac_scaled(np.ascontiguousarray(self._library[0].T), 6)
+
+    @cached_property
     def _library_rows(self):
         """The library as one matrix ``(features + 1, library)``, float32: ``[x, 1] @ it`` is the distance (below)."""
         _, feat, sq = self._library
@@ -929,10 +942,13 @@ class Robot:
         full = np.concatenate([-2.0 * feat, sq[:, None]], axis=1)
         return np.ascontiguousarray(pos.T, dtype=np.float32), np.ascontiguousarray(full.T, dtype=np.float32)
 
-    def _seed_distances(self, P, Rt):
+    def _seed_distances(self, P, Rt, nearest=0):
         """``(m, library)``: ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` up to a per-target constant.
 
         One float32 matrix product (it only ranks first guesses): ``[x, 1] @ [-2 f; |f|^2]``.
+        With ``nearest = k > 0`` also the ``k`` nearest library configurations of each target
+        ``(m, k)``, nearest first (ties: the lower index), found while each block of rows is in
+        cache; they are marked used (``inf``) in the returned distances.
         """
         pos, full = self._library_rows
         if Rt is None:
@@ -942,10 +958,18 @@ class Robot:
             F = full
         # in blocks of 16 targets: small enough that OpenBLAS runs each product on one thread
         # (its threads only contend with each other, and with anything else, on a busy machine)
-        D = np.empty((x.shape[0], F.shape[1]), dtype=np.float32)
-        for i in range(0, x.shape[0], 16):
-            np.matmul(x[i:i + 16], F, out=D[i:i + 16])
-        return D
+        m = x.shape[0]
+        D = np.empty((m, F.shape[1]), dtype=np.float32)
+        near = np.empty((m, nearest), dtype=np.intp)
+        for c in range(0, m, 128):  # the rounds of argmin run on 128 rows while they are in cache
+            for i in range(c, min(c + 128, m), 16):
+                np.matmul(x[i:i + 16], F, out=D[i:i + 16])
+            if nearest:
+                Dc, rows = D[c:c + 128], np.arange(min(128, m - c))
+                for k in range(nearest):
+                    near[c:c + 128, k] = j = np.argmin(Dc, axis=1)
+                    Dc[rows, j] = np.inf
+        return (D, near) if nearest else D
 
     def _random_q(self, rng, m):
         lo, hi = self._random_box
@@ -978,6 +1002,12 @@ class Robot:
         return ep, np.linalg.norm(rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2)), axis=-1)
 
     @cached_property
+    def _jac_scale_rows(self):
+        """:attr:`_jac_scale` and how many of its leading rows are not all ones (3 for a revolute arm, else 6)."""
+        S = self._jac_scale
+        return S, 3 if np.all(S[3:] == 1.0) else 6
+
+    @cached_property
     def _jac_scale(self):
         """``(6, n)`` factors of the scaled Jacobian: velocity rows over :attr:`scale`, prismatic columns times it."""
         S = np.ones((6, self.n)) * self._unit_scales()
@@ -997,27 +1027,39 @@ class Robot:
         to the step, never to the result (the final check uses
         :func:`armtraj.poses.rotvec`).
         """
-        n, L = self.n, self.scale
+        B = self._posejac_scaled(q, 3 if Rtt is None else 6)
+        e, c = self._pose_error(B[:12].reshape(3, 4, -1), Pt, Rtt)
+        return e, B[12:].reshape(e.shape[0], self.n, -1), c
+
+    def _posejac_scaled(self, q, k):
+        """``(12 + k n, w)``: the generated pose rows ``(3, 4)`` and the first ``k`` rows of the scaled Jacobian at ``q`` ``(n, w)``."""
         flat = self._fn("posejac")(*q, *self._p())
         B = np.ascontiguousarray(flat.T)  # (12 + 6 n, w): the generated code's own layout, no copy
-        w = B.shape[1]
-        top = B[:12].reshape(3, 4, w)
-        S = self._jac_scale[:, :, None]
+        B = B[:12 + k * self.n]
+        S, rows = self._jac_scale_rows
+        # scaled in place: B is this call's own buffer (the angular rows of a revolute arm stay as they are)
+        J = B[12:].reshape(k, self.n, -1)
+        rows = min(rows, k)
+        J[:rows] *= S[:rows, :, None]
+        return B
+
+    def _pose_error(self, top, Pt, Rtt):
+        """Scaled residual ``e`` ``(k, w)`` and ``cos`` of the angle error (``None`` for position only) of poses ``top`` ``(3, 4, w)`` (:meth:`_residual`)."""
         if Rtt is None:
-            return (Pt - top[:, 3]) * (1.0 / L), B[12:12 + 3 * n].reshape(3, n, w) * S[:3], None
-        J = B[12:].reshape(6, n, w) * S
-        e = np.empty((6, w))
-        np.multiply(Pt - top[:, 3], 1.0 / L, out=e[:3])
+            return (Pt - top[:, 3]) * (1.0 / self.scale), None
+        e = np.empty((6, top.shape[-1]))
+        np.multiply(Pt - top[:, 3], 1.0 / self.scale, out=e[:3])
         r, rt = top[:, :3], Rtt  # r[i, j] is entry (i, j), a row of w
-        e[3] = (r[1] * rt[2] - r[2] * rt[1]).sum(axis=0)
-        e[4] = (r[2] * rt[0] - r[0] * rt[2]).sum(axis=0)
-        e[5] = (r[0] * rt[1] - r[1] * rt[0]).sum(axis=0)
+        # vee(E - E^T) = sum_j r_j x rt_j, all three components at once
+        x = r[_NEXT] * rt[_PREV]
+        x -= r[_PREV] * rt[_NEXT]
+        x.sum(axis=1, out=e[3:])
         v = e[3:]
         c = 0.5 * ((r * rt).sum(axis=(0, 1)) - 1.0)
         s = 0.5 * np.sqrt((v * v).sum(axis=0))
         theta = np.arctan2(s, c)
         v *= np.where(s > 1e-7, theta / np.maximum(2.0 * s, 1e-300), 0.5)
-        return e, J, c
+        return e, c
 
     @staticmethod
     def _solve_spd(A, b):
@@ -1028,34 +1070,46 @@ class Robot:
         beats LAPACK's per-matrix calls of ``np.linalg.solve`` there; small
         batches: ``np.linalg.solve``.
         """
-        d, w = b.shape
-        if w < 300:
+        if b.shape[1] < Robot._CHOLESKY_MIN:
             return np.linalg.solve(np.moveaxis(A, -1, 0), b.T[..., None])[..., 0].T
+        return Robot._cholesky_solve(A, b)
+
+    #: Batch size from which :meth:`_solve_spd` factorises over the batch instead of calling LAPACK per matrix.
+    _CHOLESKY_MIN = 300
+
+    @staticmethod
+    def _cholesky_solve(A, b, overwrite=False):
+        """``A^-1 b`` by a Cholesky factorisation written out over the batch; reads only the lower triangle of ``A``.
+
+        ``overwrite=True`` lets it work in ``A``'s lower triangle (a scratch matrix of the caller).
+        """
+        d, w = b.shape
+        own = (lambda v: v) if overwrite else np.copy
         Lc = [[None] * d for _ in range(d)]
         inv = [None] * d
         for j in range(d):
-            s = A[j, j].copy()
+            s = own(A[j, j])
             for k in range(j):
                 s -= Lc[j][k] * Lc[j][k]
             inv[j] = 1.0 / np.sqrt(s)
             for i in range(j + 1, d):
-                t = A[i, j].copy()
+                t = own(A[i, j])
                 for k in range(j):
                     t -= Lc[i][k] * Lc[j][k]
                 Lc[i][j] = t * inv[j]
         y = [None] * d
         for i in range(d):
-            t = b[i].copy()
+            t = own(b[i])
             for k in range(i):
                 t -= Lc[i][k] * y[k]
             y[i] = t * inv[i]
-        x = [None] * d
+        x = np.empty((d, w))
         for i in reversed(range(d)):
             t = y[i]
             for k in range(i + 1, d):
                 t = t - Lc[k][i] * x[k]
-            x[i] = t * inv[i]
-        return np.stack(x)
+            np.multiply(t, inv[i], out=x[i])
+        return x
 
     def _step(self, J, e, lam):
         """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(n, w)`` (scaled units, structure of arrays).
@@ -1065,9 +1119,16 @@ class Robot:
         """
         k, n, w = J.shape
         if n <= k:
-            A = np.einsum("kiw,kjw->ijw", J, J)
+            if w < self._CHOLESKY_MIN:
+                A = np.einsum("kiw,kjw->ijw", J, J)
+                A.reshape(n * n, w)[:: n + 1] += lam
+                return self._solve_spd(A, np.einsum("kiw,kw->iw", J, e))
+            # the factorisation reads only the lower triangle: form just that (half the products)
+            A = np.empty((n, n, w))
+            for i in range(n):
+                np.einsum("kw,kjw->jw", J[:, i], J[:, : i + 1], out=A[i, : i + 1])
             A.reshape(n * n, w)[:: n + 1] += lam
-            return self._solve_spd(A, np.einsum("kiw,kw->iw", J, e))
+            return self._cholesky_solve(A, np.einsum("kiw,kw->iw", J, e), overwrite=True)
         Bm = np.einsum("iaw,jaw->ijw", J, J)
         Bm.reshape(k * k, w)[:: k + 1] += lam
         return np.einsum("kiw,kw->iw", J, self._solve_spd(Bm, e))
@@ -1090,7 +1151,12 @@ class Robot:
         ``max_iter``; a target left without rows gets ``_RESTART_SEEDS`` new
         first guesses at once (``q0``, then the library configurations nearest
         its pose, nearest first, then seeded random ones), up to ``budget`` per
-        target; when few targets are left, each gets several rows at once.
+        target; when few targets are left, each gets several rows at once
+        (topped up in batches: :attr:`_TOP_UP`). A row that starts from a library configuration takes its first residual
+        and Jacobian from a table (:attr:`_library_posejac`) instead of an
+        evaluation, so its first step comes one iteration sooner. Each target's
+        library configurations are ranked once (the first ``_DUEL`` with the
+        distances, the rest when it first restarts), not at every restart.
         Without ``q0`` every target starts from its ``_DUEL`` nearest library
         configurations and after ``_DUEL_AGE`` iterations keeps the most
         promising (smallest ``|e|`` + 10 x distance outside the limits): a look
@@ -1109,10 +1175,15 @@ class Robot:
         pose = Rt is not None
         k_rows = 6 if pose else 3
         scales = self._unit_scales()[:, None]
+        unit = bool(np.all(scales == 1.0))  # a revolute arm: steps are already in joint units
         lib_q = self._library[0]
-        D = self._seed_distances(P, Rt)
         n_q0 = 0 if q0 is None else 1
-        n_lib = min(self._RANKED_SEEDS, D.shape[1])
+        n_lib = min(self._RANKED_SEEDS, lib_q.shape[0])
+        k0 = 1 if n_q0 else min(self._DUEL, budget, n_lib)
+        if n_q0:
+            D, near0 = self._seed_distances(P, Rt), None
+        else:  # every target's first k0 library ranks come with the distances
+            D, near0 = self._seed_distances(P, Rt, nearest=k0)
         tol2 = (self._TOL_MARGIN * tol) ** 2  # a margin below the tolerance of the final FK check
         PT = np.ascontiguousarray(P.T)
         RT = None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1))
@@ -1122,47 +1193,120 @@ class Robot:
         best = np.full(m, np.inf)
         attempts = np.zeros(m, dtype=int)
 
-        def seeds(tids, att, offs):
+        rank = np.empty((m, n_lib), dtype=np.intp)  # rank[t, a]: the a-th nearest library configuration
+        known = np.zeros(m, dtype=int)  # how many leading ranks of each target are found (D marks them)
+        if near0 is not None:
+            rank[:, :k0], known[:] = near0, k0
+
+        def ranks(t, upto):
+            """Find the ranks ``< upto`` of targets ``t`` (distinct, ascending) not known yet.
+
+            Ranks are found nearest first, ties to the lower index: by rounds of argmin when
+            a few more are wanted (the first round of all targets), else all the remaining
+            ranks of a target at once (one partition, instead of one per restart).
+            """
+            need = upto - known[t]
+            short = need > 0
+            t, need = t[short], need[short]
+            if not t.size:
+                return
+            if need.max() <= 4:
+                for r in range(int(need.max())):
+                    tr = t[need > r]
+                    j = np.argmin(D if tr.size == m else D[tr], axis=1)
+                    rank[tr, known[tr]] = j
+                    D[tr, j] = np.inf
+                    known[tr] += 1
+                return
+            have = known[t]
+            c = n_lib - int(have.min())  # the most ranks any of them still needs
+            Dt = D[t]
+            near = np.argpartition(Dt, c - 1, axis=1)[:, :c] if c < Dt.shape[1] else np.argsort(Dt, axis=1)
+            near = np.sort(near, axis=1)
+            near = np.take_along_axis(near, np.argsort(np.take_along_axis(Dt, near, axis=1), axis=1, kind="stable"),
+                                      axis=1)
+            pos = np.arange(c)
+            fill = pos < (n_lib - have)[:, None]  # the used ranks are marked: the rest come in order
+            rows = np.broadcast_to(t[:, None], fill.shape)[fill]
+            rank[rows, (have[:, None] + pos)[fill]] = near[fill]
+            known[t] = n_lib
+
+        def seeds(tids, att):
             """First guesses ``(n, rows)`` for targets ``tids`` at attempt numbers ``att``.
 
-            ``offs`` numbers the rows of one target within this call; library
-            configurations are handed out nearest first, each once per target
-            (``D`` marks the used ones).
+            Attempt ``a`` (after ``q0``) of a target starts from its ``a``-th nearest library
+            configuration while there are ``_RANKED_SEEDS`` of them, then from seeded random
+            ones. The rows of one target are consecutive, attempt numbers ascending.
             """
             out = np.empty((tids.size, n))
+            src = np.full(tids.size, -1)
             a = att - n_q0
             if n_q0:
                 use = a < 0
                 out[use] = q0[tids[use]]
             lib = (a >= 0) & (a < n_lib)
             if lib.any():
-                for r in range(int(offs[lib].max()) + 1):
-                    sel = np.flatnonzero(lib & (offs == r))
-                    if sel.size:
-                        t = tids[sel]  # distinct and ascending: all of them is arange(m)
-                        j = np.argmin(D if t.size == m else D[t], axis=1)
-                        D[t, j] = np.inf
-                        out[sel] = lib_q[j]
+                sel = np.flatnonzero(lib)
+                t, al = tids[sel], a[sel]
+                last = np.ones(t.size, dtype=bool)  # each target's last (highest) attempt
+                np.not_equal(t[1:], t[:-1], out=last[:-1])
+                last = np.flatnonzero(last)
+                ranks(t[last], al[last] + 1)
+                src[sel] = rank[t, al]
+                out[sel] = lib_q[src[sel]]
             rnd = a >= n_lib
             if rnd.any():
                 out[rnd] = self._random_q(rng, int(rnd.sum()))
-            return np.ascontiguousarray(out.T)
+            return np.ascontiguousarray(out.T), src
 
-        k0 = 1 if n_q0 else min(self._DUEL, budget, n_lib)
+        # a library seed's pose and Jacobian are in a table: such a row starts as if its first
+        # evaluation were done (its first step comes in the next evaluation, not one later)
+        primed = max_iter > 1
+        lib_B = self._library_posejac if primed else None
+        mu_1 = max(self._MU0 * 0.5, 1e-6)  # mu after a first evaluation (an accepted one)
+
+        def start(src, Pn, Rn):
+            """``e, J, E, Eref, mu, age`` of new rows with library seeds ``src`` (or -1) and targets ``Pn``, ``Rn``.
+
+            A row whose seed is a library configuration takes the values its first evaluation
+            would give (from the table, age 1); the others, and a seed that is already close
+            to its target (:attr:`_NEAR_E`, or converged), are evaluated in the loop (age 0).
+            """
+            k = src.size
+            li = np.flatnonzero(src >= 0) if primed else np.zeros(0, dtype=int)
+            if li.size:
+                every = li.size == k
+                Bl = np.take(lib_B, src if every else src[li], axis=1)
+                el, cl = self._pose_error(Bl[:12].reshape(3, 4, -1), Pn if every else Pn[:, li],
+                                          None if Rn is None else (Rn if every else Rn[:, :, li]))
+                e2 = el * el
+                El = e2.sum(axis=0)
+                conv = e2[:3].sum(axis=0) <= tol2
+                if pose:
+                    conv &= (e2[3:].sum(axis=0) <= tol2) & (cl > 0.0)
+                far = (El >= self._NEAR_E) & ~conv
+                if every and far.all():  # the usual case: every new row is primed
+                    return (el, Bl[12:12 + k_rows * n].reshape(k_rows, n, k), El, El.copy(), np.full(k, mu_1),
+                            np.ones(k, dtype=int))
+            e_n, J_n = np.zeros((k_rows, k)), np.zeros((k_rows, n, k))
+            E_n, Eref_n, mu_n, age_n = np.full(k, np.inf), np.full(k, np.inf), np.full(k, self._MU0), np.zeros(k, dtype=int)
+            if li.size:
+                li, El = li[far], El[far]
+                e_n[:, li] = el[:, far]
+                J_n[:, :, li] = Bl[12:12 + k_rows * n, far].reshape(k_rows, n, -1)
+                E_n[li], Eref_n[li], mu_n[li], age_n[li] = El, El, mu_1, 1
+            return e_n, J_n, E_n, Eref_n, mu_n, age_n
+
         tid = np.repeat(np.arange(m), k0)
         offs0 = np.tile(np.arange(k0), m)
-        q = seeds(tid, offs0, offs0)
+        q, src = seeds(tid, offs0)
         attempts[:] = k0
         w = tid.size
-        e = np.zeros((k_rows, w))
-        J = np.zeros((k_rows, n, w))
-        E = np.full(w, np.inf)
-        mu = np.full(w, self._MU0)
-        Eref = np.full(w, np.inf)
-        age = np.zeros(w, dtype=int)
+        Pw, Rw = np.take(PT, tid, axis=1), None if RT is None else np.take(RT, tid, axis=2)
+        e, J, E, Eref, mu, age = start(src, Pw, Rw)
         duel = np.full(w, k0 > 1)
-        fresh = np.ones(w, dtype=bool)
-        Pw, Rw = PT[:, tid], None if RT is None else RT[:, :, tid]
+        fresh = age == 0
+        any_fresh = bool(fresh.any())
         while w:
             if fresh.all():
                 trial = q
@@ -1172,26 +1316,25 @@ class Robot:
                 long = nrm2 > self._MAX_STEP**2
                 if long.any():
                     du[:, long] *= self._MAX_STEP / np.sqrt(nrm2[long])
-                trial = q + du * scales
-                if fresh.any():
+                trial = q + du if unit else q + du * scales
+                if any_fresh:
                     trial[:, fresh] = q[:, fresh]
             e_new, J_new, cos = self._residual(trial, Pw, Rw)
-            E_new = (e_new * e_new).sum(axis=0)
+            e2 = e_new * e_new
+            E_new = e2.sum(axis=0)
             better = E_new < E
-            if better.all():
-                q, e, J, E = trial, e_new, J_new, E_new
-            else:
-                np.copyto(q, trial, where=better)
-                np.copyto(e, e_new, where=better)
-                np.copyto(J, J_new, where=better)
-                np.copyto(E, E_new, where=better)
+            if not better.all():
+                # a rejected step keeps its row where it was: patch those few rows of the new arrays
+                ri = np.flatnonzero(~better)
+                trial[:, ri], e_new[:, ri], J_new[:, :, ri], E_new[ri] = q[:, ri], e[:, ri], J[:, :, ri], E[ri]
+            q, e, J, E = trial, e_new, J_new, E_new
             mu = np.where(better, np.maximum(mu * 0.5, 1e-6), mu * 3.0)
-            Eref = np.where(fresh, E, Eref)
-            fresh[:] = False
+            if any_fresh:
+                Eref = np.where(fresh, E, Eref)
             age += 1
-            conv = better & ((e_new[:3] ** 2).sum(axis=0) <= tol2)
+            conv = better & (e2[:3].sum(axis=0) <= tol2)  # (a rejected row's e2 is of its trial: conv is False there)
             if pose:
-                conv &= ((e_new[3:] ** 2).sum(axis=0) <= tol2) & (cos > 0.0)
+                conv &= (e2[3:].sum(axis=0) <= tol2) & (cos > 0.0)
             fail = ~conv & ((~better & (mu > 1e8)) | (age >= max_iter))
             check = (age % self._STALL_AGE == 0) & ~conv
             if check.any():
@@ -1231,9 +1374,11 @@ class Robot:
                 keep[ji[~first]] = False
                 duel[ji] = False
             if not keep.all():
-                tid, E, mu, Eref, age, duel = (v[keep] for v in (tid, E, mu, Eref, age, duel))
-                q, e, J, Pw = q[:, keep], e[:, keep], J[:, :, keep], Pw[:, keep]
-                Rw = None if Rw is None else Rw[:, :, keep]
+                ki = np.flatnonzero(keep)
+                tid, E, mu, Eref, age, duel = (v[ki] for v in (tid, E, mu, Eref, age, duel))
+                # np.take keeps the rows contiguous (indexing the last axis would lay them out per sample)
+                q, e, J, Pw = (np.take(v, ki, axis=-1) for v in (q, e, J, Pw))
+                Rw = None if Rw is None else np.take(Rw, ki, axis=-1)
             # refill: a target whose attempts all failed restarts from several first guesses at
             # once (a second attempt fails as often as a first one did); when few targets are
             # left, every one of them gets rows up to _BUSY_ROWS in all
@@ -1243,26 +1388,32 @@ class Robot:
                 fill = min(self._PARALLEL_SEEDS, self._BUSY_ROWS // open_t.size)
                 add = np.where(active == 0, max(self._RESTART_SEEDS, fill), np.maximum(fill - active, 0))
                 add = np.minimum(add, budget - attempts[open_t])
+                if not (active == 0).any() and add.sum() < self._TOP_UP * w:
+                    add[:] = 0  # top-ups alone wait until they are worth a refill
                 if add.any():
                     new_t = np.repeat(open_t, add)
-                    start = np.repeat(attempts[open_t], add)
+                    att0 = np.repeat(attempts[open_t], add)
                     offs = np.arange(new_t.size) - np.repeat(np.cumsum(add) - add, add)
                     attempts[open_t] += add
                     k = new_t.size
                     tid = np.concatenate([tid, new_t])
-                    q = np.concatenate([q, seeds(new_t, start + offs, offs)], axis=1)
-                    e = np.concatenate([e, np.zeros((k_rows, k))], axis=1)
-                    J = np.concatenate([J, np.zeros((k_rows, n, k))], axis=2)
-                    Pw = np.concatenate([Pw, PT[:, new_t]], axis=1)
+                    q_n, src = seeds(new_t, att0 + offs)
+                    q = np.concatenate([q, q_n], axis=1)
+                    Pn, Rn = np.take(PT, new_t, axis=1), None if RT is None else np.take(RT, new_t, axis=2)
+                    e_n, J_n, E_n, Eref_n, mu_n, age_n = start(src, Pn, Rn)
+                    e = np.concatenate([e, e_n], axis=1)
+                    J = np.concatenate([J, J_n], axis=2)
+                    Pw = np.concatenate([Pw, Pn], axis=1)
                     if Rw is not None:
-                        Rw = np.concatenate([Rw, RT[:, :, new_t]], axis=2)
-                    E = np.concatenate([E, np.full(k, np.inf)])
-                    mu = np.concatenate([mu, np.full(k, self._MU0)])
-                    Eref = np.concatenate([Eref, np.full(k, np.inf)])
-                    age = np.concatenate([age, np.zeros(k, dtype=int)])
+                        Rw = np.concatenate([Rw, Rn], axis=2)
+                    E = np.concatenate([E, E_n])
+                    mu = np.concatenate([mu, mu_n])
+                    Eref = np.concatenate([Eref, Eref_n])
+                    age = np.concatenate([age, age_n])
                     duel = np.concatenate([duel, np.zeros(k, dtype=bool)])
             w = tid.size
             fresh = age == 0
+            any_fresh = bool(fresh.any())
         return sol
 
     @cached_property
@@ -1315,11 +1466,19 @@ class Robot:
             inside[out[ins_f]] = True
         return qc, inside
 
+    @cached_property
+    def _wrap_bounds(self):
+        """From :attr:`_wrap_tables`: whether any joint is free / limited revolute, ``where(limited, lo, 0) - slack``,
+        ``lo - slack`` and ``hi + slack`` (the bounds :meth:`_violation` and :meth:`_into_limits` compare with)."""
+        free_r, lim_r, lo, hi, slack = self._wrap_tables
+        return bool(free_r.any()), bool(lim_r.any()), np.where(lim_r, lo, 0.0) - slack, lo - slack, hi + slack
+
     def _violation(self, q):
         """Largest distance ``(w,)`` of any joint outside its limits after whole turns of the revolute ones."""
-        _, lim_r, lo, hi, slack = self._wrap_tables
-        if lim_r.any():
-            q = np.where(lim_r, q + 2 * np.pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / (2 * np.pi)), q)
+        _, lim_r, lo, hi, _ = self._wrap_tables
+        _, any_lim, turn_lo, _, _ = self._wrap_bounds
+        if any_lim:
+            q = np.where(lim_r, q + 2 * np.pi * np.ceil((turn_lo - q) / (2 * np.pi)), q)
         return np.maximum(np.maximum(lo - q, q - hi), 0.0).max(axis=-1)
 
     def _into_limits(self, q):
@@ -1327,18 +1486,19 @@ class Robot:
 
         Returns ``(q, inside)``: ``inside`` says which rows now lie within every joint's limits.
         """
-        free_r, lim_r, lo, hi, slack = self._wrap_tables
+        free_r, lim_r, lo, hi, _ = self._wrap_tables
+        any_free, any_lim, turn_lo, lo_s, hi_s = self._wrap_bounds
         q = np.asarray(q, dtype=float)
         two_pi = 2 * np.pi
-        if free_r.any():
+        if any_free:
             q = np.where(free_r, np.pi - np.mod(np.pi - q, two_pi), q)
-        if lim_r.any():
+        if any_lim:
             # a joint already inside its limits stays where it is (limits wider than a turn
             # hold several equivalent angles: keep the one found, e.g. next to a first guess)
-            out = lim_r & ((q < lo - slack) | (q > hi + slack))
+            out = lim_r & ((q < lo_s) | (q > hi_s))
             if out.any():
-                q = np.where(out, q + two_pi * np.ceil((np.where(lim_r, lo, 0.0) - slack - q) / two_pi), q)
-        inside = np.all((q >= lo - slack) & (q <= hi + slack), axis=-1)
+                q = np.where(out, q + two_pi * np.ceil((turn_lo - q) / two_pi), q)
+        inside = np.all((q >= lo_s) & (q <= hi_s), axis=-1)
         return np.clip(q, lo, hi), inside  # the clip moves only round-off
 
 

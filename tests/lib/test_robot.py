@@ -465,3 +465,36 @@ def test_singularity_helpers_of_the_chapter():
     sweep = approach_sweep(robot, qe, 2, [0.04, 0.02], length=0.05, tf=1.0, n=201)
     np.testing.assert_allclose(sweep["speed"], 0.075, rtol=1e-9)
     assert 1.8 < sweep["peak_rate"][1] / sweep["peak_rate"][0] < 2.2
+
+
+@pytest.mark.parametrize("make", ["puma560", "cartesian_prismatic"])
+def test_library_table_equals_the_arm_at_its_configurations(make):
+    """The table that primes library-seeded IK rows is the pose and scaled Jacobian at the library's configurations."""
+    from armtraj.models import puma560
+
+    robot = puma560() if make == "puma560" else from_dh(
+        [Prismatic(qlim=(0.0, 0.5)), Prismatic(alpha=-np.pi / 2, theta=-np.pi / 2, qlim=(0.0, 0.4)),
+         Revolute(d=0.2, a=0.1, qlim=(-2.0, 2.0))])
+    q = robot._library[0]
+    B = robot._library_posejac
+    n, w = robot.n, q.shape[0]
+    np.testing.assert_allclose(np.moveaxis(B[:12].reshape(3, 4, w), -1, 0), robot.pose(q)[:, :3],
+                               rtol=0, atol=1e-12 * robot.scale)
+    Js = robot.geometric_jacobian(q) * robot._jac_scale
+    np.testing.assert_allclose(np.moveaxis(B[12:].reshape(6, n, w), -1, 0), Js, rtol=1e-12, atol=1e-15)
+
+
+def test_first_library_ranks_come_nearest_first():
+    """``_seed_distances(..., nearest=k)``: the k smallest distances of each target, in order, marked used."""
+    from armtraj.models import puma560
+
+    robot = puma560()
+    rng = np.random.default_rng(8)
+    T = robot.pose(rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (300, 6)))
+    P, R = T[:, :3, 3], T[:, :3, :3]
+    D = robot._seed_distances(P, R)
+    D2, near = robot._seed_distances(P, R, nearest=3)
+    want = np.argsort(D, axis=1, kind="stable")[:, :3]
+    np.testing.assert_array_equal(np.take_along_axis(D, near, axis=1), np.take_along_axis(D, want, axis=1))
+    assert np.all(np.isinf(np.take_along_axis(D2, near, axis=1)))
+    assert np.isfinite(D2).sum() == D.size - near.size
