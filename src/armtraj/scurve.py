@@ -831,10 +831,17 @@ def scurve(p0, pf, vmax, amax, jmax, t0=0.0, v0=0.0, vf=0.0) -> Trajectory:
     vf = _floats(vf, "vf", n)
     F = _fns()
     moving = any(v0) or any(vf)
-    if moving:  # the coefficients are checked finite in _build
-        breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F)
-    else:
-        breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F)
+    try:
+        if moving:  # the coefficients are checked finite in _build
+            breaks, local, info = _synchronised(p0, pf, vmax, amax, jmax, t0, v0, vf, F)
+        else:
+            breaks, local, info = _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F)
+    except (OverflowError, ZeroDivisionError):  # a float power or quotient beyond the float range
+        raise ValueError(
+            f"scurve: the profile's arithmetic overflows the float range for these inputs (largest distance "
+            f"{max(abs(b - a) for a, b in zip(p0, pf)):.3g} against limits vmax {min(vmax):.3g}, amax {min(amax):.3g}, "
+            f"jmax {min(jmax):.3g}); rescale the problem (other length or time units)"
+        ) from None
     if not breaks[-1] > breaks[0]:
         raise ValueError(
             f"the move is too short to resolve in time: its minimum duration {info['duration']:.3g} s vanishes next "

@@ -175,7 +175,15 @@ def test_rest_to_rest_properties(p0, pf, vmax, amax, jmax):
         with pytest.raises(ValueError, match="length zero"):
             scurve(p0, pf, vmax, amax, jmax)
         return
-    traj = scurve(p0, pf, vmax, amax, jmax)
+    if max(abs(b - a) for a, b in zip(p0, pf)) < 1e-100:  # e.g. a move of 1e-245: the limits over the
+        # distance square beyond the float range; a plan that checks out, or the overflow refused by name
+        try:
+            traj = scurve(p0, pf, vmax, amax, jmax)
+        except ValueError as exc:
+            assert "overflows the float range" in str(exc)
+            return
+    else:
+        traj = scurve(p0, pf, vmax, amax, jmax)
     check_profile(traj, p0, pf, vmax, amax, jmax)
     # the acceleration is continuous: no jumps anywhere, including the ends
     assert traj.method == "scurve" and traj.info["duration"] == pytest.approx(traj.tf - traj.t0, rel=1e-12)
