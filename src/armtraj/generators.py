@@ -401,18 +401,25 @@ def trapezoid(p0, pf, vmax, amax, t0=0.0) -> Trajectory:
     vmax = _validate.per_axis_list(vmax, "vmax", n, allow_inf=True)
     amax = _validate.per_axis_list(amax, "amax", n)
     t0 = _validate.scalar(t0, "t0")
-    dist = [abs(b - a) for a, b in zip(p0.tolist(), pf.tolist())]
+    # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i;
+    # the tightest of each over the moving axes, and the first axis where it binds (one pass, plain
+    # floats: a quotient that overflows is inf, i.e. that axis does not bind)
+    inf = math.inf
+    dist = []
+    v_s = a_s = inf
+    i_v = i_a = 0
+    for i, (a, b, v, acc) in enumerate(zip(p0.tolist(), pf.tolist(), vmax, amax)):
+        d = abs(b - a)
+        dist.append(d)
+        if d > 0:
+            if v / d < v_s:
+                v_s, i_v = v / d, i
+            if acc / d < a_s:
+                a_s, i_a = acc / d, i
     if not all(map(math.isfinite, dist)):
         _validate.finite(p0, "p0"), _validate.finite(pf, "pf")
     if not any(dist):
         raise ValueError("p0 equals pf on every axis: a move of length zero has no minimum time; give pf != p0")
-    # limits of the path parameter s in [0, 1]: axis i needs |d_i| s' <= vmax_i, |d_i| s'' <= amax_i
-    # (plain floats: a quotient that overflows is inf, i.e. that axis does not bind)
-    inf = math.inf
-    v_ratio = [v / d if d > 0 else inf for v, d in zip(vmax, dist)]
-    a_ratio = [a / d if d > 0 else inf for a, d in zip(amax, dist)]
-    v_s, a_s = min(v_ratio), min(a_ratio)
-    i_v, i_a = v_ratio.index(v_s), a_ratio.index(a_s)
     if not math.isfinite(a_s):
         raise ValueError(
             f"the move is too short to resolve in time: max |pf - p0| = {max(dist):.3g} is below "
