@@ -358,19 +358,8 @@ def _peak_phases(fam, v0, vf, sign, s, cruise):
     Q = math.sqrt(s * s + fam.dv)
     small_first = sign * v0 >= sign * vf  # the change from the boundary velocity at m is the small one
     r1, r2 = (s, Q) if small_first else (Q, s)
-    # _change(r1, ...), _change(r2, ...), inlined
-    if r1 == 0.0:
-        tj1 = tc1 = 0.0
-    else:
-        tj1, tc1 = (F.tri if r1 * rJ < A else F.trap)(r1, A, rJ)
-        if not tc1 > 0.0:
-            tc1 = 0.0
-    if r2 == 0.0:
-        tj2 = tc2 = 0.0
-    else:
-        tj2, tc2 = (F.tri if r2 * rJ < A else F.trap)(r2, A, rJ)
-        if not tc2 > 0.0:
-            tc2 = 0.0
+    tj1, tc1 = _change(r1, A, rJ, F)
+    tj2, tc2 = _change(r2, A, rJ, F)
     return [tj1, tc1, tj1, cruise, tj2, tc2, tj2]
 
 
