@@ -6,7 +6,8 @@ image loaded, every equation typeset by MathJax without error and no raw TeX
 left in the text, and no code cell (input or output) wider than the text column at the
 default 1280 px window: nothing cut off or scrolling sideways. Over all pages: every figure of the paper's Secs. V-VII
 (Figs. 6-25) is in a figure caption carrying the paper's caption text
-(``armtraj.paper.FIGURES``, transcribed from the paper), with its image.
+(``armtraj.paper.FIGURES``, transcribed from the paper), with its image; every animation player
+steps frame by frame.
 
 One browser and one tab visit every page once; the per-page tests read the
 cached visit.
@@ -294,3 +295,54 @@ def test_paper_figure_is_in_the_book_with_its_caption(book_figures, number):
         f"without the paper's caption {FIGURES[number]!r}"
     )
     assert any(fig["loaded"] for _, fig in matching), f"Fig. {number} on {matching[0][0]} has no loaded image"
+
+
+# Step every animation player of a page (matplotlib's JavaScript player, frames embedded as PNG):
+# its frame count, whether "Next frame" shows another image, where "Last frame" lands, and whether
+# that last frame decodes.
+ANIMATION_JS = r"""
+async () => {
+  const out = [];
+  for (const div of document.querySelectorAll('div.animation')) {
+    const img = div.querySelector('img');
+    const slider = div.querySelector('input.anim-slider');
+    const button = title => div.querySelector(`button[title="${title}"]`);
+    button('First frame').click();
+    const first = img.getAttribute('src') || '';
+    button('Next frame').click();
+    const second = img.getAttribute('src') || '';
+    button('Last frame').click();
+    const last = img.getAttribute('src') || '';
+    const decoded = await img.decode().then(() => true, () => false);
+    out.push({frames: Number(slider.max) + 1, at: Number(slider.value), stepped: first !== second,
+              png: [first, second, last].every(s => s.startsWith('data:image/png;base64,')),
+              decoded, width: img.naturalWidth});
+  }
+  return out;
+}
+"""
+
+
+def test_animations_play_offline(browser, book):
+    """The animated stick models (Experiments I and III) step frame by frame in the built page, offline."""
+    pages = [p for p in book.pages if 'class="animation"' in p.read_text(encoding="utf-8", errors="replace")]
+    assert {p.stem for p in pages} >= {"experiment1", "experiment3"}, [p.name for p in pages]
+    context = browser.new_context(service_workers="block", viewport=book.viewport)
+    remote = []
+    context.route("**/*", lambda route: route.continue_() if is_local(route.request.url)
+                  else (remote.append(route.request.url), route.abort("blockedbyclient")))
+    page = context.new_page()
+    try:
+        for path in pages:
+            page.goto(path.as_uri(), wait_until="load", timeout=60_000)
+            # the player is created in a setTimeout after the page's scripts run
+            page.wait_for_function("() => Array.from(document.querySelectorAll('div.animation input.anim-slider'))"
+                                   ".every(s => Number(s.max) > 0)", timeout=20_000)
+            players = page.evaluate(ANIMATION_JS)
+            assert players, f"{path.name}: no player found"
+            for p in players:
+                assert p["frames"] >= 10 and p["at"] == p["frames"] - 1, (path.name, p)
+                assert p["stepped"] and p["png"] and p["decoded"] and p["width"] > 0, (path.name, p)
+    finally:
+        context.close()
+    assert remote == []
