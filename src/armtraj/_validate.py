@@ -77,18 +77,23 @@ def positive(value, name: str) -> float:
     return v
 
 
+def _axes(value, name: str, n_axes: int) -> np.ndarray:
+    """``value`` as an ``(n_axes,)`` float array: a scalar broadcast, else the right length (values unchecked)."""
+    arr = array(value, name)
+    if arr.ndim == 0:
+        return np.full(n_axes, float(arr))
+    if arr.shape != (n_axes,):
+        raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
+    return arr
+
+
 def vector(value, name: str, n: int) -> np.ndarray:
     """A scalar (broadcast) or a length-``n`` vector of finite values, as a new ``(n,)`` array."""
     if type(value) is float:
         if not math.isfinite(value):
             raise ValueError(f"{name} must be finite, got {value}")
         return np.full(n, value)
-    arr = array(value, name)
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    elif arr.shape != (n,):
-        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
-    return finite(arr, name)
+    return finite(_axes(value, name, n), name)
 
 
 def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarray:
@@ -101,11 +106,7 @@ def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarr
         if not (v > 0 and (allow_inf or math.isfinite(v))):
             _bad_limit(np.array([v]), name, allow_inf)
         return np.full(n_axes, v)
-    arr = array(value, name)
-    if arr.ndim == 0:
-        arr = np.full(n_axes, float(arr))
-    elif arr.shape != (n_axes,):
-        raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
+    arr = _axes(value, name, n_axes)
     # two reductions: a NaN makes both comparisons false, so it is refused too
     if not (np.minimum.reduce(arr) > 0 and (allow_inf or np.maximum.reduce(arr) < math.inf)):
         _bad_limit(arr, name, allow_inf)
@@ -119,11 +120,7 @@ def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> lis
         if not (v > 0 and (allow_inf or math.isfinite(v))):
             _bad_limit(np.array([v]), name, allow_inf)
         return [v] * n_axes
-    arr = array(value, name)
-    if arr.ndim == 0:
-        return per_axis_list(float(arr), name, n_axes, allow_inf)
-    if arr.shape != (n_axes,):
-        raise ValueError(f"{name} must be a scalar or have shape ({n_axes},), got shape {arr.shape}")
+    arr = _axes(value, name, n_axes)
     vals = arr.tolist()  # a few axes: Python comparisons beat numpy reductions
     if not (all(map((0.0).__lt__, vals)) and (allow_inf or all(map(math.isfinite, vals)))):
         _bad_limit(arr, name, allow_inf)

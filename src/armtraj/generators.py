@@ -325,9 +325,7 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
     M = np.array(_lambdified(_map("lspb"), method, T, tb), dtype=float).reshape(9, 2)
     b = np.empty((2, p0.size))
     b[0], b[1] = p0, pf
-    c = M.dot(b)  # rows: (piece, power)
-    if not math.isfinite(np.add.reduce(c, None)):
-        _checked(c, ("p0", "pf"), (p0, pf), method)
+    c = _checked(M.dot(b), ("p0", "pf"), (p0, pf), method)  # rows: (piece, power)
     coef = c.reshape(3, 3, -1).transpose(0, 2, 1)  # (piece, axis, power)
     V = c[4] + 0.0  # the cruise velocity: the linear piece's slope (no -0.0 on still axes)
     if T - 2 * tb > TIME_TOL * T:

@@ -1185,6 +1185,14 @@ class Robot:
         else:  # every target's first k0 library ranks come with the distances
             D, near0 = self._seed_distances(P, Rt, nearest=k0)
         tol2 = (self._TOL_MARGIN * tol) ** 2  # a margin below the tolerance of the final FK check
+
+        def converged(e2, cos):
+            """Rows whose squared errors ``e2`` are within the margin (a pose also needs ``cos`` of its angle > 0)."""
+            ok = e2[:3].sum(axis=0) <= tol2
+            if pose:
+                ok &= (e2[3:].sum(axis=0) <= tol2) & (cos > 0.0)
+            return ok
+
         PT = np.ascontiguousarray(P.T)
         RT = None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1))
 
@@ -1281,10 +1289,7 @@ class Robot:
                                           None if Rn is None else (Rn if every else Rn[:, :, li]))
                 e2 = el * el
                 El = e2.sum(axis=0)
-                conv = e2[:3].sum(axis=0) <= tol2
-                if pose:
-                    conv &= (e2[3:].sum(axis=0) <= tol2) & (cl > 0.0)
-                far = (El >= self._NEAR_E) & ~conv
+                far = (El >= self._NEAR_E) & ~converged(e2, cl)
                 if every and far.all():  # the usual case: every new row is primed
                     return (el, Bl[12:12 + k_rows * n].reshape(k_rows, n, k), El, El.copy(), np.full(k, mu_1),
                             np.ones(k, dtype=int))
@@ -1332,9 +1337,7 @@ class Robot:
             if any_fresh:
                 Eref = np.where(fresh, E, Eref)
             age += 1
-            conv = better & (e2[:3].sum(axis=0) <= tol2)  # (a rejected row's e2 is of its trial: conv is False there)
-            if pose:
-                conv &= (e2[3:].sum(axis=0) <= tol2) & (cos > 0.0)
+            conv = better & converged(e2, cos)  # (a rejected row's e2 is of its trial: conv is False there)
             fail = ~conv & ((~better & (mu > 1e8)) | (age >= max_iter))
             check = (age % self._STALL_AGE == 0) & ~conv
             if check.any():

@@ -163,21 +163,20 @@ class _Family:
         self.atV = None  # g(s_V), once evaluated
 
     def case(self, s):
+        """Which piece of the family ``s`` lies in: 0 below ``sL``, 1 below ``sS``, else 2."""
         return 0 if s < self.sL else (1 if s < self.sS else 2)
 
     def g(self, s):
         """``[g, dg/ds, tau, dtau/ds]``: distance and duration without a cruise (step 1)."""
         dv = self.dv
         Q = math.sqrt(s * s + dv)
-        k = 0 if s < self.sL else (1 if s < self.sS else 2)  # self.case(s), inlined
-        return self.F.g[k](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ)
+        return self.F.g[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ)
 
     def h(self, s, T):
         """``[h, dh/ds, tau, dtau/ds]``: distance with a cruise at the peak that fills ``T`` (step 2)."""
         dv = self.dv
         Q = math.sqrt(s * s + dv)
-        k = 0 if s < self.sL else (1 if s < self.sS else 2)  # self.case(s), inlined
-        return self.F.h[k](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ, T)
+        return self.F.h[self.case(s)](s, Q, s / Q if Q > 0.0 else 1.0, self.m, dv, self.A, self.rJ, T)
 
 
 def _quadratic_root(a, b, c, lo, hi):
@@ -317,12 +316,8 @@ def _axis_step1(v0, vf, D, V, A, rJ, F):
     """``(profiles sorted by T, t_min, blocked intervals)`` of one axis (Ruckig's step 1 and its blocks)."""
     prof = []
     fams = {}
-    r = math.sqrt(abs(vf - v0))
-    if r == 0.0:  # _change(r, A, rJ, F), inlined
-        T0 = 0.0
-    else:
-        tj, tc = (F.tri if r * rJ < A else F.trap)(r, A, rJ)
-        T0 = 2 * tj + (tc if tc > 0.0 else 0.0)
+    tj, tc = _change(math.sqrt(abs(vf - v0)), A, rJ, F)
+    T0 = 2 * tj + tc
     for sign, a, b in ((1.0, v0, vf), (-1.0, -v0, -vf)):
         m, dv = (a, a - b) if a >= b else (b, b - a)  # the family's frame: velocities times sign
         if m >= 0.0 and (m - 0.5 * dv) * T0 > sign * D:  # g increases from g(0) > D: no profile on this side

@@ -945,17 +945,13 @@ def _forward(rows, lo, hi, P, x0):
     st, S_l, I_l = _packed(M, parts)
     lo_l, hi_l = lo.tolist(), hi.tolist()
 
-    def reach_line(i, xi):  # the greedy x_{i+1} from x_i, and the slope of the line that binds it
-        nxt, sl = hi_l[i + 1], 0.0
-        for r in range(st[i], st[i + 1]):
-            v = I_l[r] + S_l[r] * xi
-            if v < nxt:
-                nxt, sl = v, S_l[r]
-        return (nxt, sl) if nxt >= lo_l[i + 1] else (lo_l[i + 1], 0.0)
+    def lines(i):  # interval i's upper rows x_{i+1} <= icpt + slope x_i, as (icpt, slope) pairs
+        a, b = st[i], st[i + 1]
+        return list(zip(I_l[a:b], S_l[a:b]))
 
     x = [0.0] * N
     xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
-    y = reach_line(0, xi)[0]
+    y = _reach(lines(0), hi_l[1], lo_l[1], xi)[0]
     for i in range(N - 2):
         # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
         z = up = hi_l[i + 2]
@@ -968,9 +964,8 @@ def _forward(rows, lo, hi, P, x0):
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            a, b = st[i + 1], st[i + 2]
             y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), float(P.delta[i]), lo_l,
-                              (list(zip(I_l[a:b], S_l[a:b])), hi_l[i + 2], lo_l[i + 2]))
+                              (lines(i + 1), hi_l[i + 2], lo_l[i + 2]))
         x[i + 1] = xi = y
         y = z
     x[N - 1] = y
@@ -1000,16 +995,8 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     sx = sqrt(xi)
     lines, hi2, lo2 = nxt
 
-    def reach_line(v):  # the greedy x_{i+2} from v, and the slope of the line that binds it (as _forward's)
-        w, sl = hi2, 0.0
-        for c, m in lines:
-            t = c + m * v
-            if t < w:
-                w, sl = t, m
-        return (w, sl) if w >= lo2 else (lo2, 0.0)
-
     def slope(v):  # dT/dv
-        w, wa = reach_line(v)
+        w, wa = _reach(lines, hi2, lo2, v)
         sv = sqrt(v)
         if sv == 0 or w <= 0:
             return -math.inf
@@ -1022,10 +1009,21 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     a, b = low, y
     fa = slope(a)
     if fa >= 0:
-        return a, reach_line(a)[0]
+        return a, _reach(lines, hi2, lo2, a)[0]
     a, b, _ = illinois(slope, a, b, fa, fb, 1e-6, LOOKAHEAD_STEPS)  # bisection where T' = -inf
     best = 0.5 * (a + b)
-    return best, reach_line(best)[0]
+    return best, _reach(lines, hi2, lo2, best)[0]
+
+
+def _reach(lines, hi, lo, x):
+    """The greedy next ``x`` from ``x`` under the upper rows ``lines`` ``[(icpt, slope), ...]``, within the
+    controllable set ``[lo, hi]``, and the slope of the row that binds it (0 where a bound of the set binds)."""
+    w, sl = hi, 0.0
+    for c, m in lines:
+        t = c + m * x
+        if t < w:
+            w, sl = t, m
+    return (w, sl) if w >= lo else (lo, 0.0)
 
 
 def _ratios(G, P, x, u):

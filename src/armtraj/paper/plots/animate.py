@@ -4,8 +4,8 @@
 :func:`animate_compare` moves two plans side by side (e.g. a joint-space and a
 task-space plan of the same motion, paper Sec. V-C). Both return a
 :class:`matplotlib.animation.FuncAnimation`; :func:`animation_html` turns it
-into self-contained HTML (matplotlib's JavaScript player, its frames blitted and embedded as PNG, the
-controls are plain buttons) that a notebook cell displays and the book embeds.
+into self-contained HTML (matplotlib's JavaScript player, its frames blitted
+and embedded as PNG, the controls are plain buttons) that a notebook cell displays and the book embeds.
 The links are drawn between the DH frame origins of
 :func:`armtraj.frames.joint_origins`, as in :mod:`armtraj.paper.plots.stick`.
 
@@ -307,8 +307,9 @@ def animation_html(anim: FuncAnimation, default_mode: str = "loop") -> str:
     """Self-contained HTML of an animation: matplotlib's JavaScript player (``to_jshtml``), offline.
 
     The frames are drawn by blitting (:func:`_blitted_frames`), at the
-    figure's own resolution, and embedded as palette PNGs. The Font Awesome stylesheet that matplotlib's template loads from a CDN is
-    removed and its button icons replaced by characters; the element ids,
+    figure's own resolution, and embedded as palette PNGs. The Font Awesome
+    stylesheet that matplotlib's template loads from a CDN is removed and its
+    button icons replaced by characters; the element ids,
     random in matplotlib's output, are replaced by a hash of the content, so
     the same animation gives the same HTML on every run. The animation's
     figure is closed, so a notebook shows only the animation.
