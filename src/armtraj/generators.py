@@ -22,6 +22,7 @@ import numpy as np
 
 from . import _validate
 from ._codegen import _raw as keyed_lambdify  # the disk-cached lambdify, keyed by name
+from ._codegen import scalar_function
 from .trajectory import TIME_TOL, Trajectory
 
 __all__ = ["cubic", "quintic", "lspb", "lspb_with_blend", "lspb_blend_times", "trapezoid"]
@@ -32,7 +33,8 @@ __all__ = ["cubic", "quintic", "lspb", "lspb_with_blend", "lspb_blend_times", "t
 
 @lru_cache(maxsize=None)
 def _map(name):
-    """``f(*params) -> flat list`` of a linear map's entries (row-major), lambdified once per process."""
+    """``f(*params) -> flat list`` of a linear map's entries (row-major), lambdified once per process and run
+    as plain-float code (:func:`armtraj._codegen.scalar_function`: the plans take a few Python floats)."""
 
     def derive():
         from .symbolic import interpolation as S
@@ -54,7 +56,7 @@ def _map(name):
             return (S.vmax_sym, S.amax_sym), exprs
         raise KeyError(name)
 
-    return keyed_lambdify(f"generators.{name}", derive)
+    return scalar_function(keyed_lambdify(f"generators.{name}", derive), "generators")
 
 
 def _lambdified(f, method, *args):
@@ -85,9 +87,10 @@ def _endpoints(p0, pf):
 
 def _checked(coef, names, values, method):
     """``coef`` if finite; else the input that is not finite, named, or the overflow, explained."""
-    # one reduction first: a sum is finite only if every entry is (a finite sum that overflows
+    # one product first: a dot product is finite only if every entry is (one that overflows
     # falls through to the entrywise check, which decides)
-    if math.isfinite(np.add.reduce(coef, None)) or np.isfinite(coef).all():
+    flat = coef.ravel()
+    if math.isfinite(flat.dot(flat)) or np.isfinite(flat).all():
         return coef
     for name, value in zip(names, values):
         _validate.finite(_validate.array(value, name), name)
@@ -131,7 +134,7 @@ def _polynomial(kind, names, values, t0, tf):
     b[0], b[1] = p0, pf
     for k in range(2, m):
         _fill(b[k], values[k], names[k])
-    M = np.array(_lambdified(_map(kind), kind, tf - t0), dtype=float).reshape(m, m)
+    M = np.fromiter(_lambdified(_map(kind), kind, tf - t0), float, m * m).reshape(m, m)
     coef = _checked(M.dot(b), names, values, kind)  # (degree + 1, n): local time tau = t - t0
     return Trajectory._from_local([t0, tf], coef.T[None], kind, {}, finite=True)
 
@@ -322,7 +325,7 @@ def lspb_with_blend(p0, pf, tf, blend_time, t0=0.0, method="lspb", info=None) ->
 
 def _lspb(p0, pf, t0, tf, tb, method, info):
     T = tf - t0
-    M = np.array(_lambdified(_map("lspb"), method, T, tb), dtype=float).reshape(9, 2)
+    M = np.fromiter(_lambdified(_map("lspb"), method, T, tb), float, 18).reshape(9, 2)
     b = np.empty((2, p0.size))
     b[0], b[1] = p0, pf
     c = _checked(M.dot(b), ("p0", "pf"), (p0, pf), method)  # rows: (piece, power)
