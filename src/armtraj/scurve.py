@@ -533,19 +533,19 @@ def _rest_to_rest(p0, pf, vmax, amax, jmax, t0, F):
     tc, tv = max(tc, 0.0), max(tv, 0.0)
     durations = [tj, tc, tj, tv, tj, tc, tj]
     breaks = [t0]
-    srows = []
+    srows = []  # (j / 6, sdd / 2, sd, s) of each piece, flat
     s = sd = sdd = 0.0
     for k, T in enumerate(durations):  # s(t) advanced exactly, Taylor in local time
         if T > 0:
             j = _ORDER[k] * Js
-            srows.append((j / 6, 0.5 * sdd, sd, s))
+            srows += (j / 6, 0.5 * sdd, sd, s)
             breaks.append(breaks[-1] + T)
             s, sd, sdd = s + T * (sd + T * (0.5 * sdd + T * j / 6)), sd + T * (sdd + 0.5 * T * j), sdd + T * j
     duration = 4 * tj + 2 * tc + tv
     breaks[-1] = t0 + duration
     # p_i = p0_i + d_i s(t): every coefficient scales by d_i, the constant one is offset by p0_i
-    local = np.array(srows)[:, None, :] * np.array(d)[None, :, None]
-    local[:, :, 3] += np.array(p0)
+    local = np.fromiter(srows, float, len(srows)).reshape(-1, 1, 4) * np.array(d)[:, None]
+    local[:, :, 3] += p0
     info = {
         "duration": duration,
         "synchronization": "straight line",
@@ -648,11 +648,12 @@ def _build(specs, T, t0):
     Plain floats: faster than numpy at these sizes.
     """
     starts = set()
+    add = starts.add
     for spec in specs:
         t = 0.0
         for dt in spec[0]:
             if dt > 0.0:
-                starts.add(t)
+                add(t)
                 t += dt
     cuts, last, tf = [], -_INF, t0 + T
     for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
@@ -697,7 +698,8 @@ def _build(specs, T, t0):
                     while c < end:  # another axis' breakpoints inside this phase: a Taylor step
                         tau = c - t
                         ja = jk * tau
-                        out += (j6, a2 + 0.5 * ja, v + tau * (a + 0.5 * ja), pa + tau * (v + tau * (a2 + ja / 6)))
+                        h = 0.5 * ja
+                        out += (j6, a2 + h, v + tau * (a + h), pa + tau * (v + tau * (a2 + ja / 6)))
                         ci += 1
                         c = cuts[ci]
             a1 = a + jk * dt
