@@ -74,6 +74,15 @@ def _lambdified(f, method, *args):
 
 
 def _endpoints(p0, pf):
+    if (
+        type(p0) is np.ndarray
+        and type(pf) is np.ndarray
+        and p0.dtype == pf.dtype == np.float64
+        and p0.ndim == 1
+        and p0.shape == pf.shape
+        and p0.size
+    ):  # the usual input: two float vectors of one length, as they are
+        return p0, pf
     p0 = _validate.array(p0, "p0")
     pf = _validate.array(pf, "pf")
     if p0.ndim == 0:
