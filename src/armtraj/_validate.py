@@ -79,6 +79,8 @@ def positive(value, name: str) -> float:
 
 def _axes(value, name: str, n_axes: int) -> np.ndarray:
     """``value`` as an ``(n_axes,)`` float array: a scalar broadcast, else the right length (values unchecked)."""
+    if type(value) is np.ndarray and value.shape == (n_axes,) and value.dtype == np.float64:
+        return value  # the usual vector, as it is
     arr = array(value, name)
     if arr.ndim == 0:
         return np.full(n_axes, float(arr))
@@ -120,10 +122,7 @@ def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> lis
         if not (v > 0 and (allow_inf or math.isfinite(v))):
             _bad_limit(np.array([v]), name, allow_inf)
         return [v] * n_axes
-    if type(value) is np.ndarray and value.shape == (n_axes,) and value.dtype == np.float64:
-        arr = value  # the usual vector, as it is
-    else:
-        arr = _axes(value, name, n_axes)
+    arr = _axes(value, name, n_axes)
     vals = arr.tolist()  # a few axes: Python comparisons beat numpy reductions
     if not (all(map((0.0).__lt__, vals)) and (allow_inf or all(map(math.isfinite, vals)))):
         _bad_limit(arr, name, allow_inf)
