@@ -62,6 +62,7 @@ from .scurve import scurve
 from .timing import JointPath, TimeOptimal, duration_lower_bound, joint_path, straight_path, time_optimal
 from .trajectory import Samples, Segment, Trajectory, concatenate
 from .blend import BlendedPath, blend_through
+from .tool_blend import ToolBlendPath, tool_blend
 from .via import lspb_via, min_amax, polynomial_through, spline_through
 
 __all__ = [
@@ -104,6 +105,8 @@ __all__ = [
     "min_amax",
     "blend_through",
     "BlendedPath",
+    "tool_blend",
+    "ToolBlendPath",
     # curves timed by a scalar, and mapping between spaces
     "PathTrajectory",
     "path_trajectory",
