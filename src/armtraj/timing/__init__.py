@@ -85,6 +85,15 @@ path to its position range (refused, or reported with ``on_limit="report"``). Th
 result, :class:`TimeOptimal`, is an :class:`armtraj.interfaces.TrajectoryLike`
 (``at_rate``, ``plot``, an exact ``to_ppoly`` along a piecewise polynomial path).
 
+**Torque and tool-speed limits.** ``time_optimal(path, vmax, amax, robot=robot,
+effort=tau_max, tool_speed=(v_max, w_max))`` adds joint torque limits (rows
+``|a u + b x + c| <= effort`` with the dynamics' coefficients and the gravity load as
+an offset: one-sided rows, ``-alpha_lo - beta x <= u <= alpha - beta x``) and the
+tool's speed limits (caps on ``x`` beside the joint velocity caps), at the same
+constraint points and with the same check between them
+(:mod:`armtraj.timing.dynamic`); ``info["binding"]`` says which kind binds in each
+grid interval.
+
 **The modules, one step each** (toppra's and ruckig's layout):
 
 =================  ==========================================================================
@@ -101,12 +110,14 @@ result, :class:`TimeOptimal`, is an :class:`armtraj.interfaces.TrajectoryLike`
 ``refine``         solve, check, tighten, solve again; constraint points near sharp peaks
 ``solve``          :func:`time_optimal`
 ``result``         :class:`TimeOptimal`, its exact PPoly
+``dynamic``        torque and tool-speed limits: their rows' coefficients, :func:`torques`, :func:`tool_speeds`
 ``bound``          :func:`duration_lower_bound`
 ``peers``          :func:`toppra_path`, :func:`toppra_reference` (toppra on the same problem)
 =================  ==========================================================================
 """
 
 from .bound import duration_lower_bound
+from .dynamic import tool_speeds, torques
 from .path_geometry import JointPath, PathError, joint_path, straight_path
 from .peers import toppra_path, toppra_reference
 from .result import TimeOptimal
@@ -124,5 +135,7 @@ __all__ = [
     "time_optimal",
     "toppra_path",
     "toppra_reference",
+    "tool_speeds",
+    "torques",
     "velocity_limit_curve",
 ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dynamic import add_extra
 from .path_geometry import path_derivatives
 
 
@@ -113,10 +114,7 @@ def detect_knots(P):
     ek, ef, pts, side = side_points(knots, P.grid)
     if not pts.size:
         return
-    dq, ddq = path_derivatives(P.path, pts, "sample")
-    ok, of, odq, oddq = P.extra
-    P.extra = (np.concatenate([ok, ek]), np.concatenate([of, ef]), np.concatenate([odq, dq]),
-               np.concatenate([oddq, ddq]))
+    add_extra(P, ek, ef, pts)
     P.kinks = (np.concatenate([P.kinks[0], ek]), np.concatenate([P.kinks[1], ef]),
                np.concatenate([P.kinks[2], side]))
     P.knots = knots

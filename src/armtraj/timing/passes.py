@@ -92,20 +92,25 @@ def _infeasible(msg, i, grid):
 
 
 def _backward_lines(R, P):
-    """``x <= hi' P + Q`` (``cc > 0``) and ``x <= Q2 - lo' P2`` (``cc < 0`` and velocity rows) of one group."""
+    """``x <= hi' P + Q`` (``cc > 0``, the lower rows) and ``x <= Q2 - lo' P2`` (``cc < 0`` and velocity rows) of one
+    group, and ``Qu``, the upper rows' ``Q`` for ``x >= lo' P - Qu`` (``cc > 0``): ``Q`` itself where no row has an
+    offset (``alpha_lo`` is ``alpha``)."""
     d = P.delta[R.idx][:, None]
     cc = 1 - 2 * d * R.beta
     pos, neg = cc > 0, cc < 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         Pp = np.where(pos, 1 / np.where(pos, cc, 1.0), 0.0)
-        Qp = np.where(pos, 2 * d * R.alpha * Pp, np.inf)  # alpha > 0, P > 0: never -inf
+        Qp = np.where(pos, 2 * d * R.alpha_lo * Pp, np.inf)  # alpha > 0, P > 0: never -inf
+        Qu = Qp if R.alpha_lo is R.alpha else np.where(pos, 2 * d * R.alpha * Pp, np.inf)
         P2 = np.where(neg, 1 / np.where(neg, -cc, 1.0), 0.0)
         Q2 = np.where(neg, 2 * d * R.alpha * P2, np.inf)
     Qp[np.isnan(Qp)] = np.inf
+    if Qu is not Qp:
+        Qu[np.isnan(Qu)] = np.inf
     Q2[np.isnan(Q2)] = np.inf
     P2 = np.concatenate([P2, R.fv / (1 - R.fv)], axis=1)
     Q2 = np.concatenate([Q2, R.xvv / (1 - R.fv)], axis=1)
-    return Pp, Qp, P2, Q2
+    return Pp, Qp, P2, Q2, Qu
 
 
 def backward_pass(rows, P, xf, floors=None):
@@ -123,7 +128,7 @@ def backward_pass(rows, P, xf, floors=None):
     N, M = grid.size, grid.size - 1
     lines = [_backward_lines(R, P) for R in rows]
     cap, capz = np.empty(M), np.empty(M)
-    for R, (_, _, _, Q2) in zip(rows, lines):
+    for R, (_, _, _, Q2, _) in zip(rows, lines):
         cap[R.idx] = R.cap
         capz[R.idx] = np.minimum(R.cap, Q2.min(axis=1))  # with lo' = 0 the bounds Q2 - lo' P2 are fixed
     if not np.all(np.isfinite(capz)):
@@ -141,7 +146,7 @@ def backward_pass(rows, P, xf, floors=None):
     if xf == 0.0 and not floors:  # lo' = 0 all the way: only the rows x <= hi' P + Q that can bind for hi' in [0, capz_{i+1}]
         H = np.append(capz[1:], xf)
         parts = [(R.idx, _prune(Pp, Qp, np.zeros(R.idx.size), H[R.idx], capz[R.idx]), Pp, Qp)
-                 for R, (Pp, Qp, _, _) in zip(rows, lines)]
+                 for R, (Pp, Qp, _, _, _) in zip(rows, lines)]
         st, P_l, Q_l = _packed(M, parts)
         capz_l = capz.tolist()
         for i in range(N - 2, -1, -1):
@@ -153,17 +158,18 @@ def backward_pass(rows, P, xf, floors=None):
             hi[i] = h = hb
     else:  # lo' > 0: every row
         full = [None] * M
-        for R, (Pp, Qp, P2, Q2) in zip(rows, lines):
-            for k, a, b, c, e in zip(R.idx.tolist(), Pp.tolist(), Qp.tolist(), P2.tolist(), Q2.tolist()):
-                full[k] = (list(zip(a, b)), list(zip(c, e)))
+        for R, (Pp, Qp, P2, Q2, Qu) in zip(rows, lines):
+            for k, a, b, c, e, w in zip(R.idx.tolist(), Pp.tolist(), Qp.tolist(), P2.tolist(), Q2.tolist(),
+                                        Qu.tolist()):
+                full[k] = (list(zip(a, b, w)), list(zip(c, e)))
         cap_l = cap.tolist()
         for i in range(N - 2, -1, -1):
             hb, lb = cap_l[i], 0.0
-            for p, q in full[i][0]:
+            for p, q, w in full[i][0]:
                 v = h * p + q
                 if v < hb:
                     hb = v
-                v = l * p - q
+                v = l * p - w
                 if v > lb:
                     lb = v
             for p, q in full[i][1]:
@@ -280,7 +286,7 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
     d2 = 2 * delta
-    for al, be in zip(R.alpha[k].tolist(), R.beta[k].tolist()):
+    for al, be in zip(R.alpha_lo[k].tolist(), R.beta[k].tolist()):
         v = (1 - d2 * be) * xi - d2 * al
         if v > low:
             low = v

@@ -89,14 +89,19 @@ def check_path(path: Any, name: str = "path") -> tuple[GeometricPath, float, flo
 
 def path_derivatives(path: GeometricPath, s: np.ndarray, what: str) -> tuple[np.ndarray, np.ndarray]:
     """``(q', q'')`` of ``path`` at ``s``, checked finite; ``what`` names the samples for messages."""
-    _, dq, ddq = path.evaluate(s)
+    return path_states(path, s, what)[1:]
+
+
+def path_states(path: GeometricPath, s: np.ndarray, what: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(q, q', q'')`` of ``path`` at ``s``, the derivatives checked finite (:func:`path_derivatives`)."""
+    q, dq, ddq = path.evaluate(s)
     dq, ddq = np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
     for arr, name in ((dq, "q'"), (ddq, "q''")):
         if not np.all(np.isfinite(arr)):
             k = int(np.argwhere(~np.isfinite(arr))[0][0])
             raise PathError(f"{name}(s) is not finite at s = {s[k]:.6g} ({what} {k}): the joint rates are unbounded there",
                             k, float(s[k]))
-    return dq, ddq
+    return np.asarray(q, dtype=float), dq, ddq
 
 
 def straight_path(p0: npt.ArrayLike, pf: npt.ArrayLike, s_end: float = 1.0) -> Trajectory:

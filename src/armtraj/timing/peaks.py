@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .path_geometry import path_derivatives
+from .dynamic import point_data
 from .rows import SAFETY, fractions
 
 
@@ -37,17 +37,21 @@ EXCHANGE_RTOL = 0.5 * SAFETY
 
 def _ratios(G, P, x, u):
     """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples, side by side:
-    ``(m, S, 2 n)``, velocity first."""
+    ``(m, S, 2 n)``, velocity first; with torque or tool limits, their ratios after them
+    (:meth:`armtraj.timing.dynamic.DynamicLimits.ratios`)."""
     m, S, n = G.dq.shape
     f = fractions(S)[None, :]
     i = G.idx
     xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)  # x(s) is linear in s
-    g = np.empty((m, S, 2 * n))
+    extra = 0 if P.dyn is None else P.dyn.n_torque + P.dyn.tool.size
+    g = np.empty((m, S, 2 * n + extra))
     np.multiply(G.dq, np.sqrt(xs)[..., None], out=g[..., :n])
     g[..., :n] /= P.vmax
-    np.multiply(G.dq, u[i, None, None], out=g[..., n:])
-    g[..., n:] += G.ddq * xs[..., None]
-    g[..., n:] /= P.amax
+    np.multiply(G.dq, u[i, None, None], out=g[..., n:2 * n])
+    g[..., n:2 * n] += G.ddq * xs[..., None]
+    g[..., n:2 * n] /= P.amax
+    if extra:
+        g[..., 2 * n:] = P.dyn.ratios(G.feat, xs, np.broadcast_to(u[i, None], xs.shape))
     return g
 
 
@@ -87,36 +91,56 @@ def _knot_pieces(P, x, u, S):
         lo = np.where(side < 0, np.maximum(kf - w, 0.0), kf)
         hi = np.where(side < 0, kf, np.minimum(kf + w, 1.0))
         sk = np.stack([P.grid[ki] + f * P.delta[ki] for f in (lo, 0.5 * (lo + hi), hi)], axis=1)
-        flat = sk.ravel()
-        order = np.argsort(flat, kind="stable")  # sorted: the paths' fast case
-        dq, ddq = np.empty((flat.size, P.vmax.size)), np.empty((flat.size, P.vmax.size))
-        dq[order], ddq[order] = path_derivatives(P.path, flat[order], "check point")
-        P.cache["knot pieces"] = sk, dq.reshape(sk.shape + (-1,)), ddq.reshape(sk.shape + (-1,))
-    sk, dq, ddq = P.cache["knot pieces"]
+        dq, ddq, feat = _sorted_points(P, sk.ravel())
+        shape = sk.shape + (-1,)
+        P.cache["knot pieces"] = (sk, dq.reshape(shape), ddq.reshape(shape),
+                                  None if feat is None else feat.reshape(shape))
+    sk, dq, ddq, feat = P.cache["knot pieces"]
     ki = P.kinks[0]
     ui = u[ki][:, None]
     xs = np.maximum(x[ki][:, None] + 2 * ui * (sk - P.grid[ki][:, None]), 0.0)
-    with np.errstate(invalid="ignore"):
-        vel = np.abs(dq) * np.sqrt(xs)[..., None] / P.vmax
-        acc = np.abs(dq * ui[..., None] + ddq * xs[..., None]) / P.amax
-    vk = np.concatenate([vel, acc], axis=2)  # (K, 3, C)
+    vk = np.abs(_all_ratios(P, dq, ddq, feat, xs, np.broadcast_to(ui, xs.shape)))  # (K, 3, C)
     return sk, vk.transpose(0, 2, 1).reshape(-1, 3)
 
 
-def _abs_ratios(P, x, u, i, c, s):
-    """``|ratio|`` of component ``c`` (``< n``: velocity of joint ``c``; else acceleration of joint ``c - n``)
-    at path parameters ``s`` inside intervals ``i``, with the intervals' ``(u, x)``; and ``(q', q'')`` there."""
-    order = np.argsort(s, kind="stable")  # sorted: the paths' fast case
-    dq, ddq = np.empty((s.size, P.vmax.size)), np.empty((s.size, P.vmax.size))
-    dq[order], ddq[order] = path_derivatives(P.path, s[order], "check point")
-    n = P.vmax.size
-    j = c % n
-    r = np.arange(s.size)
-    xs = np.maximum(x[i] + 2 * u[i] * (s - P.grid[i]), 0.0)
-    a, b = dq[r, j], ddq[r, j]
+def _sorted_points(P, s):
+    """``(q', q'', features)`` at ``s`` (any order), the path evaluated in increasing ``s`` (its fast case)."""
+    order = np.argsort(s, kind="stable")
+    dq_s, ddq_s, feat_s = point_data(P.path, P.dyn, s[order], "check point")
+    dq, ddq = np.empty_like(dq_s), np.empty_like(ddq_s)
+    dq[order], ddq[order] = dq_s, ddq_s
+    feat = None
+    if feat_s is not None:
+        feat = np.empty_like(feat_s)
+        feat[order] = feat_s
+    return dq, ddq, feat
+
+
+def _all_ratios(P, dq, ddq, feat, xs, u):
+    """Signed ratios of every component ``(..., C)`` (velocity, acceleration, then torque and tool) at points with
+    ``(q', q'', features)`` and the motion's ``x``, ``u`` there (``xs``, ``u`` ``(...)``)."""
     with np.errstate(invalid="ignore"):
-        val = np.where(c < n, np.abs(a) * np.sqrt(xs) / P.vmax[j], np.abs(a * u[i] + b * xs) / P.amax[j])
-    return val, dq, ddq
+        parts = [dq * np.sqrt(xs)[..., None] / P.vmax, (dq * u[..., None] + ddq * xs[..., None]) / P.amax]
+        if P.dyn is not None:
+            parts.append(P.dyn.ratios(feat, xs, u))
+    return np.concatenate(parts, axis=-1)
+
+
+def _abs_ratios(P, x, u, i, c, s):
+    """``|ratio|`` of component ``c`` (``< n``: velocity of joint ``c``; ``< 2 n``: acceleration of joint
+    ``c - n``; then torque and tool, :func:`_all_ratios`) at path parameters ``s`` inside intervals ``i``, with
+    the intervals' ``(u, x)``."""
+    dq, ddq, feat = _sorted_points(P, s)
+    xs = np.maximum(x[i] + 2 * u[i] * (s - P.grid[i]), 0.0)
+    if P.dyn is None:  # the joint rates only: the one component of each point
+        n = P.vmax.size
+        j = c % n
+        r = np.arange(s.size)
+        a, b = dq[r, j], ddq[r, j]
+        with np.errstate(invalid="ignore"):
+            val = np.where(c < n, np.abs(a) * np.sqrt(xs) / P.vmax[j], np.abs(a * u[i] + b * xs) / P.amax[j])
+        return val
+    return np.abs(_all_ratios(P, dq, ddq, feat, xs, u[i])[np.arange(s.size), c])
 
 
 def _climb(P, x, u, i, c, s3, v3):
@@ -153,7 +177,7 @@ def _climb(P, x, u, i, c, s3, v3):
         if not active.any():
             break
         k = np.flatnonzero(active)
-        fv, _, _ = _abs_ratios(P, x, u, i[k], c[k], v[k])
+        fv = _abs_ratios(P, x, u, i[k], c[k], v[k])
         fv = np.where(np.isnan(fv), -np.inf, fv)
         better = fv > best_v[k]
         # converged in value, or settled below the limit by more than ten times its last step
@@ -172,10 +196,11 @@ def _climb(P, x, u, i, c, s3, v3):
 
 
 def find_peaks(P, x, u):
-    """The true peaks of the limit ratios between the constraint points: ``(peak, pv, pa)``.
+    """The true peaks of the limit ratios between the constraint points: ``(peak, pk)``.
 
-    ``peak`` is the largest ratio of any joint's velocity or acceleration to its limit anywhere on the
-    motion; ``pv``, ``pa`` ``(M,)`` the largest velocity and acceleration ratio per interval.
+    ``peak`` is the largest ratio of any joint's velocity or acceleration (torque, tool speed) to its limit
+    anywhere on the motion; ``pk`` ``(K, M)`` the largest ratio per interval of each of the problem's limit
+    kinds (:meth:`armtraj.timing.problem.Problem.kinds`: velocity, acceleration, then torque and tool).
     The ratios are computed at every interval's ``2**LEVEL + 1`` samples and their peaks between
     samples estimated by the parabolas through neighbouring triples (not across a knot of the path:
     the ratios may jump there). Should an estimate exceed ``1 - EXCHANGE_RTOL``, that is the answer
@@ -185,12 +210,14 @@ def find_peaks(P, x, u):
     """
     (G,) = P.groups
     m, S, n = G.dq.shape
-    C = 2 * n
     g = _ratios(G, P, x, u)
+    C = g.shape[2]
+    kind = P.kind_of()
     ag = np.abs(g)
     top = ag.max(axis=1)  # (m, C) at the samples
-    pv, pa = np.zeros(P.delta.size), np.zeros(P.delta.size)
-    pv[G.idx], pa[G.idx] = top[:, :n].max(axis=1), top[:, n:].max(axis=1)
+    pk = np.zeros((len(P.kinds()), P.delta.size))
+    for k in range(pk.shape[0]):
+        pk[k, G.idx] = top[:, kind == k].max(axis=1)
     peak = float(np.nanmax(top))
     # only the ratios near their limit at some sample can peak above it between samples
     ii, cc = np.nonzero(top > 1 - NEAR_RTOL)
@@ -226,12 +253,10 @@ def find_peaks(P, x, u):
         cand &= ~st
         est[st] = 0.0
     e = est.max(axis=1)
-    vel = cc < n
-    np.maximum.at(pv, G.idx[ii[vel]], e[vel])
-    np.maximum.at(pa, G.idx[ii[~vel]], e[~vel])
-    top_est = float(max(pv.max(), pa.max()))
+    np.maximum.at(pk, (kind[cc], G.idx[ii]), e)
+    top_est = float(pk.max())
     if top_est > 1 - EXCHANGE_RTOL:  # the parabolas already exceed: no need to climb
-        return max(peak, top_est), pv, pa
+        return max(peak, top_est), pk
     kq, kk = np.nonzero(cand)
     idx = G.idx[ii[kq]]
     f = fractions(S)
@@ -257,7 +282,5 @@ def find_peaks(P, x, u):
     if ci.size:
         best_v, _ = _climb(P, x, u, ci, cc_all, np.concatenate(s3_all), np.concatenate(v3_all))
         peak = max(peak, float(best_v.max()))
-        vel = cc_all < n
-        np.maximum.at(pv, ci[vel], best_v[vel])
-        np.maximum.at(pa, ci[~vel], best_v[~vel])
-    return peak, pv, pa
+        np.maximum.at(pk, (kind[cc_all], ci), best_v)
+    return peak, pk

@@ -13,8 +13,9 @@ import numpy as np
 
 from .grid import on_grid
 from .knots import KNOT_SIDE, detect_knots, path_knots, side_points
+from .dynamic import point_data
 from .path_geometry import PathError, path_derivatives
-from .rows import ROW_FIELDS, SAFETY, extra_columns, fractions, pair_caps, abs_rows, IntervalRows, velocity_cap
+from .rows import ROW_FIELDS, SAFETY, extra_columns, fractions, offset_rows, pair_caps, abs_rows, IntervalRows, velocity_cap
 
 
 #: Each grid interval starts with ``2**LEVEL + 1`` equally spaced samples (both ends included); the limits
@@ -32,6 +33,7 @@ class IntervalSamples:
     ddq: np.ndarray
     rows: object = None  # its IntervalRows, once computed
     fine: tuple | None = None  # interpolated velocity rows, if any: (positions in idx, q' (len, U, n) at U fine points)
+    feat: np.ndarray | None = None  # (m, 2**level + 1, F): torque and tool coefficients (DynamicLimits.features)
 
 
 @dataclass
@@ -53,11 +55,36 @@ class Problem:
     knots: np.ndarray | None = None  # knots found by detect_knots, if the path names none
     extra_width: int = 0  # extra constraint points per interval in the rows (padded)
     cache: dict = field(default_factory=dict)  # what the check reads every round and that depends on kinks only
+    dyn: object = None  # DynamicLimits (torque, tool speed), or None
+    extra_feat: np.ndarray | None = None  # (E, F): the extra points' torque and tool coefficients, with dyn
+    xw: np.ndarray | None = None  # (N,) tool-speed bound on x at the grid points, with dyn (inf without tool limits)
+    tau_t: np.ndarray | None = None  # (M,) fraction of effort imposed at each interval's constraint points
+    tau_w: np.ndarray | None = None  # (M,) ... of the tool-speed limits
 
     def __post_init__(self):
         M = self.delta.size
-        self.tau_v = np.full(M, 1 - SAFETY) if self.tau_v is None else self.tau_v
-        self.tau_a = np.full(M, 1 - SAFETY) if self.tau_a is None else self.tau_a
+        for name in ("tau_v", "tau_a", "tau_t", "tau_w"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.full(M, 1 - SAFETY))
+
+    def kinds(self):
+        """The limit kinds checked and tightened: ``(name, tau, rides)`` (``rides``: a speed limit, on ``x`` alone)."""
+        out = [("velocity", self.tau_v, True), ("acceleration", self.tau_a, False)]
+        if self.dyn is not None:
+            if self.dyn.effort is not None:
+                out.append(("torque", self.tau_t, False))
+            if self.dyn.tool.size:
+                out.append(("tool", self.tau_w, True))
+        return out
+
+    def kind_of(self):
+        """The kind (index into :meth:`kinds`) of every signed ratio column: velocity, acceleration per joint, then
+        torque per joint and the tool limits (:func:`armtraj.timing.dynamic.DynamicLimits.ratios`)."""
+        n = self.vmax.size
+        k = [0] * n + [1] * n
+        if self.dyn is not None:
+            k += [2] * self.dyn.n_torque + [len(self.kinds()) - 1] * self.dyn.tool.size
+        return np.array(k)
 
 
 def _located(exc, where):
@@ -76,7 +103,7 @@ def cusps(left: np.ndarray, right: np.ndarray, dq: np.ndarray) -> np.ndarray:
     return np.abs(left - right).max(axis=1) > CUSP_RTOL * scale
 
 
-def build_problem(path, grid, vmax, amax, knots=None):
+def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
     """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints.
 
     One evaluation of the path for all of them, in increasing ``s`` (a sorted evaluation is the
@@ -109,19 +136,25 @@ def build_problem(path, grid, vmax, amax, knots=None):
     else:
         pts = main
     try:
-        dq_all, ddq_all = path_derivatives(path, pts, "sample")
+        dq_all, ddq_all, feat_all = point_data(path, dyn, pts, "sample")
     except PathError:
         _problem_errors(path, grid, ek, ef, delta)
         raise
     n = dq_all.shape[1]
+    efeat = None
     if bp.size:
         keep = np.ones(pts.size, dtype=bool)
         keep[ins] = False
         edq, eddq = np.empty((bp.size, n)), np.empty((bp.size, n))
         edq[ob], eddq[ob] = dq_all[ins], ddq_all[ins]
         dq_all, ddq_all = dq_all[keep], ddq_all[keep]
+        if dyn is not None:
+            efeat = np.empty((bp.size, feat_all.shape[1]))
+            efeat[ob] = feat_all[ins]
+            feat_all = feat_all[keep]
     else:
         edq, eddq = np.zeros((0, n)), np.zeros((0, n))
+        efeat = None if dyn is None else np.zeros((0, dyn.width))
     # joint-major memory (as the paths return them): reductions over the joints are then elementwise
     dq, ddq = np.empty((n, M, S + 1)), np.empty((n, M, S + 1))
     for buf, v in ((dq, dq_all.T), (ddq, ddq_all.T)):
@@ -135,12 +168,40 @@ def build_problem(path, grid, vmax, amax, knots=None):
         dq[:, on, 0], ddq[:, on, 0] = dqs[k:].T, ddqs[k:].T
     G = IntervalSamples(LEVEL, np.arange(M), dq.transpose(1, 2, 0), ddq.transpose(1, 2, 0))
     xv = velocity_cap(dq_all[::S], vmax * (1 - SAFETY))
+    xw = None
+    if dyn is not None:
+        F = feat_all.shape[1]
+        G.feat = np.empty((M, S + 1, F))
+        G.feat[:, :S] = feat_all[:-1].reshape(M, S, F)
+        G.feat[:, S] = feat_all[S::S]
+        if on.size:
+            fs = efeat[ek.size:]
+            efeat = efeat[:ek.size]
+            G.feat[on - 1, S], G.feat[on, 0] = fs[:k], fs[k:]
+        xw = np.append(dyn.tool_cap(G.feat[:, 0], 1 - SAFETY), dyn.tool_cap(G.feat[-1, S], 1 - SAFETY))
+        _check_gravity(dyn, G.feat, grid, delta)
     if on.size:
         xv[on[cusps(dqs[:k], dqs[k:], dq_all)]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
-    P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), (ek, ef, side))
+    P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), (ek, ef, side), dyn=dyn,
+                extra_feat=efeat, xw=xw)
     if knots is None and not named:
         detect_knots(P)  # on the uniform grid
     return P
+
+
+def _check_gravity(dyn, feat, grid, delta):
+    """Refuse a path along which the gravity load alone reaches a joint's torque limit (the arm cannot hold it)."""
+    if dyn.effort is None:
+        return
+    c = dyn.torque_coefficients(feat)[2]  # (M, S + 1, n)
+    over = np.abs(c) >= (1 - 1e-3) * dyn.effort
+    if over.any():
+        i, k, j = (int(v[0]) for v in np.nonzero(over))
+        s = grid[i] + k / (feat.shape[1] - 1) * delta[i]
+        raise ValueError(
+            f"effort: the gravity load of joint {j + 1} reaches {abs(c[i, k, j]):.6g} at s = {s:.6g} (grid interval "
+            f"{i}), at or above its torque limit {dyn.effort[j]:.6g} less 0.1 %: the arm cannot hold that posture, so no "
+            "speed along the path keeps the torque within effort; raise effort or move the path")
 
 
 def _problem_errors(path, grid, ek, ef, delta):
@@ -188,28 +249,89 @@ def group_rows(G, P, width=None):
     ek, ef, edq, eddq = P.extra
     if width is None:  # all intervals: as many extra columns as the interval with the most extra points
         P.extra_width = int(np.bincount(ek).max()) if ek.size else 0
+    dyn = P.dyn
+    if dyn is not None:
+        feat = G.feat[:, ::2]  # (m, c, F) at the constraint points
+        fa, fw = feat, feat[:, 1:-1]
     if P.extra_width:
         loc = np.full(P.delta.size, -1)
         loc[G.idx] = np.arange(m)
         mine = loc[ek] >= 0
-        A2, B2, fv2, dqv2 = extra_columns(m, d, loc[ek[mine]], ef[mine], edq[mine], eddq[mine], P.extra_width)
+        cols = extra_columns(m, d, loc[ek[mine]], ef[mine], edq[mine], eddq[mine], P.extra_width,
+                             None if dyn is None else P.extra_feat[mine])
+        A2, B2, fv2, dqv2 = cols[:4]
         A, B = np.concatenate([A, A2], axis=1), np.concatenate([B, B2], axis=1)
         fv, dqv = np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1)
+        if dyn is not None:
+            fa, fw = np.concatenate([fa, cols[4]], axis=1), np.concatenate([fw, cols[5]], axis=1)
     tv, ta = P.tau_v[G.idx], P.tau_a[G.idx]
     amax = ta[:, None] * np.tile(P.amax, A.shape[1] // n)[None, :]
     alpha, beta, xcap = abs_rows(A, B, amax)
+    alpha_lo = None
     xvv = velocity_cap(dqv, tv[:, None, None] * P.vmax)  # (m, Rv); inf where q' = 0 (padding)
     # the velocity cap at the interval's start: the tighter of the two intervals that share it
     tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[G.idx] / (1 - SAFETY)
+    xg = P.xv[G.idx] * tg**2
+    if dyn is not None:
+        alpha, alpha_lo, beta, xcap, xvv, xg = _dynamic_rows(G, P, d, (alpha, beta, xcap, xvv, xg),
+                                                             fv, fa, fw)
     # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
     fd2 = 2 * fv * d[:, None]
     av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
-    cap = np.minimum(np.minimum(P.xv[G.idx] * tg**2, xcap), pair_caps(alpha, beta, av, bv))
-    return IntervalRows(G.idx, alpha, beta, fv, xvv, cap)
+    cap = np.minimum(np.minimum(xg, xcap), pair_caps(alpha, beta, av, bv, alpha_lo))
+    return IntervalRows(G.idx, alpha, beta, fv, xvv, cap, alpha_lo)
+
+
+def _dynamic_rows(G, P, d, rows, fv, fa, fw):
+    """The torque rows (offset, :func:`offset_rows`) beside the acceleration rows, and the tool-speed caps in the
+    velocity rows and at the interval's start. ``fa`` ``(m, R, F)``: features at the acceleration rows' points
+    (fractions ``f`` of the constraint points, then the extra points); ``fw`` ``(m, Rv, F)`` at the velocity rows'.
+
+    Torque at the fraction ``f`` with the interval's ``u`` and ``x(s) = x_i + 2 f Delta u``:
+    ``(a + 2 f Delta b) u + b x_i + c``.
+    """
+    alpha, beta, xcap, xvv, xg = rows
+    dyn, m = P.dyn, G.idx.size
+    alpha_lo = alpha
+    if dyn.effort is not None:
+        a, b, c = dyn.torque_coefficients(fa)
+        c_n = 2 ** (G.level - 1) + 1
+        f = np.concatenate([np.broadcast_to(fractions(c_n), (m, c_n)), _extra_fractions(P, G, m, fa.shape[1] - c_n)],
+                           axis=1)
+        At = (a + 2 * (f * d[:, None])[..., None] * b).reshape(m, -1)
+        e = P.tau_t[G.idx][:, None] * np.tile(dyn.effort, fa.shape[1])[None, :]
+        up, dn, bt, xct = offset_rows(At, b.reshape(m, -1), c.reshape(m, -1), e)
+        alpha, alpha_lo = np.concatenate([alpha, up], axis=1), np.concatenate([alpha, dn], axis=1)
+        beta, xcap = np.concatenate([beta, bt], axis=1), np.minimum(xcap, xct)
+    if dyn.tool.size:
+        tw = P.tau_w[G.idx]
+        xvv = np.minimum(xvv, dyn.tool_cap(fw, tw[:, None]))
+        tgw = np.minimum(P.tau_w, np.concatenate([P.tau_w[:1], P.tau_w[:-1]]))[G.idx] / (1 - SAFETY)
+        xg = np.minimum(xg, P.xw[G.idx] * tgw**2)
+    return alpha, alpha_lo, beta, xcap, xvv, xg
+
+
+def _extra_fractions(P, G, m, width):
+    """The fractions of the extra points per interval ``(m, width)``, in :func:`extra_columns`' order (0: padding)."""
+    out = np.zeros((m, width))
+    if not width:
+        return out
+    ek, ef = P.extra[0], P.extra[1]
+    loc = np.full(P.delta.size, -1)
+    loc[G.idx] = np.arange(m)
+    mine = loc[ek] >= 0
+    k, f = loc[ek[mine]], ef[mine]
+    order = np.argsort(k, kind="stable")
+    k, f = k[order], f[order]
+    count = np.bincount(k, minlength=m)
+    rank = np.arange(k.size) - np.concatenate([[0], np.cumsum(count)[:-1]])[k]
+    out[k, rank] = f
+    return out
 
 
 def update_rows(G, P, sel):
     """Recompute the rows of the group's intervals ``sel`` (positions in ``G.idx``) in place (new limits)."""
-    R = group_rows(IntervalSamples(G.level, G.idx[sel], G.dq[sel], G.ddq[sel]), P, width=P.extra_width)
+    R = group_rows(IntervalSamples(G.level, G.idx[sel], G.dq[sel], G.ddq[sel],
+                                   feat=None if G.feat is None else G.feat[sel]), P, width=P.extra_width)
     for name in ROW_FIELDS[1:]:
         getattr(G.rows, name)[sel] = getattr(R, name)

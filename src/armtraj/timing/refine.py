@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .passes import MAX_STOPS, STOP_FLOOR, STOP_RTOL, backward_pass, forward_pass
-from .path_geometry import path_derivatives
+from .dynamic import add_extra
 from .peaks import EXCHANGE_RTOL, find_peaks
 from .problem import group_rows, update_rows
 from .rows import velocity_cap
@@ -65,6 +65,8 @@ def _velocity_excess(P, xmax):
     out = np.zeros(P.delta.size)
     for G in P.groups:
         xv = velocity_cap(G.dq, P.vmax)  # (m, S)
+        if P.dyn is not None and P.dyn.tool.size:  # the tool-speed caps ride the same way
+            xv = np.minimum(xv, P.dyn.tool_cap(G.feat))
         xr = np.minimum(xv, xmax[G.idx, None])
         with np.errstate(invalid="ignore", divide="ignore"):
             r = np.sqrt(0.5 * (xr[:, :-2:2] + xr[:, 2::2]) / xv[:, 1::2]) - 1
@@ -113,14 +115,17 @@ def solve_and_tighten(P, x0, xf):
                 continue  # the cut leaves no way through: that stop stays (the passes' answer there)
             floors, lo, hi, cap, x = trial, lo2, hi2, cap2, x2
         u = np.diff(x) / (2 * P.delta)
-        peak, pv, pa = find_peaks(P, x, u)
-        bad_v, bad_a = pv > 1 - EXCHANGE_RTOL, pa > 1 - EXCHANGE_RTOL
-        if not (bad_v.any() or bad_a.any()):
+        peak, pk = find_peaks(P, x, u)
+        bads = pk > 1 - EXCHANGE_RTOL
+        if not bads.any():
+            P.cache["peaks"] = pk
             return x, u, lo, hi, cap, rounds, peak, prior
         if rounds == MAX_ROUNDS:
             break
         changed = []
-        for bad, p, tau, ride in ((bad_v, pv, P.tau_v, True), (bad_a, pa, P.tau_a, False)):
+        for bad, p, (_, tau, ride) in zip(bads, pk, P.kinds()):
+            if not bad.any():
+                continue
             rel = p / tau - 1
             excess = np.maximum(rel, 0.0)  # the shape excess, much alike in neighbouring intervals
             delta = excess.copy()
@@ -134,7 +139,7 @@ def solve_and_tighten(P, x0, xf):
             changed.append(np.flatnonzero(bad))
         changed = np.unique(np.concatenate(changed))
         update_rows(G, P, np.unique(np.concatenate([changed, changed + 1, changed - 1]).clip(0, P.delta.size - 1)))
-    worst = int(np.argmax(np.maximum(pv, pa)))
+    worst = int(np.argmax(pk.max(axis=0)))
     raise ValueError(
         f"the limits cannot be held between grid points {worst} and {worst + 1} (s in [{P.grid[worst]:.6g}, "
         f"{P.grid[worst + 1]:.6g}]): after {rounds} rounds of tightening the limits where they were exceeded "
@@ -156,17 +161,17 @@ def _prior_points(P, G, steps):
         ii.append(np.repeat(idx, fr.size))
         ff.append(np.tile(fr, idx.size))
     i, f = np.concatenate(ii), np.concatenate(ff)
-    s = P.grid[i] + f * P.delta[i]
-    dq, ddq = path_derivatives(P.path, s, "sample")
-    ek, ef, edq, eddq = P.extra
-    P.extra = (np.concatenate([ek, i]), np.concatenate([ef, f]), np.concatenate([edq, dq]), np.concatenate([eddq, ddq]))
+    add_extra(P, i, f, P.grid[i] + f * P.delta[i])
     # only the intervals with new points get new rows; the others' rows are padded to the new width with rows
     # that never bind (as group_rows pads them: q' = q'' = 0), so the result equals a full recomputation
     width = int(np.bincount(P.extra[0]).max())
     pad = width - P.extra_width
     if pad > 0:
-        R, n, m = G.rows, P.vmax.size, G.idx.size
+        R, m = G.rows, G.idx.size
+        n = P.vmax.size + (0 if P.dyn is None else P.dyn.n_torque)  # acceleration (and torque) rows per point
+        same = R.alpha_lo is R.alpha
         R.alpha = np.concatenate([R.alpha, np.full((m, pad * n), np.inf)], axis=1)
+        R.alpha_lo = R.alpha if same else np.concatenate([R.alpha_lo, np.full((m, pad * n), np.inf)], axis=1)
         R.beta = np.concatenate([R.beta, np.zeros((m, pad * n))], axis=1)
         R.fv = np.concatenate([R.fv, np.full((m, pad), 0.5)], axis=1)
         R.xvv = np.concatenate([R.xvv, np.full((m, pad), np.inf)], axis=1)

@@ -73,6 +73,7 @@ class TimeOptimal(TrajectoryLike):
     amax: np.ndarray
     method: str = "time_optimal"
     info: dict = field(default_factory=dict)
+    dynamic: Any = None
 
     @property
     def t0(self) -> float:
@@ -366,8 +367,8 @@ def _durations(grid, x):
     return np.concatenate([[0.0], np.cumsum(2 * np.diff(grid) / den)])
 
 
-def make_result(path, grid, x, u, lo, hi, cap, vmax, amax, method, info):
+def make_result(path, grid, x, u, lo, hi, cap, vmax, amax, method, info, dynamic=None):
     times = _durations(grid, x)
     cap_all = np.append(cap, hi[-1])
     return TimeOptimal(path, grid, x, u, times, np.sqrt(np.stack([lo, hi], axis=1)), np.sqrt(np.maximum(cap_all, 0)),
-                       vmax, amax, method, info)
+                       vmax, amax, method, info, dynamic)

@@ -3,7 +3,9 @@
 With ``x = s'^2`` and ``u = s''``, a joint's acceleration ``q' u + q'' x`` and
 velocity ``|q'| sqrt(x)`` are linear constraints (Pham & Pham 2018, eq. 1);
 :func:`abs_rows` writes them as bounds on ``u`` and :func:`pair_caps` projects
-them onto ``x`` (the largest ``x`` some ``u`` satisfies). Also the public
+them onto ``x`` (the largest ``x`` some ``u`` satisfies). A joint torque row
+``|a u + b x + c| <= e`` has an offset (the gravity load ``c``): :func:`offset_rows`
+writes it with different bounds above and below, ``-alpha_lo - beta x <= u <= alpha - beta x``. Also the public
 phase-plane helpers :func:`velocity_limit_curve` and :func:`limit_ratios`.
 """
 
@@ -27,8 +29,8 @@ from .path_geometry import check_path, path_derivatives
 SAFETY = 1e-10
 
 
-def pair_caps(alpha, beta, au=None, bu=None):
-    """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha - beta x``.
+def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
+    """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha_lo - beta x``.
 
     The projection onto ``x`` of the rows' polytope in ``(u, x)`` (Fourier-Motzkin
     elimination of ``u``: every pair needs ``(beta_k - beta_j) x <= alpha_j + alpha_k``),
@@ -36,7 +38,8 @@ def pair_caps(alpha, beta, au=None, bu=None):
     piecewise linear with ``g(0) > 0``, so Newton's method started at an upper bound of its
     root (the root of the two extreme-``beta`` rows) descends to the root in a few exact
     steps. ``alpha, beta`` ``(M, R)``; rows with ``alpha = inf`` do not bind. ``au, bu``
-    ``(M, V)``: more upper rows ``u <= au - bu x`` without a lower counterpart.
+    ``(M, V)``: more upper rows ``u <= au - bu x`` without a lower counterpart. ``alpha_lo`` ``(M, R)``:
+    the rows' lower bounds where they differ from ``alpha`` (offset rows, :func:`offset_rows`; >= 0).
     """
     M = alpha.shape[0]
     if M == 0:
@@ -46,6 +49,8 @@ def pair_caps(alpha, beta, au=None, bu=None):
         au, bu = alpha, beta
     else:
         au, bu = np.concatenate([alpha, au], axis=1), np.concatenate([beta, bu], axis=1)
+    if alpha_lo is not None:
+        alpha = alpha_lo  # below, alpha is the lower rows' bound
     fin_l, fin_u = np.isfinite(alpha), np.isfinite(au)
     ku = np.argmax(np.where(fin_u, bu, -np.inf), axis=1)
     jl = np.argmin(np.where(fin_l, beta, np.inf), axis=1)
@@ -99,6 +104,34 @@ def abs_rows(a, b, c):
             with np.errstate(divide="ignore"):
                 xcap = np.where(only_x, c / np.abs(b), np.inf).min(axis=-1)
     return alpha, beta, xcap
+
+
+def offset_rows(a, b, c, e):
+    """``|a u + b x + c| <= e`` (``|c| <= e``) as ``(alpha, alpha_lo, beta, xcap)``: ``-alpha_lo - beta x <= u <=
+    alpha - beta x``, both bounds >= 0.
+
+    The offset ``c`` (a gravity load) makes the row one-sided about zero: for ``a > 0``,
+    ``alpha = (e - c) / a`` and ``alpha_lo = (e + c) / a``; for ``a < 0`` the two swap. Rows
+    with ``a = 0`` bound ``x`` alone (``x <= (e - sign(b) c) / |b|``) and get ``alpha =
+    alpha_lo = inf``, ``beta = 0``. A row whose offset exceeds its limit is held at its
+    nearest feasible point (a bound of 0).
+    """
+    absa = np.abs(a)
+    sa = np.where(a < 0, -1.0, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.maximum(e - sa * c, 0.0) / absa  # inf where a = 0 (e > 0)
+        dn = np.maximum(e + sa * c, 0.0) / absa
+        beta = b / a
+    zero = absa == 0
+    xcap = np.full(a.shape[:-1], np.inf)
+    if zero.any():
+        beta[zero] = 0.0
+        up[zero], dn[zero] = np.inf, np.inf
+        only_x = zero & (b != 0)
+        if only_x.any():
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xcap = np.where(only_x, np.maximum(e - np.sign(b) * c, 0.0) / np.abs(b), np.inf).min(axis=-1)
+    return up, dn, beta, xcap
 
 
 def velocity_cap(dq, vmax):
@@ -186,7 +219,8 @@ def limit_ratios(vel: npt.ArrayLike, acc: npt.ArrayLike, vmax: npt.ArrayLike,
 class IntervalRows:
     """One group's interval LPs, padded to the same number of rows per interval (padding never binds).
 
-    Acceleration rows ``-alpha - beta x <= u <= alpha - beta x`` ``(m, Ra)``; velocity rows at
+    Acceleration (and torque) rows ``-alpha_lo - beta x <= u <= alpha - beta x`` ``(m, Ra)``
+    (``alpha_lo`` is ``alpha`` itself where no row has an offset); velocity (and tool-speed) rows at
     inner fractions ``fv``: ``x + 2 fv Delta u <= xvv`` ``(m, Rv)``; ``cap`` ``(m,)`` the largest
     ``x_i`` for which some ``u`` satisfies all of interval ``i``'s rows.
     """
@@ -197,9 +231,14 @@ class IntervalRows:
     fv: np.ndarray
     xvv: np.ndarray
     cap: np.ndarray
+    alpha_lo: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.alpha_lo is None:
+            self.alpha_lo = self.alpha
 
 
-ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap")
+ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap", "alpha_lo")
 
 
 @functools.lru_cache(maxsize=32)
@@ -210,12 +249,15 @@ def fractions(count):
     return f
 
 
-def extra_columns(m, d, ek, ef, edq, eddq, width=0):
+def extra_columns(m, d, ek, ef, edq, eddq, width=0, efeat=None):
     """Constraint rows at extra points ``(interval ek, fraction ef)`` with ``(q', q'')`` there, padded to the
     same count per interval: ``(A, B, fv, dqv)``, acceleration ``|A u + B x_i| <= amax`` ``(m, E n)`` and
     velocity at ``fv`` ``(m, E)`` with ``q' = dqv`` ``(m, E, n)``. Padding never binds (``q' = q'' = 0``);
     points within 1e-6 of an interval's end get no velocity row (the end's row holds it: ``q'`` is
-    continuous). At least ``width`` points per interval (padding)."""
+    continuous). At least ``width`` points per interval (padding). With ``efeat`` ``(E, F)`` (the points'
+    torque and tool coefficients, :class:`armtraj.timing.dynamic.DynamicLimits`), also ``(F2, fw)``: the
+    features per point ``(m, E, F)`` (padding zeros: no row binds) and ``fw`` ``(m, E, F)``, the same zeroed
+    where the point has no velocity row (for the tool-speed caps)."""
     n = edq.shape[1]
     order = np.argsort(ek, kind="stable")
     ek, ef, edq, eddq = ek[order], ef[order], edq[order], eddq[order]
@@ -228,4 +270,11 @@ def extra_columns(m, d, ek, ef, edq, eddq, width=0):
     fv2, dqv2 = np.full((m, emax), 0.5), np.zeros((m, emax, n))
     vel = (ef > 1e-6) & (ef < 1 - 1e-6)
     fv2[ek[vel], rank[vel]], dqv2[ek[vel], rank[vel]] = ef[vel], edq[vel]
-    return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2
+    if efeat is None:
+        return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2
+    efeat = efeat[order]
+    F2 = np.zeros((m, emax, efeat.shape[1]))
+    F2[ek, rank] = efeat
+    fw = np.zeros_like(F2)
+    fw[ek[vel], rank[vel]] = efeat[vel]
+    return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2, F2, fw

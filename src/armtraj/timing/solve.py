@@ -10,6 +10,8 @@ import numpy.typing as npt
 
 from .. import _validate
 from ..limits import Limits
+from ..robot import Robot
+from .dynamic import check_dynamic
 from .grid import GRID_MAX, GRID_RTOL, GRID_START, halved, knot_grid, on_grid, snapped
 from .inputs import grid_size, path_speed
 from .knots import path_knots
@@ -21,18 +23,33 @@ from .result import TimeOptimal, make_result
 from .rows import SAFETY
 
 
-def _timed_on_grid(path, grid, vmax, amax, x0, xf, info=None, knots=None, P=None):
+def _timed_on_grid(path, grid, vmax, amax, x0, xf, info=None, knots=None, P=None, dyn=None):
     """:func:`time_optimal` on a given grid (uniform, unless ``knots`` are given: they are then the path's)."""
-    P = build_problem(path, grid, vmax, amax, knots) if P is None else P
+    P = build_problem(path, grid, vmax, amax, knots, dyn) if P is None else P
     x, u, lo, hi, cap, rounds, peak, added = solve_and_tighten(P, x0, xf)
     out = {"rounds": rounds, "peak_ratio": peak, "n_grid": int(grid.size), "prior_points": added,
            "knots_found": 0 if P.knots is None else int(P.knots.size),
-           "tightened": int(np.sum((P.tau_v < 1 - SAFETY) | (P.tau_a < 1 - SAFETY)))}
+           "tightened": int(np.sum(np.any([tau < 1 - SAFETY for _, tau, _ in P.kinds()], axis=0)))}
+    if dyn is not None:
+        out.update(_binding(P))
     out.update(info or {})
-    return make_result(path, grid, x, u, lo, hi, cap, vmax, amax, "time_optimal", out), P
+    return make_result(path, grid, x, u, lo, hi, cap, vmax, amax, "time_optimal", out, dyn), P
 
 
-def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol):
+#: A limit kind binds in a grid interval where its largest ratio there is at least ``1 - BINDING_RTOL``.
+BINDING_RTOL = 1e-3
+
+
+def _binding(P):
+    """``info["binding"]`` (the limit kind binding in each grid interval) and ``info["peak_ratios"]``."""
+    pk = P.cache["peaks"]
+    names = [name for name, _, _ in P.kinds()]
+    best = np.argmax(pk, axis=0)
+    label = np.array(names + ["none"])[np.where(pk.max(axis=0) >= 1 - BINDING_RTOL, best, len(names))]
+    return {"binding": label, "peak_ratios": dict(zip(names, pk))}
+
+
+def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol, dyn=None):
     """The automatic grid: the path's knots among the grid points, refined until the duration's estimated
     distance from the grid-converged one is below ``rtol``.
 
@@ -49,12 +66,12 @@ def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol):
     if knots is None:  # knots the path does not name: look for them on a uniform probe grid
         probe = np.linspace(s0, sf, GRID_START)
         probe[-1] = sf
-        P = build_problem(path, probe, vmax, amax)
+        P = build_problem(path, probe, vmax, amax)  # the knots only: no dynamics needed
         knots = P.knots if P.knots is not None else np.zeros(0)
     grid1 = knot_grid(s0, sf, knots, GRID_START)
-    coarse, _ = _timed_on_grid(path, grid1, vmax, amax, x0, xf, knots=knots)
+    coarse, _ = _timed_on_grid(path, grid1, vmax, amax, x0, xf, knots=knots, dyn=dyn)
     grid = halved(grid1)
-    fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots)
+    fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots, dyn=dyn)
     err = max(coarse.tf - fine.tf, 0.0) / fine.tf
     rounds = 2
     if err > rtol and grid.size < GRID_MAX:
@@ -62,7 +79,7 @@ def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol):
         if factor > 1:
             grid = np.append(np.concatenate([np.linspace(a, b, factor + 1)[:-1] for a, b in zip(grid[:-1], grid[1:])]),
                              sf)
-            fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots)
+            fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots, dyn=dyn)
             err /= factor
             rounds = 3
     fine.info.update({"grid": "auto", "grid_error": err, "grid_rtol": rtol, "grid_solves": rounds,
@@ -73,8 +90,10 @@ def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol):
 def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLike | None = None,
                  n_grid: int | None = None, sd0: float = 0.0, sdf: float = 0.0, grid_rtol: float = GRID_RTOL, *,
                  limits: Limits | None = None, on_limit: Literal["raise", "report"] = "raise",
-                 jmax: npt.ArrayLike | None = None) -> "TimeOptimal | JerkLimited":  # noqa: F821
-    """The fastest traversal of a path under joint velocity and acceleration limits (TOPP-RA), and jerk limits if given.
+                 jmax: npt.ArrayLike | None = None, robot: Robot | None = None, effort: npt.ArrayLike | None = None,
+                 tool_speed: tuple[float | None, float | None] | None = None) -> "TimeOptimal | JerkLimited":  # noqa: F821
+    """The fastest traversal of a path under joint velocity and acceleration limits (TOPP-RA), and torque, tool-speed
+    or jerk limits if given.
 
     Pham and Pham, IEEE T-RO 2018: controllable sets by a backward pass, then a
     forward pass (greedy, with a one-interval look-ahead where greedy is not
@@ -123,14 +142,43 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         joint's velocity, acceleration and jerk within their limits everywhere; it
         approaches the jerk-unlimited duration as ``jmax`` grows; a path whose
         ``q''`` jumps is refused). ``limits.jmax`` is not used unless passed here
-        (``jmax=robot.limits.jmax``).
+        (``jmax=robot.limits.jmax``). Not combinable with ``effort`` or ``tool_speed``.
+    robot : Robot, optional
+        The arm whose joints the path moves; needed by ``effort`` and ``tool_speed``
+        (alone it changes nothing).
+    effort : float or array_like (n,), optional
+        Joint torque limits ``|tau_j| <= effort_j`` (N m for a revolute joint, N for a
+        prismatic one), > 0, with ``tau = M(q) qdd + C(q, qd) qd + g(q)`` of
+        ``robot``'s dynamics (it needs link inertials): along the path
+        ``tau = M q' s'' + (M q'' + C(q, q') q') s'^2 + g(q)``, affine in ``(s'', s'^2)``
+        with the gravity load as an offset (:mod:`armtraj.timing.dynamic`). Explicit only:
+        ``limits.effort`` is not used unless passed here (``effort=robot.limits.effort``).
+        A path along which the gravity load alone reaches ``effort`` is refused.
+    tool_speed : (v_max, w_max), optional
+        The tool's translational speed ``|J_v(q) qd|`` (m/s) and angular speed
+        ``|J_w(q) qd|`` (rad/s) limits of ``robot``'s geometric Jacobian (base frame,
+        tool point), each > 0 or None (no limit); first-order caps on ``s'^2``, like
+        the joint velocity limits.
+
+        Torques and tool speeds hold as the joint limits do, at every time, between
+        grid points too (the check after each solve reads them with the joint rates:
+        every ratio to its limit at most ``1 - SAFETY / 2`` at every sample, climbed
+        peak and parabola's peak; the tests find no excess above 1e-9 on 20001 samples in
+        time). :func:`armtraj.timing.dynamic.torques` and
+        :func:`~armtraj.timing.dynamic.tool_speeds` read them along the result.
 
     Returns
     -------
     TimeOptimal or JerkLimited
         ``tf`` is the minimum duration (s); ``timed(t)``, ``timed.evaluate(t)``,
         ``timed.s(t)`` evaluate it; ``timed.info`` says how it was found
-        (:class:`TimeOptimal`). With ``jmax``: a
+        (:class:`TimeOptimal`). With ``effort`` or ``tool_speed`` also
+        ``info["binding"]`` ``(N - 1,)``: per grid interval the limit kind with the
+        largest ratio to its limit there, if at least ``1 - BINDING_RTOL`` (0.1 %):
+        ``"velocity"``, ``"acceleration"``, ``"torque"``, ``"tool"`` (translational or
+        angular tool speed), else ``"none"`` (between limits); and
+        ``info["peak_ratios"]``, a dict from those kinds to the largest ratio per
+        interval ``(N - 1,)``. With ``jmax``: a
         :class:`armtraj.timing.jerk.JerkLimited`, the same interface.
 
     Raises
@@ -158,12 +206,17 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     if jmax is not None:  # imported here: the jerk-limited timing starts from this function's result
         from .jerk import time_optimal_jerk
 
+        if effort is not None or tool_speed is not None:
+            raise ValueError("effort and tool_speed are not supported with jmax (jerk-limited timing holds the joint "
+                             "velocity, acceleration and jerk limits only): leave them None, or drop jmax")
+
         if sd0 != 0.0 or sdf != 0.0:
             raise ValueError(f"with jmax the motion starts and ends at rest: leave sd0 and sdf at 0 (got {sd0}, {sdf})")
         return time_optimal_jerk(path, vmax, amax, jmax, n_grid=n_grid, grid_rtol=grid_rtol, limits=limits,
                                  on_limit=on_limit)
     path, s0, sf, n = check_path(path)
     vmax, amax, bounds = resolve_limits(limits, vmax, amax, n)
+    dyn = check_dynamic(robot, effort, tool_speed, n)
     on_limit = check_on_limit(on_limit)
     x0, xf = path_speed(sd0, "sd0") ** 2, path_speed(sdf, "sdf") ** 2
     if n_grid is not None:
@@ -174,25 +227,25 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     if report is not None and not report.ok and on_limit == "raise":
         raise ValueError(position_message(report))
     if n_grid is None:
-        timed = _auto_grid(path, s0, sf, vmax, amax, x0, xf, grid_rtol)
+        timed = _auto_grid(path, s0, sf, vmax, amax, x0, xf, grid_rtol, dyn)
     else:
-        timed = _uniform_grid(path, s0, sf, n_grid, vmax, amax, x0, xf)
+        timed = _uniform_grid(path, s0, sf, n_grid, vmax, amax, x0, xf, dyn)
     if report is not None:
         timed.info["limit_report"] = in_time(report, timed.time_at)
     return timed
 
 
-def _uniform_grid(path, s0, sf, N, vmax, amax, x0, xf):
+def _uniform_grid(path, s0, sf, N, vmax, amax, x0, xf, dyn=None):
     """:func:`time_optimal` on ``N`` equally spaced grid points with the path's knots put on them (:func:`snapped`)."""
     grid = np.linspace(s0, sf, N)
     grid[-1] = sf
     knots, P, found = path_knots(path, s0, sf), None, 0
     if knots is None:  # knots the path does not name: look for them on the uniform grid
-        P = build_problem(path, grid, vmax, amax)
+        P = build_problem(path, grid, vmax, amax, dyn=dyn)
         knots = P.knots if P.knots is not None else np.zeros(0)
         found = int(knots.size)
     on_knots = snapped(grid, knots)
     moved = on_knots is not grid
     info = {"grid": "uniform, knots on it" if moved else "uniform", "knots_found": found,
             "knots_on_grid": int(on_grid(on_knots, knots)[0].size) if knots.size else 0}
-    return _timed_on_grid(path, on_knots, vmax, amax, x0, xf, info, knots, None if moved else P)[0]
+    return _timed_on_grid(path, on_knots, vmax, amax, x0, xf, info, knots, None if moved else P, dyn)[0]

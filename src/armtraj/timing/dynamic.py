@@ -1,0 +1,274 @@
+"""Torque and tool-speed limits for time-optimal timing: the path's dynamics and tool Jacobian as constraint rows.
+
+Along a path ``q(s)`` timed by ``s(t)``, with ``u = s''`` and ``x = s'^2``, the joint
+torques of the rigid-body dynamics ``tau = M(q) qdd + C(q, qd) qd + g(q)`` are, from
+``qd = q' s'`` and ``qdd = q' u + q'' x`` (Pham & Pham 2018, eq. 1; toppra's
+``JointTorqueConstraint``),
+
+.. math::
+
+    \\tau(s) = \\underbrace{M(q)\\, q'}_{a(s)}\\; u
+             + \\underbrace{\\bigl(M(q)\\, q'' + C(q, q')\\, q'\\bigr)}_{b(s)}\\; x
+             + \\underbrace{g(q)}_{c(s)},
+
+affine in ``(u, x)`` with the gravity load as a constant offset (``C(q, q') q'`` is
+quadratic in the rate, so :meth:`armtraj.Robot.coriolis` at ``q'`` is the coefficient of
+``x``): the rows ``-effort <= a u + b x + c <= effort`` are one-sided about the gravity
+load, not symmetric about zero. The tool's translational and angular speeds,
+``|J_v(q) q'| sqrt(x)`` and ``|J_w(q) q'| sqrt(x)`` (the rows of
+:meth:`armtraj.Robot.geometric_jacobian`), are first-order caps on ``x``, like a joint
+velocity limit.
+
+:func:`check_dynamic` reads ``robot``, ``effort`` and ``tool_speed`` into a
+:class:`DynamicLimits`, which computes the coefficients at path samples (batched over
+the samples) and the signed limit ratios the check between grid points reads;
+:func:`torques` and :func:`tool_speeds` read them back along a timed motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .. import _validate
+from ..robot import Robot
+from .inputs import limit_vector
+from .path_geometry import path_derivatives, path_states
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicLimits:
+    """A robot's torque and tool-speed limits, as the timing reads them.
+
+    Attributes
+    ----------
+    robot : Robot
+        The arm whose joints the path moves.
+    effort : ndarray (n,) or None
+        Joint torque (force) limits, N m (N), or None (no torque limit).
+    tool : ndarray (k,)
+        Tool-speed limits, translational (m/s) then angular (rad/s), those given (``k`` of 0, 1, 2).
+    tool_kinds : tuple of str
+        Which rows of the geometric Jacobian each of ``tool`` limits: ``"tool speed"`` (``J_v``),
+        ``"tool angular speed"`` (``J_w``).
+    """
+
+    robot: Robot
+    effort: np.ndarray | None
+    tool: np.ndarray
+    tool_kinds: tuple
+
+    @property
+    def n(self) -> int:
+        return int(self.robot.n)
+
+    @property
+    def n_torque(self) -> int:
+        """Torque components (``n`` with an effort limit, else 0)."""
+        return 0 if self.effort is None else self.n
+
+    @property
+    def width(self) -> int:
+        """Columns of :meth:`features`: ``a, b, c`` (``3 n``) with an effort limit, then one per tool limit."""
+        return 3 * self.n_torque + self.tool.size
+
+    def features(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+        """The coefficients at samples ``(K, n)``: ``[a, b, c, |J_v q'|, |J_w q'|]`` (those limited), ``(K, width)``."""
+        out = []
+        if self.effort is not None:
+            M = self.robot.mass_matrix(q)
+            out += [np.einsum("kij,kj->ki", M, dq), np.einsum("kij,kj->ki", M, ddq) + self.robot.coriolis(q, dq),
+                    self.robot.gravity(q)]
+        if self.tool.size:
+            J = self.robot.geometric_jacobian(q)
+            tw = np.einsum("kij,kj->ki", J, dq)
+            for kind in self.tool_kinds:
+                rows = tw[:, :3] if kind == "tool speed" else tw[:, 3:]
+                out.append(np.sqrt(np.einsum("ki,ki->k", rows, rows))[:, None])
+        return np.concatenate(out, axis=1) if out else np.zeros((q.shape[0], 0))
+
+    def torque_coefficients(self, feat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(a, b, c)`` of the torque rows from :meth:`features` ``(..., width)``, each ``(..., n)``."""
+        n = self.n
+        return feat[..., :n], feat[..., n:2 * n], feat[..., 2 * n:3 * n]
+
+    def tool_rates(self, feat: np.ndarray) -> np.ndarray:
+        """``|J q'|`` per tool limit ``(..., k)`` from :meth:`features`."""
+        return feat[..., 3 * self.n_torque:]
+
+    def tool_cap(self, feat: np.ndarray, tau: Any = 1.0) -> np.ndarray:
+        """``min_k (tau lim_k / |J_k q'|)^2`` ``(...)``: the tool-speed bound on ``x`` (inf where none binds)."""
+        j = self.tool_rates(feat)
+        if not j.shape[-1]:
+            return np.full(feat.shape[:-1], np.inf)
+        with np.errstate(divide="ignore"):
+            r = (np.asarray(tau)[..., None] * self.tool) / j  # inf where J q' = 0
+        return r.min(axis=-1) ** 2
+
+    def ratios(self, feat: np.ndarray, xs: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Signed limit ratios ``(..., n_torque + k)``: ``(a u + b x + c) / effort``, then ``|J q'| sqrt(x) / lim``.
+
+        ``feat`` ``(..., width)``; ``xs`` and ``u`` broadcast against ``feat[..., 0]``.
+        """
+        out = []
+        if self.effort is not None:
+            a, b, c = self.torque_coefficients(feat)
+            out.append((a * u[..., None] + b * xs[..., None] + c) / self.effort)
+        if self.tool.size:
+            out.append(self.tool_rates(feat) * np.sqrt(np.maximum(xs, 0.0))[..., None] / self.tool)
+        return np.concatenate(out, axis=-1) if out else np.zeros(feat.shape[:-1] + (0,))
+
+    def labels(self) -> list[str]:
+        """A label per ratio of :meth:`ratios`: ``"torque q<j>"`` (joints from 1), then the tool kinds."""
+        return [f"torque q{j + 1}" for j in range(self.n_torque)] + list(self.tool_kinds)
+
+
+def point_data(path: Any, dyn: DynamicLimits | None, s: np.ndarray, what: str) -> tuple:
+    """``(q', q'', features)`` of the path at ``s``: features ``(K, F)`` of ``dyn``, or None without one."""
+    if dyn is None:
+        dq, ddq = path_derivatives(path, s, what)
+        return dq, ddq, None
+    q, dq, ddq = path_states(path, s, what)
+    return dq, ddq, dyn.features(q, dq, ddq)
+
+
+def add_extra(P: Any, ek: np.ndarray, ef: np.ndarray, s: np.ndarray) -> None:
+    """Append constraint points ``(interval ek, fraction ef)`` at path parameters ``s`` to the problem's ``extra``,
+    the path evaluated there (and the features, with torque or tool limits)."""
+    dq, ddq, feat = point_data(P.path, P.dyn, s, "sample")
+    ok, of, odq, oddq = P.extra
+    P.extra = (np.concatenate([ok, ek]), np.concatenate([of, ef]), np.concatenate([odq, dq]),
+               np.concatenate([oddq, ddq]))
+    if P.dyn is not None:
+        P.extra_feat = feat if P.extra_feat is None else np.concatenate([P.extra_feat, feat])
+
+
+def check_dynamic(robot: Any, effort: Any, tool_speed: Any, n: int) -> DynamicLimits | None:
+    """``robot``, ``effort`` and ``tool_speed`` of :func:`armtraj.time_optimal` checked: a :class:`DynamicLimits`,
+    or None where neither limit is given (``robot`` alone then changes nothing)."""
+    tool = _tool_speed(tool_speed)
+    if effort is None and not tool:
+        return None
+    need = "effort" if effort is not None else "tool_speed"
+    if robot is None:
+        raise ValueError(f"{need} needs the robot whose joints the path moves: pass robot= (an armtraj.Robot, e.g. "
+                         "armtraj.from_urdf(...)) with it")
+    if not isinstance(robot, Robot):
+        raise ValueError(f"robot must be an armtraj.Robot (e.g. armtraj.from_urdf(...)), got {type(robot).__name__}")
+    if robot.n != n:
+        raise ValueError(f"robot has {robot.n} joints but the path has {n} axes: give the robot whose joints the path "
+                         "moves")
+    eff = None
+    if effort is not None:
+        if robot.inertials is None:
+            raise ValueError(f"effort needs the robot's dynamics, but robot {robot.name!r} has no link inertials: build "
+                             "it from a URDF (armtraj.from_urdf) or give it some (robot.with_inertials(...))")
+        eff = limit_vector(effort, "effort", n)
+    kinds = tuple(k for k, v in zip(("tool speed", "tool angular speed"), tool) if v is not None)
+    lims = np.array([v for v in tool if v is not None], dtype=float)
+    return DynamicLimits(robot, eff, lims, kinds)
+
+
+def _tool_speed(tool_speed):
+    """``(v_max, w_max)`` checked (each None or > 0); ``()`` for None."""
+    if tool_speed is None:
+        return ()
+    msg = ("tool_speed must be a pair (v_max, w_max): the tool's translational speed limit (m/s) and its angular "
+           "speed limit (rad/s), each > 0 or None (no limit)")
+    if isinstance(tool_speed, (str, bytes)) or not hasattr(tool_speed, "__len__") or len(tool_speed) != 2:
+        raise ValueError(f"{msg}, got {tool_speed!r}")
+    out = []
+    for v, name in zip(tool_speed, ("tool_speed[0] (v_max)", "tool_speed[1] (w_max)")):
+        out.append(None if v is None else _validate.positive(v, name))
+    return tuple(out) if any(v is not None for v in out) else ()
+
+
+def _timed_robot(timed, robot, what):
+    dyn = getattr(timed, "dynamic", None)
+    robot = dyn.robot if robot is None and dyn is not None else robot
+    if not isinstance(robot, Robot):
+        raise ValueError(f"{what} needs the robot: pass robot= (an armtraj.Robot), or time the motion with "
+                         "time_optimal(..., robot=robot, effort=... or tool_speed=...)")
+    if robot.n != timed.n_axes:
+        raise ValueError(f"robot has {robot.n} joints but the motion has {timed.n_axes} axes")
+    return robot
+
+
+def _times(timed, t):
+    if t is None:
+        return np.asarray(timed.breakpoints, dtype=float)
+    return np.atleast_1d(np.asarray(t, dtype=float))
+
+
+def torques(timed: Any, t: npt.ArrayLike | None = None, robot: Robot | None = None) -> np.ndarray:
+    """Joint torques ``tau = M(q) qdd + C(q, qd) qd + g(q)`` along a timed motion, ``(len(t), n)``.
+
+    Parameters
+    ----------
+    timed : TimeOptimal or any motion with ``evaluate(t) -> (q, qd, qdd)``
+        The motion (e.g. the result of :func:`armtraj.time_optimal`).
+    t : array_like, optional
+        Times (s) in ``[0, tf]``; default the grid times (``timed.breakpoints``).
+    robot : Robot, optional
+        The arm (with link inertials); default the one ``timed`` was timed with (``robot=``).
+
+    Returns
+    -------
+    ndarray, shape (len(t), n)
+        N m (revolute joints), N (prismatic), under the robot's gravity.
+
+    Examples
+    --------
+    >>> import numpy as np, armtraj
+    >>> from armtraj.timing import straight_path, time_optimal
+    >>> from armtraj.timing.dynamic import torques
+    >>> arm = armtraj.models.puma560()
+    >>> timed = time_optimal(straight_path([0, 0.3, -0.5, 0, 0.4, 0], [0.5, 0.6, -0.2, 0.3, 0.1, 0.5]),
+    ...                      vmax=1.0, amax=2.0, n_grid=50, robot=arm, effort=[97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
+    >>> tau = torques(timed, np.linspace(0, timed.tf, 101))
+    >>> tau.shape, bool(np.all(np.abs(tau) <= [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]))
+    ((101, 6), True)
+    """
+    robot = _timed_robot(timed, robot, "torques")
+    q, qd, qdd = timed.evaluate(_times(timed, t))
+    return robot.inverse_dynamics(q, qd, qdd)
+
+
+def tool_speeds(timed: Any, t: npt.ArrayLike | None = None, robot: Robot | None = None) -> np.ndarray:
+    """The tool's translational (m/s) and angular (rad/s) speed along a timed motion, ``(len(t), 2)``.
+
+    ``|J_v(q) qd|`` and ``|J_w(q) qd|`` from :meth:`armtraj.Robot.geometric_jacobian` (base frame, tool point).
+
+    Parameters
+    ----------
+    timed : TimeOptimal or any motion with ``evaluate(t) -> (q, qd, qdd)``
+        The motion.
+    t : array_like, optional
+        Times (s) in ``[0, tf]``; default the grid times (``timed.breakpoints``).
+    robot : Robot, optional
+        The arm; default the one ``timed`` was timed with.
+
+    Returns
+    -------
+    ndarray, shape (len(t), 2)
+        Columns: translational speed, angular speed.
+
+    Examples
+    --------
+    >>> import numpy as np, armtraj
+    >>> from armtraj.timing import straight_path, time_optimal
+    >>> from armtraj.timing.dynamic import tool_speeds
+    >>> arm = armtraj.models.puma560()
+    >>> timed = time_optimal(straight_path([0, 0.3, -0.5, 0, 0.4, 0], [0.5, 0.6, -0.2, 0.3, 0.1, 0.5]),
+    ...                      vmax=1.0, amax=2.0, n_grid=50, robot=arm, tool_speed=(0.25, None))
+    >>> v = tool_speeds(timed, np.linspace(0, timed.tf, 101))
+    >>> v.shape, bool(v[:, 0].max() <= 0.25)
+    ((101, 2), True)
+    """
+    robot = _timed_robot(timed, robot, "tool_speeds")
+    q, qd, _ = timed.evaluate(_times(timed, t))
+    tw = np.einsum("kij,kj->ki", robot.geometric_jacobian(q), qd)
+    return np.stack([np.linalg.norm(tw[:, :3], axis=1), np.linalg.norm(tw[:, 3:], axis=1)], axis=1)
