@@ -16,7 +16,7 @@ configurations nearest its pose, nearest first, then seeded random ones), up to
 ``budget`` per target; when few targets are left, each gets several rows at once
 (topped up in batches: :data:`REFILL_FRACTION`). A row that starts from a library
 configuration takes its first residual and Jacobian from a table
-(:attr:`armtraj.ik.ArmTables.library_posejac`), so its first step comes one
+(:attr:`armtraj._ik_arm.ArmTables.library_posejac`), so its first step comes one
 iteration sooner. Without ``q0`` every target starts from its
 :data:`LOOKAHEAD_SEEDS` nearest library configurations and after
 :data:`LOOKAHEAD_AGE` iterations keeps the most promising (smallest ``|e|`` + 10 x
@@ -26,7 +26,7 @@ inside the limits more often than the nearest seed alone.
 The iteration is unconstrained (projecting every step onto the limits stalls it on
 their faces); a converged row is moved into the limits by whole turns of its
 revolute joints, or onto a twin under the arm's discrete symmetries
-(:attr:`armtraj.ik.ArmTables.flips`), and solves its target only if it then lies
+(:attr:`armtraj._ik_arm.ArmTables.flips`), and solves its target only if it then lies
 inside them, as the Robotics Toolbox's ``ik_LM`` does.
 """
 
@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .ik import ArmTables, damped_step
+from ._ik_arm import ArmTables
 
 #: Most first guesses iterated at once per target (when few targets are left).
 PARALLEL_SEEDS = 64
@@ -77,6 +77,87 @@ REFILL_FRACTION = 0.25
 #: (rad, or scaled length) is abandoned before it converges there.
 NEAR_E = 1e-5
 NEAR_MARGIN = 10.0
+
+#: Batch size from which :func:`solve_spd` factorises over the batch instead of calling LAPACK per matrix.
+CHOLESKY_MIN = 300
+
+
+# --- the linear algebra of a step -------------------------------------------------------------------
+
+
+def cholesky_solve(A: np.ndarray, b: np.ndarray, overwrite: bool = False) -> np.ndarray:
+    """``A^-1 b`` for symmetric positive definite ``A`` ``(d, d, w)``, ``b`` ``(d, w)``, over the batch.
+
+    A Cholesky factorisation written out over the batch (one vector operation per
+    entry, ~d^3/6 of them, on contiguous rows); reads only the lower triangle of
+    ``A``. ``overwrite=True`` lets it work in ``A``'s lower triangle (a scratch
+    matrix of the caller).
+    """
+    d, w = b.shape
+    own = (lambda v: v) if overwrite else np.copy
+    L = [[None] * d for _ in range(d)]
+    inv = [None] * d
+    for j in range(d):
+        s = own(A[j, j])
+        for k in range(j):
+            s -= L[j][k] * L[j][k]
+        inv[j] = 1.0 / np.sqrt(s)
+        for i in range(j + 1, d):
+            t = own(A[i, j])
+            for k in range(j):
+                t -= L[i][k] * L[j][k]
+            L[i][j] = t * inv[j]
+    y = [None] * d
+    for i in range(d):
+        t = own(b[i])
+        for k in range(i):
+            t -= L[i][k] * y[k]
+        y[i] = t * inv[i]
+    x = np.empty((d, w))
+    for i in reversed(range(d)):
+        t = y[i]
+        for k in range(i + 1, d):
+            t = t - L[k][i] * x[k]
+        np.multiply(t, inv[i], out=x[i])
+    return x
+
+
+def solve_spd(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``A^-1 b`` for symmetric positive definite ``A`` ``(d, d, w)``, ``b`` ``(d, w)`` (structure of arrays).
+
+    Large batches: :func:`cholesky_solve`, which beats LAPACK's per-matrix calls of
+    ``np.linalg.solve`` there; small batches: ``np.linalg.solve``.
+    """
+    if b.shape[1] < CHOLESKY_MIN:
+        return np.linalg.solve(np.moveaxis(A, -1, 0), b.T[..., None])[..., 0].T
+    return cholesky_solve(A, b)
+
+
+def damped_step(J: np.ndarray, e: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(n, w)`` (scaled units, structure of arrays).
+
+    ``J`` is ``(k, n, w)``, ``e`` ``(k, w)``, ``lam`` ``(w,)``. With more joints than
+    task rows (``n > k``), the same step from the smaller system,
+    ``J^T (J J^T + lam I)^-1 e`` (push-through identity).
+    """
+    k, n, w = J.shape
+    if n <= k:
+        if w < CHOLESKY_MIN:
+            A = np.einsum("kiw,kjw->ijw", J, J)
+            A.reshape(n * n, w)[:: n + 1] += lam
+            return solve_spd(A, np.einsum("kiw,kw->iw", J, e))
+        # the factorisation reads only the lower triangle: form just that (half the products)
+        A = np.empty((n, n, w))
+        for i in range(n):
+            np.einsum("kw,kjw->jw", J[:, i], J[:, : i + 1], out=A[i, : i + 1])
+        A.reshape(n * n, w)[:: n + 1] += lam
+        return cholesky_solve(A, np.einsum("kiw,kw->iw", J, e), overwrite=True)
+    B = np.einsum("iaw,jaw->ijw", J, J)
+    B.reshape(k * k, w)[:: k + 1] += lam
+    return np.einsum("kiw,kw->iw", J, solve_spd(B, e))
+
+
+# --- the batch ----------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,29 +1,32 @@
-"""Numeric inverse kinematics of any DH arm: damped least squares on a batch of targets, with restarts.
+"""Numeric inverse kinematics of any arm: damped least squares on a batch of targets, with restarts.
 
 :func:`solve` returns an :class:`IKResult` (one entry per target, as the
 Robotics Toolbox's ``IKSolution`` for one): the solutions, which targets were
 solved, the iterations and first guesses each took, the residuals, and why a
 target failed, naming the joint and the amount when the only solutions found
-lie outside the position limits. :meth:`armtraj.Robot.ik_solve` calls it;
-:meth:`armtraj.Robot.ik`, ``ik_numeric`` and ``ik_pose`` give its solutions as
-arrays.
+lie outside the position limits. :class:`RobotIK` gives every
+:class:`armtraj.Robot` its IK methods on top of it: :meth:`~RobotIK.ik_solve`
+returns the result, :meth:`~RobotIK.ik`, ``ik_numeric`` and ``ik_pose`` its
+solutions as arrays (or the error naming the failed targets).
 
 The method (Wampler 1986; Nakamura & Hanafusa 1986): with ``e`` the pose error
 (position error over the arm's size; orientation error the rotation vector of
 ``R_target R^T``) and ``J_s`` the correspondingly scaled geometric Jacobian,
 each step solves ``(J_s^T J_s + lambda I) du = J_s^T e`` for every target at
-once, with ``lambda = mu |e|^2`` (Yamashita & Fukushima 2001). The layers:
-:class:`ArmTables` (what the solver needs of one arm, built once per robot),
-the steps (:func:`damped_step`, :func:`cholesky_solve`), the first guesses
-(:class:`SeedRanks`, :class:`FirstGuesses`) and the batch
-(:mod:`armtraj._ik_batch`).
+once, with ``lambda = mu |e|^2`` (Yamashita & Fukushima 2001). The layers, each
+in its own module: what the solver knows of one arm (:class:`ArmTables`,
+:mod:`armtraj._ik_arm`, built once per robot), the steps and the batch with its
+first guesses and restarts (:func:`damped_step`, :mod:`armtraj._ik_batch`), and
+here the call, its result and the robot's methods. :class:`Redundancy` and
+:class:`RedundantMap` resolve an arm with more than six joints at the velocity
+level, for :func:`armtraj.mapping.redundant_path`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -32,27 +35,18 @@ if TYPE_CHECKING:  # annotations only: armtraj.robot imports this module
     from .robot import Robot
 
 from . import _validate
-from ._linalg import revolute_mask, wrap_angle
-from .poses import _rotvec
+from ._ik_arm import LIBRARY_SEED, LIBRARY_SIZE, POSITION_WEIGHT, ArmTables  # noqa: F401 (the solver's tables)
+from ._ik_batch import CHOLESKY_MIN, cholesky_solve, damped_step, solve_batch, solve_spd  # noqa: F401 (its step)
+from .poses import _rotvec, check_transform
 
-__all__ = ["IK_TOL", "IKResult", "IKError", "ArmTables", "Redundancy", "RedundantMap", "solve"]
+__all__ = ["IK_TOL", "IKResult", "IKError", "ArmTables", "RobotIK", "Redundancy", "RedundantMap", "solve"]
 
 #: Default IK tolerance: position error relative to the arm's size (:attr:`armtraj.Robot.scale`), orientation
 #: error in rad.
 IK_TOL = 1e-9
 
-#: Row permutations for the cross products of the orientation residual (:meth:`ArmTables.pose_error`).
-_NEXT, _PREV = np.array([1, 2, 0]), np.array([2, 0, 1])
-
-#: Size of the seed library (:attr:`ArmTables.library`) and its generator's seed.
-LIBRARY_SIZE = 1024
-LIBRARY_SEED = 12345
-
-#: Weight of the position (over the arm's size) against the rotation in the distance that ranks first guesses.
-POSITION_WEIGHT = 6.0
-
-#: Batch size from which :func:`solve_spd` factorises over the batch instead of calling LAPACK per matrix.
-CHOLESKY_MIN = 300
+#: The options of :meth:`RobotIK.ik` (those of :meth:`RobotIK.ik_numeric`).
+_IK_OPTIONS = ("tol", "max_iter", "restarts", "seed", "return_mask")
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,366 +103,6 @@ class IKResult:
         """Whether every target was solved."""
         return bool(np.all(self.success))
 
-
-# --- what the solver knows about one arm -----------------------------------------------------------
-
-
-class ArmTables:
-    """The arm as the IK solver sees it: scales, generated functions, seed library, limits and symmetries.
-
-    Built once per robot (``robot._ik_tables``) and dropped with the robot's
-    other limit-dependent caches by :meth:`armtraj.Robot.with_limits`.
-
-    Parameters
-    ----------
-    robot : Robot
-        Any :class:`armtraj.Robot`.
-    """
-
-    def __init__(self, robot: Robot):
-        self.robot = robot
-        self.n, self.scale, self.name = robot.n, robot.scale, robot.name
-        self.joint_types, self.qlim = robot.joint_types, robot.qlim
-        self.params = robot._param_values()
-
-    @cached_property
-    def pose_rows(self):
-        """The generated pose rows: ``f(*q, *params) -> (..., 3, 4)``."""
-        return self.robot._generated("pose")
-
-    @cached_property
-    def posejac_rows(self):
-        """The generated pose rows and geometric Jacobian in one call: ``f(*q, *params) -> (..., 12 + 6 n)``."""
-        return self.robot._generated("posejac")
-
-    @cached_property
-    def unit_scales(self) -> np.ndarray:
-        """Joint scales ``(n,)``: the arm's size for prismatic joints, 1 for revolute ones (for scale-free steps)."""
-        return self.robot._unit_scales()
-
-    @cached_property
-    def jac_scale(self) -> np.ndarray:
-        """``(6, n)`` factors of the scaled Jacobian: velocity rows over the size, prismatic columns times it."""
-        S = np.ones((6, self.n)) * self.unit_scales
-        S[:3] /= self.scale
-        return S
-
-    @cached_property
-    def scaled_rows(self) -> int:
-        """How many leading rows of :attr:`jac_scale` are not all ones (3 for a revolute arm, else 6)."""
-        return 3 if np.all(self.jac_scale[3:] == 1.0) else 6
-
-    def tool_rows(self, q: np.ndarray) -> np.ndarray:
-        """Pose rows ``(m, 3, 4)`` of joint rows ``q`` ``(m, n)``."""
-        return self.pose_rows(*[q[:, i] for i in range(self.n)], *self.params)
-
-    # --- residuals ---
-    def errors(self, q: np.ndarray, P: np.ndarray, Rt: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """Position error (m) and orientation error (rad) ``(m,)`` of ``q`` ``(m, n)`` against the targets."""
-        top = self.tool_rows(q)
-        ep = np.linalg.norm((P - top[:, :, 3]) * (1.0 / self.scale), axis=-1) * self.scale  # no overflow of squares
-        if Rt is None:
-            return ep, np.zeros_like(ep)
-        return ep, np.linalg.norm(_rotvec(Rt @ np.swapaxes(top[:, :, :3], -1, -2)), axis=-1)
-
-    def residual(self, q: np.ndarray, Pt: np.ndarray, Rtt: np.ndarray | None):
-        """Scaled residual ``e`` ``(k, w)``, scaled Jacobian ``(k, n, w)`` and ``cos`` of the angle error at ``q`` ``(n, w)``.
-
-        Structure of arrays (one contiguous row of ``w`` values per entry, the layout
-        the generated code computes in): targets ``Pt`` ``(3, w)`` and ``Rtt``
-        ``(3, 3, w)`` (``None`` for position-only IK); see :meth:`pose_error`.
-        """
-        B = self.posejac_scaled(q, 3 if Rtt is None else 6)
-        e, c = self.pose_error(B[:12].reshape(3, 4, -1), Pt, Rtt)
-        return e, B[12:].reshape(e.shape[0], self.n, -1), c
-
-    def posejac_scaled(self, q: np.ndarray, k: int) -> np.ndarray:
-        """``(12 + k n, w)``: the generated pose rows ``(3, 4)`` and the first ``k`` rows of the scaled Jacobian at ``q`` ``(n, w)``."""
-        flat = self.posejac_rows(*q, *self.params)
-        B = np.ascontiguousarray(flat.T)  # (12 + 6 n, w): the generated code's own layout, no copy
-        B = B[:12 + k * self.n]
-        # scaled in place: B is this call's own buffer (the angular rows of a revolute arm stay as they are)
-        J = B[12:].reshape(k, self.n, -1)
-        rows = min(self.scaled_rows, k)
-        J[:rows] *= self.jac_scale[:rows, :, None]
-        return B
-
-    def pose_error(self, top: np.ndarray, Pt: np.ndarray, Rtt: np.ndarray | None):
-        """Scaled residual ``e`` ``(k, w)`` and ``cos`` of the angle error (``None`` for position only) of poses ``top`` ``(3, 4, w)``.
-
-        ``e = ((p_target - p) / scale; w)``; for the orientation, ``w`` is the rotation
-        vector of ``E = R_target R^T``, from ``vee(E - E^T) = sum_k r_k x rt_k`` (columns
-        of ``R`` and ``R_target``) and ``tr E = sum R_target * R`` without forming ``E``.
-        Near ``pi`` its direction is poorly conditioned, which only matters to the step,
-        never to the result (the final check uses :func:`armtraj.poses.rotvec`).
-        """
-        if Rtt is None:
-            return (Pt - top[:, 3]) * (1.0 / self.scale), None
-        e = np.empty((6, top.shape[-1]))
-        np.multiply(Pt - top[:, 3], 1.0 / self.scale, out=e[:3])
-        r, rt = top[:, :3], Rtt  # r[i, j] is entry (i, j), a row of w
-        x = r[_NEXT] * rt[_PREV]  # vee(E - E^T) = sum_j r_j x rt_j, all three components at once
-        x -= r[_PREV] * rt[_NEXT]
-        x.sum(axis=1, out=e[3:])
-        v = e[3:]
-        c = 0.5 * ((r * rt).sum(axis=(0, 1)) - 1.0)
-        s = 0.5 * np.sqrt((v * v).sum(axis=0))
-        theta = np.arctan2(s, c)
-        v *= np.where(s > 1e-7, theta / np.maximum(2.0 * s, 1e-300), 0.5)
-        return e, c
-
-    # --- first guesses ---
-    @cached_property
-    def random_box(self) -> tuple[np.ndarray, np.ndarray]:
-        """Where random first guesses are drawn: the limits, revolute joints within one turn, prismatic ones within the size."""
-        lim = self.qlim.copy()
-        for i, j in enumerate(self.joint_types):
-            lo, hi = lim[i]
-            if j == "R":
-                lim[i] = (max(lo, -np.pi), min(hi, np.pi)) if max(lo, -np.pi) < min(hi, np.pi) else (lo, hi)
-            elif not np.isfinite(lo) or not np.isfinite(hi):
-                lim[i] = (max(lo, -self.scale), min(hi, self.scale)) if max(lo, -self.scale) < min(hi, self.scale) else (
-                    (lo, lo + self.scale) if np.isfinite(lo) else (hi - self.scale, hi))
-        return lim[:, 0].copy(), lim[:, 1].copy()
-
-    def random_q(self, rng: np.random.Generator, m: int) -> np.ndarray:
-        """``m`` random joint rows ``(m, n)`` in :attr:`random_box`."""
-        lo, hi = self.random_box
-        return rng.uniform(lo, hi, size=(m, self.n))
-
-    @cached_property
-    def library(self):
-        """Seeded random configurations inside the limits ``(L, n)``, their pose features ``f`` and ``|f|^2``.
-
-        Features ``f = (p / scale, R.ravel())``, so that the distance ``|p - p_s|^2 /
-        scale^2 + |R - R_s|_F^2`` of a target to every sample is one matrix product.
-        """
-        q = self.random_q(np.random.default_rng(LIBRARY_SEED), LIBRARY_SIZE)
-        top = self.tool_rows(q)
-        feat = np.concatenate([top[:, :, 3] * (POSITION_WEIGHT / self.scale), top[:, :, :3].reshape(-1, 9)], axis=1)
-        return q, feat, (feat * feat).sum(axis=1)
-
-    @cached_property
-    def library_posejac(self) -> np.ndarray:
-        """:meth:`posejac_scaled` (all 6 Jacobian rows) at every library configuration ``(12 + 6 n, L)``."""
-        return self.posejac_scaled(np.ascontiguousarray(self.library[0].T), 6)
-
-    @cached_property
-    def library_matrices(self) -> tuple[np.ndarray, np.ndarray]:
-        """The library as matrices ``(features + 1, L)``, float32, position only and full: ``[x, 1] @ M`` is the distance."""
-        _, feat, sq = self.library
-        pos = np.concatenate([-2.0 * feat[:, :3], (feat[:, :3] ** 2).sum(axis=1, keepdims=True)], axis=1)
-        full = np.concatenate([-2.0 * feat, sq[:, None]], axis=1)
-        return np.ascontiguousarray(pos.T, dtype=np.float32), np.ascontiguousarray(full.T, dtype=np.float32)
-
-    def seed_distances(self, P: np.ndarray, Rt: np.ndarray | None, nearest: int = 0):
-        """``(m, L)``: ``|p - p_s|^2 / scale^2 + |R - R_s|_F^2`` up to a per-target constant.
-
-        One float32 matrix product (it only ranks first guesses): ``[x, 1] @ [-2 f; |f|^2]``.
-        With ``nearest = k > 0`` also the ``k`` nearest library configurations of each target
-        ``(m, k)``, nearest first (ties: the lower index), found while each block of rows is in
-        cache; they are marked used (``inf``) in the returned distances.
-        """
-        pos, full = self.library_matrices
-        ones = np.ones((P.shape[0], 1))
-        if Rt is None:
-            x, F = np.concatenate([P / self.scale, ones], axis=1).astype(np.float32), pos
-        else:
-            x = np.concatenate([P * (POSITION_WEIGHT / self.scale), Rt.reshape(-1, 9), ones], axis=1).astype(np.float32)
-            F = full
-        # in blocks of 16 targets: small enough that OpenBLAS runs each product on one thread
-        # (its threads only contend with each other, and with anything else, on a busy machine)
-        m = x.shape[0]
-        D = np.empty((m, F.shape[1]), dtype=np.float32)
-        near = np.empty((m, nearest), dtype=np.intp)
-        for c in range(0, m, 128):  # the rounds of argmin run on 128 rows while they are in cache
-            for i in range(c, min(c + 128, m), 16):
-                np.matmul(x[i:i + 16], F, out=D[i:i + 16])
-            if nearest:
-                Dc, rows = D[c:c + 128], np.arange(min(128, m - c))
-                for k in range(nearest):
-                    near[c:c + 128, k] = j = np.argmin(Dc, axis=1)
-                    Dc[rows, j] = np.inf
-        return (D, near) if nearest else D
-
-    # --- limits and symmetries ---
-    @cached_property
-    def _wrap_tables(self):
-        """Per joint: revolute without limits, revolute with limits, limits ``lo``/``hi`` and round-off slack."""
-        rev = revolute_mask(self.joint_types)
-        has = np.all(np.isfinite(self.qlim), axis=1)
-        lo, hi = np.where(has, self.qlim[:, 0], -np.inf), np.where(has, self.qlim[:, 1], np.inf)
-        slack = np.where(has, 1e-12 * np.maximum(1.0, np.maximum(np.abs(np.where(has, lo, 0.0)),
-                                                                   np.abs(np.where(has, hi, 0.0)))), 0.0)
-        return rev & ~has, rev & has, lo, hi, slack
-
-    @cached_property
-    def _wrap_bounds(self):
-        """Whether any joint is free / limited revolute, ``where(limited, lo, 0) - slack``, ``lo - slack``, ``hi + slack``."""
-        free_r, lim_r, lo, hi, slack = self._wrap_tables
-        return bool(free_r.any()), bool(lim_r.any()), np.where(lim_r, lo, 0.0) - slack, lo - slack, hi + slack
-
-    def _turned(self, q: np.ndarray) -> np.ndarray:
-        """Limited revolute joints turned by whole turns to their first angle at or above ``q_min``."""
-        _, lim_r, _, _, _ = self._wrap_tables
-        _, any_lim, turn_lo, _, _ = self._wrap_bounds
-        return np.where(lim_r, q + 2 * np.pi * np.ceil((turn_lo - q) / (2 * np.pi)), q) if any_lim else q
-
-    def violation(self, q: np.ndarray) -> np.ndarray:
-        """Largest distance ``(w,)`` of any joint of rows ``q`` ``(w, n)`` outside its limits after whole turns."""
-        _, _, lo, hi, _ = self._wrap_tables
-        q = self._turned(q)
-        return np.maximum(np.maximum(lo - q, q - hi), 0.0).max(axis=-1)
-
-    def limit_excess(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(joint, angle, signed excess)`` ``(w,)`` of the joint of rows ``q`` furthest outside its limits.
-
-        The excess is positive above ``q_max``, negative below ``q_min`` (after whole turns of revolute joints).
-        """
-        _, _, lo, hi, _ = self._wrap_tables
-        q = self._turned(q)
-        over = np.where(q > hi, q - hi, np.where(q < lo, q - lo, 0.0))
-        j = np.argmax(np.abs(over), axis=-1)
-        rows = np.arange(q.shape[0])
-        return j, q[rows, j], over[rows, j]
-
-    def into_limits(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Revolute joints by whole turns into their limits (without limits: into (-pi, pi]).
-
-        Returns ``(q, inside)``: ``inside`` says which rows now lie within every joint's
-        limits; the clip at the end moves only round-off for those.
-        """
-        free_r, lim_r, lo, hi, _ = self._wrap_tables
-        any_free, any_lim, turn_lo, lo_s, hi_s = self._wrap_bounds
-        q = np.asarray(q, dtype=float)
-        if any_free:
-            q = np.where(free_r, wrap_angle(q), q)
-        if any_lim:
-            # a joint already inside its limits stays where it is (limits wider than a turn
-            # hold several equivalent angles: keep the one found, e.g. next to a first guess)
-            out = lim_r & ((q < lo_s) | (q > hi_s))
-            if out.any():
-                q = np.where(out, q + 2 * np.pi * np.ceil((turn_lo - q) / (2 * np.pi)), q)
-        inside = np.all((q >= lo_s) & (q <= hi_s), axis=-1)
-        return np.clip(q, lo, hi), inside
-
-    @cached_property
-    def flips(self) -> tuple:
-        """Discrete symmetries of the arm: ``(b, s)`` pairs with ``pose(s * q + b) == pose(q)`` for every ``q``.
-
-        Looked for among the wrist flips ``(q_i + pi, -q_{i+1}, q_{i+2} + pi)`` of three
-        consecutive revolute joints (a spherical wrist has one: Spong et al. 2006,
-        Sec. 3.3.4) and checked at seeded random configurations, so they hold for this
-        table, whatever it is. The IK moves a solution that converged outside the limits
-        onto its twin, which may lie inside.
-        """
-        candidates = []
-        for i in range(self.n - 2):
-            if self.joint_types[i:i + 3] == "RRR":
-                b, sg = np.zeros(self.n), np.ones(self.n)
-                b[i], b[i + 2], sg[i + 1] = np.pi, np.pi, -1.0
-                candidates.append((b, sg))
-        if not candidates:
-            return ()
-        q = self.random_q(np.random.default_rng(7), 8)
-        T = self.robot.pose(q)
-        tol = 1e-12 * self.scale + 1e-12
-        return tuple((b, sg) for b, sg in candidates if np.allclose(self.robot.pose(q * sg + b), T, rtol=0.0, atol=tol))
-
-    def flip_inside(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(q', inside)``: each row, or the first of its twins under :attr:`flips` that lies inside the limits."""
-        qc, inside = self.into_limits(q)
-        for b, sg in self.flips:
-            if inside.all():
-                break
-            out = np.flatnonzero(~inside)
-            qf, ins_f = self.into_limits(q[out] * sg + b)
-            qc[out[ins_f]] = qf[ins_f]
-            inside[out[ins_f]] = True
-        return qc, inside
-
-    def outside_limits(self, q: np.ndarray) -> np.ndarray:
-        """Rows ``q`` ``(w, n)`` for which neither they nor a twin under :attr:`flips` lie inside the limits, as a
-        distance ``(w,)`` (0 where one does)."""
-        over = self.violation(q)
-        for b, sg in self.flips:
-            over = np.minimum(over, self.violation(q * sg + b))
-        return over
-
-
-# --- the linear algebra of a step -------------------------------------------------------------------
-
-
-def cholesky_solve(A: np.ndarray, b: np.ndarray, overwrite: bool = False) -> np.ndarray:
-    """``A^-1 b`` for symmetric positive definite ``A`` ``(d, d, w)``, ``b`` ``(d, w)``, over the batch.
-
-    A Cholesky factorisation written out over the batch (one vector operation per
-    entry, ~d^3/6 of them, on contiguous rows); reads only the lower triangle of
-    ``A``. ``overwrite=True`` lets it work in ``A``'s lower triangle (a scratch
-    matrix of the caller).
-    """
-    d, w = b.shape
-    own = (lambda v: v) if overwrite else np.copy
-    L = [[None] * d for _ in range(d)]
-    inv = [None] * d
-    for j in range(d):
-        s = own(A[j, j])
-        for k in range(j):
-            s -= L[j][k] * L[j][k]
-        inv[j] = 1.0 / np.sqrt(s)
-        for i in range(j + 1, d):
-            t = own(A[i, j])
-            for k in range(j):
-                t -= L[i][k] * L[j][k]
-            L[i][j] = t * inv[j]
-    y = [None] * d
-    for i in range(d):
-        t = own(b[i])
-        for k in range(i):
-            t -= L[i][k] * y[k]
-        y[i] = t * inv[i]
-    x = np.empty((d, w))
-    for i in reversed(range(d)):
-        t = y[i]
-        for k in range(i + 1, d):
-            t = t - L[k][i] * x[k]
-        np.multiply(t, inv[i], out=x[i])
-    return x
-
-
-def solve_spd(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``A^-1 b`` for symmetric positive definite ``A`` ``(d, d, w)``, ``b`` ``(d, w)`` (structure of arrays).
-
-    Large batches: :func:`cholesky_solve`, which beats LAPACK's per-matrix calls of
-    ``np.linalg.solve`` there; small batches: ``np.linalg.solve``.
-    """
-    if b.shape[1] < CHOLESKY_MIN:
-        return np.linalg.solve(np.moveaxis(A, -1, 0), b.T[..., None])[..., 0].T
-    return cholesky_solve(A, b)
-
-
-def damped_step(J: np.ndarray, e: np.ndarray, lam: np.ndarray) -> np.ndarray:
-    """Damped least-squares step ``(J^T J + lam I)^-1 J^T e`` ``(n, w)`` (scaled units, structure of arrays).
-
-    ``J`` is ``(k, n, w)``, ``e`` ``(k, w)``, ``lam`` ``(w,)``. With more joints than
-    task rows (``n > k``), the same step from the smaller system,
-    ``J^T (J J^T + lam I)^-1 e`` (push-through identity).
-    """
-    k, n, w = J.shape
-    if n <= k:
-        if w < CHOLESKY_MIN:
-            A = np.einsum("kiw,kjw->ijw", J, J)
-            A.reshape(n * n, w)[:: n + 1] += lam
-            return solve_spd(A, np.einsum("kiw,kw->iw", J, e))
-        # the factorisation reads only the lower triangle: form just that (half the products)
-        A = np.empty((n, n, w))
-        for i in range(n):
-            np.einsum("kw,kjw->jw", J[:, i], J[:, : i + 1], out=A[i, : i + 1])
-        A.reshape(n * n, w)[:: n + 1] += lam
-        return cholesky_solve(A, np.einsum("kiw,kw->iw", J, e), overwrite=True)
-    B = np.einsum("iaw,jaw->ijw", J, J)
-    B.reshape(k * k, w)[:: k + 1] += lam
-    return np.einsum("kiw,kw->iw", J, solve_spd(B, e))
 
 
 # --- the public call --------------------------------------------------------------------------------
@@ -554,8 +188,6 @@ def solve(robot: Robot, p: npt.ArrayLike, R: npt.ArrayLike | None = None, q0: np
     >>> np.allclose(arm.fk(res.q[0]), [1.0, 1.0, 0.0])
     True
     """
-    from ._ik_batch import solve_batch
-
     tol, max_iter, restarts, seed = _checked_options(tol, max_iter, restarts, seed)
     tables = robot._ik_tables
     p = np.asarray(p, dtype=float)
@@ -597,6 +229,205 @@ def failure(result: IKResult, name: str, scale: float, tol: float, restarts: int
     )
     err.ik_error = IKError(bad, ep[bad], ea[bad])
     return err
+
+
+# --- the IK methods of every robot ------------------------------------------------------------------------
+
+
+class RobotIK:
+    """The inverse kinematics methods of :class:`armtraj.Robot` (``ik``, ``ik_numeric``, ``ik_pose``, ``ik_solve``).
+
+    A mixin: :class:`armtraj.Robot` inherits it, and is the class to use. It holds the
+    calls from targets to joint vectors and leaves the solving to :func:`solve`, which
+    reads the arm through its :class:`ArmTables` (``_ik_tables``, built on first use
+    and dropped by :meth:`armtraj.Robot.with_limits`). A subclass with closed forms (the
+    paper's :class:`armtraj.Manipulator`) overrides :meth:`ik` and keeps its contract,
+    ``ik(x, q0=None, **options)``.
+
+    >>> from armtraj import Revolute, from_dh
+    >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+    >>> arm.ik_solve([[1.0, 1.0, 0.0], [3.0, 0.0, 0.0]])  # the second target is out of reach
+    IKResult(2 targets, 1 solved)
+    """
+
+    #: Whether :meth:`ik` solves each target on its own in closed form, continuous along a continuous path (the
+    #: paper's :class:`armtraj.Manipulator`); a numeric IK (``False``) is followed along a path from ``q0`` instead.
+    closed_form_ik: ClassVar[bool] = False
+
+    def _on_singular_surface(self, x: np.ndarray) -> np.ndarray:
+        """Mask ``(...)`` of tool points known to be singular to within rounding although the Jacobian's measure may
+        not show it (a closed form's reach boundary: :class:`armtraj.Manipulator`); none for a numeric IK."""
+        return np.zeros(np.shape(x)[:-1], dtype=bool)
+
+    @cached_property
+    def _ik_tables(self) -> ArmTables:
+        """What the numeric IK needs of this arm (:class:`ArmTables`), built on first use."""
+        return ArmTables(self)
+
+    def ik(self, x: npt.ArrayLike, q0: npt.ArrayLike | None = None,
+           **options: Any) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m): :meth:`ik_numeric`.
+
+        Every robot's ``ik`` takes ``(x, q0=None, **options)``; the options are the
+        robot's own (:class:`armtraj.Manipulator` solves in closed form and adds ``elbow``).
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Target tool positions, m.
+        q0 : array_like, shape (n,) or (..., n), optional
+            First guesses (rad / m).
+        **options
+            ``tol``, ``max_iter``, ``restarts``, ``seed``, ``return_mask``: as :meth:`ik_numeric`.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Raises
+        ------
+        ValueError
+            For an option this robot does not take, and as :meth:`ik_numeric`.
+
+        Examples
+        --------
+        >>> from armtraj import Revolute, from_dh
+        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+        >>> q = arm.ik([1.0, 1.0, 0.0])
+        >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
+        True
+        """
+        unknown = sorted(set(options) - set(_IK_OPTIONS))
+        if unknown:
+            raise ValueError(f"{type(self).__name__}.ik of {self.name!r} takes the options {list(_IK_OPTIONS)}, got "
+                             f"{unknown}" + (" (elbow chooses a closed-form branch of the paper's arms; a numeric IK "
+                                             "follows q0 instead)" if "elbow" in unknown else ""))
+        return self.ik_numeric(x, q0, **options)
+
+    def ik_numeric(self, x: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
+                   max_iter: int = 30, restarts: int = 100, seed: int = 0,
+                   return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m), numerically.
+
+        :func:`solve`, position only: for an arm with more than 3
+        joints the solution is one of many. Each returned ``q`` satisfies
+        ``|fk(q) - x| <= tol * scale`` and lies inside the position limits
+        (:attr:`qlim`); targets that fail after all restarts raise
+        ``ValueError`` naming them (and, where the only solutions found lie
+        outside the limits, the joint and by how much), or, with
+        ``return_mask=True``, come back as NaN rows with ``False`` in the mask
+        (:meth:`ik_solve` gives the whole :class:`IKResult`).
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Target tool positions, m.
+        q0, tol, max_iter, restarts, seed
+            As :func:`solve`: first guesses (rad / m; without them the
+            seed library's configurations nearest the target), the position
+            tolerance relative to :attr:`scale`, iterations per attempt, further
+            attempts per target (as the Robotics Toolbox's ``slimit``, which
+            counts the first), and the seed of the random first guesses.
+        return_mask : bool
+            Return ``(q, ok)`` instead of raising for failed targets.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Examples
+        --------
+        >>> from armtraj import Revolute, from_dh
+        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
+        >>> q = arm.ik_numeric([0.0, 1.5, 0.0])
+        >>> np.allclose(arm.fk(q), [0.0, 1.5, 0.0])
+        True
+        """
+        x = _validate.as_vectors(x, "x")
+        return self._ik_arrays(x, None, q0, tol, max_iter, restarts, seed, return_mask)
+
+    def ik_pose(self, T: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
+                max_iter: int = 30, restarts: int = 100, seed: int = 0,
+                return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """Joint vectors ``(..., n)`` that give tool poses ``T`` ``(..., 4, 4)``, numerically (:func:`solve`).
+
+        Damped least squares with Levenberg-Marquardt damping on all targets
+        together; an attempt that stalls, heads for a solution outside
+        ``qlim`` or reaches ``max_iter`` iterations gives its place to another
+        first guess, up to ``restarts`` more per target. Every returned
+        solution satisfies ``|p(q) - p_target| <= tol * scale``, an orientation
+        error ``<= tol`` rad and the position limits, checked by a final FK.
+
+        Parameters
+        ----------
+        T : array_like, shape (..., 4, 4)
+            Target tool poses (rigid transforms, m).
+        q0, tol, max_iter, restarts, seed, return_mask
+            As :meth:`ik_numeric`; ``tol`` also bounds the orientation error in rad.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        ok : ndarray of bool, shape (...), only with ``return_mask=True``
+
+        Examples
+        --------
+        >>> from armtraj.models import puma560
+        >>> robot = puma560()
+        >>> T = robot.pose([0.1, 0.7, -0.8, 0.2, 0.5, 0.3])
+        >>> q = robot.ik_pose(T)
+        >>> np.allclose(robot.pose(q), T)
+        True
+        """
+        T = check_transform(T, "T")
+        return self._ik_arrays(T[..., :3, 3], T[..., :3, :3], q0, tol, max_iter, restarts, seed, return_mask)
+
+    def ik_solve(self, target: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
+                 max_iter: int = 30, restarts: int = 100, seed: int = 0) -> IKResult:
+        """The numeric IK's whole result for tool positions ``(..., 3)`` or poses ``(..., 4, 4)``: never raises for
+        a target it cannot solve.
+
+        Parameters
+        ----------
+        target : array_like, shape (..., 3) or (..., 4, 4)
+            Tool positions (m) for position-only IK, or tool poses (rigid transforms).
+        q0, tol, max_iter, restarts, seed
+            As :meth:`ik_numeric`.
+
+        Returns
+        -------
+        IKResult
+            ``q``, ``success``, ``iterations``, ``searches``, ``position_error``,
+            ``orientation_error`` and ``reason``, one entry per target.
+
+        Examples
+        --------
+        >>> from armtraj import Revolute, from_dh
+        >>> arm = from_dh([Revolute(a=1.0, qlim=(-1.0, 1.0)), Revolute(a=1.0, qlim=(0.0, 1.0))])
+        >>> res = arm.ik_solve([[1.1451, 1.443, 0.0], [-0.1533, 1.9317, 0.0]])
+        >>> res.success.tolist()
+        [True, False]
+        >>> str(res.reason[1])
+        'solutions found only outside the position limits: joint 1 near 1.39 rad, about 0.39 rad above q_max = 1 rad'
+        """
+        arr = np.asarray(target) if not isinstance(target, np.ndarray) else target
+        if arr.ndim >= 2 and arr.shape[-2:] == (4, 4):
+            T = check_transform(arr, "target")
+            p, R = T[..., :3, 3], T[..., :3, :3]
+        else:
+            p, R = _validate.as_vectors(target, "target"), None
+        return solve(self, p, R, q0, tol=tol, max_iter=max_iter, restarts=restarts, seed=seed)
+
+    def _ik_arrays(self, p, R, q0, tol, max_iter, restarts, seed, return_mask):
+        """:func:`solve` as arrays: ``q`` (NaN rows where failed) and the mask, or the error."""
+        result = solve(self, p, R, q0, tol=tol, max_iter=max_iter, restarts=restarts, seed=seed)
+        if not return_mask and not result.all_solved:
+            raise failure(result, self.name, self.scale, float(tol), restarts, R is not None)
+        q = result.q.copy()
+        q[~result.success] = np.nan
+        return (q, result.success) if return_mask else q
 
 
 # --- arms with more than six joints: the redundancy at the velocity level ----------------------------------------

@@ -25,17 +25,17 @@ import copy
 import os
 from collections.abc import Mapping, Sequence
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
-from . import _validate, ik
+from . import _validate
 from ._codegen import cached_entries
 from ._linalg import SINGULAR_TOL, CheckedInverse, inverse_condition
 from .dh_rows import _LIMIT_FIELDS, _RATE_FIELDS, AxisJoint, Prismatic, Revolute, _as_limits, _is_sym
 from .dh_rows import TableDerivation, _split_limits, check_convention, check_params, check_rows, row_key, row_length
-from .ik import IK_TOL, ArmTables, IKError, IKResult
+from .ik import IK_TOL, IKError, IKResult, RobotIK  # noqa: F401 (IKResult: armtraj.robot.IKResult)
 from .limits import Limits
 from .poses import check_transform
 
@@ -43,9 +43,6 @@ if TYPE_CHECKING:  # armtraj.dynamics imports this module
     from .dynamics import Inertials
 
 __all__ = ["Revolute", "Prismatic", "AxisJoint", "Robot", "from_dh", "from_urdf", "IKError", "SINGULAR_TOL", "IK_TOL"]
-
-#: The options of :meth:`Robot.ik` (those of :meth:`Robot.ik_numeric`).
-_IK_OPTIONS = ("tol", "max_iter", "restarts", "seed", "return_mask")
 
 #: Version of the derivation below: part of every cache key.
 _DERIVATION = "robot-chain-1"
@@ -65,7 +62,7 @@ def _joint_names(names, n: int) -> tuple[str, ...]:
     return names
 
 
-class Robot:
+class Robot(RobotIK):
     """A serial arm from a standard DH table of any length (module docstring).
 
     Build it with :func:`from_dh`. Joint vectors ``q`` are ``(..., n)`` in rad
@@ -812,183 +809,6 @@ class Robot:
             N m or N, quadratic in ``qd``.
         """
         return self._dynamics().coriolis(self, self._inertials, q, qd)
-
-    # --- inverse kinematics: armtraj.ik ---
-    #: Whether :meth:`ik` solves each target on its own in closed form, continuous along a continuous path (the
-    #: paper's :class:`armtraj.Manipulator`); a numeric IK (``False``) is followed along a path from ``q0`` instead.
-    closed_form_ik: ClassVar[bool] = False
-
-    def _on_singular_surface(self, x: np.ndarray) -> np.ndarray:
-        """Mask ``(...)`` of tool points known to be singular to within rounding although the Jacobian's measure may
-        not show it (a closed form's reach boundary: :class:`armtraj.Manipulator`); none for a numeric IK."""
-        return np.zeros(np.shape(x)[:-1], dtype=bool)
-
-    @cached_property
-    def _ik_tables(self) -> ArmTables:
-        """What the numeric IK needs of this arm (:class:`armtraj.ik.ArmTables`), built on first use."""
-        return ArmTables(self)
-
-    def ik(self, x: npt.ArrayLike, q0: npt.ArrayLike | None = None,
-           **options: Any) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m): :meth:`ik_numeric`.
-
-        Every robot's ``ik`` takes ``(x, q0=None, **options)``; the options are the
-        robot's own (:class:`armtraj.Manipulator` solves in closed form and adds ``elbow``).
-
-        Parameters
-        ----------
-        x : array_like, shape (..., 3)
-            Target tool positions, m.
-        q0 : array_like, shape (n,) or (..., n), optional
-            First guesses (rad / m).
-        **options
-            ``tol``, ``max_iter``, ``restarts``, ``seed``, ``return_mask``: as :meth:`ik_numeric`.
-
-        Returns
-        -------
-        q : ndarray, shape (..., n)
-        ok : ndarray of bool, shape (...), only with ``return_mask=True``
-
-        Raises
-        ------
-        ValueError
-            For an option this robot does not take, and as :meth:`ik_numeric`.
-
-        Examples
-        --------
-        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
-        >>> q = arm.ik([1.0, 1.0, 0.0])
-        >>> np.allclose(arm.fk(q), [1.0, 1.0, 0.0])
-        True
-        """
-        unknown = sorted(set(options) - set(_IK_OPTIONS))
-        if unknown:
-            raise ValueError(f"{type(self).__name__}.ik of {self._name!r} takes the options {list(_IK_OPTIONS)}, got "
-                             f"{unknown}" + (" (elbow chooses a closed-form branch of the paper's arms; a numeric IK "
-                                             "follows q0 instead)" if "elbow" in unknown else ""))
-        return self.ik_numeric(x, q0, **options)
-
-    def ik_numeric(self, x: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
-                   max_iter: int = 30, restarts: int = 100, seed: int = 0,
-                   return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-        """Joint vectors ``(..., n)`` that put the tool point at ``x`` ``(..., 3)`` (m), numerically.
-
-        :func:`armtraj.ik.solve`, position only: for an arm with more than 3
-        joints the solution is one of many. Each returned ``q`` satisfies
-        ``|fk(q) - x| <= tol * scale`` and lies inside the position limits
-        (:attr:`qlim`); targets that fail after all restarts raise
-        ``ValueError`` naming them (and, where the only solutions found lie
-        outside the limits, the joint and by how much), or, with
-        ``return_mask=True``, come back as NaN rows with ``False`` in the mask
-        (:meth:`ik_solve` gives the whole :class:`armtraj.ik.IKResult`).
-
-        Parameters
-        ----------
-        x : array_like, shape (..., 3)
-            Target tool positions, m.
-        q0, tol, max_iter, restarts, seed
-            As :func:`armtraj.ik.solve`: first guesses (rad / m; without them the
-            seed library's configurations nearest the target), the position
-            tolerance relative to :attr:`scale`, iterations per attempt, further
-            attempts per target (as the Robotics Toolbox's ``slimit``, which
-            counts the first), and the seed of the random first guesses.
-        return_mask : bool
-            Return ``(q, ok)`` instead of raising for failed targets.
-
-        Returns
-        -------
-        q : ndarray, shape (..., n)
-        ok : ndarray of bool, shape (...), only with ``return_mask=True``
-
-        Examples
-        --------
-        >>> arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
-        >>> q = arm.ik_numeric([0.0, 1.5, 0.0])
-        >>> np.allclose(arm.fk(q), [0.0, 1.5, 0.0])
-        True
-        """
-        x = _validate.as_vectors(x, "x")
-        return self._ik_arrays(x, None, q0, tol, max_iter, restarts, seed, return_mask)
-
-    def ik_pose(self, T: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
-                max_iter: int = 30, restarts: int = 100, seed: int = 0,
-                return_mask: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-        """Joint vectors ``(..., n)`` that give tool poses ``T`` ``(..., 4, 4)``, numerically (:func:`armtraj.ik.solve`).
-
-        Damped least squares with Levenberg-Marquardt damping on all targets
-        together; an attempt that stalls, heads for a solution outside
-        ``qlim`` or reaches ``max_iter`` iterations gives its place to another
-        first guess, up to ``restarts`` more per target. Every returned
-        solution satisfies ``|p(q) - p_target| <= tol * scale``, an orientation
-        error ``<= tol`` rad and the position limits, checked by a final FK.
-
-        Parameters
-        ----------
-        T : array_like, shape (..., 4, 4)
-            Target tool poses (rigid transforms, m).
-        q0, tol, max_iter, restarts, seed, return_mask
-            As :meth:`ik_numeric`; ``tol`` also bounds the orientation error in rad.
-
-        Returns
-        -------
-        q : ndarray, shape (..., n)
-        ok : ndarray of bool, shape (...), only with ``return_mask=True``
-
-        Examples
-        --------
-        >>> from armtraj.models import puma560
-        >>> robot = puma560()
-        >>> T = robot.pose([0.1, 0.7, -0.8, 0.2, 0.5, 0.3])
-        >>> q = robot.ik_pose(T)
-        >>> np.allclose(robot.pose(q), T)
-        True
-        """
-        T = check_transform(T, "T")
-        return self._ik_arrays(T[..., :3, 3], T[..., :3, :3], q0, tol, max_iter, restarts, seed, return_mask)
-
-    def ik_solve(self, target: npt.ArrayLike, q0: npt.ArrayLike | None = None, *, tol: float = IK_TOL,
-                 max_iter: int = 30, restarts: int = 100, seed: int = 0) -> IKResult:
-        """The numeric IK's whole result for tool positions ``(..., 3)`` or poses ``(..., 4, 4)``: never raises for
-        a target it cannot solve.
-
-        Parameters
-        ----------
-        target : array_like, shape (..., 3) or (..., 4, 4)
-            Tool positions (m) for position-only IK, or tool poses (rigid transforms).
-        q0, tol, max_iter, restarts, seed
-            As :meth:`ik_numeric`.
-
-        Returns
-        -------
-        armtraj.ik.IKResult
-            ``q``, ``success``, ``iterations``, ``searches``, ``position_error``,
-            ``orientation_error`` and ``reason``, one entry per target.
-
-        Examples
-        --------
-        >>> arm = from_dh([Revolute(a=1.0, qlim=(-1.0, 1.0)), Revolute(a=1.0, qlim=(0.0, 1.0))])
-        >>> res = arm.ik_solve([[1.1451, 1.443, 0.0], [-0.1533, 1.9317, 0.0]])
-        >>> res.success.tolist()
-        [True, False]
-        >>> str(res.reason[1])
-        'solutions found only outside the position limits: joint 1 near 1.39 rad, about 0.39 rad above q_max = 1 rad'
-        """
-        arr = np.asarray(target) if not isinstance(target, np.ndarray) else target
-        if arr.ndim >= 2 and arr.shape[-2:] == (4, 4):
-            T = check_transform(arr, "target")
-            p, R = T[..., :3, 3], T[..., :3, :3]
-        else:
-            p, R = _validate.as_vectors(target, "target"), None
-        return ik.solve(self, p, R, q0, tol=tol, max_iter=max_iter, restarts=restarts, seed=seed)
-
-    def _ik_arrays(self, p, R, q0, tol, max_iter, restarts, seed, return_mask):
-        """:func:`armtraj.ik.solve` as arrays: ``q`` (NaN rows where failed) and the mask, or the error."""
-        result = ik.solve(self, p, R, q0, tol=tol, max_iter=max_iter, restarts=restarts, seed=seed)
-        if not return_mask and not result.all_solved:
-            raise ik.failure(result, self._name, self.scale, float(tol), restarts, R is not None)
-        q = result.q.copy()
-        q[~result.success] = np.nan
-        return (q, result.success) if return_mask else q
 
 
 def from_dh(

@@ -1,11 +1,11 @@
 """The numeric IK (armtraj.ik): fk(ik(x)) = x on seeded random reachable targets of every model, the position
 limits kept (and named, with the amount, where only solutions outside them exist), the result object, and the
-solver's parts against their definitions."""
+solver's runs (its parts: test_ik_arm.py, test_ik_batch.py)."""
 
 import numpy as np
 import pytest
 
-from armtraj import ik, models
+from armtraj import models
 from armtraj.ik import IKResult
 from armtraj.poses import rotvec
 from armtraj.robot import Prismatic, Revolute, from_dh
@@ -113,55 +113,7 @@ def test_results_do_not_depend_on_the_seed_library_being_cached():
         assert np.array_equal(r.q, first.q) and np.array_equal(r.iterations, first.iterations)
 
 
-# --- the solver's parts ---------------------------------------------------------------------------
-
-
-def test_wrist_flips_are_found_and_keep_the_pose():
-    puma, u = models.puma560(), models.ur5()
-    flips = puma._ik_tables.flips
-    assert len(flips) == 1  # the spherical wrist: (q4 + pi, -q5, q6 + pi)
-    b, sg = flips[0]
-    np.testing.assert_array_equal(sg, [1, 1, 1, 1, -1, 1])
-    q = np.random.default_rng(3).uniform(-3, 3, (20, 6))
-    np.testing.assert_allclose(puma.pose(q * sg + b), puma.pose(q), atol=1e-12 * puma.scale)
-    assert u._ik_tables.flips == ()  # the UR5's last three axes do not intersect
-
-
-def test_lean_orientation_residual_equals_rotation_vector():
-    robot = models.puma560()
-    tables = robot._ik_tables
-    rng = np.random.default_rng(4)
-    q = rng.uniform(-2, 2, (200, 6))
-    T = robot.pose(rng.uniform(-2, 2, (200, 6)))
-    e, J, _ = tables.residual(np.ascontiguousarray(q.T), np.ascontiguousarray(T[:, :3, 3].T),
-                              np.ascontiguousarray(np.moveaxis(T[:, :3, :3], 0, -1)))
-    top = robot.pose(q)
-    want = rotvec(T[:, :3, :3] @ np.swapaxes(top[:, :3, :3], 1, 2))
-    far = np.linalg.norm(want, axis=1) > 3.0  # near pi the lean form is only a direction
-    np.testing.assert_allclose(e[3:].T[~far], want[~far], rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(e[:3].T * robot.scale, T[:, :3, 3] - top[:, :3, 3], rtol=1e-12, atol=1e-15)
-    Js = robot.geometric_jacobian(q) * tables.jac_scale
-    np.testing.assert_allclose(np.moveaxis(J, -1, 0), Js, rtol=1e-12, atol=1e-15)
-
-
-@pytest.mark.parametrize("d, w", [(3, 10), (6, 1000), (7, 500)])
-def test_batched_cholesky_equals_lapack(d, w):
-    rng = np.random.default_rng(d)
-    M = rng.normal(size=(w, d, d))
-    A = M @ np.swapaxes(M, 1, 2) + 1e-3 * np.eye(d)
-    b = rng.normal(size=(w, d))
-    got = ik.solve_spd(np.ascontiguousarray(np.moveaxis(A, 0, -1)), np.ascontiguousarray(b.T)).T
-    np.testing.assert_allclose(got, np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
-
-
-@pytest.mark.parametrize("k, n, w", [(6, 6, 50), (6, 6, 400), (3, 7, 40), (6, 7, 400)])
-def test_damped_step_is_the_regularised_normal_equations(k, n, w):
-    rng = np.random.default_rng(k * n + w)
-    J, e, lam = rng.normal(size=(k, n, w)), rng.normal(size=(k, w)), rng.uniform(1e-3, 1.0, w)
-    Jm = np.moveaxis(J, -1, 0)
-    want = np.linalg.solve(np.swapaxes(Jm, 1, 2) @ Jm + lam[:, None, None] * np.eye(n),
-                           (np.swapaxes(Jm, 1, 2) @ e.T[..., None]))[..., 0]
-    np.testing.assert_allclose(ik.damped_step(J, e, lam).T, want, rtol=1e-8, atol=1e-10)
+# --- whole runs of the solver ----------------------------------------------------------------------
 
 
 def test_exact_first_guesses_come_back_unchanged():
@@ -184,46 +136,6 @@ def test_puma_ik_batch_is_complete_and_verified():
     assert np.all(np.linalg.norm(rotvec(got[:, :3, :3] @ np.swapaxes(T[ok, :3, :3], 1, 2)), axis=1) <= 1e-9)
     lo, hi = robot.qlim.T
     assert np.all((sol[ok] >= lo) & (sol[ok] <= hi))
-
-
-@pytest.mark.parametrize("make", ["puma560", "cartesian_prismatic"])
-def test_library_table_equals_the_arm_at_its_configurations(make):
-    """The table that primes library-seeded IK rows is the pose and scaled Jacobian at the library's configurations."""
-    robot = models.puma560() if make == "puma560" else from_dh(
-        [Prismatic(qlim=(0.0, 0.5)), Prismatic(alpha=-np.pi / 2, theta=-np.pi / 2, qlim=(0.0, 0.4)),
-         Revolute(d=0.2, a=0.1, qlim=(-2.0, 2.0))])
-    tables = robot._ik_tables
-    q = tables.library[0]
-    B = tables.library_posejac
-    n, w = robot.n, q.shape[0]
-    np.testing.assert_allclose(np.moveaxis(B[:12].reshape(3, 4, w), -1, 0), robot.pose(q)[:, :3],
-                               rtol=0, atol=1e-12 * robot.scale)
-    Js = robot.geometric_jacobian(q) * tables.jac_scale
-    np.testing.assert_allclose(np.moveaxis(B[12:].reshape(6, n, w), -1, 0), Js, rtol=1e-12, atol=1e-15)
-    lo, hi = robot.qlim.T
-    assert np.all((q >= lo) & (q <= hi))
-
-
-def test_first_library_ranks_come_nearest_first():
-    """``seed_distances(..., nearest=k)``: the k smallest distances of each target, in order, marked used."""
-    robot = models.puma560()
-    rng = np.random.default_rng(8)
-    T = robot.pose(rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (300, 6)))
-    P, R = T[:, :3, 3], T[:, :3, :3]
-    D = robot._ik_tables.seed_distances(P, R)
-    D2, near = robot._ik_tables.seed_distances(P, R, nearest=3)
-    want = np.argsort(D, axis=1, kind="stable")[:, :3]
-    np.testing.assert_array_equal(np.take_along_axis(D, near, axis=1), np.take_along_axis(D, want, axis=1))
-    assert np.all(np.isinf(np.take_along_axis(D2, near, axis=1)))
-    assert np.isfinite(D2).sum() == D.size - near.size
-
-
-def test_with_limits_rebuilds_the_solver_tables():
-    arm = from_dh([Revolute(a=1.0), Revolute(a=1.0)])
-    narrow = arm.with_limits(q_min=[-1.0, 0.0], q_max=[1.0, 1.0])
-    assert narrow._ik_tables is not arm._ik_tables
-    lo, hi = narrow.qlim.T
-    assert np.all((narrow._ik_tables.library[0] >= lo) & (narrow._ik_tables.library[0] <= hi))
 
 
 # --- against the Robotics Toolbox -----------------------------------------------------------------

@@ -1,0 +1,47 @@
+"""The IK's batch (armtraj._ik_batch): its linear algebra against LAPACK and the normal equations, and its runs.
+
+Seeded random matrices for the batched Cholesky and the damped step (both forms, ``n <= k`` and
+``n > k``); seeded random targets for :func:`solve_batch`: converged rows reach their targets,
+unreachable ones spend exactly their budget of first guesses.
+"""
+
+import numpy as np
+import pytest
+
+from armtraj import _ik_batch, models
+
+
+@pytest.mark.parametrize("d, w", [(3, 10), (6, 1000), (7, 500)])
+def test_batched_cholesky_equals_lapack(d, w):
+    rng = np.random.default_rng(d)
+    M = rng.normal(size=(w, d, d))
+    A = M @ np.swapaxes(M, 1, 2) + 1e-3 * np.eye(d)
+    b = rng.normal(size=(w, d))
+    got = _ik_batch.solve_spd(np.ascontiguousarray(np.moveaxis(A, 0, -1)), np.ascontiguousarray(b.T)).T
+    np.testing.assert_allclose(got, np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
+
+
+@pytest.mark.parametrize("k, n, w", [(6, 6, 50), (6, 6, 400), (3, 7, 40), (6, 7, 400)])
+def test_damped_step_is_the_regularised_normal_equations(k, n, w):
+    rng = np.random.default_rng(k * n + w)
+    J, e, lam = rng.normal(size=(k, n, w)), rng.normal(size=(k, w)), rng.uniform(1e-3, 1.0, w)
+    Jm = np.moveaxis(J, -1, 0)
+    want = np.linalg.solve(np.swapaxes(Jm, 1, 2) @ Jm + lam[:, None, None] * np.eye(n),
+                           (np.swapaxes(Jm, 1, 2) @ e.T[..., None]))[..., 0]
+    np.testing.assert_allclose(_ik_batch.damped_step(J, e, lam).T, want, rtol=1e-8, atol=1e-10)
+
+
+def test_the_batch_solves_reachable_targets_and_spends_the_budget_on_unreachable_ones():
+    robot = models.puma560()
+    tables = robot._ik_tables
+    rng = np.random.default_rng(21)
+    q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (40, 6))
+    P = np.concatenate([robot.fk(q), [[5.0, 0.0, 0.0], [0.0, -4.0, 1.0]]])  # two far out of reach
+    tol, budget = 1e-9, 4
+    out = _ik_batch.solve_batch(tables, np.ascontiguousarray(P), None, None, tol, 30, budget, np.random.default_rng(0))
+    err = np.linalg.norm(robot.fk(out.q) - P, axis=1)
+    solved = err <= tol * robot.scale
+    assert solved[:40].mean() >= 0.95
+    assert not solved[40:].any()
+    np.testing.assert_array_equal(out.searches[40:], budget)
+    assert np.all(out.searches >= 1) and np.all(out.iterations >= 1)
