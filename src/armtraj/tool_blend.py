@@ -526,7 +526,7 @@ def tool_blend(poses: npt.ArrayLike, blend_radius: npt.ArrayLike, *, orientation
         implied[sel] = tangent[sel] * _deviation_per_length(kind, _subset(corners, sel))
     cusps = mid[1:-1][~corners.straight & (tangent == 0)]
     geometry = BlendedPath(p, (), kind, float(implied.max(initial=0.0)), pieces, tangent, mid, cusps,
-                           mid[1:-1][corners.straight])
+                           mid[1:-1][_passes(corners, tangent, seg)])
     sphere = _sphere(geometry, corners, r, mid)
     w = _rotvec(np.einsum("nij,nkj->nik", T[1:, :3, :3], T[:-1, :3, :3]))
     turns = _turn_table(T[:, :3, :3], seg, r, sphere, geometry.length)
@@ -536,6 +536,14 @@ def tool_blend(poses: npt.ArrayLike, blend_radius: npt.ArrayLike, *, orientation
     stops = _stops(corners, r, w / seg[:, None], mid)
     return ToolBlendPath(T[0].copy(), T[-1].copy(), timing, _rotvec(T[-1, :3, :3] @ T[0, :3, :3].T), r, kind,
                          geometry, turns, sphere, stops, T)
+
+
+def _passes(corners, tangent, seg):
+    """The straight corners whose waypoint is no knot of the position: not where a neighbour's blend ends."""
+    reached = np.zeros(corners.straight.size, dtype=bool)
+    reached[1:] |= tangent[:-1] >= seg[1:-1]  # the blend before ends on the waypoint
+    reached[:-1] |= tangent[1:] >= seg[1:-1]  # the blend after starts on it
+    return corners.straight & ~reached
 
 
 def _merged(knots, tol):
