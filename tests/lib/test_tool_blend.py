@@ -379,3 +379,23 @@ def test_a_seven_joint_panda_follows_the_tool_path_with_its_redundancy_resolved(
     path = tool_blend(p, r, orientation=R, kind="smooth")
     jp = armtraj.joint_path(panda, path)
     check_arm_path(panda, path, jp, 0.24)
+
+
+def test_a_ur5_timed_under_a_collaborative_tool_speed_keeps_it_between_samples(ur5):
+    p, R, r = arm_problem(ur5, 2)
+    path = tool_blend(p, r, orientation=R)
+    jp = armtraj.joint_path(ur5, path)
+    vmax, amax, v_tool, w_tool = ur5.limits.vmax, np.full(6, 6.0), 0.25, 1.0
+    timed = armtraj.time_optimal(jp, vmax, amax, limits=ur5.limits, robot=ur5, tool_speed=(v_tool, w_tool))
+    t = np.linspace(timed.t0, timed.tf, 20001)
+    q, qd, qdd = timed.evaluate(t)
+    assert np.all(np.abs(qd) <= vmax * (1 + 1e-9)) and np.all(np.abs(qdd) <= amax * (1 + 1e-9))
+    J = ur5.geometric_jacobian(q)
+    v = np.linalg.norm(np.einsum("nij,nj->ni", J[:, :3], qd), axis=1)
+    w = np.linalg.norm(np.einsum("nij,nj->ni", J[:, 3:], qd), axis=1)
+    assert v.max() <= v_tool * (1 + 1e-9) and w.max() <= w_tool * (1 + 1e-9)
+    # s is the tool's arc length, so the path speed is the tool's speed: the same bound, read without the arm
+    s, sd, _ = timed.s(t)
+    assert np.allclose(sd, v, rtol=1e-6, atol=1e-9 * v_tool)
+    assert timed.tf >= path.length / v_tool  # no motion covers the length faster
+    assert v.max() >= v_tool * (1 - 1e-3)  # and the limit binds somewhere
