@@ -1,0 +1,284 @@
+"""Torque and tool-speed limits in ``time_optimal`` (issue 20, item 4): against toppra, the dynamics, and the limits.
+
+References from elsewhere: toppra 0.6.10's ``JointTorqueConstraint`` (with the robot's own inverse
+dynamics, so that both solve the same problem) and a tool-speed constraint in toppra's own form (a
+bound on the squared path speed at each grid point, :func:`armtraj.timing.peers.tool_speed_constraint`);
+the robot's ``inverse_dynamics`` and ``geometric_jacobian`` for the rows' coefficients; and the limits
+themselves on 20001 samples in time, between grid points too.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import armtraj
+from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
+from armtraj.timing.dynamic import check_dynamic
+
+URDF = Path(__file__).parent.parent / "data" / "urdf"
+
+#: Relative excess over a limit allowed anywhere on the motion, between grid points too (issue 18: 1e-9).
+BETWEEN_RTOL = 1e-9
+#: Issue 20: torque- and tool-speed-limited durations within 0.5 % of toppra's on the same paths and grids.
+TOPPRA_RTOL = 5e-3
+#: The joint acceleration limit of these tests (rad/s^2): high, so that the torques bind.
+AMAX = 30.0
+#: A nominal posture per arm, away from the singularities; the waypoints scatter around it.
+HOME = {"ur5": [0.0, -1.2, 1.2, -1.4, -1.6, 0.0], "panda": [0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8]}
+
+
+@pytest.fixture(scope="module")
+def arms():
+    return {"ur5": armtraj.from_urdf(URDF / "ur5_robot.urdf", tip="tool0"),
+            "panda": armtraj.from_urdf(URDF / "panda.urdf", tip="panda_link8")}
+
+
+def random_path(rng, home, m=4, spread=0.6):
+    """A clamped cubic spline through ``m`` random waypoints near ``home``, end slopes the end chords."""
+    pts = np.asarray(home) + rng.uniform(-spread, spread, (m, len(home)))
+    h = 1.0 / (m - 1)
+    return armtraj.spline_through(np.linspace(0.0, 1.0, m), pts, v0=(pts[1] - pts[0]) / h,
+                                  vf=(pts[-1] - pts[-2]) / h)
+
+
+def binding_effort(robot, path, fraction=0.5):
+    """A torque limit that binds along the path and that the gravity load leaves room in: the larger of
+    ``fraction`` of the maker's and 1.3 times the largest gravity load along the path."""
+    q = path.evaluate(np.linspace(path.t0, path.tf, 2001))[0]
+    g = np.abs(robot.gravity(q)).max(axis=0)
+    return np.maximum(fraction * robot.limits.effort, 1.3 * g)
+
+
+def dense(timed, n=20001):
+    return np.linspace(0.0, timed.tf, n)
+
+
+def assert_motion(timed, path, robot, effort=None, tool=None):
+    """End states, continuity and every limit on 20001 samples in time (relative ``BETWEEN_RTOL``)."""
+    t = dense(timed)
+    q, qd, qdd = timed.evaluate(t)
+    scale = np.abs(path.evaluate(np.array([path.t0, path.tf]))[0]).max()
+    assert np.abs(q[0] - path(path.t0)).max() <= 1e-12 * scale and np.abs(q[-1] - path(path.tf)).max() <= 1e-12 * scale
+    assert np.abs(qd[0]).max() == 0.0 and np.abs(qd[-1]).max() <= 1e-9 * np.abs(qd).max()  # rest to rest
+    # the joint rates are continuous (s' is; s'' may jump at grid times): no step larger than the largest
+    # change that the acceleration limit allows over one sample spacing
+    assert np.abs(np.diff(qd, axis=0)).max() <= AMAX * (t[1] - t[0]) * (1 + 1e-6)
+    assert np.all(np.abs(qd) <= timed.vmax * (1 + BETWEEN_RTOL))
+    assert np.all(np.abs(qdd) <= timed.amax * (1 + BETWEEN_RTOL))
+    if effort is not None:
+        tau = robot.inverse_dynamics(q, qd, qdd)
+        assert np.all(np.abs(tau) <= effort * (1 + BETWEEN_RTOL))
+        np.testing.assert_allclose(torques(timed, t), tau, rtol=0, atol=1e-12 * np.abs(tau).max())
+    if tool is not None:
+        v = tool_speeds(timed, t)
+        for k, lim in enumerate(tool):
+            if lim is not None:
+                assert v[:, k].max() <= lim * (1 + BETWEEN_RTOL)
+
+
+# --- the rows' coefficients are the dynamics' -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms, name):
+    # tau(s) = a u + b x + c with a = M q', b = M q'' + C(q, q') q', c = g(q) equals inverse_dynamics at
+    # qd = q' sqrt(x), qdd = q' u + q'' x, for random (q, q', q'', u, x); |J_v q'| sqrt(x) is the tool speed
+    robot = arms[name]
+    rng = np.random.default_rng(3)
+    n, K = robot.n, 50
+    q, dq, ddq = rng.uniform(-2, 2, (K, n)), rng.uniform(-1, 1, (K, n)), rng.uniform(-3, 3, (K, n))
+    u, x = rng.uniform(-2, 2, K), rng.uniform(0, 4, K)
+    dyn = check_dynamic(robot, robot.limits.effort, (0.5, 1.0), n)
+    feat = dyn.features(q, dq, ddq)
+    a, b, c = dyn.torque_coefficients(feat)
+    tau = robot.inverse_dynamics(q, dq * np.sqrt(x)[:, None], dq * u[:, None] + ddq * x[:, None])
+    np.testing.assert_allclose(a * u[:, None] + b * x[:, None] + c, tau, rtol=0, atol=1e-10 * np.abs(tau).max())
+    J = robot.geometric_jacobian(q)
+    v = np.linalg.norm(np.einsum("kij,kj->ki", J[:, :3], dq), axis=1)
+    w = np.linalg.norm(np.einsum("kij,kj->ki", J[:, 3:], dq), axis=1)
+    np.testing.assert_allclose(dyn.tool_rates(feat), np.stack([v, w], axis=1), rtol=1e-12)
+    ratios = dyn.ratios(feat, x, u)
+    np.testing.assert_allclose(ratios[:, :n], tau / robot.limits.effort, rtol=0, atol=1e-10 * np.abs(tau).max())
+    np.testing.assert_allclose(ratios[:, n:], np.stack([v / 0.5, w / 1.0], axis=1) * np.sqrt(x)[:, None], rtol=1e-12)
+
+
+# --- against toppra on seeded random paths ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name, seed, n_grid", [("ur5", 0, 200), ("ur5", 1, 1000), ("panda", 2, 200),
+                                                ("panda", 3, 1000)])
+def test_torque_limited_durations_match_toppra_and_the_torques_hold_between_grid_points(arms, name, seed, n_grid):
+    robot = arms[name]
+    path = random_path(np.random.default_rng(seed), HOME[name])
+    effort = binding_effort(robot, path)
+    timed = time_optimal(path, robot.limits.vmax, AMAX, n_grid=n_grid, robot=robot, effort=effort)
+    ref = toppra_reference(path, robot.limits.vmax, AMAX, n_grid=n_grid, robot=robot, effort=effort)
+    assert timed.tf == pytest.approx(ref.tf, rel=TOPPRA_RTOL)
+    # the torque limit binds somewhere (the case tests it), and the motion is slower than without it
+    assert "torque" in set(timed.info["binding"].tolist())
+    free = time_optimal(path, robot.limits.vmax, AMAX, n_grid=n_grid)
+    assert timed.tf > free.tf
+    assert_motion(timed, path, robot, effort=effort)
+
+
+@pytest.mark.parametrize("name, seed, tool", [("ur5", 4, (0.4, None)), ("ur5", 5, (0.5, 1.0)),
+                                              ("panda", 6, (0.25, None)), ("panda", 7, (None, 0.8))])
+def test_tool_speed_limited_durations_match_toppra_and_hold_between_grid_points(arms, name, seed, tool):
+    robot = arms[name]
+    path = random_path(np.random.default_rng(seed), HOME[name])
+    timed = time_optimal(path, robot.limits.vmax, AMAX, n_grid=400, robot=robot, tool_speed=tool)
+    ref = toppra_reference(path, robot.limits.vmax, AMAX, n_grid=400, robot=robot, tool_speed=tool)
+    assert timed.tf == pytest.approx(ref.tf, rel=TOPPRA_RTOL)
+    assert "tool" in set(timed.info["binding"].tolist())
+    assert_motion(timed, path, robot, tool=tool)
+    # the tool limit binds: somewhere on the motion the tool's speed comes within 1e-3 of it
+    v = tool_speeds(timed, dense(timed))
+    assert max(v[:, k].max() / lim for k, lim in enumerate(tool) if lim is not None) >= 1 - 1e-3
+
+
+@pytest.mark.parametrize("name, seed", [("ur5", 8), ("panda", 9)])
+def test_torque_and_tool_speed_together_on_the_automatic_grid(arms, name, seed):
+    robot = arms[name]
+    path = random_path(np.random.default_rng(seed), HOME[name])
+    effort = binding_effort(robot, path, 0.4)
+    tool = (0.6, None)
+    timed = time_optimal(path, robot.limits.vmax, AMAX, robot=robot, effort=effort, tool_speed=tool)
+    assert timed.info["grid"] == "auto"
+    assert_motion(timed, path, robot, effort=effort, tool=tool)
+    # toppra on a fine grid (its discretisation error falls as the grid does): within 0.5 %
+    ref = toppra_reference(path, robot.limits.vmax, AMAX, n_grid=2000, robot=robot, effort=effort, tool_speed=tool)
+    assert timed.tf == pytest.approx(ref.tf, rel=TOPPRA_RTOL)
+
+
+# --- which limit binds where -------------------------------------------------------------------------------
+
+
+def test_binding_names_the_limit_that_is_reached_in_each_interval(arms):
+    robot = arms["ur5"]
+    path = random_path(np.random.default_rng(10), HOME["ur5"])
+    effort = binding_effort(robot, path)
+    timed = time_optimal(path, robot.limits.vmax, AMAX, n_grid=150, robot=robot, effort=effort,
+                         tool_speed=(1.5, None))
+    binding = timed.info["binding"]
+    assert binding.shape == (timed.grid.size - 1,)
+    assert set(binding.tolist()) <= {"velocity", "acceleration", "torque", "tool", "none"}
+    # read each interval on 33 points of its own, both ends included, with the interval's own s'' (it jumps at
+    # the grid points): qd = q' s', qdd = q' s'' + q'' s'^2; compare the kind named with the ratios found there
+    f = np.linspace(0.0, 1.0, 33)
+    i = np.repeat(np.arange(timed.grid.size - 1), f.size)
+    s = timed.grid[i] + np.tile(f, timed.grid.size - 1) * np.diff(timed.grid)[i]
+    q, dq, ddq = path.evaluate(s)
+    x = np.maximum(timed.x[i] + 2 * timed.u[i] * (s - timed.grid[i]), 0.0)
+    qd, qdd = dq * np.sqrt(x)[:, None], dq * timed.u[i][:, None] + ddq * x[:, None]
+    J = robot.geometric_jacobian(q)
+    shape = (timed.grid.size - 1, f.size)
+    ratio = {"velocity": (np.abs(qd) / timed.vmax).max(axis=1), "acceleration": (np.abs(qdd) / AMAX).max(axis=1),
+             "torque": (np.abs(robot.inverse_dynamics(q, qd, qdd)) / effort).max(axis=1),
+             "tool": np.linalg.norm(np.einsum("kij,kj->ki", J[:, :3], qd), axis=1) / 1.5}
+    ratio = {k: v.reshape(shape).max(axis=1) for k, v in ratio.items()}
+    for kind in ("velocity", "acceleration", "torque", "tool"):
+        at = binding == kind
+        if at.any():  # where a kind is named, it is at its limit there (to the 0.1 % of BINDING_RTOL)
+            assert ratio[kind][at].min() >= 1 - 2e-3
+            np.testing.assert_allclose(timed.info["peak_ratios"][kind][at], ratio[kind][at], rtol=2e-3)
+    assert {"velocity", "acceleration", "torque", "tool"} <= set(binding.tolist())  # each kind binds somewhere
+
+
+# --- properties ---------------------------------------------------------------------------------------------
+
+
+def test_stretching_the_path_parameter_gives_the_same_motion_in_time(arms):
+    # q2(s) = q(s / k): the same geometry, so the same motion in time, whatever the unit of s
+    robot = arms["ur5"]
+    rng = np.random.default_rng(11)
+    pts = np.asarray(HOME["ur5"]) + rng.uniform(-0.6, 0.6, (4, 6))
+    effort = None
+    out = []
+    for k in (1.0, 7.0):
+        s = np.linspace(0.0, k, 4)
+        h = s[1] - s[0]
+        path = armtraj.spline_through(s, pts, v0=(pts[1] - pts[0]) / h, vf=(pts[-1] - pts[-2]) / h)
+        effort = binding_effort(robot, path) if effort is None else effort
+        out.append(time_optimal(path, robot.limits.vmax, AMAX, n_grid=300, robot=robot, effort=effort,
+                                tool_speed=(0.5, None)))
+    a, b = out
+    assert b.tf == pytest.approx(a.tf, rel=1e-9)
+    t = dense(a, 2001)
+    # equal to the tightening's resolution (TIGHTEN_MIN, 1e-7 of a limit), relative to the motion's range
+    span = np.ptp(pts, axis=0).max()
+    np.testing.assert_allclose(b(t), a(t), rtol=0, atol=1e-7 * span)
+    np.testing.assert_allclose(torques(b, t), torques(a, t), rtol=0, atol=1e-6 * np.abs(effort).max())
+
+
+def test_limits_that_never_bind_change_nothing_and_tighter_ones_cost_time(arms):
+    robot = arms["panda"]
+    path = random_path(np.random.default_rng(12), HOME["panda"])
+    free = time_optimal(path, robot.limits.vmax, AMAX, n_grid=200)
+    loose = time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, effort=1e4 * robot.limits.effort,
+                         tool_speed=(1e3, 1e4))
+    assert loose.tf == pytest.approx(free.tf, rel=1e-12)
+    np.testing.assert_allclose(loose.x, free.x, rtol=1e-12)
+    effort = binding_effort(robot, path)
+    tf = [time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, effort=effort * f).tf
+          for f in (1.0, 1.5, 3.0)]
+    assert tf[0] > tf[1] > tf[2] >= free.tf * (1 - 1e-12)
+    v = [time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, tool_speed=(lim, None)).tf
+         for lim in (0.2, 0.4)]
+    assert v[0] > v[1]
+
+
+# --- bad inputs ---------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def ur5_path():
+    return random_path(np.random.default_rng(13), HOME["ur5"])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(effort=100.0), "effort needs the robot"),
+    (dict(tool_speed=(0.5, None)), "tool_speed needs the robot"),
+    (dict(robot="ur5", effort=100.0), "robot must be an armtraj.Robot"),
+    (dict(robot=True, effort=[1.0] * 5), "effort"),
+    (dict(robot=True, effort=[100.0] * 5), "effort"),
+    (dict(robot=True, effort=[100.0, -1.0, 100.0, 28.0, 28.0, 28.0]), "effort must be > 0"),
+    (dict(robot=True, effort=[100.0, np.nan, 100.0, 28.0, 28.0, 28.0]), "effort must not be NaN"),
+    (dict(robot=True, tool_speed=0.5), "tool_speed must be a pair"),
+    (dict(robot=True, tool_speed=(0.5, 1.0, 2.0)), "tool_speed must be a pair"),
+    (dict(robot=True, tool_speed=(-0.5, None)), "tool_speed"),
+    (dict(robot=True, tool_speed=(0.5, 0.0)), "tool_speed"),
+    (dict(robot=True, effort=[150.0] * 6, jmax=50.0), "not supported with jmax"),
+])
+def test_bad_inputs_raise_value_errors_that_name_the_argument(arms, ur5_path, kwargs, match):
+    kwargs = {**kwargs}
+    if kwargs.get("robot") is True:
+        kwargs["robot"] = arms["ur5"]
+    with pytest.raises(ValueError, match=match):
+        time_optimal(ur5_path, arms["ur5"].limits.vmax, AMAX, n_grid=50, **kwargs)
+
+
+def test_a_robot_of_another_size_or_without_inertials_is_refused(arms, ur5_path):
+    with pytest.raises(ValueError, match="robot has 7 joints but the path has 6"):
+        time_optimal(ur5_path, 3.0, AMAX, n_grid=50, robot=arms["panda"], effort=50.0)
+    with pytest.raises(ValueError, match="no link inertials"):
+        time_optimal(ur5_path, 3.0, AMAX, n_grid=50, robot=armtraj.models.ur5(), effort=100.0)
+    # the DH UR5 has no inertials but a Jacobian: the tool-speed limit needs no dynamics
+    timed = time_optimal(ur5_path, 3.0, AMAX, n_grid=50, robot=armtraj.models.ur5(), tool_speed=(0.3, None))
+    assert tool_speeds(timed, dense(timed, 2001))[:, 0].max() <= 0.3 * (1 + BETWEEN_RTOL)
+
+
+def test_a_torque_limit_below_the_gravity_load_is_refused_with_where(arms, ur5_path):
+    robot = arms["ur5"]
+    q = ur5_path.evaluate(np.linspace(0, 1, 201))[0]
+    g = np.abs(robot.gravity(q)).max(axis=0)
+    with pytest.raises(ValueError, match=r"effort: the gravity load of joint \d reaches .* at s = "):
+        time_optimal(ur5_path, robot.limits.vmax, AMAX, n_grid=50, robot=robot, effort=np.maximum(0.5 * g, 1.0))
+
+
+def test_torques_need_a_robot(ur5_path):
+    timed = time_optimal(ur5_path, 3.0, AMAX, n_grid=20)
+    with pytest.raises(ValueError, match="torques needs the robot"):
+        torques(timed)
+    with pytest.raises(ValueError, match="tool_speeds needs the robot"):
+        tool_speeds(timed)
