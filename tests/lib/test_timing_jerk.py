@@ -106,26 +106,34 @@ def test_duration_approaches_the_jerk_unlimited_one():
         t_free = armtraj.time_optimal(path, vmax, amax).duration
         ratios = [time_optimal_jerk(path, vmax, amax, f * amax / t_free).duration / t_free for f in (10, 100, 1e3)]
         assert all(b <= a for a, b in zip(ratios, ratios[1:])), (name, ratios)
-        assert ratios[-1] >= 1 - 1e-3
-        # at jmax = 1e3 amax / duration: within 1 % on the line (1.002 here); the issue's 1 % is not yet met on every
-        # spline (1.0106 here, 1.004-1.006 on a seeded sample of 5); the blend 1.0065 here (1.001-1.002 on 5)
-        assert ratios[-1] <= (1.01 if name == "line" else 1.015), (name, ratios)
+        assert 1 - 1e-3 <= ratios[-1] <= 1.01, (name, ratios)
 
 
-def test_smooth_blend_is_followed_through_its_fit():
-    rng = np.random.default_rng(5)
-    pts = rng.normal(size=(5, 4))
-    path = blend_through(pts, 0.3, kind="smooth")
-    vmax, amax = np.full(4, 1.0), np.full(4, 2.0)
-    jmax = np.full(4, 200.0)
-    traj = time_optimal_jerk(path, vmax, amax, jmax)
-    assert traj.info["path_source"] == "quintic fit"
-    assert traj.info["path_fit_error"] <= 1e-9 * np.abs(pts).max()
+def _problem(kind: str, rng):
+    """A seeded random problem of issue 21's goal: a line, a spline through 3-8 waypoints or a smooth blend
+    (2-7 joints), limits drawn per joint."""
+    n = int(rng.integers(2, 8))
+    if kind == "line":
+        path = _line(rng.normal(size=n), rng.normal(size=n))
+    elif kind == "spline":
+        path = _spline(rng, n, int(rng.integers(3, 9)))
+    else:
+        path = blend_through(rng.normal(size=(int(rng.integers(3, 9)), n)), 0.2, kind="smooth")
+    return path, rng.uniform(0.5, 2.0, n), rng.uniform(1.0, 4.0, n)
+
+
+@pytest.mark.parametrize("kind, seed", [("line", 31), ("spline", 32), ("spline", 33), ("spline", 34),
+                                        ("blend", 35), ("blend", 36)])
+def test_within_one_percent_of_the_jerk_unlimited_duration_at_a_large_jmax(kind, seed):
+    """Issue 21's goal: at jmax = 1e3 amax / duration the jerk-limited duration is within 1 % of the
+    jerk-unlimited one, and no limit is exceeded anywhere on the motion."""
+    path, vmax, amax = _problem(kind, np.random.default_rng(seed))
+    t_free = armtraj.time_optimal(path, vmax, amax).duration
+    jmax = 1e3 * amax / t_free
+    traj = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
+    assert t_free * (1 - 1e-3) <= traj.duration <= 1.01 * t_free
+    assert traj.info["jerk_unlimited_duration"] == pytest.approx(t_free, rel=1e-3)
     _check_motion(traj, path, vmax, amax, jmax)
-    # the motion follows the path: positions along it match the path at the same s
-    s = traj.s(np.linspace(0, traj.tf, 101))[0]
-    q = traj(np.linspace(0, traj.tf, 101))
-    np.testing.assert_allclose(q, path.evaluate(np.clip(s, path.t0, path.tf))[0], atol=1e-8)
 
 
 def test_units_scale():
