@@ -5,6 +5,8 @@
 time-optimal motion, ...) is one more entry: every test below runs on it.
 """
 
+import functools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -97,8 +99,22 @@ def time_optimal(rng):
                                 n_grid=60)
 
 
+@functools.lru_cache(maxsize=None)
+def _jerk_through_a_reversal(seed):
+    rng = np.random.default_rng(seed)
+    a, b = rng.normal(size=3), rng.normal(size=3)
+    path = armtraj.blend_through(np.stack([a, b, a, rng.normal(size=3)]), 0.1, kind="smooth")  # a cusp at b
+    return armtraj.time_optimal(path, rng.uniform(0.5, 2, 3), rng.uniform(0.5, 2, 3), jmax=rng.uniform(2, 10, 3),
+                                n_grid=60)
+
+
+def jerk_joined(rng):
+    """The jerk-limited motion along a path with a cusp: its pieces from rest to rest, joined (built once a seed)."""
+    return _jerk_through_a_reversal(int(rng.integers(2**31)))
+
+
 MOTIONS = [cubic, quintic, lspb, trapezoid, scurve, spline_through, lspb_via, polynomial_through, concatenated,
-           circle, pose, time_optimal]
+           circle, pose, time_optimal, jerk_joined]
 
 
 @pytest.fixture(params=MOTIONS, ids=lambda f: f.__name__)
