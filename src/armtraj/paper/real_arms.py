@@ -51,6 +51,7 @@ __all__ = [
     "PROBLEMS",
     "METHODS",
     "METHOD_LABELS",
+    "ALL_LIMITS",
     "LIMIT_KINDS",
     "Problem",
     "Measured",
@@ -65,6 +66,8 @@ __all__ = [
     "smallest_singular_value",
     "format_table",
     "format_binding",
+    "solver_binding",
+    "format_solver_binding",
     "summary",
 ]
 
@@ -79,14 +82,19 @@ BIND_RTOL = 0.01
 #: The tool's orientation on both lines: its z axis down, its x axis along the base's x.
 TOOL_DOWN = np.diag([1.0, -1.0, -1.0])
 
-METHODS = ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal")
+METHODS = ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal", "joint_limited",
+           "task_limited")
 METHOD_LABELS = {
     "joint_cubic": "joint space, cubic",
     "joint_lspb": "joint space, LSPB",
     "joint_optimal": "joint line, time-optimal",
     "task_cubic": "tool line, cubic",
     "task_optimal": "tool line, time-optimal",
+    "joint_limited": "joint line, all limits",
+    "task_limited": "tool line, all limits",
 }
+#: The methods timed under the torque and tool-speed limits too (time-optimal, ``effort=``, ``tool_speed=``).
+ALL_LIMITS = ("joint_limited", "task_limited")
 #: The limits every motion is measured against, in the order of :meth:`Measured.ratios`.
 LIMIT_KINDS = ("velocity", "acceleration", "torque", "tool speed")
 
@@ -215,6 +223,9 @@ def plan(method: str, path, robot: armtraj.Robot) -> TrajectoryLike:
         return _task_cubic_at_limits(path, lim)
     if method == "task_optimal":
         return armtraj.time_optimal(path, limits=lim)
+    if method in ALL_LIMITS:
+        along = armtraj.straight_path(q0, qf) if method == "joint_limited" else path
+        return armtraj.time_optimal(along, limits=lim, robot=robot, effort=lim.effort, tool_speed=(TOOL_SPEED, None))
     raise ValueError(f"method must be one of {METHODS}, got {method!r}")
 
 
@@ -223,7 +234,8 @@ class Measured:
     """One motion of the Panda, sampled and measured against every limit.
 
     ``t`` (N,) s from 0; ``q``, ``qd``, ``qdd`` (N, 7) rad, rad/s, rad/s^2; ``tau`` (N, 7) N m, the
-    torques :meth:`armtraj.Robot.inverse_dynamics` gives along the motion; ``tool_speed`` (N,) m/s,
+    torques :meth:`armtraj.Robot.inverse_dynamics` gives along the motion, ``tau_gravity`` (N, 7) N m
+    the part that holds the arm against gravity (:meth:`armtraj.Robot.gravity`); ``tool_speed`` (N,) m/s,
     ``|J_v(q) qd|`` of the tool centre point at ``tool`` (N, 3) m; ``smallest_sv`` (N,) the
     smallest singular value of the ``6 x 7`` geometric Jacobian (a measure of the distance from a
     singularity; its rows mix m/rad and rad/rad). ``imposed``: the limit kinds the motion was
@@ -238,6 +250,7 @@ class Measured:
     qd: np.ndarray
     qdd: np.ndarray
     tau: np.ndarray
+    tau_gravity: np.ndarray
     tool: np.ndarray
     tool_speed: np.ndarray
     smallest_sv: np.ndarray
@@ -267,6 +280,7 @@ class Measured:
         return self.ratios() > 1.0 + rtol
 
     def _share(self, mask) -> float:
+        mask = np.asarray(mask, dtype=float)
         return float(np.sum(np.diff(self.t) * 0.5 * (mask[1:] + mask[:-1])) / self.duration)
 
     def time_shares(self, rtol: float = BIND_RTOL) -> dict:
@@ -308,7 +322,7 @@ def measure(method: str, motion, robot: armtraj.Robot, t=None, imposed=("velocit
     J = robot.geometric_jacobian(q)
     v = np.einsum("nij,nj->ni", J[:, :3], qd)
     return Measured(method, METHOD_LABELS.get(method, method), motion, t - motion.t0, q, qd, qdd, tau,
-                    robot.pose(q)[:, :3, 3], np.linalg.norm(v, axis=1),
+                    robot.gravity(q), robot.pose(q)[:, :3, 3], np.linalg.norm(v, axis=1),
                     np.linalg.svd(J, compute_uv=False)[:, -1], robot.limits, tuple(imposed))
 
 
@@ -316,13 +330,33 @@ def compare(problem: Problem, robot: armtraj.Robot | None = None) -> dict:
     """``{method: Measured}`` of every one of :data:`METHODS` on one problem; ``"path"``: the tool line's joint path."""
     robot = panda() if robot is None else robot
     path = task_path(robot, problem)
-    out = {m: measure(m, plan(m, path, robot), robot) for m in METHODS}
+    out = {m: measure(m, plan(m, path, robot), robot, imposed=LIMIT_KINDS if m in ALL_LIMITS else LIMIT_KINDS[:2])
+           for m in METHODS}
     return {"path": path, **out}
 
 
 def motions(results: dict) -> dict:
     """The :class:`Measured` entries of a :func:`compare` result (without its ``"path"``)."""
     return {k: v for k, v in results.items() if isinstance(v, Measured)}
+
+
+def solver_binding(timed) -> dict:
+    """``{kind: fraction of the duration}`` over the grid intervals by the solver's own account
+    (``timed.info["binding"]`` of :func:`armtraj.time_optimal` with torque or tool-speed limits)."""
+    kinds, dt = np.asarray(timed.info["binding"]), np.diff(np.asarray(timed.times, dtype=float))
+    return {k: float(np.sum(dt[kinds == k]) / timed.tf) for k in ("velocity", "acceleration", "torque", "tool", "none")}
+
+
+def format_solver_binding(results: dict) -> str:
+    """Per motion timed under every limit: the share of its duration (%) each limit binds, by the solver."""
+    kinds = ("velocity", "acceleration", "torque", "tool", "none")
+    heads = {"acceleration": "accel.", "tool": "tool speed", "none": "between"}
+    lines = [f"{'motion':<26} " + " ".join(f"{heads.get(k, k):>11}" for k in kinds)]
+    for m in ALL_LIMITS:
+        if m in results:
+            shares = solver_binding(results[m].motion)
+            lines.append(f"{results[m].label:<26} " + " ".join(f"{100 * shares[k]:>10.0f}%" for k in kinds))
+    return "\n".join(lines)
 
 
 def format_table(results: dict) -> str:
@@ -357,18 +391,28 @@ def format_binding(results: dict, rtol: float = BIND_RTOL) -> str:
 
 def summary(by_problem: dict, width: int = 100) -> str:
     """The chapter's conclusions (a Markdown list), every number read from ``{problem name: compare(...)}``."""
-    L = METHOD_LABELS
     out = []
     for name, res in by_problem.items():
         m = motions(res)
-        jo, to, jc, tc = (m[k] for k in ("joint_optimal", "task_optimal", "joint_cubic", "task_cubic"))
-        worst = max(m.values(), key=lambda r: r.peaks()["torque"])
+        jo, to, jc, tc, jl, tl = (m[k] for k in ("joint_optimal", "task_optimal", "joint_cubic", "task_cubic",
+                                                  "joint_limited", "task_limited"))
+        torque = max(r.peaks()["torque"] for r in m.values())
+        held = max(float(np.max(np.abs(r.tau_gravity) / r.limits.effort)) for r in m.values())
+        solver = solver_binding(tl.motion)
+        joint_speed = (f" Near the end of this line the joint velocity limit takes over from the tool's "
+                       f"({solver['velocity']:.0%} of the tool line's time under every limit): the smallest "
+                       f"singular value of the Jacobian falls to {np.min(tl.smallest_sv):.2g} there."
+                       if solver["velocity"] > 0 else "")
         out.append(
-            f"- **{name}**: time-optimal, the tool line takes {to.duration / jo.duration:.3g} times the joint "
-            f"line's {jo.duration:.3g} s; with the paper's cubic, {tc.duration / jc.duration:.3g} times. "
-            f"The smallest singular value along the tool line falls to {np.min(to.smallest_sv):.3g} "
-            f"(joint line: {np.min(jo.smallest_sv):.3g}). At the joint limits every motion drives the tool "
-            f"faster than {TOOL_SPEED:g} m/s (peaks {min(np.max(r.tool_speed) for r in m.values()):.3g}-"
-            f"{max(np.max(r.tool_speed) for r in m.values()):.3g} m/s), and the torques reach "
-            f"{worst.peaks()['torque']:.0%} of the effort limit at most (*{L[worst.method]}*).")
+            f"- **{name}**: at the joint limits alone joint space is faster: the time-optimal joint line "
+            f"takes {jo.duration:.3g} s, the tool line {to.duration / jo.duration - 1:.0%} longer "
+            f"({tc.duration / jc.duration - 1:.0%} with the paper's cubic), and every one of these motions "
+            f"drives the tool at up to {min(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2g}-"
+            f"{max(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2g} m/s. Under the {TOOL_SPEED:g} m/s tool "
+            f"limit (and the torque limits) the answer turns: the tool line takes {tl.duration:.3g} s, the "
+            f"joint line {jl.duration / tl.duration - 1:.1%} more, its tool path being "
+            f"{jl.tool_path_length / tl.tool_path_length - 1:.0%} longer than the {tl.tool_path_length:.2f} m "
+            f"line; the tool speed binds on {solver['tool']:.0%} of the time. The torques never reach their "
+            f"limits: at most {torque:.0%} of the effort, where holding the arm against gravity alone takes up to "
+            f"{held:.0%}.{joint_speed}")
     return "\n".join(textwrap.fill(line, width, subsequent_indent="  ", break_on_hyphens=False) for line in out)
