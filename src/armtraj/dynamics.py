@@ -14,7 +14,7 @@ the robot's table, the derivation's version and the package's source) and
 vectorised over samples. The derivation names the recursion's intermediate
 vectors as it goes (the expressions would otherwise grow exponentially as trees
 along the chain), and ``sympy.cse`` shares what is common within and across those
-steps (:func:`_lambdify`):
+steps (:func:`armtraj._dynamics_codegen.lambdify_program`):
 
 - :func:`inverse_dynamics` is the full recursion;
 - :func:`mass_matrix` is the same recursion with ``qd = 0``, no gravity and
@@ -34,27 +34,27 @@ gravity: ``g(q)`` is the gravity *load*, as in pinocchio and the Toolbox); gravi
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _validate
-from . import _codegen
-from ._codegen import cached_entries
-from .robot import AxisJoint, Robot
+from ._dynamics_codegen import link_parameters, robot_function
+from .dh_rows import AxisJoint
 
-__all__ = ["Inertials", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "puma560_inertials", "to_pinocchio", "GRAVITY"]
+if TYPE_CHECKING:  # annotations only: armtraj.robot imports this module (Robot inherits RobotDynamics)
+    from .robot import Robot
+
+__all__ = ["Inertials", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "RobotDynamics", "puma560_inertials",
+           "to_pinocchio", "GRAVITY"]
 
 #: Gravity's acceleration in the world frame (m/s^2): the base z-axis up.
 GRAVITY = (0.0, 0.0, -9.81)
-
-#: Version of the derivation: part of every cache key.
-_DERIVATION = "dynamics-rnea-1"
-
-#: Samples per call of the generated code: a few thousand keep its ~1000 temporaries in the CPU's cache.
-_CHUNK = 2048
 
 #: Relative tolerance of the symmetry, semi-definiteness and triangle checks of an inertia.
 _INERTIA_RTOL = 1e-9
@@ -180,233 +180,17 @@ class Inertials:
         """The standard parameters of every link, in the generated code's order (Python floats)."""
         I = self.inertia  # noqa: E741
         raw = (self.mass, *self.com.T, I[:, 0, 0], I[:, 0, 1], I[:, 0, 2], I[:, 1, 1], I[:, 1, 2], I[:, 2, 2], self.Jm, self.G)
-        return _standard_parameters()(*raw).ravel().tolist()  # (n, 11), link by link
+        return link_parameters()(*raw).ravel().tolist()  # (n, 11), link by link
 
 
-@lru_cache(maxsize=None)
-def _standard_parameters():
-    """``f(m, cx, cy, cz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz, Jm, G) -> (..., 11)`` from :func:`armtraj.symbolic.dynamics.standard_parameters`."""
-
-    def build():
-        import sympy as sp
-
-        from .symbolic.dynamics import standard_parameters
-
-        args = sp.symbols("m cx cy cz Ixx Ixy Ixz Iyy Iyz Izz Jm G", real=True)
-        m, cx, cy, cz, xx, xy, xz, yy, yz, zz, Jm, G = args
-        I_c = sp.Matrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-        m, h, I_o, Ja = standard_parameters(m, sp.Matrix([cx, cy, cz]), I_c, Jm, G)
-        return args, [m, *h, I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2], Ja]
-
-    return cached_entries(f"{_DERIVATION}|standard-parameters", build, (11,))
-
-
-# --- the derivation, per robot --------------------------------------------------------------------
-
-
-def _link_transforms(robot: Robot) -> list:
-    """``[A_1, ..., A_n]``: each link frame's pose in the previous one (SymPy, in ``q_i``).
-
-    The robot's own ``link_transforms_sym``: its chain's joints
-    (:func:`armtraj.symbolic.chain.link_transforms`; the paper's arms give their DH forms in
-    ``l_i``). Their product must be the robot's frames (checked by :func:`_check_chain`).
-    """
-    return list(robot.link_transforms_sym)
-
-
-def _check_chain(robot: Robot, links: list) -> None:
-    """The links multiply to the robot's own frames (at a seeded random configuration), or ``ValueError``.
-
-    Checked against the robot's numeric kinematics: the origins of frames ``1..n`` and the
-    orientation of frame ``n``.
-    """
-    import sympy as sp
-
-    q, _, psyms = robot.symbols
-    values = np.random.default_rng(0).uniform(-1.0, 1.0, robot.n)
-    at = {qi: sp.Float(float(v)) for qi, v in zip(q, values)}
-    at.update({s: sp.Float(robot.params[s.name]) for s in psyms})
-    T = robot.base
-    origins = []
-    for A in links:
-        T = T @ np.array(A.xreplace(at).evalf(), dtype=float)
-        origins.append(T[:3, 3])
-    theirs = robot.joint_origins(values)[1 : robot.n + 1]
-    flange = robot.pose(values) @ np.linalg.inv(robot.tool)
-    if not (np.allclose(origins, theirs, rtol=0, atol=1e-10 * robot.scale) and np.allclose(T[:3, :3], flange[:3, :3], rtol=0, atol=1e-10)):
-        raise ValueError(
-            f"robot {robot.name!r}: its link transforms do not multiply to its frames; this chain is not supported "
-            f"by armtraj.dynamics (give the robot link_transforms_sym)"
-        )
-
-
-def _symbols(robot: Robot):
-    import sympy as sp
-
-    from .symbolic.dynamics import link_symbols
-
-    q, qd, params = robot.symbols
-    n = robot.n
-    qdd = sp.symbols(f"qdd1:{n + 1}", real=True)
-    g = sp.symbols("dyn_gx dyn_gy dyn_gz", real=True)
-    inertias = link_symbols(n)
-    P = [s for link in inertias for s in link.symbols]
-    return q, qd, qdd, g, tuple(params), inertias, P
-
-
-@lru_cache(maxsize=8)
-def _derivation(robot: Robot):
-    """The robot's links, screws and symbols, and gravity in frame 0 (SymPy): shared by the four derivations."""
-    import sympy as sp
-
-    from .symbolic.dynamics import joint_screw
-
-    q, qd, qdd, g, params, inertias, P = _symbols(robot)
-    links = _link_transforms(robot)
-    _check_chain(robot, links)
-    screws = [joint_screw(A, qi) for A, qi in zip(links, q)]
-    R_base = robot.transforms_sym[0][:3, :3]
-    g0 = R_base.T * sp.Matrix(g)  # world -> frame 0
-    return links, screws, g0, (q, qd, qdd, g, params, inertias, P)
-
-
-def _build(robot: Robot, what: str):
-    """``(args, entries, assignments)`` of one generated function: ``tau``, ``M`` (n x n), ``g`` or ``h``.
-
-    The entries are expressions in the names of a :class:`armtraj.symbolic.dynamics.Program`
-    whose ``assignments`` compute them (the link transforms' entries, then every vector of
-    the recursion).
-    """
-    from .symbolic.dynamics import Program
-
-    links, screws, g0, symbols = _derivation(robot)
-    program = Program()
-    links = [program.vector(A) for A in links]  # each transform's entries computed once
-    args, entries = _entries(what, robot.n, links, screws, g0, symbols, program)
-    return args, entries, program.needed(entries)
-
-
-def _entries(what, n, links, screws, g0, symbols, program):
-    """``(args, entries)`` of ``what``, from :func:`armtraj.symbolic.dynamics.newton_euler` passes."""
-    import sympy as sp
-
-    from .symbolic.dynamics import newton_euler
-
-    q, qd, qdd, g, params, inertias, P = symbols
-
-    def rnea(qd, qdd, g0, first=0):
-        return newton_euler(links, screws, qd, qdd, g0, inertias, first=first, program=program)
-
-    zeros, none = [sp.Integer(0)] * n, sp.zeros(3, 1)
-    if what == "tau":
-        return (*q, *qd, *qdd, *g, *params, *P), rnea(qd, qdd, g0)
-    if what == "g":
-        return (*q, *g, *params, *P), rnea(zeros, zeros, g0)
-    if what == "h":
-        return (*q, *qd, *params, *P), rnea(qd, zeros, none)
-    if what == "M":
-        M = [[None] * n for _ in range(n)]
-        for j in range(n):
-            e_j = [sp.Integer(int(k == j)) for k in range(n)]
-            # column j, rows i >= j (the backward pass stops at joint j); mirrored above
-            for i, tau_i in enumerate(rnea(zeros, e_j, none, first=j), start=j):
-                M[i][j] = M[j][i] = tau_i
-        return (*q, *params, *P), [e for row in M for e in row]
-    raise AssertionError(what)
-
-
-def _lambdify(args, entries, assignments):
-    """``sympy.lambdify(args, entries, "numpy", cse=...)`` with the recursion's own straight-line code as the CSE.
-
-    The recursion's expressions share their subexpressions as a graph, which as a tree grows
-    exponentially along the chain: ``sympy.cse`` (its canonical order sorts by tree size) and
-    ``lambdify`` (it walks the tree first) take minutes for 7 joints, and ``cse(order="none")``
-    gave wrong results on such a graph here (SymPy 1.14). The derivation names its
-    intermediate vectors instead (:class:`armtraj.symbolic.dynamics.Program`); ``sympy.cse``
-    then shares what is common within them (small trees: the canonical order is cheap), and
-    ``lambdify`` prints the two as one straight-line function.
-    """
-    import sympy as sp
-
-    exprs = [e for _, e in assignments] + list(entries)
-    common, reduced = sp.cse(exprs)
-    # cse's names placed just before the first expression that needs them (they may use program names)
-    defs, code, placed = dict(common), [], set()
-
-    def place(symbols):
-        for x in sorted(symbols & defs.keys() - placed, key=lambda t: t.name):
-            if x not in placed:
-                place(defs[x].free_symbols)
-                placed.add(x)
-                code.append((x, defs[x]))
-
-    k = len(assignments)
-    for (sym, _), expr in zip(assignments, reduced[:k]):
-        place(expr.free_symbols)
-        code.append((sym, expr))
-    outputs = reduced[k:]
-    for expr in outputs:
-        place(expr.free_symbols)
-    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (code, outputs))
-
-
-def _generated(key: str, build):
-    """The generated code of ``build() -> (args, entries)``: :mod:`armtraj._codegen`'s disk cache, its CSE ours.
-
-    The same memory/disk cache, key digest, atomic write and checksum as ``_codegen._raw``
-    (whose private helpers this uses), with one difference: the elimination of :func:`_lambdify`
-    instead of ``cse=True``.
-    """
-    digest = _codegen._digest("dynamics|" + key)
-    if digest in _codegen._MEMO:
-        return _codegen._MEMO[digest]
-    directory = _codegen.cache_dir()
-    path = directory / f"{digest}.py" if directory is not None else None
-    fn = _codegen._load(path, digest) if path is not None else None
-    if fn is None:
-        import inspect
-
-        fn = _lambdify(*build())
-        if directory is not None:
-            stored = _codegen._store(directory, digest, inspect.getsource(fn))
-            loaded = _codegen._load(stored, digest) if stored is not None else None
-            if loaded is not None and set(fn.__code__.co_names) <= set(loaded.__globals__):
-                fn = loaded
-    _codegen._MEMO[digest] = fn
-    return fn
-
-
-@lru_cache(maxsize=64)
-def _function(robot: Robot, what: str):
-    """``f(lead, *args) -> (*lead, n)`` or ``(*lead, n, n)``: the generated code of ``_build(robot, what)``.
-
-    Assembled here for arguments whose leading shape is known (the generic assembly of
-    :func:`armtraj._codegen.cached_entries` asks every one of the ~10 n scalar parameters
-    for its shape on every call).
-    """
-    shape = (robot.n, robot.n) if what == "M" else (robot.n,)
-    raw = _generated(f"{_DERIVATION}|{what}|{robot._key}", lambda: _build(robot, what))
-    k = len(shape)
-
-    def numeric(lead, *args):
-        size = math.prod(lead)
-        out = np.empty((math.prod(shape), size))
-        flat = [a.reshape(size) if isinstance(a, np.ndarray) else a for a in args]
-        for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
-            part = slice(start, start + _CHUNK)
-            entries = raw(*(a[part] if isinstance(a, np.ndarray) else a for a in flat))
-            for i, e in enumerate(entries):
-                out[i, part] = e
-        m = len(lead)
-        return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
-
-    return numeric
 
 
 # --- the boundary ---------------------------------------------------------------------------------
 
 
 def _check(robot, inertials):
+    from .robot import Robot  # not at the top: armtraj.robot imports this module
+
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be an armtraj.Robot (armtraj.from_dh), got {type(robot).__name__}")
     if not isinstance(inertials, Inertials):
@@ -435,7 +219,8 @@ def _gravity(g):
     return _validate.finite(arr, "g").tolist()
 
 
-def inverse_dynamics(robot: Robot, inertials: Inertials, q, qd, qdd, g=GRAVITY) -> np.ndarray:
+def inverse_dynamics(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.ArrayLike, qdd: npt.ArrayLike,
+                     g: npt.ArrayLike = GRAVITY) -> np.ndarray:
     """Joint torques ``tau = M(q) qdd + C(q, qd) qd + g(q)`` (recursive Newton-Euler).
 
     Parameters
@@ -467,10 +252,10 @@ def inverse_dynamics(robot: Robot, inertials: Inertials, q, qd, qdd, g=GRAVITY) 
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q, qd=qd, qdd=qdd)
-    return _function(robot, "tau")(lead, *cols, *_gravity(g), *p, *P)
+    return robot_function(robot, "tau")(lead, *cols, *_gravity(g), *p, *P)
 
 
-def mass_matrix(robot: Robot, inertials: Inertials, q) -> np.ndarray:
+def mass_matrix(robot: Robot, inertials: Inertials, q: npt.ArrayLike) -> np.ndarray:
     """The joint-space mass (inertia) matrix ``M(q)``: symmetric, positive definite.
 
     Parameters
@@ -498,10 +283,10 @@ def mass_matrix(robot: Robot, inertials: Inertials, q) -> np.ndarray:
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q)
-    return _function(robot, "M")(lead, *cols, *p, *P)
+    return robot_function(robot, "M")(lead, *cols, *p, *P)
 
 
-def gravity(robot: Robot, inertials: Inertials, q, g=GRAVITY) -> np.ndarray:
+def gravity(robot: Robot, inertials: Inertials, q: npt.ArrayLike, g: npt.ArrayLike = GRAVITY) -> np.ndarray:
     """The gravity load ``g(q)``: the torques that hold the arm still at ``q``.
 
     Parameters
@@ -528,10 +313,10 @@ def gravity(robot: Robot, inertials: Inertials, q, g=GRAVITY) -> np.ndarray:
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q)
-    return _function(robot, "g")(lead, *cols, *_gravity(g), *p, *P)
+    return robot_function(robot, "g")(lead, *cols, *_gravity(g), *p, *P)
 
 
-def coriolis(robot: Robot, inertials: Inertials, q, qd) -> np.ndarray:
+def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
     """The velocity terms ``C(q, qd) qd``: Coriolis and centrifugal torques.
 
     Parameters
@@ -558,7 +343,149 @@ def coriolis(robot: Robot, inertials: Inertials, q, qd) -> np.ndarray:
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q, qd=qd)
-    return _function(robot, "h")(lead, *cols, *p, *P)
+    return robot_function(robot, "h")(lead, *cols, *p, *P)
+
+
+# --- the dynamics methods of every robot ----------------------------------------------------------
+
+
+class RobotDynamics:
+    """The dynamics methods of :class:`armtraj.Robot`: its link inertials, gravity, and the functions above on them.
+
+    A mixin: :class:`armtraj.Robot` inherits it, and is the class to use. A robot
+    carries its links' :class:`Inertials` (a URDF's, or given with :meth:`with_inertials`)
+    and gravity's acceleration; :meth:`inverse_dynamics`, :meth:`mass_matrix`,
+    :meth:`gravity` and :meth:`coriolis` are the module's functions on them (a
+    ``ValueError`` for a robot without inertials).
+
+    >>> from armtraj.models import puma560
+    >>> robot = puma560()
+    >>> robot.inertials.n, robot.gravity_vector.tolist()
+    (6, [0.0, 0.0, -9.81])
+    >>> bool(np.allclose(robot.inverse_dynamics(np.zeros(6), np.zeros(6), np.zeros(6)), robot.gravity(np.zeros(6))))
+    True
+    """
+
+    #: The links' inertials and gravity (set by :meth:`with_inertials`; ``Robot`` starts without either).
+    _inertials: Inertials | None = None
+    _gravity: tuple[float, float, float] | None = None
+
+    @property
+    def inertials(self) -> Inertials | None:
+        """The links' :class:`Inertials` (``None`` when the robot has none: :meth:`with_inertials`)."""
+        return self._inertials
+
+    @property
+    def gravity_vector(self) -> np.ndarray:
+        """Gravity's acceleration in the world frame, m/s^2: ``(0, 0, -9.81)`` (down the base z-axis) unless set."""
+        return np.array(GRAVITY if self._gravity is None else self._gravity)
+
+    def with_inertials(self, inertials: Inertials | None, g: npt.ArrayLike | None = None) -> Robot:
+        """The same robot with link inertials (and gravity), for :meth:`inverse_dynamics` and the others.
+
+        Parameters
+        ----------
+        inertials : armtraj.dynamics.Inertials or None
+            One link per joint, each in its link's frame (``None``: none, the dynamics refused).
+        g : array_like, shape (3,), optional
+            Gravity's acceleration in the world frame, m/s^2; ``None`` keeps this robot's
+            (:attr:`gravity_vector`).
+
+        Returns
+        -------
+        Robot
+            A new robot of the same type (equal to this one: inertials are not kinematics).
+
+        Examples
+        --------
+        >>> from armtraj.models import puma560
+        >>> robot, q = puma560(), [0.0, 0.5, -0.5, 0.0, 0.3, 0.0]
+        >>> moon = robot.with_inertials(robot.inertials, g=[0.0, 0.0, -1.62])
+        >>> bool(np.allclose(moon.gravity(q), robot.gravity(q) * 1.62 / 9.81)), moon == robot
+        (True, True)
+        >>> robot.with_inertials(None).inertials is None
+        True
+        """
+        if inertials is not None and not isinstance(inertials, Inertials):
+            raise ValueError(f"inertials must be an armtraj.dynamics.Inertials or None, got {type(inertials).__name__}")
+        if inertials is not None and inertials.n != self.n:
+            raise ValueError(f"inertials must describe the robot's {self.n} links, got {inertials.n}")
+        other = copy.copy(self)
+        other.__dict__ = dict(self.__dict__)
+        other._inertials = inertials
+        other._gravity = self._gravity if g is None else tuple(_gravity(g))
+        return other
+
+    def _checked_inertials(self) -> Inertials:
+        if self._inertials is None:
+            raise ValueError(f"robot {self.name!r} has no link inertials, so no dynamics: build it from a URDF "
+                             "(armtraj.from_urdf) or give it some with robot.with_inertials(armtraj.dynamics.Inertials(...))")
+        return self._inertials
+
+    def inverse_dynamics(self, q: npt.ArrayLike, qd: npt.ArrayLike, qdd: npt.ArrayLike) -> np.ndarray:
+        """Joint torques ``tau = M(q) qdd + C(q, qd) qd + g(q)`` ``(..., n)``: :func:`armtraj.dynamics.inverse_dynamics`.
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, shape (..., n)
+            Joint positions, rates and accelerations (rad or m, per s, per s^2); they broadcast together.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            N m (revolute), N (prismatic), under :attr:`gravity_vector`.
+
+        Raises
+        ------
+        ValueError
+            If the robot has no :attr:`inertials`, or an array is not ``(..., n)``.
+        """
+        return inverse_dynamics(self, self._checked_inertials(), q, qd, qdd, self.gravity_vector)
+
+    def mass_matrix(self, q: npt.ArrayLike) -> np.ndarray:
+        """The joint-space mass matrix ``M(q)`` ``(..., n, n)``: :func:`armtraj.dynamics.mass_matrix`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            Symmetric, kg m^2 between revolute joints.
+        """
+        return mass_matrix(self, self._checked_inertials(), q)
+
+    def gravity(self, q: npt.ArrayLike) -> np.ndarray:
+        """The gravity load ``g(q)`` ``(..., n)``, the torques that hold the arm still: :func:`armtraj.dynamics.gravity`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions, rad or m.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            N m or N, under :attr:`gravity_vector`.
+        """
+        return gravity(self, self._checked_inertials(), q, self.gravity_vector)
+
+    def coriolis(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
+        """The velocity terms ``C(q, qd) qd`` ``(..., n)``: :func:`armtraj.dynamics.coriolis`.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (..., n)
+            Joint positions and rates; they broadcast together.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            N m or N, quadratic in ``qd``.
+        """
+        return coriolis(self, self._checked_inertials(), q, qd)
 
 
 # --- the Puma 560's published parameters --------------------------------------------------------
@@ -620,7 +547,7 @@ def puma560_inertials() -> Inertials:
 # --- the same arm for pinocchio -------------------------------------------------------------------
 
 
-def to_pinocchio(robot: Robot, inertials: Inertials, g=GRAVITY):
+def to_pinocchio(robot: Robot, inertials: Inertials, g: npt.ArrayLike = GRAVITY) -> "pinocchio.Model":  # noqa: F821
     """The same arm as a ``pinocchio.Model`` (pip ``pin``), for cross-checks and comparisons.
 
     Standard DH row ``i`` is a joint about (revolute) or along (prismatic) the z-axis of

@@ -25,7 +25,6 @@ import copy
 import os
 from collections.abc import Mapping, Sequence
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -35,12 +34,10 @@ from ._codegen import cached_entries
 from ._linalg import SINGULAR_TOL, CheckedInverse, inverse_condition
 from .dh_rows import _LIMIT_FIELDS, _RATE_FIELDS, AxisJoint, Prismatic, Revolute, _as_limits, _is_sym
 from .dh_rows import TableDerivation, _split_limits, check_convention, check_params, check_rows, row_key, row_length
+from .dynamics import RobotDynamics
 from .ik import IK_TOL, IKError, IKResult, RobotIK  # noqa: F401 (IKResult: armtraj.robot.IKResult)
 from .limits import Limits
 from .poses import check_transform
-
-if TYPE_CHECKING:  # armtraj.dynamics imports this module
-    from .dynamics import Inertials
 
 __all__ = ["Revolute", "Prismatic", "AxisJoint", "Robot", "from_dh", "from_urdf", "IKError", "SINGULAR_TOL", "IK_TOL"]
 
@@ -62,7 +59,7 @@ def _joint_names(names, n: int) -> tuple[str, ...]:
     return names
 
 
-class Robot(RobotIK):
+class Robot(RobotIK, RobotDynamics):
     """A serial arm from a standard DH table of any length (module docstring).
 
     Build it with :func:`from_dh`. Joint vectors ``q`` are ``(..., n)`` in rad
@@ -688,127 +685,6 @@ class Robot(RobotIK):
         """
         J = np.asarray(J, dtype=float)
         return self.jacobian_inverse(J, where).solve(np.broadcast_to(rhs, J.shape[:-1]))
-
-    # --- dynamics: armtraj.dynamics ---
-    @property
-    def inertials(self) -> Inertials | None:
-        """The links' :class:`armtraj.dynamics.Inertials` (``None`` when the robot has none: :meth:`with_inertials`)."""
-        return self._inertials
-
-    @property
-    def gravity_vector(self) -> np.ndarray:
-        """Gravity's acceleration in the world frame, m/s^2: ``(0, 0, -9.81)`` (down the base z-axis) unless set."""
-        from .dynamics import GRAVITY
-
-        return np.array(GRAVITY if self._gravity is None else self._gravity)
-
-    def with_inertials(self, inertials: Inertials | None, g: npt.ArrayLike | None = None) -> "Robot":
-        """The same robot with link inertials (and gravity), for :meth:`inverse_dynamics` and the others.
-
-        Parameters
-        ----------
-        inertials : armtraj.dynamics.Inertials or None
-            One link per joint, each in its link's frame (``None``: none, the dynamics refused).
-        g : array_like, shape (3,), optional
-            Gravity's acceleration in the world frame, m/s^2; ``None`` keeps this robot's
-            (:attr:`gravity_vector`).
-
-        Returns
-        -------
-        Robot
-            A new robot of the same type (equal to this one: inertials are not kinematics).
-
-        Examples
-        --------
-        >>> from armtraj.dynamics import Inertials
-        >>> arm = from_dh([Revolute(a=1.0)]).with_inertials(Inertials([2.0], [[-0.5, 0.0, 0.0]], np.zeros((1, 3, 3))))
-        >>> arm.gravity([0.0]).tolist(), arm.with_inertials(arm.inertials, g=[0.0, -9.81, 0.0]).gravity([0.0]).tolist()
-        ([0.0], [9.81])
-        """
-        from .dynamics import Inertials, _gravity
-
-        if inertials is not None and not isinstance(inertials, Inertials):
-            raise ValueError(f"inertials must be an armtraj.dynamics.Inertials or None, got {type(inertials).__name__}")
-        if inertials is not None and inertials.n != self.n:
-            raise ValueError(f"inertials must describe the robot's {self.n} links, got {inertials.n}")
-        other = copy.copy(self)
-        other.__dict__ = dict(self.__dict__)
-        other._inertials = inertials
-        other._gravity = self._gravity if g is None else tuple(_gravity(g))
-        return other
-
-    def _dynamics(self):
-        if self._inertials is None:
-            raise ValueError(f"robot {self._name!r} has no link inertials, so no dynamics: build it from a URDF "
-                             "(armtraj.from_urdf) or give it some with robot.with_inertials(armtraj.dynamics.Inertials(...))")
-        from . import dynamics
-
-        return dynamics
-
-    def inverse_dynamics(self, q: npt.ArrayLike, qd: npt.ArrayLike, qdd: npt.ArrayLike) -> np.ndarray:
-        """Joint torques ``tau = M(q) qdd + C(q, qd) qd + g(q)`` ``(..., n)``: :func:`armtraj.dynamics.inverse_dynamics`.
-
-        Parameters
-        ----------
-        q, qd, qdd : array_like, shape (..., n)
-            Joint positions, rates and accelerations (rad or m, per s, per s^2); they broadcast together.
-
-        Returns
-        -------
-        ndarray, shape (..., n)
-            N m (revolute), N (prismatic), under :attr:`gravity_vector`.
-
-        Raises
-        ------
-        ValueError
-            If the robot has no :attr:`inertials`, or an array is not ``(..., n)``.
-        """
-        return self._dynamics().inverse_dynamics(self, self._inertials, q, qd, qdd, self.gravity_vector)
-
-    def mass_matrix(self, q: npt.ArrayLike) -> np.ndarray:
-        """The joint-space mass matrix ``M(q)`` ``(..., n, n)``: :func:`armtraj.dynamics.mass_matrix`.
-
-        Parameters
-        ----------
-        q : array_like, shape (..., n)
-            Joint positions, rad or m.
-
-        Returns
-        -------
-        ndarray, shape (..., n, n)
-            Symmetric, kg m^2 between revolute joints.
-        """
-        return self._dynamics().mass_matrix(self, self._inertials, q)
-
-    def gravity(self, q: npt.ArrayLike) -> np.ndarray:
-        """The gravity load ``g(q)`` ``(..., n)``, the torques that hold the arm still: :func:`armtraj.dynamics.gravity`.
-
-        Parameters
-        ----------
-        q : array_like, shape (..., n)
-            Joint positions, rad or m.
-
-        Returns
-        -------
-        ndarray, shape (..., n)
-            N m or N, under :attr:`gravity_vector`.
-        """
-        return self._dynamics().gravity(self, self._inertials, q, self.gravity_vector)
-
-    def coriolis(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
-        """The velocity terms ``C(q, qd) qd`` ``(..., n)``: :func:`armtraj.dynamics.coriolis`.
-
-        Parameters
-        ----------
-        q, qd : array_like, shape (..., n)
-            Joint positions and rates; they broadcast together.
-
-        Returns
-        -------
-        ndarray, shape (..., n)
-            N m or N, quadratic in ``qd``.
-        """
-        return self._dynamics().coriolis(self, self._inertials, q, qd)
 
 
 def from_dh(

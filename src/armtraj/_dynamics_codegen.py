@@ -1,0 +1,261 @@
+"""The generated code of :mod:`armtraj.dynamics`: the Newton-Euler derivation per robot, lambdified and cached.
+
+For each robot (keyed by its table: :attr:`armtraj.Robot._key`) and each of the four
+functions (``tau``, ``M``, ``g``, ``h``), SymPy runs the recursive Newton-Euler
+algorithm on the robot's own link transforms (:func:`armtraj.symbolic.dynamics.newton_euler`;
+the transforms are checked to multiply to the robot's frames first), the result is
+lambdified with the recursion's own straight-line code as its common subexpressions
+(:func:`lambdify_program`: plain ``cse=True`` takes minutes on 7 joints), and the code is
+kept in the disk cache of :mod:`armtraj._codegen`, so a later process loads it without
+importing SymPy. :func:`robot_function` assembles the generated entries into arrays over
+the samples' leading axes, a chunk of samples at a time; :func:`link_parameters` turns
+each link's mass, centre of mass, inertia and motor into the standard parameters the
+generated code takes.
+
+The link inertials are arguments of the generated code, not part of it: one
+derivation serves every set of inertials of an arm.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from . import _codegen
+from ._codegen import cached_entries
+
+if TYPE_CHECKING:  # annotations only: armtraj.robot imports armtraj.dynamics, which imports this module
+    from .robot import Robot
+
+__all__ = ["link_parameters", "robot_function", "lambdify_program"]
+
+#: Version of the derivation: part of every cache key.
+_DERIVATION = "dynamics-rnea-1"
+
+#: Samples per call of the generated code: a few thousand keep its ~1000 temporaries in the CPU's cache.
+_CHUNK = 2048
+
+
+
+@lru_cache(maxsize=None)
+def link_parameters() -> Callable:
+    """``f(m, cx, cy, cz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz, Jm, G) -> (..., 11)`` from :func:`armtraj.symbolic.dynamics.standard_parameters`."""
+
+    def build():
+        import sympy as sp
+
+        from .symbolic.dynamics import standard_parameters
+
+        args = sp.symbols("m cx cy cz Ixx Ixy Ixz Iyy Iyz Izz Jm G", real=True)
+        m, cx, cy, cz, xx, xy, xz, yy, yz, zz, Jm, G = args
+        I_c = sp.Matrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        m, h, I_o, Ja = standard_parameters(m, sp.Matrix([cx, cy, cz]), I_c, Jm, G)
+        return args, [m, *h, I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2], Ja]
+
+    return cached_entries(f"{_DERIVATION}|standard-parameters", build, (11,))
+
+
+
+# --- the derivation, per robot --------------------------------------------------------------------
+
+
+def _link_transforms(robot: Robot) -> list:
+    """``[A_1, ..., A_n]``: each link frame's pose in the previous one (SymPy, in ``q_i``).
+
+    The robot's own ``link_transforms_sym``: its chain's joints
+    (:func:`armtraj.symbolic.chain.link_transforms`; the paper's arms give their DH forms in
+    ``l_i``). Their product must be the robot's frames (checked by :func:`_check_chain`).
+    """
+    return list(robot.link_transforms_sym)
+
+
+def _check_chain(robot: Robot, links: list) -> None:
+    """The links multiply to the robot's own frames (at a seeded random configuration), or ``ValueError``.
+
+    Checked against the robot's numeric kinematics: the origins of frames ``1..n`` and the
+    orientation of frame ``n``.
+    """
+    import sympy as sp
+
+    q, _, psyms = robot.symbols
+    values = np.random.default_rng(0).uniform(-1.0, 1.0, robot.n)
+    at = {qi: sp.Float(float(v)) for qi, v in zip(q, values)}
+    at.update({s: sp.Float(robot.params[s.name]) for s in psyms})
+    T = robot.base
+    origins = []
+    for A in links:
+        T = T @ np.array(A.xreplace(at).evalf(), dtype=float)
+        origins.append(T[:3, 3])
+    theirs = robot.joint_origins(values)[1 : robot.n + 1]
+    flange = robot.pose(values) @ np.linalg.inv(robot.tool)
+    if not (np.allclose(origins, theirs, rtol=0, atol=1e-10 * robot.scale) and np.allclose(T[:3, :3], flange[:3, :3], rtol=0, atol=1e-10)):
+        raise ValueError(
+            f"robot {robot.name!r}: its link transforms do not multiply to its frames; this chain is not supported "
+            f"by armtraj.dynamics (give the robot link_transforms_sym)"
+        )
+
+
+def _symbols(robot: Robot):
+    import sympy as sp
+
+    from .symbolic.dynamics import link_symbols
+
+    q, qd, params = robot.symbols
+    n = robot.n
+    qdd = sp.symbols(f"qdd1:{n + 1}", real=True)
+    g = sp.symbols("dyn_gx dyn_gy dyn_gz", real=True)
+    inertias = link_symbols(n)
+    P = [s for link in inertias for s in link.symbols]
+    return q, qd, qdd, g, tuple(params), inertias, P
+
+
+@lru_cache(maxsize=8)
+def _derivation(robot: Robot):
+    """The robot's links, screws and symbols, and gravity in frame 0 (SymPy): shared by the four derivations."""
+    import sympy as sp
+
+    from .symbolic.dynamics import joint_screw
+
+    q, qd, qdd, g, params, inertias, P = _symbols(robot)
+    links = _link_transforms(robot)
+    _check_chain(robot, links)
+    screws = [joint_screw(A, qi) for A, qi in zip(links, q)]
+    R_base = robot.transforms_sym[0][:3, :3]
+    g0 = R_base.T * sp.Matrix(g)  # world -> frame 0
+    return links, screws, g0, (q, qd, qdd, g, params, inertias, P)
+
+
+def _build(robot: Robot, what: str):
+    """``(args, entries, assignments)`` of one generated function: ``tau``, ``M`` (n x n), ``g`` or ``h``.
+
+    The entries are expressions in the names of a :class:`armtraj.symbolic.dynamics.Program`
+    whose ``assignments`` compute them (the link transforms' entries, then every vector of
+    the recursion).
+    """
+    from .symbolic.dynamics import Program
+
+    links, screws, g0, symbols = _derivation(robot)
+    program = Program()
+    links = [program.vector(A) for A in links]  # each transform's entries computed once
+    args, entries = _entries(what, robot.n, links, screws, g0, symbols, program)
+    return args, entries, program.needed(entries)
+
+
+def _entries(what, n, links, screws, g0, symbols, program):
+    """``(args, entries)`` of ``what``, from :func:`armtraj.symbolic.dynamics.newton_euler` passes."""
+    import sympy as sp
+
+    from .symbolic.dynamics import newton_euler
+
+    q, qd, qdd, g, params, inertias, P = symbols
+
+    def rnea(qd, qdd, g0, first=0):
+        return newton_euler(links, screws, qd, qdd, g0, inertias, first=first, program=program)
+
+    zeros, none = [sp.Integer(0)] * n, sp.zeros(3, 1)
+    if what == "tau":
+        return (*q, *qd, *qdd, *g, *params, *P), rnea(qd, qdd, g0)
+    if what == "g":
+        return (*q, *g, *params, *P), rnea(zeros, zeros, g0)
+    if what == "h":
+        return (*q, *qd, *params, *P), rnea(qd, zeros, none)
+    if what == "M":
+        M = [[None] * n for _ in range(n)]
+        for j in range(n):
+            e_j = [sp.Integer(int(k == j)) for k in range(n)]
+            # column j, rows i >= j (the backward pass stops at joint j); mirrored above
+            for i, tau_i in enumerate(rnea(zeros, e_j, none, first=j), start=j):
+                M[i][j] = M[j][i] = tau_i
+        return (*q, *params, *P), [e for row in M for e in row]
+    raise AssertionError(what)
+
+
+def lambdify_program(args: tuple, entries: list, assignments: list) -> Callable:
+    """``sympy.lambdify(args, entries, "numpy", cse=...)`` with the recursion's own straight-line code as the CSE.
+
+    The recursion's expressions share their subexpressions as a graph, which as a tree grows
+    exponentially along the chain: ``sympy.cse`` (its canonical order sorts by tree size) and
+    ``lambdify`` (it walks the tree first) take minutes for 7 joints, and ``cse(order="none")``
+    gave wrong results on such a graph here (SymPy 1.14). The derivation names its
+    intermediate vectors instead (:class:`armtraj.symbolic.dynamics.Program`); ``sympy.cse``
+    then shares what is common within them (small trees: the canonical order is cheap), and
+    ``lambdify`` prints the two as one straight-line function.
+    """
+    import sympy as sp
+
+    exprs = [e for _, e in assignments] + list(entries)
+    common, reduced = sp.cse(exprs)
+    # cse's names placed just before the first expression that needs them (they may use program names)
+    defs, code, placed = dict(common), [], set()
+
+    def place(symbols):
+        for x in sorted(symbols & defs.keys() - placed, key=lambda t: t.name):
+            if x not in placed:
+                place(defs[x].free_symbols)
+                placed.add(x)
+                code.append((x, defs[x]))
+
+    k = len(assignments)
+    for (sym, _), expr in zip(assignments, reduced[:k]):
+        place(expr.free_symbols)
+        code.append((sym, expr))
+    outputs = reduced[k:]
+    for expr in outputs:
+        place(expr.free_symbols)
+    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (code, outputs))
+
+
+def _generated(key: str, build):
+    """The generated code of ``build() -> (args, entries)``: :mod:`armtraj._codegen`'s disk cache, its CSE ours.
+
+    The same memory/disk cache, key digest, atomic write and checksum as ``_codegen._raw``
+    (whose private helpers this uses), with one difference: the elimination of :func:`lambdify_program`
+    instead of ``cse=True``.
+    """
+    digest = _codegen._digest("dynamics|" + key)
+    if digest in _codegen._MEMO:
+        return _codegen._MEMO[digest]
+    directory = _codegen.cache_dir()
+    path = directory / f"{digest}.py" if directory is not None else None
+    fn = _codegen._load(path, digest) if path is not None else None
+    if fn is None:
+        import inspect
+
+        fn = lambdify_program(*build())
+        if directory is not None:
+            stored = _codegen._store(directory, digest, inspect.getsource(fn))
+            loaded = _codegen._load(stored, digest) if stored is not None else None
+            if loaded is not None and set(fn.__code__.co_names) <= set(loaded.__globals__):
+                fn = loaded
+    _codegen._MEMO[digest] = fn
+    return fn
+
+
+@lru_cache(maxsize=64)
+def robot_function(robot: Robot, what: str) -> Callable:
+    """``f(lead, *args) -> (*lead, n)`` or ``(*lead, n, n)``: the generated code of ``_build(robot, what)``.
+
+    Assembled here for arguments whose leading shape is known (the generic assembly of
+    :func:`armtraj._codegen.cached_entries` asks every one of the ~10 n scalar parameters
+    for its shape on every call).
+    """
+    shape = (robot.n, robot.n) if what == "M" else (robot.n,)
+    raw = _generated(f"{_DERIVATION}|{what}|{robot._key}", lambda: _build(robot, what))
+    k = len(shape)
+
+    def numeric(lead, *args):
+        size = math.prod(lead)
+        out = np.empty((math.prod(shape), size))
+        flat = [a.reshape(size) if isinstance(a, np.ndarray) else a for a in args]
+        for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
+            part = slice(start, start + _CHUNK)
+            entries = raw(*(a[part] if isinstance(a, np.ndarray) else a for a in flat))
+            for i, e in enumerate(entries):
+                out[i, part] = e
+        m = len(lead)
+        return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
+
+    return numeric

@@ -1,0 +1,75 @@
+"""The dynamics' generated code (armtraj._dynamics_codegen) against independent arithmetic and SymPy itself.
+
+Seeded random links for the standard parameters (parallel-axis theorem written out in numpy);
+seeded random points for the straight-line lambdify of a named program (against SymPy's own
+``subs``); the chunked assembly across its chunk boundaries against sample-by-sample calls; a chain
+whose link transforms are not the robot's frames refused before anything is derived from it.
+"""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from armtraj import _dynamics_codegen as gen
+from armtraj import dynamics
+from armtraj.models import puma560
+from armtraj.robot import Revolute, Robot
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_link_parameters_are_the_parallel_axis_theorem(seed):
+    rng = np.random.default_rng(seed)
+    m, c = rng.uniform(0.1, 5.0), rng.normal(size=3)
+    A = rng.normal(size=(3, 3))
+    I_c = A @ A.T
+    Jm, G = rng.uniform(0.0, 1e-3), rng.uniform(-100.0, 100.0)
+    got = np.asarray(gen.link_parameters()(m, *c, I_c[0, 0], I_c[0, 1], I_c[0, 2], I_c[1, 1], I_c[1, 2], I_c[2, 2], Jm, G),
+                     dtype=float).ravel()
+    I_o = I_c + m * (c @ c * np.eye(3) - np.outer(c, c))
+    want = [m, *(m * c), I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2], G**2 * Jm]
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def test_a_named_program_lambdifies_to_what_sympy_substitutes():
+    """Intermediate names used by later ones and by the outputs, some shared: the straight-line code computes them."""
+    x, y, z = args = sp.symbols("x y z", real=True)
+    t1, t2, t3 = sp.symbols("dyn_t1 dyn_t2 dyn_t3", real=True)
+    assignments = [(t1, sp.sin(x) * y + z**2), (t2, t1 * sp.cos(y) + t1**2), (t3, sp.exp(-t2**2) + t1 * x)]
+    entries = [t3 * t2 + sp.sin(x) * y, t1 + t3, sp.Integer(2) * t2]
+    f = gen.lambdify_program(args, entries, assignments)
+    flat = [e.subs(t3, assignments[2][1]).subs(t2, assignments[1][1]).subs(t1, assignments[0][1]) for e in entries]
+    for point in np.random.default_rng(3).uniform(-1.5, 1.5, (10, 3)):
+        got = np.array(f(*point), dtype=float)
+        want = np.array([float(e.subs(dict(zip(args, point)))) for e in flat])
+        np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def test_chunked_assembly_agrees_with_one_sample_at_a_time_across_chunk_boundaries():
+    robot = puma560()
+    links = robot.inertials
+    n, size = robot.n, 2 * gen._CHUNK + 3  # three chunks, the last one short
+    rng = np.random.default_rng(9)
+    q, qd, qdd = (rng.uniform(-2.0, 2.0, (size, n)) for _ in range(3))
+    tau = dynamics.inverse_dynamics(robot, links, q, qd, qdd)
+    Q = q[:15].reshape(3, 5, n)
+    M = dynamics.mass_matrix(robot, links, Q)
+    for k in (0, gen._CHUNK - 1, gen._CHUNK, 2 * gen._CHUNK, size - 1):
+        np.testing.assert_allclose(tau[k], dynamics.inverse_dynamics(robot, links, q[k], qd[k], qdd[k]), rtol=1e-12,
+                                   atol=1e-12 * np.abs(tau[k]).max())
+    assert M.shape == (3, 5, n, n)
+    np.testing.assert_allclose(M[1, 2], dynamics.mass_matrix(robot, links, Q[1, 2]), rtol=1e-12)
+
+
+class _Reordered(Robot):
+    """A robot whose link transforms are its own, in the wrong order: they do not multiply to its frames."""
+
+    @property
+    def link_transforms_sym(self) -> list:
+        return list(reversed(super().link_transforms_sym))
+
+
+def test_link_transforms_that_are_not_the_robots_frames_are_refused():
+    arm = _Reordered([Revolute(a=1.0, alpha=np.pi / 2), Revolute(a=0.5, d=0.2)], name="reordered")
+    links = dynamics.Inertials(mass=[1.0, 1.0], com=np.zeros((2, 3)), inertia=np.array([np.eye(3)] * 2))
+    with pytest.raises(ValueError, match="'reordered': its link transforms do not multiply to its frames"):
+        dynamics.gravity(arm, links, [0.1, 0.2])
