@@ -18,6 +18,7 @@ parts:
           - file: book/minimum_time_path
       - file: book/through_waypoints
       - file: book/own_robot
+      - file: book/real_arms
   - caption: Reference
     chapters:
       - file: book/api
