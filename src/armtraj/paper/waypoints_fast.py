@@ -30,7 +30,6 @@ from scipy.optimize import minimize_scalar
 
 import armtraj
 from armtraj import via
-from armtraj.interfaces import TrajectoryLike
 
 from .data import EXPERIMENT_1, EXPERIMENT_2
 from .experiment2 import path_points, robots
@@ -47,7 +46,6 @@ __all__ = [
     "hard_waypoints",
     "problems",
     "MethodResult",
-    "Joined",
     "plan_method",
     "compare",
     "dense_times",
@@ -119,50 +117,6 @@ def problems() -> dict:
     hard = hard_waypoints()
     return {"Experiment II": (np.asarray(times, dtype=float), q),
             "hard set": (SPACING * np.arange(hard.shape[0], dtype=float), hard)}
-
-
-class Joined(TrajectoryLike):
-    """Motions run one after the other (the pieces of a path split at its cusps), each from rest to rest.
-
-    ``evaluate``, ``jerk`` and ``breakpoints`` of the parts, shifted in time; ``parts`` and
-    ``offsets`` (s) as given.
-    """
-
-    method = "joined"
-
-    def __init__(self, parts):
-        self.parts = tuple(parts)
-        self.offsets = np.concatenate([[0.0], np.cumsum([p.tf - p.t0 for p in self.parts])])
-
-    t0 = property(lambda self: 0.0)
-    tf = property(lambda self: float(self.offsets[-1]))
-    n_axes = property(lambda self: int(self.parts[0].n_axes))
-
-    @property
-    def breakpoints(self) -> np.ndarray:
-        return np.unique(np.concatenate([p.breakpoints - p.t0 + o for p, o in zip(self.parts, self.offsets)]))
-
-    def _each(self, t, fn):
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        k = np.clip(np.searchsorted(self.offsets, t, side="right") - 1, 0, len(self.parts) - 1)
-        out = None
-        for i, part in enumerate(self.parts):
-            sel = k == i
-            if not np.any(sel):
-                continue
-            local = np.clip(t[sel] - self.offsets[i] + part.t0, part.t0, part.tf)
-            vals = fn(part, local)
-            if out is None:
-                out = [np.empty((t.size, self.n_axes)) for _ in vals]
-            for o, v in zip(out, vals):
-                o[sel] = v
-        return out
-
-    def evaluate(self, t):
-        return tuple(self._each(t, lambda p, s: p.evaluate(s)))
-
-    def jerk(self, t):
-        return self._each(t, lambda p, s: (p.jerk(s),))[0]
 
 
 @dataclass(frozen=True)
@@ -298,10 +252,9 @@ def plan_method(method: str, times, points):
         return armtraj.time_optimal(path, VMAX, AMAX), {"path": path}
     if method == "smooth_jerk":
         path = armtraj.blend_through(points, MAX_DEVIATION, kind="smooth")
-        parts = [armtraj.time_optimal(p, VMAX, AMAX, jmax=JMAX) for p in path.pieces()]
-        unlimited = sum(p.info["jerk_unlimited_duration"] for p in parts)
-        bounds = np.max([p.info["peak_bounds"] for p in parts], axis=0)
-        return Joined(parts), {"path": path, "jerk_unlimited_duration": unlimited, "peak_bounds": bounds}
+        timed = armtraj.time_optimal(path, VMAX, AMAX, jmax=JMAX)  # split at the cusps, rest to rest (JerkJoined)
+        return timed, {"path": path, "jerk_unlimited_duration": timed.info["jerk_unlimited_duration"],
+                       "peak_bounds": timed.info["peak_bounds"]}
     raise ValueError(f"method must be one of {WAYPOINT_METHODS}, got {method!r}")
 
 
