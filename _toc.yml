@@ -17,6 +17,7 @@ parts:
         sections:
           - file: book/minimum_time_path
       - file: book/through_waypoints
+      - file: book/tool_waypoints
       - file: book/own_robot
       - file: book/real_arms
   - caption: Reference
