@@ -13,9 +13,18 @@ samples in time (between grid points) for both. A second table says where armtra
 
 Timing: single-threaded BLAS and benchmarks/timing.py (contenders measured in turn, medians).
 
+A third table (:func:`run_dynamic`, issue 20): torque- and tool-speed-limited timing of seeded
+random splines on the UR5 and the Panda loaded from their URDFs, against toppra's
+``JointTorqueConstraint`` and a tool-speed bound in toppra's own form
+(:func:`armtraj.timing.peers.tool_speed_constraint`) on the same grid. toppra calls its inverse
+dynamics once per grid point and term from Python: it is timed with pinocchio's ``rnea`` on the same
+URDF (the fastest inverse dynamics callable from Python here), its durations come from the same
+problem with armtraj's dynamics (:func:`armtraj.timing.toppra_reference`).
+
 Usage: ``.venv/bin/python benchmarks/bench_timing.py`` prints markdown; ``section()`` returns
 ``(markdown, data)`` for benchmarks/bench.py; ``... bench_timing.py --ratios`` prints only the
-armtraj / toppra time ratios on six seeded 6-joint spline paths (issue 18's speed goal, :func:`ratios`).
+armtraj / toppra time ratios on six seeded 6-joint spline paths (issue 18's speed goal, :func:`ratios`);
+``... bench_timing.py --dynamic`` only the torque and tool-speed table.
 """
 
 from __future__ import annotations
@@ -186,10 +195,144 @@ def render(rows, phases) -> str:
     return "\n".join(lines) + "\n"
 
 
+URDF = Path(__file__).resolve().parents[1] / "tests" / "data" / "urdf"
+#: The torque- and tool-speed-limited cases: (arm, URDF, tip, nominal posture the waypoints scatter around).
+DYNAMIC_ARMS = (("UR5", "ur5_robot.urdf", "tool0", (0.0, -1.2, 1.2, -1.4, -1.6, 0.0)),
+                ("Panda", "panda.urdf", "panda_link8", (0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8)))
+#: Joint acceleration limit of those cases (rad/s^2): high, so that the torques bind; the tool-speed limit (m/s).
+DYNAMIC_AMAX, TOOL_SPEED = 30.0, 0.5
+
+
+def _pinocchio_dynamics(file, robot):
+    """pinocchio's ``rnea`` on the same URDF, with the bodies off the chain (the Panda's fingers) massless and
+    locked, as ``inv_dyn(q, qd, qdd)`` for toppra."""
+    import pinocchio as pin
+
+    model = pin.buildModelFromUrdf(str(URDF / file))
+    off = [j for j in range(1, model.njoints) if model.names[j] not in robot.joint_names]
+    for j in off:
+        model.inertias[j] = pin.Inertia.Zero()
+    if off:
+        model = pin.buildReducedModel(model, off, pin.neutral(model))
+    data = model.createData()
+    return lambda q, qd, qdd: pin.rnea(model, data, q, qd, qdd)
+
+
+def dynamic_cases():
+    """``[(name, robot, path, effort, tool_speed, inv_dyn)]``: seeded random splines near each arm's nominal posture,
+    the effort half the maker's (at least 1.3 times the path's largest gravity load) or the tool at ``TOOL_SPEED``."""
+    import armtraj
+
+    out = []
+    for arm, file, tip, home in DYNAMIC_ARMS:
+        robot = armtraj.from_urdf(URDF / file, tip=tip)
+        inv_dyn = _pinocchio_dynamics(file, robot)
+        rng = np.random.default_rng(SEED)
+        pts = np.asarray(home) + rng.uniform(-0.6, 0.6, (4, robot.n))
+        h = 1.0 / 3
+        path = armtraj.spline_through(np.linspace(0.0, 1.0, 4), pts, v0=(pts[1] - pts[0]) / h,
+                                      vf=(pts[-1] - pts[-2]) / h)
+        g = np.abs(robot.gravity(path.evaluate(np.linspace(0.0, 1.0, 2001))[0])).max(axis=0)
+        effort = np.maximum(0.5 * robot.limits.effort, 1.3 * g)
+        out.append((f"{arm}, torque", robot, path, effort, None, inv_dyn))
+        out.append((f"{arm}, tool speed", robot, path, None, (TOOL_SPEED, None), inv_dyn))
+    return out
+
+
+def _toppra_dynamic(path, robot, vmax, effort, tool, grid, inv_dyn):
+    """toppra alone, as a user calls it, with pinocchio's inverse dynamics."""
+    import toppra as ta
+
+    from armtraj.timing import toppra_path
+    from armtraj.timing.dynamic import check_dynamic
+    from armtraj.timing.peers import tool_speed_constraint
+
+    n = robot.n
+    amax = np.full(n, DYNAMIC_AMAX)
+    cons = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+            ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
+    if effort is not None:
+        cons.append(ta.constraint.JointTorqueConstraint(inv_dyn, np.stack([-effort, effort], axis=1), np.zeros(n),
+                                                        discretization_scheme=ta.constraint.DiscretizationType.Interpolation))
+    if tool is not None:
+        cons.append(tool_speed_constraint(check_dynamic(robot, None, tool, n)))
+    algo = ta.algorithm.TOPPRA(cons, toppra_path(path), gridpoints=grid, solver_wrapper="seidel",
+                               parametrizer="ParametrizeConstAccel")
+    return algo.compute_parameterization(0.0, 0.0)
+
+
+def _dynamic_excess(timed, robot, effort, tool):
+    """Largest relative excess over the torque or tool-speed limit on 20001 samples in time."""
+    from armtraj.timing import tool_speeds, torques
+
+    t = np.linspace(0.0, timed.tf, 20001)
+    if effort is not None:
+        return float((np.abs(torques(timed, t, robot)) / effort).max() - 1.0)
+    return float(tool_speeds(timed, t, robot)[:, 0].max() / tool[0] - 1.0)
+
+
+def run_dynamic(budget: float = 1.0):
+    """Rows of the torque- and tool-speed-limited comparison with toppra (:func:`dynamic_cases`, ``GRIDS``)."""
+    import logging
+
+    from armtraj import timing as T
+
+    logging.getLogger("toppra").setLevel(logging.ERROR)
+    rows = []
+    for name, robot, path, effort, tool, inv_dyn in dynamic_cases():
+        vmax = robot.limits.vmax
+        for n_grid in GRIDS:
+            grid = np.linspace(path.t0, path.tf, n_grid)
+            kw = dict(robot=robot, effort=effort, tool_speed=tool)
+            ours = T.time_optimal(path, vmax, DYNAMIC_AMAX, n_grid=n_grid, **kw)
+            ref = T.toppra_reference(path, vmax, DYNAMIC_AMAX, n_grid=n_grid, **kw)
+            t = measure([("armtraj", lambda: T.time_optimal(path, vmax, DYNAMIC_AMAX, n_grid=n_grid, **kw)),
+                         ("toppra", lambda: _toppra_dynamic(path, robot, vmax, effort, tool, grid, inv_dyn))],
+                        budget=budget)
+            kinds = ours.info["binding"].tolist()
+            rows.append({
+                "case": name, "n_grid": n_grid,
+                "armtraj_s": t["armtraj"].median, "toppra_s": t["toppra"].median,
+                "ratio": t["toppra"].median / t["armtraj"].median,
+                "tf_armtraj": ours.tf, "tf_toppra": ref.tf, "tf_rel_diff": ours.tf / ref.tf - 1,
+                "excess_armtraj": _dynamic_excess(ours, robot, effort, tool),
+                "excess_toppra": _dynamic_excess(ref, robot, effort, tool),
+                "binding_share": kinds.count("torque" if effort is not None else "tool") / len(kinds),
+                "rounds": ours.info["rounds"],
+            })
+    return rows
+
+
+def render_dynamic(rows) -> str:
+    lines = [
+        "## Torque- and tool-speed-limited timing: armtraj.timing against toppra",
+        "",
+        "Seeded random splines on the UR5 and the Panda from their URDFs; joint velocity limits the makers', "
+        f"acceleration {DYNAMIC_AMAX:g} rad/s^2, and either the torques (half the makers' effort, at least 1.3 "
+        f"times the path's gravity load) or the tool's speed ({TOOL_SPEED:g} m/s); rest to rest, the same uniform "
+        "grid. toppra: `JointTorqueConstraint` timed with pinocchio's `rnea` as its inverse dynamics, a tool-speed "
+        "bound in its own form (`armtraj.timing.peers.tool_speed_constraint`). Time per solve (median); ratio = "
+        "toppra / armtraj (> 1: armtraj faster); excess: the largest relative excess over the torque or tool-speed "
+        "limit on 20001 samples in time; binding: the share of grid intervals where that limit binds.",
+        "",
+        "| case | grid | armtraj (ms) | toppra (ms) | ratio | armtraj (s) | toppra (s) | rel. diff | "
+        "excess, armtraj / toppra | binding | rounds |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['n_grid']} | {r['armtraj_s'] * 1e3:.1f} | {r['toppra_s'] * 1e3:.1f} | "
+                     f"{r['ratio']:.2f} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | {r['tf_rel_diff']:+.3%} | "
+                     f"{r['excess_armtraj']:+.1e} / {r['excess_toppra']:+.1e} | {r['binding_share']:.0%} | "
+                     f"{r['rounds']} |")
+    return "\n".join(lines) + "\n"
+
+
 def section() -> tuple[str, dict]:
     """``(markdown, data)`` for benchmarks/bench.py."""
     rows, phases = run()
-    return render(rows, phases), {"rows": rows, "phases": phases}
+    dynamic = run_dynamic()
+    return render(rows, phases) + "\n" + render_dynamic(dynamic), {"rows": rows, "phases": phases,
+                                                                  "dynamic": dynamic}
 
 
 def ratios(seeds=(1, 2, 3, 4, 5, 6), grids=GRIDS, reps: int = 11) -> str:
@@ -237,4 +380,9 @@ def ratios(seeds=(1, 2, 3, 4, 5, 6), grids=GRIDS, reps: int = 11) -> str:
 
 
 if __name__ == "__main__":
-    print(ratios() if "--ratios" in sys.argv[1:] else section()[0])
+    if "--ratios" in sys.argv[1:]:
+        print(ratios())
+    elif "--dynamic" in sys.argv[1:]:
+        print(render_dynamic(run_dynamic()))
+    else:
+        print(section()[0])

@@ -183,6 +183,12 @@ def test_binding_names_the_limit_that_is_reached_in_each_interval(arms):
             assert ratio[kind][at].min() >= 1 - 2e-3
             np.testing.assert_allclose(timed.info["peak_ratios"][kind][at], ratio[kind][at], rtol=2e-3)
     assert {"velocity", "acceleration", "torque", "tool"} <= set(binding.tolist())  # each kind binds somewhere
+    # active_limits names the joint too, in spans that cover the motion
+    spans = timed.active_limits()
+    assert spans[0][0] == 0.0 and spans[-1][1] == pytest.approx(timed.tf, rel=1e-12)
+    assert all(a[1] == b[0] for a, b in zip(spans[:-1], spans[1:]))
+    labels = {label for _, _, label in spans}
+    assert "tool speed" in labels and any(lab.startswith("torque q") for lab in labels)
 
 
 # --- properties ---------------------------------------------------------------------------------------------

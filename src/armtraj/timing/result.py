@@ -244,7 +244,9 @@ class TimeOptimal(TrajectoryLike):
         """Which limit binds where: ``((t_start, t_end, label), ...)`` over the grid intervals, merged.
 
         ``label`` is ``"velocity q<j>"`` or ``"acceleration q<j>"`` (joints
-        counted from 1) for the quantity with the largest ratio to its limit at
+        counted from 1), and with torque or tool-speed limits (``time_optimal(...,
+        robot=, effort=, tool_speed=)``) also ``"torque q<j>"``, ``"tool speed"`` or
+        ``"tool angular speed"``, for the quantity with the largest ratio to its limit at
         the points where the interval's limits are imposed (its ends and
         ``INNER_FRACTIONS``), if that ratio is at least ``1 - rtol``; ``"none"``
         otherwise (a transition between limits, or an interval whose binding
@@ -266,19 +268,21 @@ class TimeOptimal(TrajectoryLike):
         rtol = _validate.positive(rtol, "rtol")
         g, u, x = self.grid, self.u, self.x
         d = np.diff(g)
-        vr = np.zeros((d.size, self.n_axes))
-        ar = np.zeros((d.size, self.n_axes))
+        dyn = self.dynamic
+        both = np.zeros((d.size, 2 * self.n_axes + (0 if dyn is None else len(dyn.labels()))))
         for f in (0.0, *INNER_FRACTIONS, 1.0):
-            _, dq, ddq = self.path.evaluate(g[:-1] + f * d if f < 1 else g[1:])
+            q, dq, ddq = self.path.evaluate(g[:-1] + f * d if f < 1 else g[1:])
             xf = np.maximum(x[:-1] + 2 * f * d * u, 0.0) if f < 1 else x[1:]
-            vr = np.maximum(vr, np.abs(dq) * np.sqrt(xf)[:, None] / self.vmax)
-            ar = np.maximum(ar, np.abs(dq * u[:, None] + ddq * xf[:, None]) / self.amax)
-        both = np.concatenate([vr, ar], axis=1)
+            parts = [np.abs(dq) * np.sqrt(xf)[:, None] / self.vmax, np.abs(dq * u[:, None] + ddq * xf[:, None]) / self.amax]
+            if dyn is not None:
+                parts.append(np.abs(dyn.ratios(dyn.features(np.asarray(q, dtype=float), dq, ddq), xf, u)))
+            both = np.maximum(both, np.concatenate(parts, axis=1))
         best = both.max(axis=1)
         k = np.argmax(both >= best[:, None] * (1 - TIE_RTOL), axis=1)  # ties within rounding: the first
         n = self.n_axes
-        labels = [("velocity" if kk < n else "acceleration") + f" q{kk % n + 1}" if b >= 1 - rtol else "none"
-                  for kk, b in zip(k.tolist(), best.tolist())]
+        names = ([f"velocity q{j + 1}" for j in range(n)] + [f"acceleration q{j + 1}" for j in range(n)]
+                 + ([] if dyn is None else dyn.labels()))
+        labels = [names[kk] if b >= 1 - rtol else "none" for kk, b in zip(k.tolist(), best.tolist())]
         spans = []
         for i, lab in enumerate(labels):
             if spans and spans[-1][2] == lab:
