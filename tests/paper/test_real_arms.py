@@ -194,12 +194,17 @@ def test_what_the_conclusions_state(results):
         for method in ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal"):
             assert np.max(m[method].tool_speed) > ra.TOOL_SPEED, (name, method)  # all too fast beside people
         assert all(r.peaks()["torque"] < 1.0 for r in m.values()), name  # the torques never bind
+        held = max(np.max(np.abs(r.tau_gravity) / r.limits.effort) for r in m.values())
+        assert held > 0.5 * max(r.peaks()["torque"] for r in m.values()), name  # dominated by gravity
         for method in ra.ALL_LIMITS:
             shares = ra.solver_binding(m[method].motion)
             assert shares["tool"] > 0.8 and shares["torque"] == 0.0, (name, method, shares)
     front, reach = (by_name[p.name] for p in ra.PROBLEMS)
     assert np.min(reach["task_optimal"].smallest_sv) < 0.5 * np.min(front["task_optimal"].smallest_sv)
-    assert ra.solver_binding(reach["task_limited"].motion)["velocity"] > 0  # near the reach, joint speed takes over
+    timed = reach["task_limited"].motion
+    assert ra.solver_binding(timed)["velocity"] > 0  # near the reach, joint speed takes over
+    s_velocity = np.asarray(timed.grid)[:-1][np.asarray(timed.info["binding"]) == "velocity"]
+    assert s_velocity.min() > 0.5, s_velocity  # near the end of the line
     assert ra.solver_binding(front["task_limited"].motion)["velocity"] == 0
 
 

@@ -75,7 +75,7 @@ __all__ = [
 URDF = Path(__file__).resolve().parents[3] / "tests" / "data" / "urdf" / "panda.urdf"
 #: The link the chain ends at: the hand's tool centre point.
 TIP = "panda_hand_tcp"
-#: The collaborative tool-speed limit (m/s): the reduced speed of ISO 10218-1 beside people.
+#: The collaborative tool-speed limit (m/s): ISO 10218-1's reduced speed (250 mm/s, a person beside the robot).
 TOOL_SPEED = 0.25
 #: A limit "binds" at a sample where its ratio is within this fraction of 1.
 BIND_RTOL = 0.01
@@ -407,8 +407,9 @@ def summary(by_problem: dict, width: int = 100) -> str:
             f"- **{name}**: at the joint limits alone joint space is faster: the time-optimal joint line "
             f"takes {jo.duration:.3g} s, the tool line {to.duration / jo.duration - 1:.0%} longer "
             f"({tc.duration / jc.duration - 1:.0%} with the paper's cubic), and every one of these motions "
-            f"drives the tool at up to {min(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2g}-"
-            f"{max(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2g} m/s. Under the {TOOL_SPEED:g} m/s tool "
+            f"drives the tool faster than {TOOL_SPEED:g} m/s, at peaks of "
+            f"{min(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2f} to "
+            f"{max(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2f} m/s. Under the {TOOL_SPEED:g} m/s tool "
             f"limit (and the torque limits) the answer turns: the tool line takes {tl.duration:.3g} s, the "
             f"joint line {jl.duration / tl.duration - 1:.1%} more, its tool path being "
             f"{jl.tool_path_length / tl.tool_path_length - 1:.0%} longer than the {tl.tool_path_length:.2f} m "
