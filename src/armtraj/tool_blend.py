@@ -203,6 +203,19 @@ class ToolBlendPath(PosePath):
             Their rates ``(p''; omega')`` (1/m, rad/m^2).
 
         No ``N`` for a scalar ``s``.
+
+        Examples
+        --------
+        Two lines of 1 m, the tool turning by 0.5 rad about z along the second:
+        on it the tangent is ``y`` and the angular rate 0.5 rad per metre.
+
+        >>> import numpy as np
+        >>> from armtraj.poses import rotation_from_rotvec
+        >>> R = rotation_from_rotvec([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.5]])
+        >>> path = tool_blend([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]], 0.2, orientation=R)
+        >>> T, V, A = path.evaluate(path.length - 0.5)
+        >>> (np.round(T[:3, 3], 12) + 0.0).tolist(), (np.round(V, 12) + 0.0).tolist()
+        ([1.0, 0.5, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0, 0.5])
         """
         p, dp, ddp = self.geometry.evaluate(s)
         scalar = np.ndim(p) == 1
