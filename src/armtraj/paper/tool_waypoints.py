@@ -90,8 +90,9 @@ def waypoints() -> tuple[np.ndarray, np.ndarray]:
     p = np.asarray(EXPERIMENT_2.points, dtype=float) + np.asarray(OFFSET)
     T = np.zeros((p.shape[0], 4, 4))
     T[:, :3, 3], T[:, 3, 3] = p, 1.0
-    T[:, :3, :3] = [rotation_from_rotvec([0.0, 0.0, np.radians(y)]) @ rotation_from_rotvec([np.pi - np.radians(a), 0, 0])
-                    for y, a in zip(YAW_DEG, TILT_DEG)]
+    yaw = rotation_from_rotvec(np.radians(YAW_DEG)[:, None] * [0.0, 0.0, 1.0])
+    tilt = rotation_from_rotvec((np.pi - np.radians(TILT_DEG))[:, None] * [1.0, 0.0, 0.0])
+    T[:, :3, :3] = yaw @ tilt
     return np.asarray(EXPERIMENT_2.times, dtype=float), T
 
 
@@ -246,7 +247,8 @@ def format_table(cases: dict) -> str:
         lines.append(
             f"{c.label:<30} {c.duration:>8.4g} {_small(1e3 * float(c.distances.max()), 1e-6, '.3g'):>8} "
             f"{_small(float(np.degrees(c.turn_distances.max())), 1e-6, '.3g'):>7} "
-            f"{_small(1e3 * c.line_distance, 1e-6, '.3g'):>8} {c.peak_acceleration_ratio:>6.3f} {c.peak_tool_speed:>6.3f}")
+            f"{_small(1e3 * c.line_distance, 1e-6, '.3g'):>8} {c.peak_acceleration_ratio:>6.3f} "
+            f"{c.peak_tool_speed:>6.3f}")
     return "\n".join(lines)
 
 
