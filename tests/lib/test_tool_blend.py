@@ -399,3 +399,20 @@ def test_a_ur5_timed_under_a_collaborative_tool_speed_keeps_it_between_samples(u
     assert np.allclose(sd, v, rtol=1e-6, atol=1e-9 * v_tool)
     assert timed.tf >= path.length / v_tool  # no motion covers the length faster
     assert v.max() >= v_tool * (1 - 1e-3)  # and the limit binds somewhere
+
+
+def test_a_smooth_tool_blend_through_a_ur5_takes_a_jerk_limit(ur5):
+    # clothoid position blends and the quintic orientation mixing: q'' continuous along the joint path, so a
+    # jerk-limited timing need not stop at the blends
+    p, R, _ = arm_problem(ur5, 2)
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    path = tool_blend(p, 0.3 * np.minimum(seg[:-1], seg[1:]), orientation=R, kind="smooth")
+    jp = armtraj.joint_path(ur5, path)
+    vmax, amax, jmax = ur5.limits.vmax, 6.0, 60.0
+    timed = armtraj.time_optimal(jp, vmax, amax, jmax=jmax)
+    t = np.linspace(0.0, timed.tf, 20001)
+    q, qd, qdd = timed.evaluate(t)
+    assert np.all(np.abs(qd) <= vmax * (1 + 1e-9)) and np.abs(qdd).max() <= amax * (1 + 1e-9)
+    assert np.abs(timed.jerk(t)).max() <= jmax * (1 + 1e-9)
+    assert np.abs(np.diff(qdd, axis=0)).max() <= jmax * (t[1] - t[0]) * (1 + 1e-6)  # no jump anywhere
+    assert np.abs(ur5.pose(q[[0, -1]]) - as_poses(p, R)[[0, -1]]).max() <= 1e-9
