@@ -8,13 +8,13 @@ trajectory generation methods for serial manipulators") lives apart, in
 
 Where the names live: every motion in time is an
 :class:`armtraj.TrajectoryLike` and every path an :class:`armtraj.GeometricPath`
-(:mod:`armtraj.interfaces`); robots from DH tables or URDF chains in
+(:mod:`armtraj.interfaces`); robots from DH tables in
 :mod:`armtraj.robot` (``from_dh``, ``Robot``: pose, Jacobians, ``robot.limits``)
-with their numeric IK in :mod:`armtraj.ik` and URDF reading in
-:mod:`armtraj.urdf`; named arms with their makers' limits in
+with their numeric IK in :mod:`armtraj.ik` and their dynamics in
+:mod:`armtraj.dynamics`; robots from URDF files in :mod:`armtraj.urdf`
+(``from_urdf``, ``read_urdf``); named arms with their makers' limits in
 :mod:`armtraj.models`; the paper's two arms with their closed forms in
-:mod:`armtraj.kinematics`; rigid-body dynamics in :mod:`armtraj.dynamics`;
-piecewise polynomials in :mod:`armtraj.trajectory` and samples in
+:mod:`armtraj.kinematics`; piecewise polynomials in :mod:`armtraj.trajectory` and samples in
 :mod:`armtraj.samples`; point-to-point generators in :mod:`armtraj.generators`
 and the jerk-limited S-curve in :mod:`armtraj.scurve`; paths through waypoints
 in :mod:`armtraj.via` (exact) and :mod:`armtraj.blend` (blended within a
@@ -56,8 +56,8 @@ from .metrics import (
 from .path import PathTrajectory, circle_trajectory, path_trajectory
 from .poses import PosePath, nearest_rotation, pose_path
 from .ik import IKResult
-from .robot import AxisJoint, Prismatic, Revolute, Robot, from_dh, from_urdf
-from .urdf import UrdfChain, read_urdf
+from .robot import AxisJoint, Prismatic, Revolute, Robot, from_dh
+from .urdf import UrdfChain, from_urdf, read_urdf
 from .scurve import scurve
 from .timing import JointPath, TimeOptimal, duration_lower_bound, joint_path, straight_path, time_optimal
 from .trajectory import Samples, Segment, Trajectory, concatenate

@@ -1,28 +1,32 @@
-"""A serial arm from a standard DH table of any length: pose, Jacobians and numeric IK.
+"""A serial arm from a DH table of any length: pose, Jacobians, limits, tool and base.
 
 A robot is data (STYLE): a list of :class:`Revolute` / :class:`Prismatic` rows,
 ``A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)`` (standard DH as in the paper, Spong et
-al. 2006 Sec. 3.2 and the Robotics Toolbox's ``DHRobot``), optional base and tool
-transforms, and values for any SymPy symbols the rows contain. SymPy derives
-``T_0^i``, the tool pose, the 6 x n geometric Jacobian and its time derivative
-(:mod:`armtraj.symbolic.kinematics`); the numeric functions are lambdified
-with ``cse=True`` and kept in the disk cache of :mod:`armtraj._codegen`, keyed
-by the table, so a robot derived once loads in milliseconds in every later
-process (and SymPy is only imported on a cache miss).
+al. 2006 Sec. 3.2 and the Robotics Toolbox's ``DHRobot``; Craig's modified DH
+too), optional base and tool transforms, and values for any SymPy symbols the
+rows contain. SymPy derives ``T_0^i``, the tool pose, the 6 x n geometric
+Jacobian and its time derivative (:mod:`armtraj.symbolic.kinematics`); the
+numeric functions are lambdified with ``cse=True`` and kept in the disk cache of
+:mod:`armtraj._codegen`, keyed by the table, so a robot derived once loads in
+milliseconds in every later process (and SymPy is only imported on a cache miss).
 
-The rows and their checks live in :mod:`armtraj.dh_rows`; the numeric inverse
-kinematics in :mod:`armtraj.ik` (damped least squares on all targets as one
-batch, restarts from seeded first guesses, the position limits kept), which
-:meth:`Robot.ik`, :meth:`Robot.ik_pose` and :meth:`Robot.ik_solve` call;
-Jacobian inverses are checked by :mod:`armtraj._linalg`.
-:class:`armtraj.Manipulator` keeps the paper's closed forms for its two arms
-behind the same ``ik(x, q0=None, **options)``.
+Here: the robot as data (the table, its limits, :meth:`Robot.with_limits`,
+:meth:`Robot.with_tool`, :meth:`Robot.with_base`), its symbolic forms, and its
+kinematics (pose, Jacobians and their rates, the singularity measures, the
+checked ``J^-1`` of :mod:`armtraj._linalg`). Elsewhere, each in one module: the
+rows and their checks in :mod:`armtraj.dh_rows`; the numeric IK in
+:mod:`armtraj.ik`, whose :class:`armtraj.ik.RobotIK` gives :class:`Robot` its
+``ik``, ``ik_numeric``, ``ik_pose`` and ``ik_solve``; the rigid-body dynamics in
+:mod:`armtraj.dynamics`, whose :class:`armtraj.dynamics.RobotDynamics` gives it
+``inertials``, ``with_inertials``, ``inverse_dynamics``, ``mass_matrix``,
+``gravity`` and ``coriolis``; robots from URDF files in :mod:`armtraj.urdf`
+(``from_urdf``, still importable from here). :class:`armtraj.Manipulator` keeps
+the paper's closed forms for its two arms behind the same ``ik(x, q0=None, **options)``.
 """
 
 from __future__ import annotations
 
 import copy
-import os
 from collections.abc import Mapping, Sequence
 from functools import cached_property
 
@@ -754,78 +758,10 @@ def from_dh(
     return Robot(rows, name=name, base=base, tool=tool, params=params, limits=limits, convention=convention)
 
 
-def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: str | None = None) -> Robot:
-    """A :class:`Robot` from a URDF: the serial chain from ``base`` to ``tip`` (:func:`armtraj.urdf.read_urdf`).
+def __getattr__(name: str):
+    """``armtraj.robot.from_urdf``, the old home of :func:`armtraj.urdf.from_urdf` (which imports this module)."""
+    if name == "from_urdf":
+        from .urdf import from_urdf
 
-    Each moving joint becomes an :class:`AxisJoint` (its origin with the fixed joints before it
-    folded in, its axis); the fixed joints after the last one are the tool, so the pose is the
-    ``tip`` link's frame in the ``base`` link's. The robot keeps the file's names, joint names,
-    limits and inertials:
-
-    - :attr:`Robot.limits`: ``q_min``, ``q_max`` from ``<limit lower upper>`` (a joint
-      without both, and every continuous joint, is unlimited: ``-inf``, ``inf``); ``vmax``
-      and ``effort`` from ``<limit velocity effort>``, but ``None`` (unknown) unless every
-      joint gives a positive value: URDF's default of 0 means "not given", not "cannot
-      move". ``amax`` and ``jmax`` are ``None``: URDF has no field for them;
-    - :attr:`Robot.inertials`: each joint's child link with everything fixed to it merged,
-      in the link's frame, as written (``physical=False``: not checked for the triangle
-      inequality); the links of joints off the chain (a gripper's fingers) are in none.
-
-    Parameters
-    ----------
-    source : str, bytes or os.PathLike
-        A file path, or the XML text (a string starting with ``<``, or UTF-8 bytes).
-    base, tip : str, optional
-        The links the chain starts and ends at (default: the root link and the single leaf).
-
-    Returns
-    -------
-    Robot
-        With :attr:`Robot.joint_names`, :attr:`Robot.limits` and :attr:`Robot.inertials`.
-
-    Raises
-    ------
-    ValueError
-        As :func:`armtraj.urdf.read_urdf`: not a URDF, no such link, a branch without
-        ``tip``, a floating, planar or mimic joint on the chain; and for a joint on the chain
-        with only one of ``lower`` / ``upper``, or with ``lower == upper`` (it cannot move).
-
-    Examples
-    --------
-    >>> from armtraj.urdf import _TWO_LINK
-    >>> arm = from_urdf(_TWO_LINK)
-    >>> arm.name, arm.joint_names, arm.joint_types, arm.limits.vmax.tolist(), arm.limits.effort
-    ('two', ('shoulder', 'slide'), 'RP', [2.0, 0.5], None)
-    >>> np.round(arm.fk([np.pi / 2, 0.25]), 12) + 0.0
-    array([0.  , 1.75, 0.  ])
-    """
-    from .dynamics import Inertials
-    from .urdf import read_urdf
-
-    chain = read_urdf(source, base, tip)
-    rows = [AxisJoint(T, j.axis, "P" if j.type == "prismatic" else "R", qlim=_urdf_qlim(j))
-            for T, j in zip(chain.origins, chain.joints)]
-    rates = {}
-    for field, attr in (("vmax", "velocity"), ("effort", "effort")):
-        values = [getattr(j.limits, attr) for j in chain.joints]
-        if all(v is not None and v > 0 for v in values):
-            rates[field] = values
-    tool = chain.tool
-    robot = Robot(rows, name=chain.name or "robot", tool=None if np.array_equal(tool, np.eye(4)) else tool,
-                  limits=rates or None, joint_names=chain.names)
-    mass, com, inertia = chain.inertial_arrays()
-    return robot.with_inertials(Inertials(mass, com, inertia, physical=False))
-
-
-def _urdf_qlim(j) -> tuple[float, float] | None:
-    """A URDF joint's ``(lower, upper)``, ``None`` when it gives neither, else ``ValueError`` naming the joint."""
-    lo, hi = j.limits.lower, j.limits.upper
-    if lo is None and hi is None:
-        return None
-    if lo is None or hi is None:
-        raise ValueError(f"joint {j.name!r} gives only one of <limit lower upper>; give both (rad or m), or neither "
-                         "for a joint without position limits")
-    if not lo < hi:
-        raise ValueError(f"joint {j.name!r} has <limit lower={lo} upper={hi}>: it cannot move; make it a fixed joint "
-                         "or give lower < upper")
-    return (lo, hi)
+        return from_urdf
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
