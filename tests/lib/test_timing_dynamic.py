@@ -14,7 +14,7 @@ import pytest
 
 import armtraj
 from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
-from armtraj.timing.dynamic import check_dynamic
+from armtraj.timing.dynamic import FEW_SAMPLES, check_dynamic
 
 URDF = Path(__file__).parent.parent / "data" / "urdf"
 
@@ -80,13 +80,14 @@ def assert_motion(timed, path, robot, effort=None, tool=None):
 # --- the rows' coefficients are the dynamics' -------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", ["ur5", "panda"])
-def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms, name):
+@pytest.mark.parametrize("name, K", [("ur5", 50), ("panda", 50), ("ur5", FEW_SAMPLES + 7), ("panda", FEW_SAMPLES)])
+def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms, name, K):
     # tau(s) = a u + b x + c with a = M q', b = M q'' + C(q, q') q', c = g(q) equals inverse_dynamics at
     # qd = q' sqrt(x), qdd = q' u + q'' x, for random (q, q', q'', u, x); |J_v q'| sqrt(x) is the tool speed
+    # (both ways the coefficients are computed: few samples, many samples)
     robot = arms[name]
     rng = np.random.default_rng(3)
-    n, K = robot.n, 50
+    n = robot.n
     q, dq, ddq = rng.uniform(-2, 2, (K, n)), rng.uniform(-1, 1, (K, n)), rng.uniform(-3, 3, (K, n))
     u, x = rng.uniform(-2, 2, K), rng.uniform(0, 4, K)
     dyn = check_dynamic(robot, robot.limits.effort, (0.5, 1.0), n)
@@ -149,6 +150,30 @@ def test_torque_and_tool_speed_together_on_the_automatic_grid(arms, name, seed):
     # toppra on a fine grid (its discretisation error falls as the grid does): within 0.5 %
     ref = toppra_reference(path, robot.limits.vmax, AMAX, n_grid=2000, robot=robot, effort=effort, tool_speed=tool)
     assert timed.tf == pytest.approx(ref.tf, rel=TOPPRA_RTOL)
+
+
+@pytest.mark.parametrize("sd0, sdf", [(0.3, 0.0), (0.0, 0.3), (0.3, 0.35)])
+def test_moving_start_and_end_speeds_match_toppra_and_hold_the_limits(arms, sd0, sdf):
+    robot = arms["ur5"]
+    path = random_path(np.random.default_rng(20), HOME["ur5"])
+    effort, tool = binding_effort(robot, path), (1.0, None)
+    kw = dict(n_grid=300, sd0=sd0, sdf=sdf, robot=robot, effort=effort, tool_speed=tool)
+    timed = time_optimal(path, robot.limits.vmax, AMAX, **kw)
+    assert timed.tf == pytest.approx(toppra_reference(path, robot.limits.vmax, AMAX, **kw).tf, rel=TOPPRA_RTOL)
+    assert timed.s(0.0)[1] == pytest.approx(sd0, rel=1e-12) and timed.s(timed.tf)[1] == pytest.approx(sdf, abs=1e-12)
+    t = dense(timed)
+    assert np.abs(torques(timed, t) / effort).max() <= 1 + BETWEEN_RTOL
+    assert tool_speeds(timed, t)[:, 0].max() <= tool[0] * (1 + BETWEEN_RTOL)
+
+
+def test_an_end_speed_beyond_the_tool_speed_limit_is_refused(arms):
+    robot = arms["ur5"]
+    path = random_path(np.random.default_rng(20), HOME["ur5"])
+    _, dq, _ = path.evaluate(np.array([path.tf]))
+    v_end = np.linalg.norm(robot.geometric_jacobian(path(path.tf))[:3] @ dq[0])  # tool speed per unit s' at the end
+    time_optimal(path, robot.limits.vmax, AMAX, n_grid=50, sdf=0.2)  # the joint limits allow that end speed ...
+    with pytest.raises(ValueError, match="sdf = .* exceeds the largest path speed"):  # ... the tool's does not
+        time_optimal(path, robot.limits.vmax, AMAX, n_grid=50, sdf=0.2, robot=robot, tool_speed=(0.1 * v_end, None))
 
 
 # --- which limit binds where -------------------------------------------------------------------------------

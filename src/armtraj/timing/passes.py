@@ -135,10 +135,11 @@ def backward_pass(rows, P, xf, floors=None):
         i = int(np.flatnonzero(~np.isfinite(capz))[0])
         raise _infeasible("the path does not move (q' = q'' = 0 in every joint), so its path speed is unbounded,",
                           i, grid)
-    if xf > P.xv[-1] * (1 + SET_RTOL):
+    xend = float(P.xv[-1]) if P.xw is None else min(float(P.xv[-1]), float(P.xw[-1]))  # and the tool's speed limits
+    if xf > xend * (1 + SET_RTOL):
         raise _infeasible(
             f"sdf = {math.sqrt(xf):.6g} exceeds the largest path speed the velocity limits allow at the end, "
-            f"{math.sqrt(P.xv[-1]):.6g},", N - 1, grid)
+            f"{math.sqrt(xend):.6g},", N - 1, grid)
     lo = [0.0] * N
     hi = [0.0] * N
     lo[-1] = hi[-1] = xf

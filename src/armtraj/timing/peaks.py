@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .dynamic import point_data
+from .path_geometry import path_states
 from .rows import SAFETY, fractions
 
 
@@ -129,18 +130,28 @@ def _all_ratios(P, dq, ddq, feat, xs, u):
 def _abs_ratios(P, x, u, i, c, s):
     """``|ratio|`` of component ``c`` (``< n``: velocity of joint ``c``; ``< 2 n``: acceleration of joint
     ``c - n``; then torque and tool, :func:`_all_ratios`) at path parameters ``s`` inside intervals ``i``, with
-    the intervals' ``(u, x)``."""
-    dq, ddq, feat = _sorted_points(P, s)
+    the intervals' ``(u, x)``. The dynamics (the Jacobian) are evaluated only at the points whose component
+    needs them."""
+    order = np.argsort(s, kind="stable")  # sorted: the paths' fast case
+    q_s, dq_s, ddq_s = path_states(P.path, s[order], "check point")
+    q, dq, ddq = np.empty_like(q_s), np.empty_like(dq_s), np.empty_like(ddq_s)
+    q[order], dq[order], ddq[order] = q_s, dq_s, ddq_s
+    n = P.vmax.size
     xs = np.maximum(x[i] + 2 * u[i] * (s - P.grid[i]), 0.0)
-    if P.dyn is None:  # the joint rates only: the one component of each point
-        n = P.vmax.size
-        j = c % n
-        r = np.arange(s.size)
-        a, b = dq[r, j], ddq[r, j]
+    j = c % n
+    r = np.arange(s.size)
+    a, b = dq[r, j], ddq[r, j]
+    with np.errstate(invalid="ignore"):
+        val = np.where(c < n, np.abs(a) * np.sqrt(xs) / P.vmax[j], np.abs(a * u[i] + b * xs) / P.amax[j])
+    dyn = c >= 2 * n
+    if dyn.any():
+        k = np.flatnonzero(dyn)
+        ck = c[k] - 2 * n
+        nt = P.dyn.n_torque
+        feat = P.dyn.features(q[k], dq[k], ddq[k], torque=bool((ck < nt).any()), tool=bool((ck >= nt).any()))
         with np.errstate(invalid="ignore"):
-            val = np.where(c < n, np.abs(a) * np.sqrt(xs) / P.vmax[j], np.abs(a * u[i] + b * xs) / P.amax[j])
-        return val
-    return np.abs(_all_ratios(P, dq, ddq, feat, xs, u[i])[np.arange(s.size), c])
+            val[k] = np.abs(P.dyn.ratios(feat, xs[k], u[i[k]])[np.arange(k.size), ck])
+    return val
 
 
 def _climb(P, x, u, i, c, s3, v3):
