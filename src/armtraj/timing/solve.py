@@ -202,6 +202,16 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     >>> s, sd, sdd = timed.s(1.25)
     >>> round(s, 6), round(sd, 6), sdd
     (0.5, 0.5, 0.0)
+
+    A tool-speed limit needs the robot: the Puma 560 along a joint line, its tool held to 0.1 m/s
+    (the limit then binds in every grid interval):
+
+    >>> import armtraj
+    >>> puma = armtraj.models.puma560()
+    >>> line = straight_path([0, 0.3, -0.5, 0, 0.4, 0], [0.5, 0.6, -0.2, 0.3, 0.1, 0.5])
+    >>> held = time_optimal(line, vmax=1.0, amax=2.0, n_grid=50, robot=puma, tool_speed=(0.1, None))
+    >>> held.tf > time_optimal(line, vmax=1.0, amax=2.0, n_grid=50).tf, sorted(set(held.info["binding"].tolist()))
+    (True, ['tool'])
     """
     if jmax is not None:  # imported here: the jerk-limited timing starts from this function's result
         from .jerk import time_optimal_jerk
