@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import armtraj
 from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
@@ -257,6 +259,21 @@ def test_limits_that_never_bind_change_nothing_and_tighter_ones_cost_time(arms):
     v = [time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, tool_speed=(lim, None)).tf
          for lim in (0.2, 0.4)]
     assert v[0] > v[1]
+
+
+@settings(max_examples=8, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), fraction=st.floats(0.3, 1.0), v_tool=st.floats(0.2, 2.0),
+       name=st.sampled_from(["ur5", "panda"]))
+def test_random_torque_and_tool_limits_hold_everywhere_and_a_tighter_one_is_never_faster(arms, seed, fraction, v_tool,
+                                                                                          name):
+    robot = arms[name]
+    path = random_path(np.random.default_rng(seed), HOME[name], spread=0.4)
+    effort = binding_effort(robot, path, fraction)
+    kw = dict(n_grid=120, robot=robot, effort=effort, tool_speed=(v_tool, None))
+    timed = time_optimal(path, robot.limits.vmax, AMAX, **kw)
+    assert_motion(timed, path, robot, effort=effort, tool=(v_tool, None))
+    tighter = time_optimal(path, robot.limits.vmax, AMAX, **{**kw, "tool_speed": (0.8 * v_tool, None)})
+    assert tighter.tf >= timed.tf * (1 - 1e-9)
 
 
 # --- bad inputs ---------------------------------------------------------------------------------------------
