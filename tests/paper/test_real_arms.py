@@ -105,6 +105,22 @@ def test_every_motion_keeps_the_limits_it_was_planned_under(checked, robot):
             assert m.imposed == ra.LIMIT_KINDS
 
 
+def test_every_motion_is_continuous_in_position_and_velocity_at_its_breakpoints(results, robot):
+    """Either side of a breakpoint (where the acceleration may jump) ``q`` and ``qd`` differ only by what the limits allow."""
+    eps = 1e-9
+    vmax, amax = robot.limits.vmax, robot.limits.amax
+    for name, method, m in every_motion(results):
+        motion = m.motion
+        bp = np.asarray(motion.breakpoints, dtype=float)
+        bp = bp[(bp > motion.t0 + eps) & (bp < motion.tf - eps)]
+        bp = bp[np.linspace(0, bp.size - 1, min(bp.size, 150)).astype(int)] if bp.size else bp
+        if bp.size == 0:
+            continue
+        (q_lo, qd_lo, _), (q_hi, qd_hi, _) = motion.evaluate(bp - eps), motion.evaluate(bp + eps)
+        assert np.all(np.abs(q_hi - q_lo) <= 2 * eps * vmax * (1 + 1e-6)), (name, method)
+        assert np.all(np.abs(qd_hi - qd_lo) <= 2 * eps * amax * (1 + 1e-3) + 1e-12 * vmax), (name, method)
+
+
 def test_the_limited_timings_keep_every_limit_at_the_solvers_own_grid_times_too(results, robot):
     for name, res in results.items():
         for method in ra.ALL_LIMITS:

@@ -37,10 +37,11 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import minimize_scalar
 
 import armtraj
-from armtraj.interfaces import TrajectoryLike
+from armtraj.interfaces import GeometricPath, TrajectoryLike
 
 __all__ = [
     "URDF",
@@ -111,7 +112,11 @@ class Problem:
 
     @property
     def length(self) -> float:
-        """The line's length (m)."""
+        """The line's length (m).
+
+        >>> Problem("a line", (0.5, -0.3, 0.3), (0.5, 0.3, 0.3)).length
+        0.6
+        """
         return float(np.linalg.norm(np.subtract(self.goal, self.start)))
 
 
@@ -133,15 +138,20 @@ def panda() -> armtraj.Robot:
     return robot.with_limits(amax=franka.amax, jmax=franka.jmax)
 
 
-def tool_pose(point) -> np.ndarray:
-    """The ``4 x 4`` tool pose at ``point`` (m) with the tool pointing down."""
+def tool_pose(point: npt.ArrayLike) -> np.ndarray:
+    """The ``4 x 4`` tool pose at ``point`` (m) with the tool pointing down.
+
+    >>> T = tool_pose([0.5, 0.0, 0.3])
+    >>> T[:3, 2].tolist(), T[:3, 3].tolist()
+    ([0.0, 0.0, -1.0], [0.5, 0.0, 0.3])
+    """
     T = np.eye(4)
     T[:3, :3] = TOOL_DOWN
     T[:3, 3] = np.asarray(point, dtype=float)
     return T
 
 
-def task_path(robot: armtraj.Robot, problem: Problem):
+def task_path(robot: armtraj.Robot, problem: Problem) -> GeometricPath:
     """The tool line as a joint path ``q(s)``, ``s`` in [0, 1]: :func:`armtraj.joint_path` of the pose path.
 
     The orientation is fixed, so the pose path is the straight line; the 7-joint arm follows it
@@ -209,7 +219,7 @@ def _task_cubic_at_limits(path, lim, n=_N_SAMPLES):
                                    armtraj.cubic([0.0], [1.0], tf), method="task_cubic")
 
 
-def plan(method: str, path, robot: armtraj.Robot) -> TrajectoryLike:
+def plan(method: str, path: GeometricPath, robot: armtraj.Robot) -> TrajectoryLike:
     """One of :data:`METHODS` between the ends of ``path`` (the tool line's joint path), under ``robot.limits``."""
     lim = robot.limits
     q0, qf = path.evaluate(np.array([0.0, 1.0]))[0]
@@ -302,19 +312,20 @@ class Measured:
         return np.linalg.norm(self.tool - (a + u[:, None] * ab), axis=1)
 
 
-def dense_times(motion, n: int = _N_SAMPLES) -> np.ndarray:
+def dense_times(motion: TrajectoryLike, n: int = _N_SAMPLES) -> np.ndarray:
     """``n`` times evenly over the motion, with its breakpoints, from its ``t0`` (s)."""
     t = np.linspace(motion.t0, motion.tf, n)
     bp = np.asarray(getattr(motion, "breakpoints", []), dtype=float)
     return np.unique(np.concatenate([t, bp[(bp >= motion.t0) & (bp <= motion.tf)]]))
 
 
-def smallest_singular_value(robot: armtraj.Robot, q) -> np.ndarray:
+def smallest_singular_value(robot: armtraj.Robot, q: npt.ArrayLike) -> np.ndarray:
     """The smallest singular value of the geometric Jacobian at each posture ``q`` (N, n)."""
     return np.linalg.svd(robot.geometric_jacobian(np.asarray(q, dtype=float)), compute_uv=False)[:, -1]
 
 
-def measure(method: str, motion, robot: armtraj.Robot, t=None, imposed=("velocity", "acceleration")) -> Measured:
+def measure(method: str, motion: TrajectoryLike, robot: armtraj.Robot, t: npt.ArrayLike | None = None,
+            imposed: tuple[str, ...] = ("velocity", "acceleration")) -> Measured:
     """Sample ``motion`` (at ``t``, default :func:`dense_times`) and measure it against ``robot.limits``."""
     t = dense_times(motion) if t is None else np.asarray(t, dtype=float)
     q, qd, qdd = motion.evaluate(t)
@@ -340,7 +351,7 @@ def motions(results: dict) -> dict:
     return {k: v for k, v in results.items() if isinstance(v, Measured)}
 
 
-def solver_binding(timed) -> dict:
+def solver_binding(timed: armtraj.TimeOptimal) -> dict:
     """``{kind: fraction of the duration}`` over the grid intervals by the solver's own account
     (``timed.info["binding"]`` of :func:`armtraj.time_optimal` with torque or tool-speed limits)."""
     kinds, dt = np.asarray(timed.info["binding"]), np.diff(np.asarray(timed.times, dtype=float))

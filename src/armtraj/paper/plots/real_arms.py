@@ -6,8 +6,12 @@ optional figure, draws, and returns the figure; nothing is computed here.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import matplotlib.pyplot as plt
 import numpy as np
+import numpy.typing as npt
+from matplotlib.figure import Figure
 
 __all__ = ["plot_durations", "plot_torques", "plot_tool_speed", "plot_limit_ratios"]
 
@@ -20,7 +24,7 @@ def _legend_below(fig, ax, ncol=3, bottom=0.12):
     fig.tight_layout(rect=(0, bottom, 1, 1))
 
 
-def plot_durations(durations, fig=None):
+def plot_durations(durations: dict, fig: Figure | None = None) -> Figure:
     """Durations side by side: one group of horizontal bars per problem, one bar per motion.
 
     Parameters
@@ -62,7 +66,8 @@ def plot_durations(durations, fig=None):
     return fig
 
 
-def plot_torques(curves, effort, names=None, title=None, fig=None):
+def plot_torques(curves: dict, effort: npt.ArrayLike, names: Sequence[str] | None = None, title: str | None = None,
+                 fig: Figure | None = None) -> Figure:
     """Joint torques against time, one panel per joint, with the effort limits dashed at plus and minus.
 
     Parameters
@@ -109,7 +114,7 @@ def plot_torques(curves, effort, names=None, title=None, fig=None):
     return fig
 
 
-def plot_tool_speed(panels, limit, fig=None):
+def plot_tool_speed(panels: Sequence[tuple[str, dict]], limit: float, fig: Figure | None = None) -> Figure:
     """The tool's speed against time, one panel per problem, with the speed limit dashed.
 
     Parameters
@@ -140,7 +145,8 @@ def plot_tool_speed(panels, limit, fig=None):
     return fig
 
 
-def plot_limit_ratios(curves, kinds, title=None, fig=None):
+def plot_limit_ratios(curves: dict, kinds: Sequence[str], title: str | None = None,
+                      fig: Figure | None = None) -> Figure:
     """Which limit binds where: each limit's ratio (largest over the joints) against the fraction of the duration.
 
     One panel per motion, one line per limit kind, the limit (ratio 1) dotted.
