@@ -14,8 +14,15 @@ Rows: seeded random waypoint problems (the tests' distribution: steps of random 
 
 Timing: single-threaded BLAS and benchmarks/timing.py (contenders measured in turn, medians).
 
-Usage: ``.venv/bin/python benchmarks/bench_blend.py`` prints markdown; ``section()`` returns
-``(markdown, data)``.
+A second table (issue 21's jerk goal): jerk-limited timing, ``time_optimal(path, vmax, amax,
+jmax=...)`` with ``jmax = 1e3 amax / T`` (``T`` the jerk-unlimited duration), on seeded random
+straight lines, splines (``spline_through`` of 3-8 waypoints) and smooth blends (3-8 waypoints,
+one in three with a full reversal: a cusp, where the motion stops), 2-7 joints: the ratio of the
+durations and the largest velocity, acceleration and jerk ratios to their limits sampled densely
+(20001 times and both sides of every breakpoint). Its plan times are one run each (seconds).
+
+Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk]`` prints markdown (``--jerk``: the
+jerk table alone); ``section()`` returns ``(markdown, data)``.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -148,10 +156,84 @@ def render(rows) -> str:
     return "\n".join(lines)
 
 
+JERK_SEED = 2121
+JERK_DRAWS = (("line", 4), ("spline", 10), ("smooth blend", 10))
+JERK_FACTOR = 1e3  # jmax = JERK_FACTOR * amax / T
+
+
+def jerk_cases():
+    """``[(kind, path, vmax, amax)]``: the jerk table's seeded problems."""
+    import armtraj
+    from armtraj.blend import blend_through
+    from scipy.interpolate import PPoly
+
+    rng = np.random.default_rng(JERK_SEED)
+    out = []
+    for kind, count in JERK_DRAWS:
+        for k in range(count):
+            n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
+            if kind == "line":
+                p0, pf = rng.normal(size=n), rng.normal(size=n)
+                path = PPoly(np.stack([pf - p0, p0])[:, None, :], [0.0, 1.0])
+            elif kind == "spline":
+                path = armtraj.spline_through(np.cumsum(rng.uniform(0.5, 1.5, m)), rng.normal(size=(m, n)))
+            else:
+                pts = rng.normal(size=(max(m, 4), n))
+                if k % 3 == 2:
+                    pts[2] = pts[0]  # waypoint 1 is a full reversal
+                path = blend_through(pts, 0.2, kind="smooth")
+            out.append((kind, path, rng.uniform(0.5, 2.0, n), rng.uniform(1.0, 4.0, n)))
+    return out
+
+
+def jerk_row(kind, path, vmax, amax):
+    """One jerk-limited problem: the duration ratio, the sampled peak ratios, the plan time (one run)."""
+    import armtraj
+
+    free = armtraj.time_optimal(path, vmax, amax).duration
+    jmax = JERK_FACTOR * amax / free
+    t0 = time.perf_counter()
+    traj = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
+    plan = time.perf_counter() - t0
+    bp = traj.breakpoints
+    t = np.concatenate([np.linspace(0.0, traj.tf, 20001), bp, np.nextafter(bp[1:], -np.inf)])
+    _, qd, qdd = traj.evaluate(t)
+    peaks = [float(np.max(np.abs(v) / lim)) for v, lim in ((qd, vmax), (qdd, amax), (traj.jerk(t), jmax))]
+    return {"kind": kind, "ratio": traj.duration / free, "v": peaks[0], "a": peaks[1], "j": peaks[2],
+            "cusps": len(traj.info.get("cusps", ())), "plan_s": plan}
+
+
+def render_jerk(rows) -> str:
+    """The jerk table's markdown from its rows."""
+    lines = [
+        f"Jerk-limited timing at jmax = {JERK_FACTOR:g} amax / T (T the jerk-unlimited duration; seed {JERK_SEED}): "
+        f"duration over T, and the largest sampled |qd|/vmax, |qdd|/amax, |jerk|/jmax (20001 times and both sides of "
+        f"every breakpoint); issue 21's goal is a ratio within 1.01 with no limit exceeded. Plan time: one run.",
+        "",
+        "| path | problems | with cusps | duration / T (min, median, max) | max v | max a | max jerk | plan s (median) |",
+        "|---|---:|---:|---|---:|---:|---:|---:|",
+    ]
+    for kind, _ in JERK_DRAWS:
+        rs = [r for r in rows if r["kind"] == kind]
+        ratio = np.array([r["ratio"] for r in rs])
+        lines.append(
+            f"| {kind} | {len(rs)} | {sum(r['cusps'] > 0 for r in rs)} | {ratio.min():.4f}, {np.median(ratio):.4f}, "
+            f"{ratio.max():.4f} | {max(r['v'] for r in rs):.6f} | {max(r['a'] for r in rs):.6f} | "
+            f"{max(r['j'] for r in rs):.6f} | {np.median([r['plan_s'] for r in rs]):.1f} |"
+        )
+    return "\n".join(lines)
+
+
+def jerk_section():
+    rows = [jerk_row(*c) for c in jerk_cases()]
+    return render_jerk(rows), rows
+
+
 def section():
     rows = [row(*c) for c in cases()]
-    return render(rows), rows
+    jerk_md, jerk_rows = jerk_section()
+    return render(rows) + "\n\n" + jerk_md, {"blend": rows, "jerk": jerk_rows}
 
 
 if __name__ == "__main__":
-    print(section()[0])
+    print(jerk_section()[0] if "--jerk" in sys.argv[1:] else section()[0])

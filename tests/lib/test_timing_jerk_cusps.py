@@ -60,7 +60,7 @@ def test_a_smooth_blend_with_cusps_stops_at_each_and_keeps_every_limit(seed):
     vmax, amax = rng.uniform(0.5, 2.0, n), rng.uniform(1.0, 4.0, n)
     jmax = rng.uniform(5.0, 50.0, n)
     traj = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
-    assert isinstance(traj, JerkJoined) and traj.info["pieces"] == path.cusps.size + 1
+    assert isinstance(traj, JerkJoined) and traj.info["parts"] == path.cusps.size + 1
     _check(traj, vmax, amax, jmax, pts[0], pts[-1])
     # it stops at the cusp's waypoint (the reversal): exactly where the path turns back
     np.testing.assert_allclose(traj.evaluate(traj.info["cusps"])[0], path.evaluate(path.cusps)[0],

@@ -37,18 +37,24 @@ where the law switches from braking to accelerating at a critical point. Two
 remedies are tried and the faster result kept (``info["tightened_locally"]``):
 (a) one uniform stretch of time, ``s(t) = s~(t / lam)``: velocities scale by
 ``1 / lam``, accelerations by ``1 / lam^2``, jerks by ``1 / lam^3``, so ``lam`` is
-read off the bounds exactly; (b) first a local tightening: the jerk-unlimited
-problem is solved again (the same grid and solver, :func:`armtraj.timing.refine.solve_and_tighten`)
-with the velocity and acceleration limits lowered, by the excess found times
+read off the bounds exactly; (b) first a local tightening: the jerk-unlimited problem is solved again (the
+same grid and solver, :func:`armtraj.timing.refine.solve_and_tighten`) with the
+velocity and acceleration limits lowered, by the excess found times
 ``LOCAL_OVERSHOOT``, on the grid intervals the averaging window reaches from every
-time piece above a limit; averaged again, a few rounds
-(``info["local_rounds"]``), then the stretch (a) for what is left. The
-jerk-unlimited optimum under the lowered limits brakes and accelerates at its
-(lowered) limits, so the slowing down stays within about a window of the
-excess: at ``jmax = 1e3 amax / T`` the duration is within 0.5 % of the
-jerk-unlimited one on seeded random splines (0.1-0.3 % on smooth blends), where
-a slowing down ramped in time cost up to 1 %. ``info["least_fraction"]`` is the
-smallest fraction of a limit imposed.
+time piece above a limit (a jerk above its limit by ``r`` lowers the acceleration
+limits by ``r^-JERK_POWER``), and raised again towards the full limits where every
+piece the window reaches stays below them; averaged again, a few rounds
+(``info["local_rounds"]``, the fastest kept), then the stretch (a) for what is
+left. The jerk-unlimited optimum under the lowered limits brakes and accelerates
+at its (lowered) limits, so the slowing down stays within about a window of the
+excess. ``info["least_fraction"]`` is the smallest fraction of a limit imposed.
+
+Measured (``benchmarks/bench_blend.py --jerk``, seeded problems of 2-7 joints) at
+``jmax = 1e3 amax / T``: 1.001-1.002 times the jerk-unlimited duration ``T`` on
+straight lines, 1.003-1.004 on splines through 3-8 waypoints (1.004-1.010 with a
+slowing down ramped in time before), 1.001-1.010 on smooth blends; the worst blend
+nearly reverses (about 175 degrees) within a clothoid of 0.04 rad, where the jerk-unlimited
+law rides the centripetal acceleration limit and the jerk limit itself binds.
 
 **The guarantee is structural** (:mod:`armtraj.timing.jerk_bound`): after the
 stretch every rigorous per-piece bound of every joint's velocity, acceleration and
@@ -171,6 +177,14 @@ def _law_inputs(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray
 LOCAL_ROUNDS, LOCAL_RTOL = 6, 1e-4
 #: A limit is lowered by this multiple of the excess found (the excess moves a little with each solve).
 LOCAL_OVERSHOOT = 1.5
+#: A jerk above its limit by the ratio ``r`` lowers the acceleration limits by ``r^-JERK_POWER``: where the law
+#: rides an acceleration limit, ``x = s'^2`` scales with that limit, and the jerk terms ``q''' s'^3`` and
+#: ``3 q'' s' s''`` as ``x^1.5``.
+JERK_POWER = 2 / 3
+#: No limit is lowered below this fraction (a guard: the solve must keep a positive speed where it had one).
+LOCAL_FLOOR = 0.05
+#: A lowered limit is raised again where every piece its window reaches is below its limits by more than this.
+RELAX_RTOL = 2e-3
 
 
 def _resolved(path: Any, grid: np.ndarray, lim: np.ndarray, fv: np.ndarray, fa: np.ndarray) -> np.ndarray:
@@ -197,38 +211,68 @@ def _reach(law: _Law, pieces: np.ndarray, tau: float, grid: np.ndarray) -> tuple
     return i0, i1
 
 
+def _seen(law: _Law, b: _Bounds, tau: float, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per grid interval, the largest velocity ratio and acceleration need (``max(r_a, r_j^JERK_POWER)``) of the
+    time pieces whose window reaches it (0 where none above half its limit does)."""
+    rv, ra = b.bound[0], np.maximum(b.bound[1], b.bound[2] ** JERK_POWER)
+    seen_v, seen_a = np.zeros(grid.size - 1), np.zeros(grid.size - 1)
+    near = np.flatnonzero(np.maximum(rv, ra) > 0.5)
+    for i0, i1, gv, ga in zip(*_reach(law, near, tau, grid), rv[near], ra[near]):
+        seen_v[i0:i1] = np.maximum(seen_v[i0:i1], gv)
+        seen_a[i0:i1] = np.maximum(seen_a[i0:i1], ga)
+    return seen_v, seen_a
+
+
+def _cost(law: _Law, b: _Bounds) -> float:
+    """The duration the stretch would give (module docstring, remedy a)."""
+    p = b.peaks
+    return float((law.x[-1] - law.x[0]) * max(1.0, p[0], math.sqrt(p[1]), float(np.cbrt(p[2]))))
+
+
 def _tightened(path: Any, grid: np.ndarray, x0: np.ndarray, tau: float, polys: _PathPolys,
                lim: np.ndarray) -> tuple:
     """The averaged law after the local tightening (module docstring, remedy b): law, bounds, rounds, least
-    fraction imposed."""
+    fraction imposed.
+
+    Each round lowers the limits where a window reaches a piece above its limits (by the excess times
+    ``LOCAL_OVERSHOOT``) and raises them again, towards 1, where every piece the window reaches stays
+    below its limits (by the slack found); the round whose law the stretch would make fastest is kept.
+    """
     s0 = float(grid[0])
     fv, fa = np.ones(grid.size - 1), np.ones(grid.size - 1)
-    x = x0
+    x, best = x0, None
     for rounds in range(LOCAL_ROUNDS + 1):
         times, u = _law_inputs(grid, x)
         law, b = _law_for(times, u, s0, tau, polys, lim)
-        bad = np.flatnonzero(np.any(b.bound > 1 + LOCAL_RTOL, axis=0))
-        if bad.size == 0 or rounds == LOCAL_ROUNDS:
+        if best is None or _cost(law, b) < best[0]:
+            best = (_cost(law, b), law, b, rounds, float(min(fv.min(), fa.min())))
+        sv, sa = _seen(law, b, tau, grid)
+        over_v, over_a = sv > 1 + LOCAL_RTOL, sa > 1 + LOCAL_RTOL
+        slack_v, slack_a = (fv < 1) & (sv < 1 - RELAX_RTOL), (fa < 1) & (sa < 1 - RELAX_RTOL)
+        if not (over_v.any() or over_a.any() or slack_v.any() or slack_a.any()) or rounds == LOCAL_ROUNDS:
             break
-        excess = np.maximum(b.bound[:, bad] - 1, 0.0)
-        want_v = 1 / (1 + LOCAL_OVERSHOOT * excess[0])
-        want_a = 1 / (1 + LOCAL_OVERSHOOT * np.maximum(excess[1], excess[2]))
-        wv, wa = np.ones_like(fv), np.ones_like(fa)
-        for a, c, gv, ga in zip(*_reach(law, bad, tau, grid), want_v, want_a):
-            wv[a:c] = np.minimum(wv[a:c], gv)
-            wa[a:c] = np.minimum(wa[a:c], ga)
+        nv, na = fv.copy(), fa.copy()
+        nv[over_v] /= 1 + LOCAL_OVERSHOOT * (sv[over_v] - 1)
+        na[over_a] /= 1 + LOCAL_OVERSHOOT * (sa[over_a] - 1)
+        nv[slack_v] = np.minimum(1.0, nv[slack_v] / np.maximum(sv[slack_v], 0.5))
+        na[slack_a] = np.minimum(1.0, na[slack_a] / np.maximum(sa[slack_a], 0.5))
+        nv, na = np.maximum(nv, LOCAL_FLOOR), np.maximum(na, LOCAL_FLOOR)
         try:
-            x_new = _resolved(path, grid, lim, fv * wv, fa * wa)
+            x_new = _resolved(path, grid, lim, nv, na)
         except ValueError:  # the lowered problem has no solution on this grid: keep what there is
             break
-        fv, fa, x = fv * wv, fa * wa, x_new
-    return law, b, rounds, float(min(fv.min(), fa.min()))
+        if not (np.all(np.isfinite(x_new)) and np.all((x_new[1:-1] > 0) | (x[1:-1] <= 0))):
+            break  # a stop the jerk-unlimited law did not make: keep what there is
+        fv, fa, x = nv, na, x_new
+    return best[1], best[2], best[3], best[4]
 
 
 def _stretch(law: _Law, b: _Bounds, polys: _PathPolys, lim: np.ndarray) -> tuple[_Law, _Bounds, float]:
     """``s(t / lam)`` with the ``lam`` that brings the largest bound to its limit (a compression where every
     bound is below it; bounds recomputed)."""
     p = b.peaks
+    if not np.all(np.isfinite(p)):
+        raise RuntimeError(f"time_optimal_jerk: a bound is not finite ({p}); please report")
     lam = max(float(p[0]), math.sqrt(p[1]), float(np.cbrt(p[2])))
     for _ in range(8):
         lam *= 1 + 8 * np.finfo(float).eps
@@ -463,7 +507,7 @@ def time_optimal_jerk(path: Any, vmax: npt.ArrayLike | None, amax: npt.ArrayLike
 
     >>> back = armtraj.blend_through([[0.0, 0.0], [1.0, 0.5], [0.0, 0.0]], 0.1, kind="smooth")
     >>> joined = time_optimal_jerk(back, vmax=1.0, amax=2.0, jmax=10.0)
-    >>> joined.info["pieces"], bool(np.all(np.abs(joined.evaluate(joined.info["cusps"])[1]) < 1e-12))
+    >>> joined.info["parts"], bool(np.all(np.abs(joined.evaluate(joined.info["cusps"])[1]) < 1e-12))
     (2, True)
     """
     for key in ("sd0", "sdf"):

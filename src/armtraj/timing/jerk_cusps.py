@@ -162,7 +162,7 @@ class JerkJoined(TrajectoryLike):
         ``jerk_unlimited_duration`` (the sum over the pieces, s), ``peak_bounds``
         (the largest bound of velocity, acceleration and jerk over their limits
         over every part, each <= 1), ``cusps`` (the times, s, at which the motion
-        stops at a cusp), ``pieces`` (how many parts).
+        stops at a cusp), ``parts`` (how many).
     """
 
     method = "time_optimal_jerk"
@@ -175,7 +175,7 @@ class JerkJoined(TrajectoryLike):
         self.vmax, self.amax, self.jmax = first.vmax, first.amax, first.jmax
         self.info = {"jerk_unlimited_duration": float(sum(p.info["jerk_unlimited_duration"] for p in self.parts)),
                      "peak_bounds": np.max([p.info["peak_bounds"] for p in self.parts], axis=0),
-                     "cusps": self.offsets[1:-1].copy(), "pieces": len(self.parts)}
+                     "cusps": self.offsets[1:-1].copy(), "parts": len(self.parts)}
 
     @property
     def t0(self) -> float:
