@@ -37,9 +37,11 @@ bench: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench.py $(BENCH_ARGS)
 
 ## make fuzz: random problems drawn as Ruckig's tests draw them, every motion checked (end state, limits between
-## samples, continuity) and compared with Ruckig and toppra: 1e5 per generator and kind, 1e4 time-optimal (FUZZ_N
-## sets the count per kind, FUZZ_FRACTION scales every kind's default, FUZZ_SEED the seed), on every CPU; failing
-## inputs go to tests/fuzz/failures.json, which make test replays
+## samples, continuity) and compared with Ruckig (every S-curve) and toppra (every time-optimal problem): 1e5 per
+## generator and kind, 1e4 time-optimal, 1e4 per blend kind (blend_through circular and smooth: every path's ends and
+## deviation at every waypoint checked; 2 % / 4 % of them timed by time_optimal, limits checked between samples)
+## (FUZZ_N sets the count per kind, FUZZ_FRACTION scales every kind's default, FUZZ_SEED the seed), on every CPU;
+## failing inputs go to tests/fuzz/failures.json, which make test replays
 FUZZ_N ?=
 FUZZ_FRACTION ?=
 FUZZ_SEED ?= 0

@@ -6,15 +6,33 @@ failures. For every kind of problem it draws ``n`` problems from a seeded
 generator, plans each, and checks the motion itself, not a summary of it:
 
 - the end state (position, velocity, acceleration at ``tf``) and the start
-  state, relative to the problem's scale (:func:`armtraj.check_motion`);
+  state, relative to the problem's scale (the checks of
+  :func:`armtraj.check_motion`; on pieces of degree <= 3 the harness's own
+  :func:`motion_failures`, the same checks vectorised over every piece and
+  axis, held to check_motion's verdicts word for word by ``test_fuzz.py``);
 - the limits everywhere, between samples too (the closed-form extrema of every
   polynomial piece; a time-optimal motion, which is not polynomial in time, on
   40 samples per grid interval);
 - continuity of position, velocity and (where the method promises it)
   acceleration at every segment joint;
-- against the reference where one exists: Ruckig's duration for S-curves
-  (equal within 1e-9 relative), toppra's at a fine grid for time-optimal
-  timing (within 0.5 %).
+- against the reference where one exists: Ruckig's duration for every S-curve
+  problem (equal within 1e-9 relative), toppra's at a fine grid for every
+  time-optimal problem (within 0.5 %).
+
+Blended paths through waypoints (issue 21; 1e4 problems per blend kind,
+``blend_through/circular`` and ``/smooth``, 2-7 joints, 3-50 waypoints with
+U-turns, collinear and repeated points, steps of 1e-6 and 3 rad, scaled
+10^U(-3, 3)): on every problem the path's ends are the first and last waypoint
+(1e-12 of the scale), its waypoints are the input's rows without the repeats
+it dropped (each within ``REPEAT_RTOL`` of a kept one), and every kept waypoint
+lies within ``max_deviation`` (1e-9 relative) of the path, measured on 257
+samples across its blend (a sampled distance is at least the true one). A
+share of them (:data:`BLEND_TIMED`: 2 % of the circular, 4 % of the smooth
+ones, 200 and 400 in ``make fuzz``) is also timed by ``time_optimal`` (its
+automatic grid) and checked for its velocity and acceleration limits (1e-9
+relative) on 40 samples per grid interval and at every grid time, at rest at
+both ends and ending at the last waypoint: time_optimal on a blended path is
+the library's cost (0.01 s to 23 s a problem), not the checks'.
 
 The draws follow Ruckig's ``test/test_target.cpp``: positions N(0, 4),
 velocities and accelerations N(0, 0.8) (each non-zero with the probability
@@ -87,6 +105,77 @@ def _lists(**arrays):
     return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()}
 
 
+# --- the motion checked whole, on its own pieces ---
+
+_QUANTITIES = ("position", "velocity", "acceleration", "jerk")
+
+
+def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=None, state_rtol=STATE_RTOL,
+                    limit_rtol=LIMIT_RTOL, continuity=3, pieces=None):
+    """What :func:`armtraj.check_motion` checks, with its verdicts and messages, on pieces of degree <= 3 in one
+    vectorised pass over every piece and axis (a motion of higher degree goes to ``check_motion`` itself);
+    ``(failures, scale)``, the scale ``(4,)`` of p, v, a, jerk.
+
+    The pieces are the motion's own (``traj.to_ppoly()``, exact; or ``pieces``, a PPoly ``(c, x)`` pair): the
+    start and end states against ``start`` and ``target``, the jumps of the first ``continuity`` of p, v, a at
+    every joint, and the exact peaks of ``|v|`` (both ends and the vertex of the quadratic on every piece),
+    ``|a|`` (both ends: it is linear) and ``|jerk|`` (constant) against the limits, each tolerance relative to
+    the quantity's scale (the largest of the motion's peak, the given states and the limits), as check_motion.
+    ``tests/fuzz/test_fuzz.py`` holds the two to the same verdicts on right and wrong motions.
+    """
+    c, x = pieces if pieces is not None else (lambda pp: (pp.c, pp.x))(traj.to_ppoly())
+    if c.shape[0] > 4:
+        check = check_motion(traj, start=start, target=target, vmax=vmax, amax=amax, jmax=jmax,
+                             state_rtol=state_rtol, limit_rtol=limit_rtol, continuity=continuity)
+        return list(check.failures), check.scale
+    m, n = c.shape[1:]
+    if c.shape[0] < 4:
+        c = np.concatenate([np.zeros((4 - c.shape[0], m, n)), c])
+    a3, a2, a1, a0 = c
+    h = np.diff(x)[:, None]
+    left = (a0, a1, 2.0 * a2)
+    right = (((a3 * h + a2) * h + a1) * h + a0, (3.0 * a3 * h + 2.0 * a2) * h + a1, 6.0 * a3 * h + 2.0 * a2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = np.clip(np.where(a3 != 0.0, -a2 / (3.0 * a3), 0.0), 0.0, h)
+    v_vertex = (3.0 * a3 * vertex + 2.0 * a2) * vertex + a1
+    peaks = np.empty((4, n))
+    peaks[0] = np.maximum(np.abs(a0).max(axis=0), np.abs(right[0][-1]))
+    peaks[1] = np.abs(np.concatenate([left[1], right[1], v_vertex])).max(axis=0)
+    peaks[2] = np.abs(np.concatenate([left[2], right[2]])).max(axis=0)
+    peaks[3] = np.abs(a3).max(axis=0) * 6.0
+    limits = np.full((3, n), np.inf)
+    for k, lim in enumerate((vmax, amax, jmax)):
+        if lim is not None:
+            limits[k] = lim
+    states = [[np.asarray(v, dtype=float) for v in s] for s in (start, target) if s is not None]
+    top = peaks.max(axis=1)
+    finite = np.where(np.isfinite(limits), limits, -np.inf).max(axis=1)
+    scale = np.empty(4)
+    for k in range(4):
+        cands = [top[k]] + [float(np.abs(s[k]).max()) for s in states if len(s) > k]
+        if k > 0 and finite[k - 1] > -np.inf:
+            cands.append(finite[k - 1])
+        scale[k] = max(max(cands), np.finfo(float).tiny)
+    failures = []
+    for label, state, at in (("start", start, 0), ("end", target, -1)):
+        for k, want in enumerate(state or ()):
+            diff = np.abs((left if at == 0 else right)[k][at] - np.asarray(want, dtype=float))
+            if diff.max() > state_rtol * scale[k]:
+                failures.append(f"{label} {_QUANTITIES[k]} misses by {diff.max():.3g} on axis {int(np.argmax(diff))} "
+                                f"({diff.max() / scale[k]:.3g} of its scale {scale[k]:.3g}; tolerance {state_rtol:g})")
+    for k in range(min(continuity, 3)):
+        jump = np.abs(right[k][:-1] - left[k][1:])
+        if jump.size and jump.max() > state_rtol * scale[k]:
+            j, axis = np.unravel_index(int(np.argmax(jump)), jump.shape)
+            failures.append(f"{_QUANTITIES[k]} jumps by {jump.max():.3g} at t = {x[j + 1]:.6g} s on axis {axis} "
+                            f"({jump.max() / scale[k]:.3g} of its scale; tolerance {state_rtol:g})")
+    for k in range(3):
+        for axis in np.flatnonzero(peaks[k + 1] > limits[k] * (1 + limit_rtol)):
+            failures.append(f"{_QUANTITIES[k + 1]} limit exceeded on axis {axis}: peak {peaks[k + 1][axis]:.6g} against "
+                            f"{limits[k][axis]:.6g} (ratio {peaks[k + 1][axis] / limits[k][axis]:.6g})")
+    return failures, scale
+
+
 # --- the S-curve kinds ---
 
 
@@ -155,14 +244,12 @@ def _scurve_motion_failures(traj, p, target):
     Ruckig does: the limits hold from ``info["brake_duration"]`` on, and the brake is checked apart."""
     braked = float(traj.info.get("brake_duration", 0.0)) > 0.0
     outside = np.any(np.abs(p["v0"]) > p["vmax"]) or np.any(np.abs(p["a0"]) > p["amax"])
-    check = check_motion(
-        traj, start=(p["p0"], p["v0"], p["a0"]), target=target,
-        vmax=None if braked else p["vmax"], amax=None if braked else p["amax"], jmax=p["jmax"],
-        state_rtol=STATE_RTOL, limit_rtol=LIMIT_RTOL, continuity=3,
-    )
-    failures = list(check.failures)
+    pp = traj.to_ppoly()
+    failures, _ = motion_failures(traj, start=(p["p0"], p["v0"], p["a0"]), target=target,
+                                  vmax=None if braked else p["vmax"], amax=None if braked else p["amax"],
+                                  jmax=p["jmax"], continuity=3, pieces=(pp.c, pp.x))
     if braked:
-        failures += _braked_limits(traj, p)
+        failures += _braked_limits(traj, p, pp)
     elif outside:
         failures.append("a start beyond the limits gives no brake (info['brake_duration'] is 0)")
     return failures
@@ -203,8 +290,9 @@ def _scaled_run(problem):
     return failures, {"duration": other.duration}
 
 
-def _braked_limits(traj, p):
-    """After the brake (``info['brake_duration']``), the motion keeps the limits; before it, it approaches them."""
+def _braked_limits(traj, p, pp):
+    """After the brake (``info['brake_duration']``), the motion keeps the limits; before it, it approaches them.
+    ``pp``: the motion's own pieces (``traj.to_ppoly()``), checked from the first one after the brake on."""
     brake = float(traj.info.get("brake_duration", np.nan)) if isinstance(traj.info, dict) else np.nan
     if not np.isfinite(brake):
         return ["a start beyond the limits gives no info['brake_duration'] (where the brake into the limits ends)"]
@@ -214,12 +302,9 @@ def _braked_limits(traj, p):
     if not len(after):
         return []
     k = int(after[0])  # the pieces from there on, their own coefficients (a PPoly is exact: no fit)
-    from scipy.interpolate import PPoly
-
-    pp = traj.to_ppoly()
-    rest = armtraj.Trajectory.from_ppoly(PPoly(pp.c[:, k:], pp.x[k:]), "scurve")
-    check = check_motion(rest, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], limit_rtol=LIMIT_RTOL, continuity=0)
-    return [f"after the brake: {f}" for f in check.failures]
+    rest, _ = motion_failures(None, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], continuity=0,
+                              pieces=(pp.c[:, k:], pp.x[k:]))
+    return [f"after the brake: {f}" for f in rest]
 
 
 # --- the point-to-point generators ---
@@ -264,9 +349,7 @@ def _p2p_run(kind):
             traj = armtraj.trapezoid(p["p0"], p["pf"], p["vmax"], p["amax"], t0=p["t0"])
             lim, cont, target = {"vmax": p["vmax"], "amax": p["amax"]}, 2, (p["pf"], 0.0)
         start = (p["p0"], v0, a0) if kind == "quintic" else (p["p0"], v0)
-        check = check_motion(traj, start=start, target=target, state_rtol=STATE_RTOL, limit_rtol=LIMIT_RTOL,
-                             continuity=cont, **lim)
-        failures = list(check.failures)
+        failures, _ = motion_failures(traj, start=start, target=target, continuity=cont, **lim)
         if "tf" in p and abs(traj.tf - p["tf"]) > 4 * np.finfo(float).eps * max(1.0, abs(p["tf"])):
             failures.append(f"ends at tf = {traj.tf!r}, not {p['tf']!r}")
         if kind == "trapezoid":
@@ -321,13 +404,12 @@ def _via_run(kind):
             traj, cont = armtraj.spline_through(times, pts), 3
         else:
             traj, cont = armtraj.lspb_via(times, pts, p["amax"]), 2
-        check = check_motion(traj, start=(pts[0], 0.0), target=(pts[-1], 0.0), state_rtol=tol,
-                             amax=p.get("amax"), limit_rtol=LIMIT_RTOL, continuity=cont)
-        failures = list(check.failures)
+        failures, scale = motion_failures(traj, start=(pts[0], 0.0), target=(pts[-1], 0.0), state_rtol=tol,
+                                          amax=p.get("amax"), continuity=cont)
         if kind != "lspb_via":  # exact through every waypoint at its time (Craig's blends miss them by design)
             miss = np.abs(traj(times) - pts).max()
-            if miss > tol * check.scale[0]:
-                failures.append(f"misses a waypoint by {miss:.3g} (scale {check.scale[0]:.3g})")
+            if miss > tol * scale[0]:
+                failures.append(f"misses a waypoint by {miss:.3g} (scale {scale[0]:.3g})")
         return failures, {"duration": traj.duration}
 
     return run
@@ -455,9 +537,12 @@ def _topp_run(p):
 
 # --- blended paths through waypoints (issue 21) ---
 
-#: Blended problems whose path is also timed (time_optimal on a blended path costs about 0.3 s; the rest check
-#: the path's geometry only).
-BLEND_TIMED = 0.1
+#: Share of the blended problems whose path is also timed, per blend kind: every problem's path is checked for its
+#: deviation at every waypoint (cheap), and these are timed by time_optimal and checked for their limits between
+#: samples too. Their cost is the library's: time_optimal on a blended path took 1.6 s on average on a circular
+#: blend (heavy-tailed: 0.01 s to 23 s a problem, grids up to 2e4 points; 60 problems) and 0.74 s on a smooth one
+#: (0.04 s to 18 s; 86 problems), where the path and its deviation check take about 6 ms.
+BLEND_TIMED = {"circular": 0.02, "smooth": 0.04}
 
 
 def _blend_draw(kind):
@@ -467,14 +552,26 @@ def _blend_draw(kind):
         scale = float(10.0 ** rng.uniform(-3, 3))
         problem = _lists(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale, amax=rng.uniform(1.0, 10.0, n) * scale)
         problem.update(kind=kind, max_deviation=float(rng.choice([0.0, 1e-3, 0.05, 0.2])) * scale,
-                       timed=bool(rng.random() < BLEND_TIMED))
+                       timed=bool(rng.random() < BLEND_TIMED[kind]))
         return problem
 
     return draw
 
 
+#: Samples per blend window in the deviation check (a sampled distance is at least the true one).
+BLEND_SAMPLES = 257
+
+
 def _blend_geometry_failures(path, pts, dev):
-    """End points exact, and every kept waypoint within ``dev`` of the path (the sampled distance bounds the true one)."""
+    """End points exact, the kept waypoints the input's rows, every input waypoint within ``dev`` of the path.
+
+    Every interior kept waypoint is measured on ``BLEND_SAMPLES`` samples across its blend (twice the reach of its
+    tangents each side): a sampled distance is at least the true one, so passing bounds it. All windows in one
+    evaluation. A dropped repeat must lie within ``REPEAT_RTOL`` of the extent of the kept waypoint it repeats (the
+    rule it was dropped by), so its own distance is within that of the kept one's.
+    """
+    from armtraj.blend import REPEAT_RTOL
+
     scale = max(float(np.abs(pts).max()), float(np.ptp(pts, axis=0).max()))
     failures = []
     ends = path.evaluate(np.array([path.t0, path.tf]))[0]
@@ -482,12 +579,23 @@ def _blend_geometry_failures(path, pts, dev):
         if np.abs(got - want).max() > 1e-12 * scale:
             failures.append(f"path {label} misses the waypoint by {np.abs(got - want).max():.3g} (scale {scale:.3g})")
     w, ws, reach = path.waypoints, path.waypoint_s, path.tangent_length
-    for j in range(1, w.shape[0] - 1):
-        half = min(2.0 * float(reach[j - 1]) + 1e-12 * scale, float(path.tf - path.t0))
-        s = np.clip(ws[j] + np.linspace(-half, half, 257), path.t0, path.tf)
-        dist = float(np.linalg.norm(path.evaluate(s)[0] - w[j], axis=1).min())
-        if dist > dev * (1 + 1e-9) + 1e-12 * scale:
-            failures.append(f"waypoint {j} lies {dist:.9g} from the path, beyond max_deviation {dev:.9g}")
+    kept = np.setdiff1d(np.arange(pts.shape[0]), np.asarray(path.dropped, dtype=int))
+    if w.shape != pts[kept].shape or not np.array_equal(w, pts[kept]):
+        failures.append(f"the path's waypoints are not the input's rows without the {len(path.dropped)} dropped repeats")
+        return failures
+    extent = float(np.ptp(pts, axis=0).max())
+    for i in path.dropped:
+        near = float(np.linalg.norm(w - pts[i], axis=1).min())
+        if near > REPEAT_RTOL * extent * (1 + 1e-9):
+            failures.append(f"dropped waypoint {i} lies {near:.3g} from every kept one, beyond REPEAT_RTOL of the "
+                            f"extent {extent:.3g}")
+    if w.shape[0] > 2:
+        half = np.minimum(2.0 * reach[: w.shape[0] - 2] + 1e-12 * scale, float(path.tf - path.t0))
+        s = np.clip(ws[1:-1, None] + half[:, None] * np.linspace(-1.0, 1.0, BLEND_SAMPLES), path.t0, path.tf)
+        q = path.evaluate(s.ravel())[0].reshape(s.shape + (w.shape[1],))
+        dist = np.linalg.norm(q - w[1:-1, None, :], axis=2).min(axis=1)
+        for j in np.flatnonzero(dist > dev * (1 + 1e-9) + 1e-12 * scale):
+            failures.append(f"waypoint {j + 1} lies {dist[j]:.9g} from the path, beyond max_deviation {dev:.9g}")
     return failures
 
 
@@ -541,9 +649,8 @@ KINDS = {k.name: k for k in [
     # 1e4 time-optimal problems in all
     *(Kind(f"time_optimal/{name}", _topp_draw(name), _topp_run, n=2_500, chunk=50)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
-    # 1e4 waypoint problems per blend kind, one in ten of them timed (BLEND_TIMED); named, not default: about
-    # 2400 CPU s for the circular kind, which would take make fuzz past its 30 minutes
-    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, default=False)
+    # 1e4 waypoint problems per blend kind, every path's deviation checked, 2 % / 4 % of them timed (BLEND_TIMED)
+    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100)
       for name in ("circular", "smooth")),
 ]}
 

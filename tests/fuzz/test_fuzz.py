@@ -105,4 +105,59 @@ def test_the_blend_checks_catch_a_path_that_misses():
     moved = pts.copy()
     moved[-1] += 0.5
     assert any("end misses" in f for f in harness._blend_geometry_failures(path, moved, 0.1))
-    assert not harness.KINDS["blend_through/circular"].default  # named, not in the default make fuzz
+    assert harness.KINDS["blend_through/circular"].default and harness.KINDS["blend_through/smooth"].default
+
+
+@pytest.mark.parametrize("kind", ["circular", "smooth"])
+def test_a_timed_blend_sample_has_no_failures(kind):
+    # the seeded sample above times few of its blended problems (BLEND_TIMED): here three of them are timed whatever
+    # the share, so make test always checks a timed blend's limits between samples
+    name = f"blend_through/{kind}"
+    rng = np.random.default_rng([20261224, len(kind)])
+    problems = [dict(harness.KINDS[name].draw(rng), timed=True) for _ in range(3)]
+    for problem in problems:
+        failures, result = harness.run_one(harness.KINDS[name], problem)
+        assert not failures, f"{failures}\n  input: {json.dumps(problem)}"
+        assert result["duration"] > 0.0
+
+
+def _motion_cases():
+    # seeded motions of the cubic-or-lower generators, each with the limits its own peaks give (just below: fails; just
+    # above: holds) and with a target moved: right and wrong motions both
+    import armtraj
+
+    rng = np.random.default_rng(11)
+    for _ in range(12):
+        p = harness.KINDS["scurve/acceleration"].draw(rng)
+        traj = armtraj.scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], v0=p["v0"], vf=p["vf"], a0=p["a0"],
+                              af=p["af"])
+        yield traj, (p["p0"], p["v0"], p["a0"]), (p["pf"], p["vf"], p["af"]), 3
+        p = harness.KINDS["lspb_via"].draw(rng)
+        traj = armtraj.lspb_via(p["times"], p["points"], p["amax"])
+        yield traj, (p["points"][0], 0.0), (p["points"][-1], 0.0), 2
+        p = harness.KINDS["spline_through"].draw(rng)
+        yield armtraj.spline_through(p["times"], p["points"]), (p["points"][0], 0.0), (p["points"][-1], 0.0), 3
+
+
+def test_the_vectorised_motion_check_gives_check_motions_verdicts():
+    # the harness checks its cubic-or-lower motions with its own vectorised pass (motion_failures): the same failures,
+    # word for word, as armtraj.check_motion, on motions that hold and on motions that break each check
+    compared = failing = 0
+    for traj, start, target, continuity in _motion_cases():
+        peaks = harness.check_motion(traj).peaks  # (3, n): |v|, |a|, |jerk|
+        moved = tuple(np.asarray(x, dtype=float) + 1e-6 * (1.0 + np.abs(x)) for x in target)
+        cases = [dict(target=target), dict(target=moved), dict(start=moved)]
+        for k, name in enumerate(("vmax", "amax", "jmax")):
+            if np.all(peaks[k] > 0):  # (an LSPB has no jerk; a limit is > 0)
+                cases += [{name: peaks[k] * (1 - 1e-10)}, {name: peaks[k] * (1 + 1e-13)}]
+        for case in cases:
+            for cont in sorted({continuity, 3}):
+                kwargs = dict(start=start, target=target, continuity=cont) | case
+                want = list(harness.check_motion(traj, **kwargs).failures)
+                got, scale = harness.motion_failures(traj, **kwargs)
+                assert got == want, (got, want)
+                np.testing.assert_array_equal(scale, harness.check_motion(traj, **kwargs).scale)
+                compared += 1
+                failing += bool(want)
+    assert compared >= 12 * 3 * (1 + 2 + 1)  # scurve at 3, lspb_via at 2 and 3, spline at 3
+    assert 0.3 * compared < failing < compared  # both verdicts were exercised
