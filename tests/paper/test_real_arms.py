@@ -5,8 +5,8 @@ rest at the two tool poses, the tool-line motions keep the tool on the line, eve
 limits it was planned under (joint velocity and acceleration; torque and tool speed too for the
 timings under every limit), the joint positions stay in their range; the torques equal pinocchio's
 ``rnea`` on the same URDF and :func:`armtraj.timing.torques`, the tool speed the central difference
-of the tool positions; the cubics sit exactly at their limits; the durations scale with the limits
-as a time stretch does; the orderings the conclusions state hold; and seeded random tool lines timed
+of the tool positions; the time-optimal durations toppra's on the same paths; the cubics sit
+exactly at their limits; the durations scale with the limits as a time stretch does; the orderings the conclusions state hold; and seeded random tool lines timed
 under every limit keep them. Figures draw exactly the data given, with labelled axes.
 """
 
@@ -106,7 +106,8 @@ def test_every_motion_keeps_the_limits_it_was_planned_under(checked, robot):
 
 
 def test_every_motion_is_continuous_in_position_and_velocity_at_its_breakpoints(results, robot):
-    """Either side of a breakpoint (where the acceleration may jump) ``q`` and ``qd`` differ only by what the limits allow."""
+    """Either side of a breakpoint (where the acceleration may jump) ``q`` and ``qd`` differ only by what
+    the limits allow."""
     eps = 1e-9
     vmax, amax = robot.limits.vmax, robot.limits.amax
     for name, method, m in every_motion(results):
@@ -168,6 +169,23 @@ def test_the_tool_speed_is_the_rate_of_the_tool_position(results, robot):
             p_plus, p_minus = (robot.pose(motion.evaluate(t + d)[0])[:, :3, 3] for d in (h, -h))
             fd = np.linalg.norm(p_plus - p_minus, axis=1) / (2 * h)
             np.testing.assert_allclose(m.tool_speed, fd, rtol=1e-5, atol=1e-8)
+
+
+def test_the_time_optimal_durations_equal_toppras_on_the_same_paths(results, robot):
+    """toppra 0.6.10 (its torque constraint; the tool speed in its own form, timing.peers) at 1000 grid points."""
+    pytest.importorskip("toppra", reason="toppra is in requirements.txt", exc_type=ImportError)
+    from armtraj.timing.peers import toppra_reference
+
+    lim = robot.limits
+    for name, res in results.items():
+        q_ends = res["path"].evaluate(np.array([0.0, 1.0]))[0]
+        for method in ("joint_optimal", "task_optimal", *ra.ALL_LIMITS):
+            path = res["path"] if method.startswith("task") else armtraj.straight_path(*q_ends)
+            extra = {}
+            if method in ra.ALL_LIMITS:
+                extra = dict(robot=robot, effort=lim.effort, tool_speed=(ra.TOOL_SPEED, None))
+            ref = toppra_reference(path, lim.vmax, lim.amax, n_grid=1000, **extra)
+            assert res[method].duration == pytest.approx(ref.duration, rel=5e-3), (name, method)
 
 
 def test_the_cubics_sit_exactly_at_their_limits(results, checked):
