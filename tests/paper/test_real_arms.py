@@ -6,8 +6,8 @@ limits it was planned under (joint velocity and acceleration; torque and tool sp
 timings under every limit), the joint positions stay in their range; the torques equal pinocchio's
 ``rnea`` on the same URDF and :func:`armtraj.timing.torques`, the tool speed the central difference
 of the tool positions; the time-optimal durations toppra's on the same paths; the cubics sit
-exactly at their limits; the durations scale with the limits as a time stretch does; the orderings the conclusions state hold; and seeded random tool lines timed
-under every limit keep them. Figures draw exactly the data given, with labelled axes.
+exactly at their limits; the durations scale with the limits as a time stretch does; the orderings
+the conclusions state hold; and seeded random tool lines timed under every limit keep them. Figures draw exactly the data given, with labelled axes.
 """
 
 from __future__ import annotations
