@@ -252,6 +252,8 @@ def test_limits_that_never_bind_change_nothing_and_tighter_ones_cost_time(arms):
                          tool_speed=(1e3, 1e4))
     assert loose.tf == pytest.approx(free.tf, rel=1e-12)
     np.testing.assert_allclose(loose.x, free.x, rtol=1e-12)
+    unlimited = time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, effort=np.inf)  # inf: no limit
+    np.testing.assert_allclose(unlimited.x, free.x, rtol=1e-12)
     effort = binding_effort(robot, path)
     tf = [time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, effort=effort * f).tf
           for f in (1.0, 1.5, 3.0)]

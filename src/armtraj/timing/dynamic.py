@@ -35,7 +35,6 @@ import numpy.typing as npt
 
 from .. import _validate
 from ..robot import Robot
-from .inputs import limit_vector
 from .path_geometry import path_derivatives, path_states
 
 
@@ -184,7 +183,7 @@ def check_dynamic(robot: Any, effort: Any, tool_speed: Any, n: int) -> DynamicLi
         if robot.inertials is None:
             raise ValueError(f"effort needs the robot's dynamics, but robot {robot.name!r} has no link inertials: build "
                              "it from a URDF (armtraj.from_urdf) or give it some (robot.with_inertials(...))")
-        eff = limit_vector(effort, "effort", n)
+        eff = _validate.per_axis(effort, "effort", n, allow_inf=True)  # inf: no torque limit on that joint
     kinds = tuple(k for k, v in zip(("tool speed", "tool angular speed"), tool) if v is not None)
     lims = np.array([v for v in tool if v is not None], dtype=float)
     return DynamicLimits(robot, eff, lims, kinds)

@@ -61,7 +61,7 @@ def toppra_reference(path: Any, vmax: npt.ArrayLike, amax: npt.ArrayLike, n_grid
     With ``effort`` (and ``robot``, as for :func:`time_optimal`): toppra's
     ``JointTorqueConstraint`` with ``robot.inverse_dynamics`` (no friction, the
     "interpolation" discretisation). With ``tool_speed``: toppra has no such
-    constraint, so it is written in toppra's own form (:class:`ToolSpeedConstraint`):
+    constraint, so it is written in toppra's own form (:func:`tool_speed_constraint`):
     a bound on the squared path speed at each grid point, ``x <= (v_max / |J_v q'|)^2``
     (and the angular one), as toppra's own ``JointVelocityConstraint`` bounds it.
 

@@ -148,7 +148,7 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         (alone it changes nothing).
     effort : float or array_like (n,), optional
         Joint torque limits ``|tau_j| <= effort_j`` (N m for a revolute joint, N for a
-        prismatic one), > 0, with ``tau = M(q) qdd + C(q, qd) qd + g(q)`` of
+        prismatic one), > 0 (``inf``: no limit on that joint), with ``tau = M(q) qdd + C(q, qd) qd + g(q)`` of
         ``robot``'s dynamics (it needs link inertials): along the path
         ``tau = M q' s'' + (M q'' + C(q, q') q') s'^2 + g(q)``, affine in ``(s'', s'^2)``
         with the gravity load as an offset (:mod:`armtraj.timing.dynamic`). Explicit only:
