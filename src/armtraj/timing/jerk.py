@@ -71,9 +71,9 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _validate
-from ..interfaces import TrajectoryLike, as_path
+from ..interfaces import FIT_RTOL, TrajectoryLike, as_path
 from .jerk_bound import TIME_PIECES, _Bounds, _knot_times, _Law, _piece_bounds, _rates, _tight_bounds
-from .jerk_cusps import JerkJoined, cusp_pieces
+from .jerk_cusps import JerkJoined, cusp_pieces, rounded_fit
 from .jerk_path import _as_scipy, _path_polys, _PathPolys, _piece_index
 from .solve import time_optimal
 
@@ -398,6 +398,22 @@ class JerkLimited(TrajectoryLike):
         ndarray, shape (N, n_axes), or (n_axes,) for a scalar ``t``
         """
         return self._all(t)[3]
+
+    def to_ppoly(self, rtol: float = FIT_RTOL) -> Any:
+        """A quintic fit of the motion (:meth:`armtraj.interfaces.TrajectoryLike.to_ppoly`), its stated error at
+        least ``FIT_ULPS`` ulps of the motion's size (:func:`armtraj.timing.jerk_cusps.rounded_fit`).
+
+        Parameters
+        ----------
+        rtol : float
+            Relative error allowed, > 0.
+
+        Returns
+        -------
+        scipy.interpolate.PPoly
+            ``fit_error`` the stated error, ``exact`` False.
+        """
+        return rounded_fit(self, rtol)
 
     def peak_bounds(self) -> np.ndarray:
         """The rigorous bounds of velocity, acceleration and jerk over their limits, recomputed (module docstring).

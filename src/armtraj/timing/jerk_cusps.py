@@ -24,11 +24,25 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _validate
-from ..interfaces import GeometricPath, TrajectoryLike, as_path
+from ..interfaces import FIT_RTOL, GeometricPath, TrajectoryLike, as_path
 from .jerk_path import _derivatives, _exact_pieces, _taylor
 from .problem import cusps
 
 __all__ = ["JerkJoined"]
+
+#: The stated error of a jerk-limited motion's fitted ``to_ppoly`` is at least this many ulps of its size.
+FIT_ULPS = 64
+
+
+def rounded_fit(motion: TrajectoryLike, rtol: float) -> Any:
+    """:meth:`armtraj.interfaces.TrajectoryLike.to_ppoly` of ``motion``, its stated ``fit_error`` at least
+    ``FIT_ULPS`` ulps of the motion's size: the law's pieces are so short that the fit's own error falls below
+    the rounding of evaluating its pieces, which the check points do not see."""
+    pp = TrajectoryLike.to_ppoly(motion, rtol)
+    q = pp(pp.x)
+    size = max(float(np.abs(q).max()), float(np.ptp(q, axis=0).max()))
+    pp.fit_error = max(pp.fit_error, FIT_ULPS * np.finfo(float).eps * size)
+    return pp
 
 #: A knot's two sides are read this far from it (relative to the path's parameter span) on a path that is
 #: not piecewise polynomial.
@@ -252,6 +266,22 @@ class JerkJoined(TrajectoryLike):
         """
         out = self._each(t, lambda p, u: (p.s(u).T,))[0]
         return out.T
+
+    def to_ppoly(self, rtol: float = FIT_RTOL) -> Any:
+        """A quintic fit of the motion (:meth:`armtraj.interfaces.TrajectoryLike.to_ppoly`), its stated error at
+        least ``FIT_ULPS`` ulps of the motion's size.
+
+        Parameters
+        ----------
+        rtol : float
+            Relative error allowed, > 0.
+
+        Returns
+        -------
+        scipy.interpolate.PPoly
+            ``fit_error`` the stated error, ``exact`` False.
+        """
+        return rounded_fit(self, rtol)
 
     def peak_bounds(self) -> np.ndarray:
         """The rigorous bounds of velocity, acceleration and jerk over their limits, recomputed on every part.
