@@ -252,7 +252,7 @@ def group_rows(G, P, width=None):
     dyn = P.dyn
     if dyn is not None:
         feat = G.feat[:, ::2]  # (m, c, F) at the constraint points
-        fa, fw = feat, feat[:, 1:-1]
+        fa, fw, fr = feat, feat[:, 1:-1], np.broadcast_to(f, (m, f.size))
     if P.extra_width:
         loc = np.full(P.delta.size, -1)
         loc[G.idx] = np.arange(m)
@@ -264,6 +264,7 @@ def group_rows(G, P, width=None):
         fv, dqv = np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1)
         if dyn is not None:
             fa, fw = np.concatenate([fa, cols[4]], axis=1), np.concatenate([fw, cols[5]], axis=1)
+            fr = np.concatenate([fr, cols[6]], axis=1)
     tv, ta = P.tau_v[G.idx], P.tau_a[G.idx]
     amax = ta[:, None] * np.tile(P.amax, A.shape[1] // n)[None, :]
     alpha, beta, xcap = abs_rows(A, B, amax)
@@ -273,8 +274,7 @@ def group_rows(G, P, width=None):
     tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[G.idx] / (1 - SAFETY)
     xg = P.xv[G.idx] * tg**2
     if dyn is not None:
-        alpha, alpha_lo, beta, xcap, xvv, xg = _dynamic_rows(G, P, d, (alpha, beta, xcap, xvv, xg),
-                                                             fv, fa, fw)
+        alpha, alpha_lo, beta, xcap, xvv, xg = _dynamic_rows(G, P, d, (alpha, beta, xcap, xvv, xg), fr, fa, fw)
     # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
     fd2 = 2 * fv * d[:, None]
     av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
@@ -282,10 +282,11 @@ def group_rows(G, P, width=None):
     return IntervalRows(G.idx, alpha, beta, fv, xvv, cap, alpha_lo)
 
 
-def _dynamic_rows(G, P, d, rows, fv, fa, fw):
+def _dynamic_rows(G, P, d, rows, f, fa, fw):
     """The torque rows (offset, :func:`offset_rows`) beside the acceleration rows, and the tool-speed caps in the
     velocity rows and at the interval's start. ``fa`` ``(m, R, F)``: features at the acceleration rows' points
-    (fractions ``f`` of the constraint points, then the extra points); ``fw`` ``(m, Rv, F)`` at the velocity rows'.
+    (the constraint points, then the extra points), at fractions ``f`` ``(m, R)``; ``fw`` ``(m, Rv, F)`` at the
+    velocity rows' points.
 
     Torque at the fraction ``f`` with the interval's ``u`` and ``x(s) = x_i + 2 f Delta u``:
     ``(a + 2 f Delta b) u + b x_i + c``.
@@ -295,9 +296,6 @@ def _dynamic_rows(G, P, d, rows, fv, fa, fw):
     alpha_lo = alpha
     if dyn.effort is not None:
         a, b, c = dyn.torque_coefficients(fa)
-        c_n = 2 ** (G.level - 1) + 1
-        f = np.concatenate([np.broadcast_to(fractions(c_n), (m, c_n)), _extra_fractions(P, G, m, fa.shape[1] - c_n)],
-                           axis=1)
         At = (a + 2 * (f * d[:, None])[..., None] * b).reshape(m, -1)
         e = P.tau_t[G.idx][:, None] * np.tile(dyn.effort, fa.shape[1])[None, :]
         up, dn, bt, xct = offset_rows(At, b.reshape(m, -1), c.reshape(m, -1), e)
@@ -309,24 +307,6 @@ def _dynamic_rows(G, P, d, rows, fv, fa, fw):
         tgw = np.minimum(P.tau_w, np.concatenate([P.tau_w[:1], P.tau_w[:-1]]))[G.idx] / (1 - SAFETY)
         xg = np.minimum(xg, P.xw[G.idx] * tgw**2)
     return alpha, alpha_lo, beta, xcap, xvv, xg
-
-
-def _extra_fractions(P, G, m, width):
-    """The fractions of the extra points per interval ``(m, width)``, in :func:`extra_columns`' order (0: padding)."""
-    out = np.zeros((m, width))
-    if not width:
-        return out
-    ek, ef = P.extra[0], P.extra[1]
-    loc = np.full(P.delta.size, -1)
-    loc[G.idx] = np.arange(m)
-    mine = loc[ek] >= 0
-    k, f = loc[ek[mine]], ef[mine]
-    order = np.argsort(k, kind="stable")
-    k, f = k[order], f[order]
-    count = np.bincount(k, minlength=m)
-    rank = np.arange(k.size) - np.concatenate([[0], np.cumsum(count)[:-1]])[k]
-    out[k, rank] = f
-    return out
 
 
 def update_rows(G, P, sel):

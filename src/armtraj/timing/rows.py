@@ -255,9 +255,9 @@ def extra_columns(m, d, ek, ef, edq, eddq, width=0, efeat=None):
     velocity at ``fv`` ``(m, E)`` with ``q' = dqv`` ``(m, E, n)``. Padding never binds (``q' = q'' = 0``);
     points within 1e-6 of an interval's end get no velocity row (the end's row holds it: ``q'`` is
     continuous). At least ``width`` points per interval (padding). With ``efeat`` ``(E, F)`` (the points'
-    torque and tool coefficients, :class:`armtraj.timing.dynamic.DynamicLimits`), also ``(F2, fw)``: the
-    features per point ``(m, E, F)`` (padding zeros: no row binds) and ``fw`` ``(m, E, F)``, the same zeroed
-    where the point has no velocity row (for the tool-speed caps)."""
+    torque and tool coefficients, :class:`armtraj.timing.dynamic.DynamicLimits`), also ``(F2, fw, f2)``: the
+    features per point ``(m, E, F)`` (padding zeros: no row binds), ``fw`` ``(m, E, F)``, the same zeroed
+    where the point has no velocity row (for the tool-speed caps), and the points' fractions ``(m, E)``."""
     n = edq.shape[1]
     order = np.argsort(ek, kind="stable")
     ek, ef, edq, eddq = ek[order], ef[order], edq[order], eddq[order]
@@ -277,4 +277,6 @@ def extra_columns(m, d, ek, ef, edq, eddq, width=0, efeat=None):
     F2[ek, rank] = efeat
     fw = np.zeros_like(F2)
     fw[ek[vel], rank[vel]] = efeat[vel]
-    return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2, F2, fw
+    f2 = np.zeros((m, emax))
+    f2[ek, rank] = ef
+    return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2, F2, fw, f2
