@@ -79,41 +79,48 @@ def _floats(x) -> list:
     return x if type(x) is list else np.asarray(x, dtype=float).tolist()
 
 
-def _fill_row(out, value, name):
-    """Write a boundary value (scalar or per axis) into the row ``out`` ``(n,)``."""
-    if type(value) is float and math.isfinite(value):
-        out[:] = value
-    else:
-        out[:] = _validate.vector(value, name, out.size)
-
-
 # --- cubic and quintic ---------------------------------------------------------------------------
 
 
 def _polynomial(kind, names, values, t0, tf):
     p0, pf = _validate.endpoints(values[0], values[1])
     t0, tf = _validate.time_span(t0, tf)
-    m = len(names)
-    b = np.empty((m, p0.size))
+    m, n = len(names), p0.size
+    b = np.empty((m, n))
     b[0] = p0
     np.subtract(pf, p0, out=b[1])  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
-    for k in range(2, m):
-        _fill_row(b[k], values[k], names[k])
+    if _at_rest(values):  # the usual rest-to-rest move
+        b[2:] = 0.0
+    else:
+        for k in range(2, m):  # a finite float fills its row as it is
+            v = values[k]
+            b[k] = v if type(v) is float and -math.inf < v < math.inf else _validate.vector(v, names[k], n)
     T = tf - t0
     if _MODERATE[0] < T < _MODERATE[1]:  # the map's entries (T^-5 .. T^0) are far inside the float range
-        entries = _evaluate_map(_derived(kind), kind, T)
+        try:
+            entries = _derived(kind)(T)
+        except (OverflowError, ZeroDivisionError):  # pragma: no cover - T is moderate here
+            entries = _evaluate_map(_derived(kind), kind, T)
         entries[::m] = _MOVE_COLUMN[m]  # _of_move, inline
         M = np.fromiter(entries, float, m * m).reshape(m, m)
         coef = M.dot(b)  # (degree + 1, n): local time tau = t - t0
         flat = coef.ravel()
-        if _RESOLVED < flat.dot(flat) < math.inf:  # finite, and no coefficient lost to underflow
-            return Trajectory._from_local([t0, tf], coef.T[None], kind, {}, finite=True)
+        if _RESOLVED < float(flat.dot(flat)) < math.inf:  # finite, and no coefficient lost to underflow
+            return Trajectory._from_local([t0, tf], coef.T[None], kind, None, True)
     # an extreme duration, or a motion so small that a coefficient may have underflowed: in unit time
     # the boundary rows are p0, pf, then the derivatives of order 1 (and 2), each times T^order
     orders = np.repeat(np.arange(m // 2), 2)
     M1 = np.fromiter(_of_move(_derived(kind)(1.0), m), float, m * m).reshape(m, m)
     coef = _scaled(kind, M1, b, orders, np.arange(m - 1, -1, -1), T, names, values)
     return Trajectory._from_local([t0, tf], coef.T[None], kind, {}, finite=True)
+
+
+def _at_rest(values):
+    """Whether the rates (``values[2:]``: ``v0, vf`` and maybe ``a0, af``) are all the float 0.0 (the defaults)."""
+    for v in values[2:]:
+        if type(v) is not float or v != 0.0:
+            return False
+    return True
 
 
 def _of_move(entries, m):

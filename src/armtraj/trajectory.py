@@ -24,14 +24,14 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass, field
-from functools import lru_cache
-from math import comb
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _validate
+from ._polynomial import derivative_tables, horner_pieces, pad, power_sum, shift_coeffs
+from ._polynomial import stretched  # noqa: F401 (still armtraj.trajectory.stretched)
 from .interfaces import MAX_SAMPLES  # noqa: F401 (still armtraj.trajectory.MAX_SAMPLES)
 from .interfaces import FIT_RTOL, TrajectoryLike
 from .samples import Samples
@@ -46,108 +46,6 @@ TIME_TOL = 1e-9
 #: Most a piece may change length (relative) when :func:`concatenate` moves it to a later start time.
 _REGRID_RTOL = 1e-6
 _EPS = np.finfo(float).eps
-_TINY = float(np.finfo(float).tiny)
-#: Smallest highest-power coefficient (relative to the motion) :func:`stretched` writes: a subnormal float of this
-#: size still holds it to ~2.5e-12.
-_RESOLVABLE = 2e-312
-
-
-def shift_coeffs(coeffs: npt.ArrayLike, delta: float) -> np.ndarray:
-    """Coefficients (highest power first, last axis) of ``s -> p(s + delta)``.
-
-    A Taylor shift by one matrix product: with coefficients lowest power first,
-    ``a'_k = sum_{j >= k} C(j, k) delta^(j - k) a_j``.
-
-    Parameters
-    ----------
-    coeffs : ndarray, shape (..., degree + 1)
-        Polynomial coefficients, highest power first.
-    delta : float
-        The shift, in the polynomial's variable.
-
-    Returns
-    -------
-    ndarray, shape (..., degree + 1)
-
-    >>> shift_coeffs(np.array([1.0, 0.0, 0.0]), 2.0)   # (s + 2)^2
-    array([1., 4., 4.])
-    """
-    c = _validate.array(coeffs, "coeffs")
-    if c.ndim == 0 or c.shape[-1] == 0:
-        raise ValueError(f"coeffs must have shape (..., degree + 1) with degree + 1 >= 1, got shape {c.shape}")
-    delta = _validate.scalar(delta, "delta")
-    if delta == 0:
-        return c.copy()
-    binom, power = _shift_tables(c.shape[-1])
-    with np.errstate(over="ignore", invalid="ignore"):
-        shift = np.where(power >= 0, binom * float(delta) ** np.maximum(power, 0), 0.0)
-        return (c[..., ::-1] @ shift)[..., ::-1]  # a' = a @ M, lowest power first
-
-
-@lru_cache(maxsize=None)
-def _shift_tables(n):
-    """``C(j, k)`` and ``j - k`` for ``j, k < n`` (negative where ``j < k``)."""
-    j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    binom = np.array([[float(comb(a, b)) if a >= b else 0.0 for b in range(n)] for a in range(n)])
-    return binom, j - k
-
-
-def stretched(u: np.ndarray, powers: npt.ArrayLike, T: float, method: str, span: str = "the duration") -> np.ndarray:
-    """Coefficients in ``tau`` of ``sum_j u_j (tau / T)^j``: row ``j`` of ``u`` divided by ``T^powers[j]``.
-
-    Each row is divided by ``T`` one factor at a time, so a coefficient is as
-    exact as the float range allows for any ``T`` (``T^5`` may overflow where
-    ``u / T^5`` does not). Raises ``ValueError`` (naming ``span``, the duration
-    in the caller's terms, and the durations that would work) where the
-    polynomial cannot be written in local time: a coefficient beyond the float
-    range, or the highest-power one so far below the normal range that
-    rounding loses more than ``1e-12`` of it (``max |u| / T^degree < 2e-312``:
-    the end state would be lost; a motion given in subnormal numbers keeps
-    the precision it has).
-
-    Parameters
-    ----------
-    u : ndarray, shape (rows, n_axes)
-        Coefficients in unit time ``tau / T``, finite.
-    powers : array_like of int, shape (rows,)
-        The power of ``tau`` of each row.
-    T : float
-        The duration (s), > 0.
-    method : str
-        The caller's name, for the message.
-    span : str
-        What ``T`` is called in the caller's terms (``"tf - t0"``).
-
-    Returns
-    -------
-    ndarray, shape (rows, n_axes)
-    """
-    powers = np.asarray(powers)
-    deg = int(powers.max())
-    size = float(np.abs(u).max())
-    with np.errstate(over="ignore", under="ignore"):
-        coef = np.array(u, dtype=float)
-        resolved = size
-        for k in range(deg):
-            coef[powers > k] /= T
-            resolved /= T
-    if not np.isfinite(coef).all():
-        shortest = (size / 1.7e308) ** (1 / deg)
-        raise ValueError(
-            f"{method}: over {span} = {T:.3g} s the polynomial coefficients overflow the float range (beyond "
-            f"1.8e308); for this motion durations down to about {shortest:.1g} s work: give the times in a smaller "
-            f"unit (e.g. ms) or the positions in a larger one"
-        )
-    if size >= _TINY and resolved < _RESOLVABLE:  # (a motion given in subnormal numbers keeps their precision)
-        log_u = math.log10(size)
-        longest = 10 ** ((log_u - math.log10(_RESOLVABLE)) / deg)
-        raise ValueError(
-            f"{method}: over {span} = {T:.3g} s a motion of about {size:.1g} (units of the points) has a t^{deg} "
-            f"coefficient of about 1e{round(log_u - deg * math.log10(T))}, so far below the float range (2.2e-308) "
-            f"that rounding would lose its end state; for this motion durations up to about {longest:.1g} s work: "
-            f"give the times in a larger unit (e.g. hours) or the positions in a smaller one"
-        )
-    return coef
 
 
 def _coefficient_array(value, name) -> np.ndarray:
@@ -237,90 +135,10 @@ class Segment:
         return self.t_end - self.t_start
 
 
-#: Samples :meth:`Trajectory.evaluate` takes by the power sum over gathered pieces (:func:`_power_sum`): up to
+#: Samples :meth:`Trajectory.evaluate` takes by power sums (:func:`armtraj._polynomial.power_sum`): up to
 #: ``_FEW``, or up to ``_PER_PIECE`` per piece; more go by Horner's rule piece by piece, where the per-call cost (a
 #: dozen array operations per piece) no longer matters and the per-sample cost does.
 _FEW, _PER_PIECE = 48, 24
-
-
-@lru_cache(maxsize=None)
-def _power_table(width: int, first: int, count: int) -> tuple[np.ndarray, ...]:
-    """Exponents and factors of ``d^r/dt^r tau^p = p!/(p - r)! tau^(p - r)``, ``r = first, ...``.
-
-    Laid out ``(width, count)`` (for many pieces) and ``(count, 1, width)``
-    (for one piece); the powers ``p = width - 1, ..., 0`` run highest first,
-    as the coefficients' columns; a power below the order gets factor 0 (and
-    exponent 0).
-    """
-    powers = range(width - 1, -1, -1)
-    orders = range(first, first + count)
-    exponent = np.array([[max(p - r, 0) for r in orders] for p in powers], dtype=float)
-    factor = np.array([[math.perm(p, r) for r in orders] for p in powers], dtype=float)
-    return exponent, factor, np.ascontiguousarray(exponent.T[:, None, :]), np.ascontiguousarray(factor.T[:, None, :])
-
-
-def _power_sum(coef, breaks, t, first, count):
-    """``(count, N, n_axes)``: orders ``first, ...`` of the pieces ``coef`` ``(K, n_axes, w)`` at ``t`` ``(N,)``.
-
-    Few samples: the per-call cost is what counts, so the values are one
-    matrix product of the pieces' coefficients with the powers of ``tau``
-    (times the power rule's factors), whatever the degree and however many
-    pieces the samples touch. The floats agree with Horner's rule (the path
-    for many samples) to rounding.
-    """
-    exponent, factor, exponent_1, factor_1 = _power_table(coef.shape[2], first, count)
-    if breaks.size == 2:  # one piece for every sample: (m, N, w) @ (w, n) -> (m, N, n)
-        tau = (t if breaks[0] == 0 else t - breaks[0])[:, None]
-        return (tau**exponent_1 * factor_1) @ coef[0].T
-    starts = breaks[:-1]
-    k = starts[1:].searchsorted(t, "right")  # t on a joint: the later piece
-    out = coef[k] @ ((t - starts[k])[:, None, None] ** exponent * factor)  # (N, n, w) @ (N, w, m) -> (N, n, m)
-    return out.transpose(2, 0, 1)
-
-
-def _horner_pieces(tables, starts, t, is_sorted):
-    """``[(n_axes, N)]`` per order of ``tables`` (per order, per piece ``(n_axes, w_r)``): Horner in place per piece."""
-    n = tables[0][0].shape[0]
-    out = [np.empty((n, t.size)) for _ in tables]
-    if len(starts) == 1:
-        pieces = [(slice(None), 0)]
-    elif t.size < 2 or is_sorted:
-        cuts = np.searchsorted(t, starts[1:], side="left")
-        bounds = np.concatenate([[0], cuts, [t.size]])
-        pieces = [(slice(bounds[k], bounds[k + 1]), k) for k in range(len(starts)) if bounds[k + 1] > bounds[k]]
-    else:
-        idx = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)
-        pieces = [(np.flatnonzero(idx == k), k) for k in np.unique(idx)]
-    for sel, k in pieces:
-        tau = t[sel] - starts[k] if starts[k] != 0 else t[sel]
-        for order, o in zip(tables, out):
-            if isinstance(sel, slice):
-                _horner_into(o[:, sel], order[k], tau)
-            else:
-                o[:, sel] = _horner_into(np.empty((n, tau.size)), order[k], tau)
-    return out
-
-
-def _horner_into(out, coeffs, tau):
-    """``out[i] = sum_j coeffs[i, j] tau^(deg - j)`` in place; ``out`` ``(n_axes, N)``."""
-    if coeffs.shape[1] == 1:
-        out[...] = coeffs[:, :1]
-        return out
-    np.multiply(tau, coeffs[:, :1], out=out)
-    out += coeffs[:, 1:2]
-    for j in range(2, coeffs.shape[1]):
-        out *= tau
-        out += coeffs[:, j : j + 1]
-    return out
-
-
-def _pad(local_list):
-    """Per-segment ``(n_axes, d_k + 1)`` arrays -> one ``(K, n_axes, max d + 1)`` array (leading zeros)."""
-    width = max(c.shape[1] for c in local_list)
-    out = np.zeros((len(local_list), local_list[0].shape[0], width))
-    for k, c in enumerate(local_list):
-        out[k, :, width - c.shape[1] :] = c
-    return out
 
 
 class Trajectory(TrajectoryLike):
@@ -351,7 +169,7 @@ class Trajectory(TrajectoryLike):
     ([0.0, 0.5, 1.0], [0.0, 0.75, 0.0])
     """
 
-    __slots__ = ("method", "info", "_breaks", "_coef", "_widths", "_segments", "_tables")
+    __slots__ = ("method", "info", "_knots", "_ends", "_coef", "_widths", "_segments", "_tables")
 
     def __init__(self, segments: Sequence[Segment], method: str = "piecewise", info: dict | None = None):
         if isinstance(segments, Segment):
@@ -375,7 +193,7 @@ class Trajectory(TrajectoryLike):
                 )
         breaks = np.array([s.t_start for s in segments] + [segments[-1].t_end])
         widths = tuple(s.local.shape[1] for s in segments)
-        self._init(breaks, _pad([s.local for s in segments]), method, info, tuple(segments), widths)
+        self._init(breaks, pad([s.local for s in segments]), method, info, tuple(segments), widths)
 
     def _init(self, breaks, coef, method, info, segments=None, widths=None):
         if not isinstance(method, str):
@@ -384,7 +202,8 @@ class Trajectory(TrajectoryLike):
             raise ValueError(f"info must be a dict or None, got {type(info).__name__}")
         self.method = method
         self.info = {} if info is None else info
-        self._breaks = breaks
+        self._knots = breaks
+        self._ends = (float(breaks[0]), float(breaks[-1]))  # t0, tf as Python floats (span checks, t0, tf)
         self._coef = coef
         self._widths = widths  # each segment's own degree + 1 (None: the array's width for all)
         self._segments = segments
@@ -409,11 +228,17 @@ class Trajectory(TrajectoryLike):
                 f"range); rescale the problem (other length or time units)"
             )
         if type(breaks) is list:  # a few Python floats: compare without numpy
-            ok = all(map(operator.lt, breaks, breaks[1:]))
-            breaks = np.array(breaks)
+            ends = (float(breaks[0]), float(breaks[-1]))
+            if len(breaks) == 2:  # one piece: the breakpoints' array is made when asked for (_breaks)
+                ok, breaks = ends[0] < ends[1], None
+            else:
+                ok = all(map(operator.lt, breaks, breaks[1:]))
+                breaks = np.array(breaks)
         else:
             ok = bool((breaks[1:] > breaks[:-1]).all())
+            ends = (float(breaks[0]), float(breaks[-1]))
         if not ok:
+            breaks = np.array(ends) if breaks is None else breaks
             k = int(np.flatnonzero(~(breaks[1:] > breaks[:-1]))[0])
             raise ValueError(
                 f"{method}: piece {k} would be shorter than the floating-point resolution of its start time "
@@ -421,7 +246,8 @@ class Trajectory(TrajectoryLike):
             )
         self = cls.__new__(cls)
         self.method, self.info = method, {} if info is None else info
-        self._breaks, self._coef, self._widths, self._segments, self._tables = breaks, coef, widths, None, None
+        self._knots, self._ends, self._coef, self._widths = breaks, ends, coef, widths
+        self._segments = self._tables = None
         return self
 
     # --- the pieces ---
@@ -451,14 +277,21 @@ class Trajectory(TrajectoryLike):
         return self._segments
 
     @property
+    def _breaks(self) -> np.ndarray:
+        """``[t0, t_1, ..., tf]`` (the array itself, not a copy: :attr:`breakpoints` is the public one)."""
+        if self._knots is None:
+            self._knots = np.array(self._ends)
+        return self._knots
+
+    @property
     def t0(self) -> float:
         """Start time (s)."""
-        return float(self._breaks[0])
+        return self._ends[0]
 
     @property
     def tf(self) -> float:
         """End time (s)."""
-        return float(self._breaks[-1])
+        return self._ends[1]
 
     @property
     def n_axes(self) -> int:
@@ -482,23 +315,11 @@ class Trajectory(TrajectoryLike):
         )
 
     # --- evaluation ---
-    def _derivative_tables(self) -> tuple[tuple[np.ndarray, ...], ...]:
-        """Per order (position and its first three derivatives), per piece: local coefficients ``(n_axes, w_r)``.
-
-        Order ``r`` of a piece of width ``w`` has width ``max(w - r, 1)`` (its
-        leading zeros dropped), each derivative taken from the previous one by
-        the power rule, for every piece in one array operation per order.
-        Built once, on the first evaluation at many samples.
-        """
+    def _derivative_tables(self) -> tuple[np.ndarray, ...]:
+        """Per order (position and its first three derivatives): the pieces' local coefficients ``(K, n_axes, w_r)``
+        (:func:`armtraj._polynomial.derivative_tables`), built once, on the first evaluation at many samples."""
         if self._tables is None:
-            coef = self._coef
-            width = coef.shape[2]
-            powers = np.arange(width - 1, 0, -1, dtype=float)  # d, ..., 1: the power of each column but the last
-            orders, current = [coef], coef
-            for r in range(3):
-                current = current[:, :, :-1] * powers[r:] if current.shape[2] > 1 else np.zeros_like(current)
-                orders.append(current)
-            self._tables = tuple(tuple(order) for order in orders)
+            self._tables = derivative_tables(self._coef)
         return self._tables
 
     def _times(self, t):
@@ -518,23 +339,24 @@ class Trajectory(TrajectoryLike):
     def _check_span(self, lo, hi, t):
         """``ValueError`` unless ``lo`` and ``hi`` (the extremes of ``t``; NaN if ``t`` has one) are finite and in
         ``[t0, tf]`` up to the relative slack ``TIME_TOL`` of the duration and the rounding of the times."""
+        t0, tf = self._ends
+        if t0 <= lo and hi <= tf:  # the usual case: within the span itself (a NaN is not)
+            return
         if not (math.isfinite(lo) and math.isfinite(hi)):
             _validate.finite(t, "t")
-        t0, tf = float(self._breaks[0]), float(self._breaks[-1])
         slack = TIME_TOL * (tf - t0) + 4 * _EPS * max(abs(t0), abs(tf))
         if lo < t0 - slack or hi > tf + slack:
             raise ValueError(f"t must lie in [t0, tf] = [{t0:g}, {tf:g}] s, got values in [{lo:g}, {hi:g}] s")
 
     def _eval(self, t, which):
-        """Derivatives ``which`` (a run of consecutive orders, e.g. ``(0, 1, 2)``) at ``t``: ``(N, n_axes)`` each.
+        """Derivatives ``which`` (``(0, 1, 2)`` or one order of 0 to 3) at ``t``: a tuple of ``(N, n_axes)`` arrays.
 
         Few samples (a first look at a new trajectory, a scalar time; up to
-        ``_FEW``, or ``_PER_PIECE`` per piece): the power sum of
-        :func:`_power_sum`, a handful of array operations in all and no
-        derivative tables. More: each piece's
-        samples are a contiguous slice when ``t`` is sorted (the usual case),
-        and Horner's rule runs in place over them, order by order, the layout
-        a hand-tuned numpy loop would use.
+        ``_FEW``, or ``_PER_PIECE`` per piece): every order at once as one
+        matrix product with the powers of ``tau``
+        (:func:`armtraj._polynomial.power_sum`), no derivative tables. More:
+        Horner's rule in place piece by piece over derivative tables built
+        once (:func:`armtraj._polynomial.horner_pieces`).
         """
         if type(t) is not np.ndarray or t.dtype != np.float64:
             t = _validate.array(t, "t")
@@ -547,12 +369,15 @@ class Trajectory(TrajectoryLike):
                 if not math.isfinite(sum(values)):
                     _validate.finite(t1, "t")
                 self._check_span(min(values), max(values), t1)
-            # always three orders: one product shape for every call, so traj(t) is evaluate(t)[0] to the bit
-            out = _power_sum(self._coef, self._breaks, t1, which[0], 3)
-            return [out[r][0] for r in range(len(which))] if t.ndim == 0 else [out[r] for r in range(len(which))]
+            # every order from one product shape for every call: traj(t) is evaluate(t)[0] to the bit
+            out = power_sum(self._coef, self._ends if self._knots is None else self._knots, t1)
+            if t.ndim == 0:
+                out = out[0]
+                return (out[0], out[1], out[2]) if len(which) == 3 else (out[which[0]],)
+            return (out[:, 0], out[:, 1], out[:, 2]) if len(which) == 3 else (out[:, which[0]],)
         t, is_sorted = self._times(t)
-        out = _horner_pieces(self._derivative_tables()[which[0] : which[-1] + 1], self._breaks[:-1], t, is_sorted)
-        return [o.T for o in out]
+        out = horner_pieces(self._derivative_tables()[which[0] : which[-1] + 1], self._breaks[:-1], t, is_sorted)
+        return tuple([o.T for o in out])
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Positions at times ``t`` (s): ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
@@ -578,7 +403,7 @@ class Trajectory(TrajectoryLike):
             rounding (a few ulps of the values' size), and ``traj(t)`` is
             ``evaluate(t)[0]`` exactly.
         """
-        return tuple(self._eval(t, (0, 1, 2)))
+        return self._eval(t, (0, 1, 2))
 
     def jerk(self, t: npt.ArrayLike) -> np.ndarray:
         """Third derivative at times ``t``, one-sided at the segment joints.

@@ -247,3 +247,25 @@ def test_lspb_blend_times_are_the_papers_rule_per_axis(seed):
 def test_generators_name_the_bad_argument(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_a_rest_to_rest_move_is_the_general_plan_with_zero_rates_to_the_bit(seed):
+    # the default rates (the floats 0.0) fill their rows at once; zero arrays go row by row: the same motion
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 7))
+    p0, pf = rng.normal(size=(2, n)) * 10 ** rng.uniform(-3, 3)
+    t0, T = float(rng.uniform(-10, 10)), float(10 ** rng.uniform(-2, 2))
+    zeros = np.zeros(n)
+    pairs = [(armtraj.cubic(p0, pf, t0 + T, t0=t0), armtraj.cubic(p0, pf, t0 + T, t0=t0, v0=zeros, vf=zeros)),
+             (armtraj.quintic(p0, pf, t0 + T, t0=t0),
+              armtraj.quintic(p0, pf, t0 + T, t0=t0, v0=zeros, vf=zeros, a0=zeros, af=zeros))]
+    t = np.sort(rng.uniform(t0, t0 + T, 20))
+    for fast, general in pairs:
+        np.testing.assert_array_equal(fast.segments[0].local, general.segments[0].local)
+        for a, b in zip(fast.evaluate(t), general.evaluate(t)):
+            np.testing.assert_array_equal(a, b)
+        p, v, a = fast.evaluate([t0, t0 + T])
+        np.testing.assert_allclose(p, [p0, pf], rtol=1e-12, atol=1e-12 * np.abs(np.r_[p0, pf]).max())
+        assert np.all(np.abs(v) <= 1e-12 * np.abs(pf - p0).max() / T)
