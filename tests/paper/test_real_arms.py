@@ -174,18 +174,10 @@ def test_the_tool_speed_is_the_rate_of_the_tool_position(results, robot):
 def test_the_time_optimal_durations_equal_toppras_on_the_same_paths(results, robot):
     """toppra 0.6.10 (its torque constraint; the tool speed in its own form, timing.peers) at 1000 grid points."""
     pytest.importorskip("toppra", reason="toppra is in requirements.txt", exc_type=ImportError)
-    from armtraj.timing.peers import toppra_reference
-
-    lim = robot.limits
     for name, res in results.items():
-        q_ends = res["path"].evaluate(np.array([0.0, 1.0]))[0]
-        for method in ("joint_optimal", "task_optimal", *ra.ALL_LIMITS):
-            path = res["path"] if method.startswith("task") else armtraj.straight_path(*q_ends)
-            extra = {}
-            if method in ra.ALL_LIMITS:
-                extra = dict(robot=robot, effort=lim.effort, tool_speed=(ra.TOOL_SPEED, None))
-            ref = toppra_reference(path, lim.vmax, lim.amax, n_grid=1000, **extra)
-            assert res[method].duration == pytest.approx(ref.duration, rel=5e-3), (name, method)
+        diff = ra.toppra_differences(res, robot)
+        assert set(diff) == {"joint_optimal", "task_optimal", *ra.ALL_LIMITS}
+        assert all(abs(d) <= 5e-3 for d in diff.values()), (name, diff)
 
 
 def test_the_cubics_sit_exactly_at_their_limits(results, checked):

@@ -68,6 +68,7 @@ __all__ = [
     "format_table",
     "format_binding",
     "solver_binding",
+    "toppra_differences",
     "format_solver_binding",
     "summary",
 ]
@@ -349,6 +350,28 @@ def compare(problem: Problem, robot: armtraj.Robot | None = None) -> dict:
 def motions(results: dict) -> dict:
     """The :class:`Measured` entries of a :func:`compare` result (without its ``"path"``)."""
     return {k: v for k, v in results.items() if isinstance(v, Measured)}
+
+
+def toppra_differences(results: dict, robot: armtraj.Robot | None = None, n_grid: int = 1000) -> dict:
+    """``{method: ours / toppra's duration - 1}`` of the time-optimal motions of one :func:`compare` result.
+
+    toppra 0.6.10 on the same path (:func:`armtraj.timing.peers.toppra_reference`: its joint velocity,
+    acceleration and torque constraints, the tool speed written in its own form) on ``n_grid`` points.
+    """
+    from armtraj.timing.peers import toppra_reference
+
+    robot = panda() if robot is None else robot
+    lim = robot.limits
+    q_ends = results["path"].evaluate(np.array([0.0, 1.0]))[0]
+    out = {}
+    for method in ("joint_optimal", "task_optimal", *ALL_LIMITS):
+        path = results["path"] if method.startswith("task") else armtraj.straight_path(*q_ends)
+        extra = {}
+        if method in ALL_LIMITS:
+            extra = dict(robot=robot, effort=lim.effort, tool_speed=(TOOL_SPEED, None))
+        ref = toppra_reference(path, lim.vmax, lim.amax, n_grid=n_grid, **extra)
+        out[method] = results[method].duration / ref.duration - 1.0
+    return out
 
 
 def solver_binding(timed: armtraj.TimeOptimal) -> dict:
