@@ -108,13 +108,26 @@ def _jerk_through_a_reversal(seed):
                                 n_grid=60)
 
 
+@functools.lru_cache(maxsize=None)
+def _jerk_along_a_spline(seed):
+    rng = np.random.default_rng(seed)
+    times, points = _waypoints(rng)
+    return armtraj.time_optimal(armtraj.spline_through(times[:3], points[:3]), rng.uniform(0.5, 2, 3),
+                                rng.uniform(0.5, 2, 3), jmax=rng.uniform(2, 10, 3), n_grid=60)
+
+
+def jerk_limited(rng):
+    """The jerk-limited motion along a spline (a JerkLimited; built once a seed)."""
+    return _jerk_along_a_spline(int(rng.integers(2**31)))
+
+
 def jerk_joined(rng):
     """The jerk-limited motion along a path with a cusp: its pieces from rest to rest, joined (built once a seed)."""
     return _jerk_through_a_reversal(int(rng.integers(2**31)))
 
 
 MOTIONS = [cubic, quintic, lspb, trapezoid, scurve, spline_through, lspb_via, polynomial_through, concatenated,
-           circle, pose, time_optimal, jerk_joined]
+           circle, pose, time_optimal, jerk_limited, jerk_joined]
 
 
 @pytest.fixture(params=MOTIONS, ids=lambda f: f.__name__)
