@@ -244,6 +244,25 @@ def test_stretching_the_path_parameter_gives_the_same_motion_in_time(arms):
     np.testing.assert_allclose(torques(b, t), torques(a, t), rtol=0, atol=1e-6 * np.abs(effort).max())
 
 
+def test_scaling_every_mass_and_the_torque_limits_alike_gives_the_same_motion(arms):
+    # the torques are linear in the inertial parameters (masses, inertias, rotor inertias): scaled by k with
+    # the effort, the timing is the same (a change of the unit of mass, or of force)
+    from armtraj.dynamics import Inertials
+
+    robot, k = arms["ur5"], 3.7
+    I = robot.inertials
+    heavy = robot.with_inertials(Inertials(I.mass * k, I.com, I.inertia * k, None if I.Jm is None else I.Jm * k, I.G))
+    path = random_path(np.random.default_rng(14), HOME["ur5"])
+    effort = binding_effort(robot, path)
+    a = time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=robot, effort=effort)
+    b = time_optimal(path, robot.limits.vmax, AMAX, n_grid=200, robot=heavy, effort=effort * k)
+    assert "torque" in set(a.info["binding"].tolist())
+    assert b.tf == pytest.approx(a.tf, rel=1e-12)
+    np.testing.assert_allclose(b.x, a.x, rtol=1e-9, atol=1e-12 * a.x.max())
+    t = dense(a, 2001)
+    np.testing.assert_allclose(torques(b, t), k * torques(a, t), rtol=0, atol=1e-9 * k * np.abs(effort).max())
+
+
 def test_limits_that_never_bind_change_nothing_and_tighter_ones_cost_time(arms):
     robot = arms["panda"]
     path = random_path(np.random.default_rng(12), HOME["panda"])
