@@ -59,7 +59,12 @@ class TimeOptimal(TrajectoryLike):
         ``grid`` (``"uniform"`` or ``"auto"``); for ``"auto"``: ``grid_error`` (the
         estimated distance of ``tf`` from the grid-converged duration, relative),
         ``grid_rtol``, ``grid_solves``, ``knots_on_grid``; with ``limits=``
-        position limits, ``position_report`` (:func:`armtraj.timing.path_limits.position_report`).
+        position limits, ``position_report`` (:func:`armtraj.timing.path_limits.position_report`);
+        with torque or tool-speed limits, ``binding`` and ``peak_ratios`` (which limit kind binds in
+        each grid interval, :func:`armtraj.timing.time_optimal`).
+    dynamic : DynamicLimits or None
+        The torque and tool-speed limits and their robot (:class:`armtraj.timing.dynamic.DynamicLimits`),
+        if any: :func:`armtraj.timing.torques` and :func:`armtraj.timing.tool_speeds` read the robot from it.
     """
 
     path: object
