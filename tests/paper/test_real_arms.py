@@ -7,7 +7,8 @@ timings under every limit), the joint positions stay in their range; the torques
 ``rnea`` on the same URDF and :func:`armtraj.timing.torques`, the tool speed the central difference
 of the tool positions; the time-optimal durations toppra's on the same paths; the cubics sit
 exactly at their limits; the durations scale with the limits as a time stretch does; the orderings
-the conclusions state hold; and seeded random tool lines timed under every limit keep them. Figures draw exactly the data given, with labelled axes.
+the conclusions state hold; the jerk-limited motions keep Franka's jerk limits; and seeded random
+tool lines timed under every limit keep them. Figures draw exactly the data given, with labelled axes.
 """
 
 from __future__ import annotations
@@ -122,6 +123,21 @@ def test_every_motion_is_continuous_in_position_and_velocity_at_its_breakpoints(
         assert np.all(np.abs(qd_hi - qd_lo) <= 2 * eps * amax * (1 + 1e-3) + 1e-12 * vmax), (name, method)
 
 
+def test_the_jerk_limited_motions_keep_frankas_jerk_limits_and_a_continuous_acceleration(results, robot):
+    jmax, amax = robot.limits.jmax, robot.limits.amax
+    for name, res in results.items():
+        for method, unlimited in zip(ra.JERK_LIMITED, ("joint_optimal", "task_optimal")):
+            motion = res[method].motion
+            t = check_times(motion, seed=7, n=400)
+            assert np.all(np.abs(motion.jerk(t)) <= jmax * (1 + RTOL)), (name, method)
+            eps = 1e-9
+            inner = t[(t > motion.t0 + eps) & (t < motion.tf - eps)]
+            jump = np.abs(motion.evaluate(inner + eps)[2] - motion.evaluate(inner - eps)[2])
+            assert np.all(jump <= 2 * eps * jmax * (1 + 1e-3) + 1e-9 * amax), (name, method)
+            assert np.max(np.abs(motion.evaluate(np.array([motion.t0, motion.tf]))[2])) <= 1e-9 * amax.max()
+            assert res[method].duration >= res[unlimited].duration * (1 - 1e-3), (name, method)
+
+
 def test_the_limited_timings_keep_every_limit_at_the_solvers_own_grid_times_too(results, robot):
     for name, res in results.items():
         for method in ra.ALL_LIMITS:
@@ -217,8 +233,9 @@ def test_what_the_conclusions_state(results):
         assert d["joint_cubic"] < d["task_cubic"], name
         assert d["task_limited"] < d["joint_limited"], name  # at 0.25 m/s: the straight tool line faster
         assert m["task_limited"].tool_path_length < m["joint_limited"].tool_path_length, name
-        for method in ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal"):
+        for method in ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal", *ra.JERK_LIMITED):
             assert np.max(m[method].tool_speed) > ra.TOOL_SPEED, (name, method)  # all too fast beside people
+        assert d["joint_jerk"] < d["task_jerk"], name
         assert all(r.peaks()["torque"] < 1.0 for r in m.values()), name  # the torques never bind
         held = max(np.max(np.abs(r.tau_gravity) / r.limits.effort) for r in m.values())
         assert held > 0.5 * max(r.peaks()["torque"] for r in m.values()), name  # dominated by gravity

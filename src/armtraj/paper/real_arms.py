@@ -19,7 +19,9 @@ speed beside people.
   (the paper's cubic at the shortest duration the joint limits allow, the synchronised LSPB at the
   limits, and :func:`armtraj.time_optimal` along the straight joint line), and in task space along
   the tool line through the redundant IK (:func:`armtraj.joint_path`): the paper's cubic time law,
-  stretched to the joint limits, and :func:`armtraj.time_optimal`.
+  stretched to the joint limits, and :func:`armtraj.time_optimal`; both lines timed under Franka's
+  jerk limits too (:data:`JERK_LIMITED`) and under the torque and tool-speed limits too
+  (:data:`ALL_LIMITS`).
 - Every motion is measured on samples (:class:`Measured`): joint rates against the velocity and
   acceleration limits, torques from :meth:`armtraj.Robot.inverse_dynamics` against the effort
   limits, and the tool's speed against :data:`TOOL_SPEED`; :meth:`Measured.binding` says which
@@ -53,6 +55,7 @@ __all__ = [
     "METHODS",
     "METHOD_LABELS",
     "ALL_LIMITS",
+    "JERK_LIMITED",
     "LIMIT_KINDS",
     "Problem",
     "Measured",
@@ -84,17 +87,21 @@ BIND_RTOL = 0.01
 #: The tool's orientation on both lines: its z axis down, its x axis along the base's x.
 TOOL_DOWN = np.diag([1.0, -1.0, -1.0])
 
-METHODS = ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal", "joint_limited",
-           "task_limited")
+METHODS = ("joint_cubic", "joint_lspb", "joint_optimal", "task_cubic", "task_optimal", "joint_jerk", "task_jerk",
+           "joint_limited", "task_limited")
 METHOD_LABELS = {
     "joint_cubic": "joint space, cubic",
     "joint_lspb": "joint space, LSPB",
     "joint_optimal": "joint line, time-optimal",
     "task_cubic": "tool line, cubic",
     "task_optimal": "tool line, time-optimal",
+    "joint_jerk": "joint line, jerk-limited",
+    "task_jerk": "tool line, jerk-limited",
     "joint_limited": "joint line, all limits",
     "task_limited": "tool line, all limits",
 }
+#: The methods timed under Franka's jerk limits too (``time_optimal(..., jmax=)``, rest to rest).
+JERK_LIMITED = ("joint_jerk", "task_jerk")
 #: The methods timed under the torque and tool-speed limits too (time-optimal, ``effort=``, ``tool_speed=``).
 ALL_LIMITS = ("joint_limited", "task_limited")
 #: The limits every motion is measured against, in the order of :meth:`Measured.ratios`.
@@ -234,6 +241,9 @@ def plan(method: str, path: GeometricPath, robot: armtraj.Robot) -> TrajectoryLi
         return _task_cubic_at_limits(path, lim)
     if method == "task_optimal":
         return armtraj.time_optimal(path, limits=lim)
+    if method in JERK_LIMITED:
+        along = armtraj.straight_path(q0, qf) if method == "joint_jerk" else path
+        return armtraj.time_optimal(along, limits=lim, jmax=lim.jmax)
     if method in ALL_LIMITS:
         along = armtraj.straight_path(q0, qf) if method == "joint_limited" else path
         return armtraj.time_optimal(along, limits=lim, robot=robot, effort=lim.effort, tool_speed=(TOOL_SPEED, None))
@@ -430,6 +440,7 @@ def summary(by_problem: dict, width: int = 100) -> str:
         m = motions(res)
         jo, to, jc, tc, jl, tl = (m[k] for k in ("joint_optimal", "task_optimal", "joint_cubic", "task_cubic",
                                                   "joint_limited", "task_limited"))
+        jerk = (m["joint_jerk"].duration / jo.duration - 1, m["task_jerk"].duration / to.duration - 1)
         torque = max(r.peaks()["torque"] for r in m.values())
         held = max(float(np.max(np.abs(r.tau_gravity) / r.limits.effort)) for r in m.values())
         solver = solver_binding(tl.motion)
@@ -440,7 +451,8 @@ def summary(by_problem: dict, width: int = 100) -> str:
         out.append(
             f"- **{name}**: at the joint limits alone joint space is faster: the time-optimal joint line "
             f"takes {jo.duration:.3g} s, the tool line {to.duration / jo.duration - 1:.0%} longer "
-            f"({tc.duration / jc.duration - 1:.0%} with the paper's cubic), and every one of these motions "
+            f"({tc.duration / jc.duration - 1:.0%} with the paper's cubic); Franka's jerk limits add "
+            f"{jerk[0]:.1%} (joint line) and {jerk[1]:.1%} (tool line). Every one of these motions "
             f"drives the tool faster than {TOOL_SPEED:g} m/s, at peaks of "
             f"{min(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2f} to "
             f"{max(np.max(r.tool_speed) for r in (jo, to, jc, tc)):.2f} m/s. Under the {TOOL_SPEED:g} m/s tool "
