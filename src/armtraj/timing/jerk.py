@@ -185,6 +185,8 @@ JERK_POWER = 2 / 3
 LOCAL_FLOOR = 0.05
 #: A lowered limit is raised again where every piece its window reaches is below its limits by more than this.
 RELAX_RTOL = 2e-3
+#: The rounds stop once one shortens the duration the stretch would give by less than this (relative).
+LOCAL_GAIN = 2e-5
 
 
 def _resolved(path: Any, grid: np.ndarray, lim: np.ndarray, fv: np.ndarray, fa: np.ndarray) -> np.ndarray:
@@ -244,8 +246,14 @@ def _tightened(path: Any, grid: np.ndarray, x0: np.ndarray, tau: float, polys: _
     for rounds in range(LOCAL_ROUNDS + 1):
         times, u = _law_inputs(grid, x)
         law, b = _law_for(times, u, s0, tau, polys, lim)
-        if best is None or _cost(law, b) < best[0]:
-            best = (_cost(law, b), law, b, rounds, float(min(fv.min(), fa.min())))
+        cost = _cost(law, b)
+        if best is None or cost < best[0]:
+            gain = np.inf if best is None else best[0] / cost - 1
+            best = (cost, law, b, rounds, float(min(fv.min(), fa.min())))
+            if gain < LOCAL_GAIN:
+                break  # the rounds have converged
+        elif rounds >= 2 and best[3] < rounds - 1:
+            break  # two rounds without a gain
         sv, sa = _seen(law, b, tau, grid)
         over_v, over_a = sv > 1 + LOCAL_RTOL, sa > 1 + LOCAL_RTOL
         slack_v, slack_a = (fv < 1) & (sv < 1 - RELAX_RTOL), (fa < 1) & (sa < 1 - RELAX_RTOL)
