@@ -119,6 +119,7 @@ class Robot(RobotIK, RobotDynamics):
 
     @property
     def name(self) -> str:
+        """The robot's name, for messages and plots (a URDF's ``<robot name>``)."""
         return self._name
 
     @property
@@ -380,17 +381,17 @@ class Robot(RobotIK, RobotDynamics):
         return self._derivation.chain[0]
 
     @property
-    def pose_sym(self):
+    def pose_sym(self) -> "sympy.Matrix":  # noqa: F821 (SymPy is imported on use only)
         """The tool pose ``T_0^n tool`` (4x4 SymPy matrix)."""
         return self._derivation.chain[1]
 
     @property
-    def geometric_jacobian_sym(self):
+    def geometric_jacobian_sym(self) -> "sympy.Matrix":  # noqa: F821 (SymPy is imported on use only)
         """The 6 x n geometric Jacobian at the tool point, rows ``(v; omega)`` (SymPy)."""
         return self._derivation.geometric_jacobian
 
     @property
-    def geometric_jacobian_rate_sym(self):
+    def geometric_jacobian_rate_sym(self) -> "sympy.Matrix":  # noqa: F821 (SymPy is imported on use only)
         """``dJ/dt = sum_k dJ/dq_k qd_k`` (6 x n SymPy matrix in ``q_i, qd_i``)."""
         return self._derivation.geometric_jacobian_rate
 

@@ -680,3 +680,77 @@ def test_the_numpy_reference_refuses_what_it_cannot_chain():
         chained_frames(armtraj.models.panda(), [0.0] * 7)
     frames = chained_frames(armtraj.models.puma560(), [0.1] * 6)
     assert np.allclose(frames[-1], armtraj.models.puma560().pose([0.1] * 6), rtol=0, atol=1e-12)
+
+
+# --- the methods Robot inherits (armtraj.ik.RobotIK, armtraj.dynamics.RobotDynamics) -----------------------------
+
+
+def _public_methods():
+    """Every public method and property of Robot, wherever in its bases it is defined (test_api_docs walks Robot's own)."""
+    import inspect
+    from functools import cached_property
+
+    seen = {}
+    for cls in Robot.__mro__[:-1]:
+        for name, obj in vars(cls).items():
+            if not name.startswith("_") and name not in seen and (inspect.isfunction(obj) or
+                                                                  isinstance(obj, (property, cached_property))):
+                seen[name] = (cls, obj)
+    return seen
+
+
+def test_the_inherited_methods_are_robots_own_typed_and_documented():
+    import inspect
+
+    from armtraj.dynamics import RobotDynamics
+    from armtraj.ik import RobotIK
+
+    methods = _public_methods()
+    for name in ("ik", "ik_numeric", "ik_pose", "ik_solve"):
+        assert methods[name][0] is RobotIK
+    for name in ("inertials", "gravity_vector", "with_inertials", "inverse_dynamics", "mass_matrix", "gravity", "coriolis"):
+        assert methods[name][0] is RobotDynamics
+    for name in ("pose", "fk", "geometric_jacobian", "jacobian_inverse", "with_limits", "limits"):
+        assert methods[name][0] is Robot
+    for name, (cls, obj) in methods.items():
+        fn = obj.fget if isinstance(obj, property) else getattr(obj, "func", obj)
+        doc = inspect.getdoc(fn) or ""
+        assert len(doc.splitlines()[0]) > 10 if doc else False, f"{cls.__name__}.{name} has no summary line"
+        sig = inspect.signature(fn)
+        assert sig.return_annotation is not inspect.Signature.empty, f"{cls.__name__}.{name}: no return annotation"
+        params = [p for p in sig.parameters.values() if p.name != "self"]
+        missing = [p.name for p in params if p.annotation is inspect.Parameter.empty]
+        assert not missing, f"{cls.__name__}.{name}: parameters without a type hint: {missing}"
+        if params and inspect.isfunction(obj):
+            section = doc.split("Parameters\n----------", 1)
+            assert len(section) == 2, f"{cls.__name__}.{name}: no numpydoc Parameters section"
+            for p in params:
+                if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+                    assert p.name in section[1], f"{cls.__name__}.{name}: parameter {p.name} undocumented"
+
+
+def test_the_paper_arms_keep_the_inherited_contract():
+    """A Manipulator overrides ik with its closed forms and keeps the signature and the dynamics of every Robot."""
+    import inspect
+
+    arm = articulated()
+    assert list(inspect.signature(type(arm).ik).parameters)[:3] == ["self", "x", "q0"]
+    q = np.array([0.3, -0.4, 0.5])
+    x = arm.fk(q)
+    np.testing.assert_allclose(arm.fk(arm.ik(x, q0=q)), x, rtol=1e-12, atol=1e-12 * arm.scale)
+    np.testing.assert_allclose(arm.fk(arm.ik_numeric(x, q0=q)), x, rtol=0, atol=1e-9 * arm.scale)
+    with pytest.raises(ValueError, match="no link inertials"):
+        arm.gravity(q)
+
+
+def test_from_urdf_is_still_importable_from_its_old_home():
+    import armtraj
+    import armtraj.robot
+    from armtraj.robot import from_urdf
+    from armtraj.urdf import _TWO_LINK
+
+    assert from_urdf is armtraj.from_urdf is armtraj.urdf.from_urdf
+    arm = armtraj.robot.from_urdf(_TWO_LINK)
+    np.testing.assert_allclose(arm.fk([0.0, 0.25]), [1.75, 0.0, 0.0], rtol=1e-15)
+    with pytest.raises(AttributeError, match="no attribute 'from_nowhere'"):
+        armtraj.robot.from_nowhere  # noqa: B018
