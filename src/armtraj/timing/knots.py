@@ -48,6 +48,17 @@ def side_points(knots, grid):
     return k, f, pts, side
 
 
+def knot_pieces(kinks, grid, delta, S):
+    """The pieces between every knot side and the second sample beside it (``S`` samples per interval), as
+    ``s`` at their ends and middle ``(K, 3)``: where the check reads the ratios beside the knots
+    (:func:`armtraj.timing.peaks.find_peaks`)."""
+    ki, kf, side = kinks
+    w = 2.0 / (S - 1)
+    lo = np.where(side < 0, np.maximum(kf - w, 0.0), kf)
+    hi = np.where(side < 0, kf, np.minimum(kf + w, 1.0))
+    return np.stack([grid[ki] + f * delta[ki] for f in (lo, 0.5 * (lo + hi), hi)], axis=1)
+
+
 #: Bisection steps that locate a knot the path does not name (a jump or kink of ``q''`` between two samples).
 KNOT_STEPS = 48
 

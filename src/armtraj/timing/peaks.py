@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .dynamic import point_data
+from .knots import knot_pieces
 from .path_geometry import path_states
 from .rows import SAFETY, fractions
 
@@ -86,12 +87,8 @@ def _knot_pieces(P, x, u, S):
     """The pieces between every knot side and the second sample beside it, read at their ends and middle:
     ``(s (K, 3), |ratio| (K * C, 3))``, the ratios of every component (velocity of each joint, then
     acceleration) of knot side ``k`` in rows ``k * C ...``. The path is evaluated there once per problem."""
-    if "knot pieces" not in P.cache:
-        ki, kf, side = P.kinks
-        w = 2.0 / (S - 1)
-        lo = np.where(side < 0, np.maximum(kf - w, 0.0), kf)
-        hi = np.where(side < 0, kf, np.minimum(kf + w, 1.0))
-        sk = np.stack([P.grid[ki] + f * P.delta[ki] for f in (lo, 0.5 * (lo + hi), hi)], axis=1)
+    if "knot pieces" not in P.cache:  # (with torque or tool limits, build_problem has filled it)
+        sk = knot_pieces(P.kinks, P.grid, P.delta, S)
         dq, ddq, feat = _sorted_points(P, sk.ravel())
         shape = sk.shape + (-1,)
         P.cache["knot pieces"] = (sk, dq.reshape(shape), ddq.reshape(shape),

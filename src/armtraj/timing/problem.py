@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .grid import on_grid
-from .knots import KNOT_SIDE, detect_knots, path_knots, side_points
+from .knots import KNOT_SIDE, detect_knots, knot_pieces, path_knots, side_points
 from .dynamic import point_data
-from .path_geometry import PathError, path_derivatives
+from .path_geometry import PathError, path_derivatives, path_states
 from .rows import ROW_FIELDS, SAFETY, extra_columns, fractions, offset_rows, pair_caps, abs_rows, IntervalRows, velocity_cap
 
 
@@ -135,8 +135,13 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         pts = np.insert(main, pos, bp[ob])
     else:
         pts = main
+    pieces = None
     try:
-        dq_all, ddq_all, feat_all = point_data(path, dyn, pts, "sample")
+        if dyn is not None and ek.size:  # the check's points beside the knots too: one call of the dynamics
+            dq_all, ddq_all, feat_all, pieces = _with_knot_pieces(path, dyn, pts, knot_pieces((ek, ef, side), grid,
+                                                                                             delta, S + 1))
+        else:
+            dq_all, ddq_all, feat_all = point_data(path, dyn, pts, "sample")
     except PathError:
         _problem_errors(path, grid, ek, ef, delta)
         raise
@@ -184,9 +189,25 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         xv[on[cusps(dqs[:k], dqs[k:], dq_all)]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
     P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), (ek, ef, side), dyn=dyn,
                 extra_feat=efeat, xw=xw)
+    if pieces is not None:
+        P.cache["knot pieces"] = pieces
     if knots is None and not named:
         detect_knots(P)  # on the uniform grid
     return P
+
+
+def _with_knot_pieces(path, dyn, pts, sk):
+    """:func:`point_data` at ``pts`` (sorted) and at the knot pieces ``sk`` ``(K, 3)``, the dynamics called once:
+    ``(dq, ddq, features)`` at ``pts`` and the knot pieces' ``(sk, dq, ddq, features)``, each ``(K, 3, ...)``."""
+    q, dq, ddq = path_states(path, pts, "sample")
+    flat = sk.ravel()
+    o = np.argsort(flat, kind="stable")  # sorted: the paths' fast case
+    qk, dqk, ddqk = (np.empty((flat.size, q.shape[1])) for _ in range(3))
+    qk[o], dqk[o], ddqk[o] = path_states(path, flat[o], "check point")
+    feat = dyn.features(np.concatenate([q, qk]), np.concatenate([dq, dqk]), np.concatenate([ddq, ddqk]))
+    shape = sk.shape + (-1,)
+    pieces = (sk, dqk.reshape(shape), ddqk.reshape(shape), feat[pts.size:].reshape(shape))
+    return dq, ddq, feat[:pts.size], pieces
 
 
 def _check_gravity(dyn, feat, grid, delta):
