@@ -129,6 +129,8 @@ def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=No
                              state_rtol=state_rtol, limit_rtol=limit_rtol, continuity=continuity)
         return list(check.failures), check.scale
     m, n = c.shape[1:]
+    if not (np.all(np.isfinite(c)) and np.all(np.isfinite(x))):  # NaN compares False: it would pass every check below
+        return [f"the motion is not finite: {int(np.sum(~np.isfinite(c)))} of its coefficients"], np.full(4, np.nan)
     if c.shape[0] < 4:
         c = np.concatenate([np.zeros((4 - c.shape[0], m, n)), c])
     a3, a2, a1, a0 = c

@@ -161,3 +161,15 @@ def test_the_vectorised_motion_check_gives_check_motions_verdicts():
                 failing += bool(want)
     assert compared >= 12 * 3 * (1 + 2 + 1)  # scurve at 3, lspb_via at 2 and 3, spline at 3
     assert 0.3 * compared < failing < compared  # both verdicts were exercised
+
+
+def test_the_vectorised_check_reports_a_motion_that_is_not_finite():
+    # a NaN compares False against every tolerance: motion_failures reports it instead of passing it
+    import armtraj
+
+    pp = armtraj.trapezoid([0.0, 1.0], [1.0, -1.0], vmax=1.0, amax=2.0).to_ppoly()
+    assert harness.motion_failures(None, vmax=1.0, amax=2.0, continuity=2, pieces=(pp.c, pp.x))[0] == []
+    c = pp.c.copy()
+    c[0, -1, 1] = np.nan
+    failures, _ = harness.motion_failures(None, vmax=1.0, amax=2.0, continuity=2, pieces=(c, pp.x))
+    assert failures == ["the motion is not finite: 1 of its coefficients"]
