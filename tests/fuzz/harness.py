@@ -788,7 +788,7 @@ def main(argv=None) -> int:
     print(f"{'kind':<28}{'problems':>10}{'failed':>8}{'refused':>8}{'worst |dT|/T':>14}{'shorter':>9}{'cpu s':>8}"
           f"  failure classes")
     counts = {name: int(args.n) if args.n else max(1, round(KINDS[name].n * (args.fraction or 1.0))) for name in wanted}
-    cpu = 0.0
+    cpu = default_cpu = 0.0
     for tally in fuzz_all(counts, args.seed, pool):
         name = tally.kind
         cpu += tally.seconds
@@ -803,7 +803,13 @@ def main(argv=None) -> int:
         if tally.failed:
             worst = tally.failed[0]
             print(f"    first failure: {worst['failures'][0]}\n    input: {json.dumps(worst['problem'])}")
-    print(f"{len(wanted)} kinds in {time.perf_counter() - wall:.0f} s wall time, {cpu:.0f} s CPU in the workers")
+            if args.write:  # the failures so far, kind by kind: a run stopped early keeps them
+                with open(args.write, "w") as fh:
+                    json.dump(failed, fh, indent=1)
+        default_cpu += tally.seconds / tally.count * KINDS[name].n
+    print(f"{len(wanted)} kinds in {time.perf_counter() - wall:.0f} s wall time, {cpu:.0f} s CPU in the workers; "
+          f"at every kind's default count about {default_cpu:.0f} s CPU, {default_cpu / args.jobs / 60:.1f} min on "
+          f"{args.jobs} processes")
     if args.write:
         with open(args.write, "w") as fh:
             json.dump(failed, fh, indent=1)
