@@ -353,7 +353,7 @@ def chain_joints(rows: Sequence[Revolute | Prismatic | AxisJoint], q: Sequence, 
         return tuple(ChainJoint(sp.Matrix(4, 4, [_exact_number(x) for row in r.origin for x in row]),
                                 tuple(_exact_number(a) for a in r.axis), r.joint, qi) for r, qi in zip(rows, q))
     as_joint = dh_joint if convention == "standard" else modified_dh_joint
-    return tuple(as_joint(row) for row in symbolic_rows(rows, q))
+    return tuple(as_joint(row, qi) for row, qi in zip(symbolic_rows(rows, q), q))
 
 
 def symbolic_rows(rows: Sequence[Revolute | Prismatic], q: Sequence) -> tuple:

@@ -754,3 +754,17 @@ def test_from_urdf_is_still_importable_from_its_old_home():
     np.testing.assert_allclose(arm.fk([0.0, 0.25]), [1.75, 0.0, 0.0], rtol=1e-15)
     with pytest.raises(AttributeError, match="no attribute 'from_nowhere'"):
         armtraj.robot.from_nowhere  # noqa: B018
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_a_symbolic_offset_is_the_same_arm_as_its_value(convention):
+    """A row parameter in the joint's own entry (theta = q + o): the chain is derived with q named, not guessed."""
+    sp = pytest.importorskip("sympy")
+    o, d = sp.symbols("o d")
+    rows = [Revolute(a=0.7, offset=o, alpha=np.pi / 2), Prismatic(offset=d, a=0.2), Revolute(a=0.4)]
+    sym = from_dh(rows, params={"o": 0.3, "d": 0.15}, convention=convention)
+    num = from_dh([Revolute(a=0.7, offset=0.3, alpha=np.pi / 2), Prismatic(offset=0.15, a=0.2), Revolute(a=0.4)],
+                  convention=convention)
+    q = np.random.default_rng(12).uniform(-1.0, 1.0, (10, 3))
+    np.testing.assert_allclose(sym.pose(q), num.pose(q), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(sym.geometric_jacobian(q), num.geometric_jacobian(q), rtol=0, atol=1e-14)

@@ -214,7 +214,7 @@ class ChainJoint:
         return A if self.post is None else A * sp.Matrix(self.post)
 
 
-def dh_joint(row: DHRow) -> ChainJoint:
+def dh_joint(row: DHRow, q: sp.Symbol | None = None) -> ChainJoint:
     """A standard DH row as a :class:`ChainJoint`: the motion about (along) ``z``, then the row's constant part.
 
     ``Rz(q + o) Tz(d) Tx(a) Rx(alpha) = Rz(q) [Rz(o) Tz(d) Tx(a) Rx(alpha)]`` for a
@@ -226,6 +226,9 @@ def dh_joint(row: DHRow) -> ChainJoint:
     ----------
     row : DHRow
         Its ``theta`` (revolute) or ``d`` (prismatic) is ``q + offset`` for one joint symbol ``q``.
+    q : sympy.Symbol, optional
+        That joint symbol; needed when the offset holds symbols of its own (a row
+        parameter), found from the row otherwise.
 
     Returns
     -------
@@ -235,8 +238,8 @@ def dh_joint(row: DHRow) -> ChainJoint:
     Raises
     ------
     ValueError
-        If the moving entry does not hold exactly one symbol the row moves by
-        (``theta`` or ``d`` must be ``q + offset``).
+        If the moving entry is not ``q + offset`` (with ``q`` not given: if it does
+        not hold exactly one symbol the row moves by).
 
     Examples
     --------
@@ -249,7 +252,7 @@ def dh_joint(row: DHRow) -> ChainJoint:
     [0, 0, 0, 0],
     [0, 0, 0, 0]])
     """
-    q, offset = _moving_symbol(row)
+    q, offset = _moving_symbol(row, q)
     if row.joint == "R":
         post = dh_transform(DHRow(offset, row.d, row.a, row.alpha, "R"))
     else:
@@ -263,7 +266,7 @@ def _rx_tx(alpha, a) -> sp.Matrix:
     return sp.Matrix([[1, 0, 0, a], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
 
 
-def modified_dh_joint(row: DHRow) -> ChainJoint:
+def modified_dh_joint(row: DHRow, q: sp.Symbol | None = None) -> ChainJoint:
     """A modified (Craig) DH row as a :class:`ChainJoint`: the row's constant part, then the motion about ``z``.
 
     Craig (*Introduction to Robotics*, 3rd ed., Sec. 3.5, eq. 3.6) writes link ``i`` as
@@ -278,6 +281,8 @@ def modified_dh_joint(row: DHRow) -> ChainJoint:
     row : DHRow
         ``(theta, d, a, alpha)`` read in Craig's order; its ``theta`` (revolute) or ``d``
         (prismatic) is ``q + offset`` for one joint symbol ``q``.
+    q : sympy.Symbol, optional
+        As :func:`dh_joint`.
 
     Returns
     -------
@@ -295,7 +300,7 @@ def modified_dh_joint(row: DHRow) -> ChainJoint:
     >>> modified_dh_joint(DHRow(q, 0, 2, sp.pi / 2, "R")).transform[:3, 3].T
     Matrix([[2, 0, 0]])
     """
-    q, offset = _moving_symbol(row)
+    q, offset = _moving_symbol(row, q)
     if row.joint == "R":
         front = _rx_tx(row.alpha, row.a) * dh_transform(DHRow(offset, row.d, 0, 0, "R"))
     else:
@@ -303,9 +308,18 @@ def modified_dh_joint(row: DHRow) -> ChainJoint:
     return ChainJoint(front, (0, 0, 1), row.joint, q)
 
 
-def _moving_symbol(row: DHRow) -> tuple:
-    """``(q, offset)`` of a row whose ``theta`` (revolute) or ``d`` (prismatic) is ``q + offset``, else ``ValueError``."""
+def _moving_symbol(row: DHRow, q: sp.Symbol | None = None) -> tuple:
+    """``(q, offset)`` of a row whose ``theta`` (revolute) or ``d`` (prismatic) is ``q + offset``, else ``ValueError``.
+
+    With ``q`` given, the offset is the rest (it may hold other symbols, as a row parameter);
+    without it, ``q`` is the one symbol the entry moves by at unit rate.
+    """
     moving = sp.sympify(row.theta if row.joint == "R" else row.d)
+    if q is not None:
+        offset = sp.expand(moving - q)
+        if q in offset.free_symbols:
+            raise ValueError(f"row's {'theta' if row.joint == 'R' else 'd'} must be {q} + offset, got {moving}")
+        return q, offset
     candidates = [s for s in moving.free_symbols if sp.diff(moving, s) == 1]
     if len(candidates) != 1:
         raise ValueError(f"row's {'theta' if row.joint == 'R' else 'd'} must be q + offset for one joint symbol q, got {moving}")

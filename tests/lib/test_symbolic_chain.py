@@ -1,0 +1,114 @@
+"""The SymPy chain of joints about arbitrary axes (armtraj.symbolic.chain), checked exactly where it can be.
+
+Exact identities (SymPyBotics' way: the difference simplifies to zero): Rodrigues' rotation is
+orthonormal and keeps its axis; roll-pitch-yaw is the product of rotations about the fixed axes;
+a DH row as a chain joint is the row's own transform (standard and Craig's modified form, entries
+symbolic); the 2R planar arm's geometric Jacobian is the textbook's closed form. Numerically, at
+seeded random angles, roll-pitch-yaw against scipy's extrinsic Euler angles. And the refusals.
+"""
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.spatial.transform import Rotation
+
+from armtraj.symbolic.chain import (
+    ChainJoint,
+    chain,
+    dh_joint,
+    geometric_jacobian,
+    joint_motion,
+    modified_dh_joint,
+    origin_transform,
+    rodrigues,
+    rpy_rotation,
+)
+from armtraj.symbolic.kinematics import DHRow, dh_transform
+
+q, q1, q2 = sp.symbols("q q1 q2", real=True)
+
+
+def is_zero(M) -> bool:
+    return sp.Matrix(M).applyfunc(lambda e: sp.simplify(sp.expand_trig(e))) == sp.zeros(*sp.Matrix(M).shape)
+
+
+@pytest.mark.parametrize("axis", [(1, 0, 0), (0, 0, 1), (sp.Rational(3, 13), sp.Rational(4, 13), sp.Rational(12, 13)),
+                                  (sp.Rational(2, 3), sp.Rational(-1, 3), sp.Rational(2, 3))])
+def test_rodrigues_is_a_rotation_about_its_axis(axis):
+    R = rodrigues(axis, q)
+    a = sp.Matrix(axis)
+    assert is_zero(R.T * R - sp.eye(3))
+    assert sp.simplify(R.det()) == 1
+    assert is_zero(R * a - a)
+    assert is_zero(R.subs(q, 0) - sp.eye(3))
+
+
+def test_rpy_is_yaw_pitch_roll_about_the_fixed_axes():
+    r, p, y = sp.symbols("r p y", real=True)
+    want = rodrigues((0, 0, 1), y) * rodrigues((0, 1, 0), p) * rodrigues((1, 0, 0), r)
+    assert is_zero(rpy_rotation((r, p, y)) - want)
+    for rpy in np.random.default_rng(0).uniform(-np.pi, np.pi, (10, 3)):
+        got = np.array(rpy_rotation(tuple(sp.Float(v) for v in rpy)).evalf(), dtype=float)
+        np.testing.assert_allclose(got, Rotation.from_euler("xyz", rpy).as_matrix(), rtol=0, atol=1e-14)
+    T = origin_transform((1, 2, 3), (r, p, y))
+    assert T[:3, 3] == sp.Matrix([1, 2, 3]) and T[3, :] == sp.Matrix([[0, 0, 0, 1]])
+
+
+@pytest.mark.parametrize("joint", ["R", "P"])
+def test_a_dh_row_as_a_chain_joint_is_the_rows_transform(joint):
+    d, a, alpha, theta, o = sp.symbols("d a alpha theta o", real=True)
+    row = DHRow(q + o, d, a, alpha, "R") if joint == "R" else DHRow(theta, q + o, a, alpha, "P")
+    assert is_zero(dh_joint(row, q).transform - dh_transform(row))  # the offset a symbol too: q is named
+
+
+@pytest.mark.parametrize("joint", ["R", "P"])
+def test_a_modified_dh_row_is_craigs_product(joint):
+    """Craig (3rd ed., eq. 3.6): A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i), written out here."""
+    d, a, alpha, theta, o = sp.symbols("d a alpha theta o", real=True)
+    row = DHRow(q + o, d, a, alpha, "R") if joint == "R" else DHRow(theta, q + o, a, alpha, "P")
+
+    def rot(axis, t):
+        return sp.Matrix(sp.BlockMatrix([[rodrigues(axis, t), sp.zeros(3, 1)], [sp.zeros(1, 3), sp.ones(1, 1)]]))
+
+    def trans(v):
+        return sp.Matrix(sp.BlockMatrix([[sp.eye(3), sp.Matrix(v)], [sp.zeros(1, 3), sp.ones(1, 1)]]))
+
+    want = rot((1, 0, 0), alpha) * trans((a, 0, 0)) * rot((0, 0, 1), row.theta) * trans((0, 0, row.d))
+    assert is_zero(modified_dh_joint(row, q).transform - want)
+
+
+def test_the_planar_2r_jacobian_is_the_textbooks():
+    """Spong et al. 2006 Sec. 4.6: J_v = [[-l1 s1 - l2 s12, -l2 s12], [l1 c1 + l2 c12, l2 c12], [0, 0]], w = z."""
+    l1, l2 = sp.symbols("l1 l2", positive=True)
+    link2 = origin_transform((l1, 0, 0), (0, 0, 0))
+    joints = (ChainJoint(sp.eye(4), (0, 0, 1), "R", q1), ChainJoint(link2, (0, 0, 1), "R", q2))
+    frames, T = chain(joints, tool=origin_transform((l2, 0, 0), (0, 0, 0)))
+    J = geometric_jacobian(joints, frames, T)
+    s1, c1, s12, c12 = sp.sin(q1), sp.cos(q1), sp.sin(q1 + q2), sp.cos(q1 + q2)
+    want = sp.Matrix([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12], [0, 0], [0, 0], [0, 0], [1, 1]])
+    assert is_zero(J - want)
+    assert is_zero(T[:2, 3] - sp.Matrix([l1 * c1 + l2 * c12, l1 * s1 + l2 * s12]))
+
+
+def test_a_prismatic_column_is_its_axis_and_no_rotation():
+    axis = (sp.Rational(3, 5), 0, sp.Rational(4, 5))
+    joints = (ChainJoint(sp.eye(4), (0, 0, 1), "R", q1), ChainJoint(sp.eye(4), axis, "P", q2))
+    frames, T = chain(joints)
+    J = geometric_jacobian(joints, frames, T)
+    want_v = rodrigues((0, 0, 1), q1) * sp.Matrix(axis)
+    assert is_zero(J[:3, 1] - want_v) and J[3:, 1] == sp.zeros(3, 1)
+    assert joint_motion("P", axis, q2)[:3, 3] == sp.Matrix(axis) * q2
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: joint_motion("X", (0, 0, 1), q), "joint must be 'R'"),
+    (lambda: ChainJoint(sp.eye(4), (0, 0, 1), "S", q), "joint must be 'R'"),
+    (lambda: ChainJoint(sp.eye(3), (0, 0, 1), "R", q), "origin must be a 4 x 4"),
+    (lambda: ChainJoint(sp.eye(4), (0, 1), "R", q), "axis must have 3 entries"),
+    (lambda: dh_joint(DHRow(2 * q, 0, 1, 0, "R")), "theta must be q \\+ offset"),
+    (lambda: modified_dh_joint(DHRow(0, q1 + q2, 1, 0, "P")), "d must be q \\+ offset"),  # which one moves?
+    (lambda: dh_joint(DHRow(2 * q, 0, 1, 0, "R"), q), "theta must be q \\+ offset, got 2\\*q"),
+])
+def test_refusals_say_what_is_wrong(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
