@@ -225,9 +225,8 @@ def power_sum(coef: np.ndarray, breaks: np.ndarray, t: np.ndarray) -> np.ndarray
         tau = t if t0 == 0 else t - t0
         V = (tau[:, None] ** powers).dot(spread).reshape(t.size * ORDERS, width)  # rows (sample, order)
         return V.dot(coef[0].T).reshape(t.size, ORDERS, n)
-    starts = breaks[:-1]
-    k = starts[1:].searchsorted(t, "right")  # t on a joint: the later piece
-    V = ((t - starts[k])[:, None] ** powers).dot(spread).reshape(t.size, ORDERS, width)
+    k = breaks[1:-1].searchsorted(t, "right")  # t on a joint: the later piece
+    V = ((t - breaks[k])[:, None] ** powers).dot(spread).reshape(t.size, ORDERS, width)
     return np.matmul(V, coef.transpose(0, 2, 1).take(k, axis=0))  # (N, ORDERS, w) @ (N, w, n)
 
 
@@ -235,9 +234,9 @@ def derivative_tables(coef: np.ndarray) -> tuple[np.ndarray, ...]:
     """Per order (position and its first three derivatives): the pieces' local coefficients ``(K, n_axes, w_r)``.
 
     Order ``r`` of pieces of width ``w`` has width ``max(w - r, 1)`` (its
-    leading zeros dropped): the coefficients times the power rule's factors
-    (:func:`power_rule`), one array operation per order. What
-    :func:`horner_pieces` reads.
+    leading zeros dropped): each order from the previous one by the power
+    rule of one derivative (:func:`power_rule`'s order-1 factors, ``p``), one
+    array operation per order. What :func:`horner_pieces` reads.
 
     Parameters
     ----------
@@ -256,11 +255,11 @@ def derivative_tables(coef: np.ndarray) -> tuple[np.ndarray, ...]:
     [[1.0, 2.0, 3.0], [2.0, 2.0], [2.0], [0.0]]
     """
     width = coef.shape[2]
-    factor = power_rule(width)[2]
+    step = power_rule(width)[2][1]  # d/dtau tau^p = p tau^(p - 1): p per column, highest first
     tables = [coef]
     for r in range(1, ORDERS):
         w = width - r
-        tables.append(coef[:, :, :w] * factor[r, :w] if w > 0 else np.zeros_like(coef[:, :, :1]))
+        tables.append(tables[-1][:, :, :w] * step[r - 1 : width - 1] if w > 0 else np.zeros_like(coef[:, :, :1]))
     return tuple(tables)
 
 

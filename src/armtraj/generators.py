@@ -408,17 +408,17 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
         breaks = [t0, b1, tf]
         T = (b1 - t0) + (tf - b1)
         tb = T / 2
-    b = np.empty((2, p0.size))
-    b[0] = p0
-    np.subtract(pf, p0, out=b[1])
+    b = np.array((p0, pf - p0))  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
     c = None
     if _MODERATE[0] < tb and T < _MODERATE[1]:
-        entries = _evaluate_map(_derived("lspb"), method, T, tb)
+        try:
+            entries = _derived("lspb")(T, tb)
+        except (OverflowError, ZeroDivisionError):  # pragma: no cover - T and tb are moderate here
+            entries = _evaluate_map(_derived("lspb"), method, T, tb)
         entries[::2] = _MOVE_COLUMN[9]  # _of_move, inline
-        M = np.fromiter(entries, float, 18).reshape(9, 2)
-        c = M.dot(b)  # rows: (piece, power)
+        c = np.fromiter(entries, float, 18).reshape(9, 2).dot(b)  # rows: (piece, power)
         flat = c.ravel()
-        if not _RESOLVED < flat.dot(flat) < math.inf:
+        if not _RESOLVED < float(flat.dot(flat)) < math.inf:
             c = None
     if c is None:  # an extreme duration or a tiny motion: in unit time, then stretched
         M1 = np.fromiter(_of_move(_evaluate_map(_derived("lspb"), method, 1.0, tb / T), 2), float, 18).reshape(9, 2)
