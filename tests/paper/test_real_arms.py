@@ -175,6 +175,16 @@ def test_the_torques_and_tool_speeds_equal_the_timing_modules_readings(checked):
             np.testing.assert_allclose(m.tool_speed, tool_speeds(m.motion, t)[:, 0], rtol=0, atol=1e-12)
 
 
+def test_the_joint_rate_per_tool_speed_is_the_paths_own(results):
+    """Along the tool line ``qd / |v| = q'(s) / |x'(s)|``: the timing cancels, so every timing gives the same."""
+    for name, res in results.items():
+        rates = [res[m].joint_rate_per_tool_speed() for m in ("task_optimal", "task_cubic", "task_limited")]
+        s = np.linspace(0.0, 1.0, 2001)[1:-1]
+        dq = res["path"].evaluate(s)[1]
+        of_path = np.max(np.abs(dq)) / ra.PROBLEMS[[p.name for p in ra.PROBLEMS].index(name)].length
+        np.testing.assert_allclose(rates, of_path, rtol=2e-2)
+
+
 def test_the_tool_speed_is_the_rate_of_the_tool_position(results, robot):
     h = 1e-6
     for name, res in results.items():
@@ -244,6 +254,9 @@ def test_what_the_conclusions_state(results):
             assert shares["tool"] > 0.8 and shares["torque"] == 0.0, (name, method, shares)
     front, reach = (by_name[p.name] for p in ra.PROBLEMS)
     assert np.min(reach["task_optimal"].smallest_sv) < 0.5 * np.min(front["task_optimal"].smallest_sv)
+    rate = reach["task_limited"].joint_rate_per_tool_speed()  # rad/s per m/s: a joint outruns 0.25 m/s
+    assert rate > front["task_limited"].joint_rate_per_tool_speed()
+    assert rate * ra.TOOL_SPEED > np.min(ra.panda().limits.vmax)
     timed = reach["task_limited"].motion
     assert ra.solver_binding(timed)["velocity"] > 0  # near the reach, joint speed takes over
     s_velocity = np.asarray(timed.grid)[:-1][np.asarray(timed.info["binding"]) == "velocity"]

@@ -315,6 +315,11 @@ class Measured:
         """Length (m) of the tool's path (the polyline through the samples)."""
         return float(np.sum(np.linalg.norm(np.diff(self.tool, axis=0), axis=1)))
 
+    def joint_rate_per_tool_speed(self) -> float:
+        """The largest ``max_j |qd_j| / |v_tool|`` (rad/m) where the tool moves (faster than 1e-3 of its peak)."""
+        moving = self.tool_speed > 1e-3 * np.max(self.tool_speed)
+        return float(np.max(np.max(np.abs(self.qd[moving]), axis=1) / self.tool_speed[moving]))
+
     def distance_from_line(self) -> np.ndarray:
         """``(N,)`` m: each tool position's distance from the straight segment between the first and last."""
         a, b = self.tool[0], self.tool[-1]
@@ -446,8 +451,13 @@ def summary(by_problem: dict, width: int = 100) -> str:
         solver = solver_binding(tl.motion)
         joint_speed = (f" Near the end of this line the joint velocity limit takes over from the tool's "
                        f"({solver['velocity']:.0%} of the tool line's time under every limit): the smallest "
-                       f"singular value of the Jacobian falls to {np.min(tl.smallest_sv):.2g} there."
-                       if solver["velocity"] > 0 else "")
+                       f"singular value of the Jacobian falls to {np.min(tl.smallest_sv):.2g} there, and a "
+                       f"joint turns at up to {tl.joint_rate_per_tool_speed():.3g} rad/s per m/s of tool speed "
+                       f"(so 0.25 m/s asks {TOOL_SPEED * tl.joint_rate_per_tool_speed():.3g} rad/s)."
+                       if solver["velocity"] > 0 else
+                       f" Along this line a joint turns at up to {tl.joint_rate_per_tool_speed():.3g} rad/s "
+                       f"per m/s of tool speed, the Jacobian's smallest singular value staying above "
+                       f"{np.min(tl.smallest_sv):.2g}.")
         out.append(
             f"- **{name}**: at the joint limits alone joint space is faster: the time-optimal joint line "
             f"takes {jo.duration:.3g} s, the tool line {to.duration / jo.duration - 1:.0%} longer "
