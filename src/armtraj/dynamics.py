@@ -191,7 +191,9 @@ class Inertials:
 def _check(robot, inertials):
     from .robot import Robot  # not at the top: armtraj.robot imports this module
 
-    if not isinstance(robot, Robot):
+    # Robot or its base here: the same classes, but a module that pytest's doctest collection executes a second
+    # time has copies of its classes, and either check alone would refuse the other copy's robots
+    if not isinstance(robot, (Robot, RobotDynamics)):
         raise ValueError(f"robot must be an armtraj.Robot (armtraj.from_dh), got {type(robot).__name__}")
     if not isinstance(inertials, Inertials):
         raise ValueError(f"inertials must be an armtraj.dynamics.Inertials, got {type(inertials).__name__}")
@@ -547,6 +549,18 @@ def puma560_inertials() -> Inertials:
 # --- the same arm for pinocchio -------------------------------------------------------------------
 
 
+def _rotation_z(t: float) -> list:
+    """``Rz(t)`` as nested lists (for ``pinocchio.SE3``)."""
+    c, s = math.cos(t), math.sin(t)
+    return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+
+
+def _rotation_x(t: float) -> list:
+    """``Rx(t)`` as nested lists (for ``pinocchio.SE3``)."""
+    c, s = math.cos(t), math.sin(t)
+    return [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+
+
 def to_pinocchio(robot: Robot, inertials: Inertials, g: npt.ArrayLike = GRAVITY) -> "pinocchio.Model":  # noqa: F821
     """The same arm as a ``pinocchio.Model`` (pip ``pin``), for cross-checks and comparisons.
 
@@ -599,23 +613,15 @@ def to_pinocchio(robot: Robot, inertials: Inertials, g: npt.ArrayLike = GRAVITY)
     def se3(R=np.eye(3), p=(0.0, 0.0, 0.0)):
         return pin.SE3(np.array(R, dtype=float), np.array(p, dtype=float))
 
-    def rot_z(t):
-        c, s = math.cos(t), math.sin(t)
-        return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-
-    def rot_x(t):
-        c, s = math.cos(t), math.sin(t)
-        return [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
-
     model = pin.Model()
     parent, before = 0, se3(robot.base[:3, :3], robot.base[:3, 3])  # placement of the next joint in its parent
     for i, row in enumerate(robot.rows):
         if row.joint == "R":  # Rz(q + offset) Tz(d) Tx(a) Rx(alpha)
-            placement, joint = before * se3(rot_z(row.offset)), pin.JointModelRZ()
-            body = se3(p=(0.0, 0.0, row.d)) * se3(p=(row.a, 0.0, 0.0)) * se3(rot_x(row.alpha))
+            placement, joint = before * se3(_rotation_z(row.offset)), pin.JointModelRZ()
+            body = se3(p=(0.0, 0.0, row.d)) * se3(p=(row.a, 0.0, 0.0)) * se3(_rotation_x(row.alpha))
         else:  # Rz(theta) Tz(q + offset) Tx(a) Rx(alpha)
-            placement, joint = before * se3(rot_z(row.theta)) * se3(p=(0.0, 0.0, row.offset)), pin.JointModelPZ()
-            body = se3(p=(row.a, 0.0, 0.0)) * se3(rot_x(row.alpha))
+            placement, joint = before * se3(_rotation_z(row.theta)) * se3(p=(0.0, 0.0, row.offset)), pin.JointModelPZ()
+            body = se3(p=(row.a, 0.0, 0.0)) * se3(_rotation_x(row.alpha))
         parent = model.addJoint(parent, joint, placement, f"joint{i + 1}")
         inertia = pin.Inertia(float(inertials.mass[i]), inertials.com[i].copy(), inertials.inertia[i].copy())
         model.appendBodyToJoint(parent, inertia, body)
