@@ -13,10 +13,11 @@ Internally the pieces are one array of local coefficients
 ``(n_segments, n_axes, degree + 1)`` (highest power first, in
 ``tau = t - t_start``) and the breakpoints; :attr:`Trajectory.segments`
 builds the :class:`Segment` objects (with the absolute-time coefficients the
-paper prints) only when asked, so planning stays cheap. Evaluation is cheap
-from the first call: a few samples are one matrix product with the powers of
-``tau`` (no tables to build), many samples run Horner's rule in place piece by
-piece over derivative tables built once.
+paper prints) only when asked, and a one-piece motion's breakpoint array too,
+so planning stays cheap. Evaluation is cheap from the first call: a few samples
+are two matrix products with one table of the powers of ``tau`` (no tables to
+build), many samples run Horner's rule in place piece by piece over derivative
+tables built once; the arithmetic of both lives in :mod:`armtraj._polynomial`.
 """
 
 from __future__ import annotations
@@ -368,7 +369,10 @@ class Trajectory(TrajectoryLike):
                 values = t1.tolist()
                 if not math.isfinite(sum(values)):
                     _validate.finite(t1, "t")
-                self._check_span(min(values), max(values), t1)
+                lo, hi = min(values), max(values)
+                t0, tf = self._ends
+                if not (t0 <= lo and hi <= tf):  # (the usual case needs no slack)
+                    self._check_span(lo, hi, t1)
             # every order from one product shape for every call: traj(t) is evaluate(t)[0] to the bit
             out = power_sum(self._coef, self._ends if self._knots is None else self._knots, t1)
             if t.ndim == 0:
