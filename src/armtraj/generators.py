@@ -86,12 +86,11 @@ def _polynomial(kind, names, values, t0, tf):
     p0, pf = _validate.endpoints(values[0], values[1])
     t0, tf = _validate.time_span(t0, tf)
     m, n = len(names), p0.size
-    b = np.empty((m, n))
+    at_rest = _at_rest(values)  # the usual rest-to-rest move: the rate rows are zeros
+    b = np.zeros((m, n)) if at_rest else np.empty((m, n))
     b[0] = p0
     np.subtract(pf, p0, out=b[1])  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
-    if _at_rest(values):  # the usual rest-to-rest move
-        b[2:] = 0.0
-    else:
+    if not at_rest:
         for k in range(2, m):  # a finite float fills its row as it is
             v = values[k]
             b[k] = v if type(v) is float and -math.inf < v < math.inf else _validate.vector(v, names[k], n)
