@@ -6,6 +6,7 @@ import numpy as np
 
 from .dynamic import add_extra
 from .path_geometry import path_derivatives
+from .rows import STILL_RTOL, still
 
 
 def path_knots(path, s0, sf):
@@ -83,7 +84,13 @@ def detect_knots(P):
         return
     h = float(P.delta[0]) / (S - 1)
     scale = np.abs(seq).max(axis=0)
-    floor = 1e-9 * np.where(scale > 0, scale, 1.0)
+    # in units of the limits (the acceleration ratio): a joint whose q'' is rounding noise beside the path's
+    # largest is still (STILL_RTOL) and has no knots; differences at that noise level never count as one
+    move = ~still(scale, P.amax)
+    if not move.any():
+        return
+    noise = STILL_RTOL * P.amax * float((scale / P.amax).max())
+    floor = np.where(move, 1e-9 * scale + noise, np.inf)
     d = np.abs(seq[:-2] - 2 * seq[1:-1] + seq[2:])  # d[k - 1] centred on sample k, k = 1 .. L - 2
     dd = np.zeros((L, n))
     dd[1:-1] = d
@@ -113,7 +120,7 @@ def detect_knots(P):
     yl0, yl1, yr0, yr1 = seq[lo - 1], seq[lo], seq[hi], seq[hi + 1]
     a, b = at(lo).astype(float), at(hi).astype(float)
     sl, sr = a.copy(), b.copy()
-    w = 1.0 / np.where(scale > 0, scale, 1.0)
+    w = np.where(move, 1.0 / np.where(scale > 0, scale, 1.0), 0.0)  # a still joint's noise must not steer it
     for _ in range(KNOT_STEPS):
         mid = 0.5 * (a + b)
         ddq = path_derivatives(P.path, mid, "sample")[1]

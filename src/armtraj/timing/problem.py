@@ -288,7 +288,7 @@ def group_rows(G, P, width=None):
             fr = np.concatenate([fr, cols[6]], axis=1)
     tv, ta = P.tau_v[G.idx], P.tau_a[G.idx]
     amax = ta[:, None] * np.tile(P.amax, A.shape[1] // n)[None, :]
-    alpha, beta, xcap = abs_rows(A, B, amax)
+    alpha, beta, xcap = abs_rows(A, B, amax, n)
     alpha_lo = None
     xvv = velocity_cap(dqv, tv[:, None, None] * P.vmax)  # (m, Rv); inf where q' = 0 (padding)
     # the velocity cap at the interval's start: the tighter of the two intervals that share it

@@ -103,7 +103,9 @@ class TimeOptimal(TrajectoryLike):
                 + ("" if peak is None else f", peak_ratio={peak:.12g}") + ")")
 
     def _times(self, t):
-        return _validate.times_within(t, self.tf, TIME_TOL * max(self.tf, 1.0))
+        # the slack relative to the motion's own span (t0 = 0): the same problem stretched to microseconds or
+        # to days refuses the same relative overshoot (an absolute floor would accept 1e-3 of a 1 us motion)
+        return _validate.times_within(t, self.tf, TIME_TOL * self.tf)
 
     def s(self, t: npt.ArrayLike) -> tuple:
         """``(s, s', s'')`` at times ``t`` (s): each ``(len(t),)``, or floats for scalar ``t``.

@@ -35,11 +35,16 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
     The projection onto ``x`` of the rows' polytope in ``(u, x)`` (Fourier-Motzkin
     elimination of ``u``: every pair needs ``(beta_k - beta_j) x <= alpha_j + alpha_k``),
     found without forming the pairs: ``g(x) = min_k U_k(x) - max_j L_j(x)`` is concave and
-    piecewise linear with ``g(0) > 0``, so Newton's method started at an upper bound of its
+    piecewise linear with ``g(0) >= 0``, so Newton's method started at an upper bound of its
     root (the root of the two extreme-``beta`` rows) descends to the root in a few exact
-    steps. ``alpha, beta`` ``(M, R)``; rows with ``alpha = inf`` do not bind. ``au, bu``
-    ``(M, V)``: more upper rows ``u <= au - bu x`` without a lower counterpart. ``alpha_lo`` ``(M, R)``:
-    the rows' lower bounds where they differ from ``alpha`` (offset rows, :func:`offset_rows`; >= 0).
+    steps. Each step goes to the root ``(alpha_k + alpha_j) / (beta_k - beta_j)`` of the pair
+    binding at the current ``x``, computed from the pair itself rather than as ``x - g / g'``:
+    every pair's root bounds the projection from above, so the steps never pass below it, and a
+    row with a huge ``alpha`` (a joint whose ``q'`` is rounding noise) cannot make them cancel
+    to a negative or a wrong ``x``; the result is ``>= 0`` (or inf), never NaN. ``alpha, beta``
+    ``(M, R)``; rows with ``alpha = inf`` do not bind. ``au, bu`` ``(M, V)``: more upper rows
+    ``u <= au - bu x`` without a lower counterpart. ``alpha_lo`` ``(M, R)``: the rows' lower
+    bounds where they differ from ``alpha`` (offset rows, :func:`offset_rows`; >= 0).
     """
     M = alpha.shape[0]
     if M == 0:
@@ -62,35 +67,57 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
     with np.errstate(invalid="ignore", divide="ignore"):
         x = np.where(bounded, (au[r, ku] + alpha[r, jl]) / np.where(bounded, spread, 1.0), np.inf)
     # Newton steps, each row on its own (the same arithmetic whichever rows move with it, so the rows still
-    # moving are taken apart once they are the fewer): a row stops moving, for good, once its step is not
-    # downhill; unbounded rows (x = inf) never move
+    # moving are taken apart once they are the fewer): a row stops moving, for good, once the root of its
+    # binding pair is not below its x; unbounded rows (x = inf) never move
     go = np.flatnonzero(bounded)
-    with np.errstate(invalid="ignore", over="ignore"):
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         for _ in range(2 * au.shape[1] + 2):
             if not go.size:
                 break
             full = 2 * go.size > M
             al, be, aU, bU, xg = (alpha, beta, au, bu, x) if full else (alpha[go], beta[go], au[go], bu[go], x[go])
             rr = r if full else r[:go.size]
-            up = aU - bU * xg[:, None]
-            low = al + be * xg[:, None]  # -L_j(x)
-            k, j = up.argmin(axis=1), low.argmin(axis=1)
-            slope = be[rr, j] - bU[rr, k]
-            g = up[rr, k] + low[rr, j]
-            ok = (g < -1e-13 * (aU[rr, k] + al[rr, j])) & (slope < 0)
+            k = (aU - bU * xg[:, None]).argmin(axis=1)
+            j = (al + be * xg[:, None]).argmin(axis=1)  # -L_j(x) smallest
+            spread = bU[rr, k] - be[rr, j]
+            root = (aU[rr, k] + al[rr, j]) / spread
+            ok = (spread > 0) & (root < xg)
             if full:
-                ok, slope, g = ok[go], slope[go], g[go]
-            go, slope, g = go[ok], slope[ok], g[ok]
-            x[go] = x[go] - g / slope
+                ok, root = ok[go], root[go]
+            go, root = go[ok], root[ok]
+            x[go] = root
     return x
 
 
-def abs_rows(a, b, c):
+#: A joint is *still* at a point where its rate against its limit is rounding noise beside the others':
+#: ``|a_j| / c_j <= STILL_RTOL max_k |a_k| / c_k`` (``a`` the coefficient of ``u`` or a derivative of the path,
+#: ``c`` the joint's limit). Relative to the largest joint at the same point and in units of the limits, so
+#: unit-invariant: a joint's unit, the path's scale in space and its stretch in ``s`` all cancel. A joint
+#: held still by an IK (a tool kept vertical) has ``|q'| ~ 1e-17`` of noise; treating it as still drops a
+#: term at most ``STILL_RTOL`` of the largest joint's from its row (far below ``SAFETY``; the check after
+#: each solve reads the true rates anyway).
+STILL_RTOL = 1e-12
+
+
+def still(a, c):
+    """Which entries of ``a`` ``(..., n)`` (joints on the last axis, limits ``c`` broadcasting) are still
+    (``STILL_RTOL``): all of them where every ``a`` is zero."""
+    r = np.abs(a) / c
+    return r <= STILL_RTOL * r.max(axis=-1, keepdims=True)
+
+
+def abs_rows(a, b, c, n=None):
     """``|a u + b x| <= c`` as ``(alpha, beta, xcap)``: ``u <= alpha - beta x`` and ``u >= -alpha - beta x``.
 
     Rows with ``a = 0`` bound ``x`` alone (``x <= c / |b|``); they get
-    ``alpha = inf``, ``beta = 0``.
+    ``alpha = inf``, ``beta = 0``; so do the rows of joints that are still at their
+    point (:func:`still`: ``a`` is rounding noise, and ``alpha = c / |a|``, ``beta = b / a``
+    would be noise of ``1e17``). ``n``: joints per point on the last axis (points side by
+    side); default, the whole last axis is one point.
     """
+    n = a.shape[-1] if n is None else n
+    shape = a.shape[:-1] + (a.shape[-1] // n, n)
+    a = np.where(still(a.reshape(shape), c.reshape(shape)).reshape(a.shape), 0.0, a)
     absa = np.abs(a)
     with np.errstate(divide="ignore", invalid="ignore"):
         alpha = c / absa  # inf where a = 0 (c > 0)
@@ -177,7 +204,7 @@ def velocity_limit_curve(path: Any, vmax: npt.ArrayLike, amax: npt.ArrayLike,
     s = np.atleast_1d(_validate.as_vectors(s, "s", width=None))
     if s.ndim != 1:
         raise ValueError(f"s must be 1-D, got shape {s.shape}")
-    slack = TIME_TOL * max(sf - s0, 1.0)
+    slack = TIME_TOL * (sf - s0) + 4 * np.spacing(max(abs(s0), abs(sf)))  # relative to the path's range, and rounding
     if s.size and (s.min() < s0 - slack or s.max() > sf + slack):
         raise ValueError(f"s must lie in the path's range [{s0:g}, {sf:g}], got values in [{s.min():g}, {s.max():g}]")
     dq, ddq = path_derivatives(path, np.clip(s, s0, sf), "sample")

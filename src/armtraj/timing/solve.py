@@ -169,7 +169,7 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
 
     Returns
     -------
-    TimeOptimal or JerkLimited
+    TimeOptimal, JerkLimited or JerkJoined
         ``tf`` is the minimum duration (s); ``timed(t)``, ``timed.evaluate(t)``,
         ``timed.s(t)`` evaluate it; ``timed.info`` says how it was found
         (:class:`TimeOptimal`). With ``effort`` or ``tool_speed`` also
@@ -179,7 +179,8 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         angular tool speed), else ``"none"`` (between limits); and
         ``info["peak_ratios"]``, a dict from those kinds to the largest ratio per
         interval ``(N - 1,)``. With ``jmax``: a
-        :class:`armtraj.timing.jerk.JerkLimited`, the same interface.
+        :class:`armtraj.timing.jerk.JerkLimited`, or on a path with cusps (where ``q'`` jumps: the motion
+        stops there) a :class:`armtraj.timing.jerk_cusps.JerkJoined` of its pieces, the same interface.
 
     Raises
     ------
