@@ -208,30 +208,11 @@ def lambdify_program(args: tuple, entries: list, assignments: list) -> Callable:
     return sp.lambdify(args, outputs, "numpy", cse=lambda _: (code, outputs))
 
 
-def _generated(key: str, build):
-    """The generated code of ``build() -> (args, entries)``: :mod:`armtraj._codegen`'s disk cache, its CSE ours.
-
-    The same memory/disk cache, key digest, atomic write and checksum as ``_codegen._raw``
-    (whose private helpers this uses), with one difference: the elimination of :func:`lambdify_program`
-    instead of ``cse=True``.
-    """
-    digest = _codegen._digest("dynamics|" + key)
-    if digest in _codegen._MEMO:
-        return _codegen._MEMO[digest]
-    directory = _codegen.cache_dir()
-    path = directory / f"{digest}.py" if directory is not None else None
-    fn = _codegen._load(path, digest) if path is not None else None
-    if fn is None:
-        import inspect
-
-        fn = lambdify_program(*build())
-        if directory is not None:
-            stored = _codegen._store(directory, digest, inspect.getsource(fn))
-            loaded = _codegen._load(stored, digest) if stored is not None else None
-            if loaded is not None and set(fn.__code__.co_names) <= set(loaded.__globals__):
-                fn = loaded
-    _codegen._MEMO[digest] = fn
-    return fn
+def _generated(key: str, build: Callable) -> Callable:
+    """The generated code of ``build() -> (args, entries, assignments)``: :func:`armtraj._codegen.keyed_lambdify`
+    (its memory and disk cache, key digest, atomic write and checksum) with :func:`lambdify_program` as the
+    lambdify, the recursion's own straight-line code instead of ``cse=True``."""
+    return _codegen.keyed_lambdify("dynamics|" + key, build, lambdify=lambdify_program)
 
 
 @lru_cache(maxsize=64)
