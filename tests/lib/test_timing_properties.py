@@ -198,3 +198,35 @@ def test_toppra_reference_takes_any_path_object():
     b = toppra_reference(KnotlessPath(sp), vmax, amax, n_grid=300)
     assert a.tf == pytest.approx(b.tf, rel=1e-12)
     assert a.tf == pytest.approx(time_optimal(sp, vmax, amax, n_grid=300).tf, rel=5e-3)
+
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_tightened_rows_rescaled_equal_rows_rebuilt(seed):
+    # a tightening changes only the fractions of the limits imposed: the rows rescaled (solve_and_tighten's way)
+    # equal the rows rebuilt from the path's samples, caps included
+    from armtraj.timing.inputs import limit_vector
+    from armtraj.timing.problem import build_problem, group_rows, update_rows
+
+    rng = np.random.default_rng(seed)
+    path, _, vmax, amax = random_problem(rng, ["CubicSpline", "spline_through", "lspb_via", "CubicHermiteSpline"][seed])
+    if isinstance(path, CubicSpline):
+        path = KnotlessPath(path)
+    n, grid = path.n_axes, np.linspace(path.t0, path.tf, 60)
+    vmax, amax = limit_vector(vmax, "vmax", n), limit_vector(amax, "amax", n)
+    sel = np.unique(rng.choice(grid.size - 1, 15))
+    k = 1 + rng.uniform(1e-7, 1e-3, (2, sel.size))  # the same tightening for both
+    touched = np.unique(np.concatenate([sel, sel + 1, sel - 1]).clip(0, grid.size - 2))
+    rows = []
+    for new_points in (False, True):
+        P = build_problem(path, grid, vmax, amax)
+        (G,) = P.groups
+        G.rows = group_rows(G, P)
+        P.tau_a[sel] /= k[0]
+        P.tau_v[sel] /= k[1]
+        update_rows(G, P, touched, new_points=new_points)
+        rows.append(G.rows)
+    untightened = group_rows(G, build_problem(path, grid, vmax, amax))
+    assert np.any(rows[0].cap[sel] < untightened.cap[sel])  # the tightening changed the caps
+    for name in ("alpha", "xvv", "cap", "xcap"):
+        np.testing.assert_allclose(getattr(rows[0], name), getattr(rows[1], name), rtol=1e-13)

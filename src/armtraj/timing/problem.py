@@ -300,7 +300,7 @@ def group_rows(G, P, width=None):
     fd2 = 2 * fv * d[:, None]
     av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
     cap = np.minimum(np.minimum(xg, xcap), pair_caps(alpha, beta, av, bv, alpha_lo))
-    return IntervalRows(G.idx, alpha, beta, fv, xvv, cap, alpha_lo)
+    return IntervalRows(G.idx, alpha, beta, fv, xvv, cap, alpha_lo, xcap, np.stack([ta, tv]))
 
 
 def _dynamic_rows(G, P, d, rows, f, fa, fw):
@@ -330,9 +330,29 @@ def _dynamic_rows(G, P, d, rows, f, fa, fw):
     return alpha, alpha_lo, beta, xcap, xvv, xg
 
 
-def update_rows(G, P, sel):
-    """Recompute the rows of the group's intervals ``sel`` (positions in ``G.idx``) in place (new limits)."""
-    R = group_rows(IntervalSamples(G.level, G.idx[sel], G.dq[sel], G.ddq[sel],
-                                   feat=None if G.feat is None else G.feat[sel]), P, width=P.extra_width)
-    for name in ROW_FIELDS[1:]:
-        getattr(G.rows, name)[sel] = getattr(R, name)
+def update_rows(G, P, sel, new_points=True):
+    """Recompute the rows of the group's intervals ``sel`` (positions in ``G.idx``) in place (new limits).
+
+    With ``new_points=False`` (the same constraint points, only the fractions ``tau_a``, ``tau_v`` of the limits
+    changed: a tightening) and no torque or tool limits, the rows are rescaled instead of rebuilt: an
+    acceleration row's ``alpha = tau_a amax / |a|`` and its ``x`` bound ``tau_a amax / |b|`` scale with
+    ``tau_a``, a velocity row's ``xvv = (tau_v vmax / |q'|)^2`` with ``tau_v^2``; only the caps are projected
+    again (:func:`pair_caps`). (A torque row's offset makes it affine in ``tau_t``: those are rebuilt.)
+    """
+    if new_points or P.dyn is not None:
+        R = group_rows(IntervalSamples(G.level, G.idx[sel], G.dq[sel], G.ddq[sel],
+                                       feat=None if G.feat is None else G.feat[sel]), P, width=P.extra_width)
+        for name in ROW_FIELDS[1:]:
+            getattr(G.rows, name)[sel] = getattr(R, name)
+        G.rows.tau[:, sel] = R.tau
+        return
+    R, idx = G.rows, G.idx[sel]
+    ta, tv = P.tau_a[idx], P.tau_v[idx]
+    ka, kv = ta / R.tau[0, sel], (tv / R.tau[1, sel]) ** 2
+    alpha, xvv = R.alpha[sel] * ka[:, None], R.xvv[sel] * kv[:, None]
+    xcap = R.xcap[sel] * ka
+    R.tau[:, sel] = ta, tv
+    tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[idx] / (1 - SAFETY)
+    fd2 = 2 * R.fv[sel] * P.delta[idx][:, None]
+    cap = np.minimum(np.minimum(P.xv[idx] * tg**2, xcap), pair_caps(alpha, R.beta[sel], xvv / fd2, 1.0 / fd2))
+    R.alpha[sel], R.xvv[sel], R.xcap[sel], R.cap[sel] = alpha, xvv, xcap, cap

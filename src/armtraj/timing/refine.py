@@ -138,7 +138,8 @@ def solve_and_tighten(P, x0, xf):
             tau[bad] = tau[bad] / (1 + step[bad])
             changed.append(np.flatnonzero(bad))
         changed = np.unique(np.concatenate(changed))
-        update_rows(G, P, np.unique(np.concatenate([changed, changed + 1, changed - 1]).clip(0, P.delta.size - 1)))
+        update_rows(G, P, np.unique(np.concatenate([changed, changed + 1, changed - 1]).clip(0, P.delta.size - 1)),
+                    new_points=False)
     worst = int(np.argmax(pk.max(axis=0)))
     raise ValueError(
         f"the limits cannot be held between grid points {worst} and {worst + 1} (s in [{P.grid[worst]:.6g}, "

@@ -259,13 +259,15 @@ class IntervalRows:
     xvv: np.ndarray
     cap: np.ndarray
     alpha_lo: np.ndarray | None = None
+    xcap: np.ndarray | None = None  # (m,) the rows' bound on x alone (rows with a = 0), within cap
+    tau: np.ndarray | None = None  # (2, m) the fractions of amax and vmax the rows impose (Problem.tau_a, tau_v)
 
     def __post_init__(self):
         if self.alpha_lo is None:
             self.alpha_lo = self.alpha
 
 
-ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap", "alpha_lo")
+ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap", "alpha_lo", "xcap")
 
 
 @functools.lru_cache(maxsize=32)
