@@ -85,11 +85,15 @@ def detect_knots(P):
     h = float(P.delta[0]) / (S - 1)
     scale = np.abs(seq).max(axis=0)
     # in units of the limits (the acceleration ratio): a joint whose q'' is rounding noise beside the path's
-    # largest is still (STILL_RTOL) and has no knots; differences at that noise level never count as one
-    move = ~still(scale, P.amax)
+    # largest is still (STILL_RTOL) and has no knots; differences at that noise level never count as one. With
+    # torque limits every joint's q'' reaches every torque (whatever its own acceleration limit): none is still
+    if P.dyn is None or P.dyn.effort is None:
+        move = ~still(scale, P.amax)
+        noise = STILL_RTOL * P.amax * float((scale / P.amax).max())
+    else:
+        move, noise = scale > 0, 0.0
     if not move.any():
         return
-    noise = STILL_RTOL * P.amax * float((scale / P.amax).max())
     floor = np.where(move, 1e-9 * scale + noise, np.inf)
     d = np.abs(seq[:-2] - 2 * seq[1:-1] + seq[2:])  # d[k - 1] centred on sample k, k = 1 .. L - 2
     dd = np.zeros((L, n))
