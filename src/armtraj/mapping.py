@@ -615,7 +615,9 @@ def redundant_path(robot: Robot, pose_path: PosePath, q0: npt.ArrayLike | None =
 
 def _rk4(rate_map, q, h, V):
     """One RK4 step of length ``h`` from ``q`` with the twists ``V`` ``(3, 6)`` at its start, middle and end."""
-    f = lambda qk, Vk: rate_map.rates(qk[None], Vk[None])[0]  # noqa: E731
+    def f(qk, Vk):  # a stage that left the finite numbers (rates unbounded) stays there: the caller reports it
+        return rate_map.rates(qk[None], Vk[None])[0] if np.all(np.isfinite(qk)) else np.full_like(qk, np.nan)
+
     k1 = f(q, V[0])
     k2 = f(q + 0.5 * h * k1, V[1])
     k3 = f(q + 0.5 * h * k2, V[1])
@@ -630,6 +632,8 @@ def _advance(robot, rate_map, pose_path, q, s, h):
     full = _rk4(rate_map, q, h, V[[0, 2, 4]])
     half = _rk4(rate_map, _rk4(rate_map, q, 0.5 * h, V[[0, 1, 2]]), 0.5 * h, V[[2, 3, 4]])
     error = float(np.max(np.abs(full - half) / robot._unit_scales()))
+    if not np.all(np.isfinite(half)):
+        return half, error
     return rate_map.project(half[None], T[4][None])[0][0], error
 
 
@@ -658,5 +662,18 @@ def _integrate(robot, rate_map, pose_path, grid, q0, rest):
     finite = np.all(np.isfinite(q), axis=1)
     err = np.where(finite, np.linalg.norm(rate_map.pose_error(np.where(finite[:, None], q, 0.0), T.reshape(-1, 4, 4))
                                           * rate_map.task_scale, axis=1), np.inf)
-    _check_redundant(robot, np.where(finite[:, None], q, 0.0), err, s_ref)
+    if not finite.all():  # the rates grew without bound on the way: say where, and how singular it was just before
+        k = max(int(np.argmin(finite)), 1)  # the start is finite (_redundant_start checks it)
+        lo, hi = np.asarray(robot.qlim, dtype=float).T
+        good = np.flatnonzero((err[:k] <= _POSE_TOL) & np.all((q[:k] >= lo) & (q[:k] <= hi), axis=1))
+        g = int(good[-1]) if good.size else 0  # the last sample still on its pose and within the limits
+        last = float(np.asarray(robot.singularity_measure(q[g])).min())
+        room = np.minimum(q[g] - lo, hi - q[g]) / (hi - lo)  # distance to the nearer limit, of the range
+        j = int(np.argmin(room))
+        raise _path_error(f"the joint rates grow without bound between s = {s_ref[g]:.6g} and {s_ref[k]:.6g} "
+                          f"(sample {k}): the arm cannot follow the pose path there (out of its reach, through a "
+                          f"singularity or against a position limit: at s = {s_ref[g]:.6g}, the scaled inverse condition number "
+                          f"is {last:.1e} and joint {j} ({robot.joint_names[j]!r}) is {room[j]:.1%} of its range from "
+                          f"a limit); end the path short of it", k, s_ref[k])
+    _check_redundant(robot, q, err, s_ref)
     return s_ref, q, rate_map.rates(q, V.reshape(-1, 6))

@@ -243,3 +243,20 @@ def test_bad_input_is_refused_naming_the_argument(panda):
         redundant_path(panda, "line")
     with pytest.raises(ValueError, match=r"q0 must be .*\(7,\)"):
         armtraj.task_to_joint(panda, path, [0.0, 1.0], q0=[0.0, 1.0])
+
+
+
+def test_a_line_out_of_reach_is_refused_with_where_it_fails():
+    """A tool line of the URDF Panda that runs toward its stretched elbow past what the arm can follow: the
+    error says where along the path and why (never a "must be finite" from inside the integration)."""
+    from armtraj.paper import real_arms
+
+    arm = real_arms.panda()
+    path = armtraj.pose_path(real_arms.tool_pose((0.35, 0.0, 0.4)), real_arms.tool_pose((0.76, 0.0, 0.4)),
+                             armtraj.straight_path([0.0], [1.0]))
+    with pytest.raises(ValueError, match=r"grow without bound between s = ") as info:
+        armtraj.joint_path(arm, path)
+    message = str(info.value)
+    assert "must be finite" not in message and "panda_joint" in message
+    s = float(message.split("between s = ")[1].split()[0])
+    assert 0.5 < s < 1.0

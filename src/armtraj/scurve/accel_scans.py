@@ -95,11 +95,39 @@ def roots_of(f, lo, hi, n=64, anchors=()):
         return []
     xs = scan_grid(lo, hi, n, anchors).tolist()
     fs = [f(x) for x in xs]
+    edges = defined_edges(f, xs, fs)
+    if edges:  # a root between a family's feasible edge and the first grid point inside is bracketed from the edge
+        pairs = sorted(zip(xs + [x for x, _ in edges], fs + [y for _, y in edges]))
+        xs, fs = [x for x, _ in pairs], [y for _, y in pairs]
     none = np.array([y is None for y in fs])
     arr = np.array([0.0 if y is None else y for y in fs])
     out = []
     for k, zero in bracketed_roots(arr, none):
         out.append(xs[k] if zero else refine_root(f, xs[k], xs[k + 1], fs[k], fs[k + 1]))
+    return out
+
+
+def defined_edges(f, xs, fs):
+    """``[(x, f(x)), ...]``: where ``f`` stops being defined between grid neighbours (one defined, one None), the
+    last defined point, found by bisection to the last bit. A family's feasible range ends where one of its holds
+    reaches zero length; a root between that end and the nearest grid point inside would otherwise go unseen."""
+    out = []
+    for k in range(len(xs) - 1):
+        if (fs[k] is None) == (fs[k + 1] is None):
+            continue
+        inside, outside = (xs[k], xs[k + 1]) if fs[k] is not None else (xs[k + 1], xs[k])
+        val = fs[k] if fs[k] is not None else fs[k + 1]
+        while True:
+            mid = 0.5 * (inside + outside)
+            if mid == inside or mid == outside:
+                break
+            y = f(mid)
+            if y is None:
+                outside = mid
+            else:
+                inside, val = mid, y
+        if inside not in (xs[k], xs[k + 1]):
+            out.append((inside, val))
     return out
 
 
