@@ -125,26 +125,20 @@ class ToolBlendPath(PosePath):
     ----------
     waypoints : ndarray, shape (m, 4, 4)
         The tool poses the path was built through.
-    blend_radius : ndarray, shape (m - 2,)
-        Per interior waypoint: the radius of its blend sphere (m; 0: a stop).
     kind : str
         ``"circular"`` or ``"smooth"`` (the position blend, :func:`armtraj.blend_through`'s kinds).
     geometry : BlendedPath
         The tool point's path (3 coordinates, m), arc-length parameterised.
-    waypoint_s : ndarray, shape (m,)
-        Arc length of the path's point nearest each waypoint (0 and ``length`` at the ends).
     sphere_s : ndarray, shape (m - 2, 2)
         Per interior waypoint: the arc lengths where the path enters and leaves
         its sphere (where it leaves the incoming line and rejoins the outgoing
         one; both ``waypoint_s`` for a radius 0).
-    deviation : ndarray, shape (m - 2,)
-        Distance (m) from each interior waypoint to the path.
-    turn_deviation : ndarray, shape (m - 2,)
-        Angle (rad) between each interior waypoint's orientation and the
-        path's at ``waypoint_s``.
     stops : ndarray
         Arc lengths where the twist jumps (a radius 0 where the line turns or
         the turning rate changes): any motion along the path stops there.
+
+    The properties ``blend_radius``, ``length``, ``waypoint_s``, ``deviation`` and
+    ``turn_deviation`` are documented below.
     """
 
     radii: np.ndarray = None

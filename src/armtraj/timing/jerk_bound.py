@@ -24,8 +24,6 @@ import numpy as np
 
 from .jerk_path import _PathPolys, _piece_index, _taylor
 
-__all__: list[str] = []
-
 #: A piece is halved while its bound exceeds the largest midpoint value by more than this (relative).
 BOUND_RTOL = 1e-4
 #: Most halving rounds of the pieces.

@@ -34,8 +34,6 @@ import numpy as np
 
 from ..interfaces import GeometricPath, TrajectoryLike, as_path
 
-__all__: list[str] = []
-
 #: Relative position error of the quintic fit of a path that is not piecewise polynomial.
 FIT_RTOL = 1e-10
 #: Relative error of the fit's ``q''`` at the middle of every piece (of the largest ``|q''|``).
