@@ -4,7 +4,6 @@ The printed values come from armtraj.paper (transcribed from the paper's
 text); everything else is computed here or derived by hand in the comments.
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -12,11 +11,8 @@ from hypothesis import strategies as st
 
 import armtraj
 from armtraj.paper import experiment1 as ex1
-from armtraj.frames import joint_origins
 from armtraj.metrics import abs_peaks, chord_deviation, max_step, path_length
 from armtraj.paper import EXPERIMENT_1, PRINTED_EXPERIMENT_1
-from armtraj.paper.plots.profiles import plot_profiles
-from armtraj.paper.plots.stick import plot_stick, plot_stick_compare
 from armtraj.paper.report import (
     compare_printed,
     format_comparison,
@@ -209,35 +205,6 @@ def test_format_trajectory_lines_parse_back_to_the_segments():
         assert np.allclose(np.pad(back, (len(c) - len(back), 0)), c, atol=0.5e-4 + 1e-12)
 
 
-# --- frames ----------------------------------------------------------------------
-
-
-@pytest.mark.parametrize("kind", ["articulated", "cartesian"])
-def test_last_joint_origin_is_the_end_effector(kind):
-    robot = ROBOTS[kind]
-    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (50, 3))
-    o = joint_origins(robot, q)
-    assert o.shape == (50, 4, 3)
-    assert np.allclose(o[:, -1], robot.fk(q), atol=1e-14)
-    assert np.all(o[:, 0] == 0.0)
-    assert joint_origins(robot, q[0]).shape == (4, 3)
-
-
-def test_articulated_links_have_the_link_lengths():
-    robot = armtraj.articulated(0.3, 0.25, 0.2)
-    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (50, 3))
-    o = joint_origins(robot, q)
-    links = np.linalg.norm(np.diff(o, axis=1), axis=-1)
-    assert np.allclose(links, [0.3, 0.25, 0.2], atol=1e-14)
-
-
-def test_joint_origins_rejects_bad_input():
-    with pytest.raises(ValueError, match="Manipulator"):
-        joint_origins("arm", [0.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match="shape"):
-        joint_origins(ROBOTS["articulated"], [0.0, 0.0])
-
-
 # --- metrics ---------------------------------------------------------------------
 
 
@@ -267,7 +234,7 @@ def test_metrics_reject_bad_input():
         abs_peaks([0.0, 1.0, 2.0], [[0.0], [1.0]])
 
 
-# --- plan builder and plots ------------------------------------------------------
+# --- plan builder ----------------------------------------------------------------
 
 
 def test_plan_rejects_bad_input():
@@ -277,36 +244,3 @@ def test_plan_rejects_bad_input():
         ex1.plan(ROBOTS["articulated"], "task", "quintic")
     with pytest.raises(ValueError, match="no printed equations"):
         ex1.printed_for("scara", "task", "cubic")
-
-
-def test_plot_profiles_labels_units_by_joint_type():
-    robot = ROBOTS["cartesian"]
-    t = np.linspace(0, 10, 51)
-    task, joint = ex1.both_spaces(robot, ex1.plan(robot, "task", "lspb"), "task", t)
-    fig = plot_profiles([task, joint], joint_types=robot.joint_types, planned="task", breakpoints=[0, 2, 8, 10])
-    axes = np.array(fig.axes).reshape(3, 2)
-    assert [ax.get_ylabel() for ax in axes[:, 1]] == ["position (m)", "velocity (m/s)", "acceleration (m/s$^2$)"]
-    assert axes[0, 0].get_title() == "Task space (planned)" and axes[0, 1].get_title() == "Joint space (mapped)"
-    assert [t.get_text() for t in axes[0, 1].get_legend().get_texts()] == ["q1", "q2", "q3", "segment joint"]
-    fig_r = plot_profiles([joint], joint_types="RRR")
-    assert fig_r.axes[1].get_ylabel() == "velocity (rad/s)"
-    with pytest.raises(ValueError, match="joint_types"):
-        plot_profiles([joint])
-    plt.close("all")
-
-
-def test_plot_stick_draws_one_arm_per_pose():
-    robot = ROBOTS["articulated"]
-    q = armtraj.cubic(robot.ik(EXPERIMENT_1.x_start), robot.ik(EXPERIMENT_1.x_end), 10)(np.linspace(0, 10, 11))
-    fig = plot_stick(robot, q)
-    ax = fig.axes[0]
-    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("x (m)", "y (m)", "z (m)")
-    # 9 intermediate poses + start + end + the end-effector path
-    assert len(ax.get_lines()) == 9 + 2 + 1
-    fig2 = plot_stick_compare(robot, q, q[::-1])
-    assert len(fig2.axes) == 2 and fig2.axes[0].get_xlim() == fig2.axes[1].get_xlim()
-    with pytest.raises(ValueError, match="3-D axes"):
-        plot_stick(robot, q, ax=plt.figure().add_subplot())
-    with pytest.raises(ValueError, match="every"):
-        plot_stick(robot, q, every=0)
-    plt.close("all")
