@@ -72,7 +72,7 @@ def test_batched_continuation_equals_sample_by_sample(seed, monkeypatch):
     q0 = rng.uniform(-1.0, 1.0, 6) + np.array([0.0, 0.5, -0.5, 0.0, 1.0, 0.0])
     qf = q0 + rng.uniform(-1.0, 1.0, 6)
     path = straight_path(robot, q0, qf)
-    t = np.linspace(0, 3.0, 401)
+    t = np.linspace(0, 3.0, 201)  # > 2 * mapping._COARSE: filled in by batched bisection
     try:
         batched = task_to_joint(robot, path, t, q0=q0)
     except ValueError as exc:  # the path may leave the reach: then both must say where
