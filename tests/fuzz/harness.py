@@ -108,6 +108,7 @@ def _lists(**arrays):
 # --- the motion checked whole, on its own pieces ---
 
 _QUANTITIES = ("position", "velocity", "acceleration", "jerk")
+_TINY = np.finfo(float).tiny
 
 
 def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=None, state_rtol=STATE_RTOL,
@@ -121,7 +122,8 @@ def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=No
     every joint, and the exact peaks of ``|v|`` (both ends and the vertex of the quadratic on every piece),
     ``|a|`` (both ends: it is linear) and ``|jerk|`` (constant) against the limits, each tolerance relative to
     the quantity's scale (the largest of the motion's peak, the given states and the limits), as check_motion.
-    ``tests/fuzz/test_fuzz.py`` holds the two to the same verdicts on right and wrong motions.
+    Every measure is one array operation over all pieces, axes and quantities; the messages are written only for
+    the checks that fail. ``tests/fuzz/test_fuzz.py`` holds the two to the same verdicts on right and wrong motions.
     """
     c, x = pieces if pieces is not None else (lambda pp: (pp.c, pp.x))(traj.to_ppoly())
     if c.shape[0] > 4:
@@ -129,52 +131,65 @@ def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=No
                              state_rtol=state_rtol, limit_rtol=limit_rtol, continuity=continuity)
         return list(check.failures), check.scale
     m, n = c.shape[1:]
-    if not (np.all(np.isfinite(c)) and np.all(np.isfinite(x))):  # NaN compares False: it would pass every check below
+    # NaN compares False: it would pass every check below (one sum first: finite unless something is not, or overflows)
+    if not math.isfinite(c.sum() + x.sum()) and not (np.isfinite(c).all() and np.isfinite(x).all()):
         return [f"the motion is not finite: {int(np.sum(~np.isfinite(c)))} of its coefficients"], np.full(4, np.nan)
     if c.shape[0] < 4:
         c = np.concatenate([np.zeros((4 - c.shape[0], m, n)), c])
     a3, a2, a1, a0 = c
-    h = np.diff(x)[:, None]
-    left = (a0, a1, 2.0 * a2)
-    right = (((a3 * h + a2) * h + a1) * h + a0, (3.0 * a3 * h + 2.0 * a2) * h + a1, 6.0 * a3 * h + 2.0 * a2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vertex = np.clip(np.where(a3 != 0.0, -a2 / (3.0 * a3), 0.0), 0.0, h)
-    v_vertex = (3.0 * a3 * vertex + 2.0 * a2) * vertex + a1
+    h = (x[1:] - x[:-1])[:, None]
+    # (p, v, a) at the start and the end of every piece: (3, m, n) each (the same expressions as check_motion's)
+    ends = np.empty((2, 3, m, n))
+    ends[0, 0], ends[0, 1], ends[0, 2] = a0, a1, 2.0 * a2
+    ends[1, 0] = ((a3 * h + a2) * h + a1) * h + a0
+    ends[1, 1] = (3.0 * a3 * h + 2.0 * a2) * h + a1
+    ends[1, 2] = 6.0 * a3 * h + 2.0 * a2
+    vertex = np.divide(-a2, 3.0 * a3, out=np.zeros((m, n)), where=a3 != 0.0)  # where |v| peaks inside the piece
+    vertex = np.minimum(np.maximum(vertex, 0.0), h)
+    mags = np.abs(ends)
     peaks = np.empty((4, n))
-    peaks[0] = np.maximum(np.abs(a0).max(axis=0), np.abs(right[0][-1]))
-    peaks[1] = np.abs(np.concatenate([left[1], right[1], v_vertex])).max(axis=0)
-    peaks[2] = np.abs(np.concatenate([left[2], right[2]])).max(axis=0)
+    peaks[0] = np.maximum(mags[0, 0].max(axis=0), mags[1, 0, -1])
+    peaks[1] = np.maximum(mags[:, 1].max(axis=(0, 1)), np.abs((3.0 * a3 * vertex + 2.0 * a2) * vertex + a1).max(axis=0))
+    peaks[2] = mags[:, 2].max(axis=(0, 1))
     peaks[3] = np.abs(a3).max(axis=0) * 6.0
     limits = np.full((3, n), np.inf)
     for k, lim in enumerate((vmax, amax, jmax)):
         if lim is not None:
             limits[k] = lim
-    states = [[np.asarray(v, dtype=float) for v in s] for s in (start, target) if s is not None]
-    top = peaks.max(axis=1)
-    finite = np.where(np.isfinite(limits), limits, -np.inf).max(axis=1)
-    scale = np.empty(4)
-    for k in range(4):
-        cands = [top[k]] + [float(np.abs(s[k]).max()) for s in states if len(s) > k]
-        if k > 0 and finite[k - 1] > -np.inf:
-            cands.append(finite[k - 1])
-        scale[k] = max(max(cands), np.finfo(float).tiny)
+    # the scale of each quantity: the largest of its peak, its given states and (v, a, jerk) its finite limits
+    cands = np.zeros((4, 4))  # (the peaks are >= 0: a zero candidate changes no scale)
+    cands[0] = peaks.max(axis=1)
+    cands[1, 1:] = np.where(np.isfinite(limits), limits, -np.inf).max(axis=1)
+    want, given = np.zeros((2, 3, n)), np.zeros((2, 3, 1))  # the start and end states given, and which
+    for row, state in enumerate((start, target)):
+        for k, v in enumerate(state or ()):
+            want[row, k] = v
+            given[row, k] = 1.0
+    cands[2:, :3] = np.abs(want).max(axis=2)
+    scale = np.maximum(cands.max(axis=0), _TINY)
+    diff = np.abs(ends[[0, 1], :, [0, -1]] - want) * given  # (2, 3, n): the first piece's start, the last one's end
+    worst = diff.max(axis=2)
+    missed = worst > state_rtol * scale[:3]
+    cont = min(continuity, 3) if m > 1 else 0
+    if cont:
+        jump = np.abs(ends[1, :cont, :-1] - ends[0, :cont, 1:])
+        jumped = jump.max(axis=(1, 2))
+        broken = jumped > state_rtol * scale[:cont]
+    over = peaks[1:] > limits * (1 + limit_rtol)
     failures = []
-    for label, state, at in (("start", start, 0), ("end", target, -1)):
-        for k, want in enumerate(state or ()):
-            diff = np.abs((left if at == 0 else right)[k][at] - np.asarray(want, dtype=float))
-            if diff.max() > state_rtol * scale[k]:
-                failures.append(f"{label} {_QUANTITIES[k]} misses by {diff.max():.3g} on axis {int(np.argmax(diff))} "
-                                f"({diff.max() / scale[k]:.3g} of its scale {scale[k]:.3g}; tolerance {state_rtol:g})")
-    for k in range(min(continuity, 3)):
-        jump = np.abs(right[k][:-1] - left[k][1:])
-        if jump.size and jump.max() > state_rtol * scale[k]:
-            j, axis = np.unravel_index(int(np.argmax(jump)), jump.shape)
-            failures.append(f"{_QUANTITIES[k]} jumps by {jump.max():.3g} at t = {x[j + 1]:.6g} s on axis {axis} "
-                            f"({jump.max() / scale[k]:.3g} of its scale; tolerance {state_rtol:g})")
-    for k in range(3):
-        for axis in np.flatnonzero(peaks[k + 1] > limits[k] * (1 + limit_rtol)):
-            failures.append(f"{_QUANTITIES[k + 1]} limit exceeded on axis {axis}: peak {peaks[k + 1][axis]:.6g} against "
-                            f"{limits[k][axis]:.6g} (ratio {peaks[k + 1][axis] / limits[k][axis]:.6g})")
+    if not (missed.any() or (cont and broken.any()) or over.any()):
+        return failures, scale
+    for row, k in zip(*np.nonzero(missed)):  # the messages, in check_motion's order
+        failures.append(f"{('start', 'end')[row]} {_QUANTITIES[k]} misses by {worst[row, k]:.3g} on axis "
+                        f"{int(np.argmax(diff[row, k]))} ({worst[row, k] / scale[k]:.3g} of its scale {scale[k]:.3g}; "
+                        f"tolerance {state_rtol:g})")
+    for k in np.flatnonzero(broken) if cont else ():
+        j, axis = np.unravel_index(int(np.argmax(jump[k])), jump[k].shape)
+        failures.append(f"{_QUANTITIES[k]} jumps by {jumped[k]:.3g} at t = {x[j + 1]:.6g} s on axis {axis} "
+                        f"({jumped[k] / scale[k]:.3g} of its scale; tolerance {state_rtol:g})")
+    for k, axis in zip(*np.nonzero(over)):
+        failures.append(f"{_QUANTITIES[k + 1]} limit exceeded on axis {axis}: peak {peaks[k + 1][axis]:.6g} against "
+                        f"{limits[k][axis]:.6g} (ratio {peaks[k + 1][axis] / limits[k][axis]:.6g})")
     return failures, scale
 
 
