@@ -32,15 +32,28 @@ def is_zero(M) -> bool:
     return sp.Matrix(M).applyfunc(lambda e: sp.simplify(sp.expand_trig(e))) == sp.zeros(*sp.Matrix(M).shape)
 
 
+def is_zero_in_q(M) -> bool:
+    """Exactly zero for entries polynomial in cos q and sin q: zero modulo cos^2 q + sin^2 q - 1.
+
+    The remainder of the division by that (prime) identity is unique, so this is the same verdict as
+    simplify, without simplify's search (seconds per matrix for the rational axes).
+    """
+    c, s = sp.symbols("c s")
+    M = sp.Matrix(M).subs({sp.cos(q): c, sp.sin(q): s})
+    assert not M.free_symbols - {c, s}, "only cos q and sin q may appear"
+    return all(sp.reduced(sp.expand(e), [s**2 + c**2 - 1], s, c)[1] == 0 for e in M)
+
+
 @pytest.mark.parametrize("axis", [(1, 0, 0), (0, 0, 1), (sp.Rational(3, 13), sp.Rational(4, 13), sp.Rational(12, 13)),
                                   (sp.Rational(2, 3), sp.Rational(-1, 3), sp.Rational(2, 3))])
 def test_rodrigues_is_a_rotation_about_its_axis(axis):
     R = rodrigues(axis, q)
     a = sp.Matrix(axis)
-    assert is_zero(R.T * R - sp.eye(3))
-    assert sp.simplify(R.det()) == 1
-    assert is_zero(R * a - a)
-    assert is_zero(R.subs(q, 0) - sp.eye(3))
+    assert is_zero_in_q(R.T * R - sp.eye(3))
+    assert is_zero_in_q([R.det() - 1])
+    assert is_zero_in_q(R * a - a)
+    assert R.subs(q, 0) == sp.eye(3)
+    assert not is_zero_in_q(R.T * R - sp.Rational(11, 10) * sp.eye(3))  # the check can fail
 
 
 def test_rpy_is_yaw_pitch_roll_about_the_fixed_axes():
