@@ -14,6 +14,9 @@ from numbers import Real
 import numpy as np
 
 _FLOATS = (float, int)
+#: The dtype of a native float64 array (one object: ``arr.dtype is _FLOAT64`` is a cheap first test; any other
+#: dtype goes through :func:`array`, which says what is wrong or converts).
+_FLOAT64 = np.dtype(np.float64)
 
 
 def array(value, name: str) -> np.ndarray:
@@ -26,7 +29,7 @@ def array(value, name: str) -> np.ndarray:
     if value is None:
         raise ValueError(f"{name} must be numeric, got None")
     if isinstance(value, np.ndarray):
-        if value.dtype == np.float64:
+        if value.dtype is _FLOAT64 or value.dtype == np.float64:
             return value
         _refuse_kind(value.dtype.kind, value, name)
     elif type(value) is list or type(value) is tuple:
@@ -139,7 +142,7 @@ def positive(value, name: str) -> float:
 
 def _axes(value, name: str, n_axes: int) -> np.ndarray:
     """``value`` as an ``(n_axes,)`` float array: a scalar broadcast, else the right length (values unchecked)."""
-    if type(value) is np.ndarray and value.shape == (n_axes,) and value.dtype == np.float64:
+    if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (n_axes,):
         return value  # the usual vector, as it is
     arr = array(value, name)
     if arr.ndim == 0:
@@ -279,15 +282,10 @@ def axis_names(names, n_axes: int) -> tuple[str, ...]:
 
 def endpoints(p0, pf) -> tuple[np.ndarray, np.ndarray]:
     """Start and end positions as two 1-D float arrays of one length >= 1 (a scalar is one axis; not checked finite)."""
-    if (
-        type(p0) is np.ndarray
-        and type(pf) is np.ndarray
-        and p0.dtype == pf.dtype == np.float64
-        and p0.ndim == 1
-        and p0.shape == pf.shape
-        and p0.size
-    ):  # the usual input: two float vectors of one length, as they are
-        return p0, pf
+    if type(p0) is np.ndarray and type(pf) is np.ndarray and p0.dtype is _FLOAT64 and pf.dtype is _FLOAT64:
+        shape = p0.shape
+        if len(shape) == 1 and shape[0] and shape == pf.shape:  # the usual input: two float vectors of one length
+            return p0, pf
     p0 = array(p0, "p0")
     pf = array(pf, "pf")
     if p0.ndim == 0:
@@ -301,6 +299,8 @@ def endpoints(p0, pf) -> tuple[np.ndarray, np.ndarray]:
 
 def time_span(t0, tf) -> tuple[float, float]:
     """Start and end times (s), finite, ``tf > t0`` and ``tf - t0`` a float."""
+    if type(t0) is float and type(tf) is float and -math.inf < t0 < tf and tf - t0 < math.inf:
+        return t0, tf  # the usual two floats (a NaN fails the comparisons; tf = inf makes tf - t0 inf)
     t0 = scalar(t0, "t0")
     tf = scalar(tf, "tf")
     if not tf > t0:

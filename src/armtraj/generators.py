@@ -71,14 +71,6 @@ def _evaluate_map(f, method, *args):
         ) from None
 
 
-# --- boundary values as floats (their checks: armtraj._validate) --------------------------------
-
-
-def _floats(x) -> list:
-    """``x`` as a list of Python floats (a few axes: scalar arithmetic beats numpy's call overhead)."""
-    return x if type(x) is list else np.asarray(x, dtype=float).tolist()
-
-
 # --- cubic and quintic ---------------------------------------------------------------------------
 
 
@@ -287,22 +279,30 @@ def lspb_blend_times(p0: npt.ArrayLike, pf: npt.ArrayLike, duration: float, vmax
     return _blend_times(p0.tolist(), pf.tolist(), duration, vmax)
 
 
-def _blend_times(p0, pf, duration, vmax):
-    """:func:`lspb_blend_times` of checked lists of floats."""
+def _blend_times(p0: list, pf: list, duration: float, vmax: list) -> list:
+    """:func:`lspb_blend_times` of checked lists of Python floats (a few axes: scalar arithmetic beats numpy's
+    call overhead); the rule runs as plain-float code (:func:`_derived`), so each ``t_b`` is a float."""
     rule = _derived("lspb_tb")
     half = duration / 2
     out = []
-    for i, (a, b, v) in enumerate(zip(_floats(p0), _floats(pf), _floats(vmax))):
+    for a, b, v in zip(p0, pf, vmax):
+        if b == a:
+            out.append(half)
+            continue
         need = abs(b - a) / duration
         if v <= need * (1 + 1e-12):
-            raise ValueError(
-                f"vmax is too small on axis {i}: {v:g} cannot cover |pf - p0| = {abs(b - a):g} in "
-                f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need:.6g} "
-                f"(at that value the blends vanish and the acceleration is infinite)"
-            )
-        tb = float(rule(duration, a, b, v if b >= a else -v)) if b != a else half
+            _too_slow(len(out), v, a, b, duration, need)
+        tb = rule(duration, a, b, v if b > a else -v)
         out.append(half if tb > half else tb)
     return out
+
+
+def _too_slow(i, v, a, b, duration, need):
+    raise ValueError(
+        f"vmax is too small on axis {i}: {v:g} cannot cover |pf - p0| = {abs(b - a):g} in "
+        f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need:.6g} "
+        f"(at that value the blends vanish and the acceleration is infinite)"
+    )
 
 
 def lspb(p0: npt.ArrayLike, pf: npt.ArrayLike, tf: float, vmax: npt.ArrayLike, t0: float = 0.0) -> Trajectory:
@@ -343,10 +343,8 @@ def lspb(p0: npt.ArrayLike, pf: npt.ArrayLike, tf: float, vmax: npt.ArrayLike, t
     """
     p0, pf = _validate.endpoints(p0, pf)
     t0, tf = _validate.time_span(t0, tf)
-    n = p0.size
-    vmax = _validate.per_axis_list(vmax, "vmax", n, allow_inf=True)
-    T = tf - t0
-    tb_axes = _blend_times(p0.tolist(), pf.tolist(), T, vmax)
+    vmax = _validate.per_axis_list(vmax, "vmax", p0.size, allow_inf=True)
+    tb_axes = _blend_times(p0.tolist(), pf.tolist(), tf - t0, vmax)
     return _lspb(p0, pf, t0, tf, min(tb_axes), "lspb", {"blend_times_per_axis": np.array(tb_axes)})
 
 

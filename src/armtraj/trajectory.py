@@ -47,6 +47,7 @@ TIME_TOL = 1e-9
 #: Most a piece may change length (relative) when :func:`concatenate` moves it to a later start time.
 _REGRID_RTOL = 1e-6
 _EPS = np.finfo(float).eps
+_FLOAT64 = np.dtype(np.float64)  # a native float64 array's dtype (the one object: an ``is`` test)
 
 
 def _coefficient_array(value, name) -> np.ndarray:
@@ -359,13 +360,14 @@ class Trajectory(TrajectoryLike):
         Horner's rule in place piece by piece over derivative tables built
         once (:func:`armtraj._polynomial.horner_pieces`).
         """
-        if type(t) is not np.ndarray or t.dtype != np.float64:
+        if type(t) is not np.ndarray or t.dtype is not _FLOAT64:
             t = _validate.array(t, "t")
-        if t.ndim > 1:
+        ndim, size = t.ndim, t.size
+        if ndim > 1:
             raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
-        if t.size <= _FEW or t.size <= _PER_PIECE * self._coef.shape[0]:
-            t1 = t if t.ndim else t.reshape(1)
-            if t1.size:  # a few Python floats: their extremes without numpy calls (a NaN or inf makes the sum one)
+        if size <= _FEW or size <= _PER_PIECE * self._coef.shape[0]:
+            t1 = t if ndim else t.reshape(1)
+            if size:  # a few Python floats: their extremes without numpy calls (a NaN or inf makes the sum one)
                 values = t1.tolist()
                 if not math.isfinite(sum(values)):
                     _validate.finite(t1, "t")
@@ -375,7 +377,7 @@ class Trajectory(TrajectoryLike):
                     self._check_span(lo, hi, t1)
             # every order from one product shape for every call: traj(t) is evaluate(t)[0] to the bit
             out = power_sum(self._coef, self._ends if self._knots is None else self._knots, t1)
-            if t.ndim == 0:
+            if ndim == 0:
                 out = out[0]
                 return (out[0], out[1], out[2]) if len(which) == 3 else (out[which[0]],)
             return (out[:, 0], out[:, 1], out[:, 2]) if len(which) == 3 else (out[:, which[0]],)
