@@ -11,8 +11,11 @@ generator, plans each, and checks the motion itself, not a summary of it:
   :func:`motion_failures`, the same checks vectorised over every piece and
   axis, held to check_motion's verdicts word for word by ``test_fuzz.py``);
 - the limits everywhere, between samples too (the closed-form extrema of every
-  polynomial piece; a time-optimal motion, which is not polynomial in time, on
-  40 samples per grid interval);
+  polynomial piece; a time-optimal motion along a polynomial path, which is
+  not polynomial in time, by the closed-form extrema in ``s`` between grid
+  points and path knots, :func:`exact_ratios`, which bound what any number of
+  samples can find; a timed blend, whose arcs are not polynomial, on 40
+  samples per grid interval);
 - continuity of position, velocity and (where the method promises it)
   acceleration at every segment joint;
 - against the reference where one exists: Ruckig's duration for every S-curve
@@ -93,7 +96,7 @@ POSITION_SD, DYNAMIC_SD, LIMITS = draws.POSITION_SD, draws.DYNAMIC_SD, draws.LIM
 STATE_RTOL, LIMIT_RTOL = 1e-8, 1e-12
 #: Durations equal to Ruckig's within this (relative), toppra's within 0.5 %.
 DURATION_RTOL, TOPPRA_RTOL = 1e-9, 5e-3
-#: Time-optimal motions: limits within 1e-9 relative on this many samples per grid interval.
+#: Time-optimal motions: limits within 1e-9 relative; a timed blend sampled this many times per grid interval.
 TOPP_LIMIT_RTOL, TOPP_SAMPLES = 1e-9, 40
 
 
@@ -504,20 +507,89 @@ def _dense_ratios(timed, vmax, amax, n):
     return t, q, qd, qdd, ((np.abs(qd) / vmax).max(axis=0), (np.abs(qdd) / amax).max(axis=0))
 
 
+def path_pieces(path):
+    """The polynomial pieces ``(c, x)`` of a time-optimal problem's path in ``s`` (:func:`topp_path`): ``c`` of shape
+    ``(4, m, n)`` (highest power first, local to each knot, zeros above the path's degree), the knots ``x``; exact
+    (the path's own coefficients: scipy's spline, or the armtraj path's ``to_ppoly()``)."""
+    pp = path._spl if isinstance(path, _ScipyPath) else path.to_ppoly()
+    c, x = np.asarray(pp.c, dtype=float), np.asarray(pp.x, dtype=float)
+    if c.shape[0] < 4:
+        c = np.concatenate([np.zeros((4 - c.shape[0],) + c.shape[1:]), c])
+    return c, x
+
+
+def exact_ratios(timed, pieces, vmax, amax):
+    """The largest ``|qd| / vmax`` and ``|qdd| / amax`` per axis anywhere on a time-optimal motion, exactly, and the
+    path parameter ``s`` where each is reached: ``((v_ratio, v_at), (a_ratio, a_at))``, each ``(n,)``.
+
+    Between grid points ``s'' = u`` is constant, so ``x = s'^2`` is linear in ``s``; on a cubic path piece
+    ``qdd(s) = q''(s) x(s) + q'(s) u`` is then a quadratic in ``s`` (its extrema: the ends and the vertex), and
+    ``d(qd^2)/ds = 2 q'(s) qdd(s)``, so ``|qd|`` peaks at the ends or where ``qdd = 0`` (the quadratic's roots).
+    Every interval between grid points and path knots (``pieces``, :func:`path_pieces`: a knot inside a grid
+    interval, where ``q''`` may jump, splits it), in one pass: what any number of samples could find, bounded
+    (but for slivers below the resolution of ``s``: a knot within 64 ulps of a grid point is taken to be on it).
+    """
+    c, xk = pieces
+    grid, x, u = timed.grid, timed.x, timed.u
+    inner = xk[(xk > grid[0]) & (xk < grid[-1])]
+    near = grid[np.clip(np.searchsorted(grid, inner), 1, grid.size - 1) - np.array([[1], [0]])]
+    # a knot within 64 ulps of a grid point is on it (time_optimal's own rule, timing/grid.py, which puts its grid
+    # point 16 ulps right of the knot so that it reads the right piece): the sliver between is below the resolution of s
+    off = np.abs(near - inner).min(axis=0, initial=np.inf) > 64 * np.spacing(np.abs(inner))
+    s = np.union1d(grid, inner[off])
+    a = s[:-1]
+    w = (s[1:] - a)[:, None]
+    i = np.clip(np.searchsorted(grid, a, side="right") - 1, 0, u.size - 1)
+    j = np.clip(np.searchsorted(xk, a, side="right") - 1, 0, c.shape[1] - 1)
+    r = (a - xk[j])[:, None]
+    c3, c2, c1 = c[0, j], c[1, j], c[2, j]
+    d1 = (3.0 * c3 * r + 2.0 * c2) * r + c1  # q' and q'' at the interval's start
+    d2 = 6.0 * c3 * r + 2.0 * c2
+    ui = u[i][:, None]
+    xa = np.maximum(x[i] + 2.0 * u[i] * (a - grid[i]), 0.0)[:, None]
+    b0, b1, b2 = d2 * xa + d1 * ui, 3.0 * ui * d2 + 6.0 * c3 * xa, 15.0 * c3 * ui  # qdd = b0 + b1 tau + b2 tau^2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = b1 * b1 - 4.0 * b2 * b0  # the roots of qdd (stable formula; linear where b2 = 0), and its vertex
+        q = -0.5 * (b1 + np.copysign(np.sqrt(np.maximum(disc, 0.0)), b1))
+        real = (disc >= 0.0) & (b2 != 0.0)
+        first = np.where(b2 != 0.0, q / b2, -b0 / b1)
+        second = np.where(q != 0.0, b0 / q, 0.0)
+        vertex = -b1 / (2.0 * b2)
+    zero = np.zeros_like(b0)
+
+    def inside(tau, ok=True):  # a point inside the interval, else its start (counted already)
+        return np.where(ok & (tau > 0.0) & (tau < w), tau, 0.0)
+
+    taus_a = [zero, zero + w, inside(vertex)]
+    taus_v = [zero, zero + w, inside(first, real | ((b2 == 0.0) & (b1 != 0.0))), inside(second, real)]
+    acc = np.stack([np.abs((b2 * t + b1) * t + b0) for t in taus_a]) / amax
+    vel = np.stack([np.abs((3.0 * c3 * t + d2) * t + d1) * np.sqrt(np.maximum(xa + 2.0 * ui * t, 0.0))
+                    for t in taus_v]) / vmax
+    out = []
+    for ratio, taus in ((vel, taus_v), (acc, taus_a)):
+        flat = ratio.reshape(-1, ratio.shape[2])
+        k = np.argmax(flat, axis=0)
+        axes = np.arange(flat.shape[1])
+        cand, piece = np.divmod(k, ratio.shape[1])
+        at = a[piece] + np.stack(taus)[cand, piece, axes]
+        out.append((flat[k, axes], at))
+    return tuple(out)
+
+
 def _topp_run(p):
     from armtraj.timing import toppra_reference
 
     path = topp_path(p)
     vmax, amax = np.asarray(p["vmax"]), np.asarray(p["amax"])
     timed = armtraj.time_optimal(path, vmax, amax, n_grid=p.get("n_grid"))
-    n_grid = int(timed.info.get("n_grid", 200)) if isinstance(getattr(timed, "info", None), dict) else 200
-    t, q, qd, qdd, ratios = _dense_ratios(timed, vmax, amax, TOPP_SAMPLES * n_grid + 1)
+    pieces = path_pieces(path)
     failures = []
-    for name, vals, ratio in (("velocity", qd, ratios[0]), ("acceleration", qdd, ratios[1])):
+    for name, (ratio, at) in zip(("velocity", "acceleration"), exact_ratios(timed, pieces, vmax, amax)):
         axis = int(np.argmax(ratio))
         if ratio[axis] > 1 + TOPP_LIMIT_RTOL:
-            k = int(np.argmax(np.abs(vals[:, axis])))
-            failures.append(f"{name} limit exceeded on axis {axis} at t = {t[k]:.6g} s: ratio {ratio[axis]:.9g}")
+            failures.append(f"{name} limit exceeded on axis {axis} at t = {float(timed.time_at(at[axis])):.6g} s: "
+                            f"ratio {ratio[axis]:.9g}")
+    q, qd, _ = timed.evaluate(np.array([timed.t0, timed.tf]))
     s0, sf = path.t0, path.tf
     ends = path.evaluate(np.array([s0, sf]))[0]
     scale = np.abs(p["points"]).max()
@@ -541,6 +613,7 @@ def _topp_run(p):
     if rel > TOPPRA_RTOL:
         # longer than toppra: a failure where toppra's own motion holds the limits; where it breaks them by more
         # than TOPPRA_HOLDS its duration is no bound, and the comparison is counted apart
+        # (sampled, as toppra's own check would: a lower bound on its true peak, so the verdict errs towards a failure)
         worst = max(r.max() for r in _dense_ratios(ref, vmax, amax, TOPP_SAMPLES * 1000 + 1)[4])
         if worst <= 1 + TOPPRA_HOLDS:
             failures.append(f"duration {result['duration']:.9g} s is longer than toppra's {ref_d:.9g} s at 1000 grid "

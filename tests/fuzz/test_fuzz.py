@@ -173,3 +173,37 @@ def test_the_vectorised_check_reports_a_motion_that_is_not_finite():
     c[0, -1, 1] = np.nan
     failures, _ = harness.motion_failures(None, vmax=1.0, amax=2.0, continuity=2, pieces=(c, pp.x))
     assert failures == ["the motion is not finite: 1 of its coefficients"]
+
+
+@pytest.mark.parametrize("kind", ["spline", "scipy", "hermite", "lspb_via"])
+def test_the_exact_time_optimal_check_bounds_every_sample_and_is_reached(kind):
+    # exact_ratios (the closed-form peaks of |qd| and |qdd| in s between grid points and path knots) replaces sampling
+    # the time-optimal kinds: no sample of the motion may exceed it, and the motion reaches it (the s-domain motion
+    # q'(s) sqrt(x(s)), q''(s) x(s) + q'(s) u, read from the path's own evaluate, sampled finely on both intervals
+    # beside the peak). On toppra's motions: another solver's, with limits broken between its grid points.
+    from armtraj.timing import toppra_reference
+
+    rng = np.random.default_rng([20261224, len(kind)])
+    for _ in range(3):
+        problem = harness.KINDS[f"time_optimal/{kind}"].draw(rng)
+        path = harness.topp_path(problem)
+        vmax, amax = np.asarray(problem["vmax"]), np.asarray(problem["amax"])
+        ref = toppra_reference(path, vmax, amax, n_grid=120)
+        pieces = harness.path_pieces(path)
+        exact = harness.exact_ratios(ref, pieces, vmax, amax)
+        sampled = harness._dense_ratios(ref, vmax, amax, 200 * ref.grid.size + 1)[4]
+        for (peak, _), seen in zip(exact, sampled):
+            assert np.all(seen <= peak * (1 + 1e-12)), (seen, peak)
+        cuts = np.union1d(ref.grid, pieces[1])
+        for k, (peak, at) in enumerate(exact):
+            for axis in range(len(at)):
+                j = int(np.clip(np.searchsorted(cuts, at[axis], side="right") - 1, 0, cuts.size - 2))
+                reached = 0.0
+                for lo, hi in {(cuts[m], cuts[m + 1]) for m in (j - 1, j) if m >= 0}:
+                    s = np.linspace(lo, np.nextafter(hi, -np.inf), 4001)
+                    g = int(np.clip(np.searchsorted(ref.grid, lo, side="right") - 1, 0, ref.u.size - 1))
+                    x = np.maximum(ref.x[g] + 2.0 * ref.u[g] * (s - ref.grid[g]), 0.0)
+                    _, dq, ddq = path.evaluate(s)
+                    motion = dq[:, axis] * np.sqrt(x) if k == 0 else ddq[:, axis] * x + dq[:, axis] * ref.u[g]
+                    reached = max(reached, float(np.abs(motion).max()) / (vmax, amax)[k][axis])
+                assert reached == pytest.approx(peak[axis], rel=1e-7, abs=1e-12), (k, axis)
