@@ -78,7 +78,13 @@ def _polynomial(kind, names, values, t0, tf):
     p0, pf = _validate.endpoints(values[0], values[1])
     t0, tf = _validate.time_span(t0, tf)
     m, n = len(names), p0.size
+    T = tf - t0
+    moderate = _MODERATE[0] < T < _MODERATE[1]  # the map's entries (T^-5 .. T^0) are far inside the float range
     at_rest = _at_rest(values)  # the usual rest-to-rest move: the rate rows are zeros
+    if at_rest and moderate:
+        coef = _rest_to_rest(kind, m, p0, pf, T)
+        if coef is not None:
+            return Trajectory._from_local([t0, tf], coef.T[None], kind, None, True)
     b = np.zeros((m, n)) if at_rest else np.empty((m, n))
     b[0] = p0
     np.subtract(pf, p0, out=b[1])  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
@@ -86,8 +92,7 @@ def _polynomial(kind, names, values, t0, tf):
         for k in range(2, m):  # a finite float fills its row as it is
             v = values[k]
             b[k] = v if type(v) is float and -math.inf < v < math.inf else _validate.vector(v, names[k], n)
-    T = tf - t0
-    if _MODERATE[0] < T < _MODERATE[1]:  # the map's entries (T^-5 .. T^0) are far inside the float range
+    if moderate and not at_rest:  # (at rest, _rest_to_rest has said these coefficients do not resolve)
         try:
             entries = _derived(kind)(T)
         except (OverflowError, ZeroDivisionError):  # pragma: no cover - T is moderate here
@@ -104,6 +109,29 @@ def _polynomial(kind, names, values, t0, tf):
     M1 = np.fromiter(_of_move(_derived(kind)(1.0), m), float, m * m).reshape(m, m)
     coef = _scaled(kind, M1, b, orders, np.arange(m - 1, -1, -1), T, names, values)
     return Trajectory._from_local([t0, tf], coef.T[None], kind, {}, finite=True)
+
+
+def _rest_to_rest(kind, m, p0, pf, T):
+    """Local coefficients ``(m, n)`` of a rest-to-rest cubic or quintic over a moderate ``T``; ``None`` where one
+    may leave the float range or have lost precision to underflow (the caller then computes in unit time).
+
+    The map's rate columns meet zero rates, so only its move columns enter:
+    ``c = [M[:, 1], M[:, 0]] [pf - p0; p0]``, a ``(m, 2)`` by ``(2, n)`` product
+    instead of ``(m, m)`` by ``(m, n)``. Each entry is one product (``p0`` alone
+    on the constant row: :data:`_MOVE_COLUMN`), so it is the full map's entry to
+    the bit; the move comes first so that a zero entry is ``+0.0`` as there.
+    """
+    try:
+        entries = _derived(kind)(T)
+    except (OverflowError, ZeroDivisionError):  # pragma: no cover - T is moderate here
+        entries = _evaluate_map(_derived(kind), kind, T)
+    columns = np.fromiter(entries[1::m] + _MOVE_COLUMN[m], float, 2 * m).reshape(2, m)  # M[:, 1], M[:, 0]
+    b = np.empty((2, p0.size))
+    np.subtract(pf, p0, b[0])
+    b[1] = p0
+    coef = columns.T.dot(b)  # (degree + 1, n): local time tau = t - t0
+    flat = coef.ravel()
+    return coef if _RESOLVED < float(flat.dot(flat)) < math.inf else None  # finite, none lost to underflow
 
 
 def _at_rest(values):
