@@ -53,7 +53,9 @@ Every problem is a JSON-serialisable dict, so a failure can be written to a
 file and replayed exactly: ``--write FILE`` stores the failing problems,
 ``--replay FILE`` re-runs them. The problems come from ``tests/fuzz/draws.py``
 (S-curves) and the draws below; every kind's chunks go into one queue on
-every CPU (``--jobs``), and each kind reports the CPU seconds its problems took
+every CPU (``--jobs``; the costliest kinds' chunks first), and each kind reports
+the CPU seconds its problems took, the one-time start-up (imports, the
+lambdified functions) done once before the processes fork and not counted
 (``--fraction 0.1``: a tenth of every kind, to measure and extrapolate).
 """
 
@@ -729,6 +731,8 @@ class Kind:
     chunk: int = 500
     #: in the default run (``make fuzz``); the others run when named (``--kinds``, or ``--all``)
     default: bool = True
+    #: rough CPU seconds a chunk takes (the order in which the chunks are queued: costliest first)
+    cost: float = 1.0
 
 
 KINDS = {k.name: k for k in [
@@ -737,10 +741,10 @@ KINDS = {k.name: k for k in [
     *(Kind(name, _p2p_draw(name), _p2p_run(name)) for name in ("cubic", "quintic", "lspb", "trapezoid")),
     *(Kind(name, _via_draw(name), _via_run(name)) for name in ("polynomial_through", "spline_through", "lspb_via")),
     # 1e4 time-optimal problems in all
-    *(Kind(f"time_optimal/{name}", _topp_draw(name), _topp_run, n=2_500, chunk=50)
+    *(Kind(f"time_optimal/{name}", _topp_draw(name), _topp_run, n=2_500, chunk=50, cost=4.0)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
     # 1e4 waypoint problems per blend kind, every path's deviation checked, 2 % / 4 % of them timed (BLEND_TIMED)
-    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100)
+    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0)
       for name in ("circular", "smooth")),
 ]}
 
@@ -767,6 +771,7 @@ class Tally:
     refused: int = 0
     reference_breaks: int = 0
     seconds: float = 0.0
+    index: int = 0  # the chunk's (its own seed), for merging in a fixed order
 
     def add(self, problem, failures, result):
         self.count += 1
@@ -787,7 +792,7 @@ def _chunk(args):
     kind_name, seed, index, count = args
     kind = KINDS[kind_name]
     rng = np.random.default_rng([seed, sum(map(ord, kind_name)), index])
-    tally = Tally(kind_name)
+    tally = Tally(kind_name, index=index)
     start = time.process_time()  # CPU time: the machine may be shared
     for _ in range(count):
         problem = kind.draw(rng)
@@ -824,12 +829,28 @@ def fuzz(kind_name: str, n: int, seed: int, pool=None) -> Tally:
 
 
 def fuzz_all(counts: dict, seed: int, pool=None):
-    """Yield each kind's :class:`Tally` in order, ``counts[kind]`` problems each; with a ``pool`` every kind's
-    chunks go into one queue, so no process waits at the end of a kind for the others."""
-    jobs = [job for name, n in counts.items() for job in _jobs(name, n, seed)]
-    parts = pool.imap(_chunk, jobs) if pool is not None else map(_chunk, jobs)
-    for name, n in counts.items():
-        yield _merge(name, [next(parts) for _ in _jobs(name, n, seed)])
+    """Yield each kind's :class:`Tally` as its last chunk is done, ``counts[kind]`` problems each; with a ``pool``
+    every kind's chunks go into one queue, the kinds with the costliest chunks first (time-optimal and blended paths:
+    seconds a chunk, heavy-tailed; the S-curve and generator chunks after them fill the processes to the end), so
+    no process waits at the end for another's long chunk. A chunk's problems depend on its kind, seed and index only."""
+    order = sorted(counts, key=lambda name: -KINDS[name].cost)
+    jobs = [job for name in order for job in _jobs(name, counts[name], seed)]
+    parts = pool.imap_unordered(_chunk, jobs) if pool is not None else map(_chunk, jobs)
+    pending = {name: len(_jobs(name, counts[name], seed)) for name in order}
+    done = {name: [] for name in order}
+    for part in parts:
+        done[part.kind].append(part)
+        if len(done[part.kind]) == pending[part.kind]:
+            yield _merge(part.kind, sorted(done.pop(part.kind), key=lambda t: t.index))
+
+
+def warm_up(names) -> None:
+    """One problem of each kind, discarded: the lazy one-time work (the lambdified profile functions read from the
+    disk cache, Ruckig's and toppra's imports) done in the parent before the processes fork, so that it is not
+    counted in the first chunk's CPU seconds (which the estimate of the default run multiplies)."""
+    rng = np.random.default_rng(0)
+    for name in names:
+        run_one(KINDS[name], KINDS[name].draw(rng))
 
 
 def replay(path: str) -> list[dict]:
@@ -871,8 +892,9 @@ def main(argv=None) -> int:
     print(f"armtraj fuzz: seed {args.seed}, armtraj {armtraj.__version__}, {args.jobs} processes")
     import multiprocessing
 
+    wall = time.perf_counter()  # (the warm-up's seconds too: a full run pays them once)
+    warm_up(wanted)
     pool = multiprocessing.Pool(args.jobs) if args.jobs > 1 else None
-    wall = time.perf_counter()
     print(f"{'kind':<28}{'problems':>10}{'failed':>8}{'refused':>8}{'worst |dT|/T':>14}{'shorter':>9}{'cpu s':>8}"
           f"  failure classes")
     counts = {name: int(args.n) if args.n else max(1, round(KINDS[name].n * (args.fraction or 1.0))) for name in wanted}
