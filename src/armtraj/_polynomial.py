@@ -220,29 +220,26 @@ def power_sum(coef: np.ndarray, breaks: np.ndarray, t: np.ndarray) -> np.ndarray
     """
     K, n, width = coef.shape
     N = t.size
-    spread = power_rule(width)[1]
+    # the powers tau ** powers, (N, width): one flat pow of each entry (no broadcast: a quarter less per call)
+    tiled, spread = _power_tables(width, N)
     if K == 1:
         t0 = breaks[0]
         tau = t if t0 == 0 else t - t0
-        V = _powers_of(tau, width, N).dot(spread).reshape(N * ORDERS, width)  # rows (sample, order)
-        return V.dot(coef[0].T).reshape(N, ORDERS, n)
+        V = np.power(tau.repeat(width), tiled).reshape(N, width).dot(spread).reshape(N * ORDERS, width)
+        return V.dot(coef[0].T).reshape(N, ORDERS, n)  # rows of V: (sample, order)
     k = breaks[1:-1].searchsorted(t, "right")  # t on a joint: the later piece
-    V = _powers_of(t - breaks[k], width, N).dot(spread).reshape(N, ORDERS, width)
+    V = np.power((t - breaks[k]).repeat(width), tiled).reshape(N, width).dot(spread).reshape(N, ORDERS, width)
     return np.matmul(V, coef.transpose(0, 2, 1).take(k, axis=0))  # (N, ORDERS, w) @ (N, w, n)
 
 
-def _powers_of(tau: np.ndarray, width: int, N: int) -> np.ndarray:
-    """``tau[:, None] ** powers`` ``(N, width)``, the same ``pow`` of each entry, as one flat ``pow`` (no broadcast:
-    a quarter less per call at a few samples)."""
-    return np.power(tau.repeat(width), _tiled_powers(width, N)).reshape(N, width)
-
-
 @lru_cache(maxsize=256)
-def _tiled_powers(width: int, N: int) -> np.ndarray:
-    """:func:`power_rule`'s powers repeated for ``N`` samples, ``(N * width,)`` (read-only: shared by calls)."""
-    tiled = np.tile(power_rule(width)[0], N)
+def _power_tables(width: int, N: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`power_rule`'s powers repeated for ``N`` samples ``(N * width,)`` (read-only: shared by calls) and its
+    ``spread``."""
+    powers, spread, _ = power_rule(width)
+    tiled = np.tile(powers, N)
     tiled.flags.writeable = False
-    return tiled
+    return tiled, spread
 
 
 def derivative_tables(coef: np.ndarray) -> tuple[np.ndarray, ...]:
