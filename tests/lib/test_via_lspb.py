@@ -1,0 +1,135 @@
+"""armtraj.via.lspb: Craig's via-point LSPB (Sec. 7.3) with and without fake waypoints, and its smallest amax."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import armtraj
+from armtraj import metrics, paper, via
+
+n_points = st.integers(2, 9)
+
+n_axes = st.integers(1, 6)
+
+seeds = st.integers(0, 2**32 - 1)
+
+
+def path_data(m, n, seed):
+    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
+    rng = np.random.default_rng(seed)
+    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
+    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
+    return times, points, rng
+
+
+def local_at(seg, t, order):
+    """``order``-th derivative of a segment at ``t`` from its local (t - t_start) coefficients."""
+    return np.array([np.polyval(np.polyder(c, order) if order else c, t - seg.t_start) for c in seg.local])
+
+
+def assert_continuous(traj, orders, atol):
+    for left, right in zip(traj.segments[:-1], traj.segments[1:]):
+        assert left.t_end == right.t_start
+        for k in orders:
+            np.testing.assert_allclose(local_at(left, left.t_end, k), local_at(right, right.t_start, k), atol=atol)
+
+
+def feasible_amax(times, points, rng, fake):
+    """An amax per axis above the smallest feasible one, by a random factor (the limits are not the paper's)."""
+    need = via.min_amax(times, points, fake_waypoints=fake)
+    return np.maximum(need, 1e-6) * rng.uniform(1.0001, 6.0, size=need.shape)
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds, fake=st.booleans())
+def test_lspb_via_respects_amax_is_at_rest_at_the_ends_and_is_c1(m, n, seed, fake):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake)
+    traj = armtraj.lspb_via(times, points, amax, fake_waypoints=fake)
+    scale = 1 + np.abs(points).max()
+    # from the segment coefficients: every piece is at most quadratic with |2 c_2| <= amax
+    for seg in traj.segments:
+        assert seg.degree <= 2
+        assert np.all(np.abs(2 * seg.coeffs[:, 0]) <= amax * (1 + 1e-9))
+    # sampled, including both sides of every breakpoint
+    t = np.unique(np.r_[np.linspace(times[0], times[-1], 2001), traj.breakpoints])
+    p, v, a = traj.evaluate(t)
+    assert np.all(np.abs(a) <= amax * (1 + 1e-9))
+    np.testing.assert_allclose(p[[0, -1]], points[[0, -1]], atol=1e-9 * scale)
+    np.testing.assert_allclose(v[[0, -1]], 0.0, atol=1e-9 * scale)
+    assert_continuous(traj, orders=(0, 1), atol=1e-8 * scale)
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=st.integers(3, 9), n=n_axes, seed=seeds)
+def test_fake_waypoints_hit_every_via_point_at_its_time(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake=True)
+    traj = armtraj.lspb_via(times, points, amax, fake_waypoints=True)
+    np.testing.assert_allclose(traj(times), points, atol=1e-9 * (1 + np.abs(points).max()))
+    # ... and the trajectory does so by aiming its lines at shifted (pseudo) via points
+    assert np.array_equal(traj.info["via_points"][[0, -1]], points[[0, -1]])
+
+
+def test_lspb_via_of_two_points_is_craigs_point_to_point():
+    # Craig eq. 7.19: t_b = T/2 - sqrt(a^2 T^2 - 4 a D) / (2 a)
+    a, T, D = 0.5, 4.0, 1.5
+    traj = armtraj.lspb_via([0.0, T], [[0.0], [D]], a)
+    tb = T / 2 - np.sqrt(a**2 * T**2 - 4 * a * D) / (2 * a)
+    np.testing.assert_allclose(traj.info["blend_durations"][:, 0], [tb, tb])
+    np.testing.assert_allclose(traj.breakpoints, [0.0, tb, T - tb, T])
+    np.testing.assert_allclose(traj.evaluate([T / 2])[1], [[a * tb]])
+
+
+def test_minimum_amax_of_two_points_is_the_closed_form():
+    D, T = np.array([0.3, 2.0, 0.0]), 5.0
+    need = via.min_amax([0.0, T], np.stack([np.zeros(3), D]))
+    np.testing.assert_allclose(need[:2], 4 * D[:2] / T**2, rtol=1e-8)
+
+
+@settings(max_examples=30, deadline=None)
+@given(m=n_points, seed=seeds, fake=st.booleans())
+def test_reported_minimum_amax_is_the_smallest_that_works(m, seed, fake):
+    times, points, _ = path_data(m, 1, seed)
+    need = float(via.min_amax(times, points, fake_waypoints=fake)[0])
+    armtraj.lspb_via(times, points, need, fake_waypoints=fake)  # works at the value reported
+    armtraj.lspb_via(times, points, need * 3, fake_waypoints=fake)  # and above it
+    for factor in np.linspace(0.05, 0.995, 12):  # and nowhere below it (feasibility is monotone here)
+        with pytest.raises(ValueError, match="smallest amax that works"):
+            armtraj.lspb_via(times, points, need * factor, fake_waypoints=fake)
+
+
+def test_too_small_amax_names_segment_axis_and_the_smallest_amax():
+    # axis 1 rises by 1 in the 0.5 s segment 2 and is still elsewhere: the velocity jumps by +-2 at the two
+    # via points around it, whose blends last 2 / amax each, half of each inside segment 2:
+    # 2 / amax <= 0.5 s, so the smallest amax is 4 (axis 0 is still and never limits)
+    times = [0.0, 10.0, 20.0, 20.5, 30.0]
+    points = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    with pytest.raises(ValueError, match=r"amax = 3 is too small on axis 1 for segment 2 \(t = 20 to 20\.5 s\).*"
+                                          r"smallest amax that works on axis 1 is 4\b"):
+        armtraj.lspb_via(times, points, [1.0, 3.0])
+    np.testing.assert_allclose(via.min_amax(times, points)[1], 4.0, rtol=1e-8)
+    armtraj.lspb_via(times, points, [1.0, 4.0])
+
+
+def test_too_small_amax_message_gives_a_value_that_works():
+    import re
+
+    e = paper.EXPERIMENT_2
+    for fake in (False, True):
+        need = via.min_amax(e.times, e.points, fake_waypoints=fake)
+        with pytest.raises(ValueError, match=r"axis 0 for segment \d") as err:
+            armtraj.lspb_via(e.times, e.points, [need[0] * 0.7, 1.0, 1.0], fake_waypoints=fake)
+        told = float(re.search(r"smallest amax that works on axis 0 is ([0-9.e-]+)", str(err.value)).group(1))
+        assert need[0] <= told <= need[0] * (1 + 1e-3)  # rounded up to 4 digits
+        armtraj.lspb_via(e.times, e.points, [told, 1.0, 1.0], fake_waypoints=fake)
+
+
+def test_lspb_via_of_experiment_2_misses_the_waypoints_and_fake_waypoints_fix_it():
+    e = paper.EXPERIMENT_2
+    plain = armtraj.lspb_via(e.times, e.points, e.amax_task)
+    fake = armtraj.lspb_via(e.times, e.points, e.amax_task, fake_waypoints=True)
+    miss = metrics.waypoint_miss(plain, e.times, e.points)
+    assert np.linalg.norm(miss[1:-1], axis=1).min() > 1e-3  # paper Sec. VI-C: the blends miss the waypoints
+    np.testing.assert_allclose(metrics.waypoint_miss(fake, e.times, e.points), 0.0, atol=1e-12)

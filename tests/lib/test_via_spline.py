@@ -1,0 +1,57 @@
+"""armtraj.via.spline: the clamped cubic spline through the path points (paper Sec. VI-C's remedy)."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.interpolate import CubicSpline
+
+import armtraj
+
+n_points = st.integers(2, 9)
+
+n_axes = st.integers(1, 6)
+
+seeds = st.integers(0, 2**32 - 1)
+
+
+def path_data(m, n, seed):
+    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
+    rng = np.random.default_rng(seed)
+    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
+    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
+    return times, points, rng
+
+
+def local_at(seg, t, order):
+    """``order``-th derivative of a segment at ``t`` from its local (t - t_start) coefficients."""
+    return np.array([np.polyval(np.polyder(c, order) if order else c, t - seg.t_start) for c in seg.local])
+
+
+def assert_continuous(traj, orders, atol):
+    for left, right in zip(traj.segments[:-1], traj.segments[1:]):
+        assert left.t_end == right.t_start
+        for k in orders:
+            np.testing.assert_allclose(local_at(left, left.t_end, k), local_at(right, right.t_start, k), atol=atol)
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_spline_passes_through_the_points_and_is_c2(m, n, seed):
+    times, points, rng = path_data(m, n, seed)
+    v0, vf = rng.normal(size=(2, n))
+    traj = armtraj.spline_through(times, points, v0=v0, vf=vf)
+    scale = 1 + np.abs(points).max() + np.abs(np.r_[v0, vf]).max()
+    p, v, _ = traj.evaluate(times)
+    np.testing.assert_allclose(p, points, atol=1e-9 * scale)
+    np.testing.assert_allclose(v[[0, -1]], [v0, vf], atol=1e-9 * scale)
+    assert_continuous(traj, orders=(0, 1, 2), atol=1e-7 * scale)
+    # an independent back end: scipy's clamped cubic spline
+    ref = CubicSpline(times, points, bc_type=((1, v0), (1, vf)))
+    t = np.linspace(times[0], times[-1], 301)
+    np.testing.assert_allclose(traj(t), ref(t), atol=1e-8 * scale)
+
+
+def test_spline_of_two_points_is_the_cubic():
+    spl = armtraj.spline_through([1.0, 3.0], [[0.0, 1.0], [2.0, -1.0]])
+    cub = armtraj.cubic([0.0, 1.0], [2.0, -1.0], tf=3.0, t0=1.0)
+    np.testing.assert_allclose(spl.segments[0].coeffs, cub.segments[0].coeffs)
