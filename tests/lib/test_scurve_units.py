@@ -1,0 +1,50 @@
+"""The units a plan runs in (armtraj.scurve.units): powers of two of the user's, exact in floating point."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from armtraj.scurve import scurve
+
+
+def _checks():
+    """tests/lib/scurve_checks.py, the S-curve tests' shared checks (loaded by path: tests/ is no package)."""
+    name = "armtraj_scurve_checks"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("scurve_checks.py"))
+        sys.modules[name] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+checks = _checks()
+draws = checks.draws
+
+
+@pytest.mark.parametrize("space, time", [(2.0**-20, 2.0**12), (2.0**30, 2.0**-8), (2.0**9, 2.0**-3)])
+def test_power_of_two_units_plan_the_same_motion_bit_for_bit(space, time):
+    """Every plan runs in power-of-two units where its limits are near 1 (scaling by 2**k is exact): the same
+    problem in other power-of-two units is the same plan, every breakpoint and coefficient scaled exactly; with
+    boundary accelerations and starts outside the limits too (the problems are first moved out of the range
+    planned as given, limits in [1/16, 16], so that both are planned in their own units)."""
+    rng = np.random.default_rng(34)
+    for k in range(12):
+        n = int(rng.integers(1, 5))
+        p0, pf, vmax, amax, jmax, v0, vf, a0, af, _ = draws.ruckig_like_accelerations(rng, n)
+        if k % 3 == 0:
+            v0 = v0 * 4.0  # (some start beyond vmax: a brake first)
+        out = 2.0**-10  # out of the range planned as given
+        problem = [x * out for x in (p0, pf, vmax, amax, jmax, v0, vf, a0, af)]
+        base = scurve(*problem[:5], v0=problem[5], vf=problem[6], a0=problem[7], af=problem[8])
+        powers = (0, 0, 1, 2, 3, 1, 1, 2, 2)
+        scaled = [x * space / time**m for x, m in zip(problem, powers)]
+        other = scurve(*scaled[:5], v0=scaled[5], vf=scaled[6], a0=scaled[7], af=scaled[8])
+        assert np.array_equal(other.breakpoints, base.breakpoints * time)
+        for a, b in zip(base.segments, other.segments):
+            assert np.array_equal(b.local, a.local * space / time ** np.arange(a.local.shape[1] - 1, -1, -1))
+        assert other.info["duration"] == base.info["duration"] * time
