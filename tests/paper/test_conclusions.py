@@ -5,7 +5,7 @@ import numpy as np
 import armtraj
 from armtraj.paper import conclusions as C
 from armtraj.paper import experiment2 as ex2
-from armtraj import metrics, via
+from armtraj import metrics
 from armtraj.paper import EXPERIMENT_1
 
 
