@@ -1,5 +1,6 @@
-"""armtraj.reference: the independent numpy DH chain equals the Robotics Toolbox's DHRobot built from the same
-table, and the SymPy-derived kinematics of the same robot; it refuses what it cannot chain."""
+"""armtraj.reference: the independent numpy DH chain equals Modern Robotics' matrix exponentials of each row's four
+motions, the SymPy-derived kinematics of the same robot and (where installed) the Robotics Toolbox's DHRobot built
+from the same table; its Jacobian is the chain's derivative; it refuses what it cannot chain."""
 
 import numpy as np
 import pytest
@@ -39,20 +40,45 @@ def _toolbox_robot(robot):
     return rtb.DHRobot(links, base=SE3(robot.base, check=False), tool=SE3(robot.tool, check=False))
 
 
+def _exponential_chain(robot, q):
+    """Modern Robotics' matrix exponentials of the four elementary motions of every row, chained by hand."""
+    import modern_robotics as mr
+
+    def screw(w, v, x):
+        return mr.MatrixExp6(mr.VecTose3(np.r_[w, v]) * x)
+
+    z, xaxis, o = [0, 0, 1], [1, 0, 0], [0, 0, 0]
+    T = robot.base.copy()
+    for i, r in enumerate(robot.rows):
+        theta, d = (q[i] + r.offset, r.d) if type(r).__name__ == "Revolute" else (r.theta, q[i] + r.offset)
+        T = T @ screw(z, o, theta) @ screw(o, z, d) @ screw(o, xaxis, r.a) @ screw(xaxis, o, r.alpha)
+    return T @ robot.tool
+
+
 @pytest.mark.parametrize("name", sorted(ARMS))
-def test_the_chain_equals_the_toolbox_dhrobot_and_the_symbolic_kinematics(name):
+def test_the_chain_equals_the_exponentials_and_the_symbolic_kinematics(name):
     rng = np.random.default_rng(sorted(ARMS).index(name))
-    robot = ARMS[name](tool=_tool(rng))
+    robot = ARMS[name](base=_tool(rng), tool=_tool(rng))
     q = _random_q(robot, rng, 12)
-    ref = _toolbox_robot(robot)
     T = chained_pose(robot, q)
-    J = chained_jacobian(robot, q)
     scale = robot.scale
     for k in range(len(q)):
-        np.testing.assert_allclose(T[k], ref.fkine(q[k]).A, atol=1e-12 * scale)
-        np.testing.assert_allclose(J[k], ref.jacob0(q[k]), atol=1e-12 * scale)
+        np.testing.assert_allclose(T[k], _exponential_chain(robot, q[k]), atol=1e-12 * scale)
     np.testing.assert_allclose(T, robot.pose(q), atol=1e-12 * scale)
-    np.testing.assert_allclose(J, robot.geometric_jacobian(q), atol=1e-12 * scale)
+    np.testing.assert_allclose(chained_jacobian(robot, q), robot.geometric_jacobian(q), atol=1e-12 * scale)
+
+
+@pytest.mark.parametrize("name", ["puma560", "cobra600"])
+def test_the_chain_equals_the_toolbox_dhrobot(name):
+    # the Robotics Toolbox is not in requirements.txt: this runs where it is installed (the benchmark's peers)
+    rng = np.random.default_rng(10 + sorted(ARMS).index(name))
+    robot = ARMS[name](tool=_tool(rng))
+    ref = _toolbox_robot(robot)
+    q = _random_q(robot, rng, 6)
+    T, J = chained_pose(robot, q), chained_jacobian(robot, q)
+    for k in range(len(q)):
+        np.testing.assert_allclose(T[k], ref.fkine(q[k]).A, atol=1e-12 * robot.scale)
+        np.testing.assert_allclose(J[k], ref.jacob0(q[k]), atol=1e-12 * robot.scale)
 
 
 def test_the_frames_start_at_the_base_and_end_at_the_tool():
