@@ -144,7 +144,10 @@ def ramps_through(knots, holds, J):
 
 
 def fastest_state_change(va, aa, vb, ab, A, J):
-    """The fastest change ``(va, aa) -> (vb, ab)``: a peak (or valley) acceleration, held at the limit if reached."""
+    """The change ``(va, aa) -> (vb, ab)`` through a peak of the acceleration (jerk ``+J`` first) where one exists,
+    else through a valley, held at the limit if reached; None if neither exists. Each is the fastest change of its
+    shape; where both exist the peak is returned (what step 1's "up" profiles need), and the fastest change overall
+    is the faster of it and the mirror image's (Ruckig's velocity interface)."""
     for s in (1.0, -1.0):
         xa, xb, dv = s * aa, s * ab, s * (vb - va)
         q = J * dv + 0.5 * (xa * xa + xb * xb)
