@@ -1,8 +1,10 @@
 """armtraj.via.derived: the via planners' lambdified derivations (armtraj.symbolic.via), against SymPy."""
 
+import numpy as np
 import sympy as sp
 
 from armtraj.symbolic import via as SV
+from armtraj.via.derived import derived
 
 
 def test_blend_miss_derivation():
@@ -25,3 +27,42 @@ def test_spline_knot_condition_is_the_textbook_tridiagonal_row():
     h0, h1, pp, pk, pn = sol["symbols"][:5]
     assert sol["coefficients"] == (h1, 2 * (h0 + h1), h0)
     assert sp.simplify(sol["rhs"] - 3 * (h1 / h0 * (pk - pp) + h0 / h1 * (pn - pk))) == 0
+
+
+# --- the lambdified functions against their SymPy expressions, at seeded points ---
+
+
+def end_segment_points(rng, k):
+    """``k`` seeded (D, T_d, A) with a real end blend (A T_d^2 > 4 D, so the two-point blend is real too)."""
+    D = rng.uniform(0.01, 3.0, k) * 10.0 ** rng.uniform(-3, 3, k)
+    T = rng.uniform(0.1, 10.0, k)
+    A = 4 * D / T**2 * rng.uniform(1.05, 20.0, k)
+    return D, T, A
+
+
+def test_each_lambdified_function_is_its_sympy_expression_at_seeded_points():
+    rng = np.random.default_rng(7)
+    D, T, A = end_segment_points(rng, 6)
+    end, two = SV.craig_end_blend(), SV.craig_point_to_point()
+    cases = {
+        "end_blend": ((D, T, A), (SV.D, SV.Td, SV.A), [end["t_blend"], end["velocity"]]),
+        "end_rate": ((D, T, A), (SV.D, SV.Td, SV.A), [end["velocity_rate"]]),
+        "two_point": ((D, T, A), (SV.D, SV.Td, SV.A), [two["t_blend"]]),
+        "miss": ((rng.normal(size=6), A), (sp.Symbol("dv", real=True), SV.A), [SV.blend_miss()["miss_of_acceleration"]]),
+    }
+    for name, (args, symbols, exprs) in cases.items():
+        got = derived(name)(*args)  # on whole arrays at once
+        got = np.atleast_2d(np.asarray(got, dtype=float))
+        for j, expr in enumerate(exprs):
+            want = [float(expr.subs(dict(zip(symbols, map(float, point))))) for point in zip(*args)]
+            np.testing.assert_allclose(got[j], want, rtol=1e-12, err_msg=name)
+
+
+def test_the_spline_row_is_the_knot_condition():
+    rng = np.random.default_rng(11)
+    sol = SV.spline_knot_condition()
+    values = rng.uniform(0.2, 3.0, 2).tolist() + rng.normal(size=3).tolist()  # h0, h1, p_prev, p_k, p_next
+    got = derived("knot")(*values)
+    subs = dict(zip(sol["symbols"][:5], values))
+    want = [float(sp.sympify(c).subs(subs)) for c in (*sol["coefficients"], sol["rhs"])]
+    np.testing.assert_allclose(np.asarray(got, dtype=float), want, rtol=1e-12)
