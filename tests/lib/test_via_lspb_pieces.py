@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 
 import armtraj
 from armtraj import via
+from armtraj.via import craig, lspb_pieces
 
 n_points = st.integers(2, 9)
 
@@ -60,3 +61,72 @@ def test_an_axis_that_keeps_its_velocity_adds_no_breakpoint():
     assert both.info["blend_durations"][2, 1] == 0
     assert not np.any(np.isclose(own[1], 2.0))
     np.testing.assert_allclose(both.breakpoints, np.unique(np.concatenate(own)), atol=1e-12)
+
+
+# --- the pieces of each axis (pieces, taylor_shift_quadratic) and their merge (merge_axes), directly ---
+
+
+def planned_pieces(m, n, seed):
+    """Times, Craig's plan and its pieces ``(Q, C)`` for a seeded random path."""
+    times, points, rng = path_data(m, n, seed)
+    A = feasible_amax(times, points, rng, fake=False)
+    vel, tb, acc, half, failure = craig.plan_blends(times, np.diff(times), points, A)
+    assert failure is None
+    return times, points, lspb_pieces.pieces(times, points, vel, tb, acc, half)
+
+
+def piece_value(C, Q, j, i, t, order=0):
+    """Piece ``j`` of axis ``i`` (``c2, c1, c0`` in ``t - Q[j, i]``) or its derivative at ``t``."""
+    c = np.polyder(C[:, j, i], order) if order else C[:, j, i]
+    return np.polyval(c, t - Q[j, i])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds)
+def test_taylor_shift_quadratic_is_the_same_polynomial_moved(seed):
+    rng = np.random.default_rng(seed)
+    c = rng.normal(size=(3, 4, 2)) * 10.0 ** rng.uniform(-3, 3)
+    d = rng.uniform(-5, 5, size=(4, 2))
+    moved = lspb_pieces.taylor_shift_quadratic(c, d)  # (4, 2, 3)
+    for s in rng.uniform(-5, 5, 3):
+        want = np.polyval(c, s + d)  # p(s + d), elementwise over (4, 2)
+        got = np.polyval(np.moveaxis(moved, -1, 0), s)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(c).max() * 100)
+
+
+@settings(max_examples=30, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_each_axis_pieces_join_in_position_and_velocity_from_rest_to_rest(m, n, seed):
+    times, points, (Q, C) = planned_pieces(m, n, seed)
+    assert Q.shape == (2 * m, n) and C.shape == (3, 2 * m - 1, n)
+    np.testing.assert_array_equal(Q[[0, -1]], np.broadcast_to(times[[0, -1], None], (2, n)))
+    scale = np.abs(points).max()
+    span = times[-1] - times[0]
+    for i in range(n):
+        assert np.all(np.diff(Q[:, i]) >= -1e-12 * span)
+        for j in range(2 * m - 2):  # piece j ends where piece j + 1 starts, with its velocity
+            t = Q[j + 1, i]
+            for order, tol in ((0, 1e-9 * scale), (1, 1e-9 * scale / span * m)):
+                np.testing.assert_allclose(piece_value(C, Q, j, i, t, order), piece_value(C, Q, j + 1, i, t, order),
+                                           atol=tol)
+        np.testing.assert_allclose([piece_value(C, Q, 0, i, times[0]), piece_value(C, Q, 2 * m - 2, i, times[-1])],
+                                   points[[0, -1], i], atol=1e-9 * scale)
+        np.testing.assert_allclose([piece_value(C, Q, 0, i, times[0], 1), piece_value(C, Q, 2 * m - 2, i, times[-1], 1)],
+                                   0.0, atol=1e-9 * scale / span)
+
+
+@settings(max_examples=30, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds)
+def test_merge_axes_keeps_every_axis_own_polynomial(m, n, seed):
+    times, points, (Q, C) = planned_pieces(m, n, seed)
+    breaks, coef = lspb_pieces.merge_axes(times, Q.copy(), C)
+    assert breaks[0] == times[0] and breaks[-1] == times[-1] and np.all(np.diff(breaks) > 0)
+    assert coef.shape == (breaks.size - 1, n, 3)
+    t = np.random.default_rng(seed).uniform(times[0], times[-1], 50)
+    k = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)
+    merged = np.array([[np.polyval(coef[kk, i], tt - breaks[kk]) for i in range(n)] for kk, tt in zip(k, t)])
+    own = np.empty_like(merged)
+    for i in range(n):
+        j = np.clip(np.searchsorted(Q[:, i], t, side="right") - 1, 0, 2 * m - 2)
+        own[:, i] = [piece_value(C, Q, jj, i, tt) for jj, tt in zip(j, t)]
+    np.testing.assert_allclose(merged, own, atol=1e-9 * np.abs(points).max())
