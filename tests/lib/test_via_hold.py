@@ -5,6 +5,7 @@ import pytest
 
 import armtraj
 from armtraj import via
+from armtraj.via import hold
 
 
 def feasible_amax(times, points, rng, fake):
@@ -162,3 +163,35 @@ def test_bad_limit_options_raise_with_a_message():
             plan(t, p, limits=armtraj.Limits(vmax=1.0, n_axes=6))
         with pytest.raises(ValueError, match=r"limits must be an armtraj.Limits \(e.g. robot.limits\)"):
             plan(t, p, limits={"vmax": 1.0})
+
+
+# --- the module's own functions, directly ---
+
+
+def test_held_to_returns_the_motion_itself_with_its_report_or_refuses_it_naming_the_planner():
+    traj = armtraj.cubic([0.0, 0.0], [1.0, -0.5], tf=2.0)  # q1 0 -> 1, q2 0 -> -0.5, monotone
+    assert hold.held_to(traj, None, "raise", "cubic", [0.0, 2.0], [[0.0, 0.0], [1.0, -0.5]]) is traj
+    assert "limit_report" not in traj.info
+    inside = armtraj.Limits(q_min=[-1.0, -1.0], q_max=[1.0, 1.0], vmax=[0.75 * (1 + 1e-9), 0.375 * (1 + 1e-9)])
+    same = hold.held_to(traj, inside, "raise", "cubic", [0.0, 2.0], [[0.0, 0.0], [1.0, -0.5]])
+    assert same is traj and traj.info["limit_report"].ok  # the cubic's peak velocity is 3 d / (2 T): at the limit
+    slow = armtraj.Limits(vmax=[0.5, 1.0])
+    with pytest.raises(ValueError, match=r"^cubic: the planned motion leaves the limits \(limits=\): q1 \(axis 0\) "
+                                         r"velocity peaks at 0.75 at t = 1 s against vmax = 0.5 \(ratio 1.5\)"):
+        hold.held_to(traj, slow, "raise", "cubic", [0.0, 2.0], [[0.0, 0.0], [1.0, -0.5]])
+    reported = hold.held_to(traj, slow, "report", "cubic", [0.0, 2.0], [[0.0, 0.0], [1.0, -0.5]])
+    assert reported is traj and not traj.info["limit_report"].ok
+
+
+def test_limit_report_checks_only_the_limits_given():
+    traj = armtraj.cubic([0.0], [1.0], tf=1.0)
+    assert hold.limit_report(traj, armtraj.Limits(n_axes=1)).checks == ()
+    report = hold.limit_report(traj, armtraj.Limits(amax=[10.0]))
+    assert [c.quantity for c in report.checks] == ["acceleration"] and report.ok  # |a| peaks at 6 d / T^2 = 6
+    assert not hold.limit_report(traj, armtraj.Limits(amax=[5.9])).ok
+
+
+def test_document_fills_in_the_limits_parameters_of_every_planner():
+    for planner in (armtraj.spline_through, armtraj.polynomial_through, armtraj.lspb_via):
+        assert "{limits}" not in planner.__doc__ and "{raises}" not in planner.__doc__
+        assert hold.LIMITS_DOC in planner.__doc__ and hold.LIMITS_RAISES in planner.__doc__
