@@ -57,13 +57,20 @@ def _ratios(G, P, x, u):
     return g
 
 
-def _kinks(P, idx, S):
+def straddling(P, idx, S):
     """``(rows, cols)`` of the sample triples (intervals ``idx``, ``S`` samples each; triple ``j`` centred on
-    sample ``j + 1``) that straddle one of the path's knots (computed once per problem)."""
+    sample ``j + 1``) that straddle one of the path's knots, ``rows`` positions in ``idx`` (computed once per
+    problem for all intervals)."""
     key = ("straddle", S)
     if key not in P.cache:
-        P.cache[key] = _straddling(P, idx, S)
-    return P.cache[key]
+        P.cache[key] = _straddling(P, np.arange(P.delta.size), S)
+    rows, cols = P.cache[key]
+    if idx.size == P.delta.size:  # the group of every interval, in order
+        return rows, cols
+    loc = np.full(P.delta.size, -1)
+    loc[idx] = np.arange(idx.size)
+    keep = loc[rows] >= 0
+    return loc[rows[keep]], cols[keep]
 
 
 def _straddling(P, idx, S):
@@ -254,7 +261,7 @@ def find_peaks(P, x, u):
         dc[:, 1:] = np.maximum(dc[:, 1:], d3)
     cand = inside & (hm > 0) & (pred + PARABOLA_TRUST * dc > 1 - EXCHANGE_RTOL)
     if P.kinks[0].size:
-        rows, cols = _kinks(P, G.idx, S)
+        rows, cols = straddling(P, G.idx, S)
         straddle = np.zeros((m, S - 2), dtype=bool)
         straddle[rows, cols] = True
         st = straddle[ii]

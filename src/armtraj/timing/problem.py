@@ -15,7 +15,9 @@ from .grid import on_grid
 from .knots import KNOT_SIDE, detect_knots, knot_pieces, path_knots, side_points
 from .dynamic import point_data
 from .path_geometry import PathError, path_derivatives, path_states
-from .rows import ROW_FIELDS, SAFETY, extra_columns, fractions, offset_rows, pair_caps, abs_rows, IntervalRows, velocity_cap
+from .peaks import straddling
+from .rows import (FOLD_FLOOR, FOLD_MAX, ROW_FIELDS, SAFETY, IntervalRows, abs_rows, bump_margins, extra_columns, fractions,
+                   offset_rows, pair_caps, speed_columns, velocity_cap)
 
 
 #: Each grid interval starts with ``2**LEVEL + 1`` equally spaced samples (both ends included); the limits
@@ -54,6 +56,8 @@ class Problem:
 
     knots: np.ndarray | None = None  # knots found by detect_knots, if the path names none
     extra_width: int = 0  # extra constraint points per interval in the rows (padded)
+    prior: tuple = ()  # speed-only constraint points inside intervals: (interval (E,), fraction (E,), dq (E, n), features)
+    prior_width: int = 0  # prior points per interval in the rows (padded)
     cache: dict = field(default_factory=dict)  # what the check reads every round and that depends on kinks only
     dyn: object = None  # DynamicLimits (torque, tool speed), or None
     extra_feat: np.ndarray | None = None  # (E, F): the extra points' torque and tool coefficients, with dyn
@@ -63,6 +67,8 @@ class Problem:
 
     def __post_init__(self):
         M = self.delta.size
+        if not self.prior:
+            self.prior = (np.zeros(0, dtype=int), np.zeros(0), np.zeros((0, self.vmax.size)), None)
         for name in ("tau_v", "tau_a", "tau_t", "tau_w"):
             if getattr(self, name) is None:
                 setattr(self, name, np.full(M, 1 - SAFETY))
@@ -121,13 +127,16 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
     main[:, 0] = grid[:-1]
     main[:, 1:] = grid[:-1, None] + frac[None, 1:] * delta[:, None]
     main = np.append(main.ravel(), grid[-1])  # grid point i at i * S, sorted
-    bp = grid[ek] + ef * delta[ek]
     on = np.zeros(0, dtype=int)
     if knots is not None and knots.size:  # knots on grid points: each interval reads its own side there
         on, b = on_grid(grid, knots)
-        if on.size:  # both sides, evaluated with the other points
-            eps = np.maximum(KNOT_SIDE * (grid[-1] - grid[0]) / M, 4 * np.spacing(np.abs(b)))
-            bp = np.concatenate([bp, b - eps, b + eps])
+    kinks = (ek, ef, side)
+    if on.size:  # a side at the end of the interval that reads it there needs no constraint point of its own
+        ek, ef = _own_sides(ek, ef, side, on, M)
+    bp = grid[ek] + ef * delta[ek]
+    if on.size:  # both sides, evaluated with the other points
+        eps = np.maximum(KNOT_SIDE * (grid[-1] - grid[0]) / M, 4 * np.spacing(np.abs(b)))
+        bp = np.concatenate([bp, b - eps, b + eps])
     if bp.size:
         ob = np.argsort(bp, kind="stable")
         pos = np.searchsorted(main, bp[ob], side="right")
@@ -137,9 +146,8 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         pts = main
     pieces = None
     try:
-        if dyn is not None and ek.size:  # the check's points beside the knots too: one call of the dynamics
-            dq_all, ddq_all, feat_all, pieces = _with_knot_pieces(path, dyn, pts, knot_pieces((ek, ef, side), grid,
-                                                                                             delta, S + 1))
+        if dyn is not None and kinks[0].size:  # the check's points beside the knots too: one call of the dynamics
+            dq_all, ddq_all, feat_all, pieces = _with_knot_pieces(path, dyn, pts, knot_pieces(kinks, grid, delta, S + 1))
         else:
             dq_all, ddq_all, feat_all = point_data(path, dyn, pts, "sample")
     except PathError:
@@ -187,13 +195,24 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         _check_gravity(dyn, G.feat, grid, delta)
     if on.size:
         xv[on[cusps(dqs[:k], dqs[k:], dq_all)]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
-    P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), (ek, ef, side), dyn=dyn,
+    P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), kinks, dyn=dyn,
                 extra_feat=efeat, xw=xw)
     if pieces is not None:
         P.cache["knot pieces"] = pieces
     if knots is None and not named:
         detect_knots(P)  # on the uniform grid
     return P
+
+
+def _own_sides(ek, ef, side, on, M):
+    """The knot sides ``(interval ek, fraction ef, side)`` less those of the knots on grid points ``on`` that the
+    interval's own end sample reads (the left side at the end of interval ``on - 1``, the right one at the start
+    of interval ``on``): ``(ek, ef)`` of the constraint points they still need (a side in the other interval: the
+    few ulps between a knot and the grid point beside it, :func:`armtraj.timing.grid.beside`)."""
+    at = np.zeros(M + 1, dtype=bool)
+    at[on] = True
+    own = ((side < 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6)) | ((side > 0) & at[ek] & (ef < 1e-6))
+    return ek[~own], ef[~own]
 
 
 def _with_knot_pieces(path, dyn, pts, sk):
@@ -249,85 +268,220 @@ def _problem_errors(path, grid, ek, ef, delta):
         raise _located(exc, where) from exc
 
 
-def group_rows(G, P, width=None):
-    """Rows of the group's intervals from their constraint points: every other sample, and the path's breakpoints.
+#: Every acceleration (and torque) row is imposed twice at each of its points, with its coefficient of ``u``
+#: raised and lowered by the row's bump margin (:func:`group_rows`).
+ROW_COPIES = 2
 
-    Acceleration ``|q'(s) u + q''(s) x(s)| <= amax`` and velocity ``|q'(s)| sqrt(x(s)) <= vmax`` with the
-    interval's constant ``u`` and ``x(s) = x_i + 2 (s - s_i) u`` (Pham & Pham eqs. 1, 3): at the fraction
-    ``f``, ``(q'_f + 2 f Delta q''_f) u + q''_f x_i``. The ends are toppra's collocation and interpolation
-    points; the inner points are ours.
+
+@dataclass
+class PointColumns:
+    """The group's constraint points as columns, padded to the same count per interval (padding never binds).
+
+    Acceleration (and torque) points ``(m, R, ...)``: ``A``, ``B`` (the coefficients of ``u`` and ``x_i``),
+    their bump margins ``cA``, ``cB``, their fractions ``fr`` and features ``fa`` (torque, tool), ``extra``
+    ``(m, E)`` which extra points are not padding; speed points ``(m, Rv, ...)``: fractions ``fv``, ``q'``
+    ``dqv`` and features ``fw``.
     """
+
+    A: np.ndarray
+    B: np.ndarray
+    cA: np.ndarray
+    cB: np.ndarray
+    fv: np.ndarray
+    dqv: np.ndarray
+    fr: np.ndarray | None = None
+    fa: np.ndarray | None = None
+    fw: np.ndarray | None = None
+    extra: np.ndarray | None = None
+
+
+def point_columns(G, P, width=None):
+    """:class:`PointColumns` of the group: every other sample, the extra points (knot sides, knots found: both
+    kinds of rows) and the prior points (:func:`armtraj.timing.refine.solve_and_tighten`: speed rows only)."""
     m, n = G.idx.size, P.vmax.size
     c = 2 ** (G.level - 1) + 1
     f = fractions(c)
     dq, ddq = G.dq[:, ::2], G.ddq[:, ::2]
     d = P.delta[G.idx]
-    A = (dq + 2 * f[None, :, None] * d[:, None, None] * ddq).reshape(m, -1)
-    B = ddq.reshape(m, -1)
-    fv = np.empty((m, c - 2))
-    fv[:] = f[1:-1]
-    dqv = dq[:, 1:-1]
-    ek, ef, edq, eddq = P.extra
-    if width is None:  # all intervals: as many extra columns as the interval with the most extra points
-        P.extra_width = int(np.bincount(ek).max()) if ek.size else 0
+    straddle = straddling(P, G.idx, G.dq.shape[1])
+    fs = fractions(G.dq.shape[1])
+    C = PointColumns(dq + 2 * f[None, :, None] * d[:, None, None] * ddq, ddq,
+                     bump_margins(G.dq + 2 * fs[None, :, None] * d[:, None, None] * G.ddq, straddle),
+                     bump_margins(G.ddq, straddle), np.broadcast_to(f[1:-1], (m, c - 2)), dq[:, 1:-1])
     dyn = P.dyn
     if dyn is not None:
         feat = G.feat[:, ::2]  # (m, c, F) at the constraint points
-        fa, fw, fr = feat, feat[:, 1:-1], np.broadcast_to(f, (m, f.size))
+        C.fa, C.fw, C.fr = feat, feat[:, 1:-1], np.broadcast_to(f, (m, f.size))
+    ek, ef, edq, eddq = P.extra
+    if width is None:  # all intervals: as many extra columns as the interval with the most extra points
+        P.extra_width = int(np.bincount(ek).max()) if ek.size else 0
     if P.extra_width:
-        loc = np.full(P.delta.size, -1)
-        loc[G.idx] = np.arange(m)
+        loc = _positions(P, G.idx)
         mine = loc[ek] >= 0
         cols = extra_columns(m, d, loc[ek[mine]], ef[mine], edq[mine], eddq[mine], P.extra_width,
                              None if dyn is None else P.extra_feat[mine])
-        A2, B2, fv2, dqv2 = cols[:4]
-        A, B = np.concatenate([A, A2], axis=1), np.concatenate([B, B2], axis=1)
-        fv, dqv = np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1)
+        A2, B2 = cols[0].reshape(m, -1, n), cols[1].reshape(m, -1, n)
+        C.extra = (A2 != 0).any(axis=2) | (B2 != 0).any(axis=2)  # (m, E): the points that are not padding
+        C.A, C.B = np.concatenate([C.A, A2], axis=1), np.concatenate([C.B, B2], axis=1)
+        C.cA, C.cB = (np.concatenate([v, _extra_margins(v, C.extra)], axis=1) for v in (C.cA, C.cB))
+        C.fv, C.dqv = np.concatenate([C.fv, cols[2]], axis=1), np.concatenate([C.dqv, cols[3]], axis=1)
         if dyn is not None:
-            fa, fw = np.concatenate([fa, cols[4]], axis=1), np.concatenate([fw, cols[5]], axis=1)
-            fr = np.concatenate([fr, cols[6]], axis=1)
-    tv, ta = P.tau_v[G.idx], P.tau_a[G.idx]
-    amax = ta[:, None] * np.tile(P.amax, A.shape[1] // n)[None, :]
-    alpha, beta, xcap = abs_rows(A, B, amax, n)
-    alpha_lo = None
-    xvv = velocity_cap(dqv, tv[:, None, None] * P.vmax)  # (m, Rv); inf where q' = 0 (padding)
-    # the velocity cap at the interval's start: the tighter of the two intervals that share it
-    tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[G.idx] / (1 - SAFETY)
-    xg = P.xv[G.idx] * tg**2
-    if dyn is not None:
-        alpha, alpha_lo, beta, xcap, xvv, xg = _dynamic_rows(G, P, d, (alpha, beta, xcap, xvv, xg), fr, fa, fw)
-    # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
-    fd2 = 2 * fv * d[:, None]
+            C.fa, C.fw = np.concatenate([C.fa, cols[4]], axis=1), np.concatenate([C.fw, cols[5]], axis=1)
+            C.fr = np.concatenate([C.fr, cols[6]], axis=1)
+    if P.prior[0].size:
+        C.fv, C.dqv, C.fw = _with_prior(G, P, C.fv, C.dqv, C.fw)
+    return C
+
+
+def _positions(P, idx):
+    """Each interval's position in ``idx`` ``(M,)``, -1 where it is not there."""
+    loc = np.full(P.delta.size, -1)
+    loc[idx] = np.arange(idx.size)
+    return loc
+
+
+def _with_prior(G, P, fv, dqv, fw):
+    """The speed columns ``(fv, dqv, fw)`` with the prior points' appended (padded to ``P.prior_width``)."""
+    pk, pf, pdq, pfeat = P.prior
+    loc = _positions(P, G.idx)
+    mine = loc[pk] >= 0
+    fv2, dqv2, fw2 = speed_columns(G.idx.size, loc[pk[mine]], pf[mine], pdq[mine], P.prior_width,
+                                   None if pfeat is None else pfeat[mine])
+    return (np.concatenate([fv, fv2], axis=1), np.concatenate([dqv, dqv2], axis=1),
+            None if fw is None else np.concatenate([fw, fw2], axis=1))
+
+
+def group_rows(G, P, width=None):
+    """Rows of the group's intervals from their constraint points (:func:`point_columns`).
+
+    Acceleration ``|q'(s) u + q''(s) x(s)| <= amax`` and velocity ``|q'(s)| sqrt(x(s)) <= vmax`` with the
+    interval's constant ``u`` and ``x(s) = x_i + 2 (s - s_i) u`` (Pham & Pham eqs. 1, 3): at the fraction
+    ``f``, ``g(f) = (q'_f + 2 f Delta q''_f) u + q''_f x_i = A_f u + B_f x_i``. The ends are toppra's
+    collocation and interpolation points; the inner points are ours.
+
+    Between constraint points ``g`` may rise above its values there by ``cA |u| + cB x_i``, the bump margins
+    of ``A`` and ``B`` (:func:`armtraj.timing.rows.bump_margins`; ``cB = 0`` on a cubic spline), so each
+    point imposes ``|A u + B x_i| + cA |u| <= tau amax - cB X``, ``X`` the interval's largest feasible ``x_i``
+    without the fold: two rows, ``|(A + cA) u + B x_i|`` and ``|(A - cA) u + B x_i|`` within it
+    (``|y| + c |u|`` is the larger of them). The limits then hold between the constraint points too, and
+    the check after the solve rarely has to tighten them (:func:`armtraj.timing.refine.solve_and_tighten`).
+    Torque rows get the same treatment (:func:`_torque_rows`).
+    """
+    m, n = G.idx.size, P.vmax.size
+    C = point_columns(G, P, width)
+    d = P.delta[G.idx]
+    ta = P.tau_a[G.idx]
+    lim = ta[:, None, None] * P.amax  # (m, 1, n)
+    A2, B2 = _copies(C.A, C.cA).reshape(m, -1), np.concatenate([C.B] * ROW_COPIES, axis=1).reshape(m, -1)
+    xvv, xg = speed_caps(P, G.idx, C.dqv, C.fw)
+    torque = None if P.dyn is None or P.dyn.effort is None else _torque_data(G, P, d, C.fr, C.fa, C.extra)
+    fd2 = 2 * C.fv * d[:, None]
     av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
-    cap = np.minimum(np.minimum(xg, xcap), pair_caps(alpha, beta, av, bv, alpha_lo))
-    return IntervalRows(G.idx, alpha, beta, fv, xvv, cap, alpha_lo, xcap, np.stack([ta, tv]))
+
+    def rows(X):
+        """The rows and caps with the ``x_i`` margins folded at ``x_i <= X`` ``(m,)``."""
+        fold = np.minimum(C.cB * X[:, None, None], FOLD_MAX * lim)
+        L = np.broadcast_to(lim - fold, C.cB.shape)
+        alpha, beta, xcap = abs_rows(A2, B2, np.concatenate([L] * ROW_COPIES, axis=1).reshape(m, -1), n)
+        alpha_lo = None
+        if torque is not None:
+            alpha, alpha_lo, beta, xcap = _torque_rows(m, (alpha, beta, xcap), torque, X)
+        # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
+        cap = np.minimum(np.minimum(xg, xcap), pair_caps(alpha, beta, av, bv, alpha_lo))
+        return IntervalRows(G.idx, alpha, beta, C.fv, xvv, cap, alpha_lo, xcap,
+                            np.stack([ta, P.tau_v[G.idx]]), C.dqv, C.fw)
+
+    R = rows(np.zeros(m))
+    X = np.where(np.isfinite(R.cap), R.cap, 0.0)  # no fold where x is unbounded (the check reads it)
+    big = bool((C.cB * X[:, None, None] > FOLD_FLOOR * lim).any())
+    if torque is not None:
+        big = big or bool((torque[1] * X[:, None, None] > FOLD_FLOOR * torque[3]).any())
+    return rows(X) if big else R
 
 
-def _dynamic_rows(G, P, d, rows, f, fa, fw):
-    """The torque rows (offset, :func:`offset_rows`) beside the acceleration rows, and the tool-speed caps in the
-    velocity rows and at the interval's start. ``fa`` ``(m, R, F)``: features at the acceleration rows' points
-    (the constraint points, then the extra points), at fractions ``f`` ``(m, R)``; ``fw`` ``(m, Rv, F)`` at the
-    velocity rows' points.
+def speed_caps(P, idx, dqv, fw=None):
+    """The speed rows' bounds on ``x`` ``xvv`` ``(m, Rv)`` at points with ``q'`` ``dqv`` ``(m, Rv, n)`` (and tool
+    features ``fw``) of intervals ``idx``, and at each interval's start ``xg`` ``(m,)`` (the tighter of the two
+    intervals that share it), with the fractions ``tau_v`` (``tau_w``) of the limits imposed there."""
+    tv = P.tau_v[idx]
+    xvv = velocity_cap(dqv, tv[:, None, None] * P.vmax)  # inf where q' = 0 (padding)
+    tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[idx] / (1 - SAFETY)
+    xg = P.xv[idx] * tg**2
+    if P.dyn is not None and P.dyn.tool.size:
+        tw = P.tau_w[idx]
+        xvv = np.minimum(xvv, P.dyn.tool_cap(fw, tw[:, None]))
+        tgw = np.minimum(P.tau_w, np.concatenate([P.tau_w[:1], P.tau_w[:-1]]))[idx] / (1 - SAFETY)
+        xg = np.minimum(xg, P.xw[idx] * tgw**2)
+    return xvv, xg
+
+
+def update_speed_rows(G, P, sel, base):
+    """Recompute the speed rows of every interval (new fractions ``tau_v``, ``tau_w``; the prior points appended
+    to the ``base`` speed columns) and the caps of the intervals ``sel`` (positions in ``G.idx``: those whose
+    speed rows or start cap changed); the acceleration and torque rows stay."""
+    R = G.rows
+    fv, dqv, fw = R.fv[:, :base], R.dqv[:, :base], None if R.fw is None else R.fw[:, :base]
+    if P.prior[0].size:
+        fv, dqv, fw = _with_prior(G, P, fv, dqv, fw)
+    R.fv, R.dqv, R.fw = fv, dqv, fw
+    R.xvv, xg = speed_caps(P, G.idx, dqv, fw)
+    R.tau[1] = P.tau_v[G.idx]
+    idx = G.idx[sel]
+    fd2 = 2 * fv[sel] * P.delta[idx][:, None]
+    R.cap[sel] = np.minimum(np.minimum(xg[sel], R.xcap[sel]),
+                            pair_caps(R.alpha[sel], R.beta[sel], R.xvv[sel] / fd2, 1.0 / fd2,
+                                      None if R.alpha_lo is R.alpha else R.alpha_lo[sel]))
+
+
+def _copies(A, c):
+    """The coefficients of ``u`` of the ``ROW_COPIES`` rows imposed at each point ``(m, R, n)``: ``A + c`` and ``A - c``
+    side by side (``|y| + c |u|`` is the larger of ``|y + c u|`` and ``|y - c u|``). One row with ``A`` moved away
+    from zero by ``c`` holds only where ``u`` and the row's value have the same sign: the check then finds an
+    excess in most problems."""
+    return np.concatenate([A + c, A - c], axis=1)
+
+
+def _extra_margins(v, real):
+    """Bump margins of the extra constraint points ``(m, E, k)``: the interval's largest, zero for padding."""
+    return np.where(real[..., None], v.max(axis=1)[:, None], 0.0)
+
+
+def _torque_data(G, P, d, f, fa, extra):
+    """The torque rows' data, ``((At, b, c, cAt), cB, cC, e)``: ``At = a + 2 f Delta b`` ``(m, R, n)`` (the
+    coefficient of ``u``), ``b`` and ``c`` (the gravity load) from the features ``fa`` ``(m, R, F)`` at
+    fractions ``f`` ``(m, R)``; the bump margins ``cAt``, ``cB``, ``cC`` of ``At``, ``b`` and ``c`` from all
+    samples (:func:`armtraj.timing.rows.bump_margins`; ``extra``: which extra points are not padding); the
+    limits ``e`` ``(m, 1, n)``."""
+    dyn = P.dyn
+    a, b, c = dyn.torque_coefficients(fa)
+    At = a + 2 * (f * d[:, None])[..., None] * b
+    sa, sb, sc = dyn.torque_coefficients(G.feat)  # (m, S + 1, n) at every sample
+    fs = fractions(G.feat.shape[1])
+    straddle = straddling(P, G.idx, G.feat.shape[1])
+    marg = [bump_margins(v, straddle) for v in (sa + 2 * fs[None, :, None] * d[:, None, None] * sb, sb, sc)]
+    if extra is not None:
+        marg = [np.concatenate([v, _extra_margins(v, extra)], axis=1) for v in marg]
+    e = P.tau_t[G.idx][:, None, None] * dyn.effort
+    return (At, b, c, marg[0]), marg[1], marg[2], e
+
+
+def _torque_rows(m, rows, torque, X):
+    """The torque rows (offset, :func:`offset_rows`) beside the acceleration rows ``(alpha, beta, xcap)``:
+    ``(alpha, alpha_lo, beta, xcap)``. ``torque``: :func:`_torque_data`; ``X`` ``(m,)``: the bound on ``x_i``
+    the margins of ``b`` fold at.
 
     Torque at the fraction ``f`` with the interval's ``u`` and ``x(s) = x_i + 2 f Delta u``:
-    ``(a + 2 f Delta b) u + b x_i + c``.
+    ``(a + 2 f Delta b) u + b x_i + c = At u + b x_i + c``, imposed as ``|(At -+ cAt) u + b x_i + c| <= e - cC -
+    cB X`` (the margins as in :func:`group_rows`).
     """
-    alpha, beta, xcap, xvv, xg = rows
-    dyn, m = P.dyn, G.idx.size
-    alpha_lo = alpha
-    if dyn.effort is not None:
-        a, b, c = dyn.torque_coefficients(fa)
-        At = (a + 2 * (f * d[:, None])[..., None] * b).reshape(m, -1)
-        e = P.tau_t[G.idx][:, None] * np.tile(dyn.effort, fa.shape[1])[None, :]
-        up, dn, bt, xct = offset_rows(At, b.reshape(m, -1), c.reshape(m, -1), e)
-        alpha, alpha_lo = np.concatenate([alpha, up], axis=1), np.concatenate([alpha, dn], axis=1)
-        beta, xcap = np.concatenate([beta, bt], axis=1), np.minimum(xcap, xct)
-    if dyn.tool.size:
-        tw = P.tau_w[G.idx]
-        xvv = np.minimum(xvv, dyn.tool_cap(fw, tw[:, None]))
-        tgw = np.minimum(P.tau_w, np.concatenate([P.tau_w[:1], P.tau_w[:-1]]))[G.idx] / (1 - SAFETY)
-        xg = np.minimum(xg, P.xw[G.idx] * tgw**2)
-    return alpha, alpha_lo, beta, xcap, xvv, xg
+    alpha, beta, xcap = rows
+    (At, b, c, cAt), cB, cC, e = torque
+    lim = e - np.minimum(cC + cB * X[:, None, None], FOLD_MAX * e)
+    copies = lambda v: np.concatenate([v] * ROW_COPIES, axis=1).reshape(m, -1)  # noqa: E731
+    up, dn, bt, xct = offset_rows(_copies(At, cAt).reshape(m, -1), copies(b), copies(c),
+                                  copies(np.broadcast_to(lim, b.shape)))
+    return (np.concatenate([alpha, up], axis=1), np.concatenate([alpha, dn], axis=1),
+            np.concatenate([beta, bt], axis=1), np.minimum(xcap, xct))
 
 
 def update_rows(G, P, sel, new_points=True):
@@ -343,7 +497,8 @@ def update_rows(G, P, sel, new_points=True):
         R = group_rows(IntervalSamples(G.level, G.idx[sel], G.dq[sel], G.ddq[sel],
                                        feat=None if G.feat is None else G.feat[sel]), P, width=P.extra_width)
         for name in ROW_FIELDS[1:]:
-            getattr(G.rows, name)[sel] = getattr(R, name)
+            if getattr(R, name) is not None:
+                getattr(G.rows, name)[sel] = getattr(R, name)
         G.rows.tau[:, sel] = R.tau
         return
     R, idx = G.rows, G.idx[sel]

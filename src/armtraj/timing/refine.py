@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from .passes import MAX_STOPS, STOP_FLOOR, STOP_RTOL, backward_pass, forward_pass
-from .dynamic import add_extra
+from .path_geometry import path_derivatives, path_states
 from .peaks import EXCHANGE_RTOL, find_peaks
-from .problem import group_rows, update_rows
+from .problem import group_rows, update_rows, update_speed_rows
 from .rows import velocity_cap
 
 
@@ -33,6 +33,17 @@ PRIOR_RTOL = 2e-4
 #: ... until it is predicted below ``PRIOR_RTOL / PRIOR_MARGIN`` (the prediction assumes the worst case,
 #: a speed riding the velocity limit curve; the check after the solve does the rest).
 PRIOR_MARGIN = 1.0
+
+
+#: Before the first solve, each interval's velocity (and tool-speed) limits are lowered by this many times the
+#: excess between constraint points of a speed riding the velocity limit curve (:func:`_velocity_excess`: a
+#: property of the path and the grid), so that the check after the solve rarely finds one.
+VELOCITY_OVERSHOOT = 1.5
+
+
+#: ... where that excess, read from the path alone, is at most this (larger: a velocity limit curve rising without
+#: bound, where the acceleration limits keep the speed below it; read again with the speed's bound).
+RIDE_MAX = 0.05
 
 
 #: The tightening overshoots the measured excess by this factor (the next peaks then lie below the limits
@@ -90,10 +101,27 @@ def solve_and_tighten(P, x0, xf):
     (1e-4 at 100 grid points, 1e-6 at 1000, on the benchmark's splines).
     """
     (G,) = P.groups
+    # the speed limits lowered where a speed riding them would exceed them between constraint points (the
+    # acceleration and torque rows carry their own margins: group_rows); first from the path alone, then, where
+    # that said nothing (a limit curve rising without bound) or constraint points are added, with x <= cap
+    ride = np.maximum(_velocity_excess(P, np.full(P.delta.size, np.inf)), 0.0)
+    unsure = ride > RIDE_MAX
+    ride[unsure] = 0.0
+    tau_v, tau_w = P.tau_v, P.tau_w
+    P.tau_v, P.tau_w = tau_v / (1 + VELOCITY_OVERSHOOT * ride), tau_w / (1 + VELOCITY_OVERSHOOT * ride)
     G.rows = group_rows(G, P)
     cap = np.append(G.rows.cap, G.rows.cap[-1])
-    steps = _halvings(_velocity_excess(P, np.maximum(cap[:-1], cap[1:])))  # x <= cap
-    prior = _prior_points(P, G, steps.astype(int)) if steps.any() else 0
+    ride_cap = np.maximum(_velocity_excess(P, np.maximum(cap[:-1], cap[1:])), 0.0)  # x <= cap
+    steps = _halvings(ride_cap).astype(int)
+    fix = (steps > 0) | (unsure & (ride_cap > 0))
+    prior = 0
+    if fix.any():  # finer constraint points where steps > 0: the excess falls by 4 with each halving
+        ride[fix] = ride_cap[fix] / 4.0 ** np.minimum(steps[fix], MAX_PRIOR_STEPS)
+        P.tau_v, P.tau_w = tau_v / (1 + VELOCITY_OVERSHOOT * ride), tau_w / (1 + VELOCITY_OVERSHOOT * ride)
+        prior = _prior_points(P, G, steps) if steps.any() else 0
+        sel = np.flatnonzero(fix)  # and the next interval: its start's velocity cap is the tighter of the two
+        update_speed_rows(G, P, np.unique(np.concatenate([sel, sel + 1])).clip(0, P.delta.size - 1),
+                          G.rows.fv.shape[1])
     floors = {}
     for rounds in range(MAX_ROUNDS + 1):
         rows = [G.rows]
@@ -150,8 +178,9 @@ def solve_and_tighten(P, x0, xf):
 
 
 def _prior_points(P, G, steps):
-    """Constraint points at ``2**steps[i]`` times the density in the intervals with ``steps > 0``, evaluated on
-    the path; returns how many."""
+    """Speed-only constraint points at ``2**steps[i]`` times the density in the intervals with ``steps > 0``, the
+    path evaluated there (``P.prior``; the acceleration and torque rows need none: their margins hold between
+    the regular points); returns how many. The caller recomputes the speed rows (:func:`update_speed_rows`)."""
     L = G.level - 1  # the constraint points are at multiples of 1 / 2**L
     ii, ff = [], []
     for k in np.unique(steps[steps > 0]).tolist():
@@ -162,20 +191,12 @@ def _prior_points(P, G, steps):
         ii.append(np.repeat(idx, fr.size))
         ff.append(np.tile(fr, idx.size))
     i, f = np.concatenate(ii), np.concatenate(ff)
-    add_extra(P, i, f, P.grid[i] + f * P.delta[i])
-    # only the intervals with new points get new rows; the others' rows are padded to the new width with rows
-    # that never bind (as group_rows pads them: q' = q'' = 0), so the result equals a full recomputation
-    width = int(np.bincount(P.extra[0]).max())
-    pad = width - P.extra_width
-    if pad > 0:
-        R, m = G.rows, G.idx.size
-        n = P.vmax.size + (0 if P.dyn is None else P.dyn.n_torque)  # acceleration (and torque) rows per point
-        same = R.alpha_lo is R.alpha
-        R.alpha = np.concatenate([R.alpha, np.full((m, pad * n), np.inf)], axis=1)
-        R.alpha_lo = R.alpha if same else np.concatenate([R.alpha_lo, np.full((m, pad * n), np.inf)], axis=1)
-        R.beta = np.concatenate([R.beta, np.zeros((m, pad * n))], axis=1)
-        R.fv = np.concatenate([R.fv, np.full((m, pad), 0.5)], axis=1)
-        R.xvv = np.concatenate([R.xvv, np.full((m, pad), np.inf)], axis=1)
-    P.extra_width = width
-    update_rows(G, P, np.unique(i))  # the group holds every interval: positions are interval indices
+    s = P.grid[i] + f * P.delta[i]  # sorted: the paths' fast case
+    if P.dyn is None:
+        dq, feat = path_derivatives(P.path, s, "sample")[0], None
+    else:
+        q, dq, ddq = path_states(P.path, s, "sample")
+        feat = P.dyn.features(q, dq, ddq, torque=False)
+    P.prior = (i, f, dq, feat)
+    P.prior_width = int(np.bincount(i).max())
     return int(i.size)

@@ -161,6 +161,44 @@ def offset_rows(a, b, c, e):
     return up, dn, beta, xcap
 
 
+#: Margins of a row's value at a constraint point below this share of its limit are not folded into the limit
+#: (rounding noise: a cubic spline's fourth derivative is zero up to it).
+FOLD_FLOOR = 1e-12
+
+
+#: A fold takes at most this share of a limit (a grid coarser than the path's curvature allows: the check
+#: after the solve tightens the rest).
+FOLD_MAX = 0.5
+
+
+def bump_margins(vals, straddle=None):
+    """How far a quantity sampled at ``vals`` ``(m, S + 1, k)`` (``S`` even: every other sample a constraint point)
+    may rise between constraint points above the larger of its values at them: ``(m, S / 2 + 1, k)`` per
+    constraint point, covering the sub-intervals on both sides of it.
+
+    Between two constraint points ``2 h`` apart (``h`` the sample spacing) a function ``g`` lies at most
+    ``max |g''| (2 h)^2 / 8 = max |g''| h^2 / 2`` above the chord through its values there, so at most that
+    above the larger of them; ``h^2 |g''|`` is read as the second difference centred on each sample of the
+    sub-interval (exact for a quadratic ``g``: a joint's acceleration along a cubic spline). Second differences
+    across a knot of the path (``straddle``: ``(rows, cols)`` of the triples centred on sample ``cols + 1``) are
+    left out: the check reads those pieces.
+
+    >>> s = np.linspace(0.0, 1.0, 9)
+    >>> bump_margins((s * (1 - s))[None, :, None])[0, :, 0].tolist()  # g'' = -2, h = 1/8: 2 h^2 / 2
+    [0.015625, 0.015625, 0.015625, 0.015625, 0.015625]
+    """
+    m, S1, k = vals.shape
+    d2 = np.zeros(vals.shape)
+    d2[:, 1:-1] = np.abs(vals[:, :-2] - 2 * vals[:, 1:-1] + vals[:, 2:])
+    if straddle is not None and straddle[0].size:
+        d2[straddle[0], straddle[1] + 1] = 0.0
+    sub = 0.5 * np.maximum(np.maximum(d2[:, :-1:2], d2[:, 1::2]), d2[:, 2::2])  # (m, S / 2, k)
+    out = np.zeros((m, sub.shape[1] + 1, k))
+    out[:, :-1] = sub
+    np.maximum(out[:, 1:], sub, out=out[:, 1:])
+    return out
+
+
 def velocity_cap(dq, vmax):
     """``min_j (vmax_j / |q'_j|)^2`` ``(M,)``: the velocity bound on ``x = s'^2`` (inf where the path is still)."""
     with np.errstate(divide="ignore"):
@@ -261,13 +299,15 @@ class IntervalRows:
     alpha_lo: np.ndarray | None = None
     xcap: np.ndarray | None = None  # (m,) the rows' bound on x alone (rows with a = 0), within cap
     tau: np.ndarray | None = None  # (2, m) the fractions of amax and vmax the rows impose (Problem.tau_a, tau_v)
+    dqv: np.ndarray | None = None  # (m, Rv, n) q' at the speed rows' points
+    fw: np.ndarray | None = None  # (m, Rv, F) the features there (tool-speed limits), or None
 
     def __post_init__(self):
         if self.alpha_lo is None:
             self.alpha_lo = self.alpha
 
 
-ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap", "alpha_lo", "xcap")
+ROW_FIELDS = ("idx", "alpha", "beta", "fv", "xvv", "cap", "alpha_lo", "xcap", "dqv", "fw")
 
 
 @functools.lru_cache(maxsize=32)
@@ -309,3 +349,22 @@ def extra_columns(m, d, ek, ef, edq, eddq, width=0, efeat=None):
     f2 = np.zeros((m, emax))
     f2[ek, rank] = ef
     return A2.reshape(m, -1), B2.reshape(m, -1), fv2, dqv2, F2, fw, f2
+
+
+def speed_columns(m, ek, ef, edq, width=0, efeat=None):
+    """Speed rows at points ``(interval ek, fraction ef)`` strictly inside the intervals, with ``q' = edq`` ``(E, n)``
+    there (and features ``efeat`` ``(E, F)``), padded to the same count per interval (at least ``width``): ``(fv,
+    dqv, fw)`` ``(m, W)``, ``(m, W, n)``, ``(m, W, F)`` or None. Padding never binds (``q' = 0``)."""
+    n = edq.shape[1]
+    order = np.argsort(ek, kind="stable")
+    ek, ef, edq = ek[order], ef[order], edq[order]
+    count = np.bincount(ek, minlength=m)
+    W = max(int(count.max()) if m and ek.size else 0, int(width))
+    rank = np.arange(ek.size) - np.concatenate([[0], np.cumsum(count)[:-1]])[ek]
+    fv, dqv = np.full((m, W), 0.5), np.zeros((m, W, n))
+    fv[ek, rank], dqv[ek, rank] = ef, edq
+    fw = None
+    if efeat is not None:
+        fw = np.zeros((m, W, efeat.shape[1]))
+        fw[ek, rank] = efeat[order]
+    return fv, dqv, fw
