@@ -30,7 +30,7 @@ def test_integrate_is_the_motion_and_its_peaks_are_exact():
         assert position_after(v0, a0, ph) == p
         batch, none = positions_after(np.array([v0]), np.array([a0]), [(j, np.array([t])) for j, t in ph])
         assert not none.any() and batch[0] == p
-        t, x, dx, ddx, seen_v, seen_a = 0.0, 0.0, v0, a0, abs(v0), abs(a0)
+        x, dx, ddx, seen_v, seen_a = 0.0, v0, a0, abs(v0), abs(a0)
         for j, dt in ph:
             tau = np.linspace(0.0, dt, 2001)
             vel = dx + ddx * tau + 0.5 * j * tau**2

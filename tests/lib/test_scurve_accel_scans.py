@@ -22,3 +22,35 @@ def test_a_synchronised_duration_next_to_a_familys_feasible_edge(T):
     check = check_motion(traj, start=(P["p0"], P["v0"], P["a0"]), target=(P["pf"], P["vf"], P["af"]),
                          vmax=P["vmax"], amax=P["amax"], jmax=P["jmax"], state_rtol=1e-8, limit_rtol=1e-12)
     assert check.ok, str(check)
+
+
+def test_roots_of_finds_every_sign_change_to_the_last_bit():
+    # a seeded cubic with three known roots in the interval (and one with a root at a grid point): every root,
+    # refined to adjacent floats (the residual's sign changes across it), against numpy's roots
+    from armtraj.scurve.accel_scans import real_quadratic_roots, refine_root, roots_of, scan_grid
+
+    rng = np.random.default_rng(331)
+    for _ in range(40):
+        r = np.sort(rng.uniform(-1.0, 1.0, 3))
+        if np.min(np.diff(r)) < 0.1:  # (roots closer than the grid spacing, ~0.05 mid-interval, may pair up)
+            continue
+        c = np.poly(r) * rng.uniform(0.5, 2.0)
+
+        def f(x, c=c):
+            return float(np.polyval(c, x))
+
+        got = roots_of(f, -1.0, 1.0)
+        assert len(got) == 3
+        for x, want in zip(got, r):
+            assert x == pytest.approx(want, abs=1e-12)
+            lo, hi = np.nextafter(x, -2.0), np.nextafter(x, 2.0)
+            assert f(x) == 0.0 or f(lo) * f(hi) <= 0.0 or abs(f(x)) <= 8 * np.spacing(np.abs(c).sum())
+        a, b = r[0] - 0.3, 0.5 * (r[0] + r[1])  # a bracket of the first root alone
+        if f(a) * f(b) < 0:
+            assert refine_root(f, a, b, f(a), f(b)) == pytest.approx(r[0], abs=1e-12)
+        q = rng.normal(0, 1, 3)
+        want = np.sort(np.roots(q).real[np.abs(np.roots(q).imag) < 1e-12])
+        assert np.allclose(np.sort(real_quadratic_roots(*q)), want, rtol=1e-10, atol=1e-12)
+    xs = scan_grid(-2.0, 3.0, 64, anchors=[0.5, 7.0])
+    assert xs[0] == -2.0 and xs[-1] == 3.0 and np.all(np.diff(xs) > 0) and 0.5 in xs
+    assert roots_of(lambda x: x - 0.25, 0.0, 1.0, anchors=[0.25]) == [0.25]  # on a grid point: exactly

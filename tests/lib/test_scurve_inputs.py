@@ -56,3 +56,27 @@ def test_targets_outside_the_limits_are_refused_by_name(kwargs, match):
     says what and how to fix it (Ruckig refuses these too)."""
     with pytest.raises(ValueError, match=match):
         scurve([0.0, 0.0, 0.0], [1.0, -1.0, 0.5], 1.0, 1.0, 1.0, **kwargs)
+
+
+def test_as_floats_takes_every_form_of_the_same_numbers():
+    # a scalar, a list, a tuple, a float64 array, an int list: the same n floats; a wrong length, a NaN or a string
+    # is a ValueError that names the argument
+    from armtraj.scurve.inputs import as_floats, as_point, check_targets
+
+    rng = np.random.default_rng(351)
+    for n in (1, 3, 6):
+        x = rng.normal(0, 2, n)
+        want = x.tolist()
+        for form in (want, tuple(want), x, [np.float64(v) for v in want], x.reshape(1, n)[0]):
+            assert as_floats(form, "v0", n) == want
+        assert as_floats(2.5, "v0", n) == [2.5] * n and as_floats(2, "v0", n) == [2.0] * n
+        assert as_point(x, "p0") == want and as_point(x.tolist(), "p0") == want
+    with pytest.raises(ValueError, match=r"v0 must be a scalar or have shape \(3,\)"):
+        as_floats([1.0, 2.0], "v0", 3)
+    with pytest.raises(ValueError, match="a0 must be finite, got nan at index 1"):
+        as_floats([0.0, np.nan], "a0", 2)
+    with pytest.raises(ValueError, match="vf must be"):
+        as_floats("fast", "vf", 2)
+    check_targets([0.5], [0.0], [1.0], [1.0], [1.0])  # inside: no error
+    with pytest.raises(ValueError, match=r"\|vf\[0\]\| = 2.0 exceeds vmax\[0\]"):
+        check_targets([2.0], [0.0], [1.0], [1.0], [1.0])

@@ -48,3 +48,28 @@ def test_power_of_two_units_plan_the_same_motion_bit_for_bit(space, time):
         for a, b in zip(base.segments, other.segments):
             assert np.array_equal(b.local, a.local * space / time ** np.arange(a.local.shape[1] - 1, -1, -1))
         assert other.info["duration"] == base.info["duration"] * time
+
+
+def test_plan_units_are_powers_of_two_that_bring_the_limits_near_one():
+    # limits all in [1/16, 16]: the user's units; else a time unit 2**b and per axis a length unit 2**e with amax in
+    # [1/2, 2] in plan units and e - b even (so square roots of velocities and jerks are exact), every conversion a
+    # power of two (exact: there and back bit for bit)
+    from armtraj.scurve.units import PlanUnits
+
+    rng = np.random.default_rng(321)
+    assert PlanUnits([1.0, 16.0], [0.0625, 2.0], [3.0, 9.0]).identity
+    for _ in range(100):
+        n = int(rng.integers(1, 7))
+        vmax, amax, jmax = (10.0 ** rng.uniform(-8, 8, n) for _ in range(3))
+        units = PlanUnits(vmax.tolist(), amax.tolist(), jmax.tolist())
+        b, e = units.time, np.array(units.length)
+        assert np.all((e - b) % 2 == 0)
+        plan_a = np.array(units.to_plan(amax.tolist(), 2))
+        assert np.all((plan_a >= 0.5) & (plan_a <= 2.0)) and np.array_equal(plan_a, np.ldexp(amax, 2 * b - e))
+        for order, x in enumerate((rng.normal(0, 3, n), vmax, amax, jmax)):
+            assert units.from_plan(units.to_plan(x.tolist(), order), order) == x.tolist()
+        # the time unit: the geometric mean over the axes of sqrt(vmax / jmax), to a power of two
+        assert abs(b - np.mean(np.log2(vmax / jmax)) / 2) <= 0.5
+        assert units.times([1.0, 3.0]) == [2.0**b, 3.0 * 2.0**b]
+        info = units.info({"duration": 1.5, "axis_durations": [1.0] * n, "axis_jerk": [1.0] * n})
+        assert info["duration"] == 1.5 * 2.0**b and info["axis_jerk"] == units.from_plan([1.0] * n, 3)
