@@ -228,8 +228,7 @@ class TrajectoryLike(GeometricPath):
         while True:
             t = np.unique(np.concatenate([np.linspace(a, b, per + 1) for a, b in zip(knots[:-1], knots[1:])]))
             q, qd, qdd = self._motion(t)
-            y = np.stack([q, qd, qdd], axis=1)  # (N, 3, n): value and two derivatives at each node
-            pp = PPoly.from_bernstein_basis(BPoly.from_derivatives(t, y, extrapolate=False))
+            pp = PPoly.from_bernstein_basis(BPoly(quintic_hermite_bernstein(t, q, qd, qdd), t, extrapolate=False))
             check = (t[:-1, None] + np.diff(t)[:, None] * np.array([0.25, 0.5, 0.75])).ravel()
             exact = self._motion(check)[0]
             err = float(np.abs(pp(check) - exact).max())
@@ -400,3 +399,29 @@ def as_path(path: Any, name: str = "path") -> GeometricPath:
     if int(wrapped.n_axes) < 1:
         raise ValueError(f"{name} must have at least one axis, got n_axes = {wrapped.n_axes}")
     return wrapped
+
+
+def quintic_hermite_bernstein(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """Bernstein coefficients ``(6, N - 1, n)`` of the quintic Hermite pieces through ``(q, qd, qdd)`` at ``t``.
+
+    The piece on ``[t_i, t_i+1]`` (width ``h``) matches value, first and second
+    derivative at both ends: ``b0 = q_i``, ``b1 = b0 + h qd_i / 5``,
+    ``b2 = 2 b1 - b0 + h^2 qdd_i / 20`` and the mirror image from the right end
+    (a degree-5 Bernstein polynomial's end derivatives are ``5 (b1 - b0) / h``
+    and ``20 (b2 - 2 b1 + b0) / h^2``): what ``BPoly.from_derivatives`` builds
+    one interval at a time, here for every interval at once.
+
+    >>> import numpy as np
+    >>> from scipy.interpolate import BPoly
+    >>> t = np.array([0.0, 0.5, 2.0]); q = t[:, None] ** 3
+    >>> c = quintic_hermite_bernstein(t, q, 3 * t[:, None] ** 2, 6 * t[:, None])
+    >>> bool(np.allclose(BPoly(c, t)(1.2), 1.2 ** 3))
+    True
+    """
+    h = np.diff(t)[:, None]
+    b0, b5 = q[:-1], q[1:]
+    b1 = b0 + h * qd[:-1] / 5.0
+    b4 = b5 - h * qd[1:] / 5.0
+    b2 = 2.0 * b1 - b0 + h * h * qdd[:-1] / 20.0
+    b3 = 2.0 * b4 - b5 + h * h * qdd[1:] / 20.0
+    return np.stack([b0, b1, b2, b3, b4, b5])

@@ -293,3 +293,29 @@ def test_at_rate_and_to_ppoly_of_random_motions(seed, kind, hz):
     assert pp.exact
     np.testing.assert_allclose(pp(s.t), p, rtol=EXACT_RTOL, atol=EXACT_RTOL * _size(p))
     np.testing.assert_allclose(pp.derivative(2)(s.t), a, rtol=1e-9, atol=1e-9 * (_size(a) + _size(p)))
+
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_fit_pieces_are_scipys_quintic_hermite_pieces_built_at_once(seed):
+    """interfaces.quintic_hermite_bernstein builds, for every interval at once, what BPoly.from_derivatives builds one
+    interval at a time: the same coefficients, and value, slope and curvature equal to the data at both ends of
+    every piece (times scaled by 1e-3 to 1e3)."""
+    from scipy.interpolate import BPoly
+
+    from armtraj.interfaces import quintic_hermite_bernstein
+
+    rng = np.random.default_rng(seed)
+    gaps = rng.uniform(0.2, 2.0, int(rng.integers(1, 40)))  # widths within 10x of each other: derivatives of
+    t = (rng.uniform(-5, 5) + np.concatenate([[0.0], np.cumsum(gaps)])) * 10.0 ** rng.uniform(-3, 3)  # order k ~ 1/h^k
+    n = int(rng.integers(1, 7))
+    q, qd, qdd = (rng.normal(size=(t.size, n)) for _ in range(3))
+    ours = BPoly(quintic_hermite_bernstein(t, q, qd, qdd), t)
+    scipys = BPoly.from_derivatives(t, np.stack([q, qd, qdd], axis=1))
+    np.testing.assert_allclose(ours.c, scipys.c, rtol=0, atol=1e-13 * max(np.abs(scipys.c).max(), 1.0))
+    for k, y in enumerate((q, qd, qdd)):
+        d = ours.derivative(k) if k else ours
+        tol = 1e-8 * np.abs(y).max()
+        np.testing.assert_allclose(d(t[:-1]), y[:-1], rtol=0, atol=tol)  # each piece's left end
+        right = [BPoly(d.c[:, i:i + 1], t[i:i + 2])(t[i + 1]) for i in range(t.size - 1)]  # the piece itself
+        np.testing.assert_allclose(np.array(right), y[1:], rtol=0, atol=tol)  # at its right end
