@@ -33,3 +33,39 @@ def test_scans_batched_give_the_scalar_profiles_floats():
                 assert f == 0.0
             else:
                 assert f == integrate(0.0, v0, a0, c1 + [(0.0, t4)] + c2)[0] - D
+
+
+def test_step1_profiles_reach_the_target_and_the_fastest_is_ruckigs():
+    # every profile step 1 keeps ends in (D, vf, af) within the limits, sorted by duration; the fastest is Ruckig's
+    # minimum time for the axis alone
+    import pytest
+    import ruckig
+
+    from armtraj.scurve.accel_profiles import integrate
+    from armtraj.scurve.accel_step1 import step1
+
+    rng = np.random.default_rng(371)
+    compared = 0
+    for _ in range(90):
+        V, A, J = 10.0 ** rng.uniform(-1, 1, 3)
+        v0, vf = rng.uniform(-V, V, 2)
+        a0, af = rng.uniform(-A, A, 2) * (rng.random(2) < 0.8)
+        if abs(v0 + a0 * abs(a0) / (2 * J)) > V or abs(vf - af * abs(af) / (2 * J)) > V:
+            continue  # (a start bound to pass vmax brakes first; a target so is refused)
+        D = float(rng.normal(0, 4))
+        profiles = step1(D, v0, a0, vf, af, V, A, J)
+        assert profiles and [T for T, _ in profiles] == sorted(T for T, _ in profiles)
+        for T, ph in profiles:
+            p, v, a, vpk, apk = integrate(0.0, v0, a0, ph)
+            assert sum(t for _, t in ph) == T and all(t >= 0.0 for _, t in ph)
+            assert abs(p - D) <= 1e-10 * (abs(D) + abs(v0) + abs(vf) + V * T)
+            assert abs(v - vf) <= 1e-10 * V and abs(a - af) <= 1e-11 * A
+            assert vpk <= V * (1 + 1e-12) and apk <= A * (1 + 1e-12)
+        inp, out, otg = ruckig.InputParameter(1), ruckig.Trajectory(1), ruckig.Ruckig(1)
+        inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [v0], [a0]
+        inp.target_position, inp.target_velocity, inp.target_acceleration = [D], [vf], [af]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [V], [A], [J]
+        if otg.calculate(inp, out) == ruckig.Result.Working:
+            compared += 1
+            assert profiles[0][0] == pytest.approx(out.duration, rel=1e-9)
+    assert compared >= 40
