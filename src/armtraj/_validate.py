@@ -14,9 +14,9 @@ from numbers import Real
 import numpy as np
 
 _FLOATS = (float, int)
-#: The dtype of a native float64 array (one object: ``arr.dtype is _FLOAT64`` is a cheap first test; any other
+#: The dtype of a native float64 array (one object: ``arr.dtype is FLOAT64`` is a cheap first test; any other
 #: dtype goes through :func:`array`, which says what is wrong or converts).
-_FLOAT64 = np.dtype(np.float64)
+FLOAT64 = np.dtype(np.float64)
 
 
 def array(value, name: str) -> np.ndarray:
@@ -29,7 +29,7 @@ def array(value, name: str) -> np.ndarray:
     if value is None:
         raise ValueError(f"{name} must be numeric, got None")
     if isinstance(value, np.ndarray):
-        if value.dtype is _FLOAT64 or value.dtype == np.float64:
+        if value.dtype is FLOAT64 or value.dtype == np.float64:
             return value
         _refuse_kind(value.dtype.kind, value, name)
     elif type(value) is list or type(value) is tuple:
@@ -142,7 +142,7 @@ def positive(value, name: str) -> float:
 
 def _axes(value, name: str, n_axes: int) -> np.ndarray:
     """``value`` as an ``(n_axes,)`` float array: a scalar broadcast, else the right length (values unchecked)."""
-    if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (n_axes,):
+    if type(value) is np.ndarray and value.dtype is FLOAT64 and value.shape == (n_axes,):
         return value  # the usual vector, as it is
     arr = array(value, name)
     if arr.ndim == 0:
@@ -282,7 +282,7 @@ def axis_names(names, n_axes: int) -> tuple[str, ...]:
 
 def endpoints(p0, pf) -> tuple[np.ndarray, np.ndarray]:
     """Start and end positions as two 1-D float arrays of one length >= 1 (a scalar is one axis; not checked finite)."""
-    if type(p0) is np.ndarray and type(pf) is np.ndarray and p0.dtype is _FLOAT64 and pf.dtype is _FLOAT64:
+    if type(p0) is np.ndarray and type(pf) is np.ndarray and p0.dtype is FLOAT64 and pf.dtype is FLOAT64:
         shape = p0.shape
         if len(shape) == 1 and shape[0] and shape == pf.shape:  # the usual input: two float vectors of one length
             return p0, pf

@@ -33,6 +33,7 @@ import numpy.typing as npt
 from . import _validate
 from ._polynomial import derivative_tables, horner_pieces, pad, power_sum, shift_coeffs
 from ._polynomial import stretched  # noqa: F401 (still armtraj.trajectory.stretched)
+from ._validate import FLOAT64
 from .interfaces import MAX_SAMPLES  # noqa: F401 (still armtraj.trajectory.MAX_SAMPLES)
 from .interfaces import FIT_RTOL, TrajectoryLike
 from .samples import Samples
@@ -47,7 +48,6 @@ TIME_TOL = 1e-9
 #: Most a piece may change length (relative) when :func:`concatenate` moves it to a later start time.
 _REGRID_RTOL = 1e-6
 _EPS = np.finfo(float).eps
-_FLOAT64 = np.dtype(np.float64)  # a native float64 array's dtype (the one object: an ``is`` test)
 
 
 def _coefficient_array(value, name) -> np.ndarray:
@@ -360,7 +360,7 @@ class Trajectory(TrajectoryLike):
         Horner's rule in place piece by piece over derivative tables built
         once (:func:`armtraj._polynomial.horner_pieces`).
         """
-        if type(t) is not np.ndarray or t.dtype is not _FLOAT64:
+        if type(t) is not np.ndarray or t.dtype is not FLOAT64:
             t = _validate.array(t, "t")
         ndim, size = t.ndim, t.size
         if ndim > 1:
