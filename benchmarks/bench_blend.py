@@ -27,6 +27,7 @@ jerk table alone); ``section()`` returns ``(markdown, data)``.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import sys
@@ -63,37 +64,51 @@ def cases():
     return out
 
 
-def toppra_pieces(path, vmax, amax, grids):
-    """toppra (seidel, its default interpolation scheme) rest to rest on every piece of ``path``: the total duration.
+def _toppra_piece(piece, vmax, amax, sigma):
+    """toppra (seidel, its default interpolation scheme) rest to rest on one piece (no cusp) at the grid
+    ``sigma`` (fractions of the piece's length, increasing from 0 to 1): ``sd``, its path speed ``ds/dt`` there.
 
-    Each piece is given to toppra in units of its length (``s / L`` from 0 to 1, positions and limits
-    divided by ``L``: the same durations; a 1e-6 rad piece as well conditioned as a long one), on a
-    uniform grid of ``grids[k]`` points with the piece's knots added.
+    The piece is given to toppra in units of its length (``s / L`` from 0 to 1, positions and limits
+    divided by ``L``: the same durations; a 1e-6 rad piece as well conditioned as a long one).
     """
     import toppra as ta
     from toppra.interpolator import AbstractGeometricPath
 
+    s0, L = piece.t0, piece.length
+
+    class Unit(AbstractGeometricPath):
+        def __call__(self, sigma, order=0):
+            return piece.evaluate(s0 + L * np.atleast_1d(sigma))[order] * L ** (order - 1)
+
+        dof = property(lambda self: piece.n_axes)
+        path_interval = property(lambda self: np.array([0.0, 1.0]))
+
+    cons = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1) / L),
+            ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1) / L)]
+    algo = ta.algorithm.TOPPRA(cons, Unit(), gridpoints=sigma, solver_wrapper="seidel")
+    _, sd, _, _ = algo.compute_parameterization(0.0, 0.0, return_data=True)
+    if sd is None:
+        raise RuntimeError(f"toppra finds no parameterisation on a piece of {piece!r}")
+    return L * np.asarray(sd, dtype=float)
+
+
+def _law_duration(grid, sd):
+    """Duration of a law with constant ``s''`` between grid points (infinite where it stalls: ``sd`` 0 twice)."""
+    with np.errstate(divide="ignore"):
+        return float(np.sum(2 * np.diff(grid) / (sd[:-1] + sd[1:])))
+
+
+def toppra_pieces(path, vmax, amax, grids):
+    """toppra rest to rest on every piece of ``path`` (:func:`_toppra_piece`): the total duration.
+
+    Piece ``k`` on a uniform grid of ``grids[k]`` points with its knots added.
+    """
     total = 0.0
     for piece, n_grid in zip(path.pieces(), grids):
-        s0, L = piece.t0, piece.length
-
-        class Unit(AbstractGeometricPath):
-            def __call__(self, sigma, order=0, _p=piece, _s0=s0, _L=L):
-                return _p.evaluate(_s0 + _L * np.atleast_1d(sigma))[order] * _L ** (order - 1)
-
-            dof = property(lambda self, _p=piece: _p.n_axes)
-            path_interval = property(lambda self: np.array([0.0, 1.0]))
-
-        grid = np.unique(np.concatenate([np.linspace(0.0, 1.0, n_grid), (piece.breakpoints - s0) / L]))
-        grid = grid[(grid >= 0) & (grid <= 1)]
-        cons = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1) / L),
-                ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1) / L)]
-        algo = ta.algorithm.TOPPRA(cons, Unit(), gridpoints=grid, solver_wrapper="seidel")
-        _, sd, _, _ = algo.compute_parameterization(0.0, 0.0, return_data=True)
-        if sd is None:
-            raise RuntimeError(f"toppra finds no parameterisation on a piece of {path!r}")
-        sd = np.asarray(sd, dtype=float)
-        total += float(np.sum(2 * np.diff(grid) / (sd[:-1] + sd[1:])))
+        knots = (piece.breakpoints - piece.t0) / piece.length
+        sigma = np.unique(np.concatenate([np.linspace(0.0, 1.0, n_grid), knots]))
+        sigma = sigma[(sigma >= 0) & (sigma <= 1)]
+        total += _law_duration(piece.length * sigma, _toppra_piece(piece, vmax, amax, sigma))
     return total
 
 
@@ -229,11 +244,201 @@ def jerk_section():
     return render_jerk(rows), rows
 
 
+# --- issue 21's share goal, over a distribution --------------------------------------------------------------
+
+SHARE_SEED = 2122
+SHARE_COUNT = 200
+SHARE_DEVIATIONS = (0.05, 0.2)  # the fuzz draw's max_deviation values >= 0.05 (times the problem's scale)
+#: Our grid points closer than this (relative to their piece's length) to the next are one point for toppra: our
+#: grid has points a few ulps beside the knots, where toppra's path speed rounds to 0 twice (a stall).
+MERGE_RTOL = 1e-9
+PEAK_SAMPLES = 8  # samples per grid interval of toppra's law where its peak ratio is sampled
+
+
+def share_cases(count: int = SHARE_COUNT, seed: int = SHARE_SEED, m_max: int | None = None):
+    """``[dict(points, vmax, amax, max_deviation, scale)]``: the share's seeded problems.
+
+    Drawn as ``tests/fuzz/harness.py``'s ``_blend_draw`` draws the fuzz's: the tests' waypoints
+    (2-7 joints, 3-50 points, steps of 1e-6, 0.02-0.6 and 3 rad, repeats, collinear continuations and
+    U-turns; ``m_max`` caps the points), scaled by ``10^U(-3, 3)`` (a change of units), ``vmax`` U(0.5, 3)
+    and ``amax`` U(1, 10) per joint times the scale; ``max_deviation`` 0.05 or 0.2 (equally likely) times
+    the scale: the fuzz's deviations of at least 0.05 rad.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        pts = waypoints(rng, m=None if m_max is None else int(rng.integers(3, m_max + 1)))
+        n = pts.shape[1]
+        scale = float(10.0 ** rng.uniform(-3, 3))
+        out.append(dict(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale,
+                        amax=rng.uniform(1.0, 10.0, n) * scale,
+                        max_deviation=float(rng.choice(SHARE_DEVIATIONS)) * scale, scale=scale))
+    return out
+
+
+def toppra_on_grid(path, vmax, amax, grid):
+    """toppra rest to rest on every piece of ``path`` at the points of ``grid`` (arc lengths) in its span.
+
+    Points within ``MERGE_RTOL`` of the piece's length of the next are merged (the later kept).
+
+    Returns ``(duration, peak)``: the total duration (infinite if a piece stalls) and the largest
+    ratio of a joint velocity or acceleration to its limit on toppra's motion (``PEAK_SAMPLES`` per
+    grid interval and its ends; a sampled peak is at most the true one).
+    """
+    total, peak = 0.0, 0.0
+    for piece in path.pieces():
+        g = grid[(grid >= piece.t0) & (grid <= piece.tf)]
+        sigma = np.unique(np.clip(np.concatenate([[0.0], (g - piece.t0) / piece.length, [1.0]]), 0.0, 1.0))
+        sigma = sigma[np.concatenate([np.diff(sigma) > MERGE_RTOL, [True]])]  # 1 kept, and the later of a close pair
+        sigma[0] = 0.0
+        s = piece.t0 + piece.length * sigma
+        sd = _toppra_piece(piece, vmax, amax, sigma)
+        total += _law_duration(s, sd)
+        x = sd * sd
+        ds = np.diff(s)
+        u = np.diff(x) / (2 * ds)  # s'' on each interval
+        f = np.concatenate([[0.0], (np.arange(PEAK_SAMPLES) + 0.5) / PEAK_SAMPLES])
+        at = s[:-1, None] + ds[:, None] * f  # right of each grid point, and inside its interval ...
+        at = np.concatenate([at, np.nextafter(s[1:], -np.inf)[:, None]], axis=1)  # ... and left of the next
+        xs = np.maximum(x[:-1, None] + 2 * u[:, None] * (at - s[:-1, None]), 0.0)
+        _, dq, ddq = piece.evaluate(np.clip(at, piece.t0, piece.tf).ravel())
+        dq, ddq = dq.reshape(at.shape + (-1,)), ddq.reshape(at.shape + (-1,))
+        qd = dq * np.sqrt(xs)[..., None]
+        qdd = dq * u[:, None, None] + ddq * xs[..., None]
+        peak = max(peak, float(np.max(np.abs(qd) / vmax)), float(np.max(np.abs(qdd) / amax)))
+    return total, peak
+
+
+def share_row(case) -> dict:
+    """One share problem: the spline's duration, and per blend kind ours, toppra's on our grid and its peak.
+
+    A planner that raises is recorded (``"failed"``: its message) and its duration is infinite: it counts
+    against it (ours not shorter than the spline; a failing toppra not shorter than ours).
+    """
+    import armtraj
+    from armtraj.blend import KINDS, blend_through
+
+    pts, vmax, amax, dev = case["points"], case["vmax"], case["amax"], case["max_deviation"]
+    out = {"joints": pts.shape[1], "points": pts.shape[0], "deviation": dev / case["scale"], "failed": {}}
+    try:
+        out["spline_s"] = spline_plan(pts, vmax, amax).tf
+    except ValueError as exc:
+        out["spline_s"], out["failed"]["spline"] = math.inf, str(exc)[:200]
+    for kind in KINDS:
+        t0 = time.process_time()
+        path = blend_through(pts, dev, kind=kind)
+        row = {"cusps": int(path.cusps.size)}
+        try:
+            motion = armtraj.time_optimal(path, vmax, amax)
+        except ValueError as exc:
+            out["failed"][kind] = str(exc)[:200]
+            out[kind] = {**row, "ours_s": math.inf, "toppra_s": math.nan, "toppra_peak": math.nan, "n_grid": 0,
+                         "grid_error": math.nan, "cpu_s": time.process_time() - t0}
+            continue
+        row.update(ours_s=motion.tf, n_grid=int(motion.grid.size), cpu_s=time.process_time() - t0,
+                   grid_error=float(motion.info.get("grid_error", np.nan)))
+        try:
+            row["toppra_s"], row["toppra_peak"] = toppra_on_grid(path, vmax, amax, motion.grid)
+        except RuntimeError as exc:
+            out["failed"][f"toppra/{kind}"] = str(exc)[:200]
+            row["toppra_s"], row["toppra_peak"] = math.inf, math.nan
+        out[kind] = row
+    return out
+
+
+def share_rows(cases, jobs: int = 1):
+    """:func:`share_row` of every case, in order, on ``jobs`` processes (the durations do not depend on them)."""
+    if jobs <= 1:
+        return [share_row(c) for c in cases]
+    from concurrent.futures import ProcessPoolExecutor
+
+    rows = []
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for k, r in enumerate(pool.map(share_row, cases, chunksize=1)):
+            rows.append(r)
+            if (k + 1) % 20 == 0:
+                print(f"share: {k + 1}/{len(cases)} problems", file=sys.stderr, flush=True)
+    return rows
+
+
+def share_summary(rows, kind) -> dict:
+    """The share goal's numbers for one kind: counts, ratios to the spline, and against toppra."""
+    ours = np.array([r[kind]["ours_s"] for r in rows])
+    ratio = ours / np.array([r["spline_s"] for r in rows])
+    toppra = np.array([r[kind]["toppra_s"] for r in rows])
+    peak = np.array([r[kind]["toppra_peak"] for r in rows])
+    longer = ours > toppra
+    return {"problems": len(rows), "shorter": int(np.sum(ratio < 1)), "median": float(np.median(ratio)),
+            "worst": float(np.nanmax(ratio)), "no_longer": int(np.sum(ours <= toppra)),
+            "stalls": int(np.sum(np.isinf(toppra))), "failed": sum(kind in r["failed"] for r in rows),
+            "toppra_failed": sum(f"toppra/{kind}" in r["failed"] for r in rows),
+            "longer_worst": float(np.max(ours[longer] / toppra[longer], initial=1.0)),
+            "longer_min_peak": float(np.min(peak[longer], initial=np.inf)),
+            "cpu_s": float(sum(r[kind]["cpu_s"] for r in rows))}
+
+
+def render_share(rows) -> str:
+    """The share goal's markdown from its rows."""
+    from armtraj.blend import KINDS
+
+    lines = [
+        f"Issue 21's share goal on {len(rows)} random waypoint problems (seed {SHARE_SEED}; drawn as the fuzz "
+        f"harness's blend problems, 2-7 joints, 3-50 waypoints with repeats, collinear points, U-turns and steps "
+        f"of 1e-6 and 3 rad, scaled by 10^U(-3, 3), vmax U(0.5, 3), amax U(1, 10) per joint, max_deviation "
+        f"0.05 or 0.2 rad, all times the scale): blend_through + time_optimal against spline_through "
+        f"(chord-length times) + time_optimal through the same waypoints (the goal: shorter on at least 90 %), "
+        f"and against toppra rest to rest between the cusps at our own grid points (points within "
+        f"{MERGE_RTOL:g} of a piece's length merged; the goal: no longer; \"stalls\": toppra never arrives or "
+        f"finds no parameterisation; where ours is longer, toppra's motion exceeds the limits between its grid "
+        f"points by at least the peak shown, sampled). \"fails\": time_optimal raised on our path (counted as "
+        f"not shorter). CPU: blend_through + time_optimal, all problems.",
+        "",
+        "| blend | shorter than spline | ours / spline (median, worst) | fails | no longer than toppra (stalls) "
+        "| longer: worst ours / toppra, toppra's least peak (count) | CPU s |",
+        "|---|---:|---|---:|---:|---|---:|",
+    ]
+    for kind in KINDS:
+        m = share_summary(rows, kind)
+        longer = m["problems"] - m["no_longer"]
+        lines.append(
+            f"| {kind} | {m['shorter']}/{m['problems']} ({100 * m['shorter'] / m['problems']:.1f} %) | "
+            f"{m['median']:.4f}, {m['worst']:.4f} | {m['failed']} | {m['no_longer']}/{m['problems']} ({m['stalls']}) | "
+            + (f"{m['longer_worst']:.6f}, {m['longer_min_peak']:.6f} ({longer}) | " if longer else "none | ")
+            + f"{m['cpu_s']:.0f} |"
+        )
+    return "\n".join(lines)
+
+
+def share_section(count: int = SHARE_COUNT, jobs: int = 1):
+    rows = share_rows(share_cases(count), jobs)
+    return render_share(rows), rows
+
+
 def section():
     rows = [row(*c) for c in cases()]
     jerk_md, jerk_rows = jerk_section()
-    return render(rows) + "\n\n" + jerk_md, {"blend": rows, "jerk": jerk_rows}
+    share_md, share = share_section(jobs=min(2, os.cpu_count() or 1))
+    return render(rows) + "\n\n" + jerk_md + "\n\n" + share_md, {"blend": rows, "jerk": jerk_rows, "share": share}
+
+
+def main(argv=None):
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jerk", action="store_true", help="the jerk table alone")
+    ap.add_argument("--share", action="store_true", help="issue 21's share goal alone (random problems)")
+    ap.add_argument("--count", type=int, default=SHARE_COUNT, help=f"problems for --share (default {SHARE_COUNT})")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes for --share")
+    ap.add_argument("--json", help="with --share: also write its rows to this file")
+    args = ap.parse_args(argv)
+    if args.share:
+        md, rows = share_section(args.count, args.jobs)
+        if args.json:
+            Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
+        print(md)
+    else:
+        print(jerk_section()[0] if args.jerk else section()[0])
 
 
 if __name__ == "__main__":
-    print(jerk_section()[0] if "--jerk" in sys.argv[1:] else section()[0])
+    main()

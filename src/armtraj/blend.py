@@ -11,9 +11,12 @@ Each corner, with unit directions ``y1`` (in) and ``y2`` (out) and the turning
 angle ``alpha`` between them, gets a blend that leaves the first segment at
 ``w - l y1`` and joins the second at ``w + l y2``; the *tangent length* ``l``
 is the largest that keeps the deviation within ``max_deviation`` and the blend
-within half of each neighbouring segment (so that blends never overlap; Kunz &
-Stilman's eq. 3 with their cap at half a segment; where two blends would leave a
-sliver of a run between them, they meet exactly instead, see :func:`_touching`):
+within what the neighbouring corners leave of each of its segments, so that
+blends never overlap: Kunz & Stilman's eq. 3 with their cap at half a segment,
+and beyond half where the corner at the segment's other end takes less (a
+smaller blend or a straight pass; not toward a cusp or the first or last
+waypoint, where the motion stops; see :func:`_widened`); where two blends would leave a sliver of a run between them,
+they meet exactly instead (:func:`_touching`):
 
 ``kind="circular"``
     A circular arc (their Sec. III). Its deviation, the distance from ``w`` to
@@ -145,8 +148,10 @@ class BlendedPath(GeometricPath):
         The bound asked for (units of the joints).
     tangent_length : ndarray, shape (m - 2,)
         Per interior waypoint: how far along each of its segments its blend
-        reaches (0 for a straight pass or a cusp); at most half of either
-        segment (more by up to ``MIN_RUN_RTOL`` of it where two blends meet).
+        reaches (0 for a straight pass or a cusp): with the blend at the
+        segment's other end at most the segment (half of it where both need
+        more), all of it but ``2 MIN_RUN_RTOL`` beside a straight pass, and at
+        most half of it beside a cusp or the first or last waypoint.
     deviation : ndarray, shape (m - 2,)
         Per interior waypoint: its distance to the path (to the middle of its
         blend, the nearest point), computed from the evaluated path; at most
@@ -378,8 +383,10 @@ def blend_through(points: npt.ArrayLike, max_deviation: float, *, kind: str = "c
 
     Kunz and Stilman's path (TOTG, RSS 2012, Sec. III; see :mod:`armtraj.blend`):
     exact through the first and last waypoint, and at every interior one a blend
-    tangent to both neighbouring segments, reaching along each at most half of it
-    (blends never overlap) and passing within ``max_deviation`` of the waypoint.
+    tangent to both neighbouring segments, reaching along each at most what the
+    corner at its other end leaves of it (half where both need more, and half
+    beside a cusp or an end: blends never overlap) and passing within
+    ``max_deviation`` of the waypoint.
     Time it with :func:`armtraj.time_optimal`, which stops at the cusps.
 
     Parameters
@@ -448,7 +455,8 @@ def _tangent_lengths(kind, c: _Corners, seg, delta):
     """Per corner: the largest tangent length within ``delta`` and half of either neighbouring segment, the
     straight runs between two blends none or at least ``MIN_RUN_RTOL`` of their segment (:func:`_touching`); and
     whether the corner is a cusp (tangent length 0: ``delta = 0``, or a blend whose radius would be below
-    ``MIN_RADIUS_RTOL`` or whose length below ``MIN_PIECE_RTOL`` of the path's length)."""
+    ``MIN_RADIUS_RTOL`` or whose length below ``MIN_PIECE_RTOL`` of the path's length, at half segments). Then
+    every blend grown into what its neighbours leave (:func:`_widened`)."""
     total = seg.sum()
     blended = ~c.straight & (delta > 0)
     bound = np.zeros(blended.size)  # the tangent length delta allows
@@ -461,7 +469,54 @@ def _tangent_lengths(kind, c: _Corners, seg, delta):
         ell = out[blended]
         radius, length = _min_radius(kind, sub, ell), _blend_length(kind, sub, ell)
         out[blended] = np.where((radius >= MIN_RADIUS_RTOL * total) & (length >= MIN_PIECE_RTOL * total), ell, 0.0)
+        out = _widened(out, bound, seg, c.straight)
     return out, ~c.straight & (out == 0.0)
+
+
+def _widened(ell, bound, seg, straight):
+    """Tangent lengths grown into what the neighbouring corners leave of each segment, up to ``bound``.
+
+    Half of each segment is Kunz & Stilman's cap; where the corner at a segment's other end takes less (a
+    blend its deviation keeps small, or a straight pass), the rest would be left unused and the blend smaller
+    than ``max_deviation`` allows: the largest radius there is what makes a path through short segments
+    fast. One pass along the path: each blend grows to the least of its bound and its room on either side,
+    up to the neighbouring blend (they then meet: no run between them in :func:`_build`, at most an ulp of
+    overlap) or to ``2 MIN_RUN_RTOL`` of the segment short of a straight pass. A growth that would leave a
+    sliver of a run (:func:`_touching`) is taken back to ``2 MIN_RUN_RTOL`` of the segment short of the
+    neighbour, or not made. Toward a cusp or the first or last waypoint, where every motion is at rest, a
+    blend keeps the half segment: a run of ``MIN_RUN_RTOL`` beside a stop is two knots closer than
+    :func:`armtraj.time_optimal` can time (its path speed is 0 at both), and a stop gains little from a
+    larger radius.
+    """
+    ell = ell.copy()
+    margin = 2 * MIN_RUN_RTOL
+    last = ell.size - 1
+    for j in np.flatnonzero(ell > 0):
+        sides = []  # (room, shared with a blend, segment length), before and after corner j
+        for k, other in ((j, j - 1), (j + 1, j + 1)):
+            inside = 0 <= other <= last
+            if inside and ell[other] > 0:
+                sides.append((seg[k] - ell[other], True, seg[k]))
+            elif inside and straight[other]:
+                sides.append((seg[k] * (1 - margin), False, seg[k]))
+            else:
+                sides.append((0.5 * seg[k], False, seg[k]))
+        new = min(bound[j], sides[0][0], sides[1][0])
+        for _ in range(2):  # a sliver on one side moved back; at most once more for the other side
+            runs = [(room - new, length) for room, shared, length in sides if shared]
+            if not any(0 < run < MIN_RUN_RTOL * length for run, length in runs):
+                break
+            new = min(new, *(room - margin * length for room, shared, length in sides if shared))
+        else:
+            continue
+        if new <= ell[j]:
+            continue
+        room, shared, _ = sides[1]
+        if shared and new == room:  # meeting the next blend: no run between in _build, not one of an ulp
+            while seg[j + 1] - new - ell[j + 1] > 0:
+                new = np.nextafter(new, np.inf)
+        ell[j] = new
+    return ell
 
 
 def _touching(ell, bound, seg):

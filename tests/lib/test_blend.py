@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj.blend import KINDS, MIN_RADIUS_RTOL, MIN_RUN_RTOL, BlendedPath, blend_through
+from armtraj.blend import COLLINEAR_ANGLE, KINDS, MIN_RADIUS_RTOL, MIN_RUN_RTOL, BlendedPath, blend_through
 
 
 def time_blended(path, vmax, amax):
@@ -77,23 +77,39 @@ def corner_geometry(path):
 # --- geometry --------------------------------------------------------------------------------
 
 
+def rooms(path):
+    """Per interior waypoint: the straight runs left on the segment before and after its blend (to the blend at
+    the segment's other end, or to its waypoint), and those segments' lengths."""
+    _, seg, _ = corner_geometry(path)
+    ell = np.concatenate([[0.0], path.tangent_length, [0.0]])
+    runs = seg - ell[:-1] - ell[1:]  # per segment
+    return runs[:-1], runs[1:], seg[:-1], seg[1:]
+
+
 @pytest.mark.parametrize("kind", KINDS)
 def test_random_paths_bound_the_deviation_and_are_as_large_as_allowed(kind):
     for pts, delta, _, _ in problems(1, 60):
         path = blend_through(pts, delta, kind=kind)
         assert np.all(path.deviation <= delta * (1 + RTOL))
         alpha, seg, _ = corner_geometry(path)
-        half = 0.5 * np.minimum(seg[:-1], seg[1:])
         ell = path.tangent_length
-        # within half of each neighbouring segment, but where two blends meet (up to MIN_RUN_RTOL)
-        assert np.all(ell <= half * (1 + 2 * MIN_RUN_RTOL))
-        runs = seg[1:-1] - ell[:-1] - ell[1:]  # the straight runs between blends: none, or not a sliver
-        assert np.all((runs == 0) | (runs >= MIN_RUN_RTOL * seg[1:-1] * (1 - 1e-9)))
+        before, after, seg_b, seg_a = rooms(path)
+        # blends never overlap: on every segment the two blends reach at most its length together
+        runs = seg - np.concatenate([[0.0], ell]) - np.concatenate([ell, [0.0]])
+        assert np.all(runs >= -4 * EPS * seg)
+        # the straight runs between two blends: none (where they meet, up to an ulp of overlap), or not a sliver
+        inner = runs[1:-1]
+        assert np.all((inner <= 0) | (inner >= MIN_RUN_RTOL * seg[1:-1] * (1 - 1e-9)))
         blended = ell > 0
-        # where half a segment does not limit it, the blend reaches the deviation allowed (less what keeps a
-        # run from being a sliver)
-        free = blended & (ell < half * (1 - 2 * MIN_RUN_RTOL))
-        slack = MIN_RUN_RTOL * np.maximum(seg[:-1], seg[1:])[free]
+        # a blend is as large as allowed: at its deviation, or it meets the blend beyond one of its segments, or it
+        # reaches to within 2 MIN_RUN_RTOL (and the rounding of a sliver's repair) of a straight pass there, or to
+        # half of a segment that ends at a cusp or at the first or last waypoint
+        near = 4.5 * MIN_RUN_RTOL * np.maximum(seg_b, seg_a)
+        stop = np.concatenate([[True], ~blended & (alpha > COLLINEAR_ANGLE), [True]])  # ends and cusps
+        at_half_b = stop[:-2] & (ell >= 0.5 * seg_b * (1 - 1e-12))
+        at_half_a = stop[2:] & (ell >= 0.5 * seg_a * (1 - 1e-12))
+        free = blended & (before > near) & (after > near) & ~at_half_b & ~at_half_a
+        slack = MIN_RUN_RTOL * np.maximum(seg_b, seg_a)[free]
         assert np.all(np.abs(path.deviation[free] - delta) <= RTOL * delta + slack)
         # unblended corners are straight passes or cusps, and the path goes through them
         assert np.all(path.deviation[~blended] <= 1e-12 * scale(path))
@@ -105,6 +121,39 @@ def test_random_paths_bound_the_deviation_and_are_as_large_as_allowed(kind):
             s = np.linspace(knots[knots < mid].max(), knots[knots > mid].min(), 401)  # the blend's pieces
             dist = np.linalg.norm(path(s) - path.waypoints[i + 1], axis=1)
             assert dist.min() >= path.deviation[i] * (1 - RTOL) - 4 * EPS * scale(path)
+
+
+def test_a_blend_takes_what_its_neighbours_leave_of_a_segment():
+    # beyond Kunz & Stilman's half segment where the neighbour needs less; half beside an end and a cusp
+    corner = blend_through([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], 0.5)  # wants 0.5 / tan(pi / 8) = 1.21
+    assert corner.tangent_length.tolist() == [0.5]
+    cusp = blend_through([[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 2.0], [3.0, 2.0]], 0.5)  # a reversal at (2, 0)
+    assert cusp.cusps.size == 1 and cusp.tangent_length[0] == 0.0 and cusp.tangent_length[1] == 0.5
+    # a gentle corner (0.1 rad) after a long segment, then a right angle within 0.1, which needs about 0.24 of
+    # the unit segment between them (0.34 smooth): the gentle one, wanting far more, gets the rest of that segment
+    turn = 0.1
+    a, b = [4.0, 0.0], [4.0 + np.cos(turn), np.sin(turn)]
+    pts = [[0.0, 0.0], a, b, [b[0] - np.sin(turn), b[1] + np.cos(turn)]]
+    # a straight pass in the middle of the last segment: the right angle takes all of it but 2 MIN_RUN_RTOL
+    line = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.5], [1.0, 1.5]]
+    for kind in KINDS:
+        path = blend_through(pts, 0.1, kind=kind)
+        gentle, sharp = path.tangent_length
+        assert path.deviation[1] == pytest.approx(0.1, rel=1e-9) and sharp < 0.5
+        run = corner_geometry(path)[1][1] - gentle - sharp  # on the unit segment between them: they meet
+        assert gentle > 0.6 and -4 * EPS <= run <= 0.0  # beyond the half segment TOTG would cap it at
+        assert path.deviation[0] < 0.1 * (1 + RTOL)
+        t = np.linspace(0, path.tf, 2001)
+        assert np.abs(np.linalg.norm(path.evaluate(t)[1], axis=1) - 1).max() <= 1e-12  # still arc length
+        passing = blend_through(line, 1.0, kind=kind)
+        assert passing.tangent_length[0] == pytest.approx(0.5 * (1 - 2 * MIN_RUN_RTOL), rel=1e-15)
+        assert passing.tangent_length[1] == 0.0 and passing.cusps.size == 0
+        # timed, the wider blends keep every limit
+        for p in (path, passing):
+            motion = time_blended(p, [1.0, 1.5], [2.0, 1.0])
+            t = dense_times(motion)
+            _, qd, qdd = motion.evaluate(t)
+            assert armtraj.check_limits(t, qd, qdd, vmax=[1.0, 1.5], amax=[2.0, 1.0], rtol=RTOL).ok
 
 
 def test_circular_blends_have_the_closed_form_radius_and_deviation():
@@ -460,13 +509,30 @@ def test_durations_match_toppra_on_the_same_paths():
     assert np.all(np.abs(gaps) <= 5e-3), gaps
 
 
-def test_shorter_than_a_spline_through_the_same_waypoints_on_most_problems():
-    # issue 21's goal is 90 %; this seeded sample of 16 (3-8 waypoints, U-turns and micro steps: cusps) gives 15/16
-    wins = []
-    for pts, delta, vmax, amax in problems(10, 16, m_max=8, deviations=(0.05, 0.1, 0.2)):
-        path = blend_through(pts, delta)
-        w = path.waypoints
-        times = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(w, axis=0), axis=1))])  # chord length
-        spline = armtraj.time_optimal(armtraj.spline_through(times, w), vmax, amax)
-        wins.append(time_blended(path, vmax, amax).tf < spline.tf)
-    assert np.mean(wins) >= 0.8, wins
+def bench_blend():
+    """benchmarks/bench_blend.py, the one home of the share comparison (loaded by path: benchmarks/ is no package)."""
+    name = "armtraj_bench_blend"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_blend.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        sys.modules[name] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+def test_shorter_than_a_spline_and_no_longer_than_toppra_on_a_sample_of_the_share_problems():
+    # issue 21's share goal (benchmarks/bench_blend.py --share: 200 problems of 3-50 waypoints), the same
+    # comparison on a seeded sample of 12 problems of 3-8 waypoints: blend_through + time_optimal shorter than
+    # spline_through + time_optimal on at least 90 %, and no longer than toppra on the same path and grid unless
+    # toppra's own motion leaves the limits between its grid points (and then by at most the auto grid's accuracy)
+    from armtraj.timing.grid import GRID_RTOL
+
+    bench = bench_blend()
+    rows = bench.share_rows(bench.share_cases(12, seed=2123, m_max=8))
+    for kind in KINDS:
+        summary = bench.share_summary(rows, kind)
+        assert summary["failed"] == 0 and summary["toppra_failed"] == 0
+        assert summary["shorter"] >= 0.9 * summary["problems"], summary
+        for r in rows:
+            ours, toppra, peak = r[kind]["ours_s"], r[kind]["toppra_s"], r[kind]["toppra_peak"]
+            assert ours <= toppra or (peak > 1 + RTOL and ours <= toppra * (1 + GRID_RTOL)), (kind, r)
