@@ -21,8 +21,17 @@ one in three with a full reversal: a cusp, where the motion stops), 2-7 joints: 
 durations and the largest velocity, acceleration and jerk ratios to their limits sampled densely
 (20001 times and both sides of every breakpoint). Its plan times are one run each (seconds).
 
-Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk]`` prints markdown (``--jerk``: the
-jerk table alone); ``section()`` returns ``(markdown, data)``.
+A third table (issue 21's share goal, over a distribution rather than six rows): ``SHARE_COUNT``
+seeded problems drawn as the fuzz harness draws its blend problems, with ``max_deviation`` >= 0.05
+rad (:func:`share_cases` says exactly how), each blended both ways and timed by ``time_optimal``,
+against ``spline_through`` (chord-length times) + ``time_optimal`` through the same waypoints and
+toppra rest to rest between the cusps at our own grid points (:func:`toppra_on_grid`, which also
+samples toppra's motion for its peak ratio to the limits). Durations only, so it runs on ``--jobs``
+processes (default 2); a planner that raises is counted against it.
+
+Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk | --share [--count N] [--jobs J] [--json F]]``
+prints markdown (``--jerk``: the jerk table alone; ``--share``: the share table alone, its rows to
+``F``); ``section()`` returns ``(markdown, data)``.
 """
 
 from __future__ import annotations
