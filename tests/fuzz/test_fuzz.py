@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from armtraj.limits import check_motion
+
 HERE = Path(__file__).parent
 
 
@@ -67,7 +69,7 @@ def test_the_checks_catch_a_wrong_motion():
     import armtraj
 
     traj = armtraj.trapezoid(problem["p0"], problem["pf"], problem["vmax"], problem["amax"])
-    check = harness.check_motion(traj, target=(wrong["pf"], 0.0), vmax=np.asarray(problem["vmax"]) * 0.5,
+    check = check_motion(traj, target=(wrong["pf"], 0.0), vmax=np.asarray(problem["vmax"]) * 0.5,
                                  continuity=2)
     assert any("end position misses" in f for f in check.failures)
     assert any("velocity limit exceeded" in f for f in check.failures)
@@ -144,7 +146,7 @@ def test_the_vectorised_motion_check_gives_check_motions_verdicts():
     # word for word, as armtraj.check_motion, on motions that hold and on motions that break each check
     compared = failing = 0
     for traj, start, target, continuity in _motion_cases():
-        peaks = harness.check_motion(traj).peaks  # (3, n): |v|, |a|, |jerk|
+        peaks = check_motion(traj).peaks  # (3, n): |v|, |a|, |jerk|
         moved = tuple(np.asarray(x, dtype=float) + 1e-6 * (1.0 + np.abs(x)) for x in target)
         cases = [dict(target=target), dict(target=moved), dict(start=moved)]
         for k, name in enumerate(("vmax", "amax", "jmax")):
@@ -153,10 +155,10 @@ def test_the_vectorised_motion_check_gives_check_motions_verdicts():
         for case in cases:
             for cont in sorted({continuity, 3}):
                 kwargs = dict(start=start, target=target, continuity=cont) | case
-                want = list(harness.check_motion(traj, **kwargs).failures)
+                want = list(check_motion(traj, **kwargs).failures)
                 got, scale = harness.motion_failures(traj, **kwargs)
                 assert got == want, (got, want)
-                np.testing.assert_array_equal(scale, harness.check_motion(traj, **kwargs).scale)
+                np.testing.assert_array_equal(scale, check_motion(traj, **kwargs).scale)
                 compared += 1
                 failing += bool(want)
     assert compared >= 12 * 3 * (1 + 2 + 1)  # scurve at 3, lspb_via at 2 and 3, spline at 3
