@@ -35,13 +35,16 @@ __all__ = ["cubic", "quintic", "lspb", "lspb_with_blend", "lspb_blend_times", "t
 @lru_cache(maxsize=None)
 def _derived(name):
     """``f(*params) -> flat list`` of a linear map's entries (row-major), lambdified once per process and run
-    as plain-float code (:func:`armtraj._codegen.scalar_function`: the plans take a few Python floats)."""
+    as plain-float code (:func:`armtraj._codegen.scalar_function`: the plans take a few Python floats);
+    ``"cubic.move"`` and ``"quintic.move"`` are column 1 of the cubic's and quintic's maps alone
+    (:func:`_column_of_map`)."""
+    kind, _, part = name.partition(".")
 
     def derive():
         from .symbolic import interpolation as S
 
-        if name in ("cubic", "quintic"):
-            M, _ = S.boundary_map(name)
+        if kind in ("cubic", "quintic"):
+            M, _ = S.boundary_map(kind)
             return (S.T,), list(M)
         if name == "lspb":
             return (S.T, S.tb), list(S.lspb_local_map())
@@ -57,7 +60,26 @@ def _derived(name):
             return (S.vmax_sym, S.amax_sym), exprs
         raise KeyError(name)
 
-    return scalar_function(keyed_lambdify(f"generators.{name}", derive), "generators")
+    lambdify = _column_of_map if part == "move" else None
+    return scalar_function(keyed_lambdify(f"generators.{name}", derive, lambdify), "generators")
+
+
+def _column_of_map(args, entries):
+    """``sympy.lambdify`` of column 1 of the square map ``entries`` (row-major) with the common subexpressions that
+    ``cse=True`` finds in the whole map (those the column needs): the same expressions, printed the same, so every
+    entry is computed by the same float operations as in the full map's function, without the others."""
+    import sympy as sp
+
+    m = math.isqrt(len(entries))
+    cses, reduced = sp.cse(entries, list=False)
+    column = list(reduced[1::m])
+    need = set().union(*(e.free_symbols for e in column))
+    kept = []
+    for sym, expr in reversed(cses):  # a subexpression is needed if a needed one (or the column) reads it
+        if sym in need:
+            kept.append((sym, expr))
+            need |= expr.free_symbols
+    return sp.lambdify(args, column, "numpy", cse=lambda exprs: (kept[::-1], exprs))
 
 
 def _evaluate_map(f, method, *args):
@@ -121,11 +143,12 @@ def _rest_to_rest(kind, m, p0, pf, T):
     on the constant row: :data:`_MOVE_COLUMN`), so it is the full map's entry to
     the bit; the move comes first so that a zero entry is ``+0.0`` as there.
     """
+    move = _derived(kind + ".move")
     try:
-        entries = _derived(kind)(T)
+        column = move(T)
     except (OverflowError, ZeroDivisionError):  # pragma: no cover - T is moderate here
-        entries = _evaluate_map(_derived(kind), kind, T)
-    columns = np.fromiter(entries[1::m] + _MOVE_COLUMN[m], float, 2 * m).reshape(2, m)  # M[:, 1], M[:, 0]
+        column = _evaluate_map(move, kind, T)
+    columns = np.fromiter(column + _MOVE_COLUMN[m], float, 2 * m).reshape(2, m)  # M[:, 1], M[:, 0]
     b = np.empty((2, p0.size))
     np.subtract(pf, p0, b[0])
     b[1] = p0

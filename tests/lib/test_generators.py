@@ -8,7 +8,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import armtraj
-from armtraj import paper
+from armtraj import generators, paper
 from armtraj import symbolic as S
 from armtraj.generators import lspb_blend_times
 from armtraj.symbolic import minimum_time_solution
@@ -256,6 +256,8 @@ def test_a_rest_to_rest_move_is_the_general_plan_with_zero_rates_to_the_bit(seed
     rng = np.random.default_rng(seed)
     n = int(rng.integers(1, 7))
     p0, pf = rng.normal(size=(2, n)) * 10 ** rng.uniform(-3, 3)
+    still = rng.uniform(size=n) < 0.3
+    pf[still] = p0[still]  # axes that do not move (zero coefficients: +0.0 on both paths)
     t0, T = float(rng.uniform(-10, 10)), float(10 ** rng.uniform(-2, 2))
     zeros = np.zeros(n)
     pairs = [(armtraj.cubic(p0, pf, t0 + T, t0=t0), armtraj.cubic(p0, pf, t0 + T, t0=t0, v0=zeros, vf=zeros)),
@@ -263,9 +265,21 @@ def test_a_rest_to_rest_move_is_the_general_plan_with_zero_rates_to_the_bit(seed
               armtraj.quintic(p0, pf, t0 + T, t0=t0, v0=zeros, vf=zeros, a0=zeros, af=zeros))]
     t = np.sort(rng.uniform(t0, t0 + T, 20))
     for fast, general in pairs:
+        assert fast._coef.tobytes() == general._coef.tobytes()  # to the bit, the signs of zeros too
         np.testing.assert_array_equal(fast.segments[0].local, general.segments[0].local)
         for a, b in zip(fast.evaluate(t), general.evaluate(t)):
             np.testing.assert_array_equal(a, b)
         p, v, a = fast.evaluate([t0, t0 + T])
         np.testing.assert_allclose(p, [p0, pf], rtol=1e-12, atol=1e-12 * np.abs(np.r_[p0, pf]).max())
         assert np.all(np.abs(v) <= 1e-12 * np.abs(pf - p0).max() / T)
+
+
+def test_the_move_column_is_the_full_maps_column_to_the_bit():
+    # _rest_to_rest reads column 1 of each map from a function of its own, printed with the full map's common
+    # subexpressions: the same float operations, so the same floats, at durations across the float range
+    rng = np.random.default_rng(5)
+    durations = np.concatenate([10.0 ** rng.uniform(-30, 30, 2000), rng.uniform(0.01, 100.0, 2000)]).tolist()
+    for kind, m in (("cubic", 4), ("quintic", 6)):
+        full, move = generators._derived(kind), generators._derived(kind + ".move")
+        for T in durations:
+            assert np.array(move(T), float).tobytes() == np.array(full(T)[1::m], float).tobytes(), (kind, T)
