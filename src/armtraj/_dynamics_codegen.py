@@ -114,15 +114,17 @@ def _symbols(robot: Robot):
 
 @lru_cache(maxsize=8)
 def _derivation(robot: Robot):
-    """The robot's links, screws and symbols, and gravity in frame 0 (SymPy): shared by the four derivations."""
+    """The robot's links, screws (in each link's frame and in its parent's) and symbols, and gravity in frame 0
+    (SymPy): shared by the four derivations."""
     import sympy as sp
 
-    from .symbolic.dynamics import joint_screw
+    from .symbolic.dynamics import joint_screw, parent_screw
 
     q, qd, qdd, g, params, inertias, P = _symbols(robot)
     links = _link_transforms(robot)
     _check_chain(robot, links)
-    screws = [joint_screw(A, qi) for A, qi in zip(links, q)]
+    screws = {"moving": [joint_screw(A, qi) for A, qi in zip(links, q)],
+              "parent": [parent_screw(A, qi) for A, qi in zip(links, q)]}
     R_base = robot.transforms_sym[0][:3, :3]
     g0 = R_base.T * sp.Matrix(g)  # world -> frame 0
     return links, screws, g0, (q, qd, qdd, g, params, inertias, P)
@@ -145,15 +147,16 @@ def _build(robot: Robot, what: str):
 
 
 def _entries(what, n, links, screws, g0, symbols, program):
-    """``(args, entries)`` of ``what``, from :func:`armtraj.symbolic.dynamics.newton_euler` passes."""
+    """``(args, entries)`` of ``what``: :func:`armtraj.symbolic.dynamics.newton_euler` passes, or for ``M``
+    :func:`armtraj.symbolic.dynamics.composite_rigid_body`."""
     import sympy as sp
 
-    from .symbolic.dynamics import newton_euler
+    from .symbolic.dynamics import composite_rigid_body, newton_euler
 
     q, qd, qdd, g, params, inertias, P = symbols
 
-    def rnea(qd, qdd, g0, first=0):
-        return newton_euler(links, screws, qd, qdd, g0, inertias, first=first, program=program)
+    def rnea(qd, qdd, g0):
+        return newton_euler(links, screws["moving"], qd, qdd, g0, inertias, program=program)
 
     zeros, none = [sp.Integer(0)] * n, sp.zeros(3, 1)
     if what == "tau":
@@ -162,13 +165,8 @@ def _entries(what, n, links, screws, g0, symbols, program):
         return (*q, *g, *params, *P), rnea(zeros, zeros, g0)
     if what == "h":
         return (*q, *qd, *params, *P), rnea(qd, zeros, none)
-    if what == "M":
-        M = [[None] * n for _ in range(n)]
-        for j in range(n):
-            e_j = [sp.Integer(int(k == j)) for k in range(n)]
-            # column j, rows i >= j (the backward pass stops at joint j); mirrored above
-            for i, tau_i in enumerate(rnea(zeros, e_j, none, first=j), start=j):
-                M[i][j] = M[j][i] = tau_i
+    if what == "M":  # the composite-rigid-body recursion: about half the arithmetic of n Newton-Euler passes
+        M = composite_rigid_body(links, screws["parent"], inertias, program=program)
         return (*q, *params, *P), [e for row in M for e in row]
     raise AssertionError(what)
 
@@ -205,7 +203,37 @@ def lambdify_program(args: tuple, entries: list, assignments: list) -> Callable:
     outputs = reduced[k:]
     for expr in outputs:
         place(expr.free_symbols)
-    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (code, outputs))
+    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (_freeing(code, outputs), outputs))
+
+
+def _freeing(code: list, outputs: list) -> list:
+    """``code`` with ``(name, None)`` (lambdify's ``del name``) after each intermediate's last use.
+
+    An array freed as soon as it is dead is the one the next operation's result reuses, so
+    the function's working set is what is live at once (a few dozen arrays) instead of every
+    intermediate it ever computed (about a thousand for 7 joints): it stays in the CPU's
+    cache, and each operation costs about half as much.
+    """
+    kept = set().union(*(_free(e) for e in outputs))
+    last = {}
+    for k, (_, expr) in enumerate(code):
+        for x in _free(expr):
+            last[x] = k
+    dead = {}
+    for x, k in last.items():
+        if x not in kept:
+            dead.setdefault(k, []).append(x)
+    assigned, out = set(), []
+    for k, (sym, expr) in enumerate(code):
+        out.append((sym, expr))
+        assigned.add(sym)
+        out.extend((x, None) for x in sorted(dead.get(k, ()), key=lambda t: t.name) if x in assigned)
+    return out
+
+
+def _free(expr) -> set:
+    """The free symbols of ``expr`` (a SymPy expression, or a number)."""
+    return getattr(expr, "free_symbols", set())
 
 
 def _generated(key: str, build: Callable) -> Callable:

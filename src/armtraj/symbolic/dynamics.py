@@ -33,6 +33,13 @@ mass and an inertia about it by the parallel-axis theorem. A motor behind a gear
 adds ``G^2 J_m qdd_i`` to joint ``i``'s torque (the Robotics Toolbox's
 armature model: rotor inertia reflected through the gear ratio, its gyroscopic
 coupling neglected).
+
+The mass matrix has its own, cheaper recursion, :func:`composite_rigid_body`
+(Featherstone 2008, Sec. 6.2, Table 6.2; Walker & Orin 1982, method 3): the
+inertia of the links beyond each joint, accumulated tip to base, gives that
+joint's column as the force its unit acceleration needs, carried down the chain.
+It works in each joint's *parent* frame, where a DH joint's screw is the z-axis
+(:func:`parent_screw`), so a diagonal entry is one entry of an inertia.
 """
 
 from __future__ import annotations
@@ -48,6 +55,8 @@ __all__ = [
     "standard_parameters",
     "joint_screw",
     "newton_euler",
+    "parent_screw",
+    "composite_rigid_body",
     "Program",
     "PARAMETERS_PER_LINK",
 ]
@@ -131,6 +140,27 @@ def joint_screw(A: sp.Matrix, q: sp.Symbol) -> tuple[sp.Matrix, sp.Matrix]:
     Rt = R.T
     W = (Rt * R.diff(q)).xreplace(at0)
     u = (Rt * p.diff(q)).xreplace(at0)
+    return _vee(W).applyfunc(sp.simplify), u.applyfunc(sp.simplify)
+
+
+def parent_screw(A: sp.Matrix, q: sp.Symbol) -> tuple[sp.Matrix, sp.Matrix]:
+    """The screw ``(s, u)`` of a one-joint transform ``A(q)`` in the fixed (parent) frame's coordinates.
+
+    ``dA/dq A^{-1} = [[hat(s), u], [0, 0]]`` (the space twist of unit joint rate, Lynch &
+    Park Sec. 3.3.1), taken at ``q = 0``: for a joint ``A = X exp([S] q) Y`` it is
+    ``Ad_X S`` at every ``q``, the axis of a standard DH row's joint, ``z``.
+
+    >>> q, a, d = sp.symbols("q a d")
+    >>> A = sp.Matrix([[sp.cos(q), -sp.sin(q), 0, a * sp.cos(q)], [sp.sin(q), sp.cos(q), 0, a * sp.sin(q)],
+    ...                [0, 0, 1, d], [0, 0, 0, 1]])
+    >>> s, u = parent_screw(A, q)
+    >>> s.T, u.T
+    (Matrix([[0, 0, 1]]), Matrix([[0, 0, 0]]))
+    """
+    R, p = A[:3, :3], A[:3, 3]
+    at0 = {q: 0}
+    W = (R.diff(q) * R.T).xreplace(at0)
+    u = (p.diff(q) - W * p).xreplace(at0)
     return _vee(W).applyfunc(sp.simplify), u.applyfunc(sp.simplify)
 
 
@@ -278,3 +308,119 @@ def _newton_euler(links, screws, qd, qdd, g0, inertias, first, program):
         tau[i] = (s.T * n_i)[0, 0] + (u.T * f_i)[0, 0] + link.Ja * qdd[i]
         n_c, f_c = n_i, f_i
     return tau[first:]
+
+
+def _dot(a: sp.Matrix, b: sp.Matrix) -> sp.Expr:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _moved_inertia(A: sp.Matrix, body: LinkInertia, program: Program | None) -> LinkInertia:
+    """``body`` (its parameters in the frame of ``A``'s child) in the parent frame: the parallel-axis theorem moved.
+
+    With ``(R, p)`` the rotation and translation of ``A`` and ``r = R h``:
+    ``h' = r + m p`` and ``I' = R I R^T + (p . (r + h')) 1 - p h'^T - r p^T``
+    (``I' = R I R^T - [r][p] - [p][r] - m [p][p]`` with ``[a][b] = b a^T - (a . b) 1``).
+    """
+    R, p = A[:3, :3], A[:3, 3]
+    m, h, I = body.m, body.h, body.I  # noqa: E741
+    r = _named(program, R * h)
+    h_moved = _named(program, r + m * p)
+    RI = _named(program, R * I)
+    sigma = _named(program, sp.Matrix([_dot(p, r + h_moved)]))[0]
+    entries = {}
+    for a in range(3):
+        for b in range(a, 3):
+            e = sum((RI[a, k] * R[b, k] for k in range(3)), sp.Integer(0)) - p[a] * h_moved[b] - r[a] * p[b]
+            entries[a, b] = e + sigma if a == b else e
+    upper = _named(program, sp.Matrix([entries[key] for key in sorted(entries)]))
+    value = dict(zip(sorted(entries), upper))
+    I_moved = sp.Matrix(3, 3, lambda a, b: value[min(a, b), max(a, b)])
+    return LinkInertia(m, h_moved, I_moved, 0)
+
+
+def _sum_inertia(a: LinkInertia, b: LinkInertia, program: Program | None) -> LinkInertia:
+    """Two bodies' parameters in one frame, added (one rigid body: their composite)."""
+    m = _named(program, sp.Matrix([a.m + b.m]))[0]
+    h = _named(program, a.h + b.h)
+    upper = _named(program, sp.Matrix([a.I[i, j] + b.I[i, j] for i in range(3) for j in range(i, 3)]))
+    value = dict(zip([(i, j) for i in range(3) for j in range(i, 3)], upper))
+    return LinkInertia(m, h, sp.Matrix(3, 3, lambda i, j: value[min(i, j), max(i, j)]), 0)
+
+
+def composite_rigid_body(links, screws, inertias, program: Program | None = None) -> list:
+    """The joint-space mass matrix ``M(q)`` of a serial chain by the composite-rigid-body algorithm.
+
+    Featherstone, *Rigid Body Dynamics Algorithms* (2008), Sec. 6.2 and Table 6.2, in the
+    3-vectors of :func:`newton_euler`, every quantity in the *parent* frame of a joint
+    (frame ``i - 1`` for joint ``i``), where its screw ``S_i`` (:func:`parent_screw`) is
+    constant and, for a DH row, the z-axis:
+
+    - tip to base, the composite body ``B_i`` of links ``i..n`` in frame ``i - 1``: link
+      ``n``'s parameters, then ``B_i = A_i (link i + B_{i+1})``, each inertia carried into
+      the parent frame by the parallel-axis theorem (``I' = R I R^T + ...``);
+    - column ``i``: the momentum of unit joint rate ``F = B_i S_i`` (angular ``I s + h x u``,
+      linear ``m u + s x h``); ``M_ii = S_i . F + Ja_i``, then ``F`` is carried down the
+      chain as a wrench (``f' = R f``, ``n' = R n + p x f'``) and ``M_ji = S_j . F`` for
+      ``j < i``; the upper triangle mirrors the lower (exactly symmetric).
+
+    The same matrix as :func:`newton_euler`'s columns (``qd = 0``, no gravity,
+    ``qdd = e_j``) at about half the arithmetic, since the inertia beyond each joint is
+    accumulated once instead of once per column.
+
+    Parameters
+    ----------
+    links : sequence of sympy.Matrix, each 4x4
+        ``A_i`` (the pose of frame ``i`` in frame ``i - 1``), ``i = 1..n``.
+    screws : sequence of (sympy.Matrix, sympy.Matrix)
+        ``(s_i, u_i)`` of each joint in its parent frame (:func:`parent_screw`).
+    inertias : sequence of LinkInertia, length n
+        Each link's standard parameters in its own frame (:func:`link_symbols`).
+    program : Program, optional
+        Name every intermediate quantity in it (for code generation).
+
+    Returns
+    -------
+    list of list of sympy.Expr, n x n
+        ``M[i][j]``, kg m^2 between revolute joints, kg between prismatic ones.
+
+    Examples
+    --------
+    Two links of mass ``m`` at the ends of massless rods of length ``l`` (a planar arm;
+    Spong, Hutchinson & Vidyasagar 2006, Sec. 7.4.1: ``M_11 = m l^2 + m (2 l^2 + 2 l^2 cos q2)``):
+
+    >>> q1, q2, m, l = sp.symbols("q1 q2 m l")
+    >>> def rz(q):
+    ...     return sp.Matrix([[sp.cos(q), -sp.sin(q), 0, l * sp.cos(q)], [sp.sin(q), sp.cos(q), 0, l * sp.sin(q)],
+    ...                       [0, 0, 1, 0], [0, 0, 0, 1]])
+    >>> links = [rz(q1), rz(q2)]
+    >>> bodies = [LinkInertia(*standard_parameters(m, sp.zeros(3, 1), sp.zeros(3, 3))) for _ in links]
+    >>> M = composite_rigid_body(links, [parent_screw(A, q) for A, q in zip(links, (q1, q2))], bodies)
+    >>> sp.Matrix(M).applyfunc(sp.trigsimp)
+    Matrix([
+    [l**2*m*(2*cos(q2) + 3), l**2*m*(cos(q2) + 1)],
+    [  l**2*m*(cos(q2) + 1),               l**2*m]])
+    """
+    with distribute(False):
+        return _composite_rigid_body(links, screws, inertias, program)
+
+
+def _composite_rigid_body(links, screws, inertias, program):
+    n = len(links)
+    M = [[None] * n for _ in range(n)]
+    body = inertias[n - 1]
+    for i in range(n - 1, -1, -1):
+        composite = _moved_inertia(links[i], body, program)  # links i..n-1 in frame i (joint i's parent)
+        if i > 0:
+            body = _sum_inertia(inertias[i - 1], composite, program)
+        s, u = screws[i]
+        m, h, I = composite.m, composite.h, composite.I  # noqa: E741
+        n_f = _named(program, I * s + _cross(h, u))
+        f_f = _named(program, m * u + _cross(s, h))
+        M[i][i] = _dot(s, n_f) + _dot(u, f_f) + inertias[i].Ja
+        for j in range(i - 1, -1, -1):  # carried into frame j, the parent of joint j
+            R, p = links[j][:3, :3], links[j][:3, 3]
+            f_f = _named(program, R * f_f)
+            n_f = _named(program, R * n_f + _cross(p, f_f))
+            sj, uj = screws[j]
+            M[i][j] = M[j][i] = _dot(sj, n_f) + _dot(uj, f_f)
+    return M
