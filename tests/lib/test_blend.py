@@ -468,6 +468,25 @@ def test_the_reported_totg_failures_keep_their_limits():
     assert blend_through(u, 0.01).cusps.tolist() == [1.0]
 
 
+def test_the_fuzz_failure_of_a_tight_circular_blend_is_timed():
+    # make fuzz (seed 0, blend_through/circular, 1 of 1e4): a 136 degree corner blended with a radius of 1.8 mm
+    # between a 6 cm and an 81 cm segment; time_optimal's automatic grid found an empty controllable set there
+    # (fixed in the timing, 97c633a); three of the problem's 21 waypoints reproduce it
+    w = [[-2.8322537658294804, 1.3430344266121468, -4.282698774638851, -8.653027558462945, 14.669509899992823],
+         [-2.832955372247234, 1.3448636976712245, -4.287088308530047, -8.70116417986519, 14.631116311444258],
+         [-2.860835918356517, 1.7446541174984223, -4.502449206724718, -8.382163348198839, 15.218604427003106]]
+    vmax = np.array([8.403852206382659, 8.711001745578667, 4.6120362969347966, 6.331054532713512, 6.558656282411776])
+    amax = np.array([11.533898120832276, 5.081957770145991, 20.41454997767766, 13.167406835456756, 23.351300119309357])
+    path = blend_through(w, 0.0030161596982539625)
+    assert path.cusps.size == 0 and path.tangent_length[0] > 0
+    motion = time_blended(path, vmax, amax)
+    t = dense_times(motion)
+    q, qd, qdd = motion.evaluate(t)
+    assert armtraj.check_limits(t, qd, qdd, vmax=vmax, amax=amax, rtol=RTOL).ok
+    assert np.array_equal(q[-1], np.array(w[-1]))
+    assert motion.tf == pytest.approx(toppra_duration(path, vmax, amax), rel=5e-3)
+
+
 def toppra_duration(path, vmax, amax, n_grid=8000, scheme="interpolation"):
     """toppra 0.6 (seidel) on the same path, rest to rest, on a uniform grid with the path's knots added.
 
