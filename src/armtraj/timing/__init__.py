@@ -42,23 +42,30 @@ limits hold with either side's ``q''``.
 constraints are imposed at points with the interval's own ``(u, x(s))``,
 ``x(s) = x_i + 2 (s - s_i) u``: its start (collocation), its end (``x_{i+1}``,
 toppra's "interpolation" scheme), its quarter points and both sides of the
-path's knots inside it (ours). After a solve every interval is read at its
+path's knots inside it (ours). Between constraint points a limit ratio may rise
+above its values there; so each acceleration (and torque) row carries a *bump
+margin*, half the largest second difference of its coefficients on the
+interval's eighths (exact for a cubic spline, whose joint accelerations are
+quadratic in ``s``), imposed as two rows per point (``|A u + B x| + c |u|`` is the
+larger of ``|(A + c) u + B x|`` and ``|(A - c) u + B x|``:
+:func:`armtraj.timing.problem.group_rows`), and each interval's speed limits are
+lowered before the first solve by 1.5 times the excess of a speed riding the
+velocity limit curve between constraint points (a property of the path and the
+grid; where it is large, near a singularity, the interval first gets speed
+constraint points at a finer spacing). After the solve every interval is read at its
 eighths, each signed limit ratio's peak between samples is estimated by the
 parabola through neighbouring samples, and where a parabola may peak above the
 limit (its error estimated from third differences) the true peak is found by
-parabolic steps on the path itself (:func:`armtraj.timing.peaks.find_peaks`). In an interval whose true
-peak exceeds a limit, the limit imposed at its constraint points is lowered by
-twice the excess (the excess between constraint points changes little from one
-solve to the next) and the problem solved again: one or two rounds on the
-benchmark's paths, costing about the excess in duration (1e-4 at 100 grid
-points, 1e-6 at 1000). The result holds every limit to ``SAFETY / 2`` (5e-11
+parabolic steps on the path itself (:func:`armtraj.timing.peaks.find_peaks`). In the
+rare interval whose true peak still exceeds a limit (a margin read from samples
+of a path that is not a cubic), the limit imposed at its constraint points is
+lowered by twice the excess and the problem solved again. The margins cost about
+the excess in duration (1e-4 at 100 grid points, 1e-6 at 1000), one solve on the
+benchmark's paths. The result holds every limit to ``SAFETY / 2`` (5e-11
 relative) at every sample, every climbed peak and every parabola's peak (less
 twice its error estimate), between grid points too: the tests find no excess
 above 1e-9 on 32 samples per interval and both sides of every knot;
-``info["peak_ratio"]`` is the largest ratio found. Intervals whose velocity limit curve is so convex that a speed
-riding it would exceed the limit between constraint points (a joint rate peaking
-near a singularity) get, before the first solve, constraint points at a finer
-spacing.
+``info["peak_ratio"]`` is the largest ratio found.
 
 **The grid.** With ``n_grid`` given, the grid is uniform (as toppra's, for a
 comparison on nearly the same grid) with the path's knots on it: the point

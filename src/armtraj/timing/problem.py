@@ -130,9 +130,9 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
     on = np.zeros(0, dtype=int)
     if knots is not None and knots.size:  # knots on grid points: each interval reads its own side there
         on, b = on_grid(grid, knots)
-    kinks = (ek, ef, side)
     if on.size:  # a side at the end of the interval that reads it there needs no constraint point of its own
-        ek, ef = _own_sides(ek, ef, side, on, M)
+        ek, ef, side = _own_sides(ek, ef, side, on, M)
+    kinks = (ek, ef, side)
     bp = grid[ek] + ef * delta[ek]
     if on.size:  # both sides, evaluated with the other points
         eps = np.maximum(KNOT_SIDE * (grid[-1] - grid[0]) / M, 4 * np.spacing(np.abs(b)))
@@ -207,12 +207,14 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
 def _own_sides(ek, ef, side, on, M):
     """The knot sides ``(interval ek, fraction ef, side)`` less those of the knots on grid points ``on`` that the
     interval's own end sample reads (the left side at the end of interval ``on - 1``, the right one at the start
-    of interval ``on``): ``(ek, ef)`` of the constraint points they still need (a side in the other interval: the
-    few ulps between a knot and the grid point beside it, :func:`armtraj.timing.grid.beside`)."""
+    of interval ``on``): those need no constraint point of their own, and the check's samples and parabolas
+    read them as any others (no triple of samples straddles a knot at a grid point). The sides left: those in
+    the other interval (the few ulps between a knot and the grid point beside it,
+    :func:`armtraj.timing.grid.beside`)."""
     at = np.zeros(M + 1, dtype=bool)
     at[on] = True
     own = ((side < 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6)) | ((side > 0) & at[ek] & (ef < 1e-6))
-    return ek[~own], ef[~own]
+    return ek[~own], ef[~own], side[~own]
 
 
 def _with_knot_pieces(path, dyn, pts, sk):
@@ -378,8 +380,8 @@ def group_rows(G, P, width=None):
     fd2 = 2 * C.fv * d[:, None]
     av, bv = xvv / fd2, 1.0 / fd2  # velocity rows as u <= av - bv x
 
-    def rows(X):
-        """The rows and caps with the ``x_i`` margins folded at ``x_i <= X`` ``(m,)``."""
+    def rows(X, upper=None):
+        """The rows and caps with the ``x_i`` margins folded at ``x_i <= X`` ``(m,)`` (``upper``: a bound on the cap)."""
         fold = np.minimum(C.cB * X[:, None, None], FOLD_MAX * lim)
         L = np.broadcast_to(lim - fold, C.cB.shape)
         alpha, beta, xcap = abs_rows(A2, B2, np.concatenate([L] * ROW_COPIES, axis=1).reshape(m, -1), n)
@@ -387,7 +389,8 @@ def group_rows(G, P, width=None):
         if torque is not None:
             alpha, alpha_lo, beta, xcap = _torque_rows(m, (alpha, beta, xcap), torque, X)
         # Fourier-Motzkin caps: every lower acceleration row against every upper row (acceleration and velocity)
-        cap = np.minimum(np.minimum(xg, xcap), pair_caps(alpha, beta, av, bv, alpha_lo))
+        bound = np.minimum(xg, xcap) if upper is None else np.minimum(np.minimum(xg, xcap), upper)
+        cap = np.minimum(bound, pair_caps(alpha, beta, av, bv, alpha_lo, bound))
         return IntervalRows(G.idx, alpha, beta, C.fv, xvv, cap, alpha_lo, xcap,
                             np.stack([ta, P.tau_v[G.idx]]), C.dqv, C.fw)
 
@@ -396,7 +399,7 @@ def group_rows(G, P, width=None):
     big = bool((C.cB * X[:, None, None] > FOLD_FLOOR * lim).any())
     if torque is not None:
         big = big or bool((torque[1] * X[:, None, None] > FOLD_FLOOR * torque[3]).any())
-    return rows(X) if big else R
+    return rows(X, R.cap) if big else R  # the folded rows are tighter: their caps lie below
 
 
 def speed_caps(P, idx, dqv, fw=None):
@@ -416,21 +419,25 @@ def speed_caps(P, idx, dqv, fw=None):
 
 
 def update_speed_rows(G, P, sel, base):
-    """Recompute the speed rows of every interval (new fractions ``tau_v``, ``tau_w``; the prior points appended
-    to the ``base`` speed columns) and the caps of the intervals ``sel`` (positions in ``G.idx``: those whose
-    speed rows or start cap changed); the acceleration and torque rows stay."""
+    """Recompute the speed rows of the intervals ``sel`` (positions in ``G.idx``: new fractions ``tau_v``, ``tau_w``,
+    or prior points; and the next interval, whose start's cap is shared) and their caps, the prior points'
+    columns appended to the ``base`` speed columns of every interval (padding elsewhere); the acceleration and
+    torque rows stay."""
     R = G.rows
     fv, dqv, fw = R.fv[:, :base], R.dqv[:, :base], None if R.fw is None else R.fw[:, :base]
     if P.prior[0].size:
         fv, dqv, fw = _with_prior(G, P, fv, dqv, fw)
+    pad = fv.shape[1] - base
     R.fv, R.dqv, R.fw = fv, dqv, fw
-    R.xvv, xg = speed_caps(P, G.idx, dqv, fw)
-    R.tau[1] = P.tau_v[G.idx]
+    R.xvv = np.concatenate([R.xvv[:, :base], np.full((R.xvv.shape[0], pad), np.inf)], axis=1) if pad else R.xvv
     idx = G.idx[sel]
+    xvv, xg = speed_caps(P, idx, dqv[sel], None if fw is None else fw[sel])
+    R.xvv[sel] = xvv
+    R.tau[1, sel] = P.tau_v[idx]
     fd2 = 2 * fv[sel] * P.delta[idx][:, None]
-    R.cap[sel] = np.minimum(np.minimum(xg[sel], R.xcap[sel]),
-                            pair_caps(R.alpha[sel], R.beta[sel], R.xvv[sel] / fd2, 1.0 / fd2,
-                                      None if R.alpha_lo is R.alpha else R.alpha_lo[sel]))
+    bound = np.minimum(xg, R.xcap[sel])
+    R.cap[sel] = np.minimum(bound, pair_caps(R.alpha[sel], R.beta[sel], xvv / fd2, 1.0 / fd2,
+                                             None if R.alpha_lo is R.alpha else R.alpha_lo[sel], bound))
 
 
 def _copies(A, c):
@@ -509,5 +516,6 @@ def update_rows(G, P, sel, new_points=True):
     R.tau[:, sel] = ta, tv
     tg = np.minimum(P.tau_v, np.concatenate([P.tau_v[:1], P.tau_v[:-1]]))[idx] / (1 - SAFETY)
     fd2 = 2 * R.fv[sel] * P.delta[idx][:, None]
-    cap = np.minimum(np.minimum(P.xv[idx] * tg**2, xcap), pair_caps(alpha, R.beta[sel], xvv / fd2, 1.0 / fd2))
+    bound = np.minimum(P.xv[idx] * tg**2, xcap)
+    cap = np.minimum(bound, pair_caps(alpha, R.beta[sel], xvv / fd2, 1.0 / fd2, upper=bound))
     R.alpha[sel], R.xvv[sel], R.xcap[sel], R.cap[sel] = alpha, xvv, xcap, cap

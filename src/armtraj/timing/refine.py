@@ -1,9 +1,11 @@
-"""Solve, check, tighten, solve again: the limits held between the constraint points.
+"""Solve, check, and where needed tighten and solve again: the limits held between the constraint points.
 
-:func:`solve_and_tighten` runs the passes, finds the true peaks (:mod:`armtraj.timing.peaks`) and, where
-one exceeds its limit, lowers that interval's imposed limit by the excess and
-solves again; before the first solve, :func:`_prior_points` adds constraint
-points where the velocity limit curve is sharply convex.
+The rows carry their own margins between constraint points (:func:`armtraj.timing.problem.group_rows`);
+:func:`solve_and_tighten` lowers each interval's speed limits by the excess of a speed riding the velocity
+limit curve between constraint points (:func:`_velocity_excess`), with constraint points at a finer spacing
+first where that excess is large (:func:`_prior_points`), runs the passes and finds the true peaks
+(:mod:`armtraj.timing.peaks`); where one still exceeds its limit, that interval's imposed limit is lowered by
+the excess and the problem solved again.
 """
 
 from __future__ import annotations
@@ -89,16 +91,20 @@ def solve_and_tighten(P, x0, xf):
     """Backward and forward passes, then the true peaks between the constraint points; where one exceeds
     its limit, that interval's limits are tightened by the excess and the problem is solved again.
 
-    Before the first solve, intervals where the velocity limit curve is so convex that a speed riding it
-    (up to the interval's feasible bound) would exceed the limit between constraint points by more than
-    ``PRIOR_RTOL`` get constraint points at a finer spacing (:func:`_prior_points`). After each solve,
+    Before the first solve, every interval's speed limits (velocity, tool speed) are lowered by
+    ``VELOCITY_OVERSHOOT`` times the excess of a speed riding the velocity limit curve between constraint
+    points (:func:`_velocity_excess`; read from the path alone, and again with ``x <= cap`` where the
+    path alone says nothing, a limit curve rising without bound); where that excess exceeds ``PRIOR_RTOL``
+    the interval first gets speed constraint points at a finer spacing (:func:`_prior_points`: the
+    excess falls by 4 with each halving). The acceleration and torque rows carry their own margins
+    (:func:`armtraj.timing.problem.group_rows`), so the check usually passes at once. After each solve,
     :func:`find_peaks` climbs every ratio that may peak near its limit between the constraint points to its
     true peak. In an interval whose velocity (acceleration) ratio peaks at ``tau (1 + delta)``, ``tau``
     the fraction of the limit imposed at its constraint points, the next solve imposes
-    ``tau' = (1 - SAFETY) / (1 + OVERSHOOT delta)``: the excess between constraint points is a property of
-    the path and the spacing (it changes little from one solve to the next), so the next peak lies
-    below the limit, usually after one round (the tightening is by ``TIGHTEN_MIN`` at least). The cost in duration is of the order of ``delta``
-    (1e-4 at 100 grid points, 1e-6 at 1000, on the benchmark's splines).
+    ``tau' = tau / (1 + OVERSHOOT delta)`` (by ``TIGHTEN_MIN`` at least): the excess between constraint
+    points is a property of the path and the spacing, so the next peak lies below the limit. The cost in
+    duration of the margins is of the order of the excess (1e-4 at 100 grid points, 1e-6 at 1000, on the
+    benchmark's splines).
     """
     (G,) = P.groups
     # the speed limits lowered where a speed riding them would exceed them between constraint points (the
@@ -180,7 +186,8 @@ def solve_and_tighten(P, x0, xf):
 def _prior_points(P, G, steps):
     """Speed-only constraint points at ``2**steps[i]`` times the density in the intervals with ``steps > 0``, the
     path evaluated there (``P.prior``; the acceleration and torque rows need none: their margins hold between
-    the regular points); returns how many. The caller recomputes the speed rows (:func:`update_speed_rows`)."""
+    the regular points); returns how many. The caller recomputes the speed rows
+    (:func:`armtraj.timing.problem.update_speed_rows`)."""
     L = G.level - 1  # the constraint points are at multiples of 1 / 2**L
     ii, ff = [], []
     for k in np.unique(steps[steps > 0]).tolist():

@@ -29,7 +29,7 @@ from .path_geometry import check_path, path_derivatives
 SAFETY = 1e-10
 
 
-def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
+def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None, upper=None):
     """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha_lo - beta x``.
 
     The projection onto ``x`` of the rows' polytope in ``(u, x)`` (Fourier-Motzkin
@@ -44,7 +44,9 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
     to a negative or a wrong ``x``; the result is ``>= 0`` (or inf), never NaN. ``alpha, beta``
     ``(M, R)``; rows with ``alpha = inf`` do not bind. ``au, bu`` ``(M, V)``: more upper rows
     ``u <= au - bu x`` without a lower counterpart. ``alpha_lo`` ``(M, R)``: the rows' lower
-    bounds where they differ from ``alpha`` (offset rows, :func:`offset_rows`; >= 0).
+    bounds where they differ from ``alpha`` (offset rows, :func:`offset_rows`; >= 0). ``upper`` ``(M,)``: a bound
+    known beforehand (the caller's ``min`` with it follows): the steps start at or below it, and stop there where
+    the projection lies above it (``min(upper, pair_caps(...))`` is the same either way).
     """
     M = alpha.shape[0]
     if M == 0:
@@ -66,6 +68,8 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None):
         bounded &= fin_l.any(axis=1) & fin_u.any(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         x = np.where(bounded, (au[r, ku] + alpha[r, jl]) / np.where(bounded, spread, 1.0), np.inf)
+    if upper is not None:
+        x = np.minimum(x, upper)
     # Newton steps, each row on its own (the same arithmetic whichever rows move with it, so the rows still
     # moving are taken apart once they are the fewer): a row stops moving, for good, once the root of its
     # binding pair is not below its x; unbounded rows (x = inf) never move

@@ -26,6 +26,10 @@ from .rows import SAFETY
 def _timed_on_grid(path, grid, vmax, amax, x0, xf, info=None, knots=None, P=None, dyn=None):
     """:func:`time_optimal` on a given grid (uniform, unless ``knots`` are given: they are then the path's)."""
     P = build_problem(path, grid, vmax, amax, knots, dyn) if P is None else P
+    split = _between_stops(P, x0, xf)
+    if split is not None:  # an interval whose ends both must be at rest: a grid point in it
+        grid = split
+        P = build_problem(path, grid, vmax, amax, P.knots if knots is None else knots, dyn)
     x, u, lo, hi, cap, rounds, peak, added = solve_and_tighten(P, x0, xf)
     out = {"rounds": rounds, "peak_ratio": peak, "n_grid": int(grid.size), "prior_points": added,
            "knots_found": 0 if P.knots is None else int(P.knots.size),
@@ -34,6 +38,22 @@ def _timed_on_grid(path, grid, vmax, amax, x0, xf, info=None, knots=None, P=None
         out.update(_binding(P))
     out.update(info or {})
     return make_result(path, grid, x, u, lo, hi, cap, vmax, amax, "time_optimal", out, dyn), P
+
+
+def _between_stops(P, x0, xf):
+    """The grid with the midpoint of every interval whose two ends are both stops added (cusps of the path, where
+    ``q'`` jumps and the motion must be at rest, or an end with ``sd0`` / ``sdf`` zero), or None if there is none.
+
+    With one constant ``s''`` per interval, an interval from rest to rest cannot move at all (two cusps of a
+    blended path within one grid spacing, or a cusp next to the path's end, both snapped onto grid points):
+    with a grid point between them it accelerates, then brakes."""
+    stop = P.xv == 0.0
+    stop[0] |= x0 == 0.0
+    stop[-1] |= xf == 0.0
+    both = np.flatnonzero(stop[:-1] & stop[1:])
+    if not both.size:
+        return None
+    return np.sort(np.concatenate([P.grid, 0.5 * (P.grid[both] + P.grid[both + 1])]))
 
 
 #: A limit kind binds in a grid interval where its largest ratio there is at least ``1 - BINDING_RTOL``.
