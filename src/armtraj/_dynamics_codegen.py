@@ -1,16 +1,20 @@
-"""The generated code of :mod:`armtraj.dynamics`: the Newton-Euler derivation per robot, lambdified and cached.
+"""The generated code of :mod:`armtraj.dynamics`: the derivations per robot, lambdified and cached.
 
 For each robot (keyed by its table: :attr:`armtraj.Robot._key`) and each of the four
-functions (``tau``, ``M``, ``g``, ``h``), SymPy runs the recursive Newton-Euler
-algorithm on the robot's own link transforms (:func:`armtraj.symbolic.dynamics.newton_euler`;
-the transforms are checked to multiply to the robot's frames first), the result is
-lambdified with the recursion's own straight-line code as its common subexpressions
-(:func:`lambdify_program`: plain ``cse=True`` takes minutes on 7 joints), and the code is
-kept in the disk cache of :mod:`armtraj._codegen`, so a later process loads it without
-importing SymPy. :func:`robot_function` assembles the generated entries into arrays over
-the samples' leading axes, a chunk of samples at a time; :func:`link_parameters` turns
-each link's mass, centre of mass, inertia and motor into the standard parameters the
-generated code takes.
+functions (``tau``, ``M``, ``g``, ``h``), SymPy runs a recursion on the robot's own link
+transforms (the transforms are checked to multiply to the robot's frames first): the
+recursive Newton-Euler algorithm for ``tau``, ``g`` and ``h``
+(:func:`armtraj.symbolic.dynamics.newton_euler`), the composite-rigid-body algorithm for
+``M`` (:func:`armtraj.symbolic.dynamics.composite_rigid_body`: about half the arithmetic of
+one Newton-Euler pass per column, 1,450 operations instead of 2,900 for a 7-joint arm).
+The result is lambdified with the recursion's own straight-line code as its common
+subexpressions (:func:`lambdify_program`: plain ``cse=True`` takes minutes on 7 joints),
+each intermediate freed after its last use, and the code is kept in the disk cache of
+:mod:`armtraj._codegen`, so a later process loads it without importing SymPy.
+:func:`robot_function` assembles the generated entries into arrays over the samples'
+leading axes, a chunk of samples at a time; :func:`link_parameters` turns each link's
+mass, centre of mass, inertia and motor into the standard parameters the generated code
+takes.
 
 The link inertials are arguments of the generated code, not part of it: one
 derivation serves every set of inertials of an arm.
@@ -33,9 +37,10 @@ if TYPE_CHECKING:  # annotations only: armtraj.robot imports armtraj.dynamics, w
 __all__ = ["link_parameters", "robot_function", "lambdify_program"]
 
 #: Version of the derivation: part of every cache key.
-_DERIVATION = "dynamics-rnea-1"
+_DERIVATION = "dynamics-rnea-crba-2"
 
-#: Samples per call of the generated code: a few thousand keep its ~1000 temporaries in the CPU's cache.
+#: Samples per call of the generated code: a few thousand keep its live intermediates (at most ~140 arrays for
+#: 7 joints, each freed after its last use: :func:`_freeing`) in the CPU's cache.
 _CHUNK = 2048
 
 

@@ -6,9 +6,10 @@ The equations of motion of a serial arm,
 
     \\tau = M(q)\\,\\ddot q + C(q, \\dot q)\\,\\dot q + g(q),
 
-are derived once per kinematic chain with SymPy by the recursive Newton-Euler
-algorithm on the robot's own link transforms (:mod:`armtraj.symbolic.dynamics`;
-Lynch & Park 2017, Sec. 8.3.2), and every numeric function here is that
+are derived once per kinematic chain with SymPy on the robot's own link transforms
+(:mod:`armtraj.symbolic.dynamics`): by the recursive Newton-Euler algorithm
+(Lynch & Park 2017, Sec. 8.3.2) and, for the mass matrix, the composite-rigid-body
+algorithm (Featherstone 2008, Sec. 6.2); every numeric function here is that
 derivation lambdified, kept in the disk cache of :mod:`armtraj._codegen` (keyed by
 the robot's table, the derivation's version and the package's source) and
 vectorised over samples. The derivation names the recursion's intermediate
@@ -16,9 +17,12 @@ vectors as it goes (the expressions would otherwise grow exponentially as trees
 along the chain), and ``sympy.cse`` shares what is common within and across those
 steps (:func:`armtraj._dynamics_codegen.lambdify_program`):
 
-- :func:`inverse_dynamics` is the full recursion;
-- :func:`mass_matrix` is the same recursion with ``qd = 0``, no gravity and
-  ``qdd = e_j`` for column ``j`` (its lower triangle, mirrored: exactly symmetric);
+- :func:`inverse_dynamics` is the full Newton-Euler recursion;
+- :func:`mass_matrix` is the composite-rigid-body recursion: the inertia beyond each
+  joint, accumulated tip to base, and the force its unit acceleration needs, carried
+  down the chain (the same matrix as the Newton-Euler recursion with ``qd = 0``, no
+  gravity and ``qdd = e_j`` for column ``j``, at half the arithmetic; its lower
+  triangle, mirrored: exactly symmetric);
 - :func:`gravity` is the recursion at rest, :func:`coriolis` without gravity or
   acceleration.
 

@@ -2,9 +2,12 @@
 
 Seeded random links for the standard parameters (parallel-axis theorem written out in numpy);
 seeded random points for the straight-line lambdify of a named program (against SymPy's own
-``subs``); the chunked assembly across its chunk boundaries against sample-by-sample calls; a chain
+``subs``), whose every intermediate is freed once, after its last use; the chunked assembly across its chunk boundaries against sample-by-sample calls; a chain
 whose link transforms are not the robot's frames refused before anything is derived from it.
 """
+
+import ast
+import inspect
 
 import numpy as np
 import pytest
@@ -42,6 +45,49 @@ def test_a_named_program_lambdifies_to_what_sympy_substitutes():
         got = np.array(f(*point), dtype=float)
         want = np.array([float(e.subs(dict(zip(args, point)))) for e in flat])
         np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def _freed_after_last_use(source):
+    """``(assigned, freed, outputs)`` names of a generated function, checking that each ``del`` follows the last read."""
+    body = ast.parse(source).body[0].body
+    assigned, freed = set(), set()
+    for k, statement in enumerate(body):
+        if isinstance(statement, ast.Delete):
+            (name,) = (t.id for t in statement.targets)
+            later = {node.id for s in body[k + 1:] for node in ast.walk(s) if isinstance(node, ast.Name)}
+            assert name in assigned and name not in freed and name not in later, name
+            freed.add(name)
+        elif isinstance(statement, ast.Assign):
+            assigned.add(statement.targets[0].id)
+    outputs = {node.id for node in ast.walk(body[-1]) if isinstance(node, ast.Name)}
+    return assigned, freed, outputs
+
+
+def test_every_intermediate_is_freed_once_after_its_last_use():
+    x, y, z = args = sp.symbols("x y z", real=True)
+    t1, t2, t3 = sp.symbols("dyn_t1 dyn_t2 dyn_t3", real=True)
+    assignments = [(t1, sp.sin(x) * y + z**2), (t2, t1 * sp.cos(y) + t1**2), (t3, sp.exp(-t2**2) + t1 * x)]
+    f = gen.lambdify_program(args, [t3 * t2 + sp.sin(x) * y, sp.Integer(2) * t3], assignments)
+    assigned, freed, outputs = _freed_after_last_use(inspect.getsource(f))
+    assert {"dyn_t1", "dyn_t3"} <= assigned and "dyn_t1" in freed and "dyn_t3" in outputs
+    assert freed == assigned - outputs
+
+
+def test_the_mass_matrix_code_keeps_few_arrays_alive():
+    """The Puma 560's generated M: every intermediate that is not an output freed, so at most a fraction live at once."""
+    robot = puma560()
+    raw = gen._generated(f"{gen._DERIVATION}|M|{robot._key}", lambda: gen._build(robot, "M"))
+    source = inspect.getsource(raw)
+    assigned, freed, outputs = _freed_after_last_use(source)
+    assert freed == assigned - outputs
+    live, peak = set(), 0
+    for statement in ast.parse(source).body[0].body:
+        if isinstance(statement, ast.Assign):
+            live.add(statement.targets[0].id)
+        elif isinstance(statement, ast.Delete):
+            live -= {t.id for t in statement.targets}
+        peak = max(peak, len(live))
+    assert peak < len(assigned) / 3, (peak, len(assigned))
 
 
 def test_chunked_assembly_agrees_with_one_sample_at_a_time_across_chunk_boundaries():

@@ -218,14 +218,15 @@ def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def newton_euler(links, screws, qd, qdd, g0, inertias, first: int = 0, program: Program | None = None) -> list:
-    """Joint torques ``[tau_first, ..., tau_n]`` of a serial chain by the recursive Newton-Euler algorithm.
+def newton_euler(links, screws, qd, qdd, g0, inertias, program: Program | None = None) -> list:
+    """Joint torques ``[tau_1, ..., tau_n]`` of a serial chain by the recursive Newton-Euler algorithm.
 
     The recursion is the module docstring's (Lynch & Park 2017, Sec. 8.3.2), every
     vector in the link's own frame. Entries that are zero (a joint at rest, no
     gravity) drop out of the expressions as SymPy builds them, so the same function
-    gives the mass matrix's columns (``qd = 0``, ``g0 = 0``, ``qdd = e_j``), the gravity
-    load and the velocity terms.
+    gives the gravity load and the velocity terms (and the mass matrix's columns,
+    ``qd = 0``, ``g0 = 0``, ``qdd = e_j``, which :func:`composite_rigid_body` computes
+    with less arithmetic).
 
     Parameters
     ----------
@@ -239,16 +240,14 @@ def newton_euler(links, screws, qd, qdd, g0, inertias, first: int = 0, program: 
         Gravity's acceleration in frame 0 (``(0, 0, -9.81)`` for a base z-axis up).
     inertias : sequence of LinkInertia, length n
         Each link's standard parameters in its own frame (:func:`link_symbols`).
-    first : int
-        Compute ``tau_i`` for ``i >= first`` (0-based) only: the backward pass stops there.
     program : Program, optional
         Name every intermediate vector in it (for code generation); the torques are then
         expressions in those names.
 
     Returns
     -------
-    list of sympy.Expr, length ``n - first``
-        ``tau_first, ..., tau_{n-1}`` (0-based joints), N m for revolute joints, N for prismatic.
+    list of sympy.Expr, length n
+        N m for revolute joints, N for prismatic.
 
     Examples
     --------
@@ -265,10 +264,10 @@ def newton_euler(links, screws, qd, qdd, g0, inertias, first: int = 0, program: 
     # a number times a sum stays a product (SymPy would distribute it, and the recursion's
     # sums of sums of floats would grow exponentially along the chain)
     with distribute(False):
-        return _newton_euler(links, screws, qd, qdd, g0, inertias, first, program)
+        return _newton_euler(links, screws, qd, qdd, g0, inertias, program)
 
 
-def _newton_euler(links, screws, qd, qdd, g0, inertias, first, program):
+def _newton_euler(links, screws, qd, qdd, g0, inertias, program):
     n = len(links)
     zero = sp.zeros(3, 1)
     w, v, dw, dv = zero, zero, zero, -sp.Matrix(g0)
@@ -287,7 +286,7 @@ def _newton_euler(links, screws, qd, qdd, g0, inertias, first, program):
 
     tau = [None] * n
     n_c, f_c = zero, zero  # the child's moment about its origin and force, in the child's frame
-    for i in range(n - 1, first - 1, -1):
+    for i in range(n - 1, -1, -1):
         w, v, dw, dv = twists[i]
         link = inertias[i]
         m, h, I = link.m, link.h, link.I  # noqa: E741
@@ -307,7 +306,7 @@ def _newton_euler(links, screws, qd, qdd, g0, inertias, first, program):
         s, u = screws[i]
         tau[i] = (s.T * n_i)[0, 0] + (u.T * f_i)[0, 0] + link.Ja * qdd[i]
         n_c, f_c = n_i, f_i
-    return tau[first:]
+    return tau
 
 
 def _dot(a: sp.Matrix, b: sp.Matrix) -> sp.Expr:
