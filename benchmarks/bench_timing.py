@@ -175,8 +175,9 @@ def render(rows, phases) -> str:
         lines.append(f"| {r['case']} | {r['n_grid']} | {r['tf_armtraj']:.4f} | {r['tf_toppra']:.4f} | "
                      f"{r['tf_rel_diff']:+.3%} | {r['armtraj_over_bound']:+.3%} / {r['toppra_over_bound']:+.3%} |")
     lines += ["", "Limit excess (relative; negative: within the limits) at the grid times and on the dense samples, "
-              "and the rounds of tighten-and-solve (intervals tightened / constraint points added before the first "
-              "solve):", "",
+              "and the rounds of tighten-and-solve after the first solve (intervals whose imposed limits were lowered: "
+              "the speed limits before the first solve by a riding speed's excess between constraint points, or by a "
+              "tightening / speed constraint points added before the first solve):", "",
               "| case | grid | grid, armtraj / toppra | dense, armtraj / toppra | rounds |",
               "|---|---:|---:|---:|---:|"]
     for r in rows:
@@ -185,7 +186,8 @@ def render(rows, phases) -> str:
                      f"{r['rounds']} ({r['tightened']} / {r['prior']}) |")
     keys = ("path derivatives", "rows + caps", "backward pass", "forward pass", "check", "result")
     short = ("path", "rows", "backward", "forward", "check", "result")
-    lines += ["", "Where armtraj's time goes (ms, the first round: path derivatives, constraint rows and caps, the "
+    lines += ["", "Where armtraj's time goes (ms, the first round: path derivatives, constraint rows (each acceleration "
+              "row twice, with its margin between constraint points) and caps, the "
               "backward and forward passes, the check between grid points by parabolas through the samples and "
               "with the true peaks climbed, the result object; a solve with rounds > 0 tightens the limits of "
               "the intervals whose peaks exceed them and runs the passes and the check again):", "",
