@@ -1,0 +1,78 @@
+"""armtraj.timing.grid: the grid of the path parameter, tested directly on seeded random knots.
+
+Properties: every knot lies on the grid (just right of it: on its right piece for any path), the grid is
+increasing and keeps its ends, the spacing stays near uniform (snapped) or proportional per span
+(knot_grid), halving doubles the intervals, and the same choices come out at any scale and offset of ``s``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armtraj.timing.grid import GRID_SPAN_MIN, beside, halved, knot_grid, on_grid, snapped
+
+
+def _knots(rng, s0, sf, k):
+    return np.sort(rng.uniform(s0, sf, k))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_snapped_grid_holds_every_knot_and_stays_near_uniform(seed):
+    rng = np.random.default_rng(seed)
+    s0 = rng.uniform(-5.0, 5.0)
+    sf = s0 + 10.0 ** rng.uniform(-2, 2)
+    N = int(rng.integers(20, 400))
+    knots = _knots(rng, s0, sf, int(rng.integers(1, 8)))
+    grid = snapped(np.linspace(s0, sf, N), knots)
+    assert grid[0] == s0 and grid[-1] == sf and np.all(np.diff(grid) > 0)
+    on, near = on_grid(grid, knots)
+    h = (sf - s0) / (N - 1)
+    inside = knots[(knots > s0 + 1e-6 * h) & (knots < sf - 1e-6 * h)]
+    # every knot inside is a grid point, just right of it (at most 64 ulps)
+    assert np.all(np.isin(inside, near))
+    assert np.all(grid[on] >= near) and np.all(grid[on] - near <= 64 * np.spacing(np.abs(near)))
+    assert grid.size <= N + knots.size  # a grid point moved or one added per knot
+    # no interval grows beyond 1.3 spacings (a point moves at most 0.3 spacings); none shrinks to nothing
+    assert np.diff(grid).max() <= 1.3 * h * (1 + 1e-12)
+    assert np.diff(grid).min() > 1e-6 * h
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_snapped_grid_is_the_same_at_any_scale_and_offset_of_s(seed):
+    rng = np.random.default_rng(seed)
+    knots = _knots(rng, 0.0, 1.0, 5)
+    base = snapped(np.linspace(0.0, 1.0, 73), knots)
+    a, b = 10.0 ** rng.uniform(-3, 3), rng.uniform(-100.0, 100.0)
+    moved = snapped(np.linspace(b, b + a, 73), b + a * knots)
+    np.testing.assert_allclose((moved - b) / a, base, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_knot_grid_spans_each_knot_interval_proportionally(seed):
+    rng = np.random.default_rng(seed)
+    s0, sf = 0.0, 10.0 ** rng.uniform(-1, 2)
+    knots = _knots(rng, s0, sf, int(rng.integers(1, 10)))
+    n = int(rng.integers(50, 300))
+    grid = knot_grid(s0, sf, knots, n)
+    assert grid[0] == s0 and grid[-1] == sf and np.all(np.diff(grid) > 0)
+    assert np.all(np.isin(beside(knots), grid))  # every knot on the grid, on its right piece
+    b = np.concatenate([[s0], beside(knots), [sf]])
+    for lo, hi in zip(b[:-1], b[1:]):  # each span uniform, with at least GRID_SPAN_MIN intervals
+        inner = grid[(grid >= lo) & (grid <= hi)]
+        assert inner.size - 1 >= GRID_SPAN_MIN
+        np.testing.assert_allclose(np.diff(inner), (hi - lo) / (inner.size - 1), rtol=1e-9)
+
+
+def test_halved_adds_every_midpoint():
+    rng = np.random.default_rng(0)
+    grid = np.sort(rng.uniform(0.0, 1.0, 17))
+    h = halved(grid)
+    assert h.size == 2 * grid.size - 1
+    np.testing.assert_array_equal(h[::2], grid)
+    np.testing.assert_allclose(h[1::2], 0.5 * (grid[:-1] + grid[1:]), rtol=1e-15)
+
+
+def test_snapped_without_knots_is_the_grid_itself():
+    grid = np.linspace(0.0, 2.0, 11)
+    assert snapped(grid, None) is grid and snapped(grid, np.zeros(0)) is grid
