@@ -238,14 +238,17 @@ def check_axis(out, base, widths, p0, v0, a0, pf, vf, af, V, A, J, pscale, tres=
         r = 1 + LIMIT_RTOL
         vlo, vhi, alo, ahi = env[0] * r, env[1] * r, env[2] * r, env[3] * r
     for w, c3, c2, c1, c0 in zip(widths, c[0::4], c[1::4], c[2::4], c[3::4]):
+        a = c2 + c2
         if relaxed and k >= kb:
-            if -vlim <= ve <= vlim and -alim <= ae <= alim:
+            # (where the piece starts: the previous one's end and its own start, which differ by the rounding of the
+            # breakpoints, ~A tres: a brake that ends at vmax may leave the next piece a rounding beyond it)
+            if -vlim <= ve <= vlim and -alim <= ae <= alim and -vlim <= c1 <= vlim and -alim <= a <= alim:
                 relaxed = False  # inside the limits (after the brake and the profile's first phases): they hold from here
                 vlo, vhi, alo, ahi = -vlim, vlim, -alim, alim
             else:  # coming back after the brake: no farther out than where this piece starts
-                vlo, vhi = min(-vlim, ve * (1 + LIMIT_RTOL)), max(vlim, ve * (1 + LIMIT_RTOL))
-                alo, ahi = min(-alim, ae * (1 + LIMIT_RTOL)), max(alim, ae * (1 + LIMIT_RTOL))
-        a = c2 + c2
+                r = 1 + LIMIT_RTOL
+                vlo, vhi = min(-vlim, ve * r, c1 * r), max(vlim, ve * r, c1 * r)
+                alo, ahi = min(-alim, ae * r, a * r), max(alim, ae * r, a * r)
         if not (-ptol <= c0 - pe <= ptol and -vtol <= c1 - ve <= vtol and -atol <= a - ae <= atol):
             if not k:
                 return "start state"
