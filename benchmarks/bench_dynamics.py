@@ -9,8 +9,13 @@ Rows, all ratios from one run (benchmarks/timing.py measures contenders in turn)
    (``armtraj.from_urdf``, tests/data/urdf; pinocchio reads the same file, the Panda's finger
    joints locked); the goal is at most 1.0x pinocchio's per-sample cost;
 2. cold start: a new process importing armtraj.dynamics and evaluating the four functions once
-   for the Puma 560, with the generated code in the disk cache (goal: under 1 s) and with an
-   empty cache (the first derivation ever).
+   for the Puma 560 and for the Panda read from its URDF (seven joints: the largest derivation),
+   with the generated code in the disk cache (goal: under 1 s) and with an empty cache (the
+   first derivation ever).
+
+The mass matrix is generated from the composite-rigid-body recursion, the other three from
+Newton-Euler (armtraj._dynamics_codegen); the generated code frees each intermediate after its
+last use, so a chunk's working set stays in the CPU's cache.
 
 Run: ``.venv/bin/python benchmarks/bench_dynamics.py`` (needs pinocchio, ``pip install pin``).
 Not a timed test: the machine's load moves both contenders; read the ratios.
@@ -109,9 +114,19 @@ def rows_per_sample():
     return out
 
 
+COLD_ROBOTS = {  # Python code that makes ``r``, ``L`` and ``q`` in a new process
+    "Puma 560": "from armtraj.models import puma560; from armtraj.dynamics import puma560_inertials; "
+                "r, L, q = puma560(), puma560_inertials(), np.zeros(6)",
+    "Panda (URDF)": f"from armtraj.robot import from_urdf; r = from_urdf({str(URDF / 'panda.urdf')!r}, "
+                    "tip='panda_hand_tcp'); L, q = r.inertials, np.zeros(7)",
+}
+
+
 def rows_cold_start():
-    # empty cache: derive, lambdify, write; then three processes that load the code
-    return cold_start('import numpy as np; from armtraj.models import puma560; from armtraj.dynamics import inverse_dynamics, mass_matrix, gravity, coriolis, puma560_inertials; r, L, q = puma560(), puma560_inertials(), np.zeros(6); inverse_dynamics(r, L, q, q, q); mass_matrix(r, L, q); gravity(r, L, q); coriolis(r, L, q, q)')
+    """``{arm: cold_start(...)}``: empty cache (derive, lambdify, write), then three processes that load the code."""
+    four = ("from armtraj.dynamics import inverse_dynamics, mass_matrix, gravity, coriolis; "
+            "inverse_dynamics(r, L, q, q, q); mass_matrix(r, L, q); gravity(r, L, q); coriolis(r, L, q, q)")
+    return {name: cold_start(f"import numpy as np; {make}; {four}") for name, make in COLD_ROBOTS.items()}
 
 
 def section() -> tuple[str, dict]:
@@ -124,9 +139,11 @@ def section() -> tuple[str, dict]:
         for what, ours, theirs in (("inverse dynamics (`rnea`)", "tau", "pin_rnea_us"), ("mass matrix (`crba`)", "M", "pin_crba_us")):
             cells = " | ".join(f"{r[f'{ours}_{m}_us']:.2f}" for m in SIZES)
             lines.append(f"| {name} | {what} | {r[theirs]:.2f} | {cells} | {r[f'{ours}_{max(SIZES)}_us'] / r[theirs]:.2f} |")
-    lines += ["", "| cold start, Puma 560: import, the four functions once | s |", "|---|---|",
-              f"| first derivation ever (empty cache) | {cold['first_derivation_s']:.2f} |",
-              f"| later processes (code from the disk cache), median of 3 | {cold['warm_first_use_s']:.2f} |"]
+    lines += ["", "| cold start: import, the four functions once | " + " | ".join(f"{name} (s)" for name in cold) + " |",
+              "|---|" + "---|" * len(cold),
+              "| first derivation ever (empty cache) | " + " | ".join(f"{c['first_derivation_s']:.2f}" for c in cold.values()) + " |",
+              "| later processes (code from the disk cache), median of 3 | "
+              + " | ".join(f"{c['warm_first_use_s']:.2f}" for c in cold.values()) + " |"]
     return "\n".join(lines), {"per_sample": per, "cold_start": cold}
 
 

@@ -208,7 +208,31 @@ def lambdify_program(args: tuple, entries: list, assignments: list) -> Callable:
     outputs = reduced[k:]
     for expr in outputs:
         place(expr.free_symbols)
-    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (_freeing(code, outputs), outputs))
+    return sp.lambdify(args, outputs, "numpy", cse=lambda _: (_freeing(code, outputs), outputs), printer=_printer())
+
+
+def _printer():
+    """lambdify's NumPy printer, but a sum starts with a term that needs no negation of an array.
+
+    SymPy prints ``-a*b + c*d`` as written, and Python computes ``(-a)*b``: one more array
+    operation. A positive term first (else one with a numeric coefficient, which Python
+    folds into the constant: ``-0.5*a``) gives ``c*d - a*b``: the same sum, reordered.
+    """
+    from sympy.printing.numpy import NumPyPrinter
+
+    class _Printer(NumPyPrinter):
+        def _as_ordered_terms(self, expr, order=None):
+            terms = super()._as_ordered_terms(expr, order)
+            for test in (lambda t: not t.could_extract_minus_sign(),
+                         lambda t: t.is_Number or (t.is_Mul and t.args[0].is_Number and t.args[0] != -1)):
+                k = next((k for k, t in enumerate(terms) if test(t)), None)
+                if k is not None:
+                    return [terms[k], *terms[:k], *terms[k + 1:]]
+            return terms
+
+    # the settings lambdify gives its own printer for the "numpy" namespace
+    return _Printer({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True,
+                     "user_functions": {}})
 
 
 def _freeing(code: list, outputs: list) -> list:
@@ -256,9 +280,14 @@ def robot_function(robot: Robot, what: str) -> Callable:
     :func:`armtraj._codegen.cached_entries` asks every one of the ~10 n scalar parameters
     for its shape on every call).
     """
-    shape = (robot.n, robot.n) if what == "M" else (robot.n,)
+    n = robot.n
+    shape = (n, n) if what == "M" else (n,)
     raw = _generated(f"{_DERIVATION}|{what}|{robot._key}", lambda: _build(robot, what))
     k = len(shape)
+    # M's strict lower triangle is a copy of its upper one (the same expressions), made once after the chunks
+    below, above = np.tril_indices(n, -1) if what == "M" else (np.array([], dtype=int),) * 2
+    below, above = below * n + above, above * n + below
+    written = np.setdiff1d(np.arange(math.prod(shape)), below).tolist()
 
     def numeric(lead, *args):
         size = math.prod(lead)
@@ -267,8 +296,9 @@ def robot_function(robot: Robot, what: str) -> Callable:
         for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
             part = slice(start, start + _CHUNK)
             entries = raw(*(a[part] if isinstance(a, np.ndarray) else a for a in flat))
-            for i, e in enumerate(entries):
-                out[i, part] = e
+            for i in written:
+                out[i, part] = entries[i]
+        out[below] = out[above]
         m = len(lead)
         return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
 
