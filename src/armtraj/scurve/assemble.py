@@ -222,10 +222,12 @@ def check_axis(out, base, widths, p0, v0, a0, pf, vf, af, V, A, J, pscale, tres=
     breakpoint only to ``V tres``, ``A tres``, ``J tres`` more. A start
     outside the limits (``kb`` pieces of a braking pre-phase) is held to
     ``env = (vlo, vhi, alo, ahi)`` (the start's side and the brake's own
-    extremes); after the brake, until the motion is first inside the limits at
-    a breakpoint, each piece no farther out than where it starts (Ruckig lets
-    its profile's first phases finish what the brake started); from there on
-    to ``V``, ``A``.
+    extremes, to ``A tres`` and ``J tres``: where a brake's ramp ends at a
+    limit, the rounding of its end); after the brake, until the motion is first
+    inside the limits at a breakpoint (the end of one piece and the start of
+    the next), each piece no farther out than where it starts (Ruckig lets its
+    profile's first phases finish what the brake started); from there on to
+    ``V``, ``A``.
     """
     ptol, vtol, atol = BC_RTOL * pscale + V * tres, BC_RTOL * V + A * tres, BC_RTOL * A + J * tres
     vlim, alim, jlim = V * (1 + LIMIT_RTOL), A * (1 + LIMIT_RTOL), J * (1 + LIMIT_RTOL) / 6
@@ -234,9 +236,9 @@ def check_axis(out, base, widths, p0, v0, a0, pf, vf, af, V, A, J, pscale, tres=
     k = 0
     vlo, vhi, alo, ahi = -vlim, vlim, -alim, alim
     relaxed = bool(kb)
-    if relaxed:
+    if relaxed:  # the brake's own extremes, its ends known to the breakpoints' resolution (a jerk phase's end a, J tres)
         r = 1 + LIMIT_RTOL
-        vlo, vhi, alo, ahi = env[0] * r, env[1] * r, env[2] * r, env[3] * r
+        vlo, vhi, alo, ahi = env[0] * r - A * tres, env[1] * r + A * tres, env[2] * r - J * tres, env[3] * r + J * tres
     for w, c3, c2, c1, c0 in zip(widths, c[0::4], c[1::4], c[2::4], c[3::4]):
         a = c2 + c2
         if relaxed and k >= kb:
