@@ -20,7 +20,7 @@ def limit_vector(value, name, n):
 
 
 def path_speed(value, name):
-    if value is None or np.ndim(value) != 0:
+    if value is None or isinstance(value, (str, bytes)) or np.ndim(value) != 0:  # (a number, not its text)
         raise ValueError(f"{name} must be a finite scalar path speed >= 0, got {value!r}")
     try:
         v = float(value)
