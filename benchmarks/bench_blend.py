@@ -390,6 +390,7 @@ def render_share(rows) -> str:
     """The share goal's markdown from its rows."""
     from armtraj.blend import KINDS
 
+    spline_failed = sum("spline" in r["failed"] for r in rows)
     lines = [
         f"Issue 21's share goal on {len(rows)} random waypoint problems (seed {SHARE_SEED}; drawn as the fuzz "
         f"harness's blend problems, 2-7 joints, 3-50 waypoints with repeats, collinear points, U-turns and steps "
@@ -400,7 +401,8 @@ def render_share(rows) -> str:
         f"{MERGE_RTOL:g} of a piece's length merged; the goal: no longer; \"stalls\": toppra never arrives or "
         f"finds no parameterisation; where ours is longer, toppra's motion exceeds the limits between its grid "
         f"points by at least the peak shown, sampled). \"fails\": time_optimal raised on our path (counted as "
-        f"not shorter). CPU: blend_through + time_optimal, all problems.",
+        f"not shorter). The spline's time_optimal raised on {spline_failed} of the problems (counted as ours "
+        f"shorter). CPU: blend_through + time_optimal, all problems.",
         "",
         "| blend | shorter than spline | ours / spline (median, worst) | fails | no longer than toppra (stalls) "
         "| longer: worst ours / toppra, toppra's least peak (count) | CPU s |",
