@@ -1,33 +1,16 @@
 """The S-curve tests' shared checks: every motion checked whole (armtraj.limits.check_motion, and the exact peaks of
-every cubic piece here), durations against Ruckig. Loaded by path by tests/lib/test_scurve*.py (tests/ is no
-package), under the one name ``armtraj_scurve_checks``; the random problems come from tests/fuzz/draws.py."""
+every cubic piece here), durations against Ruckig. Imported by name by tests/lib/test_scurve*.py (tests/lib and
+tests/fuzz are on pytest's pythonpath, pyproject.toml); the random problems come from tests/fuzz/draws.py."""
 
 from __future__ import annotations
-
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+import draws  # tests/fuzz/draws.py, the one home of the random problems (on pytest's pythonpath)
 from armtraj.limits import check_motion
 from armtraj.scurve import ruckig_duration as library_ruckig_duration
 from armtraj.scurve import scurve
-
-
-def _draws():
-    """tests/fuzz/draws.py, the one home of the random problems (loaded by path: tests/ is no package)."""
-    name = "armtraj_fuzz_draws"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parents[1] / "fuzz" / "draws.py")
-        sys.modules[name] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
-draws = _draws()
-
 
 #: Durations equal to Ruckig's within this (relative).
 RTOL = 1e-9

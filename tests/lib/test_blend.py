@@ -18,6 +18,7 @@ import pytest
 
 import armtraj
 from armtraj.blend import COLLINEAR_ANGLE, KINDS, MIN_RADIUS_RTOL, MIN_RUN_RTOL, BlendedPath, blend_through
+from draws import waypoints  # tests/fuzz/draws.py, on pytest's pythonpath (pyproject.toml)
 
 
 def time_blended(path, vmax, amax):
@@ -28,18 +29,6 @@ def time_blended(path, vmax, amax):
 def stops(motion):
     """The interior grid times where the time-optimal motion rests (its path speed is 0)."""
     return motion.times[1:-1][motion.x[1:-1] == 0.0].tolist()
-
-def _draws():
-    """tests/fuzz/draws.py, the one home of the random problems (loaded by path: tests/ is no package)."""
-    name = "armtraj_fuzz_draws"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parents[1] / "fuzz" / "draws.py")
-        sys.modules[name] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
-waypoints = _draws().waypoints
 
 RTOL = 1e-9  # the promised relative accuracy of deviations and limits
 EPS = np.finfo(float).eps

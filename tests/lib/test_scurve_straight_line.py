@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -13,18 +9,8 @@ from armtraj.scurve import scurve
 
 ruckig = pytest.importorskip("ruckig")
 
+import scurve_checks as checks  # tests/lib is on pytest's pythonpath (pyproject.toml)
 
-def _checks():
-    """tests/lib/scurve_checks.py, the S-curve tests' shared checks (loaded by path: tests/ is no package)."""
-    name = "armtraj_scurve_checks"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("scurve_checks.py"))
-        sys.modules[name] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
-checks = _checks()
 draws = checks.draws
 RTOL = checks.RTOL
 ruckig_duration = checks.ruckig_duration

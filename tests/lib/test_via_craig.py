@@ -5,28 +5,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import armtraj
-from armtraj import metrics, via
+from armtraj import metrics
 from armtraj.via import craig
-
-n_points = st.integers(2, 9)
-
-n_axes = st.integers(1, 6)
-
-seeds = st.integers(0, 2**32 - 1)
-
-
-def path_data(m, n, seed):
-    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
-    rng = np.random.default_rng(seed)
-    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
-    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
-    return times, points, rng
-
-
-def feasible_amax(times, points, rng, fake):
-    """An amax per axis above the smallest feasible one, by a random factor (the limits are not the paper's)."""
-    need = via.min_amax(times, points, fake_waypoints=fake)
-    return np.maximum(need, 1e-6) * rng.uniform(1.0001, 6.0, size=need.shape)
+from via_checks import feasible_amax, n_axes, path_data, seeds
 
 
 def craig_first_velocity(dist, td, a):

@@ -4,14 +4,8 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj import via
 from armtraj.via import hold
-
-
-def feasible_amax(times, points, rng, fake):
-    """An amax per axis above the smallest feasible one, by a random factor (the limits are not the paper's)."""
-    need = via.min_amax(times, points, fake_waypoints=fake)
-    return np.maximum(need, 1e-6) * rng.uniform(1.0001, 6.0, size=need.shape)
+from via_checks import feasible_amax
 
 
 def exact_range(traj):

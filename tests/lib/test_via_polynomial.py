@@ -4,26 +4,12 @@ import numpy as np
 import pytest
 import sympy as sp
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 import armtraj
 from armtraj import paper
 from armtraj import symbolic as S
 from armtraj import via
-
-n_points = st.integers(2, 9)
-
-n_axes = st.integers(1, 6)
-
-seeds = st.integers(0, 2**32 - 1)
-
-
-def path_data(m, n, seed):
-    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
-    rng = np.random.default_rng(seed)
-    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
-    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
-    return times, points, rng
+from via_checks import n_axes, n_points, path_data, seeds
 
 
 @settings(max_examples=60, deadline=None)

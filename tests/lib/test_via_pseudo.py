@@ -7,14 +7,7 @@ from hypothesis import strategies as st
 from armtraj import via
 from armtraj.via.craig import END_BLEND
 from armtraj.via.pseudo import pseudo_via_points
-
-
-def path_data(m, n, seed):
-    """Times (irregular spacing, arbitrary start) and points, reproducible from ``seed``."""
-    rng = np.random.default_rng(seed)
-    times = rng.uniform(-20, 20) + np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 8.0, m - 1))])
-    points = rng.normal(scale=rng.uniform(0.01, 3.0), size=(m, n))
-    return times, points, rng
+from via_checks import path_data
 
 
 def ample_amax(times, theta, rng):
