@@ -201,7 +201,7 @@ def forward_pass(rows, lo, hi, P, x0):
     convex velocity limit curve, which costs up to 0.5 % on the paper's line at 200 points). Where the
     rows that increase with ``x_{i+1}`` would allow an ``x_{i+2}`` more than ``LOOKAHEAD_RTOL`` larger,
     ``x_{i+1}`` minimises the time of the two intervals,
-    ``1 / (sqrt(x_i) + sqrt(x_{i+1})) + 1 / (sqrt(x_{i+1}) + sqrt(x_{i+2}(x_{i+1})))`` with
+    ``Delta_i / (sqrt(x_i) + sqrt(x_{i+1})) + Delta_{i+1} / (sqrt(x_{i+1}) + sqrt(x_{i+2}(x_{i+1})))`` with
     ``x_{i+2}`` the greedy choice from it: a convex function of ``x_{i+1}`` (``x_{i+2}`` is concave in
     it), minimised by regula falsi on its derivative over the admissible range. Every choice stays inside the
     controllable sets, so feasibility is kept.
@@ -224,7 +224,7 @@ def forward_pass(rows, lo, hi, P, x0):
         icpt = np.where(np.isnan(icpt), np.inf, icpt)
         parts.append((R.idx, _prune(slope, icpt, lo[R.idx], hi[R.idx], hi[R.idx + 1]), slope, icpt))
     st, S_l, I_l = _packed(M, parts)
-    lo_l, hi_l = lo.tolist(), hi.tolist()
+    lo_l, hi_l, delta_l = lo.tolist(), hi.tolist(), P.delta.tolist()
 
     def lines(i):  # interval i's upper rows x_{i+1} <= icpt + slope x_i, as (icpt, slope) pairs
         a, b = st[i], st[i + 1]
@@ -245,7 +245,7 @@ def forward_pass(rows, lo, hi, P, x0):
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), float(P.delta[i]), lo_l,
+            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), (delta_l[i], delta_l[i + 1]), lo_l,
                               (lines(i + 1), hi_l[i + 2], lo_l[i + 2]))
         x[i + 1] = xi = y
         y = z
@@ -253,12 +253,13 @@ def forward_pass(rows, lo, hi, P, x0):
     return np.array(x)
 
 
-def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
+def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
     """``(x_{i+1}, x_{i+2})`` minimising the time of intervals ``i`` and ``i + 1`` (see :func:`forward_pass`).
 
-    ``y, z`` the greedy choices; ``nxt`` ``(lines, hi_{i+2}, lo_{i+2})``: interval ``i + 1``'s upper rows
+    ``y, z`` the greedy choices; ``deltas`` the two intervals' lengths (unequal beside a knot of the automatic
+    grid: weighted alike, a long interval braking into a short one was slowed to a near stop); ``nxt`` ``(lines, hi_{i+2}, lo_{i+2})``: interval ``i + 1``'s upper rows
     ``x_{i+2} <= icpt + slope x_{i+1}`` as ``(icpt, slope)`` pairs, and its controllable set. The two intervals' time
-    ``T(v) = 1 / (sqrt(x_i) + sqrt(v)) + 1 / (sqrt(v) + sqrt(z(v)))`` is convex in ``v``
+    ``T(v) = Delta_i / (sqrt(x_i) + sqrt(v)) + Delta_{i+1} / (sqrt(v) + sqrt(z(v)))`` (twice it) is convex in ``v``
     (``z(v)``, the greedy ``x_{i+2}`` from ``v``, is concave): regula falsi on its derivative
     (increasing), taken with the line that binds ``z`` at ``v``, over the ``v`` that interval ``i``'s
     rows allow.
@@ -266,6 +267,8 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
     sqrt = math.sqrt
     sx = sqrt(xi)
     lines, hi2, lo2 = nxt
+    delta, d1 = deltas
+    w1 = d1 / delta
 
     def slope(v):  # dT/dv
         w, wa = hi2, 0.0  # the greedy x_{i+2} from v and the slope of the row that binds it (_reach, inlined)
@@ -276,10 +279,12 @@ def _lookahead(i, xi, y, z, owner, delta, lo_l, nxt):
         if w < lo2:
             w, wa = lo2, 0.0
         sv = sqrt(v)
-        if sv == 0 or w <= 0:
+        if sv == 0:
             return -math.inf
+        if w <= 0:  # a stop at i + 2: a row falling with v left it (a smaller v moves it off zero), else one rising
+            return math.inf if wa < 0 else -math.inf
         sw = sqrt(w)
-        return -0.5 / (sv * (sx + sv) ** 2) - (0.5 / sv + 0.5 * wa / sw) / (sv + sw) ** 2
+        return -0.5 / (sv * (sx + sv) ** 2) - w1 * (0.5 / sv + 0.5 * wa / sw) / (sv + sw) ** 2
 
     fb = slope(y)
     if fb <= 0:  # the time still falls at the greedy choice: it is the best (no need for the lower bound)

@@ -194,8 +194,14 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         xw = np.append(dyn.tool_cap(G.feat[:, 0], 1 - SAFETY), dyn.tool_cap(G.feat[-1, S], 1 - SAFETY))
         _check_gravity(dyn, G.feat, grid, delta)
     if on.size:
-        xv[on[cusps(dqs[:k], dqs[k:], dq_all)]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
-    P = Problem(path, grid, delta, vmax, amax, xv, [G], (ek, ef, edq, eddq), kinks, dyn=dyn,
+        cusp = cusps(dqs[:k], dqs[k:], dq_all)
+        xv[on[cusp]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
+        keep = _beside_smooth_knots(kinks, on[~cusp], M)
+        if not keep.all():
+            kinks, edq, eddq = tuple(a[keep] for a in kinks), edq[keep], eddq[keep]
+            efeat = None if efeat is None else efeat[keep]
+            pieces = None if pieces is None else tuple(a[keep] for a in pieces)
+    P = Problem(path, grid, delta, vmax, amax, xv, [G], (kinks[0], kinks[1], edq, eddq), kinks, dyn=dyn,
                 extra_feat=efeat, xw=xw)
     if pieces is not None:
         P.cache["knot pieces"] = pieces
@@ -215,6 +221,23 @@ def _own_sides(ek, ef, side, on, M):
     at[on] = True
     own = ((side < 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6)) | ((side > 0) & at[ek] & (ef < 1e-6))
     return ek[~own], ef[~own], side[~own]
+
+
+def _beside_smooth_knots(kinks, smooth, M):
+    """Which knot sides ``kinks`` to keep: all but a right side read between a knot and its grid point at
+    ``smooth`` (knots on grid points where ``q'`` is continuous), ``(K,)`` bools.
+
+    Such a side (``KNOT_SIDE`` spacings fewer than the ulps of :func:`armtraj.timing.grid.beside`: on fine
+    grids, or far from ``s = 0``) lies in the interval before the grid point, at its very end: as a constraint
+    point it would hold that whole interval's constant ``s''`` to the next piece's ``q''`` (a braking into a
+    blend cut short: the duration 0.5 % longer at some grid sizes and not at others, a step the automatic grid's
+    estimate cannot see). The next interval's start reads that side; the interval before holds it only over
+    those ulps. Beside a cusp the side is kept: the motion arrives there at rest, so slowly that it spends a
+    sampled time in those ulps (the braking's cost there is of the order of one interval's, as any braking's)."""
+    ek, ef, side = kinks
+    at = np.zeros(M + 1, dtype=bool)
+    at[smooth] = True
+    return ~((side > 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6))
 
 
 def _with_knot_pieces(path, dyn, pts, sk):

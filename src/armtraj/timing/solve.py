@@ -69,18 +69,93 @@ def _binding(P):
     return {"binding": label, "peak_ratios": dict(zip(names, pk))}
 
 
+#: A local minimum of the path speed at an inner grid point below this fraction of the speed feasible there and at
+#: its neighbours, and of the speeds at its neighbours, is a dip (:func:`_dips`) ...
+DIP_RATIO = 0.8
+
+
+#: ... the intervals within ``DIP_REACH`` of it are divided into ``DIP_SPLIT`` ...
+DIP_REACH = 2
+DIP_SPLIT = 4
+
+
+#: ... at most this many times per solve.
+DIP_ROUNDS = 3
+
+
+#: The automatic grid aims at an estimated error this many times below ``grid_rtol`` (the halvings' ratio is below
+#: 2 before the asymptotic regime: the error of the finer grid a little above the difference).
+GRID_MARGIN = 1.5
+
+
+#: ... and accepts an estimate this many times below it.
+GRID_ACCEPT = 1.2
+
+
+#: Refinements of the automatic grid at most after its first halving.
+GRID_ROUNDS = 3
+
+
+def _dips(timed, P):
+    """Inner grid points where the path speed has a local minimum below ``DIP_RATIO`` of the speed feasible there
+    and at both neighbours and of the neighbours' speeds, not at a cusp: ``(k,)`` indices.
+
+    The time-optimal speed has its local minima on the velocity limit curve (the acceleration limits can hold no
+    more there); on a grid, one constant ``s''`` per interval can do worse: braking into a tightly curved blend
+    whose first interval's rows fall with its start speed (``1 - 2 Delta beta < 0``) the passes leave the speed
+    near zero at one grid point, which a finer grid there removes (a 1 % longer duration on coarse blend grids,
+    non-monotone in the grid: the two-grid estimate cannot see it)."""
+    sd, f = np.sqrt(timed.x), timed.feasible
+    i = np.arange(1, sd.size - 1)
+    low = (sd[i] <= sd[i - 1]) & (sd[i] <= sd[i + 1]) & (P.xv[i] > 0)
+    low &= sd[i] < DIP_RATIO * np.minimum(np.minimum(f[i - 1], f[i]), f[i + 1])
+    low &= sd[i] < DIP_RATIO * np.minimum(sd[i - 1], sd[i + 1])  # a sharp one (not a slow stretch off the limits)
+    return i[low]
+
+
+def _divided(grid, sel, k):
+    """``grid`` with the intervals ``sel`` (bools ``(N - 1,)``) each divided into ``k`` equal ones."""
+    frac = np.arange(1, k) / k
+    inner = (grid[:-1, None] + frac[None, :] * np.diff(grid)[:, None])[sel].ravel()
+    return np.sort(np.concatenate([grid, inner]))
+
+
+def _timed_without_dips(path, grid, vmax, amax, x0, xf, knots, dyn):
+    """:func:`_timed_on_grid`, the grid divided around every dip (:func:`_dips`) and solved again until none is left
+    (``DIP_ROUNDS`` at most); returns the result, its grid and the dips refined."""
+    refined = 0
+    for rounds in range(DIP_ROUNDS + 1):
+        timed, P = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots, dyn=dyn)
+        grid = timed.grid
+        dips = _dips(timed, P)
+        if not dips.size or rounds == DIP_ROUNDS or grid.size >= GRID_MAX:
+            break
+        sel = np.zeros(grid.size - 1, dtype=bool)
+        for k in range(-DIP_REACH, DIP_REACH):
+            sel[np.clip(dips + k, 0, grid.size - 2)] = True
+        grid = _divided(grid, sel, DIP_SPLIT)
+        refined += int(dips.size)
+    return timed, grid, refined
+
+
 def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol, dyn=None):
     """The automatic grid: the path's knots among the grid points, refined until the duration's estimated
     distance from the grid-converged one is below ``rtol``.
 
     TOPP-RA's discretisation error is first order in the grid spacing (a constant ``s''`` per interval
     must hold the limits over the whole interval): with ``T(h) = T* + c h``, the solutions on a grid
-    and on the same grid halved differ by ``T(h) - T(h / 2) = c h / 2``, the error of the finer one
-    (an overestimate where the error falls faster). When that exceeds ``rtol``, every interval is
-    divided by the factor the model asks for (with a margin of 1.25; at most ``GRID_MAX`` points, the
-    estimate in ``info["grid_error"]`` then above ``rtol``) and the problem solved once more. (A
-    refinement only where the halving saved time fails: a coarse blend slows the approach to it.)
-    Drake's ``Toppra::CalcGridPoints`` likewise puts the path's breakpoints on the grid and refines it.
+    and on the same grid halved differ by ``T(h) - T(h / 2) = c h / 2``, the error of the finer one.
+    When that exceeds ``rtol / GRID_MARGIN``, every interval is divided by the factor ``k`` the model asks
+    for (at most ``GRID_MAX`` points) and the problem solved again; the error of that solution is then
+    estimated from the last two, ``|T(h / 2) - T(h / 2k)| / (k - 1)``, and the grid refined again while it
+    exceeds ``rtol / GRID_MARGIN`` (``GRID_ROUNDS`` at most): an estimate from the solutions themselves, not
+    from the model's prediction. ``info["grid_error"]`` is the last estimate (above ``rtol`` only where
+    ``GRID_MAX`` points or the rounds ran out).
+
+    Every solve first removes its dips (:func:`_dips`: a near stop that one constant ``s''`` per interval
+    leaves where a long interval brakes into a tightly curved blend, refined locally), which would make the
+    duration non-monotone in the grid. Drake's ``Toppra::CalcGridPoints`` likewise puts the path's breakpoints on
+    the grid and refines it.
     """
     knots = path_knots(path, s0, sf)
     if knots is None:  # knots the path does not name: look for them on a uniform probe grid
@@ -88,22 +163,24 @@ def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol, dyn=None):
         probe[-1] = sf
         P = build_problem(path, probe, vmax, amax)  # the knots only: no dynamics needed
         knots = P.knots if P.knots is not None else np.zeros(0)
-    grid1 = knot_grid(s0, sf, knots, GRID_START)
-    coarse, _ = _timed_on_grid(path, grid1, vmax, amax, x0, xf, knots=knots, dyn=dyn)
-    grid = halved(grid1)
-    fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots, dyn=dyn)
-    err = max(coarse.tf - fine.tf, 0.0) / fine.tf
-    rounds = 2
-    if err > rtol and grid.size < GRID_MAX:
-        factor = min(math.ceil(1.25 * err / rtol), max(1, (GRID_MAX - 1) // (grid.size - 1)))
-        if factor > 1:
-            grid = np.append(np.concatenate([np.linspace(a, b, factor + 1)[:-1] for a, b in zip(grid[:-1], grid[1:])]),
-                             sf)
-            fine, _ = _timed_on_grid(path, grid, vmax, amax, x0, xf, knots=knots, dyn=dyn)
-            err /= factor
-            rounds = 3
-    fine.info.update({"grid": "auto", "grid_error": err, "grid_rtol": rtol, "grid_solves": rounds,
-                      "knots_on_grid": int(knots.size)})
+    coarse, grid, dips = _timed_without_dips(path, knot_grid(s0, sf, knots, GRID_START), vmax, amax, x0, xf, knots,
+                                             dyn)
+    fine, grid, more = _timed_without_dips(path, halved(grid), vmax, amax, x0, xf, knots, dyn)
+    dips += more
+    err, solves = abs(coarse.tf - fine.tf) / fine.tf, 2  # the error of the finer: c h / 2
+    for _ in range(GRID_ROUNDS):
+        if err * GRID_ACCEPT <= rtol or grid.size >= GRID_MAX:
+            break
+        k = min(math.ceil(GRID_MARGIN * err / rtol), max(1, (GRID_MAX - 1) // (grid.size - 1)))
+        if k < 2:
+            break
+        prev = fine
+        fine, grid, more = _timed_without_dips(path, _divided(grid, np.ones(grid.size - 1, dtype=bool), k), vmax,
+                                               amax, x0, xf, knots, dyn)
+        dips, solves = dips + more, solves + 1
+        err = abs(prev.tf - fine.tf) / fine.tf / (k - 1)
+    fine.info.update({"grid": "auto", "grid_error": err, "grid_rtol": rtol, "grid_solves": solves,
+                      "knots_on_grid": int(knots.size), "dips_refined": dips})
     return fine
 
 

@@ -1,0 +1,167 @@
+"""time_optimal's automatic grid (``n_grid=None``): its duration within ``grid_rtol`` of the grid-converged one.
+
+Seeded blended paths (``blend_through``, which stop at their cusps; waypoints drawn as the fuzz draws them) and
+splines, against a converged duration: the automatic grid's start halved until a halving changes the duration by
+less than a quarter of ``grid_rtol``, extrapolated to zero spacing (first order). The motion is checked too: the
+limits on 32 samples per grid interval and beside every knot, the path's end reached at rest. Direct tests of the
+two causes of the 0.4 % found on blended paths: a dip (a near stop one constant ``s''`` per interval leaves where a
+long interval brakes into a tightly curved blend) and a knot's right side read inside the interval before its grid
+point (which held that whole interval's braking to the blend's ``q''``).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import armtraj
+from armtraj.timing.grid import GRID_RTOL, GRID_START, halved, knot_grid, on_grid
+from armtraj.timing.knots import path_knots
+from armtraj.timing.path_geometry import check_path
+from armtraj.timing.problem import build_problem
+from armtraj.timing.solve import _dips, _timed_on_grid, _timed_without_dips
+
+LIMIT_RTOL = 1e-9
+PER_INTERVAL = 32
+
+
+def _draws():
+    """tests/fuzz/draws.py, the one home of the random problems (loaded by path: tests/ is no package)."""
+    name = "armtraj_fuzz_draws"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parents[1] / "fuzz" / "draws.py")
+        sys.modules[name] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+def blend_problem(seed, kind):
+    """A blended path through 3-11 of the fuzz's waypoints at a random scale, and limits in the same units."""
+    rng = np.random.default_rng(seed)
+    pts = _draws().waypoints(rng, m=int(rng.integers(3, 12)))
+    n = pts.shape[1]
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+    dev = float(rng.choice([1e-3, 0.05, 0.2])) * scale
+    return armtraj.blend_through(pts * scale, dev, kind=kind), vmax, amax
+
+
+def spline_problem(seed):
+    """A natural spline through 3-8 random waypoints of 2-7 joints at a random scale."""
+    rng = np.random.default_rng(1000 + seed)
+    n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)) * scale)
+    return path, rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+
+
+def _read(path, vmax, amax):
+    p, s0, sf, n = check_path(path)
+    knots = path_knots(p, s0, sf)
+    return p, s0, sf, (np.zeros(0) if knots is None else knots), np.broadcast_to(vmax, (n,)) * 1.0, \
+        np.broadcast_to(amax, (n,)) * 1.0
+
+
+def converged(path, vmax, amax, rtol):
+    """The duration at zero spacing: the automatic grid's start halved until a halving changes the duration by
+    less than ``rtol / 4``, the last two extrapolated to first order (TOPP-RA's order)."""
+    p, s0, sf, knots, vmax, amax = _read(path, vmax, amax)
+    grid = knot_grid(s0, sf, knots, GRID_START)
+    prev = None
+    for _ in range(9):
+        timed, grid, _ = _timed_without_dips(p, grid, vmax, amax, 0.0, 0.0, knots, None)
+        if prev is not None and abs(prev - timed.tf) <= rtol / 4 * timed.tf:
+            return 2 * timed.tf - prev
+        prev, grid = timed.tf, halved(grid)
+    raise AssertionError(f"no converged duration: the last halving still changed it by {abs(prev / timed.tf - 1):.2e}")
+
+
+def knot_list(path):
+    knots = getattr(path, "breakpoints", None)
+    return np.zeros(0) if knots is None else np.asarray(knots, dtype=float)
+
+
+def assert_holds_and_ends(timed, knots):
+    t = [np.linspace(a, b, PER_INTERVAL, endpoint=False) for a, b in zip(timed.times[:-1], timed.times[1:])]
+    span = timed.grid[-1] - timed.grid[0]
+    # both sides of every knot, 1e-9 of the path's length away (clear of the ulps between a knot and the grid
+    # point beside it, which a motion arriving at rest at a cusp takes 1e-11 of its time to cross)
+    sk = np.clip(np.concatenate([knots - 1e-9 * span, knots + 1e-9 * span]), timed.grid[0], timed.grid[-1])
+    tk = timed.time_at(sk)
+    rv, ra = timed.limit_ratios(np.clip(np.concatenate(t + [tk, [timed.tf]]), 0.0, timed.tf))
+    assert rv.max() <= 1 + LIMIT_RTOL and ra.max() <= 1 + LIMIT_RTOL
+    s, sd, _ = timed.s(timed.tf)
+    assert s == pytest.approx(timed.grid[-1], abs=1e-12 * span)
+    assert sd == pytest.approx(0.0, abs=1e-9 * np.sqrt(timed.x.max()))
+    np.testing.assert_allclose(timed([0.0, timed.tf]), timed.path.evaluate(timed.grid[[0, -1]])[0], rtol=1e-12,
+                               atol=1e-12 * float(np.abs(timed.path.evaluate(timed.grid[[0, -1]])[0]).max()))
+
+
+# circular 7 was 1.07 % above the converged duration (a dip on the halved grid made it longer than the coarse one:
+# the estimate read 0), circular 0 0.3 % (a knot's side read before its grid point, and a dip); smooth 1 and the
+# splines as drawn
+CASES = [("circular", 7), ("circular", 0), ("smooth", 1), ("spline", 0), ("spline", 1)]
+
+
+@pytest.mark.parametrize("kind,seed", CASES)
+def test_the_automatic_grid_is_within_grid_rtol_of_the_converged_duration(kind, seed):
+    path, vmax, amax = spline_problem(seed) if kind == "spline" else blend_problem(seed, kind)
+    timed = armtraj.time_optimal(path, vmax, amax)
+    assert timed.info["grid"] == "auto" and timed.info["grid_error"] * 1.2 <= GRID_RTOL
+    best = converged(path, vmax, amax, GRID_RTOL)
+    assert abs(timed.tf / best - 1) <= GRID_RTOL, (timed.tf, best)
+    assert_holds_and_ends(timed, knot_list(path))
+
+
+def test_the_grid_error_is_the_same_in_any_units():
+    # a change of the path's units (s and q scaled, the limits with them) changes neither the grid nor the estimate
+    path, vmax, amax = blend_problem(7, "circular")
+    base = armtraj.time_optimal(path, vmax, amax)
+    pts = path.waypoints
+    scaled = armtraj.blend_through(pts * 1e3, path.max_deviation * 1e3, kind="circular")
+    other = armtraj.time_optimal(scaled, vmax * 1e3, amax * 1e3)
+    assert other.info["n_grid"] == base.info["n_grid"] and other.info["grid_solves"] == base.info["grid_solves"]
+    assert other.tf == pytest.approx(base.tf, rel=1e-9)
+    assert other.info["grid_error"] == pytest.approx(base.info["grid_error"], rel=1e-6, abs=1e-12)
+
+
+def test_a_dip_is_refined_away_and_the_motion_is_shorter_and_holds():
+    # circular 7 on the automatic grid's start halved: braking into a tightly curved blend, the passes leave a
+    # near stop at one grid point; refined there, the dip goes and the duration falls
+    path, vmax, amax = blend_problem(7, "circular")
+    p, s0, sf, knots, vmax, amax = _read(path, vmax, amax)
+    grid = halved(knot_grid(s0, sf, knots, GRID_START))
+    plain, P = _timed_on_grid(p, grid, vmax, amax, 0.0, 0.0, knots=knots)
+    dips = _dips(plain, P)
+    assert dips.size >= 1
+    sd = np.sqrt(plain.x)
+    assert np.all(sd[dips] < 0.8 * np.minimum(sd[dips - 1], sd[dips + 1]))
+    refined, rgrid, count = _timed_without_dips(p, grid, vmax, amax, 0.0, 0.0, knots, None)
+    assert count >= dips.size and rgrid.size > grid.size and np.all(np.isin(grid, rgrid))
+    _, P2 = _timed_on_grid(p, rgrid, vmax, amax, 0.0, 0.0, knots=knots)
+    assert _dips(refined, P2).size == 0
+    assert refined.tf < plain.tf
+    assert_holds_and_ends(refined, knot_list(path))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_smooth_knots_right_side_is_never_a_constraint_point_of_the_interval_before_its_grid_point(seed):
+    # on fine grids or far from s = 0, KNOT_SIDE spacings are fewer than the 16 ulps between a knot and the grid
+    # point beside it: the right side was then read at the end of the interval before, holding that interval's
+    # braking to the next piece's q''; beside a cusp (the motion at rest: xv = 0 at its grid point) it stays
+    path, vmax, amax = blend_problem(seed, "circular")
+    p, s0, sf, knots, vmax, amax = _read(path, vmax, amax)
+    for N in (100, 1600, 12800):
+        grid = knot_grid(s0, sf, knots, N)
+        P = build_problem(p, grid, vmax, amax, knots)
+        on, _ = on_grid(grid, knots)
+        smooth = on[P.xv[on] > 0]
+        ek, ef, side = P.kinks
+        assert ek.size == P.extra[0].size == P.extra[2].shape[0]
+        before = np.isin(ek + 1, smooth) & (ef > 1 - 1e-6) & (side > 0)
+        after = np.isin(ek, on) & (ef < 1e-6)
+        assert not before.any() and not after.any(), N
