@@ -59,7 +59,7 @@ def test_side_points_straddle_every_knot_on_the_grid():
     np.testing.assert_allclose(s.reshape(-1, 2).mean(axis=1), knots, rtol=1e-14)
     gap = s[1::2] - s[0::2]
     eps = np.maximum(timing_knots.KNOT_SIDE * 10.0 / 20, 4 * np.spacing(knots))  # a fraction of the spacing, >= 4 ulps
-    np.testing.assert_allclose(gap, 2 * eps, rtol=1e-3)
+    np.testing.assert_allclose(gap, 2 * eps, rtol=0, atol=2 * np.spacing(knots).max())  # each side rounded to s
     np.testing.assert_allclose(grid[k] + f * (grid[k + 1] - grid[k]), s, rtol=1e-14)
     assert np.all((f >= 0) & (f <= 1))
     assert all(x.size == 0 for x in timing_knots.side_points(None, grid))
