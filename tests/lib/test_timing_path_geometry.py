@@ -1,0 +1,106 @@
+"""armtraj.timing.path_geometry: the joint paths the timing reads, their derivatives against finite differences.
+
+``straight_path`` is the line with its constant slope; ``check_path`` reads a scipy spline and an undeclared
+path through the protocol with their derivatives; ``path_derivatives`` refuses a non-finite rate naming the
+sample; ``joint_path`` maps seeded task lines through the articulated arm's IK on both elbow branches: the
+forward kinematics of q(s) is the task point, and q', q'' are central differences of q and q' (at two
+scales of s, so the derivatives carry the parameter's unit). And the refusals.
+"""
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+import armtraj
+from armtraj.timing import path_geometry
+
+
+def _fd(f, s, h):
+    return (f(s + h) - f(s - h)) / (2 * h)
+
+
+def test_straight_path_is_the_line_with_its_slope():
+    rng = np.random.default_rng(0)
+    p0, pf = rng.normal(size=4), rng.normal(size=4)
+    L = 10.0 ** rng.uniform(-3, 3)
+    line = path_geometry.straight_path(p0, pf, s_end=L)
+    s = np.linspace(0.0, L, 7)
+    q, dq, ddq = line.evaluate(s)
+    np.testing.assert_allclose(q, p0 + np.outer(s / L, pf - p0), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(dq, np.tile((pf - p0) / L, (7, 1)), rtol=1e-12)
+    assert np.all(ddq == 0)
+    assert (line.t0, line.tf) == (0.0, pytest.approx(L, rel=1e-15))
+    with pytest.raises(ValueError, match="p0 and pf must be 1-D of the same length"):
+        path_geometry.straight_path([0.0, 1.0], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="s_end"):
+        path_geometry.straight_path([0.0], [1.0], s_end=0.0)
+
+
+def test_check_path_reads_a_spline_and_an_undeclared_path_with_their_derivatives():
+    rng = np.random.default_rng(1)
+    x = np.sort(np.concatenate([[0.0, 2.0], rng.uniform(0.1, 1.9, 3)]))
+    sp = CubicSpline(x, rng.normal(size=(5, 2)))
+    path, s0, sf, n = path_geometry.check_path(sp)
+    assert (s0, sf, n) == (0.0, 2.0, 2)
+    s = np.linspace(0.05, 1.95, 23)
+    q, dq, ddq = path_geometry.path_states(path, s, "sample")
+    np.testing.assert_allclose(q, sp(s), rtol=1e-12, atol=1e-12)
+    h = 1e-6
+    np.testing.assert_allclose(dq, _fd(sp, s, h), rtol=1e-6, atol=1e-7 * np.abs(dq).max())
+    np.testing.assert_allclose(ddq, _fd(lambda t: sp(t, 1), s, h), rtol=1e-5, atol=1e-6 * np.abs(ddq).max())
+
+    class Undeclared:  # the protocol's members, not a GeometricPath subclass
+        t0, tf, n_axes = 0.0, 2.0, 2
+
+        def evaluate(self, s):
+            return sp(s), sp(s, 1), sp(s, 2)
+
+    wrapped, *rest = path_geometry.check_path(Undeclared())
+    assert rest == [0.0, 2.0, 2]
+    np.testing.assert_array_equal(path_geometry.path_derivatives(wrapped, s, "sample")[0], sp(s, 1))
+    with pytest.raises(ValueError):
+        path_geometry.check_path(object())
+
+
+def test_path_derivatives_refuse_a_non_finite_rate_naming_the_sample():
+    class Blows(path_geometry.GeometricPath):
+        t0, tf, n_axes = 0.0, 1.0, 1
+
+        def evaluate(self, s):
+            s = np.asarray(s, dtype=float)
+            dq = np.where(s > 0.5, np.inf, 1.0)[:, None]
+            return s[:, None], dq, np.zeros_like(dq)
+
+    s = np.linspace(0.0, 1.0, 5)
+    with pytest.raises(path_geometry.PathError, match=r"q'\(s\) is not finite at s = 0.75 \(grid point 3\)") as err:
+        path_geometry.path_derivatives(Blows(), s, "grid point")
+    assert (err.value.index, err.value.s) == (3, 0.75)
+
+
+@pytest.mark.parametrize("elbow", ["down", "up"])
+@pytest.mark.parametrize("s_end", [1.0, 1e3])
+def test_joint_path_on_the_arm_follows_the_task_with_finite_difference_derivatives(elbow, s_end):
+    arm = armtraj.articulated()
+    rng = np.random.default_rng(2 if elbow == "down" else 3)
+    a, b = rng.uniform([0.2, 0.2, 0.1], [0.4, 0.45, 0.4], (2, 3))  # inside the reach, away from the base axis
+    task = path_geometry.straight_path(a, b, s_end=s_end)
+    path = path_geometry.joint_path(arm, task, elbow=elbow)
+    assert (path.t0, path.tf, path.n_axes) == (0.0, pytest.approx(s_end), 3)
+    s = np.linspace(0.05, 0.95, 13) * s_end
+    q, dq, ddq = path.evaluate(s)
+    x = np.asarray(arm.fk(q), dtype=float).reshape(-1, 3)
+    np.testing.assert_allclose(x, task.evaluate(s)[0], rtol=1e-9, atol=1e-10)
+    assert np.all(q[:, 2] <= 0) if elbow == "down" else np.all(q[:, 2] >= 0)
+    h = 1e-5 * s_end
+    np.testing.assert_allclose(_fd(path, s, h), dq, rtol=1e-6, atol=1e-7 * np.abs(dq).max())
+    np.testing.assert_allclose(_fd(lambda t: path.evaluate(t)[1], s, h), ddq, rtol=1e-5, atol=1e-6 * np.abs(ddq).max())
+    np.testing.assert_array_equal(path.breakpoints, [0.0, s_end])
+    np.testing.assert_array_equal(path.sample(5), np.linspace(0.0, s_end, 5))
+
+
+def test_joint_path_refuses_a_path_of_the_wrong_kind():
+    arm = armtraj.articulated()
+    with pytest.raises(ValueError, match="task_path has 2 axes and robot has 3 joints"):
+        path_geometry.joint_path(arm, path_geometry.straight_path([0.0, 0.0], [1.0, 1.0]))
+    with pytest.raises(ValueError, match="robot must be an armtraj robot"):
+        path_geometry.joint_path("arm", path_geometry.straight_path([0.3, 0.3, 0.3], [0.3, 0.2, 0.3]))
