@@ -1,0 +1,138 @@
+"""armtraj.timing.path_limits: the limits time_optimal reads, and the path's positions against [q_min, q_max].
+
+``resolve_limits`` takes explicit limits first, else the ``Limits``' (inf as the largest float), and the
+position range where one bounds a joint; ``position_report`` of seeded paths equals dense samples of the path
+(exactly for a piecewise polynomial trajectory, to the sampling's resolution otherwise): lowest, highest,
+where, and the s-intervals outside the range; ``position_message`` names the joint, where and by how much;
+``in_time`` maps every s through the given map. And the refusals.
+"""
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+import armtraj
+from armtraj.interfaces import GeometricPath
+from armtraj.limits import Limits
+from armtraj.timing import path_limits
+from armtraj.timing.path_geometry import check_path
+
+
+class KnotlessPath(GeometricPath):
+    """A scipy spline read as a path that is not piecewise polynomial to the check (sampled)."""
+
+    def __init__(self, sp):
+        self._sp = sp
+
+    t0 = property(lambda self: float(self._sp.x[0]))
+    tf = property(lambda self: float(self._sp.x[-1]))
+    n_axes = property(lambda self: int(self._sp.c.shape[-1]))
+
+    def __call__(self, s):
+        return self._sp(s)
+
+    def evaluate(self, s):
+        return self._sp(s), self._sp(s, 1), self._sp(s, 2)
+
+
+def test_resolve_limits_explicit_first_then_the_limits_and_the_range():
+    lim = Limits(q_min=[-1.0, -np.inf], q_max=[1.0, np.inf], vmax=[2.0, np.inf], amax=[3.0, 4.0])
+    v, a, bounds = path_limits.resolve_limits(lim, None, None, 2)
+    np.testing.assert_array_equal(v, [2.0, np.finfo(float).max])
+    np.testing.assert_array_equal(a, [3.0, 4.0])
+    np.testing.assert_array_equal(bounds[0], [-1.0, -np.inf])
+    np.testing.assert_array_equal(bounds[1], [1.0, np.inf])
+    v, a, _ = path_limits.resolve_limits(lim, 0.5, [5.0, 6.0], 2)  # explicit first, a scalar broadcast
+    np.testing.assert_array_equal(v, [0.5, 0.5])
+    np.testing.assert_array_equal(a, [5.0, 6.0])
+    assert path_limits.resolve_limits(None, 1.0, 1.0, 3)[2] is None
+    assert path_limits.resolve_limits(Limits(vmax=[1.0], amax=[1.0]), None, None, 1)[2] is None
+    with pytest.raises(ValueError, match="limits must be an armtraj.Limits"):
+        path_limits.resolve_limits({"vmax": 1.0}, None, None, 2)
+    with pytest.raises(ValueError, match="limits has 2 joints but the path has 3 axes"):
+        path_limits.resolve_limits(lim, None, None, 3)
+    with pytest.raises(ValueError, match="amax is None and limits is None"):
+        path_limits.resolve_limits(None, 1.0, None, 2)
+    with pytest.raises(ValueError, match=r"vmax is None and limits.vmax is None"):
+        path_limits.resolve_limits(Limits(amax=[1.0, 1.0]), None, None, 2)
+
+
+def test_check_on_limit_accepts_raise_and_report_only():
+    assert [path_limits.check_on_limit(x) for x in path_limits.ON_LIMIT] == ["raise", "report"]
+    for bad in ("warn", None, 1):
+        with pytest.raises(ValueError, match="on_limit must be 'raise'"):
+            path_limits.check_on_limit(bad)
+
+
+def _dense(path, s0, sf, n=200001):
+    s = np.linspace(s0, sf, n)
+    return s, np.asarray(path(s), dtype=float)
+
+
+def _outside(s, q, lo, hi):
+    """The s-intervals where q leaves [lo, hi] on the dense samples, as (start, end) pairs."""
+    out = (q < lo) | (q > hi)
+    edges = np.flatnonzero(np.diff(out.astype(int)))
+    starts = list(s[edges[out[edges + 1]] + 1]) if edges.size else []
+    ends = list(s[edges[~out[edges + 1]]]) if edges.size else []
+    if out[0]:
+        starts.insert(0, s[0])
+    if out[-1]:
+        ends.append(s[-1])
+    return list(zip(starts, ends))
+
+
+@pytest.mark.parametrize("polynomial", [True, False])
+@pytest.mark.parametrize("seed", range(3))
+def test_position_report_equals_dense_samples(polynomial, seed):
+    rng = np.random.default_rng(seed)
+    m, n = 5, 2
+    times = np.linspace(0.0, 2.0, m)
+    pts = rng.uniform(-1.0, 1.0, (m, n))
+    if polynomial:
+        path = armtraj.spline_through(times, pts)
+        f = lambda s: path.evaluate(s)[0]  # noqa: E731
+    else:
+        sp = CubicSpline(times, pts)
+        path, f = check_path(KnotlessPath(sp))[0], sp
+    s, q = _dense(f, 0.0, 2.0)
+    lo, hi = np.array([-0.6, -np.inf]), np.array([0.6, 0.8])
+    report = path_limits.position_report(path, 0.0, 2.0, (lo, hi))
+    assert report.exact == polynomial
+    res = 1e-9 if polynomial else 1e-5  # the sampled check: 4097 samples over the range
+    for c in report.positions:
+        j = c.axis
+        assert c.lowest == pytest.approx(q[:, j].min(), abs=res)
+        assert c.highest == pytest.approx(q[:, j].max(), abs=res)
+        if polynomial:  # the closed-form extrema: no dense sample beyond them
+            assert c.lowest <= q[:, j].min() + 1e-12 and c.highest >= q[:, j].max() - 1e-12
+        assert f(c.t_lowest)[j] == pytest.approx(c.lowest, abs=1e-12)
+        assert f(c.t_highest)[j] == pytest.approx(c.highest, abs=1e-12)
+        want = _outside(s, q[:, j], lo[j], hi[j])
+        assert len(c.intervals) == len(want)
+        for (a, b), (wa, wb) in zip(c.intervals, want):
+            assert a == pytest.approx(wa, abs=1e-3) and b == pytest.approx(wb, abs=1e-3)
+    assert report.ok == (not any(_outside(s, q[:, j], lo[j], hi[j]) for j in range(n)))
+
+
+def test_position_message_names_the_joint_where_and_by_how_much():
+    path = armtraj.spline_through(np.array([0.0, 1.0, 2.0]), np.array([[0.0], [1.0], [0.0]]))
+    report = path_limits.position_report(path, 0.0, 2.0, (np.array([-1.0]), np.array([0.75])))
+    (c,) = report.violations
+    q = path.evaluate(np.linspace(0.0, 2.0, 20001))[0][:, 0]
+    assert c.excess == pytest.approx(q.max() - 0.75, rel=1e-6)
+    msg = path_limits.position_message(report)
+    assert msg.startswith("time_optimal: the path leaves the position limits")
+    assert f"reaches {c.highest:.6g} at s = {c.t_highest:.6g}, above q_max = 0.75 by {c.excess:.4g}" in msg
+    assert "on_limit='report'" in msg
+
+
+def test_in_time_maps_every_s():
+    path = armtraj.spline_through(np.array([0.0, 1.0, 2.0]), np.array([[0.0], [1.0], [0.0]]))
+    report = path_limits.position_report(path, 0.0, 2.0, (np.array([-1.0]), np.array([0.75])))
+    timed = path_limits.in_time(report, lambda s: 3.0 * np.asarray(s) + 1.0)
+    (a,), (b,) = report.positions, timed.positions
+    assert (b.t_lowest, b.t_highest) == (3.0 * a.t_lowest + 1.0, 3.0 * a.t_highest + 1.0)
+    assert b.intervals == tuple((3.0 * x + 1.0, 3.0 * y + 1.0) for x, y in a.intervals)
+    assert (b.lowest, b.highest, b.q_min, b.q_max) == (a.lowest, a.highest, a.q_min, a.q_max)
+    assert timed.exact == report.exact
