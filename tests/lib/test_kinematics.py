@@ -7,6 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import armtraj
+from armtraj import kinematics
 from armtraj.paper import printed_kinematics
 
 ROBOTS = {"articulated": armtraj.articulated, "cartesian": armtraj.cartesian}
@@ -312,3 +313,12 @@ def test_dynamics_of_a_paper_arm_equals_that_of_its_rows():
     plain = armtraj.from_dh(arm.rows)
     np.testing.assert_allclose(dynamics.inverse_dynamics(arm, links, q, qd, qdd),
                                dynamics.inverse_dynamics(plain, links, q, qd, qdd), rtol=1e-12, atol=1e-12)
+
+
+def test_the_top_level_robots_are_the_kinematics_modules_own():
+    # the tests above use armtraj.articulated / armtraj.cartesian: they test armtraj.kinematics itself
+    assert armtraj.articulated is kinematics.articulated
+    assert armtraj.cartesian is kinematics.cartesian
+    for make in (armtraj.articulated, armtraj.cartesian):
+        assert isinstance(make(), kinematics.Manipulator)
+    assert kinematics.ELBOWS == ("down", "up")

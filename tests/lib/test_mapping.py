@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import armtraj
+from armtraj import mapping
 from armtraj.paper import EXPERIMENT_1 as E1
 
 
@@ -120,3 +121,10 @@ def test_task_to_joint_keeps_a_numeric_arm_inside_its_position_limits_or_says_wh
         armtraj.task_to_joint(arm, armtraj.cubic(beyond, arm.fk(q0), 2.0), t)
     with pytest.raises(ValueError, match=r"elbow = 'up' chooses a closed-form IK branch .*'limited' has a numeric IK"):
         armtraj.task_to_joint(arm, inside, t, elbow="up")
+
+
+def test_the_top_level_mappings_are_the_mapping_modules_own():
+    # the tests above use armtraj.task_to_joint / armtraj.joint_to_task: they test armtraj.mapping itself
+    assert armtraj.task_to_joint is mapping.task_to_joint
+    assert armtraj.joint_to_task is mapping.joint_to_task
+    assert mapping.Motion is armtraj.Samples
