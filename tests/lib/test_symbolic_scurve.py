@@ -120,7 +120,7 @@ def test_rest_to_rest_ends_at_rest_within_the_limits_in_ruckigs_time(case):
         assert abs(v) <= 1e-8 * Vv and abs(a) <= 1e-8 * Av
         assert _peak_acc(0, phases) <= Av * (1 + 1e-12)
         assert _ode(0, 0, 0, phases[:3])[1] <= Vv * (1 + 1e-9)  # the cruise (peak) velocity
-        inp, out = ruckig.InputParameter(1), ruckig.OutputParameter(1)
+        inp = ruckig.InputParameter(1)
         inp.current_position, inp.target_position = [0.0], [Dv]
         inp.current_velocity = inp.current_acceleration = inp.target_velocity = inp.target_acceleration = [0.0]
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = [Vv], [Av], [Jv]

@@ -7,6 +7,8 @@ hold the limits; and close (within 5 %) below toppra's optimum on a fine grid. T
 (joint units scaled, time scaled) and reads the problem, not the profile, of the result it is given.
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
@@ -109,3 +111,16 @@ def test_more_cells_do_not_loosen_much_and_bad_input_is_refused():
         timing_bound.duration_lower_bound(path)
     with pytest.raises(ValueError, match="n_points must be an integer >= 2"):
         timing_bound.duration_lower_bound(timed, n_points=np.int64(1))
+
+
+def test_the_bound_reads_the_problem_not_the_profile():
+    rng = np.random.default_rng(32)
+    path = _spline(rng)
+    vmax, amax = np.full(3, 2.0), np.full(3, 5.0)
+    timed = toppra_reference(path, vmax, amax, n_grid=40)
+    x = timed.x.copy()
+    x[1:-1] *= 0.5  # a slower profile with the same ends on the same grid
+    slower = dataclasses.replace(timed, x=x)
+    assert timing_bound.duration_lower_bound(slower) == timing_bound.duration_lower_bound(timed)
+    tighter = dataclasses.replace(timed, amax=0.5 * amax)  # but it does read the limits
+    assert timing_bound.duration_lower_bound(tighter) > timing_bound.duration_lower_bound(timed)
