@@ -78,7 +78,8 @@ def test_tool_motion_draws_speeds_caps_and_one_cases_joint_rates():
         np.testing.assert_array_equal(lines[label].get_ydata(), v)
     np.testing.assert_array_equal(lines["tool cap 0.25 m/s"].get_ydata(), [0.25, 0.25])
     assert [t_.get_text() for t_ in ax_v.get_legend().get_texts()] == ["blended", "stop at each", "tool cap 0.25 m/s"]
-    for ax, y, bound, unit, what in ((ax_qd, qd, 2.0, "rad/s", "velocities"), (ax_qdd, qdd, 5.0, "rad/s$^2$", "accelerations")):
+    for ax, y, bound, unit, what in ((ax_qd, qd, 2.0, "joint velocity (rad/s)", "velocities"),
+                                      (ax_qdd, qdd, 5.0, "joint acceleration (rad/s$^2$)", "accelerations")):
         assert ax.get_ylabel() == unit
         assert ax.get_title() == f"blended: joint {what}"
         drawn = ax.get_lines()
@@ -88,4 +89,4 @@ def test_tool_motion_draws_speeds_caps_and_one_cases_joint_rates():
             np.testing.assert_array_equal(drawn[j].get_ydata(), y[:, j])
         assert sorted(ln.get_ydata()[0] for ln in drawn[3:]) == [-bound, bound]  # the largest limit, at +-
     assert [t_.get_text() for t_ in ax_qd.get_legend().get_texts()] == ["$q_1$", "$q_2$", "$q_3$"]
-    assert ax_qdd.get_xlabel() == "t (s)"
+    assert [ax.get_xlabel() for ax in (ax_v, ax_qd, ax_qdd)] == ["t (s)"] * 3  # every panel's own time axis

@@ -92,7 +92,8 @@ def plot_tool_motion(speeds, joints, vmax, amax, tool_cap, fig=None):
     ax_v.set_ylabel("tool speed (m/s)")
     ax_v.legend(fontsize="x-small", ncol=2, loc="upper right")
     label, t, qd, qdd = joints
-    for ax, y, limit, unit in ((ax_qd, qd, vmax, "rad/s"), (ax_qdd, qdd, amax, "rad/s$^2$")):
+    for ax, y, limit, unit in ((ax_qd, qd, vmax, "joint velocity (rad/s)"),
+                               (ax_qdd, qdd, amax, "joint acceleration (rad/s$^2$)")):
         y = np.asarray(y, dtype=float)
         for j in range(y.shape[1]):
             ax.plot(t, y[:, j], color=f"C{j}", lw=1.2, label=f"$q_{j + 1}$")
@@ -104,6 +105,7 @@ def plot_tool_motion(speeds, joints, vmax, amax, tool_cap, fig=None):
     ax_qd.legend(fontsize="x-small", ncol=6, loc="lower center")
     for ax in (ax_v, ax_qd, ax_qdd):
         ax.grid(True)
-    ax_qdd.set_xlabel("t (s)")
+    for ax in (ax_v, ax_qd, ax_qdd):
+        ax.set_xlabel("t (s)")
     fig.tight_layout()
     return fig
