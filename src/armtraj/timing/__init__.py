@@ -73,8 +73,12 @@ within 0.3 spacings of a knot moved just right of it, the other knots added
 (:func:`armtraj.timing.grid.snapped`), so that no constant ``s''`` must hold the limits on both
 sides of a jump of ``q''``. By default (``n_grid=None``) it is chosen: the
 path's knots on it, refined until the duration is estimated within ``grid_rtol``
-(0.1 %) of the grid-converged one (``armtraj.timing.solve._auto_grid``), as Drake's
-``Toppra::CalcGridPoints`` chooses its grid from the path.
+(0.1 %) of the grid-converged one (``armtraj.timing.solve._auto_grid``: the estimate from the
+last two solutions, and before each estimate a local refinement of every *dip*, a near stop
+that one constant ``s''`` per interval leaves braking into a tightly curved blend), as Drake's
+``Toppra::CalcGridPoints`` chooses its grid from the path. The tests compare it with a converged
+duration on seeded blended paths (with cusps) and splines (``tests/lib/test_timing_auto.py``;
+``benchmarks/bench_timing.py --grid`` on more).
 
 **The forward pass, where greedy is not optimal.** A velocity limit inside an
 interval couples ``x_i`` and ``x_{i+1}`` with a negative slope

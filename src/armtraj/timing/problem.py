@@ -201,6 +201,19 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
             kinks, edq, eddq = tuple(a[keep] for a in kinks), edq[keep], eddq[keep]
             efeat = None if efeat is None else efeat[keep]
             pieces = None if pieces is None else tuple(a[keep] for a in pieces)
+        add = _beside_cusps(kinks, on[cusp], M)  # the next piece's side before every cusp, at any grid size
+        if add.size:
+            j = np.searchsorted(on, add)  # among the knots on grid points
+            rdq, rddq = dqs[k:][j], ddqs[k:][j]
+            kinks = (np.concatenate([kinks[0], add - 1]), np.concatenate([kinks[1], np.ones(add.size)]),
+                     np.concatenate([kinks[2], np.ones(add.size)]))
+            edq, eddq = np.concatenate([edq, rdq]), np.concatenate([eddq, rddq])
+            rf = None if dyn is None else G.feat[add, 0]
+            efeat = None if efeat is None else np.concatenate([efeat, rf])
+            if pieces is not None:
+                def rep(v):
+                    return np.repeat(v[:, None], 3, axis=1)
+                pieces = tuple(np.concatenate([a, rep(v)]) for a, v in zip(pieces, (grid[add], rdq, rddq, rf)))
     P = Problem(path, grid, delta, vmax, amax, xv, [G], (kinks[0], kinks[1], edq, eddq), kinks, dyn=dyn,
                 extra_feat=efeat, xw=xw)
     if pieces is not None:
@@ -232,12 +245,25 @@ def _beside_smooth_knots(kinks, smooth, M):
     point it would hold that whole interval's constant ``s''`` to the next piece's ``q''`` (a braking into a
     blend cut short: the duration 0.5 % longer at some grid sizes and not at others, a step the automatic grid's
     estimate cannot see). The next interval's start reads that side; the interval before holds it only over
-    those ulps. Beside a cusp the side is kept: the motion arrives there at rest, so slowly that it spends a
-    sampled time in those ulps (the braking's cost there is of the order of one interval's, as any braking's)."""
+    those ulps. Beside a cusp the side is kept (and added where it falls beyond the grid point: :func:`_beside_cusps`):
+    the motion arrives there at rest, so slowly that it spends a sampled time in those ulps (the braking's cost
+    there is of the order of one interval's, as any braking's)."""
     ek, ef, side = kinks
     at = np.zeros(M + 1, dtype=bool)
     at[smooth] = True
     return ~((side > 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6))
+
+
+def _beside_cusps(kinks, cusp, M):
+    """The grid points of the cusps ``cusp`` whose right side no knot side ``kinks`` reads at the end of the
+    interval before (:func:`_beside_smooth_knots`): there the next piece's side is added as a constraint point,
+    so that the braking into a cusp holds with it over the ulps before the grid point whether or not
+    ``KNOT_SIDE`` spacings fall short of them (a duration that stepped with the grid size: 0.1 % on blended
+    paths, between two halvings)."""
+    ek, ef, side = kinks
+    at = np.zeros(M + 1, dtype=bool)
+    at[ek[(side > 0) & (ef > 1 - 1e-6)] + 1] = True
+    return cusp[~at[cusp] & (cusp > 0)]
 
 
 def _with_knot_pieces(path, dyn, pts, sk):

@@ -58,7 +58,8 @@ class TimeOptimal(TrajectoryLike):
         ``knots_found`` (knots found on a path that names none), ``n_grid``,
         ``grid`` (``"uniform"`` or ``"auto"``); for ``"auto"``: ``grid_error`` (the
         estimated distance of ``tf`` from the grid-converged duration, relative),
-        ``grid_rtol``, ``grid_solves``, ``knots_on_grid``; with ``limits=``
+        ``grid_rtol``, ``grid_solves``, ``knots_on_grid``, ``dips_refined`` (near stops refined away,
+        :func:`armtraj.timing.solve._dips`); with ``limits=``
         position limits, ``position_report`` (:func:`armtraj.timing.path_limits.position_report`);
         with torque or tool-speed limits, ``binding`` and ``peak_ratios`` (which limit kind binds in
         each grid interval, :func:`armtraj.timing.time_optimal`).

@@ -138,6 +138,30 @@ def _timed_without_dips(path, grid, vmax, amax, x0, xf, knots, dyn):
     return timed, grid, refined
 
 
+#: The interval before every cusp of the automatic grid is divided geometrically towards it this many times
+#: (:func:`_graded`).
+CUSP_GRADING = 12
+
+
+def _graded(timed):
+    """The grid of ``timed`` with the interval before each cusp (an inner grid point where no speed is feasible)
+    divided geometrically towards it (``CUSP_GRADING`` points at ``h / 2, h / 4, ...`` from it), or None if it has
+    no cusp.
+
+    The last interval before a cusp brakes to rest with one constant ``s''`` that must hold the limits with
+    the next piece's ``q'`` too over the ulps between the knot and its grid point: its time, of order
+    ``sqrt(h)``, is longer than the ideal braking's by a multiple of it, and the duration converges as
+    ``h ** 0.5`` there (halvings' ratios of 1.37 measured on a blended path). Graded, that interval is
+    ``h / 2 ** CUSP_GRADING`` long on every grid, and the rest converges in first order."""
+    g = timed.grid
+    cusp = np.flatnonzero(timed.feasible[1:-1] == 0.0) + 1
+    if not cusp.size:
+        return None
+    h = g[cusp] - g[cusp - 1]
+    pts = g[cusp, None] - h[:, None] * 0.5 ** np.arange(1, CUSP_GRADING + 1)[None, :]
+    return np.unique(np.concatenate([g, pts.ravel()]))
+
+
 def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol, dyn=None):
     """The automatic grid: the path's knots among the grid points, refined until the duration's estimated
     distance from the grid-converged one is below ``rtol``.
@@ -165,6 +189,10 @@ def _auto_grid(path, s0, sf, vmax, amax, x0, xf, rtol, dyn=None):
         knots = P.knots if P.knots is not None else np.zeros(0)
     coarse, grid, dips = _timed_without_dips(path, knot_grid(s0, sf, knots, GRID_START), vmax, amax, x0, xf, knots,
                                              dyn)
+    graded = _graded(coarse)
+    if graded is not None:  # cusps: the intervals before them graded on every grid from here
+        coarse, grid, more = _timed_without_dips(path, graded, vmax, amax, x0, xf, knots, dyn)
+        dips += more
     fine, grid, more = _timed_without_dips(path, halved(grid), vmax, amax, x0, xf, knots, dyn)
     dips += more
     err, solves = abs(coarse.tf - fine.tf) / fine.tf, 2  # the error of the finer: c h / 2
@@ -217,8 +245,9 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         0.3 spacings of a knot moved there, or the knot added; ``info["n_grid"]`` counts them all);
         None (the default): a grid with
         the path's knots on it, refined until the duration is estimated within
-        ``grid_rtol`` of the grid-converged one (three solves, the last on up to
-        ``GRID_MAX`` points; ``info["grid_error"]`` is the estimate).
+        ``grid_rtol`` of the grid-converged one (two to five grids, the last of up to
+        ``GRID_MAX`` points, each solved again where it dips; ``info["grid_error"]`` is the estimate,
+        ``info["dips_refined"]`` counts the dips).
     sd0, sdf : float
         Path speed ``s'`` at the start and end (units of ``s`` per s), >= 0.
     grid_rtol : float
