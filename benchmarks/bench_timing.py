@@ -24,7 +24,9 @@ problem with armtraj's dynamics (:func:`armtraj.timing.toppra_reference`).
 Usage: ``.venv/bin/python benchmarks/bench_timing.py`` prints markdown; ``section()`` returns
 ``(markdown, data)`` for benchmarks/bench.py; ``... bench_timing.py --ratios`` prints only the
 armtraj / toppra time ratios on six seeded 6-joint spline paths (issue 18's speed goal, :func:`ratios`);
-``... bench_timing.py --dynamic`` only the torque and tool-speed table.
+``... bench_timing.py --dynamic`` only the torque and tool-speed table; ``... bench_timing.py --grid`` the
+automatic grid's duration against a converged one on 60 seeded blended paths (which stop at their cusps) and 50
+splines (issue 18 item 4's 0.1 %, :func:`grid_claim`).
 """
 
 from __future__ import annotations
@@ -381,8 +383,94 @@ def ratios(seeds=(1, 2, 3, 4, 5, 6), grids=GRIDS, reps: int = 11) -> str:
     return "\n".join(lines)
 
 
+GRID_BLENDS = 30  # per blend kind
+GRID_SPLINES = 50
+
+
+def _grid_problems(blends: int, splines: int):
+    """``[(label, path, vmax, amax)]``: seeded blended paths (both kinds; 3-11 of the fuzz's waypoints, drawn as
+    tests/fuzz/draws.py draws them, at a scale of ``10^U(-3, 3)``, max_deviation 1e-3, 0.05 or 0.2 times it) and
+    natural splines (2-7 joints through 3-8 waypoints U(-2, 2) times the scale); vmax U(0.5, 3), amax U(1, 10)
+    per joint times the scale. The same draws as tests/lib/test_timing_auto.py."""
+    import armtraj
+    from bench_scurve import _draws
+
+    out = []
+    for kind in ("circular", "smooth"):
+        for seed in range(blends):
+            rng = np.random.default_rng(seed)
+            pts = _draws().waypoints(rng, m=int(rng.integers(3, 12)))
+            n = pts.shape[1]
+            scale = float(10.0 ** rng.uniform(-3, 3))
+            vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+            dev = float(rng.choice([1e-3, 0.05, 0.2])) * scale
+            out.append((f"{kind} {seed}", armtraj.blend_through(pts * scale, dev, kind=kind), vmax, amax))
+    for seed in range(splines):
+        rng = np.random.default_rng(1000 + seed)
+        n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
+        scale = float(10.0 ** rng.uniform(-3, 3))
+        path = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)) * scale)
+        out.append((f"spline {seed}", path, rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale))
+    return out
+
+
+def _converged(path, vmax, amax, rtol, most: int = 8):
+    """The duration at zero spacing: the automatic grid's start (its cusps graded) halved until a halving changes
+    the duration by less than ``rtol / 4``, extrapolated to first order from the last two; and that last change."""
+    from armtraj.timing.grid import GRID_START, halved, knot_grid
+    from armtraj.timing.knots import path_knots
+    from armtraj.timing.path_geometry import check_path
+    from armtraj.timing.solve import _graded, _timed_without_dips
+
+    p, s0, sf, n = check_path(path)
+    knots = path_knots(p, s0, sf)
+    knots = np.zeros(0) if knots is None else knots
+    vmax, amax = np.broadcast_to(vmax, (n,)) * 1.0, np.broadcast_to(amax, (n,)) * 1.0
+    timed, grid, _ = _timed_without_dips(p, knot_grid(s0, sf, knots, GRID_START), vmax, amax, 0.0, 0.0, knots, None)
+    graded = _graded(timed)
+    grid = grid if graded is None else graded
+    prev = None
+    for _ in range(most):
+        timed, grid, _ = _timed_without_dips(p, grid, vmax, amax, 0.0, 0.0, knots, None)
+        if prev is not None and abs(prev - timed.tf) <= rtol / 4 * timed.tf:
+            break
+        prev, grid = timed.tf, halved(grid)
+    return 2 * timed.tf - prev, abs(prev / timed.tf - 1)
+
+
+def grid_claim(blends: int = GRID_BLENDS, splines: int = GRID_SPLINES) -> str:
+    """The automatic grid's duration against a converged one (:func:`_converged`) on seeded blended paths and
+    splines (:func:`_grid_problems`): per kind the worst relative distance, the largest ``info["grid_error"]``,
+    the median grid size and solve time; the problems where the distance exceeds ``grid_rtol``."""
+    import statistics
+    import time
+
+    import armtraj
+
+    rows = {}
+    for label, path, vmax, amax in _grid_problems(blends, splines):
+        t = time.process_time()
+        timed = armtraj.time_optimal(path, vmax, amax)
+        cpu = time.process_time() - t
+        best, last = _converged(path, vmax, amax, timed.info["grid_rtol"])
+        rows.setdefault(label.split()[0], []).append((label, timed.tf / best - 1, timed.info["grid_error"],
+                                                      timed.info["n_grid"], cpu, last))
+    lines = ["| paths | count | worst tf / converged - 1 | largest grid_error | median n_grid | median CPU s |",
+             "|---|---|---|---|---|---|"]
+    over = []
+    for kind, rs in rows.items():
+        worst = max(rs, key=lambda r: abs(r[1]))
+        lines.append(f"| {kind} | {len(rs)} | {worst[1]:+.2e} ({worst[0]}) | {max(r[2] for r in rs):.2e} | "
+                     f"{statistics.median(r[3] for r in rs):.0f} | {statistics.median(r[4] for r in rs):.3f} |")
+        over += [r for r in rs if abs(r[1]) > 1e-3]
+    lines.append(f"\nabove grid_rtol (1e-3): {len(over)}" + "".join(f"\n- {r[0]}: {r[1]:+.2e}" for r in over))
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
-    if "--ratios" in sys.argv[1:]:
+    if "--grid" in sys.argv[1:]:
+        print(grid_claim())
+    elif "--ratios" in sys.argv[1:]:
         print(ratios())
     elif "--dynamic" in sys.argv[1:]:
         print(render_dynamic(run_dynamic()))

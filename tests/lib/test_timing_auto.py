@@ -3,10 +3,9 @@
 Seeded blended paths (``blend_through``, which stop at their cusps; waypoints drawn as the fuzz draws them) and
 splines, against a converged duration: the automatic grid's start halved until a halving changes the duration by
 less than a quarter of ``grid_rtol``, extrapolated to zero spacing (first order). The motion is checked too: the
-limits on 32 samples per grid interval and beside every knot, the path's end reached at rest. Direct tests of the
-two causes of the 0.4 % found on blended paths: a dip (a near stop one constant ``s''`` per interval leaves where a
-long interval brakes into a tightly curved blend) and a knot's right side read inside the interval before its grid
-point (which held that whole interval's braking to the blend's ``q''``).
+limits on 32 samples per grid interval and beside every knot, the path's end reached at rest. A direct test of a
+dip (a near stop one constant ``s''`` per interval leaves where a long interval brakes into a tightly curved blend),
+one of the causes of the 0.4 % found on blended paths (the knots' sides: tests/lib/test_timing_problem.py).
 """
 
 from __future__ import annotations
@@ -19,10 +18,9 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj.timing.grid import GRID_RTOL, GRID_START, halved, knot_grid, on_grid
+from armtraj.timing.grid import GRID_RTOL, GRID_START, halved, knot_grid
 from armtraj.timing.knots import path_knots
 from armtraj.timing.path_geometry import check_path
-from armtraj.timing.problem import build_problem
 from armtraj.timing.solve import _dips, _timed_on_grid, _timed_without_dips
 
 LIMIT_RTOL = 1e-9
@@ -146,22 +144,3 @@ def test_a_dip_is_refined_away_and_the_motion_is_shorter_and_holds():
     assert _dips(refined, P2).size == 0
     assert refined.tf < plain.tf
     assert_holds_and_ends(refined, knot_list(path))
-
-
-@pytest.mark.parametrize("seed", range(4))
-def test_a_smooth_knots_right_side_is_never_a_constraint_point_of_the_interval_before_its_grid_point(seed):
-    # on fine grids or far from s = 0, KNOT_SIDE spacings are fewer than the 16 ulps between a knot and the grid
-    # point beside it: the right side was then read at the end of the interval before, holding that interval's
-    # braking to the next piece's q''; beside a cusp (the motion at rest: xv = 0 at its grid point) it stays
-    path, vmax, amax = blend_problem(seed, "circular")
-    p, s0, sf, knots, vmax, amax = _read(path, vmax, amax)
-    for N in (100, 1600, 12800):
-        grid = knot_grid(s0, sf, knots, N)
-        P = build_problem(p, grid, vmax, amax, knots)
-        on, _ = on_grid(grid, knots)
-        smooth = on[P.xv[on] > 0]
-        ek, ef, side = P.kinks
-        assert ek.size == P.extra[0].size == P.extra[2].shape[0]
-        before = np.isin(ek + 1, smooth) & (ef > 1 - 1e-6) & (side > 0)
-        after = np.isin(ek, on) & (ef < 1e-6)
-        assert not before.any() and not after.any(), N
