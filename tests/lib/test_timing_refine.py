@@ -1,0 +1,44 @@
+"""armtraj.timing.refine: constraint points where the velocity excess is large, and the tightened solve.
+
+Properties: ``_halvings`` gives the fewest halvings of the constraint spacing that bring a predicted excess
+(falling by 4 with each) to ``PRIOR_RTOL / PRIOR_MARGIN``; ``solve_and_tighten`` returns speeds inside the
+controllable sets it returns, the ends at rest, ``u`` consistent with them, and a peak within the limits,
+on seeded random splines and grids.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import armtraj
+from armtraj.timing.problem import build_problem
+from armtraj.timing.refine import PRIOR_MARGIN, PRIOR_RTOL, _halvings, solve_and_tighten
+
+
+def test_halvings_are_the_fewest_that_bring_the_excess_down():
+    rng = np.random.default_rng(0)
+    excess = np.concatenate([10.0 ** rng.uniform(-8, 0, 400), [0.0, PRIOR_RTOL, PRIOR_RTOL * (1 + 1e-9)]])
+    k = _halvings(excess)
+    target = PRIOR_RTOL / PRIOR_MARGIN
+    big = excess > PRIOR_RTOL
+    assert np.all(k[~big] == 0) and np.all(k == np.round(k))
+    assert np.all(excess[big] / 4.0 ** k[big] <= target * (1 + 1e-12))
+    assert np.all(excess[big] / 4.0 ** (k[big] - 1) > target)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_solve_and_tighten_keeps_the_speeds_in_the_controllable_sets_and_the_limits(seed):
+    rng = np.random.default_rng(10 + seed)
+    n, m = int(rng.integers(2, 7)), int(rng.integers(3, 7))
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)))
+    vmax, amax = rng.uniform(0.5, 3.0, n), rng.uniform(1.0, 10.0, n)
+    grid = np.linspace(0.0, 1.0, int(rng.integers(20, 200)))
+    P = build_problem(path, grid, vmax, amax, np.linspace(0.0, 1.0, m)[1:-1])
+    x0 = xf = 0.0
+    x, u, lo, hi, cap, rounds, peak, prior = solve_and_tighten(P, x0, xf)
+    assert x[0] == x0 and x[-1] == xf
+    assert np.all(x >= lo * (1 - 1e-9)) and np.all(x <= hi * (1 + 1e-9))
+    np.testing.assert_allclose(u, np.diff(x) / (2 * np.diff(grid)), rtol=1e-12)
+    assert peak <= 1.0 and 0 <= rounds and prior >= 0
+    assert np.all(P.tau_v <= 1.0) and np.all(P.tau_a <= 1.0)
