@@ -28,8 +28,10 @@ MAX_PRIOR_STEPS = 4
 
 
 #: Before the first forward pass, intervals whose predicted velocity excess between constraint points
-#: exceeds this get constraint points at a finer spacing (:func:`_prior_points`) ...
-PRIOR_RTOL = 2e-4
+#: exceeds this get constraint points at a finer spacing (:func:`_prior_points`) ... (below it, their speed
+#: limits are lowered by ``VELOCITY_OVERSHOOT`` times it instead: 2e-4 gave a sharp velocity peak 204 extra
+#: points at 100 grid points, 1.19x toppra's time; 2e-3 none, 0.86x, the duration 2e-4 longer)
+PRIOR_RTOL = 2e-3
 
 
 #: ... until it is predicted below ``PRIOR_RTOL / PRIOR_MARGIN`` (the prediction assumes the worst case,
