@@ -129,8 +129,10 @@ def duration_lower_bound(timed: TimeOptimal, n_points: int = 17) -> float:
     through the convexity of ``g`` (concavity of ``h``); on each cell ``x`` is at most the larger of
     the bounds at its ends, and the duration at least ``sum_cells length / sqrt(x_bound)``.
 
-    The bound is first order in the cell length (0.1-1 % below the optimum on the tests' paths at
-    ``n_points = 17``); it is rigorous if ``q''`` does not move between the cell's three samples by
+    The bound is first order in the cell length: its gap to the optimum shrinks with the grid and
+    ``n_points`` (0.1-1 % below the optimum on fine grids at ``n_points = 17``, a few percent on
+    coarse ones: 2.3 % on one seeded 5-knot spline on a 60-point grid, where
+    tests/lib/test_timing_bound.py allows 5 %); it is rigorous if ``q''`` does not move between the cell's three samples by
     more than it does across them (true for piecewise polynomial paths of degree <= 3 whose knots are
     not closer than a cell, and for smooth paths resolved by the cells).
 
