@@ -313,7 +313,7 @@ def format_table(results: dict) -> str:
     for r in results.values():
         lines.append(
             f"{r.label:<30} {r.duration:>8.4g} {_small(r.largest_distance, '1e-9', '.4f'):>9} "
-            f"{r.peak_acceleration_ratio:>7.4f} {r.peak_jerk:>10.3g} {_small(r.acceleration_jump, '1e-6', '.3g'):>9}"
+            f"{r.peak_acceleration_ratio:>7.4f} {r.peak_jerk:>#10.3g} {_small(r.acceleration_jump, '1e-6', '.3g'):>9}"
             f"  {_SOURCE_SHORT[r.jerk_source]}")
     return "\n".join(lines)
 
