@@ -10,25 +10,11 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
-from armtraj.interfaces import GeometricPath
+from timing_paths import KnotlessPath
 from armtraj.timing import knots as timing_knots
 from armtraj.timing.path_geometry import check_path, straight_path
 from armtraj.timing.problem import build_problem
 
-
-class KnotlessPath(GeometricPath):
-    """A scipy spline read as a path that names no knots."""
-
-    def __init__(self, sp):
-        self._sp = sp
-
-    t0 = property(lambda self: float(self._sp.x[0]))
-    tf = property(lambda self: float(self._sp.x[-1]))
-    n_axes = property(lambda self: int(self._sp.c.shape[-1]))
-
-    def evaluate(self, s):
-        s = np.asarray(s, dtype=float)
-        return self._sp(s), self._sp(s, 1), self._sp(s, 2)
 
 
 def _random_knots(rng, m, s0=0.0, sf=1.0):

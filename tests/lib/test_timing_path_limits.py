@@ -12,27 +12,11 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 import armtraj
-from armtraj.interfaces import GeometricPath
+from timing_paths import KnotlessPath
 from armtraj.limits import Limits
 from armtraj.timing import path_limits
 from armtraj.timing.path_geometry import check_path
 
-
-class KnotlessPath(GeometricPath):
-    """A scipy spline read as a path that is not piecewise polynomial to the check (sampled)."""
-
-    def __init__(self, sp):
-        self._sp = sp
-
-    t0 = property(lambda self: float(self._sp.x[0]))
-    tf = property(lambda self: float(self._sp.x[-1]))
-    n_axes = property(lambda self: int(self._sp.c.shape[-1]))
-
-    def __call__(self, s):
-        return self._sp(s)
-
-    def evaluate(self, s):
-        return self._sp(s), self._sp(s, 1), self._sp(s, 2)
 
 
 def test_resolve_limits_explicit_first_then_the_limits_and_the_range():

@@ -13,7 +13,7 @@ import pytest
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 import armtraj
-from armtraj.interfaces import GeometricPath
+from timing_paths import KnotlessPath
 from armtraj.timing import duration_lower_bound, time_optimal, toppra_reference
 
 #: Relative excess over a limit allowed anywhere on the motion.
@@ -21,21 +21,6 @@ LIMIT_RTOL = 1e-9
 #: Samples per grid interval of the dense check.
 PER_INTERVAL = 32
 
-
-class KnotlessPath(GeometricPath):
-    """A scipy spline read as a path that names no knots (``breakpoints`` None)."""
-
-    def __init__(self, sp):
-        self._sp = sp
-        self._range = float(sp.x[0]), float(sp.x[-1])
-
-    t0 = property(lambda self: self._range[0])
-    tf = property(lambda self: self._range[1])
-    n_axes = property(lambda self: int(self._sp.c.shape[-1]))
-
-    def evaluate(self, s):
-        s = np.asarray(s, dtype=float)
-        return self._sp(s), self._sp(s, 1), self._sp(s, 2)
 
 
 def random_problem(rng, kind):

@@ -1,6 +1,5 @@
 """Figures of the Beyond chapter: they draw exactly the data given, label axes with units, reject bad input."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -11,12 +10,6 @@ from armtraj.paper.plots.beyond import (
     plot_velocity_profiles,
     plot_waypoint_interpolants,
 )
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_method_comparison_draws_each_curve_on_four_labelled_axes():

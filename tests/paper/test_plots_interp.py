@@ -1,17 +1,9 @@
 """armtraj.paper.plots.interp: the one-axis family figure draws each trajectory's own samples, labelled with units."""
 
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 import armtraj
 from armtraj.paper.plots.interp import plot_family
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_each_row_draws_each_trajectorys_samples_and_marks_its_blends():

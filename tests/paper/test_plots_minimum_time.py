@@ -1,16 +1,8 @@
 """armtraj.paper.plots.minimum_time: velocity, acceleration and jerk of each timing, one column per timing."""
 
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from armtraj.paper.plots.minimum_time import plot_timing_profiles
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_each_panel_draws_every_axis_of_its_timing_with_units():

@@ -12,12 +12,6 @@ from armtraj.paper.plots.profiles import plot_profiles, profile_units
 ROBOTS = ex1.robots()
 
 
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
 def test_plot_profiles_labels_units_by_joint_type():
     robot = ROBOTS["cartesian"]
     t = np.linspace(0, 10, 51)

@@ -5,21 +5,10 @@ the bars and lines equal the data passed, labelled axes with units, the limits d
 legend entry per motion, and empty or mis-shaped input refused.
 """
 
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from armtraj.paper.plots import real_arms  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
+from armtraj.paper.plots import real_arms
 
 
 def _legend(fig):

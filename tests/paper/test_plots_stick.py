@@ -13,12 +13,6 @@ from armtraj.paper.plots.stick import plot_stick, plot_stick_compare
 ROBOTS = ex1.robots()
 
 
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
 def test_plot_stick_draws_one_arm_per_pose():
     robot = ROBOTS["articulated"]
     q = armtraj.cubic(robot.ik(EXPERIMENT_1.x_start), robot.ik(EXPERIMENT_1.x_end), 10)(np.linspace(0, 10, 11))

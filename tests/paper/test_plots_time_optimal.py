@@ -1,16 +1,9 @@
 """armtraj.paper.plots.time_optimal: the phase plane and the limit ratios draw the timing's own data."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
 from armtraj.paper.plots.time_optimal import plot_limit_ratios, plot_phase_plane
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_the_phase_plane_draws_the_limit_curves_sets_and_profiles():

@@ -5,21 +5,10 @@ the waypoints marked and numbered, a blend sphere of the given radius around eac
 motion figure draws each case's tool speed with its cap and one case's joint rates with the largest limits.
 """
 
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from armtraj.paper.plots import tool_waypoints  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
+from armtraj.paper.plots import tool_waypoints
 
 
 @pytest.fixture

@@ -1,18 +1,11 @@
 """armtraj.paper.plots.waypoints: the waypoint figures (paper Figs. 16-23) draw the paths, axes and measures given."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
 from armtraj import paper
 from armtraj.paper import experiment2 as ex2
 from armtraj.paper.plots.waypoints import plot_axis_through, plot_growth, plot_task_paths
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 @pytest.fixture(scope="module")

@@ -5,21 +5,10 @@ Synthetic seeded samples of the right shapes: each waypoint set's row draws ever
 joint for every method, the limits at plus and minus, the jerk axes at +-jerk_range jmax; empty input refused.
 """
 
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from armtraj.paper.plots import waypoints_fast  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
+from armtraj.paper.plots import waypoints_fast
 
 
 def _legend(fig):

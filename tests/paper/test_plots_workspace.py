@@ -1,6 +1,5 @@
 """armtraj.paper.plots.workspace: the workspace map draws the grid given, the singular curves and the paths."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -8,12 +7,6 @@ import armtraj
 from armtraj.paper import LINK_LENGTHS
 from armtraj.paper.analysis import manipulability_grid, singular_curves
 from armtraj.paper.plots.workspace import plot_manipulability, plot_peak_speed
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 @pytest.mark.parametrize("measure, label", [("det", "|det J_v| (m³)"), ("ratio", "volume ratio")])

@@ -13,7 +13,6 @@ tool lines timed under every limit keep them. Figures draw exactly the data give
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -34,12 +33,6 @@ def robot():
 @pytest.fixture(scope="module")
 def results(robot):
     return {p.name: ra.compare(p, robot) for p in ra.PROBLEMS}
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def check_times(motion, seed=0, n=N_CHECK):
