@@ -391,26 +391,19 @@ def _grid_problems(blends: int, splines: int):
     """``[(label, path, vmax, amax)]``: seeded blended paths (both kinds; 3-11 of the fuzz's waypoints, drawn as
     tests/fuzz/draws.py draws them, at a scale of ``10^U(-3, 3)``, max_deviation 1e-3, 0.05 or 0.2 times it) and
     natural splines (2-7 joints through 3-8 waypoints U(-2, 2) times the scale); vmax U(0.5, 3), amax U(1, 10)
-    per joint times the scale. The same draws as tests/lib/test_timing_auto.py."""
+    per joint times the scale: tests/fuzz/draws.py's grid_blend_problem and grid_spline_problem, as in
+    tests/lib/test_timing_auto.py."""
     import armtraj
     from bench_scurve import _draws
 
-    out = []
+    draws, out = _draws(), []
     for kind in ("circular", "smooth"):
         for seed in range(blends):
-            rng = np.random.default_rng(seed)
-            pts = _draws().waypoints(rng, m=int(rng.integers(3, 12)))
-            n = pts.shape[1]
-            scale = float(10.0 ** rng.uniform(-3, 3))
-            vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
-            dev = float(rng.choice([1e-3, 0.05, 0.2])) * scale
-            out.append((f"{kind} {seed}", armtraj.blend_through(pts * scale, dev, kind=kind), vmax, amax))
+            pts, dev, vmax, amax = draws.grid_blend_problem(seed)
+            out.append((f"{kind} {seed}", armtraj.blend_through(pts, dev, kind=kind), vmax, amax))
     for seed in range(splines):
-        rng = np.random.default_rng(1000 + seed)
-        n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
-        scale = float(10.0 ** rng.uniform(-3, 3))
-        path = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)) * scale)
-        out.append((f"spline {seed}", path, rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale))
+        times, points, vmax, amax = draws.grid_spline_problem(seed)
+        out.append((f"spline {seed}", armtraj.spline_through(times, points), vmax, amax))
     return out
 
 

@@ -158,3 +158,28 @@ def waypoints(rng: np.random.Generator, n: int | None = None, m: int | None = No
         if np.any(step):
             prev = step
     return np.concatenate([rng.uniform(-2, 2, (1, n)), np.array(steps)]).cumsum(axis=0)
+
+
+def grid_blend_problem(seed: int) -> tuple:
+    """``(points, max_deviation, vmax, amax)`` of one blended-path problem for the automatic grid's claim
+    (tests/lib/test_timing_auto.py and ``benchmarks/bench_timing.py --grid``): 3-11 of :func:`waypoints`' points at a
+    scale of ``10^U(-3, 3)``, max_deviation 1e-3, 0.05 or 0.2 times it, vmax U(0.5, 3) and amax U(1, 10) per joint
+    times it."""
+    rng = np.random.default_rng(seed)
+    pts = waypoints(rng, m=int(rng.integers(3, 12)))
+    n = pts.shape[1]
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+    dev = float(rng.choice([1e-3, 0.05, 0.2])) * scale
+    return pts * scale, dev, vmax, amax
+
+
+def grid_spline_problem(seed: int) -> tuple:
+    """``(times, points, vmax, amax)`` of one spline problem for the same claim: 2-7 joints through 3-8 waypoints
+    U(-2, 2) times a scale of ``10^U(-3, 3)`` at equally spaced times in [0, 1], limits as in
+    :func:`grid_blend_problem`."""
+    rng = np.random.default_rng(1000 + seed)
+    n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    points = rng.uniform(-2, 2, (m, n)) * scale
+    return np.linspace(0.0, 1.0, m), points, rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale

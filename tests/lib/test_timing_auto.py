@@ -10,14 +10,11 @@ one of the causes of the 0.4 % found on blended paths (the knots' sides: tests/l
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import armtraj
+from draws import grid_blend_problem, grid_spline_problem  # tests/fuzz/draws.py, on pytest's pythonpath
 from armtraj.timing.grid import GRID_RTOL, GRID_START, halved, knot_grid
 from armtraj.timing.knots import path_knots
 from armtraj.timing.path_geometry import check_path
@@ -27,34 +24,16 @@ LIMIT_RTOL = 1e-9
 PER_INTERVAL = 32
 
 
-def _draws():
-    """tests/fuzz/draws.py, the one home of the random problems (loaded by path: tests/ is no package)."""
-    name = "armtraj_fuzz_draws"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parents[1] / "fuzz" / "draws.py")
-        sys.modules[name] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
 def blend_problem(seed, kind):
-    """A blended path through 3-11 of the fuzz's waypoints at a random scale, and limits in the same units."""
-    rng = np.random.default_rng(seed)
-    pts = _draws().waypoints(rng, m=int(rng.integers(3, 12)))
-    n = pts.shape[1]
-    scale = float(10.0 ** rng.uniform(-3, 3))
-    vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
-    dev = float(rng.choice([1e-3, 0.05, 0.2])) * scale
-    return armtraj.blend_through(pts * scale, dev, kind=kind), vmax, amax
+    """A blended path through the fuzz's waypoints at a random scale, and limits in the same units (draws.py)."""
+    pts, dev, vmax, amax = grid_blend_problem(seed)
+    return armtraj.blend_through(pts, dev, kind=kind), vmax, amax
 
 
 def spline_problem(seed):
-    """A natural spline through 3-8 random waypoints of 2-7 joints at a random scale."""
-    rng = np.random.default_rng(1000 + seed)
-    n, m = int(rng.integers(2, 8)), int(rng.integers(3, 9))
-    scale = float(10.0 ** rng.uniform(-3, 3))
-    path = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)) * scale)
-    return path, rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+    """A natural spline through random waypoints of 2-7 joints at a random scale (draws.py)."""
+    times, points, vmax, amax = grid_spline_problem(seed)
+    return armtraj.spline_through(times, points), vmax, amax
 
 
 def _read(path, vmax, amax):
