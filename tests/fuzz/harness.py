@@ -30,13 +30,16 @@ U-turns, collinear and repeated points, steps of 1e-6 and 3 rad, scaled
 (1e-12 of the scale), its waypoints are the input's rows without the repeats
 it dropped (each within ``REPEAT_RTOL`` of a kept one), and every kept waypoint
 lies within ``max_deviation`` (1e-9 relative) of the path, measured on 257
-samples across its blend (a sampled distance is at least the true one). A
-share of them (:data:`BLEND_TIMED`: 2 % of the circular, 4 % of the smooth
-ones, 200 and 400 in ``make fuzz``) is also timed by ``time_optimal`` (its
-automatic grid) and checked for its velocity and acceleration limits (1e-9
-relative) on 40 samples per grid interval and at every grid time, at rest at
-both ends and ending at the last waypoint: time_optimal on a blended path is
-the library's cost (0.01 s to 23 s a problem), not the checks'.
+samples across its blend (a sampled distance is at least the true one). Every
+one of them is also timed by ``time_optimal`` on a uniform grid of its own size
+(``n_grid`` U{60..400}: the limit guarantee holds on any grid, and such a grid
+costs 0.01-0.1 s a problem) and checked for its velocity and acceleration limits
+(1e-9 relative) on 40 samples per grid interval and at every grid time, at rest
+at both ends and ending at the last waypoint; a share of them
+(:data:`BLEND_TIMED`: 2 % of the circular, 4 % of the smooth ones, 200 and 400
+in ``make fuzz``) is timed and checked again at the automatic grid, which
+tests the grid's choice: time_optimal on a blended path at its automatic grid
+is the library's cost (0.01 s to 23 s a problem), not the checks'.
 
 The draws follow Ruckig's ``test/test_target.cpp``: positions N(0, 4),
 velocities and accelerations N(0, 0.8) (each non-zero with the probability
@@ -484,6 +487,9 @@ def _topp_run(p):
 #: blend (heavy-tailed: 0.01 s to 23 s a problem, grids up to 2e4 points; 60 problems) and 0.74 s on a smooth one
 #: (0.04 s to 18 s; 86 problems), where the path and its deviation check take about 6 ms.
 BLEND_TIMED = {"circular": 0.02, "smooth": 0.04}
+#: Every blended problem is timed on a uniform grid of ``n_grid`` points drawn from this range (its upper end
+#: excluded): 0.01-0.1 s a problem (the limits hold between grid points whatever the grid).
+BLEND_UNIFORM_GRID = (60, 401)
 
 
 def _blend_draw(kind):
@@ -493,7 +499,7 @@ def _blend_draw(kind):
         scale = float(10.0 ** rng.uniform(-3, 3))
         problem = _lists(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale, amax=rng.uniform(1.0, 10.0, n) * scale)
         problem.update(kind=kind, max_deviation=float(rng.choice([0.0, 1e-3, 0.05, 0.2])) * scale,
-                       timed=bool(rng.random() < BLEND_TIMED[kind]))
+                       timed=bool(rng.random() < BLEND_TIMED[kind]), n_grid=int(rng.integers(*BLEND_UNIFORM_GRID)))
         return problem
 
     return draw
@@ -541,28 +547,44 @@ def _blend_geometry_failures(path, pts, dev):
 
 
 def _blend_run(p):
+    """The path's geometry (:func:`_blend_geometry_failures`), then its timing on the problem's uniform grid
+    (``p["n_grid"]``; a problem stored before every problem was timed has none) and, for the automatic-grid share
+    (``p["timed"]``), at the automatic grid: each motion checked by :func:`_timed_blend_failures`."""
     from armtraj.blend import blend_through
 
     pts, dev = np.asarray(p["points"]), float(p["max_deviation"])
     path = blend_through(pts, dev, kind=p["kind"])
     failures = _blend_geometry_failures(path, pts, dev)
-    if not p["timed"]:
-        return failures, {}
     vmax, amax = np.asarray(p["vmax"]), np.asarray(p["amax"])
-    timed = armtraj.time_optimal(path, vmax, amax)
-    t, q, qd, qdd, ratios = _dense_ratios(timed, vmax, amax, TOPP_SAMPLES * int(timed.info["n_grid"]) + 1)
-    t_knots = timed.breakpoints  # every grid time too, where the pieces meet
-    _, kd, kdd = timed.evaluate(t_knots)
+    result = {}
+    for label, n_grid, wanted in (("uniform", p.get("n_grid"), p.get("n_grid") is not None),
+                                  ("automatic", None, p["timed"])):
+        if wanted:
+            timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
+            failures += _timed_blend_failures(timed, pts, vmax, amax, f"the blend timed on the {label} grid")
+            result[f"duration_{label}"] = timed.tf - timed.t0
+    return failures, result
+
+
+def _timed_blend_failures(timed, pts, vmax, amax, where):
+    """A timed blend's velocity and acceleration limits (:data:`TOPP_LIMIT_RTOL`) on :data:`TOPP_SAMPLES` samples per
+    grid interval and at every grid time (where the pieces meet), at rest at both ends, ending at the last waypoint.
+    ``where`` names the motion in the messages (a failure's class is its text up to the first colon)."""
+    failures = []
+    n_grid = int(timed.info["n_grid"])
+    t, q, qd, qdd, ratios = _dense_ratios(timed, vmax, amax, TOPP_SAMPLES * n_grid + 1)
+    _, kd, kdd = timed.evaluate(timed.breakpoints)
     for name, ratio, at_knots in (("velocity", ratios[0], np.abs(kd) / vmax), ("acceleration", ratios[1], np.abs(kdd) / amax)):
         worst = max(float(ratio.max()), float(at_knots.max()))
         if worst > 1 + TOPP_LIMIT_RTOL:
-            failures.append(f"{name} limit exceeded on the timed blend: ratio {worst:.12g}")
+            failures.append(f"{name} limit exceeded on {where}: ratio {worst:.12g} ({n_grid} grid points)")
     for label, v in (("start", qd[0]), ("end", qd[-1])):
         if np.abs(v).max() > STATE_RTOL * vmax.max():
-            failures.append(f"{label} velocity {np.abs(v).max():.3g} is not at rest")
+            failures.append(f"{label} velocity of {where} is not at rest: {np.abs(v).max():.3g} ({n_grid} grid points)")
     if np.abs(q[-1] - pts[-1]).max() > STATE_RTOL * np.abs(pts).max():
-        failures.append(f"the timed motion ends {np.abs(q[-1] - pts[-1]).max():.3g} from the last waypoint")
-    return failures, {"duration": timed.tf}
+        failures.append(f"{where} does not end at the last waypoint: {np.abs(q[-1] - pts[-1]).max():.3g} away "
+                        f"({n_grid} grid points)")
+    return failures
 
 
 # --- the kinds ---
@@ -592,7 +614,8 @@ KINDS = {k.name: k for k in [
     # 1e4 time-optimal problems in all
     *(Kind(f"time_optimal/{name}", _topp_draw(name), _topp_run, n=2_500, chunk=50, cost=4.0)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
-    # 1e4 waypoint problems per blend kind, every path's deviation checked, 2 % / 4 % of them timed (BLEND_TIMED)
+    # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
+    # 2 % / 4 % of them at the automatic grid too (BLEND_TIMED)
     *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0)
       for name in ("circular", "smooth")),
 ]}

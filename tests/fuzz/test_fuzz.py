@@ -112,15 +112,56 @@ def test_the_blend_checks_catch_a_path_that_misses():
 
 @pytest.mark.parametrize("kind", ["circular", "smooth"])
 def test_a_timed_blend_sample_has_no_failures(kind):
-    # the seeded sample above times few of its blended problems (BLEND_TIMED): here three of them are timed whatever
-    # the share, so make test always checks a timed blend's limits between samples
+    # the seeded sample above times every blended problem on its uniform grid and few at the automatic grid
+    # (BLEND_TIMED): here three of them are timed at both whatever the share, so make test always checks the automatic
+    # grid's motion too; each motion ends at the last waypoint of its own path, at rest, in the duration it reports
     name = f"blend_through/{kind}"
     rng = np.random.default_rng([20261224, len(kind)])
     problems = [dict(harness.KINDS[name].draw(rng), timed=True) for _ in range(3)]
     for problem in problems:
         failures, result = harness.run_one(harness.KINDS[name], problem)
         assert not failures, f"{failures}\n  input: {json.dumps(problem)}"
-        assert result["duration"] > 0.0
+        assert result["duration_uniform"] > 0.0 and result["duration_automatic"] > 0.0
+        # both grids time the same path under the same limits: the automatic grid is within 0.1 % of the converged
+        # duration, and a coarser uniform grid cannot be much faster than that optimum
+        assert result["duration_uniform"] >= result["duration_automatic"] * (1 - 2e-2)
+
+
+def test_every_blend_problem_is_timed_on_a_uniform_grid_of_its_own_size():
+    # issue 21's goal is 0 limit violations on every random waypoint problem: every draw carries its uniform grid,
+    # from BLEND_UNIFORM_GRID, and the run times each on it (duration_uniform), whether or not it is in the share
+    lo, hi = harness.BLEND_UNIFORM_GRID
+    for kind in ("circular", "smooth"):
+        draw = harness.KINDS[f"blend_through/{kind}"].draw
+        rng = np.random.default_rng([20261225, len(kind)])
+        grids = [draw(rng)["n_grid"] for _ in range(100)]
+        assert all(isinstance(g, int) and lo <= g < hi for g in grids)
+        assert len(set(grids)) > 40  # drawn per problem, not one fixed grid
+    problem = dict(harness.KINDS["blend_through/smooth"].draw(np.random.default_rng(3)), timed=False)
+    failures, result = harness.run_one(harness.KINDS["blend_through/smooth"], problem)
+    assert not failures, failures
+    assert set(result) == {"duration_uniform"}
+
+
+def test_the_timed_blend_checks_catch_a_motion_beyond_its_limits():
+    # the uniform-grid check cannot pass vacuously: the same motion checked against limits just below its own
+    # sampled peaks, or against another last waypoint, is reported, each in its own failure class
+    import armtraj
+    from armtraj.blend import blend_through
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.5]])
+    vmax, amax = np.array([1.0, 2.0]), np.array([3.0, 4.0])
+    timed = armtraj.time_optimal(blend_through(pts, 0.1), vmax, amax, n_grid=80)
+    where = "the blend timed on the uniform grid"
+    assert harness._timed_blend_failures(timed, pts, vmax, amax, where) == []
+    ratios = harness._dense_ratios(timed, vmax, amax, 4001)[4]
+    tight = harness._timed_blend_failures(timed, pts, vmax * ratios[0] * (1 - 1e-6), amax * ratios[1] * (1 - 1e-6),
+                                          where)
+    assert any(f.startswith(f"velocity limit exceeded on {where}: ratio") for f in tight), tight
+    assert any(f.startswith(f"acceleration limit exceeded on {where}: ratio") for f in tight), tight
+    moved = pts + np.array([0.0, 0.0, 0.0, 1e-3])[:, None]
+    assert any("does not end at the last waypoint" in f for f in harness._timed_blend_failures(timed, moved, vmax,
+                                                                                                 amax, where))
 
 
 def _motion_cases():
