@@ -290,11 +290,11 @@ def toppra_on_grid(path, vmax, amax, grid):
 
     Points within ``MERGE_RTOL`` of the piece's length of the next are merged (the later kept).
 
-    Returns ``(duration, peak)``: the total duration (infinite if a piece stalls) and the largest
-    ratio of a joint velocity or acceleration to its limit on toppra's motion (``PEAK_SAMPLES`` per
-    grid interval and its ends; a sampled peak is at most the true one).
+    Returns ``(duration, peak_v, peak_a)``: the total duration (infinite if a piece stalls) and the largest
+    ratios of a joint velocity and of a joint acceleration to its limit on toppra's motion (``PEAK_SAMPLES``
+    per grid interval and its ends; a sampled peak is at most the true one).
     """
-    total, peak = 0.0, 0.0
+    total, peak_v, peak_a = 0.0, 0.0, 0.0
     for piece in path.pieces():
         g = grid[(grid >= piece.t0) & (grid <= piece.tf)]
         sigma = np.unique(np.clip(np.concatenate([[0.0], (g - piece.t0) / piece.length, [1.0]]), 0.0, 1.0))
@@ -314,8 +314,19 @@ def toppra_on_grid(path, vmax, amax, grid):
         dq, ddq = dq.reshape(at.shape + (-1,)), ddq.reshape(at.shape + (-1,))
         qd = dq * np.sqrt(xs)[..., None]
         qdd = dq * u[:, None, None] + ddq * xs[..., None]
-        peak = max(peak, float(np.max(np.abs(qd) / vmax)), float(np.max(np.abs(qdd) / amax)))
-    return total, peak
+        peak_v = max(peak_v, float(np.max(np.abs(qd) / vmax)))
+        peak_a = max(peak_a, float(np.max(np.abs(qdd) / amax)))
+    return total, peak_v, peak_a
+
+
+def held_duration(duration, peak_v, peak_a):
+    """toppra's duration stretched uniformly in time until its sampled peaks are within the limits.
+
+    Stretching a motion's time by ``k >= 1`` divides its velocities by ``k`` and its accelerations by
+    ``k^2``, so ``k = max(1, peak_v, sqrt(peak_a))``. The peaks are sampled (at most the true ones), so this
+    is at most the duration of toppra's law made to hold the limits everywhere: a bound that favours toppra.
+    """
+    return duration * max(1.0, peak_v, math.sqrt(peak_a))
 
 
 def share_row(case) -> dict:
@@ -341,16 +352,19 @@ def share_row(case) -> dict:
             motion = armtraj.time_optimal(path, vmax, amax)
         except ValueError as exc:
             out["failed"][kind] = str(exc)[:200]
-            out[kind] = {**row, "ours_s": math.inf, "toppra_s": math.nan, "toppra_peak": math.nan, "n_grid": 0,
+            out[kind] = {**row, "ours_s": math.inf, "toppra_s": math.nan, "toppra_peak": math.nan,
+                         "toppra_held_s": math.nan, "n_grid": 0,
                          "grid_error": math.nan, "cpu_s": time.process_time() - t0}
             continue
         row.update(ours_s=motion.tf, n_grid=int(motion.grid.size), cpu_s=time.process_time() - t0,
                    grid_error=float(motion.info.get("grid_error", np.nan)))
         try:
-            row["toppra_s"], row["toppra_peak"] = toppra_on_grid(path, vmax, amax, motion.grid)
+            row["toppra_s"], peak_v, peak_a = toppra_on_grid(path, vmax, amax, motion.grid)
+            row["toppra_peak"] = max(peak_v, peak_a)
+            row["toppra_held_s"] = held_duration(row["toppra_s"], peak_v, peak_a)
         except RuntimeError as exc:
             out["failed"][f"toppra/{kind}"] = str(exc)[:200]
-            row["toppra_s"], row["toppra_peak"] = math.inf, math.nan
+            row["toppra_s"], row["toppra_peak"], row["toppra_held_s"] = math.inf, math.nan, math.inf
         out[kind] = row
     return out
 
@@ -376,8 +390,10 @@ def share_summary(rows, kind) -> dict:
     ratio = ours / np.array([r["spline_s"] for r in rows])
     toppra = np.array([r[kind]["toppra_s"] for r in rows])
     peak = np.array([r[kind]["toppra_peak"] for r in rows])
+    held = np.array([r[kind]["toppra_held_s"] for r in rows])
     longer = ours > toppra
-    return {"problems": len(rows), "shorter": int(np.sum(ratio < 1)), "median": float(np.median(ratio)),
+    return {"no_longer_than_held": int(np.sum(ours <= held)),
+            "held_worst": float(np.nanmax(ours / held)), "problems": len(rows), "shorter": int(np.sum(ratio < 1)), "median": float(np.median(ratio)),
             "worst": float(np.nanmax(ratio)), "no_longer": int(np.sum(ours <= toppra)),
             "stalls": int(np.sum(np.isinf(toppra))), "failed": sum(kind in r["failed"] for r in rows),
             "toppra_failed": sum(f"toppra/{kind}" in r["failed"] for r in rows),
@@ -400,13 +416,16 @@ def render_share(rows) -> str:
         f"and against toppra rest to rest between the cusps at our own grid points (points within "
         f"{MERGE_RTOL:g} of a piece's length merged; the goal: no longer; \"stalls\": toppra never arrives or "
         f"finds no parameterisation; where ours is longer, toppra's motion exceeds the limits between its grid "
-        f"points by at least the peak shown, sampled). \"fails\": time_optimal raised on our path (counted as "
+        f"points by at least the peak shown, sampled), and against toppra's law made to hold the limits (stretched "
+        f"uniformly in time until its sampled peaks are within them: a lower bound on that duration, so the "
+        f"count favours toppra). \"fails\": time_optimal raised on our path (counted as "
         f"not shorter). The spline's time_optimal raised on {spline_failed} of the problems (counted as ours "
         f"shorter). CPU: blend_through + time_optimal, all problems.",
         "",
         "| blend | shorter than spline | ours / spline (median, worst) | fails | no longer than toppra (stalls) "
-        "| longer: worst ours / toppra, toppra's least peak (count) | CPU s |",
-        "|---|---:|---|---:|---:|---|---:|",
+        "| longer: worst ours / toppra, toppra's least peak (count) | no longer than toppra held to the limits "
+        "(worst ours / held) | CPU s |",
+        "|---|---:|---|---:|---:|---|---|---:|",
     ]
     for kind in KINDS:
         m = share_summary(rows, kind)
@@ -415,7 +434,7 @@ def render_share(rows) -> str:
             f"| {kind} | {m['shorter']}/{m['problems']} ({100 * m['shorter'] / m['problems']:.1f} %) | "
             f"{m['median']:.4f}, {m['worst']:.4f} | {m['failed']} | {m['no_longer']}/{m['problems']} ({m['stalls']}) | "
             + (f"{m['longer_worst']:.6f}, {m['longer_min_peak']:.6f} ({longer}) | " if longer else "none | ")
-            + f"{m['cpu_s']:.0f} |"
+            + f"{m['no_longer_than_held']}/{m['problems']} ({m['held_worst']:.6f}) | {m['cpu_s']:.0f} |"
         )
     return "\n".join(lines)
 
