@@ -3,15 +3,25 @@
 Regression (issue 18): on a blended path whose two cusps (reversals) lie within one grid spacing, both are
 snapped onto neighbouring grid points, and the interval between them ran from rest to rest: a uniform
 ``n_grid`` raised "the path speed must be zero on the whole interval" where the automatic grid worked. A grid
-point is now put between two stops (:func:`armtraj.timing.solve._between_stops`).
+point is now put between two stops (:func:`armtraj.timing.solve._between_stops`). And (issue 18, 3 % of random
+circular blends at uniform grids): a blend filling about one grid interval before a stop left the motion at rest
+over the interval between them; the intervals around it are now divided (:func:`~armtraj.timing.solve._rest_to_rest`,
+the problems in ``data/blend_rest_to_rest.json``).
 """
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
+from draws import waypoints
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import armtraj
+from armtraj.timing.solve import _rest_to_rest
 
 
 def _reversal_path(rng):
@@ -60,3 +70,69 @@ def test_a_cusp_next_to_a_resting_end_gets_a_grid_point_between():
     assert timed.info["n_grid"] > 100  # the grid point added between the stops is counted
     rv, ra = timed.limit_ratios(timed.sample(20001))
     assert max(rv.max(), ra.max()) <= 1 + 1e-9
+
+
+DATA = Path(__file__).parent / "data" / "blend_rest_to_rest.json"
+
+
+def _motion_failures(timed, path, vmax, amax, samples=40):
+    """What is wrong with a timed path: limits on ``samples`` times per grid interval and at every grid time (1e-9
+    relative), an interval of no or infinite time, not at rest at both ends, not ending at the path's end."""
+    out = []
+    if not (np.all(np.isfinite(timed.times)) and np.all(np.diff(timed.times) > 0)):
+        out.append("an interval takes no or infinite time")
+    frac = np.arange(samples) / samples
+    t = np.append((timed.times[:-1, None] + frac * np.diff(timed.times)[:, None]).ravel(), timed.times[-1])
+    q, qd, qdd = timed.evaluate(t)
+    for name, value, lim in (("velocity", qd, vmax), ("acceleration", qdd, amax)):
+        if (np.abs(value) / lim).max() > 1 + 1e-9:
+            out.append(f"{name} ratio {(np.abs(value) / lim).max():.12g}")
+    if np.abs(qd[[0, -1]]).max() > 1e-9 * float(np.max(vmax)):
+        out.append("not at rest at an end")
+    qf = path.evaluate(np.array([path.tf]))[0][0]
+    if np.abs(q[-1] - qf).max() > 1e-9 * max(float(np.abs(qf).max()), float(np.ptp(q, axis=0).max())):
+        out.append("does not end at the last waypoint")
+    return out
+
+
+def _stored_problems():
+    return [pytest.param(p, n, id=f"{k}-{n}") for k, p in enumerate(json.loads(DATA.read_text())["problems"])
+            for n in p["n_grid"]]
+
+
+@pytest.mark.parametrize("problem, n_grid", _stored_problems())
+def test_a_blend_filling_one_interval_before_a_stop_is_not_left_at_rest(problem, n_grid):
+    # issue 18: these uniform grids raised "the path speed must be zero on the whole interval" (a rest-to-rest
+    # interval beside a cusp or the resting end: see _rest_to_rest); now the intervals around it are divided
+    path = armtraj.blend_through(np.asarray(problem["points"]), problem["max_deviation"], kind=problem["kind"])
+    vmax, amax = np.asarray(problem["vmax"]), np.asarray(problem["amax"])
+    timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
+    assert timed.info["rests_refined"] >= 1  # the case this test is about
+    assert _motion_failures(timed, path, vmax, amax) == []
+    cusps = np.asarray(path.cusps, dtype=float)
+    if cusps.size:  # and it still stops at every cusp
+        at = np.abs(timed.grid[:, None] - cusps[None, :]).argmin(axis=0)
+        assert np.all(timed.x[at] == 0.0)
+
+
+def test_rest_to_rest_marks_the_intervals_around_an_unforced_stop_only():
+    x = np.array([0.0, 2.0, 1.0, 0.0, 0.0, 3.0, 0.0])
+    hi = np.array([0.0, 5.0, 4.0, 2.0, 0.0, 3.0, 0.0])
+    sel = _rest_to_rest(x, hi)
+    assert sel.tolist() == [False, True, True, True, True, False]  # interval 3 and DIP_REACH before, 1 after
+    assert _rest_to_rest(x, np.where(x > 0, hi, 0.0)) is None  # both ends forced to rest: _between_stops' case
+    assert _rest_to_rest(np.array([0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0])) is None
+
+
+@settings(max_examples=20, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(seed=st.integers(0, 2**32 - 1), kind=st.sampled_from(["circular", "smooth"]),
+       n_grid=st.sampled_from([30, 100, 200, 1000]))
+def test_blends_at_uniform_grids_hold_the_limits_and_end_at_rest(seed, kind, n_grid):
+    rng = np.random.default_rng(seed)
+    pts = waypoints(rng, m=int(rng.integers(3, 16)))
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    n = pts.shape[1]
+    vmax, amax = rng.uniform(0.5, 3.0, n) * scale, rng.uniform(1.0, 10.0, n) * scale
+    path = armtraj.blend_through(pts * scale, float(rng.choice([0.0, 1e-3, 0.05, 0.2])) * scale, kind=kind)
+    timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
+    assert _motion_failures(timed, path, vmax, amax) == []

@@ -30,8 +30,15 @@ def _timed_on_grid(path, grid, vmax, amax, x0, xf, info=None, knots=None, P=None
     if split is not None:  # an interval whose ends both must be at rest: a grid point in it
         grid = split
         P = build_problem(path, grid, vmax, amax, P.knots if knots is None else knots, dyn)
-    x, u, lo, hi, cap, rounds, peak, added = solve_and_tighten(P, x0, xf)
+    for rests in range(REST_ROUNDS + 1):
+        x, u, lo, hi, cap, rounds, peak, added = solve_and_tighten(P, x0, xf)
+        sel = _rest_to_rest(x, hi)
+        if sel is None or rests == REST_ROUNDS:
+            break
+        grid = _divided(grid, sel, DIP_SPLIT)
+        P = build_problem(path, grid, vmax, amax, P.knots if knots is None else knots, dyn)
     out = {"rounds": rounds, "peak_ratio": peak, "n_grid": int(grid.size), "prior_points": added,
+           "rests_refined": rests,
            "knots_found": 0 if P.knots is None else int(P.knots.size),
            "tightened": int(np.sum(np.any([tau < 1 - SAFETY for _, tau, _ in P.kinds()], axis=0)))}
     if dyn is not None:
@@ -54,6 +61,31 @@ def _between_stops(P, x0, xf):
     if not both.size:
         return None
     return np.sort(np.concatenate([P.grid, 0.5 * (P.grid[both] + P.grid[both + 1])]))
+
+
+#: Solves at most of :func:`_timed_on_grid` with the intervals around a rest-to-rest interval divided (:func:`_rest_to_rest`).
+REST_ROUNDS = 4
+
+
+def _rest_to_rest(x, hi):
+    """The intervals to divide (bools ``(N - 1,)``) around every interval the solve leaves from rest to rest where a
+    speed was controllable at one of its ends (``hi > 0``), or None if there is none.
+
+    Such an interval takes infinite time (one constant ``s''`` from rest stays at rest). It arises beside a stop
+    (a cusp, or the path's end at ``sdf = 0``) after a tightly curved blend that fills about one grid interval:
+    there the acceleration rows' bounds on the next speed fall with the interval's start speed (``1 - 2 Delta
+    beta < 0``), so the largest controllable speed before the blend is the one from which only rest is reachable
+    after it, and the greedy forward pass takes it (3 % of random circular blends at 100 to 1000 uniform grid
+    points). Divided into ``DIP_SPLIT``, the blend's intervals are short enough (``2 Delta beta`` four times
+    smaller) for the rows to allow a speed there; the intervals within ``DIP_REACH`` of the stop are divided."""
+    rest = (x[:-1] == 0.0) & (x[1:] == 0.0) & ((hi[:-1] > 0.0) | (hi[1:] > 0.0))
+    if not rest.any():
+        return None
+    sel = np.zeros(rest.size, dtype=bool)
+    j = np.flatnonzero(rest)
+    for k in range(-DIP_REACH, DIP_REACH):
+        sel[np.clip(j + k, 0, rest.size - 1)] = True
+    return sel
 
 
 #: A limit kind binds in a grid interval where its largest ratio there is at least ``1 - BINDING_RTOL``.
