@@ -59,10 +59,13 @@ class _Ruckig:
     def __init__(self, n):
         self.otg, self.inp, self.out = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
 
-    def duration(self, p0, pf, vmax, amax, jmax, v0, vf):
+    def duration(self, p0, pf, vmax, amax, jmax, v0, vf, a0=None, af=None):
         inp = self.inp
         inp.current_position, inp.target_position = p0.tolist(), pf.tolist()
         inp.current_velocity, inp.target_velocity = v0.tolist(), vf.tolist()
+        zero = [0.0] * len(p0)
+        inp.current_acceleration = zero if a0 is None else a0.tolist()
+        inp.target_acceleration = zero if af is None else af.tolist()
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = vmax.tolist(), amax.tolist(), jmax.tolist()
         assert self.otg.calculate(inp, self.out) == ruckig.Result.Working
         return self.out.duration
@@ -183,18 +186,22 @@ def durations(n_problems=N_PROBLEMS):
 
 
 def plan_cost():
-    """Seconds per validated 3-axis plan, armtraj vs Ruckig, rest to rest and with boundary velocities."""
+    """Seconds per validated 3-axis plan, armtraj vs Ruckig: rest to rest, with boundary velocities, with boundary
+    accelerations, and from a start outside the velocity limit (which brakes first)."""
     p0, pf = np.array([0.1, 0.2, 0.3]), np.array([1.0, -1.0, 2.0])
     vmax, amax, jmax = np.array([1.0, 1.5, 2.0]), np.array([2.0, 2.0, 1.0]), np.array([3.0, 5.0, 4.0])
     zero = np.zeros(3)
     v0, vf = np.array([0.3, -0.5, 0.2]), np.array([0.0, 0.4, -0.1])
+    a0, af = np.array([0.5, 0.0, -1.0]), np.array([-0.4, 0.3, 0.0])
+    fast = np.array([1.4, -0.5, 0.2])  # beyond vmax on axis 0
     ref = _Ruckig(3)
     scurve(p0, pf, vmax, amax, jmax)  # lambdify once, outside the timing
     rows = {}
-    for label, a, b in (("rest to rest", zero, zero), ("boundary velocities", v0, vf)):
+    for label, a, b, c, d in (("rest to rest", zero, zero, zero, zero), ("boundary velocities", v0, vf, zero, zero),
+                              ("boundary accelerations", v0, vf, a0, af), ("start outside the limits", fast, vf, a0, af)):
         t = measure([
-            ("armtraj.scurve", lambda a=a, b=b: scurve(p0, pf, vmax, amax, jmax, v0=a, vf=b)),
-            ("ruckig", lambda a=a, b=b: ref.duration(p0, pf, vmax, amax, jmax, a, b)),
+            ("armtraj.scurve", lambda a=a, b=b, c=c, d=d: scurve(p0, pf, vmax, amax, jmax, v0=a, vf=b, a0=c, af=d)),
+            ("ruckig", lambda a=a, b=b, c=c, d=d: ref.duration(p0, pf, vmax, amax, jmax, a, b, c, d)),
         ])
         rows[label] = {name: t[name].median for name in t}
     return rows
