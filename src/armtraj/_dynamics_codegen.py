@@ -73,8 +73,30 @@ def _link_transforms(robot: Robot) -> list:
     The robot's own ``link_transforms_sym``: its chain's joints
     (:func:`armtraj.symbolic.chain.link_transforms`; the paper's arms give their DH forms in
     ``l_i``). Their product must be the robot's frames (checked by :func:`_check_chain`).
+
+    Numbers within ``SNAP_TOL`` of an integer are that integer (:func:`_snapped`): a URDF's ``rpy`` of
+    ``pi / 2`` leaves ``cos(pi / 2) = 6.1e-17`` in its rotations and ``1.0`` in its axes, which would
+    otherwise each cost an array operation in every generated function (about a tenth of the Panda's).
     """
-    return list(robot.link_transforms_sym)
+    return [_snapped(A) for A in robot.link_transforms_sym]
+
+
+#: Numbers in the link transforms this close to an integer are taken for it (:func:`_link_transforms`): far
+#: below the 1e-10 to which the links must multiply to the robot's frames, and to which the dynamics agree with
+#: pinocchio's.
+SNAP_TOL = 1e-14
+
+
+def _snapped(A):
+    """``A`` with every number within ``SNAP_TOL`` of an integer replaced by that integer (exactly)."""
+    import sympy as sp
+
+    reps = {}
+    for f in A.atoms(sp.Float):
+        r = round(float(f))
+        if abs(float(f) - r) <= SNAP_TOL:
+            reps[f] = sp.Integer(r)
+    return A.xreplace(reps) if reps else A
 
 
 def _check_chain(robot: Robot, links: list) -> None:
@@ -136,7 +158,9 @@ def _derivation(robot: Robot):
 
 
 def _build(robot: Robot, what: str):
-    """``(args, entries, assignments)`` of one generated function: ``tau``, ``M`` (n x n), ``g`` or ``h``.
+    """``(args, entries, assignments)`` of one generated function: ``tau``, ``M`` (n x n), ``g``, ``h`` or
+    ``path`` (3 x n: a path's torque coefficients ``M q'``, ``M q'' + C(q, q') q'`` and ``g(q)``, with ``q'`` and
+    ``q''`` in the places of ``qd`` and ``qdd``).
 
     The entries are expressions in the names of a :class:`armtraj.symbolic.dynamics.Program`
     whose ``assignments`` compute them (the link transforms' entries, then every vector of
@@ -170,6 +194,9 @@ def _entries(what, n, links, screws, g0, symbols, program):
         return (*q, *g, *params, *P), rnea(zeros, zeros, g0)
     if what == "h":
         return (*q, *qd, *params, *P), rnea(qd, zeros, none)
+    if what == "path":  # a = M q', b = M q'' + C(q, q') q', c = g(q): three passes sharing the link transforms
+        return (*q, *qd, *qdd, *g, *params, *P), (rnea(zeros, qd, none) + rnea(qd, qdd, none)
+                                                   + rnea(zeros, zeros, g0))
     if what == "M":  # the composite-rigid-body recursion: about half the arithmetic of n Newton-Euler passes
         M = composite_rigid_body(links, screws["parent"], inertias, program=program)
         return (*q, *params, *P), [e for row in M for e in row]
@@ -281,7 +308,7 @@ def robot_function(robot: Robot, what: str) -> Callable:
     for its shape on every call).
     """
     n = robot.n
-    shape = (n, n) if what == "M" else (n,)
+    shape = (n, n) if what == "M" else (3, n) if what == "path" else (n,)
     raw = _generated(f"{_DERIVATION}|{what}|{robot._key}", lambda: _build(robot, what))
     k = len(shape)
     # M's strict lower triangle is a copy of its upper one (the same expressions), made once after the chunks

@@ -54,8 +54,8 @@ from .dh_rows import AxisJoint
 if TYPE_CHECKING:  # annotations only: armtraj.robot imports this module (Robot inherits RobotDynamics)
     from .robot import Robot
 
-__all__ = ["Inertials", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "RobotDynamics", "puma560_inertials",
-           "to_pinocchio", "GRAVITY"]
+__all__ = ["Inertials", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "path_torque_coefficients",
+           "RobotDynamics", "puma560_inertials", "to_pinocchio", "GRAVITY"]
 
 #: Gravity's acceleration in the world frame (m/s^2): the base z-axis up.
 GRAVITY = (0.0, 0.0, -9.81)
@@ -352,6 +352,52 @@ def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.Array
     return robot_function(robot, "h")(lead, *cols, *p, *P)
 
 
+def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLike, dq: npt.ArrayLike,
+                             ddq: npt.ArrayLike, g: npt.ArrayLike = GRAVITY) -> np.ndarray:
+    """The torque along a path ``q(s)`` as ``tau = a s'' + b s'^2 + c``: ``(a, b, c)`` at path samples, one call.
+
+    With ``qd = q' s'`` and ``qdd = q' s'' + q'' s'^2`` the equations of motion are affine in
+    ``(s'', s'^2)`` (Pham & Pham 2018, eq. 1; toppra's ``JointTorqueConstraint``):
+    ``a = M(q) q'``, ``b = M(q) q'' + C(q, q') q'``, ``c = g(q)``. One generated function runs
+    the three Newton-Euler passes (``qd = 0, qdd = q'``; ``qd = q', qdd = q''``; at rest under
+    gravity) on link transforms computed once: less arithmetic than :func:`inverse_dynamics` on
+    the three states stacked, or :func:`mass_matrix`, :func:`coriolis` and :func:`gravity` apart.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    inertials : Inertials
+        Its links' inertials.
+    q, dq, ddq : array_like, shape (..., n)
+        The path's joint positions and its first and second derivatives in ``s`` at the samples;
+        the leading axes broadcast together.
+    g : array_like, shape (3,)
+        Gravity's acceleration in the world frame, m/s^2.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, n)
+        ``[a, b, c]`` per sample: N m (revolute), N (prismatic), per unit of ``s''``, of
+        ``s'^2`` and alone.
+
+    Examples
+    --------
+    >>> from armtraj.models import puma560
+    >>> robot, links = puma560(), puma560_inertials()
+    >>> rng = np.random.default_rng(0)
+    >>> q, dq, ddq = rng.uniform(-1, 1, (3, 5, 6))
+    >>> a, b, c = np.moveaxis(path_torque_coefficients(robot, links, q, dq, ddq), -2, 0)
+    >>> u, x = 0.7, 2.0  # s'' and s'^2
+    >>> tau = inverse_dynamics(robot, links, q, dq * np.sqrt(x), dq * u + ddq * x)
+    >>> bool(np.allclose(a * u + b * x + c, tau, rtol=1e-12, atol=1e-9))
+    True
+    """
+    p, P = _check(robot, inertials)
+    cols, lead = _joint_arrays(robot, q=q, dq=dq, ddq=ddq)
+    return robot_function(robot, "path")(lead, *cols, *_gravity(g), *p, *P)
+
+
 # --- the dynamics methods of every robot ----------------------------------------------------------
 
 
@@ -477,6 +523,21 @@ class RobotDynamics:
             N m or N, under :attr:`gravity_vector`.
         """
         return gravity(self, self._checked_inertials(), q, self.gravity_vector)
+
+    def path_torque_coefficients(self, q: npt.ArrayLike, dq: npt.ArrayLike, ddq: npt.ArrayLike) -> np.ndarray:
+        """The torque along a path as ``a s'' + b s'^2 + c`` ``(..., 3, n)``: :func:`armtraj.dynamics.path_torque_coefficients`.
+
+        Parameters
+        ----------
+        q, dq, ddq : array_like, shape (..., n)
+            The path's joint positions and derivatives in ``s``; they broadcast together.
+
+        Returns
+        -------
+        ndarray, shape (..., 3, n)
+            ``[M q', M q'' + C(q, q') q', g(q)]`` per sample, under :attr:`gravity_vector`.
+        """
+        return path_torque_coefficients(self, self._checked_inertials(), q, dq, ddq, self.gravity_vector)
 
     def coriolis(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
         """The velocity terms ``C(q, qd) qd`` ``(..., n)``: :func:`armtraj.dynamics.coriolis`.

@@ -25,6 +25,7 @@ from armtraj.dynamics import (
     gravity,
     inverse_dynamics,
     mass_matrix,
+    path_torque_coefficients,
     puma560_inertials,
     to_pinocchio,
 )
@@ -126,6 +127,37 @@ def test_equals_pinocchio(arm):
         "coriolis": worst_relative(coriolis(robot, links, q, qd), h),
     }
     assert max(errors.values()) <= RTOL, errors
+
+
+def test_path_torque_coefficients_equal_pinocchio(arm):
+    # a = M q' (crba), b = M q'' + C(q, q') q' (rnea at (q, q', q'') less gravity), c = g(q), at random states
+    robot, links = arm
+    q, dq, ddq = states(robot.n, seed=11)
+    grav = (0.3, -1.2, -9.7)
+    tau, M, g, _ = pinocchio_reference(to_pinocchio(robot, links, g=grav), q, dq, ddq)
+    abc = path_torque_coefficients(robot, links, q, dq, ddq, g=grav)
+    assert abc.shape == (N_STATES, 3, robot.n)
+    errors = {"a": worst_relative(abc[:, 0], np.einsum("kij,kj->ki", M, dq)),
+              "b": worst_relative(abc[:, 1], tau - g), "c": worst_relative(abc[:, 2], g)}
+    assert max(errors.values()) <= RTOL, errors
+
+
+def test_path_torque_coefficients_time_a_path(arm):
+    # along q(s) timed by s(t): qd = q' s', qdd = q' s'' + q'' s'^2, so tau = a s'' + b s'^2 + c for any (s'', s'^2)
+    robot, links = arm
+    q, dq, ddq = states(robot.n, seed=12)
+    rng = np.random.default_rng(13)
+    u, x = rng.uniform(-5, 5, (N_STATES, 1)), rng.uniform(0, 4, (N_STATES, 1))
+    a, b, c = np.moveaxis(path_torque_coefficients(robot, links, q, dq, ddq), -2, 0)
+    tau = inverse_dynamics(robot, links, q, dq * np.sqrt(x), dq * u + ddq * x)
+    assert worst_relative(a * u + b * x + c, tau) <= RTOL
+    # broadcast like the others, and one sample at a time gives the same
+    one = np.array([path_torque_coefficients(robot, links, *v) for v in zip(q[:5], dq[:5], ddq[:5])])
+    assert worst_relative(one, path_torque_coefficients(robot, links, q[:5], dq[:5], ddq[:5])) <= 1e-14
+    assert path_torque_coefficients(robot, links, q.reshape(2, -1, robot.n), dq[0], 0 * dq[0]).shape == (
+        2, N_STATES // 2, 3, robot.n)
+    with pytest.raises(ValueError, match=r"ddq must have shape \(\.\.\., \d\)"):
+        path_torque_coefficients(robot, links, q, dq, np.zeros(robot.n + 1))
 
 
 def test_pinocchio_model_has_the_robots_frames(arm):

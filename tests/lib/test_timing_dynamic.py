@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 import armtraj
 from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
-from armtraj.timing.dynamic import FEW_SAMPLES, check_dynamic
+from armtraj._dynamics_codegen import _CHUNK
+from armtraj.timing.dynamic import check_dynamic
 
 URDF = Path(__file__).parent.parent / "data" / "urdf"
 
@@ -82,11 +83,11 @@ def assert_motion(timed, path, robot, effort=None, tool=None):
 # --- the rows' coefficients are the dynamics' -------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name, K", [("ur5", 50), ("panda", 50), ("ur5", FEW_SAMPLES + 7), ("panda", FEW_SAMPLES)])
+@pytest.mark.parametrize("name, K", [("ur5", 50), ("panda", 50), ("ur5", _CHUNK + 7), ("panda", 2 * _CHUNK)])
 def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms, name, K):
     # tau(s) = a u + b x + c with a = M q', b = M q'' + C(q, q') q', c = g(q) equals inverse_dynamics at
     # qd = q' sqrt(x), qdd = q' u + q'' x, for random (q, q', q'', u, x); |J_v q'| sqrt(x) is the tool speed
-    # (both ways the coefficients are computed: few samples, many samples)
+    # (in one chunk of the generated code's samples, and across chunks)
     robot = arms[name]
     rng = np.random.default_rng(3)
     n = robot.n

@@ -38,11 +38,6 @@ from ..robot import Robot
 from .path_geometry import path_derivatives, path_states
 
 
-#: Below this many samples :meth:`DynamicLimits.features` calls the inverse dynamics once (on three stacked
-#: states: its per-call cost dominates); from it on, the mass matrix, velocity terms and gravity (less arithmetic).
-FEW_SAMPLES = 1000
-
-
 @dataclass(frozen=True, eq=False)
 class DynamicLimits:
     """A robot's torque and tool-speed limits, as the timing reads them.
@@ -87,16 +82,8 @@ class DynamicLimits:
         out = []
         if self.effort is not None and not torque:
             out.append(np.zeros((q.shape[0], 3 * self.n)))
-        elif self.effort is not None and q.shape[0] < FEW_SAMPLES:  # one call, toppra's way: ID(q, 0, q') = a + c,
-            K, z = q.shape[0], np.zeros_like(dq)  # ID(q, q', q'') = b + c, ID(q, 0, 0) = c
-            tau = self.robot.inverse_dynamics(np.concatenate([q, q, q]), np.concatenate([z, dq, z]),
-                                              np.concatenate([dq, ddq, z]))
-            c = tau[2 * K:]
-            out += [tau[:K] - c, tau[K:2 * K] - c, c]
-        elif self.effort is not None:  # many samples: the mass matrix, the velocity terms and gravity
-            M = self.robot.mass_matrix(q)
-            out += [np.einsum("kij,kj->ki", M, dq), np.einsum("kij,kj->ki", M, ddq) + self.robot.coriolis(q, dq),
-                    self.robot.gravity(q)]
+        elif self.effort is not None:  # a = M q', b = M q'' + C(q, q') q', c = g(q): one generated function
+            out.append(self.robot.path_torque_coefficients(q, dq, ddq).reshape(q.shape[0], 3 * self.n))
         if self.tool.size and not tool:
             out.append(np.zeros((q.shape[0], self.tool.size)))
         elif self.tool.size:
