@@ -560,9 +560,12 @@ def _blend_run(p):
     for label, n_grid, wanted in (("uniform", p.get("n_grid"), p.get("n_grid") is not None),
                                   ("automatic", None, p["timed"])):
         if wanted:
+            start = time.process_time()
             timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
             failures += _timed_blend_failures(timed, pts, vmax, amax, f"the blend timed on the {label} grid")
             result[f"duration_{label}"] = timed.tf - timed.t0
+            if label == "automatic":  # the share's own CPU seconds, for the estimate of the default run (Tally)
+                result["share_seconds"] = time.process_time() - start
     return failures, result
 
 
@@ -604,6 +607,9 @@ class Kind:
     default: bool = True
     #: rough CPU seconds a chunk takes (the order in which the chunks are queued: costliest first)
     cost: float = 1.0
+    #: the share of its problems that carry a costly, heavy-tailed part (the blend kinds' automatic grid,
+    #: :data:`BLEND_TIMED`): the estimate of the default run weighs that part's mean cost by it (:func:`estimate`)
+    share: float = 0.0
 
 
 KINDS = {k.name: k for k in [
@@ -616,8 +622,8 @@ KINDS = {k.name: k for k in [
       for name in ("spline", "scipy", "hermite", "lspb_via")),
     # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
     # 2 % / 4 % of them at the automatic grid too (BLEND_TIMED)
-    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0)
-      for name in ("circular", "smooth")),
+    *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0,
+           share=BLEND_TIMED[name]) for name in ("circular", "smooth")),
 ]}
 
 
@@ -643,6 +649,10 @@ class Tally:
     refused: int = 0
     reference_breaks: int = 0
     seconds: float = 0.0
+    #: the problems of the kind's costly share (:attr:`Kind.share`), their CPU seconds and the sum of their squares
+    share_count: int = 0
+    share_seconds: float = 0.0
+    share_squares: float = 0.0
     index: int = 0  # the chunk's (its own seed), for merging in a fixed order
 
     def add(self, problem, failures, result):
@@ -658,25 +668,33 @@ class Tally:
         self.shorter += bool(result.get("shorter_than_reference"))
         self.refused += "refused" in result
         self.reference_breaks += "reference_breaks_limits" in result
+        if "share_seconds" in result:
+            self.share_count += 1
+            self.share_seconds += result["share_seconds"]
+            self.share_squares += result["share_seconds"] ** 2
 
 
 def _chunk(args):
-    kind_name, seed, index, count = args
+    kind_name, seed, index, count, share_scale = args
     kind = KINDS[kind_name]
     rng = np.random.default_rng([seed, sum(map(ord, kind_name)), index])
     tally = Tally(kind_name, index=index)
     start = time.process_time()  # CPU time: the machine may be shared
     for _ in range(count):
         problem = kind.draw(rng)
+        if kind.share and share_scale != 1.0 and not problem["timed"]:
+            # in the share with probability share * share_scale in all (one more draw: only when asked for); the
+            # estimate weighs the share's mean by the default share, so a larger sample of it steadies the estimate
+            problem["timed"] = bool(rng.random() < kind.share * (share_scale - 1.0) / (1.0 - kind.share))
         failures, result = run_one(kind, problem)
         tally.add(problem, failures, result)
     tally.seconds = time.process_time() - start
     return tally
 
 
-def _jobs(kind_name: str, n: int, seed: int) -> list[tuple]:
+def _jobs(kind_name: str, n: int, seed: int, share_scale: float = 1.0) -> list[tuple]:
     size = KINDS[kind_name].chunk
-    return [(kind_name, seed, i, min(size, n - i * size)) for i in range((n + size - 1) // size)]
+    return [(kind_name, seed, i, min(size, n - i * size), share_scale) for i in range((n + size - 1) // size)]
 
 
 def _merge(kind_name: str, parts) -> Tally:
@@ -688,25 +706,29 @@ def _merge(kind_name: str, parts) -> Tally:
         total.refused += part.refused
         total.reference_breaks += part.reference_breaks
         total.seconds += part.seconds
+        total.share_count += part.share_count
+        total.share_seconds += part.share_seconds
+        total.share_squares += part.share_squares
         total.worst_rel = max(total.worst_rel, part.worst_rel)
         for k, v in part.failures.items():
             total.failures[k] = total.failures.get(k, 0) + v
     return total
 
 
-def fuzz(kind_name: str, n: int, seed: int, pool=None) -> Tally:
-    """``n`` problems of one kind from ``seed``, checked; ``pool`` (a multiprocessing pool) spreads the chunks."""
-    jobs = _jobs(kind_name, n, seed)
+def fuzz(kind_name: str, n: int, seed: int, pool=None, share_scale: float = 1.0) -> Tally:
+    """``n`` problems of one kind from ``seed``, checked; ``pool`` (a multiprocessing pool) spreads the chunks;
+    ``share_scale`` multiplies the kind's costly share (:attr:`Kind.share`, at most 1 in all)."""
+    jobs = _jobs(kind_name, n, seed, share_scale)
     return _merge(kind_name, (pool.map if pool is not None else map)(_chunk, jobs))
 
 
-def fuzz_all(counts: dict, seed: int, pool=None):
+def fuzz_all(counts: dict, seed: int, pool=None, share_scale: float = 1.0):
     """Yield each kind's :class:`Tally` as its last chunk is done, ``counts[kind]`` problems each; with a ``pool``
     every kind's chunks go into one queue, the kinds with the costliest chunks first (time-optimal and blended paths:
     seconds a chunk, heavy-tailed; the S-curve and generator chunks after them fill the processes to the end), so
     no process waits at the end for another's long chunk. A chunk's problems depend on its kind, seed and index only."""
     order = sorted(counts, key=lambda name: -KINDS[name].cost)
-    jobs = [job for name in order for job in _jobs(name, counts[name], seed)]
+    jobs = [job for name in order for job in _jobs(name, counts[name], seed, share_scale)]
     parts = pool.imap_unordered(_chunk, jobs) if pool is not None else map(_chunk, jobs)
     pending = {name: len(_jobs(name, counts[name], seed)) for name in order}
     done = {name: [] for name in order}
@@ -714,6 +736,26 @@ def fuzz_all(counts: dict, seed: int, pool=None):
         done[part.kind].append(part)
         if len(done[part.kind]) == pending[part.kind]:
             yield _merge(part.kind, sorted(done.pop(part.kind), key=lambda t: t.index))
+
+
+def estimate(tally: Tally) -> tuple[float, float]:
+    """CPU seconds of the kind's default count (:attr:`Kind.n`) from a sample, and the standard error of that.
+
+    A kind's problems cost about the same, so their mean scales; a kind with a costly share (:attr:`Kind.share`,
+    heavy-tailed: the blend kinds' automatic grid, 0.01 s to 23 s a problem) is estimated in two parts, the rest of
+    every problem (its mean times ``n``) and the share (the mean over the sampled share's problems times ``n *
+    share``), and the standard error of the share's mean says how far that part may be off (inf with fewer than two
+    of them sampled: the sample says nothing about it; sample more, ``--fraction`` or ``--n``)."""
+    kind = KINDS[tally.kind]
+    rest = (tally.seconds - tally.share_seconds) / tally.count * kind.n
+    if not kind.share:
+        return rest, 0.0
+    if tally.share_count < 2:
+        return rest + (tally.share_seconds * kind.n * kind.share if tally.share_count else 0.0), math.inf
+    mean = tally.share_seconds / tally.share_count
+    var = max(tally.share_squares / tally.share_count - mean * mean, 0.0) * tally.share_count / (tally.share_count - 1)
+    weight = kind.n * kind.share
+    return rest + mean * weight, math.sqrt(var / tally.share_count) * weight
 
 
 def warm_up(names) -> None:
@@ -746,10 +788,16 @@ def main(argv=None) -> int:
                     help="each kind's default count times this (e.g. 0.1 for a tenth of make fuzz); not with --n")
     ap.add_argument("--kinds", default="", help="comma-separated kinds (prefixes match), default every default kind")
     ap.add_argument("--all", action="store_true", help="every kind, the blended paths (blend_through/*) too")
+    ap.add_argument("--share-scale", type=float, default=1.0,
+                    help="time this many times the blend kinds' automatic-grid share (BLEND_TIMED), to measure its "
+                         "heavy-tailed cost on more problems: the estimate still weighs it by the default share")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes (default: every CPU)")
     ap.add_argument("--write", default="tests/fuzz/failures.json", help="where to write the failing problems")
     ap.add_argument("--replay", default=None, help="re-run the problems stored in this file")
     args = ap.parse_args(argv)
+    if not 1.0 <= args.share_scale <= 1.0 / max(BLEND_TIMED.values()):
+        ap.error(f"--share-scale must be in [1, {1.0 / max(BLEND_TIMED.values()):g}] (the share times it at most 1), "
+                 f"got {args.share_scale:g}")
     if args.replay:
         still = replay(args.replay)
         print(f"replayed {args.replay}: {len(still)} still failing")
@@ -768,17 +816,24 @@ def main(argv=None) -> int:
     warm_up(wanted)
     pool = multiprocessing.Pool(args.jobs) if args.jobs > 1 else None
     print(f"{'kind':<28}{'problems':>10}{'failed':>8}{'refused':>8}{'worst |dT|/T':>14}{'shorter':>9}{'cpu s':>8}"
-          f"  failure classes")
+          f"{'at n':>13}  failure classes")
     counts = {name: int(args.n) if args.n else max(1, round(KINDS[name].n * (args.fraction or 1.0))) for name in wanted}
-    cpu = default_cpu = 0.0
-    for tally in fuzz_all(counts, args.seed, pool):
+    cpu = default_cpu = default_var = 0.0
+    for tally in fuzz_all(counts, args.seed, pool, args.share_scale):
         name = tally.kind
         cpu += tally.seconds
         failed += tally.failed
         total_fail += len(tally.failed)
         classes = "; ".join(f"{k} x{v}" for k, v in sorted(tally.failures.items(), key=lambda kv: -kv[1])) or "-"
+        at_n, se = estimate(tally)  # CPU s at the kind's default count, and its standard error
+        default_cpu += at_n
+        default_var += se * se
+        at = f"{at_n:.0f}" + (f" +-{se:.0f}" if se else "")
         print(f"{name:<28}{tally.count:>10}{len(tally.failed):>8}{tally.refused:>8}{tally.worst_rel:>14.3g}{tally.shorter:>9}"
-              f"{tally.seconds:>8.1f}  {classes}", flush=True)
+              f"{tally.seconds:>8.1f}{at:>13}  {classes}", flush=True)
+        if KINDS[name].share:
+            print(f"    {tally.share_count} of them in its costly share ({KINDS[name].share:.0%} at the default count: "
+                  f"{tally.share_seconds:.1f} s CPU of the {tally.seconds:.1f}, mean {tally.share_seconds / max(tally.share_count, 1):.3g} s)")
         if tally.reference_breaks:
             print(f"    longer than the reference where the reference breaks its limits by > {TOPPRA_HOLDS:g}: "
                   f"{tally.reference_breaks}")
@@ -788,10 +843,10 @@ def main(argv=None) -> int:
             if args.write:  # the failures so far, kind by kind: a run stopped early keeps them
                 with open(args.write, "w") as fh:
                     json.dump(failed, fh, indent=1)
-        default_cpu += tally.seconds / tally.count * KINDS[name].n
+    se = math.sqrt(default_var)
     print(f"{len(wanted)} kinds in {time.perf_counter() - wall:.0f} s wall time, {cpu:.0f} s CPU in the workers; "
-          f"at every kind's default count about {default_cpu:.0f} s CPU, {default_cpu / args.jobs / 60:.1f} min on "
-          f"{args.jobs} processes")
+          f"at every kind's default count about {default_cpu:.0f} s CPU (standard error {se:.0f} s): "
+          f"{default_cpu / args.jobs / 60:.1f} min on {args.jobs} processes, {default_cpu / 2 / 60:.1f} min on 2")
     if args.write:
         with open(args.write, "w") as fh:
             json.dump(failed, fh, indent=1)

@@ -250,3 +250,22 @@ def test_the_exact_time_optimal_check_bounds_every_sample_and_is_reached(kind):
                     motion = dq[:, axis] * np.sqrt(x) if k == 0 else ddq[:, axis] * x + dq[:, axis] * ref.u[g]
                     reached = max(reached, float(np.abs(motion).max()) / (vmax, amax)[k][axis])
                 assert reached == pytest.approx(peak[axis], rel=1e-7, abs=1e-12), (k, axis)
+
+
+def test_the_estimate_weighs_the_costly_share_by_its_default_share():
+    # the blend kinds' automatic grid is heavy-tailed and sampled on few problems: the estimate of the default run
+    # scales the rest of every problem by the default count and the share's mean by the share of it, and says how far
+    # that mean may be off (its standard error); a kind without a share scales its mean alone
+    rng = np.random.default_rng(5)
+    kind = harness.KINDS["blend_through/smooth"]
+    share = rng.lognormal(0.0, 1.5, 12)  # the sampled share's CPU seconds, heavy-tailed
+    tally = harness.Tally(kind.name, count=300, seconds=40.0 + share.sum(), share_count=share.size,
+                          share_seconds=share.sum(), share_squares=float((share ** 2).sum()))
+    at_n, se = harness.estimate(tally)
+    weight = kind.n * harness.BLEND_TIMED["smooth"]
+    assert at_n == pytest.approx(40.0 / 300 * kind.n + share.mean() * weight, rel=1e-12)
+    assert se == pytest.approx(share.std(ddof=1) / np.sqrt(share.size) * weight, rel=1e-12)
+    one = harness.Tally(kind.name, count=300, seconds=41.0, share_count=1, share_seconds=1.0, share_squares=1.0)
+    assert harness.estimate(one)[1] == np.inf  # one sample says nothing about the spread
+    plain = harness.Tally("cubic", count=250, seconds=2.0)
+    assert harness.estimate(plain) == (pytest.approx(2.0 / 250 * harness.KINDS["cubic"].n, rel=1e-12), 0.0)
