@@ -12,6 +12,7 @@ time-optimal profiles; in knots (for motion "up", the mirror image
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -171,15 +172,25 @@ def fastest_state_change_np(va, aa, vb, ab, A, J):
     """:func:`fastest_state_change` elementwise (arrays or floats): ``(found, s, t1, th, t3)``, the phases ``(s J, t1), (0, th),
     (-s J, t3)`` where ``found``. The same operations in the same order, so the same floats."""
     out = []
+    # the terms both directions share, each the same float as there: s^2 = 1 and a negation is exact, so
+    # (s x)^2 = x^2, J (s d) = s (J d) and s (J d) + h = h + s (J d)
+    d = vb - va
+    sq_a, sq_b = aa * aa, ab * ab
+    half = 0.5 * (sq_a + sq_b)
+    jd = J * d
+    hold = (2 * A * A - sq_a - sq_b) / (2 * J)
+    margin = 1e-15 * A
     for s in (1.0, -1.0):
-        xa, xb, dv = s * aa, s * ab, s * (vb - va)
-        q = J * dv + 0.5 * (xa * xa + xb * xb)
+        if s > 0.0:
+            xa, xb, dv, q = aa, ab, d, jd + half
+        else:
+            xa, xb, dv, q = -aa, -ab, -d, half - jd
         ok = ~(q < 0.0)
         ap = np.sqrt(np.where(ok, q, 0.0))
         big = ap > A
-        th = np.where(big, (dv - (2 * A * A - xa * xa - xb * xb) / (2 * J)) / A, 0.0)
-        ap = np.where(big, A, ap)
-        ok = ok & ~(big & (th < 0.0)) & ~(ap < np.maximum(xa, xb) - 1e-15 * A)
+        th = np.where(big, (dv - hold) / A, 0.0)
+        ap = np.minimum(ap, A)  # (A where big)
+        ok = ok & ~(big & (th < 0.0)) & ~(ap < np.maximum(xa, xb) - margin)
         ap = np.maximum(np.maximum(ap, xa), xb)
         out.append((ok, (ap - xa) / J, th, (ap - xb) / J))
     (ok1, *p1), (ok2, *p2) = out
@@ -195,14 +206,17 @@ def positions_after(v, a, phases):
     phase of length zero (which integrate skips) adds exact zeros, a hold's terms in its zero jerk are exact zeros,
     and ``0.5 j dt = 0.5 (dt j)`` (a power of two) and ``j dt = dt j``.
     """
-    p, apk, none = 0.0, np.abs(a), False
+    p = 0.0
+    apk = abs_a = np.abs(a)  # (abs_a: |a| while a is unchanged since, else None)
     last = len(phases) - 1
+    durations = []
     for i, (j, dt) in enumerate(phases):
         if isinstance(dt, float) and dt == 0.0:  # (skipped, as by integrate)
             continue
-        none = none | (dt < 0.0)
+        durations.append(dt)
         if isinstance(j, float) and j == 0.0:  # a hold
-            a = np.where((dt != 0.0) & (np.abs(a) <= 1e-12 * apk), 0.0, a)
+            a = np.where((dt != 0.0) & ((np.abs(a) if abs_a is None else abs_a) <= 1e-12 * apk), 0.0, a)
+            abs_a = None
             p = p + dt * (v + dt * (0.5 * a))
             v = v + dt * a
             continue
@@ -210,7 +224,10 @@ def positions_after(v, a, phases):
         p = p + dt * (v + dt * (0.5 * a + jd / 6))
         if i < last:
             v, a = v + dt * (a + 0.5 * jd), a + jd
-            apk = np.maximum(apk, np.abs(a))
+            abs_a = np.abs(a)
+            apk = np.maximum(apk, abs_a)
+    # a duration is negative where the smallest is (one comparison, not one per phase)
+    none = (functools.reduce(np.minimum, durations) < 0.0) if durations else False
     return p, none
 
 

@@ -72,7 +72,7 @@ def three_ramps(fam, x, sgn, C, v0, a0, vf, af, A, J):
 def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
     """:func:`three_ramps` elementwise (every argument but ``A, J`` an array): its phases ``[(jerk, dt)]``, a hold's
     jerk the float 0.0. The same operations in the same order, so the same floats."""
-    k1 = np.maximum(x, a0)  # no hold
+    k1 = up = np.maximum(x, a0)  # no hold
     k2 = np.minimum(np.minimum(np.maximum(sgn * np.sqrt(np.maximum(x * x - C, 0.0)), -A), x), af)
     b, c = fam == 1.0, fam == 2.0
     if b.any():  # a hold at a1 = A
@@ -82,7 +82,7 @@ def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
     else:
         h1 = 0.0
     if c.any():  # a hold at a2 = -A
-        a1 = np.minimum(np.maximum(np.maximum(x, a0), -A), A)
+        a1 = np.minimum(np.maximum(up, -A), A)
         t6 = -(vf - v0 - (2 * a1 * a1 - a0 * a0 - 2 * A * A + af * af) / (2 * J)) / A
         k1, k2, h2 = np.where(c, a1, k1), np.where(c, -A, k2), np.where(c, np.maximum(t6, 0.0), 0.0)
     else:
@@ -92,7 +92,8 @@ def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
         if i:
             ph.append((0.0, h1 if i == 1 else h2))
         d = hi - lo
-        ph.append((np.where(d >= 0.0, J, -J), np.abs(d) / J))
+        # (+J where d >= 0, else -J: only a ramp of length zero, d = -0.0, takes -J here, the same floats after it)
+        ph.append((np.copysign(J, d), np.abs(d) / J))
     return ph
 
 

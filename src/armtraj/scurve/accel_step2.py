@@ -83,8 +83,8 @@ def cruise_scans(problems):
              for D, v0, a0, vf, af, V, A, J, T, ext in problems]
     lens = [len(g) for g in grids]
     X = np.concatenate(grids)
-    D, v0, a0, vf, af, A, J, T = (np.repeat(np.array(col), lens) for col in
-                                  zip(*[(pr[0], pr[1], pr[2], pr[3], pr[4], pr[6], pr[7], pr[8]) for pr in problems]))
+    D, v0, a0, vf, af, A, J, T = np.repeat(np.array([[pr[k] for pr in problems] for k in (0, 1, 2, 3, 4, 6, 7, 8)]),
+                                           lens, axis=1)  # (one repeat of every column)
     f1, s1, t11, th1, t13 = fastest_state_change_np(v0, a0, X, 0.0, A, J)
     f2, s2, t21, th2, t23 = fastest_state_change_np(X, 0.0, vf, af, A, J)
     t4 = T - (t11 + th1 + t13) - (t21 + th2 + t23)
