@@ -4,8 +4,9 @@
 ``base`` link to a ``tip`` link as frozen data (:class:`armtraj.urdf_chain.UrdfChain`,
 with its pose and Jacobian): the moving joints (revolute, continuous, prismatic) with
 their origins, axes and limits as written, the fixed joints between them, and each
-moving link's inertial with everything rigidly fixed to it merged in, expressed in the
-link's frame. No meshes are read. :func:`from_urdf` makes the same chain an
+moving link's inertial with everything it carries merged in (the links fixed to it, and
+those behind moving joints off the chain, such as a gripper's fingers, held at zero),
+expressed in the link's frame. No meshes are read. :func:`from_urdf` makes the same chain an
 :class:`armtraj.Robot` (one chain of :mod:`armtraj.symbolic.chain` joints, as every
 robot's), with its joint names, limits and inertials.
 
@@ -284,15 +285,28 @@ def _check_joint(j: UrdfJoint) -> None:
                          "joint; end the chain above it (tip=)")
 
 
-def _merged(tree: _Tree, link: str) -> tuple[Inertial, tuple[str, ...]]:
-    """The inertial of ``link`` and every link fixed to it, in ``link``'s frame, and those links' names."""
+def _carried(link: str, child_joints: dict, on_chain: set) -> list[str]:
+    """``link`` and every link below it but through the chain's own moving joints (``on_chain``), parents first:
+    the links fixed to it and those behind moving joints off the chain (held at zero)."""
+    out, todo = [], [link]
+    while todo:
+        here = todo.pop()
+        out.append(here)
+        todo.extend(j.child for j in reversed(child_joints[here]) if j.name not in on_chain)
+    return out
+
+
+def _merged(tree: _Tree, link: str, on_chain: set) -> tuple[Inertial, tuple[str, ...]]:
+    """The inertial of ``link`` and every link it carries (:func:`_carried`: fixed to it, or behind a moving joint
+    off the chain held at zero, as pinocchio's neutral configuration holds it), in ``link``'s frame, and those
+    links' names."""
     frames = {link: np.eye(4)}
-    names = _below(link, tree.child_joints, only_fixed=True)
+    names = _carried(link, tree.child_joints, on_chain)
     total = np.zeros(13)
     for name in names:
         if name != link:
             j = tree.parent_joint[name]
-            frames[name] = frames[j.parent] @ j.origin.matrix()
+            frames[name] = frames[j.parent] @ j.origin.matrix()  # a moving joint at zero: its origin alone
         inertial = tree.links[name].inertial
         if inertial is None:
             continue
@@ -392,8 +406,8 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     if not moving:
         raise ValueError(f"the chain from {base!r} to {tip!r} has no moving joint (only fixed ones); pick a tip further from the base")
     fixed = _fixed_runs(path)
-    bodies = [_merged(tree, j.child) for j in moving]
     on_chain = {j.name for j in moving}
+    bodies = [_merged(tree, j.child, on_chain) for j in moving]
     excluded = tuple(name for name, j in tree.joints.items() if j.type != "fixed" and name not in on_chain)
     return UrdfChain(
         name=robot,
@@ -424,9 +438,10 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
       and ``effort`` from ``<limit velocity effort>``, but ``None`` (unknown) unless every
       joint gives a positive value: URDF's default of 0 means "not given", not "cannot
       move". ``amax`` and ``jmax`` are ``None``: URDF has no field for them;
-    - :attr:`Robot.inertials`: each joint's child link with everything fixed to it merged,
-      in the link's frame, as written (``physical=False``: not checked for the triangle
-      inequality); the links of joints off the chain (a gripper's fingers) are in none.
+    - :attr:`Robot.inertials`: each joint's child link with everything it carries merged
+      (the links fixed to it, and those behind joints off the chain, such as a gripper's
+      fingers, held at zero), in the link's frame, as written (``physical=False``: not
+      checked for the triangle inequality).
 
     Parameters
     ----------

@@ -182,16 +182,20 @@ class UrdfChain:
     links : tuple of UrdfLink
         The child link of every moving joint, as written.
     inertials : tuple of Inertial
-        Per moving joint, the inertial of everything it moves rigidly (its child link
-        and every link fixed to it, on the chain or off it) merged, in the child
-        link's frame (``origin.rpy = 0``: the inertia in that frame's axes); a
+        Per moving joint, the inertial of everything it carries up to the chain's next
+        moving joint (its child link, every link fixed to it, on the chain or off it,
+        and the links behind moving joints off the chain, held at zero) merged, in the
+        child link's frame (``origin.rpy = 0``: the inertia in that frame's axes); a
         massless body has its centre of mass at the frame's origin.
     body_links : tuple of tuple of str
         The links merged into each of :attr:`inertials`.
     excluded : tuple of str
         The file's moving joints that are not on the chain (a gripper's fingers, a
-        branch, joints above ``base`` or beyond ``tip``): their links' masses are in
-        no inertial here.
+        branch, joints above ``base`` or beyond ``tip``). Those the chain carries are
+        held at zero, their links' masses merged into the body that carries them (as
+        pinocchio's dynamics at its neutral configuration, with those joints still);
+        those above ``base`` are in no inertial. A mimic joint is held at zero too,
+        even where it mimics a joint of the chain.
     """
 
     name: str

@@ -75,7 +75,18 @@ class Pinocchio:
         return T, J[:, cols]
 
     def inertia(self, i):
-        Y = self.model.inertias[self.ids[i]]
+        """pinocchio's body of joint ``i`` with the bodies of the joints off the chain below it (up to the chain's
+        next joint) added where they sit at pinocchio's neutral configuration (joint placements alone)."""
+        model, on_chain = self.model, set(self.ids)
+        Y = pin.Inertia(self.model.inertias[self.ids[i]])
+        for jid in range(1, model.njoints):
+            if jid in on_chain:
+                continue
+            M, k = pin.SE3.Identity(), jid
+            while k not in on_chain and k > 0:  # up to the nearest joint of the chain above it
+                M, k = model.jointPlacements[k] * M, model.parents[k]
+            if k == self.ids[i]:
+                Y += M.act(model.inertias[jid])
         return Y.mass, np.array(Y.lever), np.array(Y.inertia)
 
 
@@ -187,7 +198,8 @@ def test_limits_equal_pinocchio(case):
 
 
 def test_inertials_equal_pinocchio(case):
-    """Each joint's body (its child link and the links fixed to it) in the child link's frame, as pinocchio merges it."""
+    """Each joint's body (its child link, the links fixed to it and those behind joints off the chain at zero) in the
+    child link's frame, as pinocchio merges them."""
     name, _, chain_, ref = case
     mass, com, inertia = chain_.inertial_arrays()
     length, moment = np.abs(com).max(), np.abs(inertia).max()  # the arm's scales: a centre may be at the origin
@@ -203,7 +215,10 @@ def test_real_arms_read_as_published():
     panda = read_urdf(DATA / "panda.urdf", tip="panda_hand_tcp")
     assert panda.names == tuple(f"panda_joint{i}" for i in range(1, 8)) and panda.base == "panda_link0"
     assert panda.excluded == ("panda_finger_joint1", "panda_finger_joint2")  # the fingers (one a mimic) stay off the chain
-    assert panda.body_links[-1] == ("panda_link7", "panda_link8", "panda_hand", "panda_hand_tcp")
+    # ... held at zero, carried by the last joint with the hand fixed to it
+    assert set(panda.body_links[-1]) == {"panda_link7", "panda_link8", "panda_hand", "panda_hand_tcp",
+                                         "panda_leftfinger", "panda_rightfinger"}
+    assert panda.body_links[-1][0] == "panda_link7"
     assert panda.joints[3].limits == JointLimits(-3.0718, -0.0698, 2.175, 87.0)
     assert np.allclose(panda.tool[:3, 3], [0.0, 0.0, 0.107 + 0.1034], rtol=RTOL, atol=0)
     ur5 = read_urdf(str(DATA / "ur5_robot.urdf"), tip="tool0")
@@ -414,16 +429,14 @@ def test_configurations_are_checked():
 
 @pytest.fixture(scope="module", params=sorted(ARMS))
 def arm(request):
-    """``(robot from the URDF, pinocchio's model of the file with the bodies off our chain massless, ids, tip)``."""
+    """``(robot from the URDF, pinocchio's model of the whole file, ids, tip)``: the joints off our chain (the
+    Panda's fingers) still at pinocchio's neutral configuration, as our chain holds them (at zero)."""
     from armtraj.robot import from_urdf
 
     file, tip = ARMS[request.param]
     robot = from_urdf(DATA / file, tip=tip)
     model = pin.buildModelFromUrdf(str(DATA / file))
     ids = [model.getJointId(name) for name in robot.joint_names]
-    for jid in range(1, model.njoints):
-        if jid not in ids:  # the Panda's fingers: off the chain, so in none of our inertials
-            model.inertias[jid] = pin.Inertia.Zero()
     return robot, model, ids, tip
 
 

@@ -145,10 +145,7 @@ def test_the_limited_timings_keep_every_limit_at_the_solvers_own_grid_times_too(
 def test_the_torques_equal_pinocchios_rnea_on_the_same_urdf(checked, robot):
     pin = pytest.importorskip("pinocchio", reason="pinocchio (pip pin) is in requirements.txt", exc_type=ImportError)
     model = pin.buildModelFromUrdf(str(ra.URDF))
-    ids = [model.getJointId(name) for name in robot.joint_names]
-    for jid in range(1, model.njoints):
-        if jid not in ids:  # the fingers are off our chain (tests/lib/test_urdf.py)
-            model.inertias[jid] = pin.Inertia.Zero()
+    ids = [model.getJointId(name) for name in robot.joint_names]  # the fingers off our chain: at neutral, still
     data = model.createData()
     qi, vi = [model.joints[j].idx_q for j in ids], [model.joints[j].idx_v for j in ids]
     for (name, method), m in checked.items():
