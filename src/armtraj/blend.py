@@ -73,9 +73,9 @@ KINDS = ("circular", "smooth")
 COLLINEAR_ANGLE = 64 * np.finfo(float).eps
 #: A corner whose blend would have a smallest radius of curvature below this times the path's length is a cusp
 #: (a full reversal always: radius 0). Through such a blend the speed is at most ``sqrt(amax * radius)``, a stop
-#: in all but name; and :func:`armtraj.time_optimal` reads the limits beside a knot 16 ulps of ``s`` away from
-#: where the motion runs, where ``q''`` has turned by ``16 ulps / radius``: at 1e-6 of the length that was 2.5e-9
-#: of the acceleration limit over (at 1e-5, at most 4e-10).
+#: in all but name; and :func:`armtraj.time_optimal` reads a knot's sides one float either side of it, where ``q''``
+#: has turned by ``ulp / radius`` from its value at the knot (when it read them 16 ulps away, at 1e-6 of the
+#: length that was 2.5e-9 of the acceleration limit over; at 1e-5, at most 4e-10).
 MIN_RADIUS_RTOL = 1e-5
 #: A straight run between two blends is none (they meet) or at least this times its segment
 #: (:func:`_touching`).

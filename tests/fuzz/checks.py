@@ -118,17 +118,14 @@ def exact_ratios(timed, pieces, vmax, amax):
     ``qdd(s) = q''(s) x(s) + q'(s) u`` is then a quadratic in ``s`` (its extrema: the ends and the vertex), and
     ``d(qd^2)/ds = 2 q'(s) qdd(s)``, so ``|qd|`` peaks at the ends or where ``qdd = 0`` (the quadratic's roots).
     Every interval between grid points and path knots (``pieces``, :func:`path_pieces`: a knot inside a grid
-    interval, where ``q''`` may jump, splits it), in one pass: what any number of samples could find, bounded
-    (but for slivers below the resolution of ``s``: a knot within 64 ulps of a grid point is taken to be on it).
+    interval, where ``q''`` may jump, splits it, however close to a grid point), in one pass: what any number of
+    samples could find, bounded. Each interval reads the piece that starts at or before its start, the grid
+    interval that holds it, as the motion does (:meth:`armtraj.timing.result.TimeOptimal.evaluate`).
     """
     c, xk = pieces
     grid, x, u = timed.grid, timed.x, timed.u
     inner = xk[(xk > grid[0]) & (xk < grid[-1])]
-    near = grid[np.clip(np.searchsorted(grid, inner), 1, grid.size - 1) - np.array([[1], [0]])]
-    # a knot within 64 ulps of a grid point is on it (time_optimal's own rule, timing/grid.py, which puts its grid
-    # point 16 ulps right of the knot so that it reads the right piece): the sliver between is below the resolution of s
-    off = np.abs(near - inner).min(axis=0, initial=np.inf) > 64 * np.spacing(np.abs(inner))
-    s = np.union1d(grid, inner[off])
+    s = np.union1d(grid, inner)
     a = s[:-1]
     w = (s[1:] - a)[:, None]
     i = np.clip(np.searchsorted(grid, a, side="right") - 1, 0, u.size - 1)

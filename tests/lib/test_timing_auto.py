@@ -65,10 +65,9 @@ def knot_list(path):
 def assert_holds_and_ends(timed, knots):
     t = [np.linspace(a, b, PER_INTERVAL, endpoint=False) for a, b in zip(timed.times[:-1], timed.times[1:])]
     span = timed.grid[-1] - timed.grid[0]
-    # both sides of every knot, 1e-9 of the path's length away (clear of the ulps between a knot and the grid
-    # point beside it, which a motion arriving at rest at a cusp takes 1e-11 of its time to cross)
-    sk = np.clip(np.concatenate([knots - 1e-9 * span, knots + 1e-9 * span]), timed.grid[0], timed.grid[-1])
-    tk = timed.time_at(sk)
+    # every knot's time and one float either side of it (a knot is a grid point: each side reads its own piece)
+    tk = timed.time_at(np.clip(knots, timed.grid[0], timed.grid[-1]))
+    tk = np.concatenate([tk, np.nextafter(tk, -np.inf), np.nextafter(tk, np.inf)])
     rv, ra = timed.limit_ratios(np.clip(np.concatenate(t + [tk, [timed.tf]]), 0.0, timed.tf))
     assert rv.max() <= 1 + LIMIT_RTOL and ra.max() <= 1 + LIMIT_RTOL
     s, sd, _ = timed.s(timed.tf)

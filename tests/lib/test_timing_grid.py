@@ -1,6 +1,6 @@
 """armtraj.timing.grid: the grid of the path parameter, tested directly on seeded random knots.
 
-Properties: every knot lies on the grid (just right of it: on its right piece for any path), the grid is
+Properties: every knot is a grid point, exactly (no sliver of one interval on the next piece), the grid is
 increasing and keeps its ends, the spacing stays near uniform (snapped) or proportional per span
 (knot_grid), halving doubles the intervals, and the same choices come out at any scale and offset of ``s``.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from armtraj.timing.grid import GRID_SPAN_MIN, beside, halved, knot_grid, on_grid, snapped
+from armtraj.timing.grid import GRID_SPAN_MIN, halved, knot_grid, on_grid, snapped
 
 
 def _knots(rng, s0, sf, k):
@@ -29,9 +29,9 @@ def test_snapped_grid_holds_every_knot_and_stays_near_uniform(seed):
     on, near = on_grid(grid, knots)
     h = (sf - s0) / (N - 1)
     inside = knots[(knots > s0 + 1e-6 * h) & (knots < sf - 1e-6 * h)]
-    # every knot inside is a grid point, just right of it (at most 64 ulps)
-    assert np.all(np.isin(inside, near))
-    assert np.all(grid[on] >= near) and np.all(grid[on] - near <= 64 * np.spacing(np.abs(near)))
+    # every knot inside is a grid point, exactly, and on_grid names those
+    assert np.all(np.isin(inside, grid)) and np.all(np.isin(inside, near))
+    np.testing.assert_array_equal(grid[on], near)
     assert grid.size <= N + knots.size  # a grid point moved or one added per knot
     # no interval grows beyond 1.3 spacings (a point moves at most 0.3 spacings); none shrinks to nothing
     assert np.diff(grid).max() <= 1.3 * h * (1 + 1e-12)
@@ -56,8 +56,10 @@ def test_knot_grid_spans_each_knot_interval_proportionally(seed):
     n = int(rng.integers(50, 300))
     grid = knot_grid(s0, sf, knots, n)
     assert grid[0] == s0 and grid[-1] == sf and np.all(np.diff(grid) > 0)
-    assert np.all(np.isin(beside(knots), grid))  # every knot on the grid, on its right piece
-    b = np.concatenate([[s0], beside(knots), [sf]])
+    assert np.all(np.isin(knots, grid))  # every knot a grid point, exactly
+    on, near = on_grid(grid, knots)
+    np.testing.assert_array_equal(near, knots)
+    b = np.concatenate([[s0], knots, [sf]])
     for lo, hi in zip(b[:-1], b[1:]):  # each span uniform, with at least GRID_SPAN_MIN intervals
         inner = grid[(grid >= lo) & (grid <= hi)]
         assert inner.size - 1 >= GRID_SPAN_MIN
@@ -76,3 +78,10 @@ def test_halved_adds_every_midpoint():
 def test_snapped_without_knots_is_the_grid_itself():
     grid = np.linspace(0.0, 2.0, 11)
     assert snapped(grid, None) is grid and snapped(grid, np.zeros(0)) is grid
+
+
+def test_on_grid_names_exact_grid_points_only():
+    grid = np.linspace(0.0, 1.0, 11)
+    knots = np.array([grid[3], np.nextafter(grid[5], 1.0), 0.75])  # a grid point, one float beside one, none
+    on, near = on_grid(grid, knots)
+    assert on.tolist() == [3] and near.tolist() == [grid[3]]

@@ -1,11 +1,10 @@
 """armtraj.timing.problem: the knots' sides read where the interval LPs need them, at any grid size and scale.
 
-A knot on the grid sits 16 ulps left of its grid point (:func:`armtraj.timing.grid.beside`), and its sides are read
-``KNOT_SIDE`` spacings away: on coarse grids beyond the grid point, on fine ones (or far from ``s = 0``) between the
-knot and it. Properties, on blended paths with smooth knots and cusps, at 100 to 12800 points and two scales: a
-smooth knot's right side is never a constraint point of the interval before its grid point (it held that whole
-interval's braking to the next piece's ``q''``: 0.5 % longer at some grid sizes), and before every cusp the next
-piece's side is one, with the next piece's ``q'`` (the braking to rest holds with it over those ulps).
+A knot on the grid is the grid point itself (:func:`armtraj.timing.grid.on_grid`): the interval before it reads the
+path's left piece at its end (one float below the knot), the interval after it the right piece at its start (one
+float above), and neither needs a constraint point of its own there. Properties, on blended paths with smooth knots
+and a cusp, at 100 to 12800 points and two scales: those end samples are the two pieces' values, no knot side on
+the grid is an extra constraint point, and the cusp (where ``q'`` jumps) is a stop.
 """
 
 from __future__ import annotations
@@ -36,11 +35,17 @@ def test_knot_sides_before_grid_points_at_any_grid_size(kind, scale):
         assert cusp.size == 1 and smooth.size == knots.size - 1
         ek, ef, side = P.kinks
         assert ek.size == P.extra[0].size == P.extra[2].shape[0] and np.array_equal(P.extra[0], ek)
-        end = (side > 0) & (ef > 1 - 1e-6)
-        assert not np.any(end & np.isin(ek + 1, smooth)), N
-        assert not np.any(np.isin(ek, on) & (ef < 1e-6)), N  # the next interval's start reads it
-        (k,) = np.flatnonzero(end & (ek + 1 == cusp[0]))
-        dq_right = P.groups[0].dq[cusp[0], 0]  # the next interval's start: the next piece's q'
-        dq_left = P.groups[0].dq[cusp[0] - 1, -1]
-        np.testing.assert_allclose(P.extra[2][k], dq_right, rtol=1e-6, atol=1e-9 * np.abs(dq_right).max())
-        assert np.abs(dq_right - dq_left).max() > 0.1 * np.abs(dq_right).max()  # a cusp: q' jumps
+        assert ek.size == 0, N  # every knot is on the grid: each interval's own end sample reads its side
+        G = P.groups[0]
+        _, dl, ddl = path.evaluate(np.nextafter(grid[on], -np.inf))
+        _, dr, ddr = path.evaluate(np.nextafter(grid[on], np.inf))
+        np.testing.assert_array_equal(G.dq[on - 1, -1], dl)  # the left piece at the end of the interval before
+        np.testing.assert_array_equal(G.ddq[on - 1, -1], ddl)
+        np.testing.assert_array_equal(G.dq[on, 0], dr)  # the right piece at the start of the interval after
+        np.testing.assert_array_equal(G.ddq[on, 0], ddr)
+        jump = np.abs(dr - dl).max(axis=1)
+        assert np.all(jump[np.isin(on, cusp)] > 0.1)  # unit tangents: a reversal flips q'
+        assert np.all(jump[np.isin(on, smooth)] <= 1e-9)  # a blend's end: q' continuous
+        if kind == "circular":  # ... and q'' jumps there (0 on the segment, 1 / radius on the arc)
+            k = np.flatnonzero(np.isin(on, smooth))
+            assert np.abs(ddr[k] - ddl[k]).max(axis=1).min() > 0.1 / scale

@@ -50,11 +50,12 @@ def random_problem(rng, kind):
 
 
 def dense_times(timed, knots):
-    """32 times per grid interval, and the times just before and after every knot."""
+    """32 times per grid interval, and every knot's time, 1e-12 of the duration and one float either side of it."""
     t = [np.linspace(a, b, PER_INTERVAL, endpoint=False) for a, b in zip(timed.times[:-1], timed.times[1:])]
     tk = np.interp(knots, timed.grid, timed.times)
     eps = 1e-12 * timed.tf
-    return np.clip(np.concatenate(t + [tk - eps, tk + eps, [timed.tf]]), 0.0, timed.tf)
+    return np.clip(np.concatenate(t + [tk - eps, tk, tk + eps, np.nextafter(tk, -np.inf), np.nextafter(tk, np.inf),
+                                       [timed.tf]]), 0.0, timed.tf)
 
 
 def assert_holds_and_ends(timed, knots, sd0=0.0, sdf=0.0):
@@ -78,12 +79,11 @@ def test_limits_hold_everywhere_at_the_benchmark_grids(kind, seed):
     path, knots, vmax, amax = random_problem(rng, kind)
     for n_grid in (51, 100, 101):
         timed = time_optimal(path, vmax, amax, n_grid=n_grid)
-        # the uniform grid of n_grid points with every inner knot on it (moved or added; 16 ulps right of it)
+        # the uniform grid of n_grid points with every inner knot on it (moved or added), exactly
         assert timed.info["grid"].startswith("uniform")
         span = timed.grid[-1] - timed.grid[0]
         inner = np.asarray(knots)[(np.asarray(knots) > timed.grid[0]) & (np.asarray(knots) < timed.grid[-1])]
-        gap = np.abs(timed.grid[None, :] - inner[:, None]).min(axis=1)
-        assert np.all(gap <= 1e-12 * span) and timed.info["n_grid"] == timed.grid.size
+        assert np.all(np.isin(inner, timed.grid)) and timed.info["n_grid"] == timed.grid.size
         uniform = np.linspace(timed.grid[0], timed.grid[-1], n_grid)
         away = np.abs(uniform[:, None] - inner[None, :]).min(axis=1) > 0.35 * span / (n_grid - 1) if inner.size else \
             np.ones(n_grid, dtype=bool)
@@ -215,3 +215,23 @@ def test_tightened_rows_rescaled_equal_rows_rebuilt(seed):
     assert np.any(rows[0].cap[sel] < untightened.cap[sel])  # the tightening changed the caps
     for name in ("alpha", "xvv", "cap", "xcap"):
         np.testing.assert_allclose(getattr(rows[0], name), getattr(rows[1], name), rtol=1e-13)
+
+
+@pytest.mark.parametrize("kind", ["CubicHermiteSpline", "lspb_via"])
+@pytest.mark.parametrize("seed", range(4))
+def test_no_time_at_or_beside_a_knot_breaks_the_acceleration_limit(kind, seed):
+    # issue 21: the grid point was put 16 ulps right of each knot, and on the sliver between (1e-11 s of motion)
+    # the interval before it read the next piece's q'' with its own s'': up to 2.4x amax where q'' jumps. Now the
+    # grid point is the knot, each interval reads its own side, and the motion at the knot's time reads the right
+    rng = np.random.default_rng(2100 + seed)
+    path, knots, vmax, amax = random_problem(rng, kind)
+    knots = np.asarray(knots, dtype=float)
+    for n_grid in (51, 100, 1000, None):
+        timed = time_optimal(path, vmax, amax, n_grid=n_grid)
+        inner = knots[(knots > timed.grid[0]) & (knots < timed.grid[-1])]
+        tk = timed.time_at(inner)
+        t = np.clip(np.concatenate([tk, np.nextafter(tk, -np.inf), np.nextafter(tk, np.inf)]), 0.0, timed.tf)
+        _, qd, qdd = timed.evaluate(t)
+        assert (np.abs(qdd) / amax).max() <= 1 + LIMIT_RTOL, n_grid
+        assert (np.abs(qd) / vmax).max() <= 1 + LIMIT_RTOL, n_grid
+        assert np.all(np.isin(inner, timed.grid))  # every knot a grid point, exactly

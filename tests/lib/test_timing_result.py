@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj.interfaces import TrajectoryLike
+from armtraj.interfaces import GeometricPath, TrajectoryLike
 from armtraj.timing import TimeOptimal, joint_path, straight_path, time_optimal, toppra_reference
 
 
@@ -110,3 +110,48 @@ def test_active_limits_names_the_first_of_tied_limits():
     timed = time_optimal(straight_path([p0, p0], [pf, pf]), vmax=0.7, amax=1.3, n_grid=64)
     labels = {label for _, _, label in timed.active_limits()}
     assert labels <= {"velocity q1", "acceleration q1", "none"} and {"velocity q1", "acceleration q1"} <= labels
+
+
+class _LeftAtKnots(GeometricPath):
+    """A cubic spline path, its knots named, that reads the piece *left* of a knot at the knot itself (scipy reads
+    the right one)."""
+
+    def __init__(self, spl):
+        self.spl = spl
+
+    t0 = property(lambda self: float(self.spl.x[0]))
+    tf = property(lambda self: float(self.spl.x[-1]))
+    n_axes = property(lambda self: int(self.spl.c.shape[2]))
+    breakpoints = property(lambda self: self.spl.x)
+
+    def evaluate(self, s):
+        s = np.asarray(s, dtype=float)
+        r = np.where(np.isin(s, self.spl.x[1:-1]), np.nextafter(s, -np.inf), s)
+        return self.spl(r), self.spl(r, 1), self.spl(r, 2)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_evaluate_at_a_knot_time_reads_the_interval_and_the_piece_to_its_right(seed):
+    from scipy.interpolate import CubicSpline
+
+    rng = np.random.default_rng(seed)
+    s = np.cumsum(np.concatenate([[0.0], rng.uniform(0.3, 1.0, 4)]))
+    spl = CubicSpline(s, rng.uniform(-1.0, 1.0, (5, 3)), bc_type="natural")
+    vmax, amax = rng.uniform(0.5, 2.0, 3), rng.uniform(1.0, 4.0, 3)
+    for path in (spl, _LeftAtKnots(spl)):  # whichever side the path itself takes at its knots
+        timed = time_optimal(path, vmax, amax, n_grid=40)
+        i = np.flatnonzero(np.isin(timed.grid, s[1:-1]))
+        assert i.size == s.size - 2  # every knot a grid point
+        t = timed.times[i]
+        _, qd, qdd = timed.evaluate(t)
+        b = timed.grid[i]
+        right = spl(b, 1) * timed.u[i][:, None] + spl(b, 2) * timed.x[i][:, None]  # Pham & Pham eq. 1, right side
+        np.testing.assert_allclose(qdd, right, rtol=1e-9, atol=1e-9 * float(amax.max()))
+        np.testing.assert_allclose(qd, spl(b, 1) * np.sqrt(timed.x[i])[:, None], rtol=1e-9,
+                                   atol=1e-9 * float(vmax.max()))
+        # one float before: the interval to the left, on the left piece
+        _, _, before = timed.evaluate(np.nextafter(t, -np.inf))
+        left = spl(np.nextafter(b, -np.inf), 1) * timed.u[i - 1][:, None] + spl(np.nextafter(b, -np.inf), 2) * \
+            timed.x[i][:, None]
+        np.testing.assert_allclose(before, left, rtol=1e-6, atol=1e-9 * float(amax.max()))
+        assert max((np.abs(qdd) / amax).max(), (np.abs(before) / amax).max()) <= 1 + 1e-9

@@ -23,10 +23,10 @@ GRID_SPAN_MIN = 4
 
 
 def knot_grid(s0, sf, knots, n):
-    """About ``n`` grid points on ``[s0, sf]`` with every knot among them: each span between knots divided
-    uniformly, into a number of intervals proportional to its length (at least ``GRID_SPAN_MIN``: a short
-    span, such as a blend of ``lspb_via``, is where the path bends most)."""
-    b = np.concatenate([[s0], beside(knots), [sf]]) if knots is not None and knots.size else np.array([s0, sf])
+    """About ``n`` grid points on ``[s0, sf]`` with every knot among them (exactly: :func:`on_grid`): each span
+    between knots divided uniformly, into a number of intervals proportional to its length (at least
+    ``GRID_SPAN_MIN``: a short span, such as a blend of ``lspb_via``, is where the path bends most)."""
+    b = np.concatenate([[s0], knots, [sf]]) if knots is not None and knots.size else np.array([s0, sf])
     span = np.diff(b)
     k = np.maximum(GRID_SPAN_MIN, np.round(span / (sf - s0) * (n - 1)).astype(int))
     parts = [np.linspace(b[j], b[j + 1], k[j] + 1)[:-1] for j in range(span.size)]
@@ -42,25 +42,22 @@ def halved(grid):
     return out
 
 
-def beside(knots):
-    """Just right of each knot (16 ulps): a grid point there is on the knot's right piece for any path,
-    whichever side the path evaluates at the knot itself (and whatever the last bits of a knot found)."""
-    return knots + 16 * np.spacing(np.abs(knots))
-
-
 def on_grid(grid, knots):
-    """``(indices, knots)`` of the inner grid points put beside a knot (:func:`beside`)."""
+    """``(indices, knots)`` of the inner grid points that are knots.
+
+    A knot on the grid is the grid point itself, exactly: the interval to its left reads the path's left piece up
+    to it and the interval to its right the right piece from it (:func:`armtraj.timing.problem.build_problem` reads
+    the two sides one float either side of it, and the result evaluates them so:
+    :meth:`armtraj.timing.result.TimeOptimal.evaluate`), so no point of the motion reads a piece with the other
+    interval's ``s''``."""
     inner = grid[1:-1]
-    k = np.clip(np.searchsorted(knots, inner), 1, max(knots.size - 1, 1))
-    near = np.where(np.abs(knots[k - 1] - inner) < np.abs(knots[np.minimum(k, knots.size - 1)] - inner),
-                    knots[k - 1], knots[np.minimum(k, knots.size - 1)])
-    on = np.abs(inner - near) <= 64 * np.spacing(np.abs(near))
-    return np.flatnonzero(on) + 1, near[on]
+    on = np.flatnonzero(np.isin(inner, knots)) + 1
+    return on, grid[on]
 
 
 def snapped(grid, knots):
     """The uniform grid with the path's knots on it: a grid point within 0.3 spacings of a knot moved
-    beside it (:func:`beside`), the other knots added as grid points. A jump of ``q''`` then falls on a grid
+    onto it (:func:`on_grid`), the other knots added as grid points. A jump of ``q''`` then falls on a grid
     point instead of inside an interval, where one constant ``s''`` would have to hold the limits with both
     sides' ``q''`` (near a cluster of blend ends of ``lspb_via`` that can all but stop the motion)."""
     if knots is None or not knots.size:
@@ -71,12 +68,11 @@ def snapped(grid, knots):
     near = np.rint(pos).astype(int)
     snap = (np.abs(pos - near) <= 0.3) & (near > 0) & (near < N - 1)  # not 0.25 or 0.5: knots at quarters
     k, first = np.unique(near[snap], return_index=True)
-    b = beside(knots)
     out = grid.copy()
-    out[k] = b[np.flatnonzero(snap)[first]]
+    out[k] = knots[np.flatnonzero(snap)[first]]
     taken = np.zeros(knots.size, dtype=bool)
     taken[np.flatnonzero(snap)[first]] = True
-    out = np.sort(np.concatenate([out, b[~taken]]))
+    out = np.sort(np.concatenate([out, knots[~taken]]))
     keep = np.concatenate([[True], np.diff(out) > 1e-6 * h])
     keep[-1] = True
     out = out[keep]

@@ -60,8 +60,13 @@ def knot_pieces(kinks, grid, delta, S):
     return np.stack([grid[ki] + f * delta[ki] for f in (lo, 0.5 * (lo + hi), hi)], axis=1)
 
 
-#: Bisection steps that locate a knot the path does not name (a jump or kink of ``q''`` between two samples).
-KNOT_STEPS = 48
+#: Bisection steps at most that locate a knot the path does not name (a jump or kink of ``q''`` between two samples):
+#: enough to bring a bracket as wide as the path to neighbouring floats.
+KNOT_STEPS = 64
+
+
+#: ... and floats at most that a bracket's end is moved while the path reads the other piece there.
+KNOT_EDGE = 8
 
 
 def detect_knots(P):
@@ -72,9 +77,11 @@ def detect_knots(P):
     ``d_{k+1}`` large against ``d_{k-1}`` and ``d_{k+2}`` (smooth there); one at a sample makes ``d_k``
     large against both neighbours. Each such place is bisected: a point belongs to the left piece
     where ``q''`` there is nearer the line through the two samples on the left than the line through
-    the two on the right (exact for piecewise linear ``q''``, as a cubic spline's). The knots found
-    become knots of the problem (:func:`side_points`): constraint points on both sides, no parabola
-    across them.
+    the two on the right (exact for piecewise linear ``q''``, as a cubic spline's), until the bracket's ends
+    are neighbouring floats; the knot is its right end, the first float read on the right piece (so that a
+    grid point there reads the right piece and the float before it the left one, as for a named knot:
+    :func:`armtraj.timing.grid.on_grid`). The knots found become knots of the problem (:func:`side_points`):
+    constraint points on both sides, no parabola across them.
     """
     (G,) = P.groups
     m, S, n = G.dq.shape
@@ -125,14 +132,33 @@ def detect_knots(P):
     a, b = at(lo).astype(float), at(hi).astype(float)
     sl, sr = a.copy(), b.copy()
     w = np.where(move, 1.0 / np.where(scale > 0, scale, 1.0), 0.0)  # a still joint's noise must not steer it
-    for _ in range(KNOT_STEPS):
-        mid = 0.5 * (a + b)
+
+    def on_left(mid):  # which of the points mid (one per bracket) the path reads on the left piece
         ddq = path_derivatives(P.path, mid, "sample")[1]
         left = yl1 + (yl1 - yl0) * ((mid - sl) / h)[:, None]
         right = yr0 + (yr0 - yr1) * ((sr - mid) / h)[:, None]
-        on_left = (np.abs(ddq - left) * w).sum(axis=1) <= (np.abs(ddq - right) * w).sum(axis=1)
-        a, b = np.where(on_left, mid, a), np.where(on_left, b, mid)
-    knots = np.unique(0.5 * (a + b))
+        return (np.abs(ddq - left) * w).sum(axis=1) <= (np.abs(ddq - right) * w).sum(axis=1)
+
+    for _ in range(KNOT_STEPS):
+        wide = b > np.nextafter(a, np.inf)
+        if not wide.any():
+            break
+        mid = np.where(wide, 0.5 * (a + b), b)
+        left_side = on_left(mid)
+        a, b = np.where(wide & left_side, mid, a), np.where(wide & ~left_side, mid, b)
+    # a bracket's end on a sample a float or two beside the knot was taken to be on its side without a look: the
+    # ends moved (a float at a time) until the left one reads the left piece and the right one the right piece
+    for _ in range(KNOT_EDGE):
+        right_side = ~on_left(a)
+        if not right_side.any():
+            break
+        b, a = np.where(right_side, a, b), np.where(right_side, np.nextafter(a, -np.inf), a)
+    for _ in range(KNOT_EDGE):
+        left_side = on_left(b)
+        if not left_side.any():
+            break
+        a, b = np.where(left_side, b, a), np.where(left_side, np.nextafter(b, np.inf), b)
+    knots = np.unique(b)
     ek, ef, pts, side = side_points(knots, P.grid)
     if not pts.size:
         return

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .grid import on_grid
-from .knots import KNOT_SIDE, detect_knots, knot_pieces, path_knots, side_points
+from .knots import detect_knots, knot_pieces, path_knots, side_points
 from .dynamic import point_data
 from .path_geometry import PathError, path_derivatives, path_states
 from .peaks import straddling
@@ -134,9 +134,8 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         ek, ef, side = _own_sides(ek, ef, side, on, M)
     kinks = (ek, ef, side)
     bp = grid[ek] + ef * delta[ek]
-    if on.size:  # both sides, evaluated with the other points
-        eps = np.maximum(KNOT_SIDE * (grid[-1] - grid[0]) / M, 4 * np.spacing(np.abs(b)))
-        bp = np.concatenate([bp, b - eps, b + eps])
+    if on.size:  # both sides one float either side of the knot (as the result reads them), with the other points
+        bp = np.concatenate([bp, np.nextafter(b, -np.inf), np.nextafter(b, np.inf)])
     if bp.size:
         ob = np.argsort(bp, kind="stable")
         pos = np.searchsorted(main, bp[ob], side="right")
@@ -196,24 +195,6 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
     if on.size:
         cusp = cusps(dqs[:k], dqs[k:], dq_all)
         xv[on[cusp]] = 0.0  # q' jumps there: the joint velocity q' s' is continuous only at rest
-        keep = _beside_smooth_knots(kinks, on[~cusp], M)
-        if not keep.all():
-            kinks, edq, eddq = tuple(a[keep] for a in kinks), edq[keep], eddq[keep]
-            efeat = None if efeat is None else efeat[keep]
-            pieces = None if pieces is None else tuple(a[keep] for a in pieces)
-        add = _beside_cusps(kinks, on[cusp], M)  # the next piece's side before every cusp, at any grid size
-        if add.size:
-            j = np.searchsorted(on, add)  # among the knots on grid points
-            rdq, rddq = dqs[k:][j], ddqs[k:][j]
-            kinks = (np.concatenate([kinks[0], add - 1]), np.concatenate([kinks[1], np.ones(add.size)]),
-                     np.concatenate([kinks[2], np.ones(add.size)]))
-            edq, eddq = np.concatenate([edq, rdq]), np.concatenate([eddq, rddq])
-            rf = None if dyn is None else G.feat[add, 0]
-            efeat = None if efeat is None else np.concatenate([efeat, rf])
-            if pieces is not None:
-                def rep(v):
-                    return np.repeat(v[:, None], 3, axis=1)
-                pieces = tuple(np.concatenate([a, rep(v)]) for a, v in zip(pieces, (grid[add], rdq, rddq, rf)))
     P = Problem(path, grid, delta, vmax, amax, xv, [G], (kinks[0], kinks[1], edq, eddq), kinks, dyn=dyn,
                 extra_feat=efeat, xw=xw)
     if pieces is not None:
@@ -227,43 +208,12 @@ def _own_sides(ek, ef, side, on, M):
     """The knot sides ``(interval ek, fraction ef, side)`` less those of the knots on grid points ``on`` that the
     interval's own end sample reads (the left side at the end of interval ``on - 1``, the right one at the start
     of interval ``on``): those need no constraint point of their own, and the check's samples and parabolas
-    read them as any others (no triple of samples straddles a knot at a grid point). The sides left: those in
-    the other interval (the few ulps between a knot and the grid point beside it,
-    :func:`armtraj.timing.grid.beside`)."""
+    read them as any others (no triple of samples straddles a knot at a grid point): a knot on the grid is the
+    grid point itself (:func:`armtraj.timing.grid.on_grid`), so neither interval runs on the other's piece."""
     at = np.zeros(M + 1, dtype=bool)
     at[on] = True
     own = ((side < 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6)) | ((side > 0) & at[ek] & (ef < 1e-6))
     return ek[~own], ef[~own], side[~own]
-
-
-def _beside_smooth_knots(kinks, smooth, M):
-    """Which knot sides ``kinks`` to keep: all but a right side read between a knot and its grid point at
-    ``smooth`` (knots on grid points where ``q'`` is continuous), ``(K,)`` bools.
-
-    Such a side (``KNOT_SIDE`` spacings fewer than the ulps of :func:`armtraj.timing.grid.beside`: on fine
-    grids, or far from ``s = 0``) lies in the interval before the grid point, at its very end: as a constraint
-    point it would hold that whole interval's constant ``s''`` to the next piece's ``q''`` (a braking into a
-    blend cut short: the duration 0.5 % longer at some grid sizes and not at others, a step the automatic grid's
-    estimate cannot see). The next interval's start reads that side; the interval before holds it only over
-    those ulps. Beside a cusp the side is kept (and added where it falls beyond the grid point: :func:`_beside_cusps`):
-    the motion arrives there at rest, so slowly that it spends a sampled time in those ulps (the braking's cost
-    there is of the order of one interval's, as any braking's)."""
-    ek, ef, side = kinks
-    at = np.zeros(M + 1, dtype=bool)
-    at[smooth] = True
-    return ~((side > 0) & at[np.minimum(ek + 1, M)] & (ef > 1 - 1e-6))
-
-
-def _beside_cusps(kinks, cusp, M):
-    """The grid points of the cusps ``cusp`` whose right side no knot side ``kinks`` reads at the end of the
-    interval before (:func:`_beside_smooth_knots`): there the next piece's side is added as a constraint point,
-    so that the braking into a cusp holds with it over the ulps before the grid point whether or not
-    ``KNOT_SIDE`` spacings fall short of them (a duration that stepped with the grid size: 0.1 % on blended
-    paths, between two halvings)."""
-    ek, ef, side = kinks
-    at = np.zeros(M + 1, dtype=bool)
-    at[ek[(side > 0) & (ef > 1 - 1e-6)] + 1] = True
-    return cusp[~at[cusp] & (cusp > 0)]
 
 
 def _with_knot_pieces(path, dyn, pts, sk):

@@ -112,7 +112,8 @@ class TimeOptimal(TrajectoryLike):
         """``(s, s', s'')`` at times ``t`` (s): each ``(len(t),)``, or floats for scalar ``t``.
 
         On ``[t_i, t_{i+1}]``: ``s = s_i + s'_i tau + u_i tau^2 / 2``, ``tau = t - t_i``
-        (at a grid time, the interval to the right; at ``tf``, the last one).
+        (at a grid time, the interval to the right; at ``tf``, the last one; just before a grid time ``s`` stays
+        below ``s_{i+1}``, on the path's piece left of a knot there: :meth:`evaluate`).
 
         Parameters
         ----------
@@ -182,6 +183,11 @@ class TimeOptimal(TrajectoryLike):
     def evaluate(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(q, qd, qdd)`` at ``t``: ``qd = q'(s) s'``, ``qdd = q'(s) s'' + q''(s) s'^2`` (Pham & Pham eq. 1).
 
+        One-sided at the grid times, where ``s''`` jumps and (at a knot of the path on the grid) ``q''`` may too:
+        at ``t_i`` the interval to the right, its ``s''`` with the path read on the piece right of ``s_i`` (``q'``
+        and ``q''`` one float above it); just before ``t_i`` the interval to the left, the path read below
+        ``s_i`` (:meth:`s`). So every time reads one interval with the path's piece under it.
+
         Parameters
         ----------
         t : float or array_like, shape (N,)
@@ -192,7 +198,7 @@ class TimeOptimal(TrajectoryLike):
         (q, qd, qdd) : ndarray, shape (N, n_axes), or (n_axes,) for scalar ``t``
         """
         s, sd, sdd = self.s(t)
-        q, dq, ddq = (np.asarray(v, dtype=float) for v in self.path.evaluate(s))
+        q, dq, ddq = _right_of_grid(self.path, s, self.grid)
         sd, sdd = np.asarray(sd)[..., None], np.asarray(sdd)[..., None]
         return q, dq * sd, dq * sdd + ddq * sd**2
 
@@ -298,6 +304,20 @@ class TimeOptimal(TrajectoryLike):
             else:
                 spans.append([float(self.times[i]), float(self.times[i + 1]), lab])
         return tuple(tuple(sp_) for sp_ in spans)
+
+
+def _right_of_grid(path, s, grid):
+    """``(q, q', q'')`` of ``path`` at ``s``, the derivatives at an inner grid point read one float above it (the
+    piece right of a knot there, whichever side the path itself takes at its knot)."""
+    q, dq, ddq = (np.array(v, dtype=float) for v in path.evaluate(s))
+    s1 = np.atleast_1d(s)
+    at = np.isin(s1, grid[1:-1])
+    if at.any():
+        _, dqr, ddqr = path.evaluate(np.nextafter(s1[at], np.inf))
+        if np.ndim(s) == 0:
+            return q, np.asarray(dqr, dtype=float).reshape(dq.shape), np.asarray(ddqr, dtype=float).reshape(ddq.shape)
+        dq[at], ddq[at] = dqr, ddqr
+    return q, dq, ddq
 
 
 def _exact_ppoly(path: Any) -> "PPoly | None":

@@ -180,11 +180,12 @@ def _graded(timed):
     divided geometrically towards it (``CUSP_GRADING`` points at ``h / 2, h / 4, ...`` from it), or None if it has
     no cusp.
 
-    The last interval before a cusp brakes to rest with one constant ``s''`` that must hold the limits with
-    the next piece's ``q'`` too over the ulps between the knot and its grid point: its time, of order
-    ``sqrt(h)``, is longer than the ideal braking's by a multiple of it, and the duration converges as
-    ``h ** 0.5`` there (halvings' ratios of 1.37 measured on a blended path). Graded, that interval is
-    ``h / 2 ** CUSP_GRADING`` long on every grid, and the rest converges in first order."""
+    The last interval before a cusp brakes to rest with one constant ``s''``. While the cusp's grid point lay
+    16 ulps beyond the knot, that ``s''`` had to hold the limits with the next piece's ``q'`` too: its time, of
+    order ``sqrt(h)``, was longer than the ideal braking's by a multiple of it, and the duration converged as
+    ``h ** 0.5`` there (halvings' ratios of 1.37 measured on a blended path). The knot is now the grid point
+    itself (:func:`armtraj.timing.grid.on_grid`); graded, that interval is ``h / 2 ** CUSP_GRADING`` long on
+    every grid all the same (``bench_timing.py --grid`` measured with it)."""
     g = timed.grid
     cusp = np.flatnonzero(timed.feasible[1:-1] == 0.0) + 1
     if not cusp.size:
