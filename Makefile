@@ -39,9 +39,16 @@ bench: $(STAMP)
 ## make fuzz: random problems drawn as Ruckig's tests draw them, every motion checked (end state, limits between
 ## samples, continuity) and compared with Ruckig (every S-curve) and toppra (every time-optimal problem): 1e5 per
 ## generator and kind, 1e4 time-optimal, 1e4 per blend kind (blend_through circular and smooth: every path's ends and
-## deviation at every waypoint checked; 2 % / 4 % of them timed by time_optimal, limits checked between samples)
-## (FUZZ_N sets the count per kind, FUZZ_FRACTION scales every kind's default, FUZZ_SEED the seed), on every CPU;
-## failing inputs go to tests/fuzz/failures.json, which make test replays
+## deviation at every waypoint checked, every path timed by time_optimal on a uniform grid of U{60..400} points and
+## 2 % / 4 % of them at the automatic grid too, limits checked between samples)
+## (FUZZ_N sets the count per kind, FUZZ_FRACTION scales every kind's default, FUZZ_SEED the seed, FUZZ_ARGS passes
+## more, e.g. --kinds, --jobs), on every CPU; failing inputs go to tests/fuzz/failures.json, which make test replays.
+## Its cost, measured without running it all: every kind prints its CPU seconds and their estimate at the default
+## count ("at n"). A sample of 1-2 % is enough for every kind but the blends, whose automatic-grid share is
+## heavy-tailed (0.01-23 s a problem): measure those apart with a larger share of it, weighed back by the estimate
+## (its standard error printed), e.g.
+##   make fuzz FUZZ_FRACTION=0.02 FUZZ_ARGS="--jobs 1 --kinds scurve,cubic,quintic,lspb,trapezoid,polynomial,spline,lspb_via,time_optimal"
+##   make fuzz FUZZ_FRACTION=0.1 FUZZ_ARGS="--jobs 1 --kinds blend_through --share-scale 5"
 FUZZ_N ?=
 FUZZ_FRACTION ?=
 FUZZ_SEED ?= 0
