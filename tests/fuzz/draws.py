@@ -1,6 +1,7 @@
 """The one home of the random problems: the fuzz harness, ``tests/lib/test_scurve.py``,
 ``tests/lib/test_blend.py`` and ``benchmarks/bench_scurve.py`` draw from here (S-curves as
-Ruckig's tests draw them, and joint waypoints for blended paths).
+Ruckig's tests draw them, the point-to-point generators', the through-waypoints ones', the
+time-optimal paths', and joint waypoints for blended paths).
 
 Ruckig's own tests (``test/test_target.cpp``) fix the distributions: positions
 N(0, 4), velocities and accelerations N(0, 0.8), each non-zero with a stated
@@ -20,6 +21,8 @@ and ``tests/`` is no package), under the one name ``armtraj_fuzz_draws``:
 from __future__ import annotations
 
 import numpy as np
+
+from armtraj import min_amax
 
 #: Ruckig's draws (test/test_target.cpp): standard deviations of positions and of velocities and accelerations.
 POSITION_SD, DYNAMIC_SD = 4.0, 0.8
@@ -81,6 +84,69 @@ def scurve_problem(rng: np.random.Generator, kind: str) -> dict:
     if kind == "min_duration":
         problem["min_duration"] = None  # set from Ruckig's own duration when run (at least as long)
         problem["stretch"] = float(rng.uniform(1.0, 3.0))
+    return problem
+
+
+def _lists(**arrays):
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()}
+
+
+def p2p_problem(rng: np.random.Generator, kind: str) -> dict:
+    """One problem of a point-to-point generator's fuzz kind (``cubic``, ``quintic``, ``lspb``, ``trapezoid``), a
+    JSON-serialisable dict: 1-6 axes, positions N(0, 4), durations and limits U(0.08, 16), boundary velocities and
+    accelerations N(0, 0.8) half the time, ``t0`` U(-50, 50) three times in ten."""
+    n = int(rng.integers(1, 7))
+    p0, pf = rng.normal(0.0, POSITION_SD, size=(2, n))
+    problem = _lists(p0=p0, pf=pf)
+    problem["t0"] = float(rng.uniform(-50.0, 50.0)) if rng.random() < 0.3 else 0.0
+    tf = float(rng.uniform(*LIMITS))
+    if kind == "cubic":
+        problem.update(_lists(tf=problem["t0"] + tf, v0=fill_or_zero(rng, n, DYNAMIC_SD, 0.5), vf=fill_or_zero(rng, n, DYNAMIC_SD, 0.5)))
+    elif kind == "quintic":
+        problem.update(_lists(tf=problem["t0"] + tf, v0=fill_or_zero(rng, n, DYNAMIC_SD, 0.5), vf=fill_or_zero(rng, n, DYNAMIC_SD, 0.5),
+                              a0=fill_or_zero(rng, n, DYNAMIC_SD, 0.5), af=fill_or_zero(rng, n, DYNAMIC_SD, 0.5)))
+    elif kind == "lspb":
+        # a feasible cruise speed: between the average speed and twice it, per axis (Spong eq. 5.21)
+        d = np.abs(pf - p0) / tf
+        problem.update(_lists(tf=problem["t0"] + tf, vmax=np.maximum(d * rng.uniform(1.0 + 1e-6, 2.0, size=n), 1e-3)))
+    elif kind == "trapezoid":
+        problem.update(_lists(vmax=limit(rng, n, LIMITS), amax=limit(rng, n, LIMITS)))
+    return problem
+
+
+def via_problem(rng: np.random.Generator, kind: str) -> dict:
+    """One problem of a through-waypoints fuzz kind (``polynomial_through``, ``spline_through``, ``lspb_via``): 1-6
+    axes through 3-8 (the single polynomial) or 3-12 points N(0, 4) at times U(0.08, 16) apart; ``lspb_via``'s amax
+    U(1.01, 3) times :func:`armtraj.min_amax`."""
+    n = int(rng.integers(1, 7))
+    m = int(rng.integers(3, 9 if kind == "polynomial_through" else 13))
+    pts = rng.normal(0.0, POSITION_SD, size=(m, n))
+    times = np.cumsum(np.concatenate([[0.0], rng.uniform(*LIMITS, size=m - 1)]))
+    times += float(rng.uniform(-50.0, 50.0)) if rng.random() < 0.3 else 0.0
+    problem = _lists(times=times, points=pts)
+    if kind == "lspb_via":  # above the smallest feasible blend acceleration, by up to 3x
+        floor = min_amax(times, pts)
+        problem["amax"] = np.maximum(floor * rng.uniform(1.01, 3.0, size=n), 1e-3).tolist()
+    return problem
+
+
+def topp_problem(rng: np.random.Generator, kind: str) -> dict:
+    """One time-optimal fuzz problem along a ``kind`` of path (``spline``, ``scipy``, ``hermite``, ``lspb_via``):
+    2-7 joints through 3-8 points N(0, 1) at knots U(0.2, 1) apart, limits U(0.08, 16), all times a scale
+    10^U(-3, 3); toppra's fine grid of 1000 points, or (one in ten) time_optimal's own (``n_grid`` None)."""
+    n = int(rng.integers(2, 8))
+    m = int(rng.integers(3, 9))
+    scale = float(10.0 ** rng.uniform(-3, 3))
+    pts = rng.normal(0.0, 1.0, size=(m, n)) * scale
+    knots = np.cumsum(np.concatenate([[0.0], rng.uniform(0.2, 1.0, size=m - 1)]))
+    problem = _lists(points=pts, knots=knots, vmax=limit(rng, n, LIMITS) * scale, amax=limit(rng, n, LIMITS) * scale)
+    problem["path"] = kind
+    # most problems on toppra's fine grid (the same grid for both), one in ten on time_optimal's own choice
+    problem["n_grid"] = None if rng.random() < 0.1 else 1000
+    if kind == "hermite":
+        problem["slopes"] = (rng.normal(0.0, 1.0, size=(m, n)) * scale).tolist()
+    if kind == "lspb_via":
+        problem["path_amax"] = (min_amax(knots, pts) * 2.0 + 1e-3 * scale).tolist()
     return problem
 
 

@@ -76,6 +76,7 @@ import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -109,10 +110,6 @@ TOPP_LIMIT_RTOL, TOPP_SAMPLES = 1e-9, 40
 
 class Refused(Exception):
     """A documented refusal of an ill-posed problem: counted apart from the failures."""
-
-
-def _lists(**arrays):
-    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()}
 
 
 # --- the S-curve kinds ---
@@ -249,29 +246,6 @@ def _braked_limits(traj, p, pp):
 # --- the point-to-point generators ---
 
 
-def _p2p_draw(kind):
-    def draw(rng):
-        n = int(rng.integers(1, 7))
-        p0, pf = rng.normal(0.0, POSITION_SD, size=(2, n))
-        problem = _lists(p0=p0, pf=pf)
-        problem["t0"] = float(rng.uniform(-50.0, 50.0)) if rng.random() < 0.3 else 0.0
-        tf = float(rng.uniform(*LIMITS))
-        if kind == "cubic":
-            problem.update(_lists(tf=problem["t0"] + tf, v0=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5), vf=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5)))
-        elif kind == "quintic":
-            problem.update(_lists(tf=problem["t0"] + tf, v0=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5), vf=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5),
-                                  a0=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5), af=draws.fill_or_zero(rng, n, DYNAMIC_SD, 0.5)))
-        elif kind == "lspb":
-            # a feasible cruise speed: between the average speed and twice it, per axis (Spong eq. 5.21)
-            d = np.abs(pf - p0) / tf
-            problem.update(_lists(tf=problem["t0"] + tf, vmax=np.maximum(d * rng.uniform(1.0 + 1e-6, 2.0, size=n), 1e-3)))
-        elif kind == "trapezoid":
-            problem.update(_lists(vmax=draws.limit(rng, n, LIMITS), amax=draws.limit(rng, n, LIMITS)))
-        return problem
-
-    return draw
-
-
 def _p2p_run(kind):
     def run(p):
         v0, vf, a0, af = (p.get(k, 0.0) for k in ("v0", "vf", "a0", "af"))
@@ -305,22 +279,6 @@ def _p2p_run(kind):
 
 
 # --- through waypoints ---
-
-
-def _via_draw(kind):
-    def draw(rng):
-        n = int(rng.integers(1, 7))
-        m = int(rng.integers(3, 9 if kind == "polynomial_through" else 13))
-        pts = rng.normal(0.0, POSITION_SD, size=(m, n))
-        times = np.cumsum(np.concatenate([[0.0], rng.uniform(*LIMITS, size=m - 1)]))
-        times += float(rng.uniform(-50.0, 50.0)) if rng.random() < 0.3 else 0.0
-        problem = _lists(times=times, points=pts)
-        if kind == "lspb_via":  # above the smallest feasible blend acceleration, by up to 3x
-            floor = armtraj.min_amax(times, pts)
-            problem["amax"] = np.maximum(floor * rng.uniform(1.01, 3.0, size=n), 1e-3).tolist()
-        return problem
-
-    return draw
 
 
 def _via_run(kind):
@@ -374,26 +332,6 @@ class _ScipyPath:
 
     def __call__(self, s):
         return self._spl(np.asarray(s, dtype=float))
-
-
-def _topp_draw(kind):
-    def draw(rng):
-        n = int(rng.integers(2, 8))
-        m = int(rng.integers(3, 9))
-        scale = float(10.0 ** rng.uniform(-3, 3))
-        pts = rng.normal(0.0, 1.0, size=(m, n)) * scale
-        knots = np.cumsum(np.concatenate([[0.0], rng.uniform(0.2, 1.0, size=m - 1)]))
-        problem = _lists(points=pts, knots=knots, vmax=draws.limit(rng, n, LIMITS) * scale, amax=draws.limit(rng, n, LIMITS) * scale)
-        problem["path"] = kind
-        # most problems on toppra's fine grid (the same grid for both), one in ten on time_optimal's own choice
-        problem["n_grid"] = None if rng.random() < 0.1 else 1000
-        if kind == "hermite":
-            problem["slopes"] = (rng.normal(0.0, 1.0, size=(m, n)) * scale).tolist()
-        if kind == "lspb_via":
-            problem["path_amax"] = (armtraj.min_amax(knots, pts) * 2.0 + 1e-3 * scale).tolist()
-        return problem
-
-    return draw
 
 
 def topp_path(p):
@@ -497,7 +435,7 @@ def _blend_draw(kind):
         pts = draws.waypoints(rng)
         n = pts.shape[1]
         scale = float(10.0 ** rng.uniform(-3, 3))
-        problem = _lists(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale, amax=rng.uniform(1.0, 10.0, n) * scale)
+        problem = draws._lists(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale, amax=rng.uniform(1.0, 10.0, n) * scale)
         problem.update(kind=kind, max_deviation=float(rng.choice([0.0, 1e-3, 0.05, 0.2])) * scale,
                        timed=bool(rng.random() < BLEND_TIMED[kind]), n_grid=int(rng.integers(*BLEND_UNIFORM_GRID)))
         return problem
@@ -615,10 +553,11 @@ class Kind:
 KINDS = {k.name: k for k in [
     *(Kind(f"scurve/{name}", _scurve_draw(name), _scurve_run) for name in draws.SCURVE_KINDS),
     Kind("scurve/scaled", _scaled_draw, _scaled_run),
-    *(Kind(name, _p2p_draw(name), _p2p_run(name)) for name in ("cubic", "quintic", "lspb", "trapezoid")),
-    *(Kind(name, _via_draw(name), _via_run(name)) for name in ("polynomial_through", "spline_through", "lspb_via")),
+    *(Kind(name, partial(draws.p2p_problem, kind=name), _p2p_run(name)) for name in ("cubic", "quintic", "lspb", "trapezoid")),
+    *(Kind(name, partial(draws.via_problem, kind=name), _via_run(name))
+      for name in ("polynomial_through", "spline_through", "lspb_via")),
     # 1e4 time-optimal problems in all
-    *(Kind(f"time_optimal/{name}", _topp_draw(name), _topp_run, n=2_500, chunk=50, cost=4.0)
+    *(Kind(f"time_optimal/{name}", partial(draws.topp_problem, kind=name), _topp_run, n=2_500, chunk=50, cost=4.0)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
     # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
     # 2 % / 4 % of them at the automatic grid too (BLEND_TIMED)
