@@ -23,6 +23,7 @@ derivation serves every set of inertials of an arm.
 from __future__ import annotations
 
 import math
+import types
 from functools import lru_cache
 from typing import TYPE_CHECKING, Callable
 
@@ -299,6 +300,24 @@ def _generated(key: str, build: Callable) -> Callable:
     return _codegen.keyed_lambdify("dynamics|" + key, build, lambdify=lambdify_program)
 
 
+#: At most this many samples are computed with plain Python floats, one sample at a time (:func:`_scalar`): the
+#: generated code's one to two thousand array operations cost about a microsecond each whatever the samples'
+#: count, a float operation some 30 ns per sample (the Panda's torque coefficients at 5 samples: 0.33 ms, against
+#: 1.1 ms as arrays; the same at about 25 samples). The results are the same to the last bit.
+SCALAR_MAX = 24
+
+
+def _scalar(fn: Callable) -> Callable | None:
+    """The generated function ``fn`` on plain floats (``math``'s ``sin``, ``cos`` and ``sqrt`` for numpy's), or None
+    when its code names any other function."""
+    names = set(fn.__code__.co_names)
+    table = {"sin": math.sin, "cos": math.cos, "sqrt": math.sqrt}
+    if not names <= table.keys():
+        return None
+    return types.FunctionType(fn.__code__, {**{k: table[k] for k in names}, "__builtins__": {}}, fn.__name__,
+                              fn.__defaults__)
+
+
 @lru_cache(maxsize=64)
 def robot_function(robot: Robot, what: str) -> Callable:
     """``f(lead, *args) -> (*lead, n)`` or ``(*lead, n, n)``: the generated code of ``_build(robot, what)``.
@@ -316,10 +335,19 @@ def robot_function(robot: Robot, what: str) -> Callable:
     below, above = below * n + above, above * n + below
     written = np.setdiff1d(np.arange(math.prod(shape)), below).tolist()
 
+    scalar = _scalar(raw)
+
     def numeric(lead, *args):
         size = math.prod(lead)
         out = np.empty((math.prod(shape), size))
         flat = [a.reshape(size) if isinstance(a, np.ndarray) else a for a in args]
+        if scalar is not None and size <= SCALAR_MAX:  # a few samples: plain floats, sample by sample
+            cols = [a.tolist() if isinstance(a, np.ndarray) else [a] * size for a in flat]
+            vals = np.array([scalar(*row) for row in zip(*cols)], dtype=float).reshape(size, -1)
+            out[written] = vals[:, written].T
+            out[below] = out[above]
+            m = len(lead)
+            return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
         for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
             part = slice(start, start + _CHUNK)
             entries = raw(*(a[part] if isinstance(a, np.ndarray) else a for a in flat))

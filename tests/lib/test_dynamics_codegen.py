@@ -106,6 +106,37 @@ def test_chunked_assembly_agrees_with_one_sample_at_a_time_across_chunk_boundari
     np.testing.assert_allclose(M[1, 2], dynamics.mass_matrix(robot, links, Q[1, 2]), rtol=1e-12)
 
 
+@pytest.mark.parametrize("size", [1, 5, gen.SCALAR_MAX])
+def test_a_few_samples_as_plain_floats_are_the_arrays_results(size, monkeypatch):
+    # up to SCALAR_MAX samples the generated code runs on Python floats, sample by sample: the same IEEE
+    # operations as numpy's on arrays, so the same bits (sin and cos from math rather than numpy)
+    robot = puma560()
+    links = robot.inertials
+    rng = np.random.default_rng(size)
+    q, qd, qdd = (rng.uniform(-2.0, 2.0, (size, robot.n)) for _ in range(3))
+
+    def every():
+        return (dynamics.inverse_dynamics(robot, links, q, qd, qdd), dynamics.mass_matrix(robot, links, q),
+                dynamics.gravity(robot, links, q), dynamics.coriolis(robot, links, q, qd),
+                dynamics.path_torque_coefficients(robot, links, q, qd, qdd))
+
+    floats = every()
+    monkeypatch.setattr(gen, "SCALAR_MAX", -1)  # arrays at any count
+    for got, want in zip(floats, every()):
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
+    assert np.array_equal(floats[1], np.swapaxes(floats[1], -1, -2))  # M still exactly symmetric
+
+
+def test_code_needing_more_than_sin_cos_and_sqrt_stays_on_arrays():
+    import sympy as sp
+
+    x = sp.Symbol("x")
+    assert gen._scalar(sp.lambdify((x,), [sp.exp(x)], "numpy")) is None
+    f = gen._scalar(sp.lambdify((x,), [sp.sin(x) * sp.cos(x) + sp.sqrt(x)], "numpy"))
+    assert f(0.5)[0] == pytest.approx(np.sin(0.5) * np.cos(0.5) + np.sqrt(0.5), rel=1e-15)
+
+
 class _Reordered(Robot):
     """A robot whose link transforms are its own, in the wrong order: they do not multiply to its frames."""
 

@@ -107,6 +107,30 @@ def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms,
     np.testing.assert_allclose(ratios[:, n:], np.stack([v / 0.5, w / 1.0], axis=1) * np.sqrt(x)[:, None], rtol=1e-12)
 
 
+def test_torque_rows_a_block_at_a_time_are_the_offset_rows_of_both_copies(monkeypatch):
+    # torque_rows builds |(At -+ cAt) u + b x + c| <= e - min(cC + cB X, FOLD_MAX e) a block of intervals at a
+    # time beside the acceleration rows: the same as offset_rows on all intervals' copies at once
+    from armtraj.timing import rows as R
+    from armtraj.timing.dynamic import torque_rows
+
+    rng = np.random.default_rng(11)
+    m, P_, n = 203, 5, 3
+    At, b, c = rng.normal(size=(m, P_, n)), rng.normal(size=(m, P_, n)), rng.uniform(-0.5, 0.5, (m, P_, n))
+    cAt, cB, cC = (rng.uniform(0, 0.05, (m, P_, n)) for _ in range(3))
+    e = np.broadcast_to(rng.uniform(1.0, 2.0, n), (m, 1, n))
+    acc = (rng.uniform(0.5, 2.0, (m, 4)), rng.normal(size=(m, 4)), np.full(m, np.inf))
+    X = rng.uniform(0, 3, m)
+    monkeypatch.setattr(R, "BLOCK", 60)
+    alpha, alpha_lo, beta, xcap = torque_rows(m, acc, ((At, b, c, cAt), cB, cC, e), X)
+    lim = e - np.minimum(cC + cB * X[:, None, None], R.FOLD_MAX * e)
+    two = lambda v: np.concatenate([v, v], axis=1).reshape(m, -1)  # noqa: E731
+    up, dn, bt, xct = R._offset_rows(np.concatenate([At + cAt, At - cAt], axis=1).reshape(m, -1), two(b), two(c),
+                                     two(np.broadcast_to(lim, b.shape)))
+    for got, want in ((alpha, np.concatenate([acc[0], up], axis=1)), (alpha_lo, np.concatenate([acc[0], dn], axis=1)),
+                      (beta, np.concatenate([acc[1], bt], axis=1)), (xcap, np.minimum(acc[2], xct))):
+        np.testing.assert_array_equal(got, want)
+
+
 # --- against toppra on seeded random paths ----------------------------------------------------------------
 
 

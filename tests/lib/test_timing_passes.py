@@ -66,3 +66,71 @@ def test_lengths_change_the_choice():
     v_long, _ = _lookahead(0, xi, y, z, owner, (10.0, 0.1), lo_l, (lines, hi2, lo2))
     v_short, _ = _lookahead(0, xi, y, z, owner, (0.1, 10.0), lo_l, (lines, hi2, lo2))
     assert v_long > v_short
+
+
+def _envelopes(R, k, z):
+    """The smallest upper bound ``alpha - beta x`` and the largest lower bound ``-alpha_lo - beta x`` of interval
+    ``k``'s rows at ``x = z``."""
+    up = (R.alpha[k][None, :] - R.beta[k][None, :] * z[:, None]).min(axis=1)
+    lo = (-R.alpha_lo[k][None, :] - R.beta[k][None, :] * z[:, None]).max(axis=1)
+    return up, lo
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_binding_rows_keep_both_envelopes_on_every_intervals_range(seed):
+    # seeded random offset rows (upper and lower bounds differ), some that cannot bind, some rows with no bound
+    from armtraj.timing.passes import binding_rows
+    from armtraj.timing.rows import IntervalRows, offset_rows
+
+    rng = np.random.default_rng(seed)
+    m, R_ = 40, 60
+    a = rng.normal(size=(m, R_)) * 10.0 ** rng.uniform(-2, 1, (m, R_))
+    b, c = rng.normal(size=(m, R_)), rng.uniform(-0.5, 0.5, (m, R_))
+    e = rng.uniform(0.6, 3.0, (m, R_))
+    alpha, alpha_lo, beta, _ = offset_rows(a, b, c, e)
+    alpha[:, :3] = np.inf  # padding
+    beta[:, :3] = 0.0
+    cap = 10.0 ** rng.uniform(-2, 1, m)
+    rows = IntervalRows(np.arange(m), alpha, beta, np.full((m, 1), 0.5), np.full((m, 1), np.inf), cap, alpha_lo)
+    groups = binding_rows(rows)
+    assert sorted(np.concatenate([g.idx for g in groups]).tolist()) == list(range(m))  # every interval once
+    assert sum(g.alpha.size for g in groups) < alpha.size / 2  # most rows go
+    for g in groups:
+        for pos, k in enumerate(g.idx.tolist()):
+            z = np.linspace(0.0, cap[k], 2001)
+            for got, want in zip(_envelopes(g, pos, z), _envelopes(rows, k, z)):
+                np.testing.assert_array_equal(got, want)
+            assert g.cap[pos] == cap[k] and g.fv[pos].tolist() == rows.fv[k].tolist()
+
+
+@pytest.mark.parametrize("name, n_grid", [("ur5", 100), ("panda", 300)])
+def test_the_passes_on_the_binding_rows_are_the_passes_on_all_rows(name, n_grid):
+    # a torque-limited problem (rows with offsets, many of them never binding): the same controllable sets and
+    # the same path speeds from the rows that can bind as from all of them
+    from pathlib import Path
+
+    import armtraj
+    from armtraj.timing import problem
+    from armtraj.timing.dynamic import check_dynamic
+    from armtraj.timing.passes import backward_pass, binding_rows, forward_pass
+
+    urdf = Path(__file__).parent.parent / "data" / "urdf"
+    robot = {"ur5": lambda: armtraj.from_urdf(urdf / "ur5_robot.urdf", tip="tool0"),
+             "panda": lambda: armtraj.from_urdf(urdf / "panda.urdf", tip="panda_link8")}[name]()
+    rng = np.random.default_rng(7)
+    pts = rng.uniform(-0.5, 0.5, (4, robot.n)) + np.linspace(-0.3, 0.3, robot.n)
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, 4), pts)
+    g = np.abs(robot.gravity(path.evaluate(np.linspace(0.0, 1.0, 501))[0])).max(axis=0)
+    dyn = check_dynamic(robot, np.maximum(0.5 * robot.limits.effort, 1.3 * g), None, robot.n)
+    P = problem.build_problem(path, np.linspace(0.0, 1.0, n_grid), robot.limits.vmax, np.full(robot.n, 30.0),
+                              dyn=dyn)
+    (G,) = P.groups
+    G.rows = problem.group_rows(G, P)
+    kept = binding_rows(G.rows)
+    assert sum(g.alpha.size for g in kept) < G.rows.alpha.size / 2
+    for floors in (None, {n_grid // 2: 0.5}):  # both branches of the backward pass: lo' = 0, and lo' > 0
+        lo, hi, cap = backward_pass([G.rows], P, 0.0, floors)
+        lo2, hi2, cap2 = backward_pass(kept, P, 0.0, floors)
+        for got, want in ((lo2, lo), (hi2, hi), (cap2, cap)):
+            np.testing.assert_array_equal(got, want)
+        np.testing.assert_array_equal(forward_pass(kept, lo, hi, P, 0.0), forward_pass([G.rows], lo, hi, P, 0.0))

@@ -115,3 +115,31 @@ def test_first_solve_holds_the_limits_of_a_cubic_spline_between_points(seed):
     assert timed.info["rounds"] == 0
     rv, ra = timed.limit_ratios(timed.sample(20001))
     assert max(rv.max(), ra.max()) <= 1 + 1e-9
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_row_functions_give_the_same_rows_a_block_of_intervals_at_a_time(seed, monkeypatch):
+    # abs_rows, offset_rows, pair_caps and bump_margins cut many intervals into blocks of at most BLOCK entries
+    # (small temporaries): every interval's rows and cap are its own, so blocks change no bit of the result
+    from armtraj.timing import rows as R
+    rng = np.random.default_rng(seed)
+    m, n = 257, 3  # 257 intervals of 30 rows: several blocks of BLOCK = 64 entries, the last one short
+    A, B = rng.normal(size=(m, 10 * n)), rng.normal(size=(m, 10 * n))
+    A[rng.random(A.shape) < 0.05] = 0.0  # rows that bound x alone
+    C, E = rng.uniform(-0.5, 0.5, (m, 10 * n)), rng.uniform(0.6, 2.0, (m, 10 * n))
+    L = np.broadcast_to(rng.uniform(0.5, 2.0, 10 * n), (m, 10 * n))
+    vals = rng.normal(size=(m, 9, n))
+    straddle = (np.array([0, 5, 256]), np.array([2, 0, 6]))
+    au, bu = rng.uniform(0.5, 5.0, (m, 3)), rng.uniform(0.1, 2.0, (m, 3))
+
+    def run():
+        ab = R.abs_rows(A, B, L, n)
+        off = R.offset_rows(A, B, C, E)
+        return (*ab, *off, R.pair_caps(off[0], off[2], au, bu, off[1]), R.pair_caps(ab[0], ab[1], au, bu),
+                R.bump_margins(vals, straddle))
+
+    whole = run()
+    monkeypatch.setattr(R, "BLOCK", 64)
+    assert len(R.blocks(m, 30)) > 100
+    for got, want in zip(run(), whole):
+        np.testing.assert_array_equal(got, want)

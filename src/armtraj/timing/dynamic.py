@@ -36,6 +36,7 @@ import numpy.typing as npt
 from .. import _validate
 from ..robot import Robot
 from .path_geometry import path_derivatives, path_states
+from .rows import FOLD_MAX, blocks, offset_rows
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,6 +129,34 @@ class DynamicLimits:
     def labels(self) -> list[str]:
         """A label per ratio of :meth:`ratios`: ``"torque q<j>"`` (joints from 1), then the tool kinds."""
         return [f"torque q{j + 1}" for j in range(self.n_torque)] + list(self.tool_kinds)
+
+
+def torque_rows(m: int, rows: tuple, torque: tuple, X: np.ndarray) -> tuple:
+    """The torque rows beside the acceleration rows ``rows = (alpha, beta, xcap)`` of ``m`` intervals: ``(alpha,
+    alpha_lo, beta, xcap)``, the acceleration rows first (``alpha_lo = alpha`` there), then the torque rows.
+
+    ``torque``: ``((At, b, c, cAt), cB, cC, e)`` (:func:`armtraj.timing.problem._torque_data`), each ``(m, R, n)``
+    (``e`` ``(m, 1, n)``); ``X`` ``(m,)``: the bound on ``x_i`` the margins of ``b`` fold at. Each point and joint
+    imposes ``|(At -+ cAt) u + b x_i + c| <= e - min(cC + cB X, FOLD_MAX e)`` (:func:`armtraj.timing.rows.offset_rows`;
+    the two copies side by side, ``+`` first, as :func:`armtraj.timing.problem._copies` orders them), computed a
+    block of intervals at a time (:func:`armtraj.timing.rows.blocks`: small temporaries) into the result."""
+    alpha, beta, xcap = rows
+    (At, b, c, cAt), cB, cC, e = torque
+    Ra, Rt = alpha.shape[1], 2 * At.shape[1] * At.shape[2]
+    out_a, out_l, out_b = np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt))
+    out_a[:, :Ra], out_l[:, :Ra], out_b[:, :Ra] = alpha, alpha, beta
+    xct = np.empty(m)
+    for sl in blocks(m, Rt):
+        k = At[sl].shape[0]
+        ek = np.broadcast_to(e[sl], b[sl].shape)
+        lim = ek - np.minimum(cC[sl] + cB[sl] * X[sl, None, None], FOLD_MAX * ek)
+
+        def two(v):
+            return np.concatenate([v, v], axis=1).reshape(k, -1)
+
+        a2 = np.concatenate([At[sl] + cAt[sl], At[sl] - cAt[sl]], axis=1).reshape(k, -1)
+        out_a[sl, Ra:], out_l[sl, Ra:], out_b[sl, Ra:], xct[sl] = offset_rows(a2, two(b[sl]), two(c[sl]), two(lim))
+    return out_a, out_l, out_b, np.minimum(xcap, xct)
 
 
 def point_data(path: Any, dyn: DynamicLimits | None, s: np.ndarray, what: str) -> tuple:

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from .._roots import illinois
+from .rows import IntervalRows
 
 
 #: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
@@ -67,6 +68,80 @@ def _prune(slope, icpt, z0, z1, ceiling):
     dominated[r, j1] = False
     above = (v0 >= ceiling[:, None]) & (v1 >= ceiling[:, None])
     return ~(dominated | above | np.isnan(v0) | np.isnan(v1))
+
+
+def _dominated(slope, icpt, z1):
+    """Which lines ``icpt + slope z`` (rows ``(M, R)``) never lie strictly below the lower envelope of the two lines
+    smallest at ``z = 0`` and at ``z = z1`` ``(M,)`` on ``[0, z1]``: at or above it at both ends and at their
+    crossing (the difference is convex piecewise linear). Those can never be the smallest line there."""
+    M = slope.shape[0]
+    r = np.arange(M)
+    with np.errstate(invalid="ignore", over="ignore"):
+        v1 = icpt + slope * z1[:, None]
+        j0, j1 = np.argmin(icpt, axis=1), np.argmin(v1, axis=1)
+        s0, s1, c0, c1 = slope[r, j0], slope[r, j1], icpt[r, j0], icpt[r, j1]
+        ds = s0 - s1
+        zk = np.where(ds != 0, (c1 - c0) / np.where(ds != 0, ds, 1.0), 0.0)
+        zk = np.minimum(np.maximum(np.where(np.isnan(zk), 0.0, zk), 0.0), z1)
+        env = np.minimum(c0 + s0 * zk, c1 + s1 * zk)
+        out = (icpt + slope * zk[:, None]) >= env[:, None]
+    out[r, j0] = False
+    out[r, j1] = False
+    return out
+
+
+#: :func:`binding_rows` puts the intervals into groups by how many of their rows can bind: at most this many, ...
+BINDING_WIDTHS = (4, 16)
+
+
+def binding_rows(R):
+    """The interval rows ``R`` (:class:`armtraj.timing.rows.IntervalRows`) with only the acceleration (and torque) rows
+    that can bind for some ``x`` in ``[0, cap]``: a list of groups of intervals (the passes read any), by how many
+    rows remain (``BINDING_WIDTHS``, then the rest), each packed to the left and padded to the same count per
+    interval (padding: ``alpha = alpha_lo = inf``, ``beta = 0``, which never binds); the speed rows as they are.
+
+    Every ``x_i`` the passes consider lies in ``[0, cap_i]`` (the controllable sets do), and there a row whose
+    upper bound ``alpha - beta x`` never lies below the smallest of the others' and whose lower bound
+    ``-alpha_lo - beta x`` never above the largest (:func:`_dominated`) changes neither pass: the passes read the
+    rows only through those envelopes. Typically 2 of the Panda's 70 rows an interval remain (140 with torque limits:
+    2 to 12); intervals whose ``cap`` is not finite keep all of theirs (the backward pass refuses them)."""
+    cap = np.where(np.isfinite(R.cap), R.cap, 0.0)
+    beta, alpha, lo = R.beta, R.alpha, R.alpha_lo
+    keep = ~_dominated(-beta, alpha, cap)  # upper bounds alpha - beta x: the smallest binds
+    keep |= ~_dominated(beta, lo, cap)  # lower bounds -(alpha_lo + beta x): the largest binds
+    keep |= ~np.isfinite(R.cap)[:, None]
+    count = keep.sum(axis=1)
+    width = alpha.shape[1]
+    out, done = [], np.zeros(count.size, dtype=bool)
+    for W in (*BINDING_WIDTHS, width):
+        sel = np.flatnonzero(~done & (count <= W))
+        if not sel.size:
+            continue
+        done[sel] = True
+        W = max(int(count[sel].max()), 1)
+        if W > width // 2:  # little to gain: these intervals' rows as they are
+            out.append(_subset(R, sel, alpha[sel], beta[sel], None if lo is alpha else lo[sel]))
+            continue
+        rows, cols = np.nonzero(keep[sel])
+        rank = np.cumsum(keep[sel], axis=1)[rows, cols] - 1
+        a2, b2 = np.full((sel.size, W), np.inf), np.zeros((sel.size, W))
+        a2[rows, rank], b2[rows, rank] = alpha[sel[rows], cols], beta[sel[rows], cols]
+        l2 = None
+        if lo is not alpha:
+            l2 = np.full((sel.size, W), np.inf)
+            l2[rows, rank] = lo[sel[rows], cols]
+        out.append(_subset(R, sel, a2, b2, l2))
+    return out
+
+
+def _subset(R, sel, alpha, beta, alpha_lo):
+    """The intervals ``sel`` (positions in ``R.idx``) of ``R`` with the rows ``(alpha, beta, alpha_lo)`` (None: no
+    offsets, ``alpha_lo`` is ``alpha``)."""
+    if sel.size == R.idx.size and alpha is R.alpha:
+        return R
+    return IntervalRows(R.idx[sel], alpha, beta, R.fv[sel], R.xvv[sel], R.cap[sel], alpha_lo,
+                        None if R.xcap is None else R.xcap[sel], None if R.tau is None else R.tau[:, sel],
+                        None if R.dqv is None else R.dqv[sel], None if R.fw is None else R.fw[sel])
 
 
 def _packed(M, parts):

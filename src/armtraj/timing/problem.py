@@ -13,11 +13,11 @@ import numpy as np
 
 from .grid import on_grid
 from .knots import detect_knots, knot_pieces, path_knots, side_points
-from .dynamic import point_data
+from .dynamic import point_data, torque_rows
 from .path_geometry import PathError, path_derivatives, path_states
 from .peaks import straddling
 from .rows import (FOLD_FLOOR, FOLD_MAX, ROW_FIELDS, SAFETY, IntervalRows, abs_rows, bump_margins, extra_columns, fractions,
-                   offset_rows, pair_caps, speed_columns, velocity_cap)
+                   pair_caps, speed_columns, velocity_cap)
 
 
 #: Each grid interval starts with ``2**LEVEL + 1`` equally spaced samples (both ends included); the limits
@@ -480,14 +480,7 @@ def _torque_rows(m, rows, torque, X):
     ``(a + 2 f Delta b) u + b x_i + c = At u + b x_i + c``, imposed as ``|(At -+ cAt) u + b x_i + c| <= e - cC -
     cB X`` (the margins as in :func:`group_rows`).
     """
-    alpha, beta, xcap = rows
-    (At, b, c, cAt), cB, cC, e = torque
-    lim = e - np.minimum(cC + cB * X[:, None, None], FOLD_MAX * e)
-    copies = lambda v: np.concatenate([v] * ROW_COPIES, axis=1).reshape(m, -1)  # noqa: E731
-    up, dn, bt, xct = offset_rows(_copies(At, cAt).reshape(m, -1), copies(b), copies(c),
-                                  copies(np.broadcast_to(lim, b.shape)))
-    return (np.concatenate([alpha, up], axis=1), np.concatenate([alpha, dn], axis=1),
-            np.concatenate([beta, bt], axis=1), np.minimum(xcap, xct))
+    return torque_rows(m, rows, torque, X)  # a block of intervals at a time (armtraj.timing.dynamic)
 
 
 def update_rows(G, P, sel, new_points=True):

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .passes import MAX_STOPS, STOP_FLOOR, STOP_RTOL, backward_pass, forward_pass
+from .passes import MAX_STOPS, STOP_FLOOR, STOP_RTOL, backward_pass, binding_rows, forward_pass
 from .path_geometry import path_derivatives, path_states
 from .peaks import EXCHANGE_RTOL, find_peaks
 from .problem import group_rows, update_rows, update_speed_rows
@@ -132,7 +132,7 @@ def solve_and_tighten(P, x0, xf):
                           G.rows.fv.shape[1])
     floors = {}
     for rounds in range(MAX_ROUNDS + 1):
-        rows = [G.rows]
+        rows = binding_rows(G.rows)  # the rows that can bind, in groups: the passes read no others
         lo, hi, cap = backward_pass(rows, P, xf, floors)
         x = forward_pass(rows, lo, hi, P, x0)
         tried = set(floors)

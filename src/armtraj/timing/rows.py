@@ -29,6 +29,31 @@ from .path_geometry import check_path, path_derivatives
 SAFETY = 1e-10
 
 
+#: The row functions below work on blocks of intervals of at most this many entries (``(intervals, rows)``
+#: arrays: 64 kB): a temporary array of a few hundred kB or more costs a fresh allocation of memory pages each
+#: time (the C allocator returns large freed blocks to the system), which on this machine made
+#: ``a - b * x`` on 140,000 entries 20 times slower than on 8,000 entries 18 times (1.6 ms against 80 us).
+BLOCK = 8192
+
+
+def blocks(m, width):
+    """Slices of ``m`` intervals, each block of at most ``BLOCK`` entries at ``width`` per interval (at least one)."""
+    step = max(1, BLOCK // max(int(width), 1))
+    return [slice(s, s + step) for s in range(0, m, step)]
+
+
+def _blocked(fn, m, width, args, outs):
+    """``fn(*args)`` on blocks of intervals into new arrays of the shapes ``outs`` (each ``(m, ...)``): the arrays
+    in ``args`` with ``m`` entries along axis 0 are cut into the blocks, the others (None, scalars, arrays that
+    broadcast) pass whole; the results per interval must be independent of the others'."""
+    res = [np.empty(shape) for shape in outs]
+    for sl in blocks(m, width):
+        part = fn(*(a[sl] if isinstance(a, np.ndarray) and a.ndim and a.shape[0] == m else a for a in args))
+        for r, v in zip(res, part):
+            r[sl] = v
+    return res
+
+
 def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None, upper=None):
     """Largest ``x`` with ``max_j L_j(x) <= min_k U_k(x)``, ``U = alpha - beta x``, ``L = -alpha_lo - beta x``.
 
@@ -48,6 +73,19 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None, upper=None):
     known beforehand (the caller's ``min`` with it follows): the steps start at or below it, and stop there where
     the projection lies above it (``min(upper, pair_caps(...))`` is the same either way).
     """
+    M = alpha.shape[0]
+    width = alpha.shape[1] + (0 if au is None else au.shape[1])
+    if alpha.size <= BLOCK or M < 2:
+        return _pair_caps(alpha, beta, au, bu, alpha_lo, upper)
+    return _blocked(_pair_caps_tuple, M, width, (alpha, beta, au, bu, alpha_lo, upper), [(M,)])[0]
+
+
+def _pair_caps_tuple(*args):
+    return (_pair_caps(*args),)
+
+
+def _pair_caps(alpha, beta, au, bu, alpha_lo, upper):
+    """:func:`pair_caps` on one block of intervals."""
     M = alpha.shape[0]
     if M == 0:
         return np.zeros(0)
@@ -119,6 +157,15 @@ def abs_rows(a, b, c, n=None):
     would be noise of ``1e17``). ``n``: joints per point on the last axis (points side by
     side); default, the whole last axis is one point.
     """
+    if a.ndim == 2 and a.size > BLOCK:
+        m = a.shape[0]
+        return tuple(_blocked(lambda a, b, c: _abs_rows(a, b, c, n), m, a.shape[1], (a, b, c),
+                              [a.shape, a.shape, (m,)]))
+    return _abs_rows(a, b, c, n)
+
+
+def _abs_rows(a, b, c, n):
+    """:func:`abs_rows` on one block."""
     n = a.shape[-1] if n is None else n
     shape = a.shape[:-1] + (a.shape[-1] // n, n)
     a = np.where(still(a.reshape(shape), c.reshape(shape)).reshape(a.shape), 0.0, a)
@@ -147,6 +194,14 @@ def offset_rows(a, b, c, e):
     alpha_lo = inf``, ``beta = 0``. A row whose offset exceeds its limit is held at its
     nearest feasible point (a bound of 0).
     """
+    if a.ndim == 2 and a.size > BLOCK:
+        m = a.shape[0]
+        return tuple(_blocked(_offset_rows, m, a.shape[1], (a, b, c, e), [a.shape, a.shape, a.shape, (m,)]))
+    return _offset_rows(a, b, c, e)
+
+
+def _offset_rows(a, b, c, e):
+    """:func:`offset_rows` on one block."""
     absa = np.abs(a)
     sa = np.where(a < 0, -1.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -192,14 +247,19 @@ def bump_margins(vals, straddle=None):
     [0.015625, 0.015625, 0.015625, 0.015625, 0.015625]
     """
     m, S1, k = vals.shape
-    d2 = np.zeros(vals.shape)
-    d2[:, 1:-1] = np.abs(vals[:, :-2] - 2 * vals[:, 1:-1] + vals[:, 2:])
-    if straddle is not None and straddle[0].size:
-        d2[straddle[0], straddle[1] + 1] = 0.0
-    sub = 0.5 * np.maximum(np.maximum(d2[:, :-1:2], d2[:, 1::2]), d2[:, 2::2])  # (m, S / 2, k)
-    out = np.zeros((m, sub.shape[1] + 1, k))
-    out[:, :-1] = sub
-    np.maximum(out[:, 1:], sub, out=out[:, 1:])
+    out = np.empty((m, S1 // 2 + 1, k))
+    rows = None if straddle is None or not straddle[0].size else straddle[0]
+    for sl in blocks(m, S1 * k):  # small temporaries (BLOCK)
+        d2 = np.zeros(vals[sl].shape)
+        d2[:, 1:-1] = np.abs(vals[sl, :-2] - 2 * vals[sl, 1:-1] + vals[sl, 2:])
+        if rows is not None:
+            mine = (rows >= sl.start) & (rows < sl.start + d2.shape[0])
+            d2[rows[mine] - sl.start, straddle[1][mine] + 1] = 0.0
+        sub = 0.5 * np.maximum(np.maximum(d2[:, :-1:2], d2[:, 1::2]), d2[:, 2::2])  # (block, S / 2, k)
+        o = out[sl]
+        o[:, :-1] = sub
+        o[:, -1] = 0.0
+        np.maximum(o[:, 1:], sub, out=o[:, 1:])
     return out
 
 
