@@ -56,11 +56,17 @@ beyond it); such a documented refusal is counted apart, not as a failure.
 Every problem is a JSON-serialisable dict, so a failure can be written to a
 file and replayed exactly: ``--write FILE`` stores the failing problems,
 ``--replay FILE`` re-runs them. The problems come from ``tests/fuzz/draws.py``
-(S-curves) and the draws below; every kind's chunks go into one queue on
-every CPU (``--jobs``; the costliest kinds' chunks first), and each kind reports
-the CPU seconds its problems took, the one-time start-up (imports, the
-lambdified functions) done once before the processes fork and not counted
-(``--fraction 0.1``: a tenth of every kind, to measure and extrapolate).
+(the blends' from :func:`_blend_draw` on its waypoints); every kind's chunks go
+into one queue on every CPU (``--jobs``; the costliest kinds' chunks first), and
+each kind reports the CPU seconds its problems took, the one-time start-up
+(imports, the lambdified functions) done once before the processes fork and not
+counted, and their estimate at the kind's default count (:func:`estimate`). A
+sample of 1-2 % (``--fraction 0.02``) steadies every kind's but the blends',
+whose automatic-grid share is heavy-tailed: measure them apart on a larger
+share of it (``--fraction 0.1 --kinds blend_through --share-scale 5``), which
+the estimate weighs back by the default share, with its standard error. CPU
+seconds on a shared machine grow with its load (two logical CPUs busy with
+other work: up to 1.5x here), so compare runs made side by side.
 """
 
 from __future__ import annotations
@@ -678,13 +684,10 @@ def fuzz_all(counts: dict, seed: int, pool=None, share_scale: float = 1.0):
 
 
 def estimate(tally: Tally) -> tuple[float, float]:
-    """CPU seconds of the kind's default count (:attr:`Kind.n`) from a sample, and the standard error of that.
-
-    A kind's problems cost about the same, so their mean scales; a kind with a costly share (:attr:`Kind.share`,
-    heavy-tailed: the blend kinds' automatic grid, 0.01 s to 23 s a problem) is estimated in two parts, the rest of
-    every problem (its mean times ``n``) and the share (the mean over the sampled share's problems times ``n *
-    share``), and the standard error of the share's mean says how far that part may be off (inf with fewer than two
-    of them sampled: the sample says nothing about it; sample more, ``--fraction`` or ``--n``)."""
+    """CPU seconds of the kind's default count (:attr:`Kind.n`) from a sample, and the standard error of that: the mean
+    scaled, and for a kind with a costly share (:attr:`Kind.share`, heavy-tailed: the blends' automatic grid, 0.01 s
+    to 23 s a problem) the rest of every problem's mean times ``n`` plus the share's mean times ``n * share``, with
+    the standard error of the share's mean (inf with fewer than two sampled: sample more, ``--share-scale``)."""
     kind = KINDS[tally.kind]
     rest = (tally.seconds - tally.share_seconds) / tally.count * kind.n
     if not kind.share:
