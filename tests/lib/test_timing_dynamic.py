@@ -109,7 +109,8 @@ def test_torque_rows_and_tool_rates_equal_the_robots_dynamics_and_jacobian(arms,
 
 def test_torque_rows_a_block_at_a_time_are_the_offset_rows_of_both_copies(monkeypatch):
     # torque_rows builds |(At -+ cAt) u + b x + c| <= e - min(cC + cB X, FOLD_MAX e) a block of intervals at a
-    # time beside the acceleration rows: the same as offset_rows on all intervals' copies at once
+    # time beside the acceleration rows: the same as offset_rows on all intervals' copies at once (X the smaller
+    # of the projection's bound and the velocity bound X0; X0 alone where no projection is known yet)
     from armtraj.timing import rows as R
     from armtraj.timing.dynamic import torque_rows
 
@@ -121,14 +122,23 @@ def test_torque_rows_a_block_at_a_time_are_the_offset_rows_of_both_copies(monkey
     acc = (rng.uniform(0.5, 2.0, (m, 4)), rng.normal(size=(m, 4)), np.full(m, np.inf))
     X = rng.uniform(0, 3, m)
     monkeypatch.setattr(R, "BLOCK", 60)
-    alpha, alpha_lo, beta, xcap = torque_rows(m, acc, ((At, b, c, cAt), cB, cC, e), X)
-    lim = e - np.minimum(cC + cB * X[:, None, None], R.FOLD_MAX * e)
+    X0 = np.where(rng.random(m) < 0.1, np.inf, X * rng.uniform(1.0, 2.0, m))  # the velocity bound: above X
+    alpha, alpha_lo, beta, xcap = torque_rows(m, acc, ((At, b, c, cAt), cB, cC, e, X0), X)
+    Xe = np.where(np.isfinite(X0), np.minimum(X, X0), X)
+    lim = e - np.minimum(cC + cB * Xe[:, None, None], R.FOLD_MAX * e)
     two = lambda v: np.concatenate([v, v], axis=1).reshape(m, -1)  # noqa: E731
     up, dn, bt, xct = R._offset_rows(np.concatenate([At + cAt, At - cAt], axis=1).reshape(m, -1), two(b), two(c),
                                      two(np.broadcast_to(lim, b.shape)))
     for got, want in ((alpha, np.concatenate([acc[0], up], axis=1)), (alpha_lo, np.concatenate([acc[0], dn], axis=1)),
                       (beta, np.concatenate([acc[1], bt], axis=1)), (xcap, np.minimum(acc[2], xct))):
         np.testing.assert_array_equal(got, want)
+    # before any projection (X = 0): folded at X0 where it is finite, not at all where it is not
+    first = torque_rows(m, acc, ((At, b, c, cAt), cB, cC, e, X0), np.zeros(m))
+    X1 = np.where(np.isfinite(X0), X0, 0.0)
+    lim1 = e - np.minimum(cC + cB * X1[:, None, None], R.FOLD_MAX * e)
+    up1 = R._offset_rows(np.concatenate([At + cAt, At - cAt], axis=1).reshape(m, -1), two(b), two(c),
+                         two(np.broadcast_to(lim1, b.shape)))[0]
+    np.testing.assert_array_equal(first[0][:, 4:], up1)
 
 
 # --- against toppra on seeded random paths ----------------------------------------------------------------

@@ -135,13 +135,20 @@ def torque_rows(m: int, rows: tuple, torque: tuple, X: np.ndarray) -> tuple:
     """The torque rows beside the acceleration rows ``rows = (alpha, beta, xcap)`` of ``m`` intervals: ``(alpha,
     alpha_lo, beta, xcap)``, the acceleration rows first (``alpha_lo = alpha`` there), then the torque rows.
 
-    ``torque``: ``((At, b, c, cAt), cB, cC, e)`` (:func:`armtraj.timing.problem._torque_data`), each ``(m, R, n)``
-    (``e`` ``(m, 1, n)``); ``X`` ``(m,)``: the bound on ``x_i`` the margins of ``b`` fold at. Each point and joint
-    imposes ``|(At -+ cAt) u + b x_i + c| <= e - min(cC + cB X, FOLD_MAX e)`` (:func:`armtraj.timing.rows.offset_rows`;
-    the two copies side by side, ``+`` first, as :func:`armtraj.timing.problem._copies` orders them), computed a
-    block of intervals at a time (:func:`armtraj.timing.rows.blocks`: small temporaries) into the result."""
+    ``torque``: ``((At, b, c, cAt), cB, cC, e, X0)`` (:func:`armtraj.timing.problem._torque_data`), each ``(m, R, n)``
+    (``e`` ``(m, 1, n)``, ``X0`` ``(m,)`` the velocity bound on ``x`` in each interval); ``X`` ``(m,)``: the bound on
+    ``x_i`` the margins of ``b`` fold at, all zeros before any is known. Each point and joint imposes
+    ``|(At -+ cAt) u + b x_i + c| <= e - min(cC + cB X, FOLD_MAX e)`` (:func:`armtraj.timing.rows.offset_rows`; the
+    two copies side by side, ``+`` first, as :func:`armtraj.timing.problem._copies` orders them) with ``X`` the
+    smaller of the two bounds where ``X0`` is finite (``X0`` alone before ``X`` is known: the margins then need no
+    second round of rows, and folded at a bound above the projection they cost the durations less than 1e-6 on the
+    benchmark's arms), computed a block of intervals at a time (:func:`armtraj.timing.rows.blocks`: small
+    temporaries) into the result."""
     alpha, beta, xcap = rows
-    (At, b, c, cAt), cB, cC, e = torque
+    (At, b, c, cAt), cB, cC, e, X0 = torque
+    known = X.any()
+    fin = np.isfinite(X0)
+    X = np.where(fin, np.minimum(X, X0) if known else X0, X)
     Ra, Rt = alpha.shape[1], 2 * At.shape[1] * At.shape[2]
     out_a, out_l, out_b = np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt))
     out_a[:, :Ra], out_l[:, :Ra], out_b[:, :Ra] = alpha, alpha, beta

@@ -397,7 +397,9 @@ def group_rows(G, P, width=None):
     X = np.where(np.isfinite(R.cap), R.cap, 0.0)  # no fold where x is unbounded (the check reads it)
     big = bool((C.cB * X[:, None, None] > FOLD_FLOOR * lim).any())
     if torque is not None:
-        big = big or bool((torque[1] * X[:, None, None] > FOLD_FLOOR * torque[3]).any())
+        # the torque margins are folded at the velocity bound already (_torque_rows) where it is finite
+        big = big or bool(((torque[1] * X[:, None, None] > FOLD_FLOOR * torque[3])
+                           & ~np.isfinite(torque[4])[:, None, None]).any())
     return rows(X, R.cap) if big else R  # the folded rows are tighter: their caps lie below
 
 
@@ -453,11 +455,12 @@ def _extra_margins(v, real):
 
 
 def _torque_data(G, P, d, f, fa, extra):
-    """The torque rows' data, ``((At, b, c, cAt), cB, cC, e)``: ``At = a + 2 f Delta b`` ``(m, R, n)`` (the
+    """The torque rows' data, ``((At, b, c, cAt), cB, cC, e, X0)``: ``At = a + 2 f Delta b`` ``(m, R, n)`` (the
     coefficient of ``u``), ``b`` and ``c`` (the gravity load) from the features ``fa`` ``(m, R, F)`` at
     fractions ``f`` ``(m, R)``; the bump margins ``cAt``, ``cB``, ``cC`` of ``At``, ``b`` and ``c`` from all
     samples (:func:`armtraj.timing.rows.bump_margins`; ``extra``: which extra points are not padding); the
-    limits ``e`` ``(m, 1, n)``."""
+    limits ``e`` ``(m, 1, n)``; and ``X0`` ``(m,)``, the velocity bound on ``x`` at either end of each interval (``x``
+    is linear between them), an upper bound of ``x_i`` known before any projection (inf where ``q' = 0``)."""
     dyn = P.dyn
     a, b, c = dyn.torque_coefficients(fa)
     At = a + 2 * (f * d[:, None])[..., None] * b
@@ -468,7 +471,7 @@ def _torque_data(G, P, d, f, fa, extra):
     if extra is not None:
         marg = [np.concatenate([v, _extra_margins(v, extra)], axis=1) for v in marg]
     e = P.tau_t[G.idx][:, None, None] * dyn.effort
-    return (At, b, c, marg[0]), marg[1], marg[2], e
+    return (At, b, c, marg[0]), marg[1], marg[2], e, np.maximum(P.xv[G.idx], P.xv[G.idx + 1])
 
 
 def _torque_rows(m, rows, torque, X):
