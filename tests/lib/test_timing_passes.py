@@ -14,6 +14,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from armtraj.timing import passes
 from armtraj.timing.passes import _lookahead, _reach
 
 
@@ -77,7 +78,7 @@ def _envelopes(R, k, z):
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_binding_rows_keep_both_envelopes_on_every_intervals_range(seed):
+def test_binding_rows_keep_both_envelopes_on_every_intervals_range(seed, monkeypatch):
     # seeded random offset rows (upper and lower bounds differ), some that cannot bind, some rows with no bound
     from armtraj.timing.passes import binding_rows
     from armtraj.timing.rows import IntervalRows, offset_rows
@@ -92,6 +93,8 @@ def test_binding_rows_keep_both_envelopes_on_every_intervals_range(seed):
     beta[:, :3] = 0.0
     cap = 10.0 ** rng.uniform(-2, 1, m)
     rows = IntervalRows(np.arange(m), alpha, beta, np.full((m, 1), 0.5), np.full((m, 1), np.inf), cap, alpha_lo)
+    assert binding_rows(rows) == [rows]  # few rows: all of them
+    monkeypatch.setattr(passes, "BINDING_MIN", 0)
     groups = binding_rows(rows)
     assert sorted(np.concatenate([g.idx for g in groups]).tolist()) == list(range(m))  # every interval once
     assert sum(g.alpha.size for g in groups) < alpha.size / 2  # most rows go
@@ -104,7 +107,7 @@ def test_binding_rows_keep_both_envelopes_on_every_intervals_range(seed):
 
 
 @pytest.mark.parametrize("name, n_grid", [("ur5", 100), ("panda", 300)])
-def test_the_passes_on_the_binding_rows_are_the_passes_on_all_rows(name, n_grid):
+def test_the_passes_on_the_binding_rows_are_the_passes_on_all_rows(name, n_grid, monkeypatch):
     # a torque-limited problem (rows with offsets, many of them never binding): the same controllable sets and
     # the same path speeds from the rows that can bind as from all of them
     from pathlib import Path
@@ -126,6 +129,7 @@ def test_the_passes_on_the_binding_rows_are_the_passes_on_all_rows(name, n_grid)
                               dyn=dyn)
     (G,) = P.groups
     G.rows = problem.group_rows(G, P)
+    monkeypatch.setattr(passes, "BINDING_MIN", 0)  # pruned at any size
     kept = binding_rows(G.rows)
     assert sum(g.alpha.size for g in kept) < G.rows.alpha.size / 2
     for floors in (None, {n_grid // 2: 0.5}):  # both branches of the backward pass: lo' = 0, and lo' > 0

@@ -94,6 +94,11 @@ def _dominated(slope, icpt, z1):
 BINDING_WIDTHS = (4, 16)
 
 
+#: ... where the rows have more entries than this (fewer: the passes read them all, which costs less than pruning
+#: them at 100 grid points: 8.1 ms a torque-limited UR5 solve against 8.7).
+BINDING_MIN = 32768
+
+
 def binding_rows(R):
     """The interval rows ``R`` (:class:`armtraj.timing.rows.IntervalRows`) with only the acceleration (and torque) rows
     that can bind for some ``x`` in ``[0, cap]``: a list of groups of intervals (the passes read any), by how many
@@ -104,7 +109,10 @@ def binding_rows(R):
     upper bound ``alpha - beta x`` never lies below the smallest of the others' and whose lower bound
     ``-alpha_lo - beta x`` never above the largest (:func:`_dominated`) changes neither pass: the passes read the
     rows only through those envelopes. Typically 2 of the Panda's 70 rows an interval remain (140 with torque limits:
-    2 to 12); intervals whose ``cap`` is not finite keep all of theirs (the backward pass refuses them)."""
+    2 to 12); intervals whose ``cap`` is not finite keep all of theirs (the backward pass refuses them). Rows of
+    at most ``BINDING_MIN`` entries in all are returned as they are (one group)."""
+    if R.alpha.size <= BINDING_MIN:  # few rows: the passes' vectorised work is cheaper than the pruning
+        return [R]
     cap = np.where(np.isfinite(R.cap), R.cap, 0.0)
     beta, alpha, lo = R.beta, R.alpha, R.alpha_lo
     keep = ~_dominated(-beta, alpha, cap)  # upper bounds alpha - beta x: the smallest binds
@@ -136,12 +144,10 @@ def binding_rows(R):
 
 def _subset(R, sel, alpha, beta, alpha_lo):
     """The intervals ``sel`` (positions in ``R.idx``) of ``R`` with the rows ``(alpha, beta, alpha_lo)`` (None: no
-    offsets, ``alpha_lo`` is ``alpha``)."""
+    offsets, ``alpha_lo`` is ``alpha``): what the passes read (not ``xcap``, ``tau``, ``dqv``, ``fw``: None)."""
     if sel.size == R.idx.size and alpha is R.alpha:
         return R
-    return IntervalRows(R.idx[sel], alpha, beta, R.fv[sel], R.xvv[sel], R.cap[sel], alpha_lo,
-                        None if R.xcap is None else R.xcap[sel], None if R.tau is None else R.tau[:, sel],
-                        None if R.dqv is None else R.dqv[sel], None if R.fw is None else R.fw[sel])
+    return IntervalRows(R.idx[sel], alpha, beta, R.fv[sel], R.xvv[sel], R.cap[sel], alpha_lo)
 
 
 def _packed(M, parts):

@@ -30,10 +30,11 @@ SAFETY = 1e-10
 
 
 #: The row functions below work on blocks of intervals of at most this many entries (``(intervals, rows)``
-#: arrays: 64 kB): a temporary array of a few hundred kB or more costs a fresh allocation of memory pages each
-#: time (the C allocator returns large freed blocks to the system), which on this machine made
-#: ``a - b * x`` on 140,000 entries 20 times slower than on 8,000 entries 18 times (1.6 ms against 80 us).
-BLOCK = 8192
+#: arrays: 96 kB, below the C allocator's 128 kB for memory mapped apart): a temporary array of a few hundred kB
+#: or more costs a fresh allocation of memory pages each time (the allocator returns large freed blocks to the
+#: system), which on this machine made ``a - b * x`` on 140,000 entries 20 times slower than on 8,000 entries
+#: 18 times (1.6 ms against 80 us).
+BLOCK = 12288
 
 
 def blocks(m, width):
