@@ -54,3 +54,26 @@ def test_roots_of_finds_every_sign_change_to_the_last_bit():
     xs = scan_grid(-2.0, 3.0, 64, anchors=[0.5, 7.0])
     assert xs[0] == -2.0 and xs[-1] == 3.0 and np.all(np.diff(xs) > 0) and 0.5 in xs
     assert roots_of(lambda x: x - 0.25, 0.0, 1.0, anchors=[0.25]) == [0.25]  # on a grid point: exactly
+
+
+def test_the_batched_grids_are_the_grids_of_each_interval():
+    # scan_grids (the cruise scans of every held axis at once) gives each interval the points scan_grid gives it, in
+    # order and without repeats: random intervals at scales 1e-3 to 1e3, anchors inside, outside, on the ends,
+    # repeated, and none at all
+    from armtraj.scurve.accel_scans import scan_grid, scan_grids
+
+    rng = np.random.default_rng(41)
+    for _ in range(30):
+        R = int(rng.integers(1, 6))
+        V = 10.0 ** rng.uniform(-3, 3, R)
+        anchors = []
+        for r in range(R):
+            inside = list(rng.uniform(-V[r], V[r], int(rng.integers(0, 7))))
+            extra = [V[r], -V[r], 3.0 * V[r]] + inside[:1]  # the ends, one outside, one repeated
+            anchors.append(inside + (extra if rng.random() < 0.7 else []))
+        xs, lens = scan_grids(-V, V, 96, anchors)
+        want = [scan_grid(-v, v, 96, a) for v, a in zip(V, anchors)]
+        assert lens.tolist() == [len(g) for g in want]
+        assert xs.tolist() == np.concatenate(want).tolist()
+        for r, g in enumerate(np.split(xs, np.cumsum(lens)[:-1])):
+            assert g[0] == -V[r] and g[-1] == V[r] and np.all(np.diff(g) > 0)

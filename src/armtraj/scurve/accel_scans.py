@@ -42,6 +42,26 @@ def scan_grid(lo, hi, n, anchors=()):
     return xs[np.concatenate(([True], xs[1:] != xs[:-1]))]
 
 
+def scan_grids(lo, hi, n, anchors):
+    """:func:`scan_grid` of several intervals ``[lo[r], hi[r]]`` with their ``anchors[r]``, in one set of array
+    operations (rows padded with NaN, sorted last): ``(xs, lens)``, the grids concatenated and their lengths. Every
+    point is the same expression of the same floats as in :func:`scan_grid` (the sign of a zero aside)."""
+    lo, hi = np.asarray(lo, dtype=float)[:, None], np.asarray(hi, dtype=float)[:, None]
+    w = hi - lo
+    parts = [lo + (w * 0.5) * cosine_spacing(n), lo + w * ENDS, hi - w * ENDS]
+    kept = [[x for x in xs if a <= x <= b] for xs, a, b in zip(anchors, lo[:, 0].tolist(), hi[:, 0].tolist())]
+    m = max(map(len, kept), default=0)
+    if m:
+        xs = np.array([k + [math.nan] * (m - len(k)) for k in kept])[:, :, None]
+        d = (w * _NEAR)[:, None, :]
+        parts += (xs[:, :, 0], (xs - d).reshape(lo.size, -1), (xs + d).reshape(lo.size, -1))
+    xs = np.minimum(np.maximum(np.concatenate(parts, axis=1), lo), hi)  # (NaN stays NaN, and sorts last)
+    xs.sort(axis=1)
+    keep = ~np.isnan(xs)
+    keep[:, 1:] &= xs[:, 1:] != xs[:, :-1]
+    return xs[keep], keep.sum(axis=1)
+
+
 def bracketed_roots(fs, none, last=None):
     """``[(k, zero), ...]`` in order: where a scan brackets a root. ``fs[k]`` is zero (``zero``: the root is the point
     itself), or ``fs[k]`` and ``fs[k + 1]`` differ in sign (neither zero); pairs with an undefined value (``none``)

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from .accel_profiles import extremes, fastest_state_change, fastest_state_change_np, is_valid_profile, position_after, positions_after, ramps_through
-from .accel_scans import bracketed_roots, real_quadratic_roots, refine_root, roots_of, scan_grid
+from .accel_scans import bracketed_roots, real_quadratic_roots, refine_root, roots_of, scan_grids
 
 
 def _hold_knots(v0, a0, vf, af, A, J, T, h, at):
@@ -77,12 +77,10 @@ def _cruise_anchors(v0, a0, vf, V, extremals):
 
 def cruise_scans(problems):
     """Step 2's cruise scans of several problems ``(D, v0, a0, vf, af, V, A, J, T, extremals)`` in one batch: per
-    problem ``(xs, fs, hits)``, the grid of cruise velocities (:func:`scan_grid`, 96 points and the anchors of
+    problem ``(xs, fs, hits)``, the grid of cruise velocities (:func:`scan_grids`, 96 points and the anchors of
     :func:`_cruise_anchors`), the position residuals there (0.0 where undefined) and :func:`bracketed_roots`' brackets."""
-    grids = [scan_grid(-V, V, 96, _cruise_anchors(v0, a0, vf, V, ext))
-             for D, v0, a0, vf, af, V, A, J, T, ext in problems]
-    lens = [len(g) for g in grids]
-    X = np.concatenate(grids)
+    V = np.array([pr[5] for pr in problems])
+    X, lens = scan_grids(-V, V, 96, [_cruise_anchors(v0, a0, vf, V, ext) for D, v0, a0, vf, af, V, A, J, T, ext in problems])
     D, v0, a0, vf, af, A, J, T = np.repeat(np.array([[pr[k] for pr in problems] for k in (0, 1, 2, 3, 4, 6, 7, 8)]),
                                            lens, axis=1)  # (one repeat of every column)
     f1, s1, t11, th1, t13 = fastest_state_change_np(v0, a0, X, 0.0, A, J)
