@@ -138,3 +138,30 @@ def test_the_passes_on_the_binding_rows_are_the_passes_on_all_rows(name, n_grid,
         for got, want in ((lo2, lo), (hi2, hi), (cap2, cap)):
             np.testing.assert_array_equal(got, want)
         np.testing.assert_array_equal(forward_pass(kept, lo, hi, P, 0.0), forward_pass([G.rows], lo, hi, P, 0.0))
+
+
+def test_the_passes_a_block_of_intervals_at_a_time_are_the_passes_on_all_at_once(monkeypatch):
+    # the lines of both passes and their pruning are computed a block of intervals at a time (small temporaries):
+    # every interval's lines are its own, so the controllable sets and the speeds are the same to the bit
+    import armtraj
+    from armtraj.timing import problem, rows
+    from armtraj.timing.passes import backward_pass, forward_pass
+
+    rng = np.random.default_rng(3)
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, 5), rng.uniform(-1, 1, (5, 4)))
+    P = problem.build_problem(path, np.linspace(0.0, 1.0, 301), rng.uniform(0.5, 2, 4), rng.uniform(0.5, 3, 4))
+    (G,) = P.groups
+    G.rows = problem.group_rows(G, P)
+
+    def solve(floors):
+        lo, hi, cap = backward_pass([G.rows], P, 0.0, floors)
+        return lo, hi, cap, forward_pass([G.rows], lo, hi, P, 0.0)
+
+    for floors in (None, {150: 0.5}):
+        whole = solve(floors)
+        with monkeypatch.context() as mp:
+            for mod in (rows, passes):
+                mp.setattr(mod, "BLOCK", 64)
+            assert len(rows.blocks(300, G.rows.alpha.shape[1])) > 50
+            for got, want in zip(solve(floors), whole):
+                np.testing.assert_array_equal(got, want)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .._roots import illinois
-from .rows import IntervalRows
+from .rows import BLOCK, IntervalRows, blocks
 
 
 #: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
@@ -48,8 +48,20 @@ def _prune(slope, icpt, z0, z1, ceiling):
     A line is dropped where it lies at or above ``ceiling`` at both ends, or at
     or above the lower envelope of the two lines smallest at ``z0`` and at
     ``z1`` (checked at both ends and at their crossing: the difference is
-    convex piecewise linear). Only lines that cannot bind are dropped.
+    convex piecewise linear). Only lines that cannot bind are dropped. A block of intervals at a time
+    (:func:`armtraj.timing.rows.blocks`: small temporaries).
     """
+    M = slope.shape[0]
+    if slope.size <= BLOCK:
+        return _prune_block(slope, icpt, z0, z1, ceiling)
+    out = np.empty(slope.shape, dtype=bool)
+    for sl in blocks(M, slope.shape[1]):
+        out[sl] = _prune_block(slope[sl], icpt[sl], z0[sl], z1[sl], ceiling[sl])
+    return out
+
+
+def _prune_block(slope, icpt, z0, z1, ceiling):
+    """:func:`_prune` on one block of intervals."""
     M = slope.shape[0]
     r = np.arange(M)
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
@@ -177,20 +189,37 @@ def _backward_lines(R, P):
     group, and ``Qu``, the upper rows' ``Q`` for ``x >= lo' P - Qu`` (``cc > 0``): ``Q`` itself where no row has an
     offset (``alpha_lo`` is ``alpha``)."""
     d = P.delta[R.idx][:, None]
-    cc = 1 - 2 * d * R.beta
+    same = R.alpha_lo is R.alpha
+    m, Ra = R.beta.shape
+    if R.beta.size <= BLOCK:
+        return _backward_block(d, R.beta, R.alpha, R.alpha_lo, same, R.fv, R.xvv)
+    Rv = R.fv.shape[1]
+    Pp, Qp, P2, Q2 = np.empty((m, Ra)), np.empty((m, Ra)), np.empty((m, Ra + Rv)), np.empty((m, Ra + Rv))
+    Qu = Qp if same else np.empty((m, Ra))
+    for sl in blocks(m, Ra):  # small temporaries
+        a, b, c, e, w = _backward_block(d[sl], R.beta[sl], R.alpha[sl], R.alpha_lo[sl], same, R.fv[sl], R.xvv[sl])
+        Pp[sl], Qp[sl], P2[sl], Q2[sl] = a, b, c, e
+        if not same:
+            Qu[sl] = w
+    return Pp, Qp, P2, Q2, Qu
+
+
+def _backward_block(d, beta, alpha, alpha_lo, same, fv, xvv):
+    """:func:`_backward_lines` of one block of intervals (``same``: no offsets, ``Qu`` is ``Qp``)."""
+    cc = 1 - 2 * d * beta
     pos, neg = cc > 0, cc < 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         Pp = np.where(pos, 1 / np.where(pos, cc, 1.0), 0.0)
-        Qp = np.where(pos, 2 * d * R.alpha_lo * Pp, np.inf)  # alpha > 0, P > 0: never -inf
-        Qu = Qp if R.alpha_lo is R.alpha else np.where(pos, 2 * d * R.alpha * Pp, np.inf)
+        Qp = np.where(pos, 2 * d * alpha_lo * Pp, np.inf)  # alpha > 0, P > 0: never -inf
+        Qu = Qp if same else np.where(pos, 2 * d * alpha * Pp, np.inf)
         P2 = np.where(neg, 1 / np.where(neg, -cc, 1.0), 0.0)
-        Q2 = np.where(neg, 2 * d * R.alpha * P2, np.inf)
+        Q2 = np.where(neg, 2 * d * alpha * P2, np.inf)
     Qp[np.isnan(Qp)] = np.inf
     if Qu is not Qp:
         Qu[np.isnan(Qu)] = np.inf
     Q2[np.isnan(Q2)] = np.inf
-    P2 = np.concatenate([P2, R.fv / (1 - R.fv)], axis=1)
-    Q2 = np.concatenate([Q2, R.xvv / (1 - R.fv)], axis=1)
+    P2 = np.concatenate([P2, fv / (1 - fv)], axis=1)
+    Q2 = np.concatenate([Q2, xvv / (1 - fv)], axis=1)
     return Pp, Qp, P2, Q2, Qu
 
 
@@ -299,10 +328,13 @@ def forward_pass(rows, lo, hi, P, x0):
     gid_l, pos_l = gid.tolist(), pos.tolist()
     for R in rows:
         d = P.delta[R.idx][:, None]
-        with np.errstate(invalid="ignore", over="ignore"):
-            slope = np.concatenate([1 - 2 * d * R.beta, 1 - 1 / R.fv], axis=1)
-            icpt = np.concatenate([2 * d * R.alpha, R.xvv / R.fv], axis=1)
-        icpt = np.where(np.isnan(icpt), np.inf, icpt)
+        m, W = R.idx.size, R.beta.shape[1] + R.fv.shape[1]
+        slope, icpt = np.empty((m, W)), np.empty((m, W))
+        for sl in blocks(m, W):  # small temporaries
+            with np.errstate(invalid="ignore", over="ignore"):
+                slope[sl] = np.concatenate([1 - 2 * d[sl] * R.beta[sl], 1 - 1 / R.fv[sl]], axis=1)
+                ic = np.concatenate([2 * d[sl] * R.alpha[sl], R.xvv[sl] / R.fv[sl]], axis=1)
+            icpt[sl] = np.where(np.isnan(ic), np.inf, ic)
         parts.append((R.idx, _prune(slope, icpt, lo[R.idx], hi[R.idx], hi[R.idx + 1]), slope, icpt))
     st, S_l, I_l = _packed(M, parts)
     lo_l, hi_l, delta_l = lo.tolist(), hi.tolist(), P.delta.tolist()
@@ -373,10 +405,11 @@ def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
     d2 = 2 * delta
-    for al, be in zip(R.alpha_lo[k].tolist(), R.beta[k].tolist()):
-        v = (1 - d2 * be) * xi - d2 * al
-        if v > low:
-            low = v
+    with np.errstate(invalid="ignore", over="ignore"):
+        v = (1 - d2 * R.beta[k]) * xi - d2 * R.alpha_lo[k]  # the same float arithmetic as row by row
+    v = v[v > low]  # (not NaN)
+    if v.size:
+        low = float(v.max())
     if not low < y:
         return y, z
     a, b = low, y
