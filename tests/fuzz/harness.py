@@ -425,11 +425,11 @@ def _topp_run(p):
 
 # --- blended paths through waypoints (issue 21) ---
 
-#: Share of the blended problems whose path is also timed, per blend kind: every problem's path is checked for its
-#: deviation at every waypoint (cheap), and these are timed by time_optimal and checked for their limits between
-#: samples too. Their cost is the library's: time_optimal on a blended path took 1.6 s on average on a circular
-#: blend (heavy-tailed: 0.01 s to 23 s a problem, grids up to 2e4 points; 60 problems) and 0.74 s on a smooth one
-#: (0.04 s to 18 s; 86 problems), where the path and its deviation check take about 6 ms.
+#: Share of the blended problems also timed at the automatic grid, per blend kind (every one is timed on its uniform
+#: grid): their cost is the library's, time_optimal choosing and refining its grid on a blended path: 1.21 s on
+#: average on a circular blend and 1.42 s on a smooth one (heavy-tailed: 0.01 s to 23 s a problem, grids up to 2e4
+#: points; 108 and 179 problems, ``--fraction 0.1 --share-scale 5``, the machine under load), where the path, its
+#: deviation check and its uniform-grid timing and check take about 0.04 s.
 BLEND_TIMED = {"circular": 0.02, "smooth": 0.04}
 #: Every blended problem is timed on a uniform grid of ``n_grid`` points drawn from this range (its upper end
 #: excluded): 0.01-0.1 s a problem (the limits hold between grid points whatever the grid).
