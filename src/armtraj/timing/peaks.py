@@ -40,21 +40,24 @@ EXCHANGE_RTOL = 0.5 * SAFETY
 def _ratios(G, P, x, u):
     """Signed ``q' sqrt(x) / vmax`` and ``(q' u + q'' x) / amax`` at the group's samples, side by side:
     ``(m, S, 2 n)``, velocity first; with torque or tool limits, their ratios after them
-    (:meth:`armtraj.timing.dynamic.DynamicLimits.ratios`)."""
+    (:meth:`armtraj.timing.dynamic.DynamicLimits.ratios`). Computed component by component (memory ``(C, m, S)``,
+    the joint-major order of the group's ``q'`` and ``q''``: each operation runs over contiguous samples) and
+    returned as the view ``(m, S, C)``."""
     m, S, n = G.dq.shape
     f = fractions(S)[None, :]
     i = G.idx
     xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)  # x(s) is linear in s
     extra = 0 if P.dyn is None else P.dyn.n_torque + P.dyn.tool.size
-    g = np.empty((m, S, 2 * n + extra))
-    np.multiply(G.dq, np.sqrt(xs)[..., None], out=g[..., :n])
-    g[..., :n] /= P.vmax
-    np.multiply(G.dq, u[i, None, None], out=g[..., n:2 * n])
-    g[..., n:2 * n] += G.ddq * xs[..., None]
-    g[..., n:2 * n] /= P.amax
+    g = np.empty((2 * n + extra, m, S))
+    dq, ddq = G.dq.transpose(2, 0, 1), G.ddq.transpose(2, 0, 1)  # (n, m, S)
+    np.multiply(dq, np.sqrt(xs)[None], out=g[:n])
+    g[:n] /= P.vmax[:, None, None]
+    np.multiply(dq, u[i][None, :, None], out=g[n:2 * n])
+    g[n:2 * n] += ddq * xs[None]
+    g[n:2 * n] /= P.amax[:, None, None]
     if extra:
-        g[..., 2 * n:] = P.dyn.ratios(G.feat, xs, np.broadcast_to(u[i, None], xs.shape))
-    return g
+        g[2 * n:] = np.moveaxis(P.dyn.ratios(G.feat, xs, np.broadcast_to(u[i, None], xs.shape)), -1, 0)
+    return g.transpose(1, 2, 0)
 
 
 def straddling(P, idx, S):
