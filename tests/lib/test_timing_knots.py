@@ -83,6 +83,25 @@ def test_detected_knots_of_a_knotless_spline_are_its_knots(kind, seed):
     P = build_problem(KnotlessPath(sp), grid, np.full(n, 2.0 / scale), np.full(n, 5.0 / scale**2))
     assert P.knots is not None
     np.testing.assert_allclose(P.knots, x[1:-1], rtol=0, atol=1e-9 * scale)
+    if kind == "hermite":  # q'' jumps at every knot: found to the float, the first one read on the right piece
+        np.testing.assert_array_equal(P.knots, x[1:-1])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_knot_on_a_sample_is_found_to_the_float(seed):
+    # knots at samples of the uniform grid (each interval's 2**LEVEL + 1 samples) and between them: every one
+    # found exactly (a bracket starting or ending on a sample a float beside the knot is moved off its side)
+    rng = np.random.default_rng(40 + seed)
+    N, n = int(rng.integers(20, 200)), 3
+    scale = 10.0 ** rng.uniform(-2, 2)
+    grid = np.linspace(0.0, scale, N)
+    h = (grid[1] - grid[0]) / 8
+    at = np.sort(rng.choice(np.arange(16, 8 * (N - 1) - 16), 3, replace=False))
+    x = np.unique(np.concatenate([[0.0, scale], at * h, rng.uniform(0.1, 0.9, 2) * scale]))
+    m = x.size
+    sp = CubicHermiteSpline(x, rng.uniform(-1, 1, (m, n)), rng.uniform(-1, 1, (m, n)) / scale)
+    P = build_problem(KnotlessPath(sp), grid, np.full(n, 2.0 / scale), np.full(n, 5.0 / scale**2))
+    np.testing.assert_array_equal(P.knots, x[1:-1])
 
 
 def test_no_knots_are_found_on_a_single_cubic():
