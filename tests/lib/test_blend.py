@@ -398,9 +398,11 @@ def test_repr_is_short_and_says_what_the_path_is():
 
 
 def dense_times(motion, per=16):
-    """``per`` samples in every interval between the breakpoints of every part, the breakpoints included."""
+    """``per`` samples in every interval between the breakpoints of every part, the breakpoints and the floats either
+    side of them included (where the path's knots are: each side reads its own piece)."""
     b = motion.breakpoints
-    return np.unique(np.concatenate([np.linspace(a, c, per + 1) for a, c in zip(b[:-1], b[1:])]))
+    near = np.clip(np.concatenate([np.nextafter(b, -np.inf), np.nextafter(b, np.inf)]), b[0], b[-1])
+    return np.unique(np.concatenate([np.linspace(a, c, per + 1) for a, c in zip(b[:-1], b[1:])] + [near]))
 
 
 @pytest.mark.parametrize("kind", KINDS)
