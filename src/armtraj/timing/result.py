@@ -55,7 +55,8 @@ class TimeOptimal(TrajectoryLike):
         (tighten-and-solve rounds after the first solve), ``tightened`` (intervals
         whose limits were lowered at the constraint points), ``prior_points``
         (constraint points added before the first solve near sharp velocity peaks),
-        ``knots_found`` (knots found on a path that names none), ``n_grid``,
+        ``rests_refined`` (solves again with the intervals around a rest-to-rest interval divided,
+        :func:`armtraj.timing.solve._rest_to_rest`), ``knots_found`` (knots found on a path that names none), ``n_grid``,
         ``grid`` (``"uniform"`` or ``"auto"``); for ``"auto"``: ``grid_error`` (the
         estimated distance of ``tf`` from the grid-converged duration, relative),
         ``grid_rtol``, ``grid_solves``, ``knots_on_grid``, ``dips_refined`` (near stops refined away,
