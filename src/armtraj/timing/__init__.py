@@ -69,7 +69,7 @@ above 1e-9 on 32 samples per interval and both sides of every knot;
 
 **The grid.** With ``n_grid`` given, the grid is uniform (as toppra's, for a
 comparison on nearly the same grid) with the path's knots on it: the point
-within 0.3 spacings of a knot moved just right of it, the other knots added
+within 0.3 spacings of a knot moved onto it, the other knots added
 (:func:`armtraj.timing.grid.snapped`), so that no constant ``s''`` must hold the limits on both
 sides of a jump of ``q''``. By default (``n_grid=None``) it is chosen: the
 path's knots on it, refined until the duration is estimated within ``grid_rtol``
