@@ -165,3 +165,23 @@ def test_the_passes_a_block_of_intervals_at_a_time_are_the_passes_on_all_at_once
             assert len(rows.blocks(300, G.rows.alpha.shape[1])) > 50
             for got, want in zip(solve(floors), whole):
                 np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("n_grid", [40, 600])
+def test_the_backward_pass_reads_only_what_its_case_needs(n_grid):
+    # with lo' = 0 everywhere (sdf = 0, no floors) the backward pass builds only P, Q and each interval's smallest
+    # Q2: the same numbers as the full lines' (a block at a time at 600 points, at once at 40)
+    import armtraj
+    from armtraj.timing import problem
+    from armtraj.timing.passes import _backward_lines
+
+    rng = np.random.default_rng(5)
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, 5), rng.uniform(-1, 1, (5, 6)))
+    P = problem.build_problem(path, np.linspace(0.0, 1.0, n_grid), rng.uniform(0.5, 2, 6), rng.uniform(0.5, 3, 6))
+    (G,) = P.groups
+    R = problem.group_rows(G, P)
+    full, fast = _backward_lines(R, P, full=True), _backward_lines(R, P, full=False)
+    np.testing.assert_array_equal(fast[0], full[0])
+    np.testing.assert_array_equal(fast[1], full[1])
+    np.testing.assert_array_equal(fast[3], full[3].min(axis=1))
+    assert fast[2] is None and fast[4] is None

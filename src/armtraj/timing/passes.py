@@ -184,40 +184,48 @@ def _infeasible(msg, i, grid):
     return ValueError(f"{msg} at grid index {i} (s = {grid[i]:.6g})")
 
 
-def _backward_lines(R, P):
+def _backward_lines(R, P, full=True):
     """``x <= hi' P + Q`` (``cc > 0``, the lower rows) and ``x <= Q2 - lo' P2`` (``cc < 0`` and velocity rows) of one
     group, and ``Qu``, the upper rows' ``Q`` for ``x >= lo' P - Qu`` (``cc > 0``): ``Q`` itself where no row has an
-    offset (``alpha_lo`` is ``alpha``)."""
+    offset (``alpha_lo`` is ``alpha``). ``full=False`` (``lo' = 0`` everywhere): ``(P, Q, None, Q2min, None)``, only
+    the smallest ``Q2`` of each interval ``(m,)``."""
     d = P.delta[R.idx][:, None]
     same = R.alpha_lo is R.alpha
     m, Ra = R.beta.shape
     if R.beta.size <= BLOCK:
-        return _backward_block(d, R.beta, R.alpha, R.alpha_lo, same, R.fv, R.xvv)
+        return _backward_block(d, R.beta, R.alpha, R.alpha_lo, same, R.fv, R.xvv, full)
     Rv = R.fv.shape[1]
-    Pp, Qp, P2, Q2 = np.empty((m, Ra)), np.empty((m, Ra)), np.empty((m, Ra + Rv)), np.empty((m, Ra + Rv))
-    Qu = Qp if same else np.empty((m, Ra))
+    Pp, Qp = np.empty((m, Ra)), np.empty((m, Ra))
+    P2, Q2 = (np.empty((m, Ra + Rv)), np.empty((m, Ra + Rv))) if full else (None, np.empty(m))
+    Qu = Qp if same or not full else np.empty((m, Ra))
     for sl in blocks(m, Ra):  # small temporaries
-        a, b, c, e, w = _backward_block(d[sl], R.beta[sl], R.alpha[sl], R.alpha_lo[sl], same, R.fv[sl], R.xvv[sl])
-        Pp[sl], Qp[sl], P2[sl], Q2[sl] = a, b, c, e
-        if not same:
+        a, b, c, e, w = _backward_block(d[sl], R.beta[sl], R.alpha[sl], R.alpha_lo[sl], same, R.fv[sl], R.xvv[sl],
+                                        full)
+        Pp[sl], Qp[sl], Q2[sl] = a, b, e
+        if full:
+            P2[sl] = c
+        if Qu is not Qp:
             Qu[sl] = w
-    return Pp, Qp, P2, Q2, Qu
+    return Pp, Qp, P2, Q2, (Qu if full else None)
 
 
-def _backward_block(d, beta, alpha, alpha_lo, same, fv, xvv):
+def _backward_block(d, beta, alpha, alpha_lo, same, fv, xvv, full=True):
     """:func:`_backward_lines` of one block of intervals (``same``: no offsets, ``Qu`` is ``Qp``)."""
     cc = 1 - 2 * d * beta
     pos, neg = cc > 0, cc < 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         Pp = np.where(pos, 1 / np.where(pos, cc, 1.0), 0.0)
         Qp = np.where(pos, 2 * d * alpha_lo * Pp, np.inf)  # alpha > 0, P > 0: never -inf
-        Qu = Qp if same else np.where(pos, 2 * d * alpha * Pp, np.inf)
+        Qu = Qp if same or not full else np.where(pos, 2 * d * alpha * Pp, np.inf)
         P2 = np.where(neg, 1 / np.where(neg, -cc, 1.0), 0.0)
         Q2 = np.where(neg, 2 * d * alpha * P2, np.inf)
     Qp[np.isnan(Qp)] = np.inf
     if Qu is not Qp:
         Qu[np.isnan(Qu)] = np.inf
     Q2[np.isnan(Q2)] = np.inf
+    if not full:  # the smallest of the rows' and the velocity rows' Q2
+        q2 = np.minimum(Q2.min(axis=1, initial=np.inf), (xvv / (1 - fv)).min(axis=1, initial=np.inf))
+        return Pp, Qp, None, q2, None
     P2 = np.concatenate([P2, fv / (1 - fv)], axis=1)
     Q2 = np.concatenate([Q2, xvv / (1 - fv)], axis=1)
     return Pp, Qp, P2, Q2, Qu
@@ -236,11 +244,13 @@ def backward_pass(rows, P, xf, floors=None):
     """
     grid = P.grid
     N, M = grid.size, grid.size - 1
-    lines = [_backward_lines(R, P) for R in rows]
+    fast = xf == 0.0 and not floors  # lo' = 0 all the way: only P, Q and the smallest Q2 per interval are read
+    lines = [_backward_lines(R, P, full=not fast) for R in rows]
     cap, capz = np.empty(M), np.empty(M)
     for R, (_, _, _, Q2, _) in zip(rows, lines):
         cap[R.idx] = R.cap
-        capz[R.idx] = np.minimum(R.cap, Q2.min(axis=1))  # with lo' = 0 the bounds Q2 - lo' P2 are fixed
+        # with lo' = 0 the bounds Q2 - lo' P2 are fixed
+        capz[R.idx] = np.minimum(R.cap, Q2 if fast else Q2.min(axis=1))
     if not np.all(np.isfinite(capz)):
         i = int(np.flatnonzero(~np.isfinite(capz))[0])
         raise _infeasible("the path does not move (q' = q'' = 0 in every joint), so its path speed is unbounded,",
@@ -254,7 +264,7 @@ def backward_pass(rows, P, xf, floors=None):
     hi = [0.0] * N
     lo[-1] = hi[-1] = xf
     h, l = xf, xf
-    if xf == 0.0 and not floors:  # lo' = 0 all the way: only the rows x <= hi' P + Q that can bind for hi' in [0, capz_{i+1}]
+    if fast:  # lo' = 0 all the way: only the rows x <= hi' P + Q that can bind for hi' in [0, capz_{i+1}]
         H = np.append(capz[1:], xf)
         parts = [(R.idx, _prune(Pp, Qp, np.zeros(R.idx.size), H[R.idx], capz[R.idx]), Pp, Qp)
                  for R, (Pp, Qp, _, _, _) in zip(rows, lines)]
