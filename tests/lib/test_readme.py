@@ -1,5 +1,6 @@
-"""The README a newcomer reads: its layout table names every module, and its library example runs."""
+"""The README a newcomer reads: its layout table names every module, its examples run, and the library needs what it says."""
 
+import ast
 import re
 
 import numpy as np
@@ -100,3 +101,50 @@ def test_the_real_arms_and_waypoints_example_runs_and_holds(monkeypatch):
     _, qd, qdd = jerky.evaluate(t)
     jerk = np.abs(np.diff(qdd, axis=0)) / np.diff(t)[:, None]
     assert jerk.max() <= 50.0 * (1 + 1e-6) and np.abs(qd).max() <= 1.0 * (1 + 1e-9)
+
+
+
+def _imports(nodes, out, skip_type_checking=True):
+    """The top-level package of every absolute import in ``nodes`` (statements), into ``out``: through ``if`` and
+    ``try`` blocks, not into functions, classes or an ``if TYPE_CHECKING:`` block."""
+    for node in nodes:
+        if isinstance(node, ast.Import):
+            out += [a.name.split(".")[0] for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0:
+            out.append(node.module.split(".")[0])
+        elif isinstance(node, ast.If) and not (isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING"):
+            _imports(node.body + node.orelse, out)
+        elif isinstance(node, ast.Try):
+            _imports(node.body + [s for h in node.handlers for s in h.body] + node.orelse + node.finalbody, out)
+    return out
+
+
+def test_the_library_needs_numpy_scipy_and_sympy_only():
+    """The README: the library itself needs numpy, scipy and sympy only; matplotlib for plotting; its comparisons with
+    its peers (``ruckig_duration``, ``toppra_reference``, ``to_pinocchio``) import Ruckig, toppra or pinocchio when
+    called. The package's requirements say so, no library module imports anything else when it is imported, and every
+    import of another package inside a function is plotting's or a peer comparison's."""
+    import sys
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    name = lambda req: re.match(r"[A-Za-z0-9_.-]+", req).group(0).lower()  # noqa: E731
+    assert {name(r) for r in project["dependencies"]} == {"numpy", "scipy", "sympy"}
+    assert {name(r) for r in project["optional-dependencies"]["plot"]} == {"matplotlib"}
+    core = {"numpy", "scipy", "sympy", "armtraj"} | set(sys.stdlib_module_names)
+    # where a function may import another package: plotting, the peers' comparisons, and the test of whether a
+    # path is a toppra path (False without toppra)
+    allowed = {("plotting.py", "matplotlib"), ("timing/peers.py", "toppra"), ("interfaces.py:_is_toppra_path", "toppra"),
+               ("scurve/__init__.py:ruckig_duration", "ruckig"), ("scurve/__init__.py:_ruckig_solver", "ruckig"),
+               ("dynamics.py:to_pinocchio", "pinocchio")}
+    src = ROOT / "src" / "armtraj"
+    modules = [p for p in sorted(src.rglob("*.py")) if not p.relative_to(src).as_posix().startswith("paper/")]
+    assert len(modules) > 50
+    for path in modules:
+        rel = path.relative_to(src).as_posix()
+        tree = ast.parse(path.read_text())
+        assert set(_imports(tree.body, [])) <= core, rel
+        for fn in (n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))):
+            inner = [n for n in ast.walk(fn) if isinstance(n, (ast.Import, ast.ImportFrom))]
+            for pkg in set(_imports(inner, [])) - core:
+                assert (rel, pkg) in allowed or (f"{rel}:{fn.name}", pkg) in allowed, f"{rel}: {fn.name} imports {pkg}"
