@@ -341,7 +341,7 @@ def robot_function(robot: Robot, what: str) -> Callable:
         size = math.prod(lead)
         out = np.empty((math.prod(shape), size))
         flat = [a.reshape(size) if isinstance(a, np.ndarray) else a for a in args]
-        if scalar is not None and size <= SCALAR_MAX:  # a few samples: plain floats, sample by sample
+        if scalar is not None and 0 < size <= SCALAR_MAX:  # a few samples: plain floats, sample by sample
             cols = [a.tolist() if isinstance(a, np.ndarray) else [a] * size for a in flat]
             vals = np.array([scalar(*row) for row in zip(*cols)], dtype=float).reshape(size, -1)
             out[written] = vals[:, written].T

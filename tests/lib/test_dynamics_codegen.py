@@ -128,6 +128,15 @@ def test_a_few_samples_as_plain_floats_are_the_arrays_results(size, monkeypatch)
     assert np.array_equal(floats[1], np.swapaxes(floats[1], -1, -2))  # M still exactly symmetric
 
 
+def test_no_samples_give_empty_results():
+    robot = puma560()
+    z = np.zeros((0, robot.n))
+    links = robot.inertials
+    assert dynamics.inverse_dynamics(robot, links, z, z, z).shape == (0, robot.n)
+    assert dynamics.mass_matrix(robot, links, z).shape == (0, robot.n, robot.n)
+    assert dynamics.path_torque_coefficients(robot, links, z, z, z).shape == (0, 3, robot.n)
+
+
 def test_code_needing_more_than_sin_cos_and_sqrt_stays_on_arrays():
     import sympy as sp
 
