@@ -48,3 +48,26 @@ def test_check_motion_verdict_does_not_depend_on_units(seed, space, time):
     np.testing.assert_allclose(check.scale[:3] / [space, space / time, space / time**2],
                                check_motion(armtraj.trapezoid(p0, pf, vmax, amax), start=(p0, 0.0), target=(pf, 0.0),
                                             vmax=vmax, amax=amax, continuity=2).scale[:3], rtol=1e-9)
+
+
+def test_a_motion_with_exact_pieces_is_checked_and_a_fitted_one_refused():
+    # the README: check_motion takes a motion with exact polynomial pieces (a generator's; time_optimal's along a
+    # polynomial path), and refuses one whose to_ppoly() is only a fit (time_optimal along an IK path)
+    rng = np.random.default_rng(41)
+    vmax, amax = rng.uniform(0.5, 2.0, size=(2, 2))
+    points = rng.normal(size=(3, 2))
+    timed = armtraj.time_optimal(armtraj.spline_through([0.0, 1.0, 2.0], points), vmax, amax, n_grid=60)
+    check = armtraj.check_motion(timed, start=(points[0], 0.0), target=(points[-1], 0.0), vmax=vmax, amax=amax,
+                                 continuity=1, limit_rtol=1e-9)
+    assert check.ok, check.failures
+    # a time-optimal motion runs at a limit somewhere: that limit just below its peak is broken
+    k = int(np.argmax(check.limit_ratio[:2]))  # 0: velocity, 1: acceleration (the largest over the axes)
+    ratio = check.limit_ratio[k]
+    assert ratio > 1 - 1e-6
+    tighter = armtraj.check_motion(timed, **{("vmax", "amax")[k]: (vmax, amax)[k] * ratio * (1 - 1e-6)}, continuity=1)
+    assert any(f.startswith(("velocity", "acceleration")[k] + " limit exceeded") for f in tighter.failures)
+    arm = armtraj.articulated(0.3, 0.3, 0.3)
+    along = armtraj.time_optimal(armtraj.joint_path(arm, armtraj.straight_path([0.2, 0.01, 0.7], [0.2, 0.1, 0.6])),
+                                 1.0, 1.0, n_grid=60)
+    with pytest.raises(ValueError, match=r"traj is not piecewise polynomial in time \(its to_ppoly\(\) is a fit"):
+        armtraj.check_motion(along, vmax=1.0)
