@@ -98,3 +98,23 @@ def test_scalar_function_refuses_code_that_needs_more_than_sqrt():
     with pytest.raises(RuntimeError, match=r"owner: generated code uses \['sin'\]; only sqrt is provided"):
         _codegen.scalar_function(sp.lambdify((x,), sp.sin(x), "numpy"), "owner")
     assert _codegen.scalar_function(sp.lambdify((x,), sp.sqrt(x), "numpy"))(4.0) == math.sqrt(4.0)
+
+
+def test_the_cache_lives_where_the_readme_says(tmp_path, monkeypatch):
+    # ~/.cache/armtraj, or $XDG_CACHE_HOME/armtraj; ARMTRAJ_CACHE_DIR moves it; ARMTRAJ_CACHE=0 turns it off
+    for name in ("ARMTRAJ_CACHE_DIR", "XDG_CACHE_HOME", "ARMTRAJ_CACHE"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert _codegen.cache_dir() == tmp_path / "home" / ".cache" / "armtraj"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert _codegen.cache_dir() == tmp_path / "xdg" / "armtraj"
+    monkeypatch.setattr(_codegen, "_MEMO", {})
+    f = _codegen.keyed_lambdify(_key("xdg"), lambda: ((x,), 5 * x - 1))
+    assert f(2.0) == 9.0 and any(p.is_file() for p in (tmp_path / "xdg" / "armtraj").rglob("*"))
+    monkeypatch.setenv("ARMTRAJ_CACHE_DIR", str(tmp_path / "moved"))
+    assert _codegen.cache_dir() == tmp_path / "moved"
+    monkeypatch.setenv("ARMTRAJ_CACHE", "0")
+    assert _codegen.cache_dir() is None
+    monkeypatch.setattr(_codegen, "_MEMO", {})
+    assert _codegen.keyed_lambdify(_key("off"), lambda: ((x,), 2 * x))(3.0) == 6.0
+    assert not (tmp_path / "moved").exists()  # nothing written with the cache off
