@@ -208,14 +208,12 @@ DYNAMIC_AMAX, TOOL_SPEED = 30.0, 0.5
 
 
 def _pinocchio_dynamics(file, robot):
-    """pinocchio's ``rnea`` on the same URDF, with the bodies off the chain (the Panda's fingers) massless and
-    locked, as ``inv_dyn(q, qd, qdd)`` for toppra."""
+    """pinocchio's ``rnea`` on the same URDF, with the joints off the chain (the Panda's fingers) locked at neutral
+    (their bodies carried, as armtraj's chain carries them held at zero), as ``inv_dyn(q, qd, qdd)`` for toppra."""
     import pinocchio as pin
 
     model = pin.buildModelFromUrdf(str(URDF / file))
     off = [j for j in range(1, model.njoints) if model.names[j] not in robot.joint_names]
-    for j in off:
-        model.inertias[j] = pin.Inertia.Zero()
     if off:
         model = pin.buildReducedModel(model, off, pin.neutral(model))
     data = model.createData()
