@@ -319,3 +319,27 @@ def test_the_fit_pieces_are_scipys_quintic_hermite_pieces_built_at_once(seed):
         np.testing.assert_allclose(d(t[:-1]), y[:-1], rtol=0, atol=tol)  # each piece's left end
         right = [BPoly(d.c[:, i:i + 1], t[i:i + 2])(t[i + 1]) for i in range(t.size - 1)]  # the piece itself
         np.testing.assert_allclose(np.array(right), y[1:], rtol=0, atol=tol)  # at its right end
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_toppra_path_is_read_as_a_path_and_timed_as_the_same_scipy_spline(seed):
+    # the README: toppra paths are read as a GeometricPath by as_path, and time_optimal takes them
+    ta = pytest.importorskip("toppra", reason="toppra is in requirements.txt", exc_type=ImportError)
+    from scipy.interpolate import CubicSpline
+
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(-3, 3) + np.cumsum(np.r_[0.0, rng.uniform(0.5, 1.5, int(rng.integers(2, 6)))])
+    y = rng.normal(size=(x.size, int(rng.integers(1, 5))))
+    theirs = ta.SplineInterpolator(x, y)
+    path = as_path(theirs)
+    assert isinstance(path, GeometricPath) and (path.t0, path.tf, path.n_axes) == (x[0], x[-1], y.shape[1])
+    s = np.sort(rng.uniform(x[0], x[-1], 41))
+    for k, ours in enumerate(path.evaluate(s)):
+        np.testing.assert_array_equal(ours, theirs(s, k))  # q, q', q'': toppra's own
+    vmax, amax = rng.uniform(0.5, 2.0, (2, y.shape[1]))
+    timed = armtraj.time_optimal(theirs, vmax, amax, n_grid=120)
+    same = armtraj.time_optimal(CubicSpline(x, y), vmax, amax, n_grid=120)  # toppra's spline is scipy's not-a-knot
+    assert timed.tf == pytest.approx(same.tf, rel=1e-3)
+    q, qd, qdd = timed.evaluate(np.linspace(timed.t0, timed.tf, 2001))
+    assert np.all(np.abs(qd) <= vmax * (1 + 1e-9)) and np.all(np.abs(qdd) <= amax * (1 + 1e-9))
+    np.testing.assert_allclose(q[[0, -1]], y[[0, -1]], rtol=0, atol=1e-12 * np.abs(y).max())
