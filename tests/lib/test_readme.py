@@ -142,9 +142,32 @@ def test_the_library_needs_numpy_scipy_and_sympy_only():
     assert len(modules) > 50
     for path in modules:
         rel = path.relative_to(src).as_posix()
-        tree = ast.parse(path.read_text())
+        text = path.read_text()
+        named = set(re.findall(r"^\s*(?:import|from)\s+([A-Za-z_][A-Za-z0-9_]*)", text, flags=re.M))
+        if named <= core:
+            continue  # every import statement names the standard library, numpy, scipy, sympy or armtraj
+        tree = ast.parse(text)
         assert set(_imports(tree.body, [])) <= core, rel
         for fn in (n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))):
             inner = [n for n in ast.walk(fn) if isinstance(n, (ast.Import, ast.ImportFrom))]
             for pkg in set(_imports(inner, [])) - core:
                 assert (rel, pkg) in allowed or (f"{rel}:{fn.name}", pkg) in allowed, f"{rel}: {fn.name} imports {pkg}"
+
+
+def test_every_dotted_armtraj_name_in_the_readme_is_there():
+    """Each ``armtraj.a.b`` the README's text and examples name resolves as written (attribute by attribute, a
+    submodule imported where it is one), so a reader who types it finds it."""
+    import importlib
+
+    import armtraj
+
+    text = README.split("<!-- benchmark results: written by benchmarks/bench.py -->", 1)[0]
+    names = sorted(set(re.findall(r"\barmtraj(?:\.[A-Za-z_][A-Za-z0-9_]*)+", text)))
+    assert len(names) > 20
+    for name in names:
+        obj, parts = armtraj, name.split(".")
+        for i, part in enumerate(parts[1:], start=1):
+            if not hasattr(obj, part) and isinstance(obj, type(armtraj)):
+                importlib.import_module(".".join(parts[: i + 1]))  # a submodule not imported yet
+            assert hasattr(obj, part), f"the README names {name}, but {'.'.join(parts[:i])} has no {part!r}"
+            obj = getattr(obj, part)
