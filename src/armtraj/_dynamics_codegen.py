@@ -204,6 +204,38 @@ def _entries(what, n, links, screws, g0, symbols, program):
     raise AssertionError(what)
 
 
+def fold_zeros(built: tuple, zero: tuple) -> tuple:
+    """``(args, entries, assignments)`` (:func:`_build`) with the arguments at the positions ``zero`` set to 0.
+
+    Each assignment in turn: a product with a zero factor vanishes, a zero term leaves its sum, and an
+    assignment that becomes a number or a copy of a name is substituted where it is used; the assignments no
+    entry needs any more are dropped. The same function of the other arguments (up to the order of a sum's
+    remaining terms), with less arithmetic: a URDF's links carry their centres of mass on one axis and diagonal
+    inertias, the arms no armature (the UR5's torque coefficients: about half the operations).
+    """
+    if not zero:
+        return built
+    import sympy as sp
+
+    args, entries, assignments = built
+    reps = {args[i]: sp.Integer(0) for i in zero}
+    code = []
+    for sym, expr in assignments:
+        e = sp.sympify(expr).xreplace(reps)
+        if e.is_Number or e.is_Symbol:
+            reps[sym] = e
+        else:
+            code.append((sym, e))
+    entries = [sp.sympify(e).xreplace(reps) for e in entries]
+    need = set().union(*(_free(e) for e in entries))
+    kept = []
+    for sym, e in reversed(code):
+        if sym in need:
+            kept.append((sym, e))
+            need |= e.free_symbols
+    return args, entries, kept[::-1]
+
+
 def lambdify_program(args: tuple, entries: list, assignments: list) -> Callable:
     """``sympy.lambdify(args, entries, "numpy", cse=...)`` with the recursion's own straight-line code as the CSE.
 
@@ -319,8 +351,11 @@ def _scalar(fn: Callable) -> Callable | None:
 
 
 @lru_cache(maxsize=64)
-def robot_function(robot: Robot, what: str) -> Callable:
+def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
     """``f(lead, *args) -> (*lead, n)`` or ``(*lead, n, n)``: the generated code of ``_build(robot, what)``.
+
+    ``zero``: positions in ``args`` of constants (gravity, parameters, inertials) that the caller passes as exactly
+    zero: they are folded into the code (:func:`fold_zeros`), which then ignores those arguments.
 
     Assembled here for arguments whose leading shape is known (the generic assembly of
     :func:`armtraj._codegen.cached_entries` asks every one of the ~10 n scalar parameters
@@ -328,7 +363,8 @@ def robot_function(robot: Robot, what: str) -> Callable:
     """
     n = robot.n
     shape = (n, n) if what == "M" else (3, n) if what == "path" else (n,)
-    raw = _generated(f"{_DERIVATION}|{what}|{robot._key}", lambda: _build(robot, what))
+    key = f"{_DERIVATION}|{what}|{robot._key}" + (f"|zero {','.join(map(str, zero))}" if zero else "")
+    raw = _generated(key, lambda: fold_zeros(_build(robot, what), zero))
     k = len(shape)
     # M's strict lower triangle is a copy of its upper one (the same expressions), made once after the chunks
     below, above = np.tril_indices(n, -1) if what == "M" else (np.array([], dtype=int),) * 2

@@ -218,6 +218,16 @@ def _joint_arrays(robot, **arrays):
     return [c for block in cols for c in block], lead
 
 
+def _function(robot, what, cols, consts):
+    """``f(lead)``: the generated ``what`` on the joint columns ``cols`` and the constants ``consts`` (gravity, the
+    robot's parameters and its links' inertials), with the constants that are exactly zero folded into the code
+    (:func:`armtraj._dynamics_codegen.robot_function`'s ``zero``: a URDF's centres of mass on an axis, its
+    diagonal inertias and zero armatures drop up to half the arithmetic)."""
+    zero = tuple(len(cols) + i for i, v in enumerate(consts) if v == 0)
+    fn = robot_function(robot, what, zero)
+    return lambda lead: fn(lead, *cols, *consts)
+
+
 def _gravity(g):
     arr = _validate.array(g, "g")
     if arr.shape != (3,):
@@ -258,7 +268,7 @@ def inverse_dynamics(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: n
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q, qd=qd, qdd=qdd)
-    return robot_function(robot, "tau")(lead, *cols, *_gravity(g), *p, *P)
+    return _function(robot, "tau", cols, [*_gravity(g), *p, *P])(lead)
 
 
 def mass_matrix(robot: Robot, inertials: Inertials, q: npt.ArrayLike) -> np.ndarray:
@@ -289,7 +299,7 @@ def mass_matrix(robot: Robot, inertials: Inertials, q: npt.ArrayLike) -> np.ndar
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q)
-    return robot_function(robot, "M")(lead, *cols, *p, *P)
+    return _function(robot, "M", cols, [*p, *P])(lead)
 
 
 def gravity(robot: Robot, inertials: Inertials, q: npt.ArrayLike, g: npt.ArrayLike = GRAVITY) -> np.ndarray:
@@ -319,7 +329,7 @@ def gravity(robot: Robot, inertials: Inertials, q: npt.ArrayLike, g: npt.ArrayLi
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q)
-    return robot_function(robot, "g")(lead, *cols, *_gravity(g), *p, *P)
+    return _function(robot, "g", cols, [*_gravity(g), *p, *P])(lead)
 
 
 def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
@@ -349,7 +359,7 @@ def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.Array
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q, qd=qd)
-    return robot_function(robot, "h")(lead, *cols, *p, *P)
+    return _function(robot, "h", cols, [*p, *P])(lead)
 
 
 def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLike, dq: npt.ArrayLike,
@@ -395,7 +405,7 @@ def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLik
     """
     p, P = _check(robot, inertials)
     cols, lead = _joint_arrays(robot, q=q, dq=dq, ddq=ddq)
-    return robot_function(robot, "path")(lead, *cols, *_gravity(g), *p, *P)
+    return _function(robot, "path", cols, [*_gravity(g), *p, *P])(lead)
 
 
 # --- the dynamics methods of every robot ----------------------------------------------------------

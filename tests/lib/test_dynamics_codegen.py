@@ -159,3 +159,30 @@ def test_link_transforms_that_are_not_the_robots_frames_are_refused():
     links = dynamics.Inertials(mass=[1.0, 1.0], com=np.zeros((2, 3)), inertia=np.array([np.eye(3)] * 2))
     with pytest.raises(ValueError, match="'reordered': its link transforms do not multiply to its frames"):
         dynamics.gravity(arm, links, [0.1, 0.2])
+
+
+@pytest.mark.parametrize("what", ["tau", "path", "M"])
+def test_constants_folded_at_zero_give_the_generic_codes_results(what):
+    # inertials with exact zeros (a URDF's centres of mass on an axis, diagonal inertias, no armature) and gravity
+    # along z: the code with those zeros folded in (dynamics._function) against the generic code given the zeros
+    robot = puma560()
+    rng = np.random.default_rng(3)
+    n = robot.n
+    com = np.zeros((n, 3))
+    com[:, 2] = rng.uniform(-0.2, 0.2, n)
+    inertia = np.zeros((n, 3, 3))
+    inertia[:, [0, 1, 2], [0, 1, 2]] = rng.uniform(0.2, 0.3, (n, 3))  # the triangle inequality holds
+    links = dynamics.Inertials(mass=rng.uniform(0.5, 5.0, n), com=com, inertia=inertia)
+    q, qd, qdd = (rng.uniform(-2.0, 2.0, (40, n)) for _ in range(3))
+    arrays = {"tau": (q, qd, qdd), "path": (q, qd, qdd), "M": (q,)}[what]
+    cols = [np.ascontiguousarray(c) for a in arrays for c in a.T]
+    consts = ([] if what == "M" else [0.0, 0.0, -9.81]) + [*robot.params.values(), *links._parameters]
+    zero = tuple(len(cols) + i for i, v in enumerate(consts) if v == 0)
+    assert len(zero) > len(consts) // 3  # the zeros are there to fold
+    folded = gen.robot_function(robot, what, zero)((40,), *cols, *consts)
+    generic = gen.robot_function(robot, what)((40,), *cols, *consts)
+    np.testing.assert_allclose(folded, generic, rtol=1e-13, atol=1e-13 * np.abs(generic).max())
+    # fewer operations: the folded code is shorter
+    assert len(inspect.getsource(gen._generated(f"{gen._DERIVATION}|{what}|{robot._key}|zero "
+                                                f"{','.join(map(str, zero))}", None))) < \
+        len(inspect.getsource(gen._generated(f"{gen._DERIVATION}|{what}|{robot._key}", None)))
