@@ -356,6 +356,18 @@ def forward_pass(rows, lo, hi, P, x0):
     x = [0.0] * N
     xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
     y = _reach(lines(0), hi_l[1], lo_l[1], xi)[0]
+    with np.errstate(invalid="ignore", over="ignore"):  # once for every _lookahead (a few us each time)
+        y = _forward_loop(N, x, xi, y, (st, S_l, I_l, lines), (lo_l, hi_l, delta_l), (rows, gid_l, pos_l))
+    x[N - 1] = y
+    return np.array(x)
+
+
+def _forward_loop(N, x, xi, y, packed, sets, owners):
+    """:func:`forward_pass`'s greedy steps and look-aheads from ``x_0 = xi``, ``x_1 = y``: fills ``x[1 : N - 1]``
+    and returns ``x_{N-1}``."""
+    st, S_l, I_l, lines = packed
+    lo_l, hi_l, delta_l = sets
+    rows, gid_l, pos_l = owners
     for i in range(N - 2):
         # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
         z = up = hi_l[i + 2]
@@ -372,8 +384,7 @@ def forward_pass(rows, lo, hi, P, x0):
                               (lines(i + 1), hi_l[i + 2], lo_l[i + 2]))
         x[i + 1] = xi = y
         y = z
-    x[N - 1] = y
-    return np.array(x)
+    return y
 
 
 def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
@@ -415,11 +426,8 @@ def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
     R, k = owner
     low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
     d2 = 2 * delta
-    with np.errstate(invalid="ignore", over="ignore"):
-        v = (1 - d2 * R.beta[k]) * xi - d2 * R.alpha_lo[k]  # the same float arithmetic as row by row
-    v = v[v > low]  # (not NaN)
-    if v.size:
-        low = float(v.max())
+    v = (1 - d2 * R.beta[k]) * xi - d2 * R.alpha_lo[k]  # as row by row (under forward_pass's errstate)
+    low = float(np.max(v, where=v > low, initial=low))  # the largest above low (not NaN), else low
     if not low < y:
         return y, z
     a, b = low, y
