@@ -60,4 +60,9 @@ def main(cache_dir: str = "_build/.jupyter_cache") -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(*sys.argv[1:]))
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cache_dir", nargs="?", default="_build/.jupyter_cache",
+                    help="jupyter-cache directory, relative to the repository root (default _build/.jupyter_cache)")
+    sys.exit(main(ap.parse_args().cache_dir))

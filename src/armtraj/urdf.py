@@ -434,7 +434,7 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     limits and inertials:
 
     - :attr:`Robot.limits`: ``q_min``, ``q_max`` from ``<limit lower upper>`` (a joint
-      without both, and every continuous joint, is unlimited: ``-inf``, ``inf``); ``vmax``
+      with neither, and every continuous joint, is unlimited: ``-inf``, ``inf``); ``vmax``
       and ``effort`` from ``<limit velocity effort>``, but ``None`` (unknown) unless every
       joint gives a positive value: URDF's default of 0 means "not given", not "cannot
       move". ``amax`` and ``jmax`` are ``None``: URDF has no field for them;

@@ -729,7 +729,7 @@ def main(argv=None) -> int:
     ap.add_argument("--fraction", type=float, default=None,
                     help="each kind's default count times this (e.g. 0.1 for a tenth of make fuzz); not with --n")
     ap.add_argument("--kinds", default="", help="comma-separated kinds (prefixes match), default every default kind")
-    ap.add_argument("--all", action="store_true", help="every kind, the blended paths (blend_through/*) too")
+    ap.add_argument("--all", action="store_true", help="every kind, those not in the default run too (today every kind is in it)")
     ap.add_argument("--share-scale", type=float, default=1.0,
                     help="time this many times the blend kinds' automatic-grid share (BLEND_TIMED), to measure its "
                          "heavy-tailed cost on more problems: the estimate still weighs it by the default share")

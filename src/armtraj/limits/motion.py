@@ -119,8 +119,10 @@ def check_motion(
 
     Parameters
     ----------
-    traj : Trajectory
-        The motion.
+    traj : Trajectory or TrajectoryLike
+        The motion: an armtraj :class:`Trajectory`, or any motion whose
+        ``to_ppoly()`` is exact (a time-optimal motion along a polynomial
+        path); a fitted one (along an IK path) is refused.
     start, target : tuple, optional
         ``(p,)``, ``(p, v)`` or ``(p, v, a)``, each a number or ``(n_axes,)``
         (units, units/s, units/s^2); ``None`` does not check that end.
@@ -151,7 +153,9 @@ def check_motion(
     Raises
     ------
     ValueError
-        If ``traj`` is not a :class:`Trajectory`, a state or limit has the
+        If ``traj`` is neither a :class:`Trajectory` nor a motion with exact
+        polynomial pieces (a fitted one: check its samples with
+        :func:`check_limits` instead), a state or limit has the
         wrong shape or is not finite, a tolerance is negative or not finite,
         or ``continuity`` is not 0-3.
 
@@ -170,7 +174,8 @@ def check_motion(
         traj, fit_error = as_pieces(traj)  # exact pieces where the motion has them (time-optimal along a spline)
         if fit_error != 0.0:
             raise ValueError(f"traj is not piecewise polynomial in time (its to_ppoly() is a fit, within "
-                             f"{fit_error:.2g}), so its limits cannot be checked exactly")
+                             f"{fit_error:.2g}), so its limits cannot be checked exactly; check its samples "
+                             f"instead: check_limits(traj.at_rate(hz), ...)")
     if not isinstance(traj, Trajectory):
         raise ValueError(f"traj must be an armtraj Trajectory or a motion with exact polynomial pieces "
                          f"(TrajectoryLike), got {type(traj).__name__}")

@@ -329,7 +329,8 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     Returns
     -------
     TimeOptimal, JerkLimited or JerkJoined
-        ``tf`` is the minimum duration (s); ``timed(t)``, ``timed.evaluate(t)``,
+        ``tf`` is the duration (s): the minimum on the grid, within ``grid_rtol``
+        of the grid-converged one on the automatic grid; ``timed(t)``, ``timed.evaluate(t)``,
         ``timed.s(t)`` evaluate it; ``timed.info`` says how it was found
         (:class:`TimeOptimal`). With ``effort`` or ``tool_speed`` also
         ``info["binding"]`` ``(N - 1,)``: per grid interval the limit kind with the
