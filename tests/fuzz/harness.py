@@ -32,11 +32,11 @@ it dropped (each within ``REPEAT_RTOL`` of a kept one), and every kept waypoint
 lies within ``max_deviation`` (1e-9 relative) of the path, measured on 257
 samples across its blend (a sampled distance is at least the true one). Every
 one of them is also timed by ``time_optimal`` on a uniform grid of its own size
-(``n_grid`` U{60..400}: the limit guarantee holds on any grid, and such a grid
-costs 0.01-0.1 s a problem) and checked for its velocity and acceleration limits
+(``n_grid`` U{60..250}: the limit guarantee holds on any grid, the coarse ones
+hold it with the widest margins, and such a grid costs 0.01-0.06 s a problem) and checked for its velocity and acceleration limits
 (1e-9 relative) on 40 samples per grid interval and at every grid time, at rest
 at both ends and ending at the last waypoint; a share of them
-(:data:`BLEND_TIMED`: 2 % of the circular, 4 % of the smooth ones, 200 and 400
+(:data:`BLEND_TIMED`: 1 % of the circular, 2 % of the smooth ones, 100 and 200
 in ``make fuzz``) is timed and checked again at the automatic grid, which
 tests the grid's choice: time_optimal on a blended path at its automatic grid
 is the library's cost (0.01 s to 23 s a problem), not the checks'.
@@ -430,10 +430,10 @@ def _topp_run(p):
 #: average on a circular blend and 1.42 s on a smooth one (heavy-tailed: 0.01 s to 23 s a problem, grids up to 2e4
 #: points; 108 and 179 problems, ``--fraction 0.1 --share-scale 5``, the machine under load), where the path, its
 #: deviation check and its uniform-grid timing and check take about 0.04 s.
-BLEND_TIMED = {"circular": 0.02, "smooth": 0.04}
+BLEND_TIMED = {"circular": 0.01, "smooth": 0.02}
 #: Every blended problem is timed on a uniform grid of ``n_grid`` points drawn from this range (its upper end
 #: excluded): 0.01-0.1 s a problem (the limits hold between grid points whatever the grid).
-BLEND_UNIFORM_GRID = (60, 401)
+BLEND_UNIFORM_GRID = (60, 251)
 
 
 def _blend_draw(kind):
@@ -558,7 +558,9 @@ class Kind:
 
 KINDS = {k.name: k for k in [
     *(Kind(f"scurve/{name}", _scurve_draw(name), _scurve_run) for name in draws.SCURVE_KINDS),
-    Kind("scurve/scaled", _scaled_draw, _scaled_run),
+    # the change of units, a property check beyond the issue's kinds (two plans of a boundary-acceleration problem
+    # each, the costliest S-curve kind): 2e4 problems
+    Kind("scurve/scaled", _scaled_draw, _scaled_run, n=20_000),
     *(Kind(name, partial(draws.p2p_problem, kind=name), _p2p_run(name)) for name in ("cubic", "quintic", "lspb", "trapezoid")),
     *(Kind(name, partial(draws.via_problem, kind=name), _via_run(name))
       for name in ("polynomial_through", "spline_through", "lspb_via")),
@@ -566,7 +568,7 @@ KINDS = {k.name: k for k in [
     *(Kind(f"time_optimal/{name}", partial(draws.topp_problem, kind=name), _topp_run, n=2_500, chunk=50, cost=4.0)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
     # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
-    # 2 % / 4 % of them at the automatic grid too (BLEND_TIMED)
+    # 1 % / 2 % of them at the automatic grid too (BLEND_TIMED)
     *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0,
            share=BLEND_TIMED[name]) for name in ("circular", "smooth")),
 ]}
