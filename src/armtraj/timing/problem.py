@@ -467,7 +467,12 @@ def _torque_data(G, P, d, f, fa, extra):
     sa, sb, sc = dyn.torque_coefficients(G.feat)  # (m, S + 1, n) at every sample
     fs = fractions(G.feat.shape[1])
     straddle = straddling(P, G.idx, G.feat.shape[1])
-    marg = [bump_margins(v, straddle) for v in (sa + 2 * fs[None, :, None] * d[:, None, None] * sb, sb, sc)]
+    n = a.shape[-1]
+    vals = np.empty(sa.shape[:-1] + (3 * n,))  # the three side by side: one call, elementwise the same
+    vals[..., :n] = sa + 2 * fs[None, :, None] * d[:, None, None] * sb
+    vals[..., n:2 * n], vals[..., 2 * n:] = sb, sc
+    both = bump_margins(vals, straddle)
+    marg = [both[..., :n], both[..., n:2 * n], both[..., 2 * n:]]
     if extra is not None:
         marg = [np.concatenate([v, _extra_margins(v, extra)], axis=1) for v in marg]
     e = P.tau_t[G.idx][:, None, None] * dyn.effort
