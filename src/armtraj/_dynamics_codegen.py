@@ -350,6 +350,18 @@ def _scalar(fn: Callable) -> Callable | None:
                               fn.__defaults__)
 
 
+def _zero_d(flat: list, last: dict) -> list:
+    """``flat`` with its constants (gravity, parameters, inertials: every entry not an array) as 0-d arrays: numpy
+    multiplies an array by one in about 0.9 of the time it takes with a Python float (no weak-scalar promotion to
+    resolve; the same float64 arithmetic). ``last`` holds the previous call's: the same constants are converted once."""
+    key = tuple(None if isinstance(a, np.ndarray) else a for a in flat)
+    got = last.get(key)
+    if got is None:
+        last.clear()
+        got = last[key] = [None if a is None else np.array(a, dtype=float) for a in key]
+    return [a if g is None else g for a, g in zip(flat, got)]
+
+
 @lru_cache(maxsize=64)
 def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
     """``f(lead, *args) -> (*lead, n)`` or ``(*lead, n, n)``: the generated code of ``_build(robot, what)``.
@@ -372,6 +384,7 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
     written = np.setdiff1d(np.arange(math.prod(shape)), below).tolist()
 
     scalar = _scalar(raw)
+    last = {}  # the last call's constants as 0-d arrays (_zero_d)
 
     def numeric(lead, *args):
         size = math.prod(lead)
@@ -384,9 +397,7 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
             out[below] = out[above]
             m = len(lead)
             return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
-        # the constants as 0-d arrays: numpy multiplies an array by one in 3/4 of the time it takes with a Python
-        # float (no weak-scalar promotion to resolve), the same float64 arithmetic
-        flat = [a if isinstance(a, np.ndarray) else np.array(a, dtype=float) for a in flat]
+        flat = _zero_d(flat, last)
         for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
             part = slice(start, start + _CHUNK)
             entries = raw(*(a[part] if a.ndim else a for a in flat))
