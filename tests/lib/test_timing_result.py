@@ -3,6 +3,7 @@
 References: the motion's own evaluate (s(t) then q(s), Pham & Pham eq. 1) on seeded random problems.
 """
 
+import json
 import numpy as np
 import pytest
 
@@ -155,3 +156,33 @@ def test_evaluate_at_a_knot_time_reads_the_interval_and_the_piece_to_its_right(s
             timed.x[i][:, None]
         np.testing.assert_allclose(before, left, rtol=1e-6, atol=1e-9 * float(amax.max()))
         assert max((np.abs(qdd) / amax).max(), (np.abs(before) / amax).max()) <= 1 + 1e-9
+
+
+def test_the_end_state_is_exact_however_long_the_motion():
+    # make fuzz (seed 0): a circular blend at the 1e-3 scale that nearly stalls, tf = 3.3e8 s; its last interval's
+    # duration read from absolute times (resolved to 6e-8 s there) left s'(tf) = u * 6e-8, a joint velocity of 2e-8
+    # of vmax at tf where the motion is at rest. At tf the end state itself: at rest, at the path's end.
+    from pathlib import Path
+
+    from armtraj.blend import blend_through
+
+    p = json.loads((Path(__file__).parent / "data" / "blend_long_motion.json").read_text())
+    path = blend_through(np.asarray(p["points"]), p["max_deviation"], kind=p["kind"])
+    timed = time_optimal(path, np.asarray(p["vmax"]), np.asarray(p["amax"]), n_grid=p["n_grid"])
+    assert timed.tf > 1e6 * (timed.times[-1] - timed.times[-2])  # the case: tf far above the last interval
+    q, qd, _ = timed.evaluate(np.array([timed.tf]))
+    assert np.all(qd == 0.0)
+    assert np.array_equal(q[0], path.evaluate(np.array([path.tf]))[0][0])
+    s, sd, _ = timed.s(timed.tf)
+    assert s == timed.grid[-1] and sd == 0.0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_end_state_is_the_requested_end_speed(seed):
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(4, 3))
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, 4), pts)
+    sdf = float(rng.uniform(0.005, 0.02))  # within what the limits can reach at the end
+    timed = time_optimal(path, 2.0, 5.0, n_grid=80, sdf=sdf)
+    s, sd, _ = timed.s(timed.tf)
+    assert s == path.tf and sd == pytest.approx(sdf, rel=1e-12)

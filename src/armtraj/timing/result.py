@@ -138,6 +138,11 @@ class TimeOptimal(TrajectoryLike):
         inside = np.where(i + 2 < self.grid.size, np.nextafter(self.grid[i + 1], -np.inf), self.grid[i + 1])
         s = np.clip(self.grid[i] + sd_i * tau + 0.5 * u * tau**2, self.grid[i], np.maximum(inside, self.grid[i]))
         sd = np.maximum(sd_i + u * tau, 0.0)  # s'' = u is constant on the interval
+        # at tf the end state itself: the last interval's tau is read from absolute times, rounded at their scale
+        # (a motion of 3e8 s resolves 6e-8 s there), which would leave s' = u * (that rounding) instead of sdf
+        end = t1 >= self.times[-1]
+        if end.any():
+            s, sd = np.where(end, self.grid[-1], s), np.where(end, np.sqrt(self.x[-1]), sd)
         if scalar:
             return float(s[0]), float(sd[0]), float(u[0])
         return s, sd, u.copy()
