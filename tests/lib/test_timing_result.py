@@ -158,18 +158,19 @@ def test_evaluate_at_a_knot_time_reads_the_interval_and_the_piece_to_its_right(s
         assert max((np.abs(qdd) / amax).max(), (np.abs(before) / amax).max()) <= 1 + 1e-9
 
 
-def test_the_end_state_is_exact_however_long_the_motion():
-    # make fuzz (seed 0): a circular blend at the 1e-3 scale that nearly stalls, tf = 3.3e8 s; its last interval's
-    # duration read from absolute times (resolved to 6e-8 s there) left s'(tf) = u * 6e-8, a joint velocity of 2e-8
-    # of vmax at tf where the motion is at rest. At tf the end state itself: at rest, at the path's end.
+@pytest.mark.parametrize("n_grid", [60, 121, 200])
+def test_the_end_state_is_exact(n_grid):
+    # make fuzz (seed 0): a circular blend at the 1e-3 scale that stalled at n_grid 121 (tf = 3.3e8 s, fixed in
+    # solve._rest_to_rest); its last interval's duration read from absolute times (resolved to 6e-8 s there) left
+    # s'(tf) = u * 6e-8, a joint velocity of 2e-8 vmax at tf. At tf the end state itself: at rest, at the path's end
+    # (the last interval's law, sd_i + u tau, is zero only to rounding on any motion).
     from pathlib import Path
 
     from armtraj.blend import blend_through
 
     p = json.loads((Path(__file__).parent / "data" / "blend_long_motion.json").read_text())
     path = blend_through(np.asarray(p["points"]), p["max_deviation"], kind=p["kind"])
-    timed = time_optimal(path, np.asarray(p["vmax"]), np.asarray(p["amax"]), n_grid=p["n_grid"])
-    assert timed.tf > 1e6 * (timed.times[-1] - timed.times[-2])  # the case: tf far above the last interval
+    timed = time_optimal(path, np.asarray(p["vmax"]), np.asarray(p["amax"]), n_grid=n_grid)
     q, qd, _ = timed.evaluate(np.array([timed.tf]))
     assert np.all(qd == 0.0)
     assert np.array_equal(q[0], path.evaluate(np.array([path.tf]))[0][0])

@@ -114,6 +114,19 @@ def test_a_blend_filling_one_interval_before_a_stop_is_not_left_at_rest(problem,
         assert np.all(timed.x[at] == 0.0)
 
 
+def test_a_blend_nearly_at_rest_over_one_interval_does_not_stall():
+    # make fuzz (seed 0): at n_grid 121 one interval ran from x = 3.3e-24 to rest, 3.3e8 s of a motion the automatic
+    # grid times in 31 s (x at rest to rounding is rest for _rest_to_rest: REST_RTOL)
+    p = json.loads((DATA.parent / "blend_long_motion.json").read_text())
+    path = armtraj.blend_through(np.asarray(p["points"]), p["max_deviation"], kind=p["kind"])
+    vmax, amax = np.asarray(p["vmax"]), np.asarray(p["amax"])
+    auto = armtraj.time_optimal(path, vmax, amax)
+    for n_grid in (121, 60, 250):
+        timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
+        assert _motion_failures(timed, path, vmax, amax) == []
+        assert timed.tf < 10 * auto.tf, (n_grid, timed.tf, auto.tf)  # coarse grids are slower, never by 1e7
+
+
 def test_rest_to_rest_marks_the_intervals_around_an_unforced_stop_only():
     x = np.array([0.0, 2.0, 1.0, 0.0, 0.0, 3.0, 0.0])
     hi = np.array([0.0, 5.0, 4.0, 2.0, 0.0, 3.0, 0.0])
@@ -121,6 +134,10 @@ def test_rest_to_rest_marks_the_intervals_around_an_unforced_stop_only():
     assert sel.tolist() == [False, True, True, True, True, False]  # interval 3 and DIP_REACH before, 1 after
     assert _rest_to_rest(x, np.where(x > 0, hi, 0.0)) is None  # both ends forced to rest: _between_stops' case
     assert _rest_to_rest(np.array([0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0])) is None
+    # a speed at rounding level of the controllable one is rest; an unbounded point never is
+    near = _rest_to_rest(np.array([0.0, 1.0, 1e-30, 1e-30, 1.0]), np.array([0.0, 5.0, 1.0, 1.0, 5.0]))
+    assert near is not None and near[2]
+    assert _rest_to_rest(np.array([0.0, 1.0, 1e-30, 1e-30, 1.0]), np.array([0.0, 5.0, 1e-15, np.inf, 5.0])) is None
 
 
 @settings(max_examples=20, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))

@@ -66,10 +66,15 @@ def _between_stops(P, x0, xf):
 #: Solves at most of :func:`_timed_on_grid` with the intervals around a rest-to-rest interval divided (:func:`_rest_to_rest`).
 REST_ROUNDS = 4
 
+#: ... and a grid point whose ``x`` is at most this fraction of the largest controllable one there is at rest for it
+#: (a speed 1e-6 of the one allowed at both ends of an interval all but stalls the motion).
+REST_RTOL = 1e-12
+
 
 def _rest_to_rest(x, hi):
-    """The intervals to divide (bools ``(N - 1,)``) around every interval the solve leaves from rest to rest where a
-    speed was controllable at one of its ends (``hi > 0``), or None if there is none.
+    """The intervals to divide (bools ``(N - 1,)``) around every interval the solve leaves from rest to rest (or
+    within ``REST_RTOL`` of it) where a speed was controllable at one of its ends (``hi > 0``), or None if there is
+    none.
 
     Such an interval takes infinite time (one constant ``s''`` from rest stays at rest). It arises beside a stop
     (a cusp, or the path's end at ``sdf = 0``) after a tightly curved blend that fills about one grid interval:
@@ -78,7 +83,9 @@ def _rest_to_rest(x, hi):
     after it, and the greedy forward pass takes it (3 % of random circular blends at 100 to 1000 uniform grid
     points). Divided into ``DIP_SPLIT``, the blend's intervals are short enough (``2 Delta beta`` four times
     smaller) for the rows to allow a speed there; the intervals within ``DIP_REACH`` of the stop are divided."""
-    rest = (x[:-1] == 0.0) & (x[1:] == 0.0) & ((hi[:-1] > 0.0) | (hi[1:] > 0.0))
+    # at rest, or so near it that the interval all but stalls (x = 3e-24 took 3.3e8 s)
+    still = (x == 0.0) | ((x <= REST_RTOL * hi) & np.isfinite(hi))
+    rest = still[:-1] & still[1:] & ((hi[:-1] > 0.0) | (hi[1:] > 0.0))
     if not rest.any():
         return None
     sel = np.zeros(rest.size, dtype=bool)
