@@ -40,7 +40,8 @@ bench: $(STAMP)
 ## samples, continuity) and compared with Ruckig (every S-curve) and toppra (every time-optimal problem): 1e5 per
 ## generator and kind, 1e4 time-optimal, 1e4 per blend kind (blend_through circular and smooth: every path's ends and
 ## deviation at every waypoint checked, every path timed by time_optimal on a uniform grid of U{60..250} points and
-## 1 % / 2 % of them at the automatic grid too, limits checked between samples; the change-of-units S-curve kind 2e4)
+## 1 % / 2 % of them at the automatic grid too, limits checked between samples; 2e4 of the change-of-units and of the
+## phase- and un-synchronised S-curve kinds)
 ## (FUZZ_N sets the count per kind, FUZZ_FRACTION scales every kind's default, FUZZ_SEED the seed, FUZZ_ARGS passes
 ## more, e.g. --kinds, --jobs), on every CPU; failing inputs go to tests/fuzz/failures.json, which make test replays.
 ## Its cost, measured without running it all: every kind prints its CPU seconds and their estimate at the default

@@ -557,7 +557,10 @@ class Kind:
 
 
 KINDS = {k.name: k for k in [
-    *(Kind(f"scurve/{name}", _scurve_draw(name), _scurve_run) for name in draws.SCURVE_KINDS),
+    # 1e5 of each of the kinds (rest, velocity, acceleration, outside, min_duration) and of the slice with
+    # high limits; 2e4 of each synchronisation beside the default (phase, none: the interface's options)
+    *(Kind(f"scurve/{name}", _scurve_draw(name), _scurve_run, n=20_000 if name in ("phase", "none") else 100_000)
+      for name in draws.SCURVE_KINDS),
     # the change of units, a property check beyond the kinds (two plans of a boundary-acceleration problem
     # each, the costliest S-curve kind): 2e4 problems
     Kind("scurve/scaled", _scaled_draw, _scaled_run, n=20_000),
@@ -726,7 +729,8 @@ def replay(path: str) -> list[dict]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=float, default=float(os.environ.get("FUZZ_N", 0)) or None,
-                    help="problems per kind (default: 1e5 per generator and kind, 1e4 for time_optimal; FUZZ_N)")
+                    help="problems per kind (default: 1e5 per generator and kind, 2e4 of scurve phase, none and "
+                         "scaled, 1e4 for time_optimal and per blend kind; FUZZ_N)")
     ap.add_argument("--seed", type=int, default=int(os.environ.get("FUZZ_SEED", 0)))
     ap.add_argument("--fraction", type=float, default=None,
                     help="each kind's default count times this (e.g. 0.1 for a tenth of make fuzz); not with --n")
