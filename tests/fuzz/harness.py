@@ -153,7 +153,15 @@ def _scurve_run(problem):
     kwargs = {k: p[k] for k in ("t0", "v0", "vf", "a0", "af", "sync")}
     if p.get("min_duration") is not None:
         kwargs["min_duration"] = p["min_duration"]
-    traj = armtraj.scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], **kwargs)
+    try:
+        traj = armtraj.scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], **kwargs)
+    except ValueError as exc:
+        # the issue asks for every problem Ruckig solves: where Ruckig finds no trajectory either (a brake from an
+        # acceleration far beyond amax at a tiny jerk that leaves the velocity hundreds of times beyond vmax), the
+        # refusal is both planners', counted apart; where Ruckig solves it, a failure
+        if "not covered" in str(exc) and _ruckig(p, p.get("min_duration")) is None:
+            raise Refused(f"Ruckig finds no trajectory either; ours: {str(exc)[:160]}") from None
+        raise
     target = (p["pf"], p["vf"], p["af"])
     failures = []
     if p["sync"] == "none":

@@ -269,3 +269,16 @@ def test_the_estimate_weighs_the_costly_share_by_its_default_share():
     assert harness.estimate(one)[1] == np.inf  # one sample says nothing about the spread
     plain = harness.Tally("cubic", count=250, seconds=2.0)
     assert harness.estimate(plain) == (pytest.approx(2.0 / 250 * harness.KINDS["cubic"].n, rel=1e-12), 0.0)
+
+
+def test_a_problem_ruckig_cannot_solve_either_is_a_refusal_not_a_failure():
+    # make fuzz (seed 0, session 10): a brake from a0 = 2.8 amax at a tiny jerk; Ruckig's step 1 fails on it too
+    entry = next(e for e in json.loads((Path(harness.__file__).parent / "regressions.json").read_text())
+                 if e["kind"] == "scurve/outside" and "Ruckig finds no trajectory" in e["note"])
+    assert harness._ruckig(entry["problem"]) is None
+    failures, measures = harness.run_one(harness.KINDS["scurve/outside"], entry["problem"])
+    assert failures == [] and "Ruckig finds no trajectory either" in measures["refused"]
+    # the same problem with its start inside the limits: both solve it, and ours passes every check
+    solvable = dict(entry["problem"], a0=[0.0, 0.0, 0.0])
+    assert harness._ruckig(solvable) is not None
+    assert harness.run_one(harness.KINDS["scurve/outside"], solvable)[0] == []
