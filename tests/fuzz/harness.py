@@ -301,7 +301,8 @@ def _via_run(kind):
         tol = STATE_RTOL
         if kind == "polynomial_through":
             # the paper's single polynomial (Sec. VI-A) is ill-conditioned in the number of points; its contract is
-            # to miss its constraints by at most POLY_RTOL of the points' size, else to refuse and name spline_through
+            # to miss its constraints by at most POLY_RTOL of the points' size on each axis, else to refuse and name
+            # spline_through (check_motion's scale of the end states alone would hold it to more than it promises)
             from armtraj.via import POLY_RTOL
 
             tol = POLY_RTOL
@@ -315,6 +316,15 @@ def _via_run(kind):
             traj, cont = armtraj.spline_through(times, pts), 3
         else:
             traj, cont = armtraj.lspb_via(times, pts, p["amax"]), 2
+        if kind == "polynomial_through":  # its promise: every constraint within POLY_RTOL of the points' size on its axis
+            failures, _ = motion_failures(traj, continuity=cont)
+            size = np.abs(pts).max(axis=0)
+            _, v, _ = traj.evaluate(times[[0, -1]])
+            miss = np.maximum(np.abs(traj(times) - pts).max(axis=0), np.abs(v).max(axis=0) * (times[-1] - times[0]))
+            for i in np.flatnonzero(miss > tol * size):
+                failures.append(f"misses a constraint on axis {i} by {miss[i]:.3g} (positions, or end velocities times "
+                                f"the duration), beyond POLY_RTOL of the points' size {size[i]:.3g} there")
+            return failures, {"duration": traj.duration}
         failures, scale = motion_failures(traj, start=(pts[0], 0.0), target=(pts[-1], 0.0), state_rtol=tol,
                                           amax=p.get("amax"), continuity=cont)
         if kind != "lspb_via":  # exact through every waypoint at its time (Craig's blends miss them by design)

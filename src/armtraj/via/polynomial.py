@@ -23,7 +23,8 @@ def _polynomial_system(n_way: int):
     return derived(f"poly_A.{n_way}"), derived(f"poly_b.{n_way}")
 
 
-#: polynomial_through refuses when it misses a path point by more than this, relative to the points' size,
+#: polynomial_through refuses when it misses a path point by more than this, relative to the points' size on
+#: that axis (axes may be in different units),
 POLY_RTOL = 1e-6
 
 
@@ -57,7 +58,7 @@ def polynomial_through(
     points, end velocities times the duration) and refuses (``ValueError``,
     with the numbers) when the miss exceeds ``POLY_RTOL`` or the bound of the
     evaluation error between the points exceeds ``POLY_EVAL_RTOL``, both
-    relative to the size of the points. The remedy the paper recommends,
+    relative to the size of the points on each axis. The remedy the paper recommends,
     and the message names, is the piecewise cubic :func:`spline_through`.
 
     Parameters
@@ -117,15 +118,15 @@ def polynomial_through(
     traj = Trajectory._from_local([float(times[0]), float(times[-1])], local[None], "polynomial", {})
     # the returned motion itself at its constraints, evaluated as the user evaluates it: converting to powers of
     # t - t0 rounds again, so the miss promised (POLY_RTOL of the points' size) is measured on what the user gets
-    miss = max(miss, _constraint_miss(traj, times, pts, v0, vf))
+    miss = np.maximum(miss, _constraint_miss(traj, times, pts, v0, vf))
     _refuse_a_miss(miss, size, c.shape[0] - 1, m, cond)
-    traj.info.update({"degree": c.shape[0] - 1, "condition_number": cond, "miss": miss})
+    traj.info.update({"degree": c.shape[0] - 1, "condition_number": cond, "miss": float(miss.max())})
     return traj
 
 
-def _solved(times, pts, v0, vf) -> tuple[np.ndarray, float, float, float]:
+def _solved(times, pts, v0, vf) -> tuple[np.ndarray, float, np.ndarray, np.ndarray]:
     """Coefficients ``c`` ``(deg + 1, n)`` in ``s = (t - t0) / T`` (lowest power first), the condition number, the
-    miss of the constraints and their size; a ``ValueError`` where the conditioning makes the polynomial meaningless."""
+    miss of the constraints and their size, both per axis ``(n,)``; a ``ValueError`` where the conditioning makes the polynomial meaningless."""
     m = pts.shape[0]
     T = times[-1] - times[0]
     s = (times[1:-1] - times[0]) / T
@@ -138,9 +139,9 @@ def _solved(times, pts, v0, vf) -> tuple[np.ndarray, float, float, float]:
     if not math.isfinite(cond) or cond * _EPS > 0.1:  # numerically singular: no digit left
         raise ValueError(f"{_ill_conditioned(deg, m, cond)}; use spline_through (one cubic per interval) instead")
     c = np.linalg.solve(A, b)  # (deg + 1, n), lowest power of s first
-    size = float(np.abs(b).max())  # the points and the end velocities times T: the rows of b
+    size = np.abs(b).max(axis=0)  # per axis: the points and the end velocities times T (the rows of b)
     # predicted rounding of evaluating sum c_k s^k on [0, 1] (Higham: ~ deg * eps * sum |c_k|)
-    amplification = float(np.abs(c).sum(axis=0).max()) / max(size, _TINY)
+    amplification = float((np.abs(c).sum(axis=0) / np.maximum(size, _TINY)).max())
     if deg * amplification * _EPS > POLY_EVAL_RTOL:
         raise ValueError(
             f"{_ill_conditioned(deg, m, cond)}: its coefficients are {amplification:.3g} times larger than the points, so "
@@ -148,7 +149,7 @@ def _solved(times, pts, v0, vf) -> tuple[np.ndarray, float, float, float]:
         )
     # the polynomial at its own constraints (positions, and end velocities times T), evaluated in
     # floating point: a backward-stable solve leaves only the rounding of evaluating it
-    miss = float(np.abs(A @ c - b).max())
+    miss = np.abs(A @ c - b).max(axis=0)
     _refuse_a_miss(miss, size, deg, m, cond)
     return c, cond, miss, size
 
@@ -163,20 +164,24 @@ def _in_powers_of_t(c: np.ndarray, T: float) -> np.ndarray:
     return stretched(c[::-1], np.arange(deg, -1, -1), T, "polynomial_through", "times[-1] - times[0]").T
 
 
-def _constraint_miss(traj: Trajectory, times: np.ndarray, pts: np.ndarray, v0, vf) -> float:
-    """Largest miss of ``traj`` at its constraints: positions at the path points, and the end velocities times the
-    duration (units of the points)."""
+def _constraint_miss(traj: Trajectory, times: np.ndarray, pts: np.ndarray, v0, vf) -> np.ndarray:
+    """Largest miss of ``traj`` at its constraints per axis ``(n,)``: positions at the path points, and the end
+    velocities times the duration (units of the points)."""
     p, v, _ = traj.evaluate(times)
     T = times[-1] - times[0]
-    return max(float(np.abs(p - pts).max()), float(max(np.abs(v[0] - v0).max(), np.abs(v[-1] - vf).max())) * T)
+    return np.maximum(np.abs(p - pts).max(axis=0), np.maximum(np.abs(v[0] - v0), np.abs(v[-1] - vf)) * T)
 
 
-def _refuse_a_miss(miss: float, size: float, deg: int, m: int, cond: float) -> None:
-    """A ``ValueError`` where the polynomial misses its constraints by more than ``POLY_RTOL`` of their size."""
-    if miss > POLY_RTOL * size:
+def _refuse_a_miss(miss: np.ndarray, size: np.ndarray, deg: int, m: int, cond: float) -> None:
+    """A ``ValueError`` where the polynomial misses its constraints on an axis by more than ``POLY_RTOL`` of their size
+    on that axis (``miss``, ``size``: ``(n,)``)."""
+    over = miss > POLY_RTOL * size
+    if over.any():
+        i = int(np.argmax(np.where(over, miss / np.maximum(size, _TINY), -np.inf)))
         raise ValueError(
-            f"{_ill_conditioned(deg, m, cond)}: it misses its constraints by {miss:.3g} (positions, or end velocities "
-            f"times the duration), more than {POLY_RTOL:g} of the points' size {size:.3g}; use spline_through instead"
+            f"{_ill_conditioned(deg, m, cond)}: it misses its constraints on axis {i} by {miss[i]:.3g} (positions, or "
+            f"end velocities times the duration), more than {POLY_RTOL:g} of the points' size {size[i]:.3g} on that "
+            f"axis; use spline_through instead"
         )
 
 
