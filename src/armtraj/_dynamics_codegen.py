@@ -350,16 +350,15 @@ def _scalar(fn: Callable) -> Callable | None:
                               fn.__defaults__)
 
 
-def _zero_d(flat: list, last: dict) -> list:
-    """``flat`` with its constants (gravity, parameters, inertials: every entry not an array) as 0-d arrays: numpy
-    multiplies an array by one in about 0.9 of the time it takes with a Python float (no weak-scalar promotion to
-    resolve; the same float64 arithmetic). ``last`` holds the previous call's: the same constants are converted once."""
-    key = tuple(None if isinstance(a, np.ndarray) else a for a in flat)
-    got = last.get(key)
+def _zero_d(consts: tuple, last: dict) -> list:
+    """The constants (gravity, parameters, inertials: Python floats) as 0-d arrays: numpy multiplies an array by one
+    in about 0.9 of the time it takes with a Python float (no weak-scalar promotion to resolve; the same float64
+    arithmetic). ``last`` holds the previous call's: the same constants are converted once."""
+    got = last.get(consts)
     if got is None:
         last.clear()
-        got = last[key] = [None if a is None else np.array(a, dtype=float) for a in key]
-    return [a if g is None else g for a, g in zip(flat, got)]
+        got = last[consts] = [np.array(a, dtype=float) for a in consts]
+    return got
 
 
 @lru_cache(maxsize=64)
@@ -385,26 +384,30 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
 
     scalar = _scalar(raw)
     last = {}  # the last call's constants as 0-d arrays (_zero_d)
+    ncols = n * {"tau": 3, "path": 3, "h": 2}.get(what, 1)  # the joint columns come first, then the constants
+    mirror = below.size > 0
 
     def numeric(lead, *args):
         size = math.prod(lead)
         out = np.empty((math.prod(shape), size))
-        flat = [a.reshape(size) if isinstance(a, np.ndarray) else a for a in args]
+        m = len(lead)
+        cols, consts = args[:ncols], args[ncols:]
         if scalar is not None and 0 < size <= SCALAR_MAX:  # a few samples: plain floats, sample by sample
-            cols = [a.tolist() if isinstance(a, np.ndarray) else [a] * size for a in flat]
-            vals = np.array([scalar(*row) for row in zip(*cols)], dtype=float).reshape(size, -1)
+            flat = [a.reshape(size).tolist() if isinstance(a, np.ndarray) else [a] * size for a in cols]
+            flat += [[a] * size for a in consts]
+            vals = np.array([scalar(*row) for row in zip(*flat)], dtype=float).reshape(size, -1)
             out[written] = vals[:, written].T
             out[below] = out[above]
-            m = len(lead)
             return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
-        flat = _zero_d(flat, last)
+        cols = [a.reshape(size) if isinstance(a, np.ndarray) else np.full(size, float(a)) for a in cols]
+        consts = _zero_d(consts, last)
         for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
             part = slice(start, start + _CHUNK)
-            entries = raw(*(a[part] if a.ndim else a for a in flat))
+            entries = raw(*(cols if size <= _CHUNK else [a[part] for a in cols]), *consts)
             for i in written:
                 out[i, part] = entries[i]
-        out[below] = out[above]
-        m = len(lead)
+        if mirror:
+            out[below] = out[above]
         return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
 
     return numeric

@@ -408,6 +408,20 @@ def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLik
     return _function(robot, "path", cols, [*_gravity(g), *p, *P])(lead)
 
 
+def _path_rows(robot: Robot, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+    """:func:`path_torque_coefficients` of the robot (its inertials and gravity) at ``(K, n)`` float arrays that the
+    timing computed from a path (one shape; ``q'`` and ``q''`` checked finite there: only ``q`` is checked here), as
+    ``(K, 3 n)``: ``a``, ``b`` and ``c`` side by side.
+
+    The same generated code as the public function, without its conversions of the arguments (55 us of a 1.1 ms
+    call at the Panda's 793 samples of a 100-point grid)."""
+    _validate.finite(q, "q")
+    p, P = _check(robot, robot._checked_inertials())
+    cols = [*np.ascontiguousarray(q.T), *np.ascontiguousarray(dq.T), *np.ascontiguousarray(ddq.T)]
+    K = q.shape[0]
+    return _function(robot, "path", cols, [*_gravity(robot.gravity_vector), *p, *P])((K,)).reshape(K, -1)
+
+
 # --- the dynamics methods of every robot ----------------------------------------------------------
 
 

@@ -34,6 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _validate
+from ..dynamics import _path_rows
 from ..robot import Robot
 from .path_geometry import path_derivatives, path_states
 from .rows import FOLD_MAX, blocks, offset_rows
@@ -84,7 +85,7 @@ class DynamicLimits:
         if self.effort is not None and not torque:
             out.append(np.zeros((q.shape[0], 3 * self.n)))
         elif self.effort is not None:  # a = M q', b = M q'' + C(q, q') q', c = g(q): one generated function
-            out.append(self.robot.path_torque_coefficients(q, dq, ddq).reshape(q.shape[0], 3 * self.n))
+            out.append(_path_rows(self.robot, q, dq, ddq))
         if self.tool.size and not tool:
             out.append(np.zeros((q.shape[0], self.tool.size)))
         elif self.tool.size:

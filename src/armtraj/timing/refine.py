@@ -78,15 +78,27 @@ def _velocity_excess(P, xmax):
     Known before solving; large where the velocity limit curve is sharply convex (a joint rate
     ``|q'(s)|`` peaking, near a singularity) and the acceleration limits do not keep ``x`` below it."""
     out = np.zeros(P.delta.size)
-    for G in P.groups:
-        xv = velocity_cap(G.dq, P.vmax)  # (m, S)
-        if P.dyn is not None and P.dyn.tool.size:  # the tool-speed caps ride the same way
-            xv = np.minimum(xv, P.dyn.tool_cap(G.feat))
+    for G, xv in zip(P.groups, _riding_caps(P)):
         xr = np.minimum(xv, xmax[G.idx, None])
         with np.errstate(invalid="ignore", divide="ignore"):
             r = np.sqrt(0.5 * (xr[:, :-2:2] + xr[:, 2::2]) / xv[:, 1::2]) - 1
         out[G.idx] = np.nan_to_num(r, nan=0.0, posinf=0.0).max(axis=1)
     return out
+
+
+def _riding_caps(P):
+    """The velocity (and tool-speed) bounds on ``x`` at every sample of each group ``(m, S)``: a property of the
+    path and the grid, computed once per problem (:func:`_velocity_excess` reads them twice)."""
+    key = "riding caps"
+    if key not in P.cache:
+        caps = []
+        for G in P.groups:
+            xv = velocity_cap(G.dq, P.vmax)  # (m, S)
+            if P.dyn is not None and P.dyn.tool.size:  # the tool-speed caps ride the same way
+                xv = np.minimum(xv, P.dyn.tool_cap(G.feat))
+            caps.append(xv)
+        P.cache[key] = caps
+    return P.cache[key]
 
 
 def solve_and_tighten(P, x0, xf):

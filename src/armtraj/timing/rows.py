@@ -30,11 +30,13 @@ SAFETY = 1e-10
 
 
 #: The row functions below work on blocks of intervals of at most this many entries (``(intervals, rows)``
-#: arrays: 96 kB, below the C allocator's 128 kB for memory mapped apart): a temporary array of a few hundred kB
-#: or more costs a fresh allocation of memory pages each time (the allocator returns large freed blocks to the
+#: arrays: 125 kB, just below the C allocator's 128 kB for memory mapped apart): a temporary array of a few hundred
+#: kB or more costs a fresh allocation of memory pages each time (the allocator returns large freed blocks to the
 #: system), which on this machine made ``a - b * x`` on 140,000 entries 20 times slower than on 8,000 entries
-#: 18 times (1.6 ms against 80 us).
-BLOCK = 12288
+#: 18 times (1.6 ms against 80 us). As large as that allows: the torque-limited Panda's rows at 100 grid points
+#: (99 intervals of 140 rows, 13,860 entries) then take one block, not two (each block costs every numpy call of
+#: the row functions again: 12,288 entries made that solve 5 to 9 % slower).
+BLOCK = 16000
 
 
 def blocks(m, width):
