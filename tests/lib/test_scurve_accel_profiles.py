@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from armtraj.scurve.accel_profiles import brake, fastest_state_change, integrate, position_after, positions_after
+from armtraj.scurve.accel_profiles import (brake, cruise_position, fastest_state_change, integrate, position_after,
+                                          positions_after, ramps_position, ramps_through)
 
 ruckig = pytest.importorskip("ruckig")
 
@@ -41,6 +42,34 @@ def test_integrate_is_the_motion_and_its_peaks_are_exact():
         assert seen_v <= vpk * (1 + 1e-12) and vpk == pytest.approx(seen_v, rel=1e-6)
         assert apk == pytest.approx(seen_a, rel=1e-12)
     assert integrate(0.0, 1.0, 0.0, [(1.0, -0.5)]) is None  # a negative duration
+
+
+def test_fused_positions_are_the_built_profiles_floats():
+    # ramps_position and cruise_position (the scans' root refinement, without building the phases) give the very
+    # float integrate gives on the phases ramps_through and fastest_state_change build, and None where those are no
+    # profile (a negative hold, no change, no time left to cruise), at seeded knots, holds and cruise velocities
+    rng = np.random.default_rng(305)
+    cruised = refused = 0
+    for _ in range(300):
+        A, J = 10.0 ** rng.uniform(-2, 2, 2)
+        v0, vf = rng.normal(0, 2, 2)
+        a0, af = rng.uniform(-A, A, 2)
+        knots = [a0, *rng.uniform(-A, A, int(rng.integers(0, 3))), af]
+        holds = (rng.uniform(-0.2, 2.0, len(knots) - 2) * (rng.random(len(knots) - 2) < 0.7)).tolist()
+        want = integrate(0.0, v0, a0, ramps_through(knots, holds, J))
+        got = ramps_position(v0, a0, knots, holds, J)
+        assert got is None if want is None else got == want[0]
+        vc, T = rng.normal(0, 2), rng.uniform(0.0, 8.0)
+        c1, c2 = fastest_state_change(v0, a0, vc, 0.0, A, J), fastest_state_change(vc, 0.0, vf, af, A, J)
+        t4 = None if c1 is None or c2 is None else T - sum(t for _, t in c1) - sum(t for _, t in c2)
+        got = cruise_position(v0, a0, vc, vf, af, A, J, T)
+        if t4 is None or t4 < 0.0:
+            assert got is None
+            refused += 1
+        else:
+            assert got == integrate(0.0, v0, a0, c1 + [(0.0, t4)] + c2)[0]
+            cruised += 1
+    assert cruised > 30 and refused > 30  # (both branches exercised)
 
 
 def test_fastest_state_change_is_ruckigs_velocity_interface():

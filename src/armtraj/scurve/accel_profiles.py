@@ -65,6 +65,73 @@ def position_after(v, a, phases):
     return p
 
 
+def ramps_position(v, a, knots, holds, J):
+    """``position_after(v, a, ramps_through(knots, holds, J))`` without building the phases: the same operations in
+    the same order (a hold's terms in its zero jerk kept), so the same float; None if a duration is negative. The
+    scans' root refinement evaluates it many times."""
+    p, apk = 0.0, abs(a)
+    lo = knots[0]
+    for i in range(1, len(knots)):
+        if i > 1:
+            dt = holds[i - 2]
+            if not dt > 0.0:
+                if dt < 0.0:
+                    return None
+            if dt != 0.0:  # a hold (see position_after)
+                if abs(a) <= 1e-12 * apk:
+                    a = 0.0
+                j = 0.0
+                p, v = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt)
+        hi = knots[i]
+        d = hi - lo
+        lo = hi
+        j = J if d >= 0.0 else -J
+        dt = abs(d) / J
+        if not dt > 0.0:
+            if dt < 0.0:
+                return None
+            if dt == 0.0:
+                continue
+        p, v, a = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt), a + j * dt
+        if abs(a) > apk:
+            apk = abs(a)
+    return p
+
+
+def cruise_position(v0, a0, vc, vf, af, A, J, T):
+    """The position reached from ``p = 0`` by the fastest change ``(v0, a0) -> (vc, 0)``, a cruise at ``vc`` and the
+    fastest change ``(vc, 0) -> (vf, af)`` (:func:`fastest_state_change`) in ``T`` in all, or None where there is no
+    such profile (no change, or no time left to cruise): ``position_after`` of those phases, the same float, without
+    building them."""
+    c1 = _change_times(v0, a0, vc, 0.0, A, J)
+    if c1 is None:
+        return None
+    c2 = _change_times(vc, 0.0, vf, af, A, J)
+    if c2 is None:
+        return None
+    s1, t1, h1, t3 = c1
+    s2, u1, h2, u3 = c2
+    t4 = T - (t1 + h1 + t3) - (u1 + h2 + u3)
+    if t4 < 0.0:
+        return None
+    p, v, a, apk = 0.0, v0, a0, abs(a0)
+    for j, dt in ((s1 * J, t1), (0.0, h1), (-s1 * J, t3), (0.0, t4), (s2 * J, u1), (0.0, h2), (-s2 * J, u3)):
+        if not dt > 0.0:  # (as position_after, which these lines are)
+            if dt < 0.0:
+                return None
+            if dt == 0.0:
+                continue
+        if j == 0.0:
+            if abs(a) <= 1e-12 * apk:
+                a = 0.0
+            p, v = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt)
+            continue
+        p, v, a = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt), a + j * dt
+        if abs(a) > apk:
+            apk = abs(a)
+    return p
+
+
 def extremes(v0, a0, ph):
     """``(vmin, vmax, amin, amax)`` over the phases from ``(v0, a0)`` (vertices inside phases included)."""
     v, a = v0, a0
@@ -149,6 +216,15 @@ def fastest_state_change(va, aa, vb, ab, A, J):
     else through a valley, held at the limit if reached; None if neither exists. Each is the fastest change of its
     shape; where both exist the peak is returned (what step 1's "up" profiles need), and the fastest change overall
     is the faster of it and the mirror image's (Ruckig's velocity interface)."""
+    got = _change_times(va, aa, vb, ab, A, J)
+    if got is None:
+        return None
+    s, t1, th, t3 = got
+    return [(s * J, t1), (0.0, th), (-s * J, t3)]
+
+
+def _change_times(va, aa, vb, ab, A, J):
+    """:func:`fastest_state_change` as ``(s, t1, th, t3)``: its jerk's sign first and its three durations."""
     for s in (1.0, -1.0):
         xa, xb, dv = s * aa, s * ab, s * (vb - va)
         q = J * dv + 0.5 * (xa * xa + xb * xb)
@@ -164,7 +240,7 @@ def fastest_state_change(va, aa, vb, ab, A, J):
         if ap < max(xa, xb) - 1e-15 * A:
             continue
         ap = max(ap, xa, xb)
-        return [(s * J, (ap - xa) / J), (0.0, th), (-s * J, (ap - xb) / J)]
+        return s, (ap - xa) / J, th, (ap - xb) / J
     return None
 
 

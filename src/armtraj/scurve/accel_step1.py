@@ -35,7 +35,8 @@ import math
 
 import numpy as np
 
-from .accel_profiles import fastest_state_change, is_valid_profile, position_after, positions_after, ramps_through
+from .accel_profiles import (fastest_state_change, is_valid_profile, position_after, positions_after, ramps_position,
+                             ramps_through)
 from .accel_scans import ENDS, cosine_spacing, real_quadratic_roots, refine_root
 
 
@@ -57,21 +58,30 @@ def three_ramps(fam, x, sgn, C, v0, a0, vf, af, A, J):
     """Phases of the three ramps ``a0 -> a1 -> a2 -> af`` at the scanned knot ``x``: no hold (``fam`` 0; ``a1 = x``,
     ``a1^2 - a2^2 = C``, ``a2`` of sign ``sgn``), a hold at ``a1 = A`` (1; ``a2 = x``) or at ``a2 = -A`` (2; ``a1 = x``),
     the hold from the velocity equation."""
+    return ramps_through(*three_ramps_knots(fam, x, sgn, C, v0, a0, vf, af, A, J), J)
+
+
+def three_ramps_knots(fam, x, sgn, C, v0, a0, vf, af, A, J):
+    """:func:`three_ramps` as its acceleration knots and holds (the arguments of ``ramps_through``)."""
     if fam == 0:
         a2 = min(max(sgn * math.sqrt(max(x * x - C, 0.0)), -A), x, af)
-        return ramps_through([a0, max(x, a0), a2, af], [0.0, 0.0], J)
+        return [a0, max(x, a0), a2, af], [0.0, 0.0]
     if fam == 1:
         a2 = min(max(x, -A), A, af)
         t2 = (vf - v0 - (2 * A * A - a0 * a0 - 2 * a2 * a2 + af * af) / (2 * J)) / A
-        return ramps_through([a0, A, a2, af], [max(t2, 0.0), 0.0], J)
+        return [a0, A, a2, af], [max(t2, 0.0), 0.0]
     a1 = min(max(x, a0, -A), A)
     t6 = -(vf - v0 - (2 * a1 * a1 - a0 * a0 - 2 * A * A + af * af) / (2 * J)) / A
-    return ramps_through([a0, a1, -A, af], [0.0, max(t6, 0.0)], J)
+    return [a0, a1, -A, af], [0.0, max(t6, 0.0)]
 
 
 def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
     """:func:`three_ramps` elementwise (every argument but ``A, J`` an array): its phases ``[(jerk, dt)]``, a hold's
-    jerk the float 0.0. The same operations in the same order, so the same floats."""
+    jerk the float 0.0. The same operations in the same order, so the same floats. ``fam`` a float: every element of
+    that family (only its branch computed, a hold it does not have the float 0.0, skipped by
+    :func:`positions_after`: the same floats again)."""
+    if isinstance(fam, float):
+        return _one_family_np(int(fam), x, sgn, C, v0, a0, vf, af, A, J)
     k1 = up = np.maximum(x, a0)  # no hold
     k2 = np.minimum(np.minimum(np.maximum(sgn * np.sqrt(np.maximum(x * x - C, 0.0)), -A), x), af)
     b, c = fam == 1.0, fam == 2.0
@@ -87,8 +97,31 @@ def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
         k1, k2, h2 = np.where(c, a1, k1), np.where(c, -A, k2), np.where(c, np.maximum(t6, 0.0), 0.0)
     else:
         h2 = 0.0
+    return _ramp_phases(a0, k1, k2, af, h1, h2, J)
+
+
+def _one_family_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
+    """:func:`three_ramps_np` of one family ``fam`` (0, 1 or 2) for every element."""
+    h1 = h2 = 0.0
+    if fam == 0:
+        k1 = np.maximum(x, a0)
+        k2 = np.minimum(np.minimum(np.maximum(sgn * np.sqrt(np.maximum(x * x - C, 0.0)), -A), x), af)
+    elif fam == 1:
+        k2 = np.minimum(np.minimum(np.maximum(x, -A), A), af)
+        t2 = (vf - v0 - (2 * A * A - a0 * a0 - 2 * k2 * k2 + af * af) / (2 * J)) / A
+        k1, h1 = A, np.maximum(t2, 0.0)
+    else:
+        k1 = np.minimum(np.maximum(np.maximum(x, a0), -A), A)
+        t6 = -(vf - v0 - (2 * k1 * k1 - a0 * a0 - 2 * A * A + af * af) / (2 * J)) / A
+        k2, h2 = -A, np.maximum(t6, 0.0)
+    return _ramp_phases(a0, k1, k2, af, h1, h2, J)
+
+
+def _ramp_phases(a0, k1, k2, af, h1, h2, J):
+    """The phases of the ramps ``a0 -> k1 -> k2 -> af`` with the holds ``h1``, ``h2`` at ``k1``, ``k2`` (as
+    :func:`armtraj.scurve.accel_profiles.ramps_through`)."""
     ph = []
-    for i, (lo, hi) in enumerate(((a0, k1), (k1, k2), (k2, af))):  # as ramps_through
+    for i, (lo, hi) in enumerate(((a0, k1), (k1, k2), (k2, af))):
         if i:
             ph.append((0.0, h1 if i == 1 else h2))
         d = hi - lo
@@ -133,8 +166,10 @@ def _up_candidates(D, v0, a0, vf, af, V, A, J):
             return ramps_through([a0, A, -A, af], [t6 + r / A, t6], J)
         lo = max(0.0, -r / A)
         g = []
+        ks = [a0, A, -A, af]
         for x in (0.0, 1.0, 2.0):
-            e = position_after(v0, a0, make_d(lo + x))
+            t6 = lo + x
+            e = ramps_position(v0, a0, ks, [t6 + r / A, t6], J)
             g.append(None if e is None else e - D)
         if None not in g:
             q2 = (g[2] - 2 * g[1] + g[0]) / 2
@@ -173,8 +208,8 @@ def _scan_three_ramps(problems):
         if zero[r, k]:
             x = float(X[r, k])
         else:
-            def f(x, a=(fm, sg, Cs, v0s, a0s, vfs, afs, As, Js), D=Ds, v0=v0s, a0=a0s):
-                e = position_after(v0, a0, three_ramps(a[0], x, *a[1:]))
+            def f(x, a=(sg, Cs, v0s, a0s, vfs, afs, As, Js), fm=fm, D=Ds, v0=v0s, a0=a0s, J=Js):
+                e = ramps_position(v0, a0, *three_ramps_knots(fm, x, *a), J)
                 return None if e is None else e - D
             x = refine_root(f, float(X[r, k]), float(X[r, k + 1]), float(F[r, k]), float(F[r, k + 1]))
         found[owner[r]].append(three_ramps(fm, x, sg, Cs, v0s, a0s, vfs, afs, As, Js))

@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .accel_profiles import extremes, fastest_state_change, fastest_state_change_np, is_valid_profile, position_after, positions_after, ramps_through
+from .accel_profiles import (cruise_position, extremes, fastest_state_change, fastest_state_change_np, is_valid_profile,
+                             position_after, positions_after, ramps_position, ramps_through)
 from .accel_scans import bracketed_roots, real_quadratic_roots, refine_root, roots_of, scan_grids
 
 
@@ -145,8 +146,12 @@ def step2(D, v0, a0, vf, af, V, A, J, T, extremals, scan=None):
     if scan is None:
         scan = cruise_scans([(D, v0, a0, vf, af, V, A, J, T, extremals)])[0]
     xl, fl, hits = scan
+    def cruise_res(vc):
+        r = cruise_position(v0, a0, vc, vf, af, A, J, T)  # (res(cruise(vc)), the same float)
+        return None if r is None else r - D
+
     for k, zero in hits:
-        x = xl[k] if zero else refine_root(lambda vc: res(cruise(vc)), xl[k], xl[k + 1], fl[k], fl[k + 1])
+        x = xl[k] if zero else refine_root(cruise_res, xl[k], xl[k + 1], fl[k], fl[k + 1])
         ph = cruise(x)
         if ph is not None and is_valid_profile(ph, D, v0, a0, vf, af, V, A):
             return ph
