@@ -34,7 +34,10 @@ def problem(rng, stop):
     c = fall * y if stop else fall * y + float(rng.uniform(0.05, 0.5)) * y
     lines = [(c, -fall), (float(rng.uniform(0.0, 0.2)) * y, float(rng.uniform(0.5, 2.0)))]
     hi2, lo2 = 3.0 * y, 0.0
-    owner = (SimpleNamespace(alpha_lo=np.array([[a]]), beta=np.array([[0.0]])), 0)
+    # interval i's one lower row x_{i+1} >= (1 - 2 d0 beta) x_i - 2 d0 a, beta = 0 (and a velocity row's slope beside
+    # it, as forward_pass computes the slopes: the look-ahead reads the lower rows' only)
+    rows = SimpleNamespace(alpha_lo=np.array([[a]]), beta=np.array([[0.0]]))
+    owner = (passes._LowerRows(rows, np.array([[1.0 - 2 * d0 * 0.0, -3.0]]), np.array([[d0]])), 0)
     return xi, y, low, lines, hi2, lo2, d0, d1, owner
 
 

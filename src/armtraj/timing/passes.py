@@ -336,6 +336,7 @@ def forward_pass(rows, lo, hi, P, x0):
     for g, R in enumerate(rows):
         gid[R.idx], pos[R.idx] = g, np.arange(R.idx.size)
     gid_l, pos_l = gid.tolist(), pos.tolist()
+    lower = []  # per group, the lower rows x_{i+1} >= slope x_i - icpt_lo (the look-ahead's smallest x_{i+1})
     for R in rows:
         d = P.delta[R.idx][:, None]
         m, W = R.idx.size, R.beta.shape[1] + R.fv.shape[1]
@@ -346,6 +347,7 @@ def forward_pass(rows, lo, hi, P, x0):
                 ic = np.concatenate([2 * d[sl] * R.alpha[sl], R.xvv[sl] / R.fv[sl]], axis=1)
             icpt[sl] = np.where(np.isnan(ic), np.inf, ic)
         parts.append((R.idx, _prune(slope, icpt, lo[R.idx], hi[R.idx], hi[R.idx + 1]), slope, icpt))
+        lower.append(_LowerRows(R, slope, d))
     st, S_l, I_l = _packed(M, parts)
     lo_l, hi_l, delta_l = lo.tolist(), hi.tolist(), P.delta.tolist()
 
@@ -357,7 +359,7 @@ def forward_pass(rows, lo, hi, P, x0):
     xi = x[0] = min(max(x0, lo_l[0]), hi_l[0])
     y = _reach(lines(0), hi_l[1], lo_l[1], xi)[0]
     with np.errstate(invalid="ignore", over="ignore"):  # once for every _lookahead (a few us each time)
-        y = _forward_loop(N, x, xi, y, (st, S_l, I_l, lines), (lo_l, hi_l, delta_l), (rows, gid_l, pos_l))
+        y = _forward_loop(N, x, xi, y, (st, S_l, I_l, lines), (lo_l, hi_l, delta_l), (lower, gid_l, pos_l))
     x[N - 1] = y
     return np.array(x)
 
@@ -367,7 +369,7 @@ def _forward_loop(N, x, xi, y, packed, sets, owners):
     and returns ``x_{N-1}``."""
     st, S_l, I_l, lines = packed
     lo_l, hi_l, delta_l = sets
-    rows, gid_l, pos_l = owners
+    lower, gid_l, pos_l = owners
     for i in range(N - 2):
         # the greedy x_{i+2} from y, and the bound of the rows that do not decrease with y
         z = up = hi_l[i + 2]
@@ -380,7 +382,7 @@ def _forward_loop(N, x, xi, y, packed, sets, owners):
         if z < lo_l[i + 2]:
             z = lo_l[i + 2]
         if up > z * (1 + LOOKAHEAD_RTOL):  # a smaller y may allow a larger z: minimise the two intervals' time
-            y, z = _lookahead(i, xi, y, z, (rows[gid_l[i]], pos_l[i]), (delta_l[i], delta_l[i + 1]), lo_l,
+            y, z = _lookahead(i, xi, y, z, (lower[gid_l[i]], pos_l[i]), (delta_l[i], delta_l[i + 1]), lo_l,
                               (lines(i + 1), hi_l[i + 2], lo_l[i + 2]))
         x[i + 1] = xi = y
         y = z
@@ -423,11 +425,8 @@ def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
     fb = slope(y)
     if fb <= 0:  # the time still falls at the greedy choice: it is the best (no need for the lower bound)
         return y, z
-    R, k = owner
-    low = lo_l[i + 1]  # the smallest x_{i+1} interval i's lower rows allow from x_i
-    d2 = 2 * delta
-    v = (1 - d2 * R.beta[k]) * xi - d2 * R.alpha_lo[k]  # as row by row (under forward_pass's errstate)
-    low = float(np.max(v, where=v > low, initial=low))  # the largest above low (not NaN), else low
+    L, k = owner
+    low = L.smallest(k, xi, lo_l[i + 1])  # the smallest x_{i+1} interval i's lower rows allow from x_i
     if not low < y:
         return y, z
     a, b = low, y
@@ -437,6 +436,28 @@ def _lookahead(i, xi, y, z, owner, deltas, lo_l, nxt):
     a, b, _ = illinois(slope, a, b, fa, fb, 1e-6, LOOKAHEAD_STEPS)  # bisection where T' = -inf
     best = 0.5 * (a + b)
     return best, _reach(lines, hi2, lo2, best)[0]
+
+
+class _LowerRows:
+    """A group's lower rows for :func:`_lookahead`: ``x_{i+1} >= (1 - 2 Delta beta) x_i - 2 Delta alpha_lo``, row by
+    row, with ``1 - 2 Delta beta`` the upper rows' slopes :func:`forward_pass` computed (the same numbers) and
+    ``2 Delta alpha_lo`` computed for the rows of an interval the first time one is asked for."""
+
+    def __init__(self, R, slope, d):
+        self.R, self.slope, self.d, self.icpt = R, slope, d, {}
+
+    def smallest(self, k, xi, low):
+        """The largest ``x_{i+1}`` bound of interval ``k``'s lower rows from ``x_i = xi`` above ``low`` (NaN never),
+        else ``low``."""
+        R = self.R
+        icpt = self.icpt.get(k)
+        if icpt is None:
+            icpt = self.icpt[k] = 2 * self.d[k, 0] * R.alpha_lo[k]
+        v = self.slope[k, :R.beta.shape[1]] * xi - icpt  # (under forward_pass's errstate)
+        if not v.size:
+            return low
+        top = float(np.fmax.reduce(v))  # the largest that is not NaN (NaN: none is)
+        return top if top > low else low
 
 
 def _reach(lines, hi, lo, x):
