@@ -11,7 +11,14 @@ knots: closed form), or with two holds, one knot at a limit. Near an
 extremal duration a family's feasible range shrinks to a point: the scans add
 points at geometric distances from the step-1 profiles' knots and holds.
 Every profile returned is integrated and checked (end state, limits at
-1e-12); :func:`armtraj.scurve` checks the assembled motion again.
+1e-12); :func:`armtraj.scurve` checks the assembled motion again. A plan's
+held-back axes (:func:`step2_axes`) first try a cruise from a coarse scan,
+one point at a time (:func:`coarse_cruise`: the cruise's position is monotone
+enough in its velocity that a few points and the anchors bracket its root on
+all but about 1 axis in 500 of the fuzz draws); only the axes it misses get
+the fine scans, in one batch. The step does not set the duration (step 1
+does), so this changes no duration, only which valid profile an axis takes
+where several have it.
 
 Plain Python floats for each profile (the equations are the ramp formulas
 above, so no SymPy layer is needed here); the scans' grids are integrated in
@@ -26,7 +33,7 @@ import numpy as np
 
 from .accel_profiles import (cruise_position, extremes, fastest_state_change, fastest_state_change_np, is_valid_profile,
                              position_after, positions_after, ramps_position, ramps_through)
-from .accel_scans import bracketed_roots, real_quadratic_roots, refine_root, roots_of, scan_grids
+from .accel_scans import bracketed_roots, cosine_spacing, real_quadratic_roots, refine_root, roots_of, scan_grids
 
 
 def _hold_knots(v0, a0, vf, af, A, J, T, h, at):
@@ -108,9 +115,63 @@ def cruise_scans(problems):
 
 
 def step2_axes(problems):
-    """:func:`step2` of each axis ``(D, v0, a0, vf, af, V, A, J, T, extremals)`` in ``problems``, their cruise scans in
-    one batch."""
-    return [step2(*pr, scan=sc) for pr, sc in zip(problems, cruise_scans(problems))]
+    """:func:`step2` of each axis ``(D, v0, a0, vf, af, V, A, J, T, extremals)`` in ``problems``: first a cruise from
+    a coarse scan (:func:`coarse_cruise`, which finds one on nearly every axis), else every family on the fine
+    cruise scans of the axes left (:func:`cruise_scans`, in one batch)."""
+    out, retry = [], []
+    for i, pr in enumerate(problems):
+        out.append(coarse_cruise(*pr))
+        if out[-1] is None:
+            retry.append(i)
+    if retry:
+        for i, sc in zip(retry, cruise_scans([problems[i] for i in retry])):
+            out[i] = step2(*problems[i], scan=sc)
+    return out
+
+
+#: The coarse cruise scan's points besides its anchors: Chebyshev on ``[-V, V]`` (``1 - cos`` of these, times ``V``)
+_COARSE = cosine_spacing(6).tolist()
+
+
+def coarse_cruise(D, v0, a0, vf, af, V, A, J, T, extremals):
+    """A cruise profile of one axis that takes ``T`` and covers ``D`` (step 2's first family), from a coarse scan, or
+    None (then :func:`step2` on the fine scan).
+
+    The cruise velocities scanned in increasing order are six Chebyshev points
+    of ``[-V, V]`` and the anchors of the fine scan (the limits, the boundary
+    velocities, the extremal profiles' peaks): the position reached is
+    evaluated one point at a time, and the first sign change (or exact zero)
+    whose root, refined to the last bit, is a valid profile is returned. The
+    fine scan adds points near the anchors and the ends for the rare axis
+    whose feasible cruises lie in a sliver that these points straddle (about
+    1 in 500 in the fuzz draws).
+    """
+    def res(vc):
+        r = cruise_position(v0, a0, vc, vf, af, A, J, T)
+        return None if r is None else r - D
+
+    xs = sorted({x for x in [-V + V * u for u in _COARSE] + _cruise_anchors(v0, a0, vf, V, extremals) if -V <= x <= V})
+    px = pf = None
+    for x in xs:
+        f = res(x)
+        if f is None:
+            px = pf = None
+            continue
+        if f == 0.0:
+            root = x
+        elif pf is not None and pf != 0.0 and (pf < 0.0) != (f < 0.0):
+            root = refine_root(res, px, x, pf, f)
+        else:
+            root = None
+        if root is not None:
+            c1, c2 = fastest_state_change(v0, a0, root, 0.0, A, J), fastest_state_change(root, 0.0, vf, af, A, J)
+            if c1 is not None and c2 is not None:
+                t4 = T - sum(t for _, t in c1) - sum(t for _, t in c2)
+                ph = c1 + [(0.0, t4)] + c2
+                if t4 >= 0.0 and is_valid_profile(ph, D, v0, a0, vf, af, V, A):
+                    return ph
+        px, pf = x, f
+    return None
 
 
 def step2(D, v0, a0, vf, af, V, A, J, T, extremals, scan=None):
