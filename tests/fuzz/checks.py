@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from armtraj.limits import check_motion
+from armtraj.trajectory import Trajectory
 
 #: Ruckig's own tolerances of the end state, and the limit tolerance of the issue.
 STATE_RTOL, LIMIT_RTOL = 1e-8, 1e-12
@@ -21,13 +22,25 @@ _QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 _TINY = np.finfo(float).tiny
 
 
+def own_pieces(traj):
+    """The motion's own polynomial pieces ``(c, x)``, exactly :meth:`armtraj.Trajectory.to_ppoly`'s ``(pp.c, pp.x)``
+    (``c`` ``(degree + 1, pieces, axes)``, highest power first, local to each breakpoint ``x``): for an armtraj
+    Trajectory read from it (views of its arrays, not to be written) without building scipy's ``PPoly``, whose own
+    checks cost more than the fuzz's of a small motion; for any other motion, its ``to_ppoly()``.
+    ``tests/fuzz/test_fuzz.py`` holds the two equal."""
+    if type(traj) is Trajectory:
+        return np.moveaxis(traj._coef, 2, 0), traj._breaks
+    pp = traj.to_ppoly()
+    return pp.c, pp.x
+
+
 def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=None, state_rtol=STATE_RTOL,
                     limit_rtol=LIMIT_RTOL, continuity=3, pieces=None):
     """What :func:`armtraj.check_motion` checks, with its verdicts and messages, on pieces of degree <= 3 in one
     vectorised pass over every piece and axis (a motion of higher degree goes to ``check_motion`` itself);
     ``(failures, scale)``, the scale ``(4,)`` of p, v, a, jerk.
 
-    The pieces are the motion's own (``traj.to_ppoly()``, exact; or ``pieces``, a PPoly ``(c, x)`` pair): the
+    The pieces are the motion's own (:func:`own_pieces`, exact; or ``pieces``, a PPoly ``(c, x)`` pair): the
     start and end states against ``start`` and ``target``, the jumps of the first ``continuity`` of p, v, a at
     every joint, and the exact peaks of ``|v|`` (both ends and the vertex of the quadratic on every piece),
     ``|a|`` (both ends: it is linear) and ``|jerk|`` (constant) against the limits, each tolerance relative to
@@ -35,7 +48,7 @@ def motion_failures(traj, start=None, target=None, vmax=None, amax=None, jmax=No
     Every measure is one array operation over all pieces, axes and quantities; the messages are written only for
     the checks that fail. ``tests/fuzz/test_fuzz.py`` holds the two to the same verdicts on right and wrong motions.
     """
-    c, x = pieces if pieces is not None else (lambda pp: (pp.c, pp.x))(traj.to_ppoly())
+    c, x = pieces if pieces is not None else own_pieces(traj)
     if c.shape[0] > 4:
         check = check_motion(traj, start=start, target=target, vmax=vmax, amax=amax, jmax=jmax,
                              state_rtol=state_rtol, limit_rtol=limit_rtol, continuity=continuity)

@@ -103,6 +103,7 @@ def _sibling(stem):
 draws, checks = _sibling("draws"), _sibling("checks")
 #: The checks of a motion (tests/fuzz/checks.py).
 motion_failures, exact_ratios, _dense_ratios = checks.motion_failures, checks.exact_ratios, checks.dense_ratios
+own_pieces = checks.own_pieces
 
 #: Ruckig's draws (test/test_target.cpp), in tests/fuzz/draws.py.
 POSITION_SD, DYNAMIC_SD, LIMITS = draws.POSITION_SD, draws.DYNAMIC_SD, draws.LIMITS  # (the other kinds draw with them too)
@@ -194,10 +195,10 @@ def _scurve_motion_failures(traj, p, target):
     Ruckig does: the limits hold from ``info["brake_duration"]`` on, and the brake is checked apart."""
     braked = float(traj.info.get("brake_duration", 0.0)) > 0.0
     outside = np.any(np.abs(p["v0"]) > p["vmax"]) or np.any(np.abs(p["a0"]) > p["amax"])
-    pp = traj.to_ppoly()
+    pp = own_pieces(traj)
     failures, _ = motion_failures(traj, start=(p["p0"], p["v0"], p["a0"]), target=target,
                                   vmax=None if braked else p["vmax"], amax=None if braked else p["amax"],
-                                  jmax=p["jmax"], continuity=3, pieces=(pp.c, pp.x))
+                                  jmax=p["jmax"], continuity=3, pieces=pp)
     if braked:
         failures += _braked_limits(traj, p, pp)
     elif outside:
@@ -242,7 +243,7 @@ def _scaled_run(problem):
 
 def _braked_limits(traj, p, pp):
     """After the brake (``info['brake_duration']``), the motion keeps the limits; before it, it approaches them.
-    ``pp``: the motion's own pieces (``traj.to_ppoly()``), checked from the first one after the brake on."""
+    ``pp``: the motion's own pieces ``(c, x)`` (:func:`own_pieces`), checked from the first one after the brake on."""
     brake = float(traj.info.get("brake_duration", np.nan)) if isinstance(traj.info, dict) else np.nan
     if not np.isfinite(brake):
         return ["a start beyond the limits gives no info['brake_duration'] (where the brake into the limits ends)"]
@@ -253,7 +254,7 @@ def _braked_limits(traj, p, pp):
         return []
     k = int(after[0])  # the pieces from there on, their own coefficients (a PPoly is exact: no fit)
     rest, _ = motion_failures(None, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], continuity=0,
-                              pieces=(pp.c[:, k:], pp.x[k:]))
+                              pieces=(pp[0][:, k:], pp[1][k:]))
     return [f"after the brake: {f}" for f in rest]
 
 

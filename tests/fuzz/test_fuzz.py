@@ -218,6 +218,51 @@ def test_the_vectorised_check_reports_a_motion_that_is_not_finite():
     assert failures == ["the motion is not finite: 1 of its coefficients"]
 
 
+def test_the_motions_own_pieces_are_to_ppolys_exactly():
+    # own_pieces reads a Trajectory's coefficients without scipy's PPoly: the very arrays to_ppoly copies, on every
+    # generator kind's motions (mixed degrees, one piece, many); any other motion goes through its to_ppoly
+    rng = np.random.default_rng(20261224)
+    kinds = ["cubic", "quintic", "lspb", "trapezoid", "polynomial_through", "spline_through", "lspb_via",
+             "scurve/acceleration", "scurve/outside"]
+    for name in kinds:
+        kind = harness.KINDS[name]
+        for _ in range(5):
+            p = kind.draw(rng)
+            traj = _plan(name, p)
+            c, x = harness.own_pieces(traj)
+            pp = traj.to_ppoly()
+            np.testing.assert_array_equal(c, pp.c)
+            np.testing.assert_array_equal(x, pp.x)
+
+    class Other:  # a motion of another type: its own to_ppoly
+        def to_ppoly(self):
+            return type("PP", (), {"c": np.ones((2, 1, 1)), "x": np.array([0.0, 1.0])})()
+
+    c, x = harness.own_pieces(Other())
+    np.testing.assert_array_equal(c, np.ones((2, 1, 1)))
+    np.testing.assert_array_equal(x, [0.0, 1.0])
+
+
+def _plan(name, p):
+    import armtraj
+
+    if name.startswith("scurve"):
+        return armtraj.scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], v0=p["v0"], vf=p["vf"], a0=p["a0"],
+                              af=p["af"])
+    if name in ("polynomial_through", "spline_through"):
+        return getattr(armtraj, name)(p["times"], p["points"])
+    if name == "lspb_via":
+        return armtraj.lspb_via(p["times"], p["points"], p["amax"])
+    v0, vf = p.get("v0", 0.0), p.get("vf", 0.0)
+    if name == "cubic":
+        return armtraj.cubic(p["p0"], p["pf"], p["tf"], t0=p["t0"], v0=v0, vf=vf)
+    if name == "quintic":
+        return armtraj.quintic(p["p0"], p["pf"], p["tf"], t0=p["t0"], v0=v0, vf=vf, a0=p["a0"], af=p["af"])
+    if name == "lspb":
+        return armtraj.lspb(p["p0"], p["pf"], p["tf"], p["vmax"], t0=p["t0"])
+    return armtraj.trapezoid(p["p0"], p["pf"], p["vmax"], p["amax"], t0=p["t0"])
+
+
 @pytest.mark.parametrize("kind", ["spline", "scipy", "hermite", "lspb_via"])
 def test_the_exact_time_optimal_check_bounds_every_sample_and_is_reached(kind):
     # exact_ratios (the closed-form peaks of |qd| and |qdd| in s between grid points and path knots) replaces sampling

@@ -11,6 +11,7 @@ import numpy.typing as npt
 from .. import _validate
 from ..limits import Limits
 from ..trajectory import Trajectory
+from .amax_floor import smallest_amax
 from .craig import failure_reason, plan_blends
 from .derived import derived
 from .hold import check_on_limit, document, held_to
@@ -18,7 +19,8 @@ from .lspb_pieces import merge_axes, pieces
 from .pseudo import pseudo_via_points
 
 
-#: Relative accuracy of the bisection for the smallest feasible amax.
+#: Relative accuracy of the bisection for the smallest feasible amax (with ``fake_waypoints``; without, it is in
+#: closed form, :mod:`~armtraj.via.amax_floor`, and this bounds how far it is raised to meet the feasibility check).
 BISECT_RTOL = 1e-8
 
 
@@ -87,12 +89,16 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     Feasibility (the blends fit: every first/last-segment blend is real,
     ``|a| >= 2 |dp| / T_d^2``, and no segment's blends together last longer
     than the segment; with ``fake_waypoints`` also: the pseudo via points
-    exist) is decided per axis, since the axes are planned independently. The
-    threshold is found by bisection between an infeasible value (0) and a
-    feasible one (doubling from Craig's two-point bound ``4 max |dp| / min T_d^2``
-    of the steepest segment, in the problem's own units), to a relative accuracy of
-    ``BISECT_RTOL``; the value returned is on the feasible side. For two
-    points it equals Craig's closed form ``4 |dp| / T^2`` (eq. 7.19). An axis
+    exist) is decided per axis, since the axes are planned independently.
+    Without fake waypoints the value is in closed form (:mod:`~armtraj.via.amax_floor`:
+    the first root, in ``1 / amax``, of every segment's fit condition), the
+    smallest from which every larger amax works, checked by the planner's own
+    feasibility test (and raised by at most ``BISECT_RTOL`` where rounding leaves it
+    a hair short). With them the threshold is found by bisection between an
+    infeasible value (0) and a feasible one (doubling from Craig's two-point bound
+    ``4 max |dp| / min T_d^2`` of the steepest segment, in the problem's own units),
+    to a relative accuracy of ``BISECT_RTOL``. The value returned is on the feasible
+    side. For two points it equals Craig's closed form ``4 |dp| / T^2`` (eq. 7.19). An axis
     that does not move gives 0 (every ``amax > 0`` works).
 
     Parameters
@@ -131,8 +137,27 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     out = np.zeros(pts.shape[1])
     moving = start > 0
     if moving.any():
-        out[moving] = _smallest_amax(times, td, pts[:, moving], start[moving], fake)
+        out[moving] = _floor(times, td, pts[:, moving], start[moving], fake)
     return out * unit
+
+
+def _floor(times, td, P, start, fake):
+    """The smallest feasible amax of every axis of ``P``: in closed form without fake waypoints (checked by the
+    planner's own feasibility test, raised by at most ``BISECT_RTOL`` where rounding leaves it a hair short, and
+    bisected only where that fails), by bisection from Craig's bound ``start`` with them."""
+    if fake:
+        return _smallest_amax(times, td, P, start, fake)
+    need = smallest_amax(td, P)
+    ok = _feasible(times, td, P, need, False)
+    for factor in (1 + 1e-12, 1 + 1e-10, 1 + BISECT_RTOL):
+        if ok.all():
+            return need
+        trial = np.where(ok, need, need * factor)
+        now = _feasible(times, td, P, trial, False)
+        need, ok = np.where(now & ~ok, trial, need), ok | now
+    if not ok.all():  # not met on any problem tried (tests/lib/test_via_amax_floor.py); kept as the safe way
+        need[~ok] = _smallest_amax(times, td, P[:, ~ok], start[~ok], False)
+    return need
 
 
 def _rescaled(pts):
@@ -211,7 +236,7 @@ def lspb_via(
         > 0 per axis, ``fake_waypoints`` is not a bool, or ``amax`` is too
         small on some axis for some segment; the message names the segment and
         axis and gives the smallest ``amax`` that works for that axis
-        (:func:`min_amax`, bisection on the feasibility condition); or where
+        (:func:`min_amax`); or where
         the times are so late that their float spacing cannot hold a blend
         (its ends are widened outward onto that grid, the acceleration lowered
         to match; refused once that moves the path by more than
@@ -289,10 +314,11 @@ def _refuse(failure, times, td, pts, phi, tb, amax, unit, given_amax, fake) -> N
     i = int(np.flatnonzero(failure[0] >= 0)[0])  # the first axis that does not fit
     s = int(failure[0][i])
     reason = failure_reason(int(failure[1][i]), s, times, phi[:, i] * unit, tb[:, i])
-    need = _round_up(float(_smallest_amax(times, td, pts[:, [i]], amax[[i]], fake)[0]) * unit)
+    need = _round_up(float(_floor(times, td, pts[:, [i]], amax[[i]], fake)[0]) * unit)
     what = " with fake waypoints" if fake else ""
+    how = "found by bisection on" if fake else "the closed form of"
     raise ValueError(
         f"amax = {given_amax[i]:g} is too small on axis {i} for segment {s} (t = {times[s]:g} to "
         f"{times[s + 1]:g} s){what}: {reason}; the smallest amax that works on axis {i} "
-        f"is {need:.4g} (found by bisection on the feasibility condition)"
+        f"is {need:.4g} ({how} the feasibility condition, rounded up)"
     )
