@@ -77,11 +77,7 @@ def three_ramps_knots(fam, x, sgn, C, v0, a0, vf, af, A, J):
 
 def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
     """:func:`three_ramps` elementwise (every argument but ``A, J`` an array): its phases ``[(jerk, dt)]``, a hold's
-    jerk the float 0.0. The same operations in the same order, so the same floats. ``fam`` a float: every element of
-    that family (only its branch computed, a hold it does not have the float 0.0, skipped by
-    :func:`positions_after`: the same floats again)."""
-    if isinstance(fam, float):
-        return _one_family_np(int(fam), x, sgn, C, v0, a0, vf, af, A, J)
+    jerk the float 0.0. The same operations in the same order, so the same floats."""
     k1 = up = np.maximum(x, a0)  # no hold
     k2 = np.minimum(np.minimum(np.maximum(sgn * np.sqrt(np.maximum(x * x - C, 0.0)), -A), x), af)
     b, c = fam == 1.0, fam == 2.0
@@ -97,23 +93,6 @@ def three_ramps_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
         k1, k2, h2 = np.where(c, a1, k1), np.where(c, -A, k2), np.where(c, np.maximum(t6, 0.0), 0.0)
     else:
         h2 = 0.0
-    return _ramp_phases(a0, k1, k2, af, h1, h2, J)
-
-
-def _one_family_np(fam, x, sgn, C, v0, a0, vf, af, A, J):
-    """:func:`three_ramps_np` of one family ``fam`` (0, 1 or 2) for every element."""
-    h1 = h2 = 0.0
-    if fam == 0:
-        k1 = np.maximum(x, a0)
-        k2 = np.minimum(np.minimum(np.maximum(sgn * np.sqrt(np.maximum(x * x - C, 0.0)), -A), x), af)
-    elif fam == 1:
-        k2 = np.minimum(np.minimum(np.maximum(x, -A), A), af)
-        t2 = (vf - v0 - (2 * A * A - a0 * a0 - 2 * k2 * k2 + af * af) / (2 * J)) / A
-        k1, h1 = A, np.maximum(t2, 0.0)
-    else:
-        k1 = np.minimum(np.maximum(np.maximum(x, a0), -A), A)
-        t6 = -(vf - v0 - (2 * k1 * k1 - a0 * a0 - 2 * A * A + af * af) / (2 * J)) / A
-        k2, h2 = -A, np.maximum(t6, 0.0)
     return _ramp_phases(a0, k1, k2, af, h1, h2, J)
 
 
