@@ -15,8 +15,9 @@ generator, plans each, and checks the motion itself, not a summary of it:
   polynomial piece; a time-optimal motion along a polynomial path, which is
   not polynomial in time, by the closed-form extrema in ``s`` between grid
   points and path knots, :func:`exact_ratios`, which bound what any number of
-  samples can find; a timed blend, whose arcs are not polynomial, on 40
-  samples per grid interval);
+  samples can find; a timed blend, whose arcs are not polynomial, on 41
+  samples across every grid interval, equally spaced in ``s``, its ends read
+  one-sided, :func:`interval_ratios`, and at every grid time);
 - continuity of position, velocity and (where the method promises it)
   acceleration at every segment joint;
 - against the reference where one exists: Ruckig's duration for every S-curve
@@ -34,7 +35,7 @@ samples across its blend (a sampled distance is at least the true one). Every
 one of them is also timed by ``time_optimal`` on a uniform grid of its own size
 (``n_grid`` U{60..250}: the limit guarantee holds on any grid, the coarse ones
 hold it with the widest margins, and such a grid costs 0.01-0.06 s a problem) and checked for its velocity and acceleration limits
-(1e-9 relative) on 40 samples per grid interval and at every grid time, at rest
+(1e-9 relative) on 41 samples across every grid interval (its ends one-sided) and at every grid time, at rest
 at both ends and ending at the last waypoint; a share of them
 (:data:`BLEND_TIMED`: 1 % of the circular, 2 % of the smooth ones, 100 and 200
 in ``make fuzz``) is timed and checked again at the automatic grid, which
@@ -103,7 +104,7 @@ def _sibling(stem):
 draws, checks = _sibling("draws"), _sibling("checks")
 #: The checks of a motion (tests/fuzz/checks.py).
 motion_failures, exact_ratios, _dense_ratios = checks.motion_failures, checks.exact_ratios, checks.dense_ratios
-own_pieces = checks.own_pieces
+own_pieces, interval_ratios = checks.own_pieces, checks.interval_ratios
 
 #: Ruckig's draws (test/test_target.cpp), in tests/fuzz/draws.py.
 POSITION_SD, DYNAMIC_SD, LIMITS = draws.POSITION_SD, draws.DYNAMIC_SD, draws.LIMITS  # (the other kinds draw with them too)
@@ -111,7 +112,8 @@ POSITION_SD, DYNAMIC_SD, LIMITS = draws.POSITION_SD, draws.DYNAMIC_SD, draws.LIM
 STATE_RTOL, LIMIT_RTOL = checks.STATE_RTOL, checks.LIMIT_RTOL
 #: Durations equal to Ruckig's within this (relative), toppra's within 0.5 %.
 DURATION_RTOL, TOPPRA_RTOL = 1e-9, 5e-3
-#: Time-optimal motions: limits within 1e-9 relative; a timed blend sampled this many times per grid interval.
+#: Time-optimal motions: limits within 1e-9 relative; a timed blend sampled this many times (plus one) across every
+#: grid interval (:func:`interval_ratios`), toppra's motion 1000 times this in time.
 TOPP_LIMIT_RTOL, TOPP_SAMPLES = 1e-9, 40
 
 
@@ -533,17 +535,20 @@ def _blend_run(p):
 
 
 def _timed_blend_failures(timed, pts, vmax, amax, where):
-    """A timed blend's velocity and acceleration limits (:data:`TOPP_LIMIT_RTOL`) on :data:`TOPP_SAMPLES` samples per
-    grid interval and at every grid time (where the pieces meet), at rest at both ends, ending at the last waypoint.
+    """A timed blend's velocity and acceleration limits (:data:`TOPP_LIMIT_RTOL`) on ``TOPP_SAMPLES + 1`` samples across
+    every grid interval (:func:`interval_ratios`: equally spaced in ``s``, both ends read one-sided, one evaluation of
+    the path) and at every grid time (the motion's own ``evaluate``, where the pieces meet), at rest at both ends,
+    ending at the last waypoint.
     ``where`` names the motion in the messages (a failure's class is its text up to the first colon)."""
     failures = []
     n_grid = int(timed.info["n_grid"])
-    t, q, qd, qdd, ratios = _dense_ratios(timed, vmax, amax, TOPP_SAMPLES * n_grid + 1)
+    ratios = [r for r, _ in interval_ratios(timed, vmax, amax, TOPP_SAMPLES)]
     _, kd, kdd = timed.evaluate(timed.breakpoints)
     for name, ratio, at_knots in (("velocity", ratios[0], np.abs(kd) / vmax), ("acceleration", ratios[1], np.abs(kdd) / amax)):
         worst = max(float(ratio.max()), float(at_knots.max()))
         if worst > 1 + TOPP_LIMIT_RTOL:
             failures.append(f"{name} limit exceeded on {where}: ratio {worst:.12g} ({n_grid} grid points)")
+    q, qd, _ = timed.evaluate(np.array([timed.t0, timed.tf]))
     for label, v in (("start", qd[0]), ("end", qd[-1])):
         if np.abs(v).max() > STATE_RTOL * vmax.max():
             failures.append(f"{label} velocity of {where} is not at rest: {np.abs(v).max():.3g} ({n_grid} grid points)")

@@ -243,6 +243,34 @@ def test_the_motions_own_pieces_are_to_ppolys_exactly():
     np.testing.assert_array_equal(x, [0.0, 1.0])
 
 
+@pytest.mark.parametrize("kind", ["circular", "smooth"])
+def test_the_interval_samples_of_a_timed_blend_are_the_motions_own(kind):
+    # interval_ratios reads the motion in s (TimeOptimal.evaluate's expressions at samples across every grid
+    # interval): at each axis's sampled peak the motion's own evaluate, at the time it passes there, gives the same
+    # ratio; every time sample of it lies under the interval samples' peak but for what lies between samples; and
+    # limits a hair below the motion's peak are reported
+    import armtraj
+    from armtraj.blend import blend_through
+
+    rng = np.random.default_rng([20261224, len(kind)])
+    for _ in range(4):
+        p = harness.KINDS[f"blend_through/{kind}"].draw(rng)
+        pts, vmax, amax = np.asarray(p["points"]), np.asarray(p["vmax"]), np.asarray(p["amax"])
+        timed = armtraj.time_optimal(blend_through(pts, float(p["max_deviation"]), kind=kind), vmax, amax,
+                                     n_grid=p["n_grid"])
+        peaks = harness.interval_ratios(timed, vmax, amax, harness.TOPP_SAMPLES)
+        for k, (ratio, at) in enumerate(peaks):
+            got = np.abs(timed.evaluate(timed.time_at(at))[k + 1]) / (vmax, amax)[k]
+            np.testing.assert_allclose(np.diagonal(got), ratio, rtol=1e-9)
+        sampled = harness._dense_ratios(timed, vmax, amax, harness.TOPP_SAMPLES * timed.grid.size + 1)[4]
+        for (ratio, _), seen in zip(peaks, sampled):
+            assert np.all(seen <= ratio * (1 + 1e-6))
+        worst = max(float(peaks[0][0].max()), float(peaks[1][0].max()))
+        assert worst > 1 - 1e-6  # time-optimal: some limit is reached
+        tighter = harness._timed_blend_failures(timed, pts, vmax * (1 - 1e-7), amax * (1 - 1e-7), "the blend")
+        assert any("limit exceeded on the blend" in f for f in tighter)
+
+
 def _plan(name, p):
     import armtraj
 
