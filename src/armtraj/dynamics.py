@@ -194,12 +194,14 @@ class Inertials:
 
 def _check(robot, inertials):
     from .robot import Robot  # not at the top: armtraj.robot imports this module
+    from .robot import RobotDynamics as Loaded  # the class armtraj.robot imported (of this module's first copy)
 
-    # Robot or its base here: the same classes, but a module that pytest's doctest collection executes a second
-    # time has copies of its classes, and either check alone would refuse the other copy's robots
+    # Robot or its base here, and the Inertials of either copy: the same classes, but a module that pytest's doctest
+    # collection executes a second time has copies of its classes, and either check alone would refuse the other
+    # copy's robots (and the inertials of the models, built by the first copy)
     if not isinstance(robot, (Robot, RobotDynamics)):
         raise ValueError(f"robot must be an armtraj.Robot (armtraj.from_dh), got {type(robot).__name__}")
-    if not isinstance(inertials, Inertials):
+    if not isinstance(inertials, (Inertials, Loaded.gravity.__globals__["Inertials"])):
         raise ValueError(f"inertials must be an armtraj.dynamics.Inertials, got {type(inertials).__name__}")
     if inertials.n != robot.n:
         raise ValueError(f"inertials must describe the robot's {robot.n} links, got {inertials.n}")
