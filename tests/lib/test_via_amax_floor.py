@@ -118,3 +118,17 @@ def test_the_refusal_names_the_closed_form_value():
     armtraj.lspb_via(times, points, [need[0] * 2, told])
     with pytest.raises(ValueError, match=r"with fake waypoints: .* \(found by bisection on the feasibility condition"):
         armtraj.lspb_via(times, points, [need[0] * 2, need[1] * 0.5], fake_waypoints=True)
+
+
+@pytest.mark.parametrize("short", [1 - 1e-11, 1 - 1e-3])
+def test_a_closed_form_value_the_planner_refuses_is_raised_or_bisected(monkeypatch, short):
+    # the safety net of min_amax: a value the planner's own test refuses (here made so by hand: a hair short, or
+    # far short) is raised by at most BISECT_RTOL, else bisected; either way the result fits and is the threshold
+    rng = np.random.default_rng(11)
+    times, points = np.cumsum(rng.uniform(0.08, 16, 7)), rng.normal(0.0, 4.0, (7, 3))
+    exact = armtraj.min_amax(times, points)
+    monkeypatch.setattr(lspb, "smallest_amax", lambda td, P: smallest_amax(td, P) * short)
+    got = armtraj.min_amax(times, points)
+    moving = exact > 0
+    assert _fits(times, points[:, moving], got[moving][None]).all()
+    np.testing.assert_allclose(got, exact, rtol=4 * BISECT_RTOL)

@@ -4,7 +4,7 @@ Every function below plans all axes at once: positions ``P`` are ``(m, n)``, the
 accelerations ``A`` are ``(n,)``, and each axis's plan is Craig's, elementwise. Where an axis
 does not fit, the functions do not raise: they report, per axis, the first segment that fails
 (``fail``, -1 where none) and why (``why``, one of the codes below), so the caller can name the
-axis and segment, and the bisection of min_amax can decide all axes in one pass.
+axis and segment, and min_amax can check (with fake waypoints: bisect) all axes in one pass.
 """
 
 from __future__ import annotations
