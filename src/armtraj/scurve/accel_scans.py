@@ -80,10 +80,11 @@ def bracketed_roots(fs, none, last=None):
     return out
 
 
-def refine_root(f, a, b, fa, fb):
+def refine_root(f, a, b, fa, fb, ftol=0.0):
     """A root of ``f`` between ``a`` and ``b`` (``fa``, ``fb`` of opposite signs, neither zero): regula falsi with the
     Illinois rule (the stale end's value halved when the same end moves twice; a bisection where the secant leaves
-    the bracket), down to adjacent floats or an exact zero; where ``f`` is undefined (None), the bracket's middle."""
+    the bracket), down to adjacent floats or an exact zero (or, given ``ftol > 0``, a point where ``|f| <= ftol``);
+    where ``f`` is undefined (None), the bracket's middle."""
     side = 0
     for _ in range(200):
         m = b - fb * (b - a) / (fb - fa)
@@ -94,7 +95,7 @@ def refine_root(f, a, b, fa, fb):
         fm = f(m)
         if fm is None:
             break
-        if fm == 0.0:
+        if fm == 0.0 or -ftol <= fm <= ftol:
             return m
         if (fm < 0.0) == (fa < 0.0):
             a, fa = m, fm

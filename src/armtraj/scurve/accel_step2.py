@@ -141,7 +141,8 @@ def coarse_cruise(D, v0, a0, vf, af, V, A, J, T, extremals):
     of ``[-V, V]`` and the anchors of the fine scan (the limits, the boundary
     velocities, the extremal profiles' peaks): the position reached is
     evaluated one point at a time, and the first sign change (or exact zero)
-    whose root, refined to the last bit, is a valid profile is returned. The
+    whose root is a valid profile is returned (the root refined until the
+    position misses ``D`` by at most 1e-14 of ``|D|``, or to the last bit). The
     fine scan adds points near the anchors and the ends for the rare axis
     whose feasible cruises lie in a sliver that these points straddle (about
     1 in 500 in the fuzz draws).
@@ -150,6 +151,7 @@ def coarse_cruise(D, v0, a0, vf, af, V, A, J, T, extremals):
         r = cruise_position(v0, a0, vc, vf, af, A, J, T)
         return None if r is None else r - D
 
+    ftol = 1e-14 * abs(D)  # (of the distance alone: the motion's own checks are relative to more, V T too)
     xs = sorted({x for x in [-V + V * u for u in _COARSE] + _cruise_anchors(v0, a0, vf, V, extremals) if -V <= x <= V})
     px = pf = None
     for x in xs:
@@ -160,7 +162,7 @@ def coarse_cruise(D, v0, a0, vf, af, V, A, J, T, extremals):
         if f == 0.0:
             root = x
         elif pf is not None and pf != 0.0 and (pf < 0.0) != (f < 0.0):
-            root = refine_root(res, px, x, pf, f)
+            root = refine_root(res, px, x, pf, f, ftol)
         else:
             root = None
         if root is not None:
