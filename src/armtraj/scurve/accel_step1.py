@@ -175,6 +175,10 @@ def _scan_three_ramps(problems):
     W = HI - LO
     X = np.concatenate([LO + (W * 0.5) * cosine_spacing(64), LO + W * ENDS, HI - W * ENDS], axis=1)
     X = np.sort(np.minimum(np.maximum(X, LO), HI), axis=1)
+    # each row's constants repeated along its grid (one array op): contiguous operands are twice as fast as a
+    # broadcast column here, and elementwise the floats are the same
+    fam, sgn, C, D, v0, a0, vf, af, A, J = np.repeat(
+        np.array([fam, sgn, C, D, v0, a0, vf, af, A, J]), X.shape[1], axis=2)
     F = positions_after(v0, a0, three_ramps_np(fam, X, sgn, C, v0, a0, vf, af, A, J))[0] - D
     zero = F == 0.0
     zero[:, 1:] &= X[:, 1:] != X[:, :-1]  # (a repeated point once)
