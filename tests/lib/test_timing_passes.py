@@ -163,8 +163,7 @@ def test_the_passes_a_block_of_intervals_at_a_time_are_the_passes_on_all_at_once
     for floors in (None, {150: 0.5}):
         whole = solve(floors)
         with monkeypatch.context() as mp:
-            for mod in (rows, passes):
-                mp.setattr(mod, "BLOCK", 64)
+            mp.setattr(rows, "BLOCK", 64)  # the passes block by armtraj.timing.rows.whole and blocks
             assert len(rows.blocks(300, G.rows.alpha.shape[1])) > 50
             for got, want in zip(solve(floors), whole):
                 np.testing.assert_array_equal(got, want)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .._roots import illinois
-from .rows import BLOCK, IntervalRows, blocks
+from .rows import IntervalRows, blocks, whole
 
 
 #: The forward pass looks ahead where a smaller path speed could allow a next one larger by this ratio.
@@ -52,7 +52,7 @@ def _prune(slope, icpt, z0, z1, ceiling):
     (:func:`armtraj.timing.rows.blocks`: small temporaries).
     """
     M = slope.shape[0]
-    if slope.size <= BLOCK:
+    if whole(slope.size):
         return _prune_block(slope, icpt, z0, z1, ceiling)
     out = np.empty(slope.shape, dtype=bool)
     for sl in blocks(M, slope.shape[1]):
@@ -192,7 +192,7 @@ def _backward_lines(R, P, full=True):
     d = P.delta[R.idx][:, None]
     same = R.alpha_lo is R.alpha
     m, Ra = R.beta.shape
-    if R.beta.size <= BLOCK:
+    if whole(R.beta.size):
         return _backward_block(d, R.beta, R.alpha, R.alpha_lo, same, R.fv, R.xvv, full)
     Rv = R.fv.shape[1]
     Pp, Qp = np.empty((m, Ra)), np.empty((m, Ra))

@@ -30,17 +30,31 @@ SAFETY = 1e-10
 
 
 #: The row functions below work on blocks of intervals of at most this many entries (``(intervals, rows)``
-#: arrays: 125 kB, just below the C allocator's 128 kB for memory mapped apart): a temporary array of a few hundred
-#: kB or more costs a fresh allocation of memory pages each time (the allocator returns large freed blocks to the
+#: arrays: 96 kB, below the C allocator's 128 kB for memory mapped apart): a temporary array of a few hundred kB
+#: or more costs a fresh allocation of memory pages each time (the allocator returns large freed blocks to the
 #: system), which on this machine made ``a - b * x`` on 140,000 entries 20 times slower than on 8,000 entries
-#: 18 times (1.6 ms against 80 us). As large as that allows: the torque-limited Panda's rows at 100 grid points
-#: (99 intervals of 140 rows, 13,860 entries) then take one block, not two (each block costs every numpy call of
-#: the row functions again: 12,288 entries made that solve 5 to 9 % slower).
-BLOCK = 16000
+#: 18 times (1.6 ms against 80 us).
+BLOCK = 12288
+
+
+#: ... and rows of at most this many times ``BLOCK`` entries in all are one block (125 kB, still below the 128 kB):
+#: the torque-limited Panda's rows at 100 grid points (99 intervals of 140 rows, 13,860 entries) are then one block,
+#: not two (each block costs every numpy call of the row functions again: two made that solve 5 to 9 % slower),
+#: while the blocks of larger problems stay as large as before (1000 grid points: those were not faster with
+#: blocks of 125 kB).
+WHOLE_SHARE = 1.3
+
+
+def whole(size):
+    """Whether rows of ``size`` entries in all are computed as one block (at most ``WHOLE_SHARE * BLOCK``)."""
+    return size <= WHOLE_SHARE * BLOCK
 
 
 def blocks(m, width):
-    """Slices of ``m`` intervals, each block of at most ``BLOCK`` entries at ``width`` per interval (at least one)."""
+    """Slices of ``m`` intervals, each block of at most ``BLOCK`` entries at ``width`` per interval (at least one), or
+    one block of all where that is :func:`whole`."""
+    if m and whole(m * width):
+        return [slice(0, m)]
     step = max(1, BLOCK // max(int(width), 1))
     return [slice(s, s + step) for s in range(0, m, step)]
 
@@ -78,7 +92,7 @@ def pair_caps(alpha, beta, au=None, bu=None, alpha_lo=None, upper=None):
     """
     M = alpha.shape[0]
     width = alpha.shape[1] + (0 if au is None else au.shape[1])
-    if alpha.size <= BLOCK or M < 2:
+    if whole(alpha.size) or M < 2:
         return _pair_caps(alpha, beta, au, bu, alpha_lo, upper)
     return _blocked(_pair_caps_tuple, M, width, (alpha, beta, au, bu, alpha_lo, upper), [(M,)])[0]
 
@@ -160,7 +174,7 @@ def abs_rows(a, b, c, n=None):
     would be noise of ``1e17``). ``n``: joints per point on the last axis (points side by
     side); default, the whole last axis is one point.
     """
-    if a.ndim == 2 and a.size > BLOCK:
+    if a.ndim == 2 and not whole(a.size):
         m = a.shape[0]
         return tuple(_blocked(lambda a, b, c: _abs_rows(a, b, c, n), m, a.shape[1], (a, b, c),
                               [a.shape, a.shape, (m,)]))
@@ -197,7 +211,7 @@ def offset_rows(a, b, c, e):
     alpha_lo = inf``, ``beta = 0``. A row whose offset exceeds its limit is held at its
     nearest feasible point (a bound of 0).
     """
-    if a.ndim == 2 and a.size > BLOCK:
+    if a.ndim == 2 and not whole(a.size):
         m = a.shape[0]
         return tuple(_blocked(_offset_rows, m, a.shape[1], (a, b, c, e), [a.shape, a.shape, a.shape, (m,)]))
     return _offset_rows(a, b, c, e)
