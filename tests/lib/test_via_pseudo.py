@@ -1,7 +1,7 @@
 """armtraj.via.pseudo: pseudo via points (fake waypoints), Newton's method on every axis at once."""
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from armtraj import via
@@ -29,6 +29,7 @@ def craig_velocities(times, phi, A):
 
 @settings(max_examples=25, deadline=None)
 @given(m=st.integers(3, 8), n=st.integers(1, 4), seed=st.integers(0, 2**32 - 1))
+@example(m=3, n=1, seed=5)  # the velocity hardly changes at the one via point: its pseudo point is almost the point
 def test_the_blends_around_the_pseudo_points_pass_the_real_ones(m, n, seed):
     times, theta, rng = path_data(m, n, seed)
     A = ample_amax(times, theta, rng)
@@ -38,8 +39,12 @@ def test_the_blends_around_the_pseudo_points_pass_the_real_ones(m, n, seed):
     # a blend centred on a via point passes dv |dv| / (8 A) beyond the point its lines aim at (blend_miss)
     dv = np.diff(craig_velocities(times, phi, A), axis=0)
     scale = np.abs(theta).max()
-    assert np.abs(phi - theta).max() > 1e-6 * scale  # the lines do aim elsewhere (the blends would miss)
-    np.testing.assert_allclose(phi[1:-1] + dv * np.abs(dv) / (8 * A), theta[1:-1], rtol=0, atol=1e-9 * scale)
+    miss = dv * np.abs(dv) / (8 * A)
+    np.testing.assert_allclose(phi[1:-1] + miss, theta[1:-1], rtol=0, atol=1e-9 * scale)
+    # the lines aim elsewhere by what the blends would miss (where that is not negligible: a via point where the
+    # velocity hardly changes, as m = 3, n = 1, seed = 5 has, needs no pseudo point)
+    big = np.abs(miss) > 1e-6 * scale
+    assert np.all(np.abs(phi - theta)[1:-1][big] > 0.5 * np.abs(miss[big]))
 
 
 @settings(max_examples=15, deadline=None)
