@@ -30,12 +30,23 @@ ROOT_RTOL = 1e-9
 
 
 def smallest_amax(td: np.ndarray, P: np.ndarray) -> np.ndarray:
-    """The smallest blend acceleration ``(n,)`` from which Craig's plan of every axis of ``P`` ``(m, n)`` fits.
+    """The smallest blend acceleration from which Craig's plan of every axis fits, for every larger one too.
 
-    ``td`` ``(m - 1,)`` are the segment durations; 0 for an axis that does not move. For two points it is
-    Craig's ``4 |dp| / T^2`` (eq. 7.19). Feasibility is the exact condition, without the fit tolerance
-    :data:`~armtraj.via.craig.FIT_TOL` that :func:`~armtraj.via.craig.plan_blends` allows (which the value
-    therefore meets with that margin).
+    For two points it is Craig's ``4 |dp| / T^2`` (eq. 7.19). Feasibility is the exact condition, without the fit
+    tolerance :data:`~armtraj.via.craig.FIT_TOL` that :func:`~armtraj.via.craig.plan_blends` allows (which the
+    value therefore meets with that margin). :func:`armtraj.min_amax` is the checked public form.
+
+    Parameters
+    ----------
+    td : numpy.ndarray, shape (m - 1,)
+        Segment durations (s), > 0.
+    P : numpy.ndarray, shape (m, n)
+        Positions at the segment ends, ``m >= 2`` (a unit where their squares stay floats).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Per axis the threshold (units/s^2); 0 for an axis that does not move.
 
     Examples
     --------
