@@ -15,10 +15,12 @@ the end blends' reality bound), and :func:`smallest_amax` is one over that root:
 every larger one works. (Below it feasibility need not be monotone: an interior blend whose velocity change passes
 through zero as the end segment's line speeds up may fit again at a smaller amax, an island this value lies above.)
 
-Each root comes from a polynomial of degree at most four in ``u`` (the equation ``L = 0`` squared twice to clear
-both roots, once where only one end blend appears, none where neither does), solved in closed form (degrees 1 and
-2) or as the eigenvalues of its companion matrix (degree 4); every real candidate is polished by Newton's method on
-``L`` itself and kept only where ``L`` vanishes there, so the squarings' spurious roots drop out.
+Each first root is exact where a branch holds one end blend or none (most of them; all with five or more via
+points): with none ``L`` is linear, with one it is a quadratic in that blend's duration ``t`` (``u = t (2T - t) /
+(2D)``), whose smallest root in ``(0, T]`` is the first in ``u``. Where it holds both (three or four via points),
+``L = 0`` squared twice is a polynomial of degree four in ``u`` (two where ``c_1 = 0``), solved in closed form or
+as the eigenvalues of its companion matrix; every real candidate is polished by Newton's method on ``L`` itself
+and kept only where ``L`` vanishes there (within :data:`ROOT_RTOL`), so the squarings' spurious roots drop out.
 """
 
 from __future__ import annotations
