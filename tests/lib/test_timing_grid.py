@@ -85,3 +85,23 @@ def test_on_grid_names_exact_grid_points_only():
     knots = np.array([grid[3], np.nextafter(grid[5], 1.0), 0.75])  # a grid point, one float beside one, none
     on, near = on_grid(grid, knots)
     assert on.tolist() == [3] and near.tolist() == [grid[3]]
+
+
+@pytest.mark.parametrize("count", [1, 5, 16, 17, 60])
+@pytest.mark.parametrize("seed", range(4))
+def test_on_grid_finds_the_inner_grid_points_numpys_isin_finds(seed, count):
+    # a few knots are compared with every grid point, many through np.isin: either way exactly the inner grid points
+    # equal to a knot (a knot on a grid point, one float beside one, the ends, off the grid), as np.isin says
+    rng = np.random.default_rng(seed)
+    grid = np.sort(rng.uniform(-3.0, 5.0, 200))
+    pick = rng.integers(0, grid.size, count)
+    kind = rng.integers(0, 3, count)
+    knots = np.where(kind == 0, grid[pick], np.where(kind == 1, np.nextafter(grid[pick], np.inf),
+                                                     rng.uniform(-3.0, 5.0, count)))
+    knots[0] = grid[0]  # an end is never an inner grid point
+    on, near = on_grid(grid, knots)
+    want = np.flatnonzero(np.isin(grid[1:-1], knots)) + 1
+    np.testing.assert_array_equal(on, want)
+    np.testing.assert_array_equal(near, grid[want])
+    assert np.isin(near, knots).all() and (want.size > 0) == bool(np.any((kind == 0)[1:] & (pick[1:] > 0)
+                                                                         & (pick[1:] < grid.size - 1)))

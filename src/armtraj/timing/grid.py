@@ -51,7 +51,11 @@ def on_grid(grid, knots):
     :meth:`armtraj.timing.result.TimeOptimal.evaluate`), so no point of the motion reads a piece with the other
     interval's ``s''``."""
     inner = grid[1:-1]
-    on = np.flatnonzero(np.isin(inner, knots)) + 1
+    knots = np.asarray(knots, dtype=float).ravel()
+    if knots.size <= 16:  # a few knots: compared with every grid point (np.isin's sort costs more; the same test)
+        on = np.flatnonzero((inner[:, None] == knots[None, :]).any(axis=1)) + 1
+    else:
+        on = np.flatnonzero(np.isin(inner, knots)) + 1
     return on, grid[on]
 
 

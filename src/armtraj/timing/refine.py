@@ -150,7 +150,9 @@ def solve_and_tighten(P, x0, xf):
         tried = set(floors)
         for _ in range(MAX_STOPS):  # (almost) zero speed inside the path where far more is controllable: a stop
             inner = np.arange(1, x.size - 1)
-            stop = inner[(x[1:-1] <= STOP_RTOL * hi[1:-1]) & (hi[1:-1] > 0) & ~np.isin(inner, list(tried))]
+            stop = inner[(x[1:-1] <= STOP_RTOL * hi[1:-1]) & (hi[1:-1] > 0)]
+            if stop.size and tried:  # (no stop, or none tried yet: the usual case, without np.isin)
+                stop = stop[~np.isin(stop, list(tried))]
             if not stop.size:
                 break
             j = int(stop[0])
