@@ -94,3 +94,45 @@ def test_sync_none_with_final_acceleration_goes_on_accelerating_or_says_why():
     assert p[0] == pytest.approx(0.1 + 0.2 * h + 0.025 * h * h, rel=1e-9)
     with pytest.raises(ValueError, match="sync='none': axis 0 reaches its target"):
         scurve(p0, pf, 1.0, 1.0, 1.0, v0=v0, vf=[0.9, 0.0], af=[0.3, 0.0], sync="none")
+
+
+@pytest.mark.parametrize("sync", ["time", "none"])
+def test_axes_without_accelerations_take_the_closed_form_steps(sync):
+    """In a plan with boundary accelerations, an axis that starts and ends at zero acceleration (no brake) takes the
+    steps of zero boundary accelerations (closed form): its step-1 profiles are the scans' (the same minimum and
+    blocked intervals, to rounding), and the plan mixing both kinds of axes is Ruckig's, every motion checked."""
+    from armtraj.scurve.accel_step1 import step1
+    from armtraj.scurve.step1 import blocked_intervals
+    from armtraj.scurve.synchronise_accel import _zero_step1
+
+    rng = np.random.default_rng(196)
+    compared = plain = 0
+    for _ in range(40):
+        n = int(rng.integers(2, 7))
+        p0, pf, vmax, amax, jmax, v0, vf, a0, af, t0 = draws.ruckig_like_accelerations(rng, n)
+        keep = rng.random(n) < 0.3
+        keep[0] = True  # axis 0 keeps its accelerations (the plan is one with boundary accelerations)
+        a0, af = np.where(keep, a0, 0.0), np.where(keep & (sync == "time"), af, 0.0)  # ("none": an axis done early
+        if not a0.any():  # goes on at af, which may be refused past vmax, as documented)
+            a0[0] = 0.5 * amax[0]
+            if abs(v0[0] + a0[0] * abs(a0[0]) / (2 * jmax[0])) > vmax[0]:
+                a0[0] = -a0[0] if abs(v0[0] - a0[0] * abs(a0[0]) / (2 * jmax[0])) <= vmax[0] else 0.0
+        if not (a0.any() or af.any()):
+            continue
+        for i in np.flatnonzero((a0 == 0.0) & (af == 0.0)):
+            D = pf[i] - p0[i]
+            cands, _ = _zero_step1(i, D, v0[i], vf[i], vmax[i], amax[i], jmax[i])
+            scans = step1(D, v0[i], 0.0, vf[i], 0.0, vmax[i], amax[i], jmax[i])
+            (t_zero, *_), b_zero = blocked_intervals([c[0] for c in cands], i)
+            (t_scan, *_), b_scan = blocked_intervals([c[0] for c in scans], i)
+            assert t_zero == pytest.approx(t_scan, rel=1e-12)
+            assert np.allclose(np.ravel(b_zero), np.ravel(b_scan), rtol=1e-12) and len(b_zero) == len(b_scan)
+            plain += 1
+        traj = scurve(p0, pf, vmax, amax, jmax, t0=t0, v0=v0, vf=vf, a0=a0, af=af, sync=sync)
+        if sync == "time":
+            check_accelerated(traj, p0, pf, vmax, amax, jmax, v0, vf, a0, af)
+        expected = ruckig_or_none(p0, pf, vmax, amax, jmax, v0, vf, a0, af, sync=sync)
+        if expected is not None:
+            compared += 1
+            assert traj.info["duration"] == pytest.approx(expected, rel=RTOL)
+    assert compared >= 30 and plain >= 50

@@ -55,7 +55,8 @@ this module does not import SymPy, and a plan runs plain float math only
 - **Boundary accelerations** (``a0, af`` not all 0): each axis' steps 1 and 2
   in :mod:`armtraj.scurve.accel_step1` and :mod:`armtraj.scurve.accel_step2` (ramps between acceleration knots, Ruckig's
   UDDU and UDUD shapes), synchronised as above (``"phase"`` as ``"time"``);
-  slower (tens of milliseconds an axis).
+  an axis that itself starts and ends at zero acceleration (no brake) takes
+  the closed-form steps above. About a millisecond a plan of a few axes.
 - **Starts outside the limits** (``|v0| > vmax``, ``|a0| > amax``, or a
   state bound to pass ``vmax`` whatever the jerk): Ruckig's braking
   pre-trajectory first (:func:`armtraj.scurve.accel_profiles.brake`), then the plan from

@@ -1,11 +1,16 @@
 """Synchronisation with boundary accelerations or starts outside the limits: each axis' brake (Ruckig's
-pre-trajectory), steps 1 and 2 of :mod:`.accel_step1` and :mod:`.accel_step2` in batches over the axes, the common
-duration, and where each axis keeps its limits from."""
+pre-trajectory), steps 1 and 2 of :mod:`.accel_step1` and :mod:`.accel_step2` in batches over the axes (an axis
+that starts and ends at zero acceleration with no brake: those of :mod:`.step1` and :mod:`.step2`, closed form),
+the common duration, and where each axis keeps its limits from."""
 
 from __future__ import annotations
 
-from .step1 import blocked_intervals, common_duration
-from .assemble import DriftsPastVmax, NotCovered, assemble
+import math
+
+from .functions import profile_functions
+from .step1 import axis_step1, blocked_intervals, common_duration
+from .step2 import peak_phases, profile_of_duration
+from .assemble import DriftsPastVmax, NotCovered, assemble, jerk_order
 from .accel_profiles import brake, envelope, extremes, integrate
 from .accel_step1 import step1_axes
 from .accel_step2 import step2_axes
@@ -65,13 +70,40 @@ def _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af):
     return brakes, prep
 
 
+def _without_accelerations(pr, brake_phases, vf, af):
+    """True for an axis that starts and ends at zero acceleration with no brake (and is not at its target state):
+    its steps are those of zero boundary accelerations (:mod:`.step1`, :mod:`.step2`: closed forms, a hundred times
+    cheaper than the scans), whatever the other axes' accelerations."""
+    D, vb, ab = pr
+    return not brake_phases and ab == 0.0 and af == 0.0 and not (D == 0.0 and vb == vf)
+
+
+def _zero_step1(i, D, vb, vf, V, A, J):
+    """:func:`armtraj.scurve.step1.axis_step1` of an axis without boundary accelerations: its profiles as step 1's
+    candidates ``[(T, [(jerk, dt), ...]), ...]`` (seven phases, :func:`jerk_order`) and what its step 2 needs."""
+    F = profile_functions()
+    rJ = math.sqrt(J)
+    try:
+        profiles, fams, t_min, _, T0 = axis_step1(vb, vf, D, V, A, rJ, F)
+    except NotCovered as exc:
+        raise NotCovered(i, exc.reason) from None
+    if not t_min >= 0.0:  # NaN from an overflow
+        raise OverflowError("the minimum durations overflow")
+    cands = [(Te, list(zip(jerk_order(sign * J), peak_phases(fams[sign], vb, vf, sign, s, cruise))))
+             for Te, sign, s, cruise in profiles]
+    return cands, (fams, T0, rJ, F)
+
+
 def _step1_all(prep, brakes, vf, af, vmax, amax, jmax):
-    """Step 1 of every moving axis in one batch: per axis ``(t_min, blocked)`` and ``(D, candidates)`` (durations
-    with the brake; None for a still axis), the largest minimum and its axis."""
+    """Step 1 of every moving axis (the scans in one batch; an axis without boundary accelerations in closed form,
+    :func:`_zero_step1`): per axis ``(t_min, blocked)`` and ``(D, candidates, zero)`` (durations with the brake; None
+    for a still axis; ``zero``: what step 2 without accelerations needs, else None), the largest minimum and its
+    axis."""
     axes, steps = [], []
     t_lower, limiting = 0.0, -1
+    plain = [pr is not None and _without_accelerations(pr, brakes[i][0], vf[i], af[i]) for i, pr in enumerate(prep)]
     found = iter(step1_axes([(D, vb, ab, vf[i], af[i], vmax[i], amax[i], jmax[i])
-                                for i, pr in enumerate(prep) if pr is not None for D, vb, ab in [pr]]))
+                             for i, pr in enumerate(prep) if pr is not None and not plain[i] for D, vb, ab in [pr]]))
     for i, pr in enumerate(prep):
         if pr is None:
             axes.append(None)
@@ -79,41 +111,54 @@ def _step1_all(prep, brakes, vf, af, vmax, amax, jmax):
             continue
         D, vb, ab = pr
         tb = brakes[i][1]
-        if D == 0.0 and vb == vf[i] and ab == af[i]:
-            cands = [(0.0, [])]
+        zero = None
+        if plain[i]:
+            cands, zero = _zero_step1(i, D, vb, vf[i], vmax[i], amax[i], jmax[i])
+        elif D == 0.0 and vb == vf[i] and ab == af[i]:
+            cands = [(0.0, [])] + next(found)
         else:
-            cands = []
-        cands += next(found)
+            cands = next(found)
         if not cands:
             raise NotCovered(i, "has no time-optimal profile")
         cands = [(c[0] + tb, c[1]) for c in cands]  # durations include the brake
         Ts, blocked = blocked_intervals([c[0] for c in cands], i)
         axes.append((Ts[0], blocked))
-        steps.append((D, cands))
+        steps.append((D, cands, zero))
         if Ts[0] > t_lower or limiting < 0:
             t_lower, limiting = Ts[0], i
     return axes, steps, t_lower, limiting
 
 
 def _step2_all(steps, axes, brakes, T, sync, v0, a0, vf, af, vmax, amax, jmax):
-    """Per moving axis its step-1 profile of duration ``T`` (``hits``), else step 2's problem, solved in one batch
-    (``held``: an iterator over the held-back axes' profiles, None where none is found)."""
+    """Per moving axis its step-1 profile of duration ``T`` (``hits``), else step 2's problem: in closed form for an
+    axis without boundary accelerations (:func:`armtraj.scurve.step2.profile_of_duration`), the others solved in one
+    batch (``held``: an iterator over the held-back axes' profiles in axis order, None where none is found)."""
     tol = 1e-15 * T
-    hits, held = [], []  # per moving axis its step-1 profile of duration T, else step 2's problem (in one batch)
+    hits, held, order = [], [], []  # order: per held-back axis its profile, or its index in the batch (an int)
     for i, st in enumerate(steps):
         if st is None:
             hits.append(None)
             continue
-        D, cands = st
+        D, cands, zero = st
         target = axes[i][0] if sync == "none" else T
         hits.append(next((c for c in cands if -tol <= c[0] - target <= tol), None))
-        if hits[-1] is None:
-            bp, tb, _, _ = brakes[i]
-            pb, vb, ab = integrate(0.0, v0[i], a0[i], bp)[:3] if bp else (0.0, v0[i], a0[i])
-            ab = min(max(ab, -amax[i]), amax[i])
-            ext = [(c[0] - tb, c[1]) for c in cands if c[1]]
-            held.append((D, vb, ab, vf[i], af[i], vmax[i], amax[i], jmax[i], T - tb, ext))
-    return hits, iter(step2_axes(held) if held else [])
+        if hits[-1] is not None:
+            continue
+        if zero is not None:  # (no brake)
+            fams, T0, rJ, F = zero
+            got = profile_of_duration(v0[i], vf[i], D, vmax[i], amax[i], rJ, T, fams, T0, F)
+            if got is not None:
+                phases, sign, _ = got
+                order.append(list(zip(jerk_order(sign * jmax[i]), phases)))
+                continue
+        bp, tb, _, _ = brakes[i]
+        pb, vb, ab = integrate(0.0, v0[i], a0[i], bp)[:3] if bp else (0.0, v0[i], a0[i])
+        ab = min(max(ab, -amax[i]), amax[i])
+        ext = [(c[0] - tb, c[1]) for c in cands if c[1]]
+        order.append(len(held))
+        held.append((D, vb, ab, vf[i], af[i], vmax[i], amax[i], jmax[i], T - tb, ext))
+    solved = step2_axes(held) if held else []
+    return hits, iter([solved[k] if isinstance(k, int) else k for k in order])
 
 
 def _axis_specs(steps, hits, held, brakes, T, sync, p0, pf, v0, vf, a0, af, vmax, amax, jmax):
@@ -124,7 +169,7 @@ def _axis_specs(steps, hits, held, brakes, T, sync, p0, pf, v0, vf, a0, af, vmax
         if st is None:
             dts, js, Ta, case, D = [T], [0.0], T, "still", 0.0
         else:
-            D, cands = st
+            D, cands = st[:2]
             hit = hits[i]
             bp, tb, _, _ = brakes[i]
             if hit is not None:
