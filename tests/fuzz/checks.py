@@ -30,7 +30,7 @@ def own_pieces(traj):
     checks cost more than the fuzz's of a small motion; for any other motion, its ``to_ppoly()``.
     ``tests/fuzz/test_fuzz.py`` holds the two equal."""
     if type(traj) is Trajectory:
-        return np.moveaxis(traj._coef, 2, 0), traj._breaks
+        return traj._coef.transpose(2, 0, 1), traj._breaks
     pp = traj.to_ppoly()
     return pp.c, pp.x
 
