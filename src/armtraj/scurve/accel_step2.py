@@ -33,7 +33,7 @@ import numpy as np
 
 from .accel_profiles import (cruise_position, extremes, fastest_state_change, fastest_state_change_np, is_valid_profile,
                              position_after, positions_after, ramps_position, ramps_through)
-from .accel_scans import bracketed_roots, cosine_spacing, real_quadratic_roots, refine_root, roots_of, scan_grids
+from .accel_scans import bracketed_roots, real_quadratic_roots, refine_root, roots_of, scan_grids
 
 
 def _hold_knots(v0, a0, vf, af, A, J, T, h, at):
@@ -129,30 +129,26 @@ def step2_axes(problems):
     return out
 
 
-#: The coarse cruise scan's points besides its anchors: Chebyshev on ``[-V, V]`` (``1 - cos`` of these, times ``V``)
-_COARSE = cosine_spacing(6).tolist()
-
-
 def coarse_cruise(D, v0, a0, vf, af, V, A, J, T, extremals):
     """A cruise profile of one axis that takes ``T`` and covers ``D`` (step 2's first family), from a coarse scan, or
     None (then :func:`step2` on the fine scan).
 
-    The cruise velocities scanned in increasing order are six Chebyshev points
-    of ``[-V, V]`` and the anchors of the fine scan (the limits, the boundary
-    velocities, the extremal profiles' peaks): the position reached is
-    evaluated one point at a time, and the first sign change (or exact zero)
-    whose root is a valid profile is returned (the root refined until the
-    position misses ``D`` by at most 1e-14 of ``|D|``, or to the last bit). The
-    fine scan adds points near the anchors and the ends for the rare axis
-    whose feasible cruises lie in a sliver that these points straddle (about
-    1 in 500 in the fuzz draws).
+    The cruise velocities scanned in increasing order are 0 and the anchors
+    of the fine scan (the limits, the boundary velocities, the extremal
+    profiles' peaks): the position reached is evaluated one point at a time,
+    and the first sign change (or exact zero) whose root is a valid profile
+    is returned (the root refined until the position misses ``D`` by at most
+    1e-14 of ``|D|``, or to the last bit). The fine scan adds points near the
+    anchors and the ends for the rare axis whose feasible cruises lie in a
+    sliver that these points straddle (4 axes in 2287 of the fuzz draws; with
+    six Chebyshev points more, 13, and more evaluations).
     """
     def res(vc):
         r = cruise_position(v0, a0, vc, vf, af, A, J, T)
         return None if r is None else r - D
 
     ftol = 1e-14 * abs(D)  # (of the distance alone: the motion's own checks are relative to more, V T too)
-    xs = sorted({x for x in [-V + V * u for u in _COARSE] + _cruise_anchors(v0, a0, vf, V, extremals) if -V <= x <= V})
+    xs = sorted({x for x in [0.0] + _cruise_anchors(v0, a0, vf, V, extremals) if -V <= x <= V})
     px = pf = None
     for x in xs:
         f = res(x)
