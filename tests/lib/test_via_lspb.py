@@ -91,8 +91,19 @@ def test_too_small_amax_message_gives_a_value_that_works():
         with pytest.raises(ValueError, match=r"axis 0 for segment \d") as err:
             armtraj.lspb_via(e.times, e.points, [need[0] * 0.7, 1.0, 1.0], fake_waypoints=fake)
         told = float(re.search(r"smallest amax that works on axis 0 is ([0-9.e-]+)", str(err.value)).group(1))
-        assert need[0] <= told <= need[0] * (1 + 1e-3)  # rounded up to 4 digits
+        assert need[0] * (1 - 1e-11) <= told <= need[0] * (1 + 1e-3)  # rounded up to 4 digits
         armtraj.lspb_via(e.times, e.points, [told, 1.0, 1.0], fake_waypoints=fake)
+
+
+@given(st.floats(1e-6, 1e6), st.integers(-3, 3))
+def test_the_rounded_up_amax_of_a_message_does_not_move_with_the_last_bits(x, ulps):
+    from armtraj.via.lspb import _round_up
+
+    told = _round_up(x)
+    assert x * (1 - 1e-11) <= told <= x * (1 + 1e-3)
+    r = float(f"{x:.3e}")  # a round number at 4 digits: it prints as itself, and so does r a few bits away
+    assert _round_up(r) == pytest.approx(r, rel=1e-15)
+    assert _round_up(r + ulps * float(np.spacing(r))) == _round_up(r)
 
 
 def test_lspb_via_of_experiment_2_misses_the_waypoints_and_fake_waypoints_fix_it():

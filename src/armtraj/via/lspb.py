@@ -170,10 +170,15 @@ def _rescaled(pts):
 
 
 def _round_up(x, digits=4):
+    """``x`` rounded up to ``digits`` significant digits, for a message: within 1e-11 relative of a rounding step
+    counts as on it (well inside the planner's own ``FIT_TOL``, so the value printed still works), so a threshold
+    that is a round number (0.0072) prints as itself on every machine, not as the next step up where its last bits
+    round the other way."""
     if x <= 0:
         return x
     e = np.floor(np.log10(x)) - (digits - 1)
-    return float(np.ceil(x / 10**e) * 10**e)
+    q = x / 10**e
+    return float(np.ceil(q * (1 - 1e-11)) * 10**e)
 
 
 @document
