@@ -8,7 +8,8 @@ axis, in knots:
   NONE): the velocity equation fixes one unknown in closed form, and the
   position equation is one equation in the other, whose roots are bracketed
   on a grid (denser at the ends, where the branches of the velocity equation
-  meet) and refined to the last bit (regula falsi, Illinois rule).
+  meet) and refined (regula falsi, Illinois rule) until the position
+  misses the distance by at most 1e-14 of it, or to the last bit.
 
 Step 1 (:func:`step1`) keeps every profile that reaches the target state within
 the limits; their durations are the axis' minimum and the ends of its blocked
@@ -194,7 +195,7 @@ def _scan_three_ramps(problems):
             def f(x, a=(sg, Cs, v0s, a0s, vfs, afs, As, Js), fm=fm, D=Ds, v0=v0s, a0=a0s, J=Js):
                 e = ramps_position(v0, a0, *three_ramps_knots(fm, x, *a), J)
                 return None if e is None else e - D
-            x = refine_root(f, float(X[r, k]), float(X[r, k + 1]), float(F[r, k]), float(F[r, k + 1]))
+            x = refine_root(f, float(X[r, k]), float(X[r, k + 1]), float(F[r, k]), float(F[r, k + 1]), 1e-14 * abs(Ds))
         found[owner[r]].append(three_ramps(fm, x, sg, Cs, v0s, a0s, vfs, afs, As, Js))
     return found
 
