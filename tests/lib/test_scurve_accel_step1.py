@@ -69,3 +69,33 @@ def test_step1_profiles_reach_the_target_and_the_fastest_is_ruckigs():
             compared += 1
             assert profiles[0][0] == pytest.approx(out.duration, rel=1e-9)
     assert compared >= 40
+
+
+def test_double_hold_profiles_in_closed_form_reach_the_target():
+    # the profiles a0 -> A -> -A -> af with holds at A and -A (the position quadratic in the second hold, in closed
+    # form): every one integrates to (D, vf, af) with holds >= 0, and where the integrated position at the shortest
+    # holds falls short of D (one root beyond them: the position grows as A t6^2) exactly one profile is returned
+    from armtraj.scurve.accel_profiles import integrate, ramps_position
+    from armtraj.scurve.accel_step1 import _double_holds
+
+    rng = np.random.default_rng(212)
+    found = 0
+    for _ in range(300):
+        A, J = 10.0 ** rng.uniform(-1, 1, 2)
+        v0, vf = rng.normal(0, 2, 2)
+        a0, af = rng.uniform(-A, A, 2)
+        D = float(rng.normal(0, 5))
+        profiles = _double_holds(D, v0, a0, vf, af, A, J)
+        for ph in profiles:
+            p, v, a, _, _ = integrate(0.0, v0, a0, ph)
+            T = sum(t for _, t in ph)
+            assert min(t for _, t in ph) >= 0.0
+            assert abs(p - D) <= 1e-12 * (abs(D) + abs(v0) + abs(vf) + A * T * T + abs(v0) * T)
+            assert abs(v - vf) <= 1e-12 * (abs(v0) + abs(vf) + A * T) and abs(a - af) <= 1e-12 * A
+        c = (vf - v0 - (af * af - a0 * a0) / (2 * J)) / A
+        lo = max(0.0, -c)
+        g = lambda t6: ramps_position(v0, a0, [a0, A, -A, af], [t6 + c, t6], J) - D  # noqa: E731
+        if g(lo) < 0.0:
+            assert len(profiles) == 1
+            found += 1
+    assert found > 30

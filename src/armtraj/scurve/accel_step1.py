@@ -140,24 +140,25 @@ def _up_candidates(D, v0, a0, vf, af, V, A, J):
         scans += [(2, 0.0, lo, hi, C) for lo, hi in _where_square_between(max(a0, -A), A, qc, A * A)]
 
     if a0 <= A and af >= -A:  # holds at A and -A: t2 = t6 + r / A, the position quadratic in t6
-        r = vf - v0 - (af * af - a0 * a0) / (2 * J)
-
-        def make_d(t6):
-            return ramps_through([a0, A, -A, af], [t6 + r / A, t6], J)
-        lo = max(0.0, -r / A)
-        g = []
-        ks = [a0, A, -A, af]
-        for x in (0.0, 1.0, 2.0):
-            t6 = lo + x
-            e = ramps_position(v0, a0, ks, [t6 + r / A, t6], J)
-            g.append(None if e is None else e - D)
-        if None not in g:
-            q2 = (g[2] - 2 * g[1] + g[0]) / 2
-            q1 = g[1] - g[0] - q2
-            for x in real_quadratic_roots(q2, q1, g[0]):
-                if x >= 0.0:
-                    tail.append(make_d(lo + x))
+        tail += _double_holds(D, v0, a0, vf, af, A, J)
     return head, scans, tail
+
+
+def _double_holds(D, v0, a0, vf, af, A, J):
+    """The profiles ``a0 -> A -> -A -> af`` with a hold ``t2`` at ``A`` and ``t6`` at ``-A`` (Ruckig's ACC0_ACC1)
+    that reach ``vf`` and cover ``D``: the velocity equation gives ``t2 = t6 + c`` (the ramp from ``A`` to ``-A``
+    gains no velocity), and the position is the quadratic ``A t6^2 + (2 w + A d3) t6 + k`` (``w`` the velocity at the
+    end of the first hold less ``A t6``, ``d3 = 2 A / J`` the middle ramp): its roots ``t6 >= max(0, -c)``."""
+    c = (vf - v0 - (af * af - a0 * a0) / (2 * J)) / A
+    d1, d3, d5 = (A - a0) / J, 2 * A / J, (af + A) / J
+    v1 = v0 + (A * A - a0 * a0) / (2 * J)
+    p1 = d1 * (v0 + d1 * (0.5 * a0 + d1 * J / 6))
+    w = v1 + A * c
+    k = (p1 + c * (v1 + 0.5 * A * c) + w * (d3 + d5) + d3 * d3 * (0.5 * A - d3 * J / 6)
+         + d5 * d5 * (d5 * J / 6 - 0.5 * A) - D)
+    lo = max(0.0, -c)
+    return [ramps_through([a0, A, -A, af], [t6 + c, t6], J)
+            for t6 in real_quadratic_roots(A, 2 * w + A * d3, k) if t6 >= lo]
 
 
 def _scan_three_ramps(problems):
