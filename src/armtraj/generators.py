@@ -183,6 +183,9 @@ def _of_move(entries, m):
 _MOVE_COLUMN = {4: [0.0, 0.0, 0.0, 1.0], 6: [0.0] * 5 + [1.0], 9: [0.0, 0.0, 1.0] * 3}
 
 
+#: ``x + _ZERO`` is ``x + 0.0`` (a new array, ``-0.0`` made ``0.0``) without converting a Python float per call.
+_ZERO = np.zeros(())
+
 #: Durations (s) for which the lambdified maps are evaluated as they are: their entries, powers of the
 #: duration up to the fifth, stay far inside the float range.
 _MODERATE = (1e-30, 1e30)
@@ -472,7 +475,7 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
         M1 = np.fromiter(_of_move(_evaluate_map(_derived("lspb"), method, 1.0, tb / T), 2), float, 18).reshape(9, 2)
         c = _scaled(method, M1, b, np.zeros(2, int), np.tile([2, 1, 0], 3), T, ("p0", "pf"), (p0, pf))
     coef = c.reshape(3, 3, -1).transpose(0, 2, 1)  # (piece, axis, power)
-    V = c[4] + 0.0  # the cruise velocity: the linear piece's slope (no -0.0 on still axes)
+    V = c[4] + _ZERO  # the cruise velocity: the linear piece's slope, a new array (no -0.0 on still axes)
     if len(breaks) == 3:
         coef = coef[::2]
     return Trajectory._from_local(breaks, coef, method, {**(info or {}), "blend_time": tb, "velocity": V}, finite=True)
