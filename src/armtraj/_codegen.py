@@ -205,15 +205,64 @@ def _lambdify(args, expr):
     return sp.lambdify(args, expr, "numpy", cse=True)
 
 
+#: The numpy functions a generated function may call to run on plain floats (:func:`float_code`): ``math``'s,
+#: which give numpy's float64 results here (libm's; tests/lib/test_dynamics_codegen.py compares the two paths).
+_MATH = {"sin": math.sin, "cos": math.cos, "sqrt": math.sqrt}
+
+#: At most this many samples of an assembled function run on plain floats, one sample at a time (:func:`_assemble`):
+#: each numpy operation costs about 0.5 us whatever its size below a few hundred samples, a float operation about
+#: 0.05 us, so a few samples of a Jacobian's ~800 operations are cheaper one by one (the Panda's geometric Jacobian
+#: at 4 samples: 0.09 ms as floats, 0.44 ms as arrays; at 16, 0.30 against 0.47; the same at about 24).
+FLOAT_MAX = 20
+
+
+def float_code(fn: Callable) -> Callable | None:
+    """The generated function ``fn`` on plain floats (``math``'s ``sin``, ``cos`` and ``sqrt`` for numpy's), or None
+    when its code names any other function: the same arithmetic, operation by operation, on Python floats."""
+    names = set(fn.__code__.co_names)
+    if not names <= _MATH.keys():
+        return None
+    return types.FunctionType(fn.__code__, {**{k: _MATH[k] for k in names}, "__builtins__": {}}, fn.__name__,
+                              fn.__defaults__)
+
+
+def _float_columns(values, lead, size):
+    """Each value as a list of ``size`` floats (:func:`_assemble`'s float path), or None unless every value is a
+    float64 array of shape ``lead`` or a float."""
+    cols = []
+    for v in values:
+        if isinstance(v, np.ndarray) and v.dtype == np.float64 and v.shape == lead:
+            cols.append(v.reshape(size).tolist())
+        elif isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype == np.float64 and not v.shape):
+            cols.append([float(v)] * size)
+        else:
+            return None
+    return cols
+
+
 def _assemble(f, shape) -> Callable:
-    """``numeric(*values) -> array (..., *shape)`` from ``f`` returning a flat list of entries."""
+    """``numeric(*values) -> array (..., *shape)`` from ``f`` returning a flat list of entries; up to ``FLOAT_MAX``
+    samples run on plain floats (:func:`float_code`; numpy's path where a float operation raises)."""
     shape = tuple(shape)
     k = len(shape)
+    scalar = float_code(f)
 
     def numeric(*values):
-        entries = f(*values)
         shapes = {np.shape(v) for v in values} - {()}
         lead = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
+        size = math.prod(lead)
+        cols = _float_columns(values, lead, size) if scalar is not None and 0 < size <= FLOAT_MAX else None
+        if cols is not None:
+            try:
+                rows = np.array([scalar(*row) for row in zip(*cols)], dtype=float)  # (size, entries)
+            except (ValueError, ZeroDivisionError, OverflowError):  # a NaN or inf numpy would return
+                rows = None
+            if rows is not None:
+                out = np.empty((rows.shape[1],) + lead)
+                out.reshape(rows.shape[1], size)[...] = rows.T
+                n = len(lead)
+                return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
+        entries = f(*values)
         # entry-major buffer: every entry is one contiguous run over the samples;
         # the result is a (..., *shape) view of it
         out = np.empty((len(entries),) + lead)

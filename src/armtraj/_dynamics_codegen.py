@@ -23,14 +23,13 @@ derivation serves every set of inertials of an arm.
 from __future__ import annotations
 
 import math
-import types
 from functools import lru_cache
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from . import _codegen
-from ._codegen import cached_entries
+from ._codegen import cached_entries, float_code
 
 if TYPE_CHECKING:  # annotations only: armtraj.robot imports armtraj.dynamics, which imports this module
     from .robot import Robot
@@ -332,22 +331,11 @@ def _generated(key: str, build: Callable) -> Callable:
     return _codegen.keyed_lambdify("dynamics|" + key, build, lambdify=lambdify_program)
 
 
-#: At most this many samples are computed with plain Python floats, one sample at a time (:func:`_scalar`): the
-#: generated code's one to two thousand array operations cost about a microsecond each whatever the samples'
+#: At most this many samples are computed with plain Python floats, one sample at a time
+#: (:func:`armtraj._codegen.float_code`): the generated code's one to two thousand array operations cost about a microsecond each whatever the samples'
 #: count, a float operation some 30 ns per sample (the Panda's torque coefficients at 5 samples: 0.33 ms, against
 #: 1.1 ms as arrays; the same at about 25 samples). The results are the same to the last bit.
 SCALAR_MAX = 24
-
-
-def _scalar(fn: Callable) -> Callable | None:
-    """The generated function ``fn`` on plain floats (``math``'s ``sin``, ``cos`` and ``sqrt`` for numpy's), or None
-    when its code names any other function."""
-    names = set(fn.__code__.co_names)
-    table = {"sin": math.sin, "cos": math.cos, "sqrt": math.sqrt}
-    if not names <= table.keys():
-        return None
-    return types.FunctionType(fn.__code__, {**{k: table[k] for k in names}, "__builtins__": {}}, fn.__name__,
-                              fn.__defaults__)
 
 
 def _zero_d(consts: tuple, last: dict) -> list:
@@ -382,7 +370,7 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
     below, above = below * n + above, above * n + below
     written = np.setdiff1d(np.arange(math.prod(shape)), below).tolist()
 
-    scalar = _scalar(raw)
+    scalar = float_code(raw)
     last = {}  # the last call's constants as 0-d arrays (_zero_d)
     ncols = n * {"tau": 3, "path": 3, "h": 2}.get(what, 1)  # the joint columns come first, then the constants
     mirror = below.size > 0

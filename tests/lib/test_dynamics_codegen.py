@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from armtraj import _codegen, models
 from armtraj import _dynamics_codegen as gen
 from armtraj import dynamics
 from armtraj.models import puma560
@@ -141,9 +142,30 @@ def test_code_needing_more_than_sin_cos_and_sqrt_stays_on_arrays():
     import sympy as sp
 
     x = sp.Symbol("x")
-    assert gen._scalar(sp.lambdify((x,), [sp.exp(x)], "numpy")) is None
-    f = gen._scalar(sp.lambdify((x,), [sp.sin(x) * sp.cos(x) + sp.sqrt(x)], "numpy"))
+    assert _codegen.float_code(sp.lambdify((x,), [sp.exp(x)], "numpy")) is None
+    f = _codegen.float_code(sp.lambdify((x,), [sp.sin(x) * sp.cos(x) + sp.sqrt(x)], "numpy"))
     assert f(0.5)[0] == pytest.approx(np.sin(0.5) * np.cos(0.5) + np.sqrt(0.5), rel=1e-15)
+
+
+@pytest.mark.parametrize("size", [1, 4, _codegen.FLOAT_MAX])
+@pytest.mark.parametrize("model", ["puma560", "ur5"])
+def test_a_few_samples_of_the_kinematics_as_plain_floats_are_the_arrays_results(size, model, monkeypatch):
+    # up to FLOAT_MAX samples an assembled function (poses, Jacobians) runs on Python floats, sample by sample
+    robot = getattr(models, model)()
+    q = np.random.default_rng(size).uniform(-3.0, 3.0, (size, robot.n))
+    floats = robot.geometric_jacobian(q), robot.pose(q)
+    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
+    for got, want in zip(floats, (robot.geometric_jacobian(q), robot.pose(q))):
+        assert got.shape == want.shape and got.strides == want.strides
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
+
+
+def test_a_float_operation_that_raises_falls_back_to_numpys_nan():
+    x = sp.Symbol("x")
+    f = _codegen.lambdify_entries((x,), [sp.sqrt(x), 2 * x], (2,))
+    with np.errstate(invalid="ignore"):
+        got = f(np.array([4.0, -1.0]))  # math.sqrt(-1) raises; numpy's is NaN
+    assert np.isnan(got[1, 0]) and got[0].tolist() == [2.0, 8.0] and got[1, 1] == -2.0
 
 
 class _Reordered(Robot):

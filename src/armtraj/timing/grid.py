@@ -53,9 +53,9 @@ def on_grid(grid, knots):
     inner = grid[1:-1]
     knots = np.asarray(knots, dtype=float).ravel()
     if knots.size <= 16:  # a few knots: compared with every grid point (np.isin's sort costs more; the same test)
-        on = np.flatnonzero((inner[:, None] == knots[None, :]).any(axis=1)) + 1
+        on = (inner[:, None] == knots[None, :]).any(axis=1).nonzero()[0] + 1
     else:
-        on = np.flatnonzero(np.isin(inner, knots)) + 1
+        on = np.isin(inner, knots).nonzero()[0] + 1
     return on, grid[on]
 
 
@@ -73,9 +73,9 @@ def snapped(grid, knots):
     snap = (np.abs(pos - near) <= 0.3) & (near > 0) & (near < N - 1)  # not 0.25 or 0.5: knots at quarters
     k, first = np.unique(near[snap], return_index=True)
     out = grid.copy()
-    out[k] = knots[np.flatnonzero(snap)[first]]
+    out[k] = knots[snap.nonzero()[0][first]]
     taken = np.zeros(knots.size, dtype=bool)
-    taken[np.flatnonzero(snap)[first]] = True
+    taken[snap.nonzero()[0][first]] = True
     out = np.sort(np.concatenate([out, knots[~taken]]))
     keep = np.concatenate([[True], np.diff(out) > 1e-6 * h])
     keep[-1] = True

@@ -44,8 +44,8 @@ def side_points(knots, grid):
     pts, side = pts[o], side[o]
     inside = (pts > grid[0]) & (pts < grid[-1])
     pts, side = pts[inside], side[inside]
-    k = np.clip(np.searchsorted(grid, pts, side="right") - 1, 0, N - 2)
-    f = np.clip((pts - grid[k]) / (grid[k + 1] - grid[k]), 0.0, 1.0)
+    k = np.minimum(np.maximum(np.searchsorted(grid, pts, side="right") - 1, 0), N - 2)  # np.clip's values
+    f = np.minimum(np.maximum((pts - grid[k]) / (grid[k + 1] - grid[k]), 0.0), 1.0)
     return k, f, pts, side
 
 

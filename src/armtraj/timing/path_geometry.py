@@ -97,7 +97,7 @@ def path_states(path: GeometricPath, s: np.ndarray, what: str) -> tuple[np.ndarr
     q, dq, ddq = path.evaluate(s)
     dq, ddq = np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
     for arr, name in ((dq, "q'"), (ddq, "q''")):
-        if not np.all(np.isfinite(arr)):
+        if not np.logical_and.reduce(np.isfinite(arr), axis=None):
             k = int(np.argwhere(~np.isfinite(arr))[0][0])
             raise PathError(f"{name}(s) is not finite at s = {s[k]:.6g} ({what} {k}): the joint rates are unbounded there",
                             k, float(s[k]))

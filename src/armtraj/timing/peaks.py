@@ -56,7 +56,7 @@ def _ratios(G, P, x, u):
     g[n:2 * n] += ddq * xs[None]
     g[n:2 * n] /= P.amax[:, None, None]
     if extra:
-        g[2 * n:] = np.moveaxis(P.dyn.ratios(G.feat, xs, np.broadcast_to(u[i, None], xs.shape)), -1, 0)
+        g[2 * n:] = P.dyn.ratios(G.feat, xs, u[i, None].repeat(S, axis=1)).transpose(2, 0, 1)
     return g.transpose(1, 2, 0)
 
 
@@ -152,13 +152,17 @@ def _abs_ratios(P, x, u, i, c, s):
         val = np.where(c < n, np.abs(a) * np.sqrt(xs) / P.vmax[j], np.abs(a * u[i] + b * xs) / P.amax[j])
     dyn = c >= 2 * n
     if dyn.any():
-        k = np.flatnonzero(dyn)
+        k = dyn.nonzero()[0]
         ck = c[k] - 2 * n
         nt = P.dyn.n_torque
         feat = P.dyn.features(q[k], dq[k], ddq[k], torque=bool((ck < nt).any()), tool=bool((ck >= nt).any()))
         with np.errstate(invalid="ignore"):
             val[k] = np.abs(P.dyn.ratios(feat, xs[k], u[i[k]])[np.arange(k.size), ck])
     return val
+
+
+#: The offsets of a triple's points from its middle one (:func:`_climb`).
+_TRIPLE = np.array([-1, 0, 1])
 
 
 def _climb(P, x, u, i, c, s3, v3):
@@ -194,7 +198,7 @@ def _climb(P, x, u, i, c, s3, v3):
         active &= (ok | middle) & (np.abs(v - b) > tol) & (e - a > tol)
         if not active.any():
             break
-        k = np.flatnonzero(active)
+        k = active.nonzero()[0]
         fv = _abs_ratios(P, x, u, i[k], c[k], v[k])
         fv = np.where(np.isnan(fv), -np.inf, fv)
         better = fv > best_v[k]
@@ -206,10 +210,10 @@ def _climb(P, x, u, i, c, s3, v3):
         s4 = np.concatenate([s3[k], v[k, None]], axis=1)
         v4 = np.concatenate([v3[k], fv[:, None]], axis=1)
         o = np.argsort(s4, axis=1)
-        s4, v4 = np.take_along_axis(s4, o, axis=1), np.take_along_axis(v4, o, axis=1)
-        m = np.clip(np.argmax(v4, axis=1), 1, 2)
-        pick = m[:, None] + np.array([-1, 0, 1])[None, :]
-        s3[k], v3[k] = np.take_along_axis(s4, pick, axis=1), np.take_along_axis(v4, pick, axis=1)
+        rk = r[:k.size, None]  # take_along_axis by hand: the same entries, without its index building
+        s4, v4 = s4[rk, o], v4[rk, o]
+        pick = np.minimum(np.maximum(np.argmax(v4, axis=1), 1), 2)[:, None] + _TRIPLE
+        s3[k], v3[k] = s4[rk, pick], v4[rk, pick]
     return best_v, best_s
 
 

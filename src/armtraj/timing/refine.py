@@ -82,7 +82,7 @@ def _velocity_excess(P, xmax):
         xr = np.minimum(xv, xmax[G.idx, None])
         with np.errstate(invalid="ignore", divide="ignore"):
             r = np.sqrt(0.5 * (xr[:, :-2:2] + xr[:, 2::2]) / xv[:, 1::2]) - 1
-        out[G.idx] = np.nan_to_num(r, nan=0.0, posinf=0.0).max(axis=1)
+        out[G.idx] = np.where(r < np.inf, r, 0.0).max(axis=1)  # NaN and inf read as 0 (r is never -inf: a sqrt)
     return out
 
 
@@ -139,7 +139,7 @@ def solve_and_tighten(P, x0, xf):
         ride[fix] = ride_cap[fix] / 4.0 ** np.minimum(steps[fix], MAX_PRIOR_STEPS)
         P.tau_v, P.tau_w = tau_v / (1 + VELOCITY_OVERSHOOT * ride), tau_w / (1 + VELOCITY_OVERSHOOT * ride)
         prior = _prior_points(P, G, steps) if steps.any() else 0
-        sel = np.flatnonzero(fix)  # and the next interval: its start's velocity cap is the tighter of the two
+        sel = fix.nonzero()[0]  # and the next interval: its start's velocity cap is the tighter of the two
         update_speed_rows(G, P, np.unique(np.concatenate([sel, sel + 1])).clip(0, P.delta.size - 1),
                           G.rows.fv.shape[1])
     floors = {}
@@ -186,7 +186,7 @@ def solve_and_tighten(P, x0, xf):
             if ride:  # a speed riding the velocity limit: its neighbours within the step of it go down with it
                 bad = bad | ((delta > 0) & (rel > -step))
             tau[bad] = tau[bad] / (1 + step[bad])
-            changed.append(np.flatnonzero(bad))
+            changed.append(bad.nonzero()[0])
         changed = np.unique(np.concatenate(changed))
         update_rows(G, P, np.unique(np.concatenate([changed, changed + 1, changed - 1]).clip(0, P.delta.size - 1)),
                     new_points=False)
@@ -208,7 +208,7 @@ def _prior_points(P, G, steps):
     ii, ff = [], []
     for k in np.unique(steps[steps > 0]).tolist():
         k = min(int(k), MAX_PRIOR_STEPS)
-        idx = np.flatnonzero(steps == k) if k < MAX_PRIOR_STEPS else np.flatnonzero(steps >= k)
+        idx = (steps == k).nonzero()[0] if k < MAX_PRIOR_STEPS else (steps >= k).nonzero()[0]
         fr = np.arange(1, 2 ** (L + k)) / 2 ** (L + k)
         fr = fr[np.arange(1, 2 ** (L + k)) % 2**k != 0]
         ii.append(np.repeat(idx, fr.size))

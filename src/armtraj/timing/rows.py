@@ -128,7 +128,7 @@ def _pair_caps(alpha, beta, au, bu, alpha_lo, upper):
     # Newton steps, each row on its own (the same arithmetic whichever rows move with it, so the rows still
     # moving are taken apart once they are the fewer): a row stops moving, for good, once the root of its
     # binding pair is not below its x; unbounded rows (x = inf) never move
-    go = np.flatnonzero(bounded)
+    go = bounded.nonzero()[0]
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         for _ in range(2 * au.shape[1] + 2):
             if not go.size:

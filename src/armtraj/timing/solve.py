@@ -57,7 +57,7 @@ def _between_stops(P, x0, xf):
     stop = P.xv == 0.0
     stop[0] |= x0 == 0.0
     stop[-1] |= xf == 0.0
-    both = np.flatnonzero(stop[:-1] & stop[1:])
+    both = (stop[:-1] & stop[1:]).nonzero()[0]
     if not both.size:
         return None
     return np.sort(np.concatenate([P.grid, 0.5 * (P.grid[both] + P.grid[both + 1])]))
@@ -89,7 +89,7 @@ def _rest_to_rest(x, hi):
     if not rest.any():
         return None
     sel = np.zeros(rest.size, dtype=bool)
-    j = np.flatnonzero(rest)
+    j = rest.nonzero()[0]
     for k in range(-DIP_REACH, DIP_REACH):
         sel[np.clip(j + k, 0, rest.size - 1)] = True
     return sel
@@ -194,7 +194,7 @@ def _graded(timed):
     itself (:func:`armtraj.timing.grid.on_grid`); graded, that interval is ``h / 2 ** CUSP_GRADING`` long on
     every grid all the same (``bench_timing.py --grid`` measured with it)."""
     g = timed.grid
-    cusp = np.flatnonzero(timed.feasible[1:-1] == 0.0) + 1
+    cusp = (timed.feasible[1:-1] == 0.0).nonzero()[0] + 1
     if not cusp.size:
         return None
     h = g[cusp] - g[cusp - 1]
