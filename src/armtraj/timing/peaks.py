@@ -187,9 +187,8 @@ def _climb(P, x, u, i, c, s3, v3):
         den = 2.0 * (p - q)
         with np.errstate(invalid="ignore", divide="ignore"):
             v = b - ((b - a) * p - (b - e) * q) / den
-        middle = (fb >= fa) & (fb >= fe)
-        with np.errstate(invalid="ignore", divide="ignore"):
             concave = (fe - fb) / (e - b) < (fb - fa) / (b - a)
+        middle = (fb >= fa) & (fb >= fe)
         ok = concave & (den != 0) & (v > a) & (v < e)
         wider = np.where(b - a > e - b, 0.5 * (a + b), 0.5 * (b + e))
         v = np.where(ok, v, wider)

@@ -69,9 +69,10 @@ class Problem:
         M = self.delta.size
         if not self.prior:
             self.prior = (np.zeros(0, dtype=int), np.zeros(0), np.zeros((0, self.vmax.size)), None)
+        full = np.full(M, 1 - SAFETY)
         for name in ("tau_v", "tau_a", "tau_t", "tau_w"):
             if getattr(self, name) is None:
-                setattr(self, name, np.full(M, 1 - SAFETY))
+                setattr(self, name, full.copy())
 
     def kinds(self):
         """The limit kinds checked and tightened: ``(name, tau, rides)`` (``rides``: a speed limit, on ``x`` alone)."""
@@ -308,11 +309,11 @@ def point_columns(G, P, width=None):
     fs = fractions(G.dq.shape[1])
     C = PointColumns(dq + 2 * f[None, :, None] * d[:, None, None] * ddq, ddq,
                      bump_margins(G.dq + 2 * fs[None, :, None] * d[:, None, None] * G.ddq, straddle),
-                     bump_margins(G.ddq, straddle), np.broadcast_to(f[1:-1], (m, c - 2)), dq[:, 1:-1])
+                     bump_margins(G.ddq, straddle), f[None, 1:-1].repeat(m, axis=0), dq[:, 1:-1])
     dyn = P.dyn
     if dyn is not None:
         feat = G.feat[:, ::2]  # (m, c, F) at the constraint points
-        C.fa, C.fw, C.fr = feat, feat[:, 1:-1], np.broadcast_to(f, (m, f.size))
+        C.fa, C.fw, C.fr = feat, feat[:, 1:-1], f[None].repeat(m, axis=0)
     ek, ef, edq, eddq = P.extra
     if width is None:  # all intervals: as many extra columns as the interval with the most extra points
         P.extra_width = int(np.bincount(ek).max()) if ek.size else 0
