@@ -101,8 +101,8 @@ def ramps_position(v, a, knots, holds, J):
 def cruise_position(v0, a0, vc, vf, af, A, J, T):
     """The position reached from ``p = 0`` by the fastest change ``(v0, a0) -> (vc, 0)``, a cruise at ``vc`` and the
     fastest change ``(vc, 0) -> (vf, af)`` (:func:`fastest_state_change`) in ``T`` in all, or None where there is no
-    such profile (no change, or no time left to cruise): ``position_after`` of those phases, the same float, without
-    building them."""
+    such profile (no change, or no time left to cruise): ``position_after`` of those phases, without building the
+    phase lists of :func:`fastest_state_change`."""
     c1 = _change_times(v0, a0, vc, 0.0, A, J)
     if c1 is None:
         return None
@@ -114,22 +114,8 @@ def cruise_position(v0, a0, vc, vf, af, A, J, T):
     t4 = T - (t1 + h1 + t3) - (u1 + h2 + u3)
     if t4 < 0.0:
         return None
-    p, v, a, apk = 0.0, v0, a0, abs(a0)
-    for j, dt in ((s1 * J, t1), (0.0, h1), (-s1 * J, t3), (0.0, t4), (s2 * J, u1), (0.0, h2), (-s2 * J, u3)):
-        if not dt > 0.0:  # (as position_after, which these lines are)
-            if dt < 0.0:
-                return None
-            if dt == 0.0:
-                continue
-        if j == 0.0:
-            if abs(a) <= 1e-12 * apk:
-                a = 0.0
-            p, v = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt)
-            continue
-        p, v, a = p + dt * (v + dt * (0.5 * a + dt * j / 6)), v + dt * (a + 0.5 * j * dt), a + j * dt
-        if abs(a) > apk:
-            apk = abs(a)
-    return p
+    return position_after(v0, a0, ((s1 * J, t1), (0.0, h1), (-s1 * J, t3), (0.0, t4), (s2 * J, u1), (0.0, h2),
+                                   (-s2 * J, u3)))
 
 
 def extremes(v0, a0, ph):
