@@ -113,21 +113,3 @@ def test_record_failure_keeps_the_first_failure_of_each_axis():
     fail, why = failure
     assert fail.tolist() == [3, 6, -1]  # axis 0 keeps its first segment, axis 2 never failed
     assert why.tolist() == [craig.END_BLEND, craig.STALLED, 0]
-
-
-@pytest.mark.xfail(strict=True, reason="known defect (make fuzz seed 1, 2026-12-24; also at 8d74a83): velocity jumps of "
-                   "2e-7 of the scale at blend ends a few us apart, amax times 6.9e-9 s, about FIT_TOL of the whole "
-                   "duration (7.4e-9 s): near-coincident times are probably merged")
-def test_near_coincident_blend_starts_leave_the_velocity_continuous():
-    # a seeded fuzz problem (tests/lib/data/lspb_via_merge_jump.json): 11 via points, 6 axes, amax 1.2-2.3 times the
-    # smallest; every axis's velocity must be continuous at every piece joint, to 1e-8 of its scale (the fuzz's check)
-    import json
-    from pathlib import Path
-
-    p = json.loads((Path(__file__).parent / "data" / "lspb_via_merge_jump.json").read_text())["problem"]
-    traj = armtraj.lspb_via(p["times"], p["points"], p["amax"])
-    b = traj.breakpoints[1:-1]
-    _, left, _ = traj.evaluate(np.nextafter(b, -np.inf))
-    _, right, _ = traj.evaluate(np.nextafter(b, np.inf))
-    scale = np.abs(traj.evaluate(np.linspace(traj.t0, traj.tf, 2001))[1]).max(axis=0)
-    assert np.all(np.abs(right - left) <= 1e-8 * scale + 2 * np.asarray(p["amax"]) * np.spacing(b)[:, None])

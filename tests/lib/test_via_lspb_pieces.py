@@ -2,6 +2,7 @@
 
 import numpy as np
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import armtraj
 from armtraj.via import craig, lspb_pieces
@@ -109,3 +110,51 @@ def test_merge_axes_keeps_every_axis_own_polynomial(m, n, seed):
         j = np.clip(np.searchsorted(Q[:, i], t, side="right") - 1, 0, 2 * m - 2)
         own[:, i] = [piece_value(C, Q, jj, i, tt) for jj, tt in zip(j, t)]
     np.testing.assert_allclose(merged, own, atol=1e-9 * np.abs(points).max())
+
+
+def _joint_jumps(breaks, coef):
+    """``|p|`` and ``|v|`` jumps ``(2, K - 1, n)`` of merged local pieces (``coef`` ``(K, n, 3)``) at their inner joints."""
+    h = np.diff(breaks)[:-1, None]
+    c2, c1, c0 = coef[:-1, :, 0], coef[:-1, :, 1], coef[:-1, :, 2]
+    left = np.stack([(c2 * h + c1) * h + c0, 2 * c2 * h + c1])
+    right = np.stack([coef[1:, :, 2], coef[1:, :, 1]])
+    return np.abs(left - right)
+
+
+@settings(max_examples=40, deadline=None)
+@given(m=st.integers(3, 9), n=st.integers(2, 5), seed=seeds, gap=st.floats(-14.0, -7.0))
+def test_breakpoints_of_two_axes_a_hair_apart_keep_every_axis_continuous(m, n, seed, gap):
+    # axis 1 is axis 0 with its amax raised by a factor 1 + d: the same velocities, blends shorter by tb d / (1 + d),
+    # so their ends fall 10**gap of the duration (1e-14 .. 1e-7) apart; merged as one breakpoint, one axis would
+    # switch early and its velocity jump by amax times the gap (make fuzz seed 1 found 1e-7 of the scale at 7e-9 s)
+    times, points, rng = path_data(m, n, seed)
+    points[:, 1] = points[:, 0]
+    A = feasible_amax(times, points, rng, fake=False)
+    span = times[-1] - times[0]
+    vel0, tb0 = craig.plan_blends(times, np.diff(times), points[:, :1], A[:1])[:2]
+    widest = float(tb0.max())
+    A[1] = A[0] * (1 + 2 * 10.0**gap * span / widest)
+    vel, tb, acc, half, failure = craig.plan_blends(times, np.diff(times), points, A)
+    assert failure is None
+    breaks, coef = lspb_pieces.merge_axes(times, *lspb_pieces.pieces(times, points, vel, tb, acc, half))
+    jumps = _joint_jumps(breaks, coef).max(axis=1)  # (2, n)
+    scale_p = np.abs(points).max(axis=0)
+    scale_v = np.abs(vel).max(axis=0)
+    assert np.all(jumps[0] <= 1e-12 * scale_p + 1e-12 * scale_v * span)
+    assert np.all(jumps[1] <= 1e-10 * scale_v)
+
+
+def test_near_coincident_blend_starts_leave_the_velocity_continuous():
+    # a seeded fuzz problem (tests/lib/data/lspb_via_merge_jump.json, found by make fuzz FUZZ_SEED=1): 11 via points,
+    # 6 axes; the blends of axes 3 and 4 start 6.9e-9 s apart (FIT_TOL of the duration was the merge tolerance then,
+    # 7.4e-9 s): every axis's velocity must be continuous at every piece joint, to 1e-8 of its scale (the fuzz's check)
+    import json
+    from pathlib import Path
+
+    p = json.loads((Path(__file__).parent / "data" / "lspb_via_merge_jump.json").read_text())["problem"]
+    traj = armtraj.lspb_via(p["times"], p["points"], p["amax"])
+    b = traj.breakpoints[1:-1]
+    _, left, _ = traj.evaluate(np.nextafter(b, -np.inf))
+    _, right, _ = traj.evaluate(np.nextafter(b, np.inf))
+    scale = np.abs(traj.evaluate(np.linspace(traj.t0, traj.tf, 2001))[1]).max(axis=0)
+    assert np.all(np.abs(right - left) <= 1e-8 * scale + 2 * np.asarray(p["amax"]) * np.spacing(b)[:, None])

@@ -105,6 +105,11 @@ def _widened(Q, tb, m):
     return Q[1::2] - Q[0::2]
 
 
+#: Breakpoints of different axes at most this many float steps (of the latest time) apart count as one, and a
+#: piece no longer is dropped (:func:`merge_axes`): rounding of the same time computed two ways.
+MERGE_ULPS = 4
+
+
 _QUADRATIC_POWERS = np.arange(2.0, -1.0, -1.0)  # the powers of a quadratic's coefficients, highest first
 
 
@@ -121,18 +126,21 @@ def merge_axes(times, Q, C):
     """Breakpoints ``(K + 1,)`` and local coefficients ``(K, n, 3)``: one piece per interval between the
     breakpoints of any axis.
 
-    Pieces shorter than ``FIT_TOL`` of the duration are dropped, and a piece that is the same
+    Pieces no longer than ``MERGE_ULPS`` float steps of the latest time (or ``FIT_TOL`` of the duration, where
+    that is less) are dropped, and a piece that is the same
     polynomial as the one before it (a via point the axis passes without changing velocity, so it
     has no blend and no breakpoint) is joined to it: coefficients of ``tau^k`` are compared to
     ``1e-12 size / span^k`` (``size``: the positions' scale, ``span``: the duration), a tolerance in
     the coefficient's own units, so the verdict does not depend on the units of the problem. The
-    breakpoints of all axes are merged by one sort; coincident ones (within ``FIT_TOL`` of the
-    duration) count once.
+    breakpoints of all axes are merged by one sort; coincident ones (within that same tolerance) count once.
+    The tolerance is a few float steps, not a fraction of the duration: merging two axes' breakpoints a gap
+    ``g`` apart moves one axis's switch by ``g``, a velocity jump of ``amax g`` (``FIT_TOL`` of a 74 s motion,
+    7e-9 s, made jumps of 1e-7 of the velocity's scale).
     """
     _, n_pieces, n = C.shape
     t0, tf = float(times[0]), float(times[-1])
     span = tf - t0
-    eps = FIT_TOL * span
+    eps = min(FIT_TOL * span, MERGE_ULPS * math.ulp(max(abs(t0), abs(tf))))
     S = Q[:-1]
     keep = Q[1:] - S > eps
     absC = np.abs(C)
