@@ -179,17 +179,25 @@ class BatchOutcome:
 class SeedRanks:
     """Each target's library configurations by distance, found lazily: ``rank[t, a]`` is the ``a``-th nearest.
 
-    ``D`` ``(m, L)`` are the distances (:meth:`ArmTables.seed_distances`); a rank found is
-    marked used there (``inf``). ``near0`` ``(m, k0)``: the first ``k0`` ranks, already found.
+    ``D`` ``(m, L)`` are the distances (:meth:`ArmTables.seed_distances`), or a callable that
+    gives them, called when the first rank is wanted; a rank found is marked used there
+    (``inf``). ``near0`` ``(m, k0)``: the first ``k0`` ranks, already found; ``m``: the
+    number of targets.
     """
 
-    def __init__(self, D: np.ndarray, n_lib: int, near0: np.ndarray | None):
-        m = D.shape[0]
-        self.D, self.n_lib = D, n_lib
+    def __init__(self, D, n_lib: int, near0: np.ndarray | None, m: int):
+        self._D, self.n_lib = D, n_lib
         self.rank = np.empty((m, n_lib), dtype=np.intp)
         self.known = np.zeros(m, dtype=int)  # how many leading ranks of each target are found
         if near0 is not None:
             self.rank[:, :near0.shape[1]], self.known[:] = near0, near0.shape[1]
+
+    @property
+    def D(self) -> np.ndarray:
+        """The distances ``(m, L)``, computed on first use if they were given as a callable."""
+        if callable(self._D):
+            self._D = self._D()
+        return self._D
 
     def find(self, t: np.ndarray, upto: np.ndarray) -> None:
         """Find the ranks ``< upto`` of targets ``t`` (distinct, ascending) not known yet.
@@ -319,11 +327,11 @@ class Batch:
         self.unit = bool(np.all(self.scales == 1.0))  # a revolute arm: steps are already in joint units
         n_lib = min(RANKED_SEEDS, tables.library[0].shape[0])
         self.k0 = 1 if q0 is not None else min(LOOKAHEAD_SEEDS, budget, n_lib)
-        if q0 is not None:
-            D, near0 = tables.seed_distances(P, Rt), None
+        if q0 is not None:  # the distances only once a target needs a library seed (following a path, none does)
+            D, near0 = (lambda: tables.seed_distances(P, Rt)), None
         else:  # every target's first k0 library ranks come with the distances
             D, near0 = tables.seed_distances(P, Rt, nearest=self.k0)
-        self.guesses = FirstGuesses(tables, SeedRanks(D, n_lib, near0), q0, rng)
+        self.guesses = FirstGuesses(tables, SeedRanks(D, n_lib, near0, m), q0, rng)
         self.tol2 = (TOL_MARGIN * tol) ** 2  # a margin below the tolerance of the final FK check
         self.PT = np.ascontiguousarray(P.T)
         self.RT = None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1))

@@ -45,3 +45,26 @@ def test_the_batch_solves_reachable_targets_and_spends_the_budget_on_unreachable
     assert not solved[40:].any()
     np.testing.assert_array_equal(out.searches[40:], budget)
     assert np.all(out.searches >= 1) and np.all(out.iterations >= 1)
+
+
+def test_seed_ranks_from_lazy_distances_equal_the_eager_ones():
+    """The library ranks found from distances given as a callable (computed at the first rank wanted) are the
+    ranks from the same distances given at once, a few at a time and all at once; the callable is not called
+    before."""
+    rng = np.random.default_rng(3)
+    D = rng.uniform(0.0, 1.0, (30, 80))
+    calls = []
+
+    def lazy():
+        calls.append(1)
+        return D.copy()
+
+    eager, later = _ik_batch.SeedRanks(D.copy(), 64, None, 30), _ik_batch.SeedRanks(lazy, 64, None, 30)
+    assert not calls
+    t = np.array([2, 7, 11])
+    for ranks in (eager, later):
+        ranks.find(t, np.array([3, 1, 2]))
+        ranks.find(np.arange(30), np.full(30, 64))
+    assert len(calls) == 1
+    np.testing.assert_array_equal(later.rank, eager.rank)
+    np.testing.assert_array_equal(later.rank[:, :5], np.argsort(D, axis=1, kind="stable")[:, :5])

@@ -104,3 +104,22 @@ def test_joint_path_refuses_a_path_of_the_wrong_kind():
         path_geometry.joint_path(arm, path_geometry.straight_path([0.0, 0.0], [1.0, 1.0]))
     with pytest.raises(ValueError, match="robot must be an armtraj robot"):
         path_geometry.joint_path("arm", path_geometry.straight_path([0.3, 0.3, 0.3], [0.3, 0.2, 0.3]))
+
+
+@pytest.mark.parametrize("robot", [armtraj.models.ur5(), armtraj.models.puma560()], ids=["ur5", "puma560"])
+def test_pose_measure_decides_the_threshold_as_the_svd_does(robot):
+    """The pose path's singularity measure (a det bound, the SVD where the bound cannot decide) is a lower bound
+    on the robot's own measure, equal to it wherever it is below twice the threshold: the same verdict at every
+    configuration, from seeded random ones to ones 1e-12 from a singularity (joint 5 near zero
+    lines up both arms' wrist axes)."""
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-np.pi, np.pi, (400, 6))
+    q[200:, 4] = 10.0 ** rng.uniform(-12, -1, 200) * rng.choice([-1, 1], 200)
+    exact = robot.singularity_measure(q)
+    got = path_geometry._pose_measure(robot, robot.geometric_jacobian(q), q)
+    tol = path_geometry.SINGULAR_TOL
+    assert ((exact < tol).sum() > 0) and ((exact >= tol).sum() > 0)  # both verdicts are exercised
+    np.testing.assert_array_equal(got >= tol, exact >= tol)
+    assert np.all(got <= exact * (1 + 1e-12))
+    low = got < 2 * tol
+    np.testing.assert_array_equal(got[low], exact[low])

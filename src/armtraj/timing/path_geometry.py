@@ -26,7 +26,8 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _validate
-from .._linalg import SINGULAR_TOL, CheckedInverse, SingularJacobianError, joint_rates, nearest_turn, volume_ratio
+from .._linalg import (SINGULAR_TOL, CheckedInverse, SingularJacobianError, inverse_condition, joint_rates,
+                       nearest_turn, volume_ratio)
 from ..interfaces import GeometricPath, as_path
 from ..poses import PosePath
 from ..robot import Robot
@@ -167,10 +168,32 @@ def _pose_ik(robot, T, q0, elbow):
     return robot.ik_pose(T, q0=q0)
 
 
+def _pose_measure(robot, J, q):
+    """``robot.singularity_measure(q)`` where it can decide the threshold, from ``J`` (the geometric Jacobian at ``q``).
+
+    The measure is only compared with ``SINGULAR_TOL`` (and printed where it is below). With ``Js`` the scaled
+    Jacobian (:meth:`armtraj.Robot.singularity_measure`), ``F`` its Frobenius norm and ``n = 6``,
+    ``sigma_n / sigma_1 = |det Js| / (sigma_1 * sigma_1 ... sigma_(n-1)) >= (n-1)^((n-1)/2) |det Js| / F^n``
+    (``sigma_1 <= F``, and the product of the first ``n - 1`` by the mean of their squares, ``<= F^2 / (n - 1)``).
+    Where that bound is at least ``2 SINGULAR_TOL`` the measure is above the threshold (the rounding of ``det``,
+    relative ``~ n eps / measure``, is far below the factor 2) and the bound stands for it; elsewhere the SVD gives
+    the measure itself. A batched ``det`` costs a tenth of the SVDs: the same decisions, the same messages.
+    """
+    Js = robot._unit_free_jacobian(J)
+    n = Js.shape[-1]
+    F2 = np.einsum("...ij,...ij->...", Js, Js)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        bound = (n - 1) ** ((n - 1) / 2) * np.abs(np.linalg.det(Js)) / F2 ** (n / 2)
+    unsure = ~(bound >= 2 * SINGULAR_TOL)  # NaN (a zero Jacobian) too
+    if unsure.any():
+        bound[unsure] = inverse_condition(Js[unsure])
+    return bound
+
+
 POSITION = TaskMap("position", 3, _position_ik, lambda r, q: r.jacobian(q), lambda r, q, dq: r.velocity_bias(q, dq),
                    lambda r, J, q: volume_ratio(J), "volume ratio of J_v")
 POSE = TaskMap("pose", 6, _pose_ik, lambda r, q: r.geometric_jacobian(q), lambda r, q, dq: r.twist_bias(q, dq),
-               lambda r, J, q: r.singularity_measure(q), "scaled inverse condition number of J")
+               _pose_measure, "scaled inverse condition number of J")
 
 
 @dataclass(frozen=True, eq=False)
