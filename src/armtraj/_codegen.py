@@ -86,7 +86,11 @@ def _source_hash() -> str:
     A derivation that changes (a SymPy expression edited in ``armtraj.symbolic``, a key's ``derive``
     rewritten) changes this hash, so a stale cache entry is never served: no version to bump by hand.
     """
-    root = Path(__file__).resolve().parent
+    return _tree_hash(Path(__file__).resolve().parent)
+
+
+def _tree_hash(root: Path) -> str:
+    """SHA-256 (16 hex digits) of every ``*.py`` under ``root``, names and contents, but those under ``paper/``."""
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         if "paper" in path.relative_to(root).parts:
@@ -206,14 +210,21 @@ def _lambdify(args, expr):
 
 
 #: The numpy functions a generated function may call to run on plain floats (:func:`float_code`): ``math``'s,
-#: which give numpy's float64 results here (libm's; tests/lib/test_dynamics_codegen.py compares the two paths).
+#: which give numpy's float64 results here (libm's; tests/lib/test_codegen.py compares the two paths).
 _MATH = {"sin": math.sin, "cos": math.cos, "sqrt": math.sqrt}
 
-#: At most this many samples of an assembled function run on plain floats, one sample at a time (:func:`_assemble`):
-#: each numpy operation costs about 0.5 us whatever its size below a few hundred samples, a float operation about
-#: 0.05 us, so a few samples of a Jacobian's ~800 operations are cheaper one by one (the Panda's geometric Jacobian
-#: at 4 samples: 0.09 ms as floats, 0.44 ms as arrays; at 16, 0.30 against 0.47; the same at about 24).
-FLOAT_MAX = 20
+#: The float path's one threshold (:func:`float_rows`), for the kinematics (:func:`_assemble`: poses, Jacobians) and
+#: the dynamics (:func:`armtraj._dynamics_codegen.robot_function`) alike: at most this many samples run on plain
+#: Python floats, one sample at a time, instead of on arrays. Each numpy operation costs about 0.5 us whatever its
+#: size below a few hundred samples, a float operation some 30-50 ns per sample, so the float path's time grows
+#: with the samples and the arrays' hardly does. Chosen where the two cross: measured (CPU time, medians of
+#: alternating repeats) on the UR5 and Panda URDFs and the Puma 560, the crossover lies between 20 and 32 samples
+#: for ``fk``, ``jacobian``, ``inverse_dynamics`` and ``path_torque_coefficients`` alike, with no side
+#: systematically higher; at 24 the worst of them (the Panda's torque coefficients) loses about 2 %, and every
+#: function at 4 samples runs in 0.2-0.5 of the arrays' time.
+FLOAT_MAX = 24
+
+_F64 = np.dtype(np.float64)
 
 
 def float_code(fn: Callable) -> Callable | None:
@@ -227,49 +238,94 @@ def float_code(fn: Callable) -> Callable | None:
 
 
 def _float_columns(values, lead, size):
-    """Each value as a list of ``size`` floats (:func:`_assemble`'s float path), or None unless every value is a
-    float64 array of shape ``lead`` or a float."""
+    """Each value as a list of ``size`` floats (:func:`float_rows`), or None unless every value is a float (a 0-d
+    float64 array counts) or a float64 array of shape ``lead``."""
     cols = []
     for v in values:
-        if isinstance(v, np.ndarray) and v.dtype == np.float64 and v.shape == lead:
+        if type(v) is float:
+            cols.append([v] * size)
+        elif isinstance(v, np.ndarray) and (v.dtype is _F64 or v.dtype == _F64) and v.shape == lead:
             cols.append(v.reshape(size).tolist())
-        elif isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype == np.float64 and not v.shape):
+        elif isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype == _F64 and not v.shape):
             cols.append([float(v)] * size)
         else:
             return None
     return cols
 
 
+def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int) -> np.ndarray | None:
+    """The float path of generated code: ``(size, entries)``, ``scalar`` called on each sample of ``values``.
+
+    The one rule by which the kinematics (:func:`_assemble`) and the dynamics
+    (:func:`armtraj._dynamics_codegen.robot_function`) run on plain floats: ``None`` (take the arrays' path) unless
+    there is float code, ``0 < size <= FLOAT_MAX``, and every value is a float or a float64 array of shape ``lead``;
+    ``None`` too when a float operation raises where numpy would return a NaN or an inf (``math.sqrt(-1.0)``).
+
+    Parameters
+    ----------
+    scalar : callable or None
+        The generated code on floats (:func:`float_code`), or None when it has none.
+    values : sequence
+        The generated code's arguments: floats, or float64 arrays of shape ``lead``.
+    lead : tuple of int
+        The samples' shape.
+    size : int
+        ``prod(lead)``: the number of samples.
+
+    Returns
+    -------
+    ndarray, shape (size, entries), or None
+        Row ``i``: the entries of sample ``i`` (``lead`` in C order).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> f = float_code(sp.lambdify((x, y), [x * y, sp.sqrt(x)], "numpy"))
+    >>> float_rows(f, (np.array([1.0, 4.0]), 2.0), (2,), 2).tolist()
+    [[2.0, 1.0], [8.0, 2.0]]
+    >>> float_rows(f, (np.array([1.0, -4.0]), 2.0), (2,), 2) is None  # math.sqrt(-4.0) raises: numpy's NaN instead
+    True
+    """
+    if scalar is None or not 0 < size <= FLOAT_MAX:
+        return None
+    cols = _float_columns(values, lead, size)
+    if cols is None:
+        return None
+    try:
+        return np.array([scalar(*row) for row in zip(*cols)], dtype=float)
+    except (ValueError, ZeroDivisionError, OverflowError):  # a NaN or inf numpy would return
+        return None
+
+
+def sample_major(out: np.ndarray, shape: tuple, lead: tuple) -> np.ndarray:
+    """The ``(*lead, *shape)`` view of an entry-major buffer ``out`` (``(prod(shape), prod(lead))``, C order): each
+    entry one contiguous run over the samples, as both paths of generated code fill it."""
+    k, m = len(shape), len(lead)
+    return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
+
+
 def _assemble(f, shape) -> Callable:
-    """``numeric(*values) -> array (..., *shape)`` from ``f`` returning a flat list of entries; up to ``FLOAT_MAX``
-    samples run on plain floats (:func:`float_code`; numpy's path where a float operation raises)."""
+    """``numeric(*values) -> array (..., *shape)`` from ``f`` returning a flat list of entries: the float path
+    (:func:`float_rows`) for a few samples, else numpy's."""
     shape = tuple(shape)
-    k = len(shape)
     scalar = float_code(f)
 
     def numeric(*values):
         shapes = {np.shape(v) for v in values} - {()}
         lead = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         size = math.prod(lead)
-        cols = _float_columns(values, lead, size) if scalar is not None and 0 < size <= FLOAT_MAX else None
-        if cols is not None:
-            try:
-                rows = np.array([scalar(*row) for row in zip(*cols)], dtype=float)  # (size, entries)
-            except (ValueError, ZeroDivisionError, OverflowError):  # a NaN or inf numpy would return
-                rows = None
-            if rows is not None:
-                out = np.empty((rows.shape[1],) + lead)
-                out.reshape(rows.shape[1], size)[...] = rows.T
-                n = len(lead)
-                return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
+        rows = float_rows(scalar, values, lead, size)
+        if rows is not None:
+            out = np.empty((rows.shape[1], size))
+            out[...] = rows.T
+            return sample_major(out, shape, lead)
         entries = f(*values)
-        # entry-major buffer: every entry is one contiguous run over the samples;
-        # the result is a (..., *shape) view of it
+        # entry-major buffer: every entry is one contiguous run over the samples
         out = np.empty((len(entries),) + lead)
         for i, e in enumerate(entries):
             out[i] = e
-        n = len(lead)
-        return out.reshape(shape + lead).transpose(tuple(range(k, k + n)) + tuple(range(k)))
+        return sample_major(out, shape, lead)
 
     return numeric
 

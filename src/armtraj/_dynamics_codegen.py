@@ -12,7 +12,8 @@ subexpressions (:func:`lambdify_program`: plain ``cse=True`` takes minutes on 7 
 each intermediate freed after its last use, and the code is kept in the disk cache of
 :mod:`armtraj._codegen`, so a later process loads it without importing SymPy.
 :func:`robot_function` assembles the generated entries into arrays over the samples'
-leading axes, a chunk of samples at a time; :func:`link_parameters` turns each link's
+leading axes, a chunk of samples at a time (a few samples on plain floats, by the one rule of
+:func:`armtraj._codegen.float_rows`); :func:`link_parameters` turns each link's
 mass, centre of mass, inertia and motor into the standard parameters the generated code
 takes.
 
@@ -29,7 +30,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from . import _codegen
-from ._codegen import cached_entries, float_code
+from ._codegen import cached_entries, float_code, sample_major
 
 if TYPE_CHECKING:  # annotations only: armtraj.robot imports armtraj.dynamics, which imports this module
     from .robot import Robot
@@ -331,13 +332,6 @@ def _generated(key: str, build: Callable) -> Callable:
     return _codegen.keyed_lambdify("dynamics|" + key, build, lambdify=lambdify_program)
 
 
-#: At most this many samples are computed with plain Python floats, one sample at a time
-#: (:func:`armtraj._codegen.float_code`): the generated code's one to two thousand array operations cost about a microsecond each whatever the samples'
-#: count, a float operation some 30 ns per sample (the Panda's torque coefficients at 5 samples: 0.33 ms, against
-#: 1.1 ms as arrays; the same at about 25 samples). The results are the same to the last bit.
-SCALAR_MAX = 24
-
-
 def _zero_d(consts: tuple, last: dict) -> list:
     """The constants (gravity, parameters, inertials: Python floats) as 0-d arrays: numpy multiplies an array by one
     in about 0.9 of the time it takes with a Python float (no weak-scalar promotion to resolve; the same float64
@@ -358,13 +352,13 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
 
     Assembled here for arguments whose leading shape is known (the generic assembly of
     :func:`armtraj._codegen.cached_entries` asks every one of the ~10 n scalar parameters
-    for its shape on every call).
+    for its shape on every call); at most :data:`armtraj._codegen.FLOAT_MAX` samples run on plain floats by the
+    kinematics' rule (:func:`armtraj._codegen.float_rows`), more on arrays, a chunk at a time.
     """
     n = robot.n
     shape = (n, n) if what == "M" else (3, n) if what == "path" else (n,)
     key = f"{_DERIVATION}|{what}|{robot._key}" + (f"|zero {','.join(map(str, zero))}" if zero else "")
     raw = _generated(key, lambda: fold_zeros(_build(robot, what), zero))
-    k = len(shape)
     # M's strict lower triangle is a copy of its upper one (the same expressions), made once after the chunks
     below, above = np.tril_indices(n, -1) if what == "M" else (np.array([], dtype=int),) * 2
     below, above = below * n + above, above * n + below
@@ -378,24 +372,20 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
     def numeric(lead, *args):
         size = math.prod(lead)
         out = np.empty((math.prod(shape), size))
-        m = len(lead)
-        cols, consts = args[:ncols], args[ncols:]
-        if scalar is not None and 0 < size <= SCALAR_MAX:  # a few samples: plain floats, sample by sample
-            flat = [a.reshape(size).tolist() if isinstance(a, np.ndarray) else [a] * size for a in cols]
-            flat += [[a] * size for a in consts]
-            vals = np.array([scalar(*row) for row in zip(*flat)], dtype=float).reshape(size, -1)
-            out[written] = vals[:, written].T
-            out[below] = out[above]
-            return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
-        cols = [a.reshape(size) if isinstance(a, np.ndarray) else np.full(size, float(a)) for a in cols]
-        consts = _zero_d(consts, last)
-        for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
-            part = slice(start, start + _CHUNK)
-            entries = raw(*(cols if size <= _CHUNK else [a[part] for a in cols]), *consts)
-            for i in written:
-                out[i, part] = entries[i]
+        # a few samples: plain floats, by the kinematics' rule (looked up in _codegen: one rule, one place)
+        rows = _codegen.float_rows(scalar, args, lead, size)
+        if rows is not None:
+            out[written] = rows[:, written].T
+        else:
+            cols = [a.reshape(size) if isinstance(a, np.ndarray) else np.full(size, float(a)) for a in args[:ncols]]
+            consts = _zero_d(args[ncols:], last)
+            for start in range(0, max(size, 1), _CHUNK):  # chunks whose temporaries stay in the CPU's cache
+                part = slice(start, start + _CHUNK)
+                entries = raw(*(cols if size <= _CHUNK else [a[part] for a in cols]), *consts)
+                for i in written:
+                    out[i, part] = entries[i]
         if mirror:
             out[below] = out[above]
-        return out.reshape(shape + lead).transpose(tuple(range(k, k + m)) + tuple(range(k)))
+        return sample_major(out, shape, lead)
 
     return numeric

@@ -1,12 +1,18 @@
-"""The one lambdify (armtraj._codegen): keyed cache in memory and on disk, back ends that agree at seeded points."""
+"""The one lambdify (armtraj._codegen): keyed cache in memory and on disk, back ends that agree at seeded points, and
+the one float path of generated code (kinematics and dynamics alike) against the arrays' results around its threshold."""
 
 import math
+import shutil
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from armtraj import _codegen
+from armtraj import _codegen, models
+from armtraj.kinematics import Manipulator
+from armtraj.urdf import from_urdf
 
 x, y = sp.symbols("x y", real=True)
 
@@ -118,3 +124,144 @@ def test_the_cache_lives_where_the_readme_says(tmp_path, monkeypatch):
     monkeypatch.setattr(_codegen, "_MEMO", {})
     assert _codegen.keyed_lambdify(_key("off"), lambda: ((x,), 2 * x))(3.0) == 6.0
     assert not (tmp_path / "moved").exists()  # nothing written with the cache off
+
+
+# --- the float path: one rule for every generated function --------------------------------------------------------
+
+URDF = Path(__file__).parent.parent / "data" / "urdf"
+#: The arms whose kinematics are checked on both paths: DH tables (standard and modified), URDFs, the paper's arms.
+KINEMATIC_ARMS = ["ur5", "ur5_urdf", "panda_urdf", "puma560", "articulated", "cartesian"]
+
+
+@lru_cache(maxsize=None)
+def _arm(name):
+    if name == "ur5_urdf":
+        return from_urdf(URDF / "ur5_robot.urdf", tip="tool0")
+    if name == "panda_urdf":
+        return from_urdf(URDF / "panda.urdf", tip="panda_link8")
+    return getattr(models, name)()
+
+
+def _kinematics(robot, q, qd):
+    out = [robot.fk(q), robot.jacobian(q), robot.pose(q)]
+    if isinstance(robot, Manipulator):  # the paper's closed forms
+        out.append(robot.jacobian_rate(q, qd))
+    else:
+        out.append(robot.geometric_jacobian(q))
+    return out
+
+
+@pytest.mark.parametrize("size", [1, 2, 19, 20, 21, 24, 25, 100])
+@pytest.mark.parametrize("name", KINEMATIC_ARMS)
+def test_the_kinematics_on_floats_and_on_arrays_agree_around_the_threshold(name, size, monkeypatch):
+    # the same IEEE operations sample by sample on Python floats as on arrays (math's sin and cos for numpy's)
+    robot = _arm(name)
+    rng = np.random.default_rng([size, KINEMATIC_ARMS.index(name)])
+    q, qd = rng.uniform(-3.0, 3.0, (2, size, robot.n))
+    monkeypatch.setattr(_codegen, "FLOAT_MAX", 10**6)  # floats at any count
+    floats = _kinematics(robot, q, qd)
+    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
+    for got, want in zip(floats, _kinematics(robot, q, qd)):
+        assert got.shape == want.shape and got.strides == want.strides
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
+    # and the float path's poses are rigid motions: orthonormal rotations, the tool point as fk (the paper's arms:
+    # their closed forms)
+    R = floats[2][..., :3, :3]
+    np.testing.assert_allclose(R @ np.swapaxes(R, -1, -2), np.broadcast_to(np.eye(3), R.shape), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(floats[2][..., :3, 3], floats[0], rtol=0, atol=1e-13 * robot.scale)
+
+
+@pytest.mark.parametrize("name", ["ur5_urdf", "panda_urdf", "puma560"])
+def test_kinematics_and_dynamics_take_the_float_path_by_one_rule(name, monkeypatch):
+    robot = _arm(name)
+    taken = []
+    real = _codegen.float_rows
+
+    def spy(scalar, values, lead, size):
+        rows = real(scalar, values, lead, size)
+        taken.append(rows is not None)
+        return rows
+
+    monkeypatch.setattr(_codegen, "float_rows", spy)
+    rng = np.random.default_rng(5)
+    for limit in (4, _codegen.FLOAT_MAX):
+        monkeypatch.setattr(_codegen, "FLOAT_MAX", limit)
+        for size in (1, limit, limit + 1, 100):
+            q, qd, qdd = rng.uniform(-2.0, 2.0, (3, size, robot.n))
+            for call in (lambda: robot.fk(q), lambda: robot.jacobian(q), lambda: robot.inverse_dynamics(q, qd, qdd),
+                         lambda: robot.mass_matrix(q), lambda: robot.path_torque_coefficients(q, qd, qdd)):
+                call()  # the first call may evaluate cached constants (the links' parameters) too
+                taken.clear()
+                call()
+                assert taken and set(taken) == {size <= limit}, (limit, size, taken)
+
+
+def test_float_rows_runs_floats_and_declines_what_is_not_a_few_float_samples():
+    f = _codegen.float_code(sp.lambdify((x, y), [sp.sin(x) * y, sp.sqrt(x**2 + y**2), x / y], "numpy"))
+    rng = np.random.default_rng(11)
+    a = rng.normal(size=(3, 4))
+    b = rng.normal()
+    want = np.stack([np.sin(a) * b, np.sqrt(a**2 + b**2), a / b], axis=-1).reshape(12, 3)
+    for scalar_b in (b, np.float64(b), np.array(b)):  # a float in any of its forms
+        rows = _codegen.float_rows(f, (a, scalar_b), (3, 4), 12)
+        assert rows.shape == (12, 3)
+        np.testing.assert_allclose(rows, want, rtol=1e-15)
+    assert _codegen.float_rows(f, (a, b), (3, 4), 0) is None
+    assert _codegen.float_rows(f, (np.ones((_codegen.FLOAT_MAX + 1,)), b), (_codegen.FLOAT_MAX + 1,),
+                               _codegen.FLOAT_MAX + 1) is None
+    assert _codegen.float_rows(None, (a, b), (3, 4), 12) is None  # no float code
+    assert _codegen.float_rows(f, (a.astype(np.float32), b), (3, 4), 12) is None  # not float64
+    assert _codegen.float_rows(f, (a[:1], b), (3, 4), 12) is None  # broadcast, not of the samples' shape
+    assert _codegen.float_rows(f, (a, 2), (3, 4), 12) is None  # an int: numpy's promotion, not Python's
+    assert _codegen.float_rows(f, (a, 0.0), (3, 4), 12) is None  # x / 0.0 raises on floats: numpy's inf instead
+
+
+def test_code_needing_more_than_sin_cos_and_sqrt_stays_on_arrays():
+    assert _codegen.float_code(sp.lambdify((x,), [sp.exp(x)], "numpy")) is None
+    f = _codegen.float_code(sp.lambdify((x,), [sp.sin(x) * sp.cos(x) + sp.sqrt(x)], "numpy"))
+    assert f(0.5)[0] == pytest.approx(np.sin(0.5) * np.cos(0.5) + np.sqrt(0.5), rel=1e-15)
+    exp = _codegen.lambdify_entries((x,), [sp.exp(x), x], (2,))
+    np.testing.assert_allclose(exp(np.array([0.5, -1.0])), [[np.exp(0.5), 0.5], [np.exp(-1.0), -1.0]], rtol=1e-15)
+
+
+def test_a_float_operation_that_raises_falls_back_to_numpys_nan():
+    f = _codegen.lambdify_entries((x,), [sp.sqrt(x), 2 * x], (2,))
+    with np.errstate(invalid="ignore"):
+        got = f(np.array([4.0, -1.0]))  # math.sqrt(-1) raises; numpy's is NaN
+    assert np.isnan(got[1, 0]) and got[0].tolist() == [2.0, 8.0] and got[1, 1] == -2.0
+
+
+# --- the cache key ---------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def fresh_versions():
+    """``_versions`` recomputed before and after the test (it is cached per process)."""
+    _codegen._versions.cache_clear()
+    yield
+    _codegen._versions.cache_clear()
+
+
+def test_an_edit_of_the_generating_code_changes_every_cache_key(tmp_path, monkeypatch, fresh_versions):
+    # the key of every entry hashes the library's source: an edited _codegen.py or _dynamics_codegen.py (what is
+    # generated, or how it is run) never loads code cached before the edit; the paper's modules do not count
+    root = Path(_codegen.__file__).resolve().parent
+    copy = tmp_path / "armtraj"
+    shutil.copytree(root, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    before = _codegen._tree_hash(copy)
+    assert before == _codegen._source_hash()
+    for edited in ("_codegen.py", "_dynamics_codegen.py", "symbolic/dynamics.py"):
+        path = copy / edited
+        text = path.read_text()
+        path.write_text(text + "\n# edited\n")
+        assert _codegen._tree_hash(copy) != before, edited
+        path.write_text(text)
+    assert _codegen._tree_hash(copy) == before
+    paper = next((copy / "paper").glob("*.py"))
+    paper.write_text(paper.read_text() + "\n# edited\n")
+    assert _codegen._tree_hash(copy) == before
+    # and the digest of a key follows the source hash
+    digest = _codegen._digest("k")
+    monkeypatch.setattr(_codegen, "_source_hash", lambda: "edited")
+    _codegen._versions.cache_clear()
+    assert _codegen._digest("k") != digest

@@ -8,6 +8,8 @@ whose link transforms are not the robot's frames refused before anything is deri
 
 import ast
 import inspect
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,8 +18,11 @@ import sympy as sp
 from armtraj import _codegen, models
 from armtraj import _dynamics_codegen as gen
 from armtraj import dynamics
+from armtraj.urdf import from_urdf
 from armtraj.models import puma560
 from armtraj.robot import Revolute, Robot
+
+URDF = Path(__file__).parent.parent / "data" / "urdf"
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -107,26 +112,56 @@ def test_chunked_assembly_agrees_with_one_sample_at_a_time_across_chunk_boundari
     np.testing.assert_allclose(M[1, 2], dynamics.mass_matrix(robot, links, Q[1, 2]), rtol=1e-12)
 
 
-@pytest.mark.parametrize("size", [1, 5, gen.SCALAR_MAX])
-def test_a_few_samples_as_plain_floats_are_the_arrays_results(size, monkeypatch):
-    # up to SCALAR_MAX samples the generated code runs on Python floats, sample by sample: the same IEEE
-    # operations as numpy's on arrays, so the same bits (sin and cos from math rather than numpy)
-    robot = puma560()
-    links = robot.inertials
-    rng = np.random.default_rng(size)
+def _random_inertials(robot, rng):
+    """Seeded random links: each a few point masses about its centre of mass (so its inertia is a body's)."""
+    n = robot.n
+    mass = rng.uniform(0.5, 5.0, n)
+    r = rng.normal(size=(n, 4, 3)) * 0.1 * robot.scale  # four equal point masses per link, about the centre
+    r -= r.mean(axis=1, keepdims=True)
+    inertia = (mass[:, None, None] / 4) * (np.einsum("lki,lki->l", r, r)[:, None, None] * np.eye(3)
+                                           - np.einsum("lki,lkj->lij", r, r))
+    return dynamics.Inertials(mass=mass, com=rng.uniform(-0.2, 0.2, (n, 3)) * robot.scale, inertia=inertia)
+
+
+#: The arms whose dynamics are checked on both paths: the URDFs (zeros folded into their code), the Puma 560 (the
+#: Toolbox's inertials) and the paper's two arms (seeded random links: they carry none).
+DYNAMIC_ARMS = ["ur5", "panda", "puma560", "articulated", "cartesian"]
+
+
+@lru_cache(maxsize=None)
+def _dynamic_arm(name):
+    if name in ("ur5", "panda"):
+        file, tip = {"ur5": ("ur5_robot.urdf", "tool0"), "panda": ("panda.urdf", "panda_link8")}[name]
+        robot = from_urdf(URDF / file, tip=tip)
+        return robot, robot.inertials
+    robot = getattr(models, name)()
+    return robot, robot.inertials or _random_inertials(robot, np.random.default_rng(len(name)))
+
+
+def _every_dynamic(robot, links, q, qd, qdd):
+    return (dynamics.inverse_dynamics(robot, links, q, qd, qdd), dynamics.mass_matrix(robot, links, q),
+            dynamics.gravity(robot, links, q), dynamics.coriolis(robot, links, q, qd),
+            dynamics.path_torque_coefficients(robot, links, q, qd, qdd))
+
+
+@pytest.mark.parametrize("size", [1, 2, 19, 20, 21, 24, 25, 100])
+@pytest.mark.parametrize("name", DYNAMIC_ARMS)
+def test_the_dynamics_on_floats_and_on_arrays_agree_around_the_threshold(name, size, monkeypatch):
+    # at most FLOAT_MAX samples the generated code runs on Python floats, sample by sample: the same IEEE operations
+    # as numpy's on arrays (sin and cos from math rather than numpy); every function forced onto each path in turn
+    robot, links = _dynamic_arm(name)
+    rng = np.random.default_rng([size, DYNAMIC_ARMS.index(name)])
     q, qd, qdd = (rng.uniform(-2.0, 2.0, (size, robot.n)) for _ in range(3))
-
-    def every():
-        return (dynamics.inverse_dynamics(robot, links, q, qd, qdd), dynamics.mass_matrix(robot, links, q),
-                dynamics.gravity(robot, links, q), dynamics.coriolis(robot, links, q, qd),
-                dynamics.path_torque_coefficients(robot, links, q, qd, qdd))
-
-    floats = every()
-    monkeypatch.setattr(gen, "SCALAR_MAX", -1)  # arrays at any count
-    for got, want in zip(floats, every()):
-        assert got.shape == want.shape
+    monkeypatch.setattr(_codegen, "FLOAT_MAX", 10**6)  # floats at any count
+    floats = _every_dynamic(robot, links, q, qd, qdd)
+    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
+    for got, want in zip(floats, _every_dynamic(robot, links, q, qd, qdd)):
+        assert got.shape == want.shape and got.strides == want.strides
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
-    assert np.array_equal(floats[1], np.swapaxes(floats[1], -1, -2))  # M still exactly symmetric
+    assert np.array_equal(floats[1], np.swapaxes(floats[1], -1, -2))  # M exactly symmetric on floats too
+    # and the float path's torque coefficients give its own torques: tau = a s'' + b s'^2 + c, at s' = 1, s'' = 0
+    _, b, c = np.moveaxis(floats[4], -2, 0)
+    np.testing.assert_allclose(b + c, floats[0], rtol=1e-12, atol=1e-12 * np.abs(floats[0]).max())
 
 
 def test_no_samples_give_empty_results():
@@ -136,36 +171,6 @@ def test_no_samples_give_empty_results():
     assert dynamics.inverse_dynamics(robot, links, z, z, z).shape == (0, robot.n)
     assert dynamics.mass_matrix(robot, links, z).shape == (0, robot.n, robot.n)
     assert dynamics.path_torque_coefficients(robot, links, z, z, z).shape == (0, 3, robot.n)
-
-
-def test_code_needing_more_than_sin_cos_and_sqrt_stays_on_arrays():
-    import sympy as sp
-
-    x = sp.Symbol("x")
-    assert _codegen.float_code(sp.lambdify((x,), [sp.exp(x)], "numpy")) is None
-    f = _codegen.float_code(sp.lambdify((x,), [sp.sin(x) * sp.cos(x) + sp.sqrt(x)], "numpy"))
-    assert f(0.5)[0] == pytest.approx(np.sin(0.5) * np.cos(0.5) + np.sqrt(0.5), rel=1e-15)
-
-
-@pytest.mark.parametrize("size", [1, 4, _codegen.FLOAT_MAX])
-@pytest.mark.parametrize("model", ["puma560", "ur5"])
-def test_a_few_samples_of_the_kinematics_as_plain_floats_are_the_arrays_results(size, model, monkeypatch):
-    # up to FLOAT_MAX samples an assembled function (poses, Jacobians) runs on Python floats, sample by sample
-    robot = getattr(models, model)()
-    q = np.random.default_rng(size).uniform(-3.0, 3.0, (size, robot.n))
-    floats = robot.geometric_jacobian(q), robot.pose(q)
-    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
-    for got, want in zip(floats, (robot.geometric_jacobian(q), robot.pose(q))):
-        assert got.shape == want.shape and got.strides == want.strides
-        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
-
-
-def test_a_float_operation_that_raises_falls_back_to_numpys_nan():
-    x = sp.Symbol("x")
-    f = _codegen.lambdify_entries((x,), [sp.sqrt(x), 2 * x], (2,))
-    with np.errstate(invalid="ignore"):
-        got = f(np.array([4.0, -1.0]))  # math.sqrt(-1) raises; numpy's is NaN
-    assert np.isnan(got[1, 0]) and got[0].tolist() == [2.0, 8.0] and got[1, 1] == -2.0
 
 
 class _Reordered(Robot):
