@@ -9,6 +9,7 @@ names the argument, never a ``TypeError``/``OverflowError`` from inside numpy.
 from __future__ import annotations
 
 import math
+from itertools import chain
 from numbers import Real
 
 import numpy as np
@@ -24,20 +25,25 @@ def array(value, name: str) -> np.ndarray:
 
     Booleans, strings and complex numbers are refused, in arrays too (numpy
     would convert ``True`` and ``"1.0"`` and drop imaginary parts without a
-    word); in a list, its first entry tells (a homogeneous list of them).
+    word), wherever they sit in a list or an object array (``[0.0, True]``);
+    so is a masked array with masked entries (numpy would read the values
+    under the mask).
     """
     if value is None:
         raise ValueError(f"{name} must be numeric, got None")
     if isinstance(value, np.ndarray):
+        if type(value) is not np.ndarray and isinstance(value, np.ma.MaskedArray):
+            if np.ma.is_masked(value):
+                raise ValueError(f"{name} has masked entries; give the values to use (e.g. {name}.filled(...)) or "
+                                 f"leave the masked samples out")
+            value = value.data
         if value.dtype is FLOAT64 or value.dtype == np.float64:
             return value
+        if value.dtype.kind == "O":  # numpy would convert "1.0" and True inside it
+            _refuse_odd_entry(value.ravel().tolist(), value, name)
         _refuse_kind(value.dtype.kind, value, name)
     elif type(value) is list or type(value) is tuple:
-        leaf = value
-        while (type(leaf) is list or type(leaf) is tuple) and leaf:
-            leaf = leaf[0]
-        if type(leaf) is not float and type(leaf) is not int:
-            _refuse_kind(_kind(leaf), value, name)
+        _refuse_odd_entry(value, value, name)
     elif isinstance(value, (str, bytes, dict, set)):
         raise ValueError(f"{name} must be numeric, got {type(value).__name__} {value!r:.60}")
     else:
@@ -51,12 +57,40 @@ def array(value, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be numeric (a number or an array of numbers), got {value!r:.80}") from exc
 
 
+#: The entries a list may hold without a closer look (``bool`` is not one: it is a type of its own).
+_PLAIN = frozenset((float, int))
+
+
+_ROWS = frozenset((list, tuple))
+
+
+def _refuse_odd_entry(seq, value, name):
+    """Refuse ``value`` if any entry of the nested lists/tuples ``seq`` is a bool, text, complex or None (numpy
+    would convert it without a word); plain floats and ints are passed over in one C-level pass per level."""
+    types = set(map(type, seq))
+    while types and types <= _ROWS:  # rows of rows: look at the next level in one pass
+        seq = list(chain.from_iterable(seq))
+        types = set(map(type, seq))
+    if types <= _PLAIN:
+        return
+    for x in seq:
+        tx = type(x)
+        if tx is list or tx is tuple:
+            _refuse_odd_entry(x, value, name)
+        elif x is None:  # numpy would make it a NaN
+            raise ValueError(f"{name} must be numeric, got None inside {value!r:.60}")
+        elif tx not in _PLAIN:
+            _refuse_kind(_kind(x), value, name)
+
+
 def _kind(x) -> str:
     """numpy's dtype kind of one entry: ``"b"`` bool, ``"U"`` text, ``"c"`` complex, else ``"f"``."""
     if isinstance(x, (bool, np.bool_)):
         return "b"
     if isinstance(x, (str, bytes)):
         return "U"
+    if isinstance(x, np.ndarray):  # an array inside a list: its dtype tells
+        return x.dtype.kind if x.dtype.kind in "bcUS" else "f"
     return "c" if isinstance(x, (complex, np.complexfloating)) else "f"
 
 

@@ -93,3 +93,40 @@ def test_accepted_values_come_back_as_floats_of_one_per_axis(n, lo, width):
     assert p0.shape == pf.shape == (1,)
     assert _validate.axis_names(None, n) == tuple(f"q{i + 1}" for i in range(n))
     assert _validate.time_span(lo, lo + width + 1.0) == (lo, lo + width + 1.0)
+
+
+# --- what numpy would convert without a word, wherever it sits (issue 18, the hostile battery) ---
+
+@pytest.mark.parametrize(
+    "value, match",
+    [
+        ([0.0, True], r"x must be numeric \(numbers, not booleans\)"),
+        ([[0.0, 1.0], [2.0, np.True_]], r"x must be numeric \(numbers, not booleans\)"),
+        ([[0.0, 1.0], [1.0, "2"]], r"x must be numeric \(real numbers\), got strings"),
+        ([[[1.0, 1j]]], r"x must be numeric \(real numbers\), got complex numbers"),
+        ([0.0, None], "x must be numeric, got None inside"),
+        ([np.array([1.0]), np.array([True])], r"x must be numeric \(numbers, not booleans\)"),
+        (np.array(["1.0", 2.0], dtype=object), r"x must be numeric \(real numbers\), got strings"),
+        (np.array([1.0, True], dtype=object), r"x must be numeric \(numbers, not booleans\)"),
+        (np.array([1.0, None], dtype=object), "x must be numeric, got None inside"),
+        (np.ma.masked_array([0.0, 1.0], mask=[False, True]), r"x has masked entries; give the values to use"),
+    ],
+)
+def test_array_refuses_a_bool_text_none_or_mask_anywhere(value, match):
+    # the first entry alone was looked at: [0.0, True] became [0.0, 1.0] and [0.0, None] a NaN
+    with pytest.raises(ValueError, match=match):
+        _validate.array(value, "x")
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(rows=st.lists(st.lists(st.one_of(finite, st.integers(-10**6, 10**6)), min_size=3, max_size=3), min_size=1,
+                     max_size=6))
+def test_array_takes_lists_of_plain_numbers_and_numpy_scalars_as_they_are(rows):
+    got = _validate.array(rows, "x")
+    np.testing.assert_array_equal(got, np.array(rows, dtype=float))
+    as_numpy = [[np.float32(v) if isinstance(v, float) and abs(v) < 1e30 else np.int64(v) if isinstance(v, int) else v
+                 for v in r] for r in rows]
+    np.testing.assert_array_equal(_validate.array(as_numpy, "x"), np.array(as_numpy, dtype=float))
+    unmasked = np.ma.masked_array(np.array(rows, dtype=float))  # a masked array with nothing masked: its values
+    np.testing.assert_array_equal(_validate.array(unmasked, "x"), np.array(rows, dtype=float))
+    assert type(_validate.array(unmasked, "x")) is np.ndarray
