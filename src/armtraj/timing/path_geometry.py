@@ -27,7 +27,7 @@ import numpy.typing as npt
 
 from .. import _validate
 from .._linalg import (SINGULAR_TOL, CheckedInverse, SingularJacobianError, inverse_condition, joint_rates,
-                       nearest_turn, volume_ratio)
+                       nearest_turn)
 from ..interfaces import GeometricPath, as_path
 from ..poses import PosePath
 from ..robot import Robot
@@ -155,7 +155,8 @@ class TaskMap:
     ik: Callable[..., np.ndarray]  # ik(robot, x, q0, elbow) -> q (N, n)
     jacobian: Callable[[Any, np.ndarray], np.ndarray]  # (N, n, n)
     bias: Callable[[Any, np.ndarray, np.ndarray], np.ndarray]  # J' q' (N, n)
-    measure: Callable[[Any, np.ndarray, np.ndarray], np.ndarray]  # singularity measure (N,), 0 singular
+    measure: Callable[[Any, np.ndarray, np.ndarray], np.ndarray] | None  # singularity measure (N,), 0 singular;
+    # None: the volume ratio (armtraj._linalg.volume_ratio), which CheckedInverse computes with the inverse
     measure_name: str
 
 
@@ -191,7 +192,7 @@ def _pose_measure(robot, J, q):
 
 
 POSITION = TaskMap("position", 3, _position_ik, lambda r, q: r.jacobian(q), lambda r, q, dq: r.velocity_bias(q, dq),
-                   lambda r, J, q: volume_ratio(J), "volume ratio of J_v")
+                   None, "volume ratio of J_v")  # None: CheckedInverse's own volume ratio of J (no second det)
 POSE = TaskMap("pose", 6, _pose_ik, lambda r, q: r.geometric_jacobian(q), lambda r, q, dq: r.twist_bias(q, dq),
                _pose_measure, "scaled inverse condition number of J")
 
@@ -303,7 +304,7 @@ class JointPath(GeometricPath):
         s1 = np.atleast_1d(s)
         q, dx, ddx = self._positions(s1)
         jac = np.asarray(self.kind.jacobian(self.robot, q), dtype=float)
-        measure = np.asarray(self.kind.measure(self.robot, jac, q), dtype=float)
+        measure = None if self.kind.measure is None else np.asarray(self.kind.measure(self.robot, jac, q), dtype=float)
         try:
             inverse = CheckedInverse(jac, measure, SINGULAR_TOL, measure_name=self.kind.measure_name)
         except SingularJacobianError as exc:
