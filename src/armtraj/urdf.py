@@ -15,11 +15,23 @@ The steps, in order: the XML into elements and checked numbers (``_root``, ``_jo
 cycles), the path from ``base`` to ``tip`` through it, and the inertials merged along
 fixed joints (:func:`_merged`).
 
-The XML is read with the standard library's :mod:`xml.etree.ElementTree`: URDF
-needs only elements and attributes (no namespaces, schemas or XPath), so a
-third-party parser (lxml, as ``yourdfpy`` and ``urdf-parser-py`` use) would add a
-dependency and nothing else. Python's expat refuses the entity-expansion attacks
-(billion laughs) since 3.7.1 with expat 2.4.1; read descriptions you trust all the same.
+The XML is read with the standard library's expat (:mod:`xml.parsers.expat`) into
+:mod:`xml.etree.ElementTree` elements: URDF needs only elements and attributes (no schemas
+or XPath), so a third-party parser (lxml, as ``yourdfpy`` and ``urdf-parser-py`` use)
+would add a dependency and nothing else. As ROS's urdfdom (TinyXML) reads it, without
+namespace processing: a default ``xmlns`` or a ``xacro:`` prefix changes no element's name,
+and prefixed elements are ignored like every element URDF does not define here. Python's
+expat refuses the entity-expansion attacks (billion laughs) since 3.7.1 with expat 2.4.1;
+read descriptions you trust all the same.
+
+What is read is read as urdfdom reads it (``urdf_parser/src/joint.cpp``, the parser
+pinocchio uses), and what urdfdom refuses there is a ``ValueError`` here: a revolute or
+prismatic joint needs ``<limit>``, a ``<limit>`` needs ``effort`` and ``velocity``, its absent
+``lower`` / ``upper`` are 0; ``<dynamics>`` gives ``damping`` and/or ``friction`` (0 when
+absent); ``<mimic>`` names its joint. What armtraj does not read cannot change the chain:
+``<visual>``, ``<collision>`` (meshes, ``package://`` paths: never opened), ``<material>``,
+``<calibration>``, ``<safety_controller>`` (its soft limits are not the limits),
+``<transmission>``, ``<gazebo>``, ``<ros2_control>``, comments.
 
 Conventions (the URDF specification, ``wiki.ros.org/urdf/XML``, and pinocchio's):
 
@@ -28,10 +40,10 @@ Conventions (the URDF specification, ``wiki.ros.org/urdf/XML``, and pinocchio's)
   is the joint frame after the motion;
 - ``<axis xyz>`` (default ``1 0 0``) is in the joint frame; it is normalised here,
   and a zero axis is refused;
-- a joint's limits are ``None`` where the file writes none (URDF's default of 0 for
-  an absent ``lower``/``upper`` is not applied); a continuous joint has no position
-  limits (a ``lower``/``upper`` written on one is not a limit, per the specification,
-  and is not read); its velocity and effort limits are read;
+- a joint's limits are read as urdfdom reads them: an absent ``lower`` or ``upper`` is 0;
+  a continuous joint has no position limits (a ``lower``/``upper`` written on one is not a
+  limit, per the specification, and is not read: ``None``), and no limits at all without
+  ``<limit>``; its velocity and effort limits are read;
 - a link's ``<inertial>``: ``<origin>`` places the centre of mass and turns the
   axes in which ``<inertia>`` (about the centre of mass) is written; a link without
   one has no mass.
@@ -42,6 +54,7 @@ from __future__ import annotations
 import math
 import os
 import xml.etree.ElementTree as ET
+from xml.parsers import expat
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -52,9 +65,9 @@ from ._codegen import cached_entries
 from .dh_rows import AxisJoint
 from .dynamics import Inertials
 from .robot import Robot
-from .urdf_chain import _DERIVATION, Inertial, JointLimits, Origin, UrdfChain, UrdfJoint, UrdfLink
+from .urdf_chain import _DERIVATION, Inertial, JointDynamics, JointLimits, Origin, UrdfChain, UrdfJoint, UrdfLink
 
-__all__ = ["Origin", "JointLimits", "UrdfJoint", "Inertial", "UrdfLink", "UrdfChain", "read_urdf", "from_urdf"]
+__all__ = ["Origin", "JointLimits", "JointDynamics", "UrdfJoint", "Inertial", "UrdfLink", "UrdfChain", "read_urdf", "from_urdf"]
 
 #: Joint types a serial chain holds (continuous: a revolute joint without position limits).
 MOVING = ("revolute", "continuous", "prismatic")
@@ -67,28 +80,37 @@ _TYPES = MOVING + ("fixed", "floating", "planar")
 
 
 def _root(source) -> ET.Element:
-    """The ``<robot>`` element of a file path or XML text, else ``ValueError`` naming ``source``."""
+    """The ``<robot>`` element of a file path, XML text or bytes, else ``ValueError`` naming ``source``."""
     if isinstance(source, bytes):
-        try:
-            source = source.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise ValueError(f"source given as bytes must be UTF-8 XML text ({exc})") from exc
-    if isinstance(source, os.PathLike) or (isinstance(source, str) and not source.lstrip().startswith("<")):
+        data = source  # expat decodes: the XML declaration's encoding, else UTF-8 (a BOM is honoured)
+    elif isinstance(source, os.PathLike) or (isinstance(source, str) and not source.lstrip("\ufeff \t\r\n").startswith("<")):
         path = Path(source)
-        if not path.is_file():
-            raise ValueError(f"source must be a URDF file path or the URDF's XML text (starting with '<'); no file {str(path)!r:.200}")
-        text = path.read_text(encoding="utf-8")
+        try:
+            data = path.read_bytes()
+        except (OSError, ValueError) as exc:
+            raise ValueError(f"source must be a URDF file path or the URDF's XML text (starting with '<'); "
+                             f"no file {str(path)!r:.200} can be read ({type(exc).__name__})") from None
     elif isinstance(source, str):
-        text = source
+        data = source.lstrip("\ufeff")
     else:
         raise ValueError(f"source must be a URDF file path or the URDF's XML text, got {type(source).__name__}")
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise ValueError(f"source is not well-formed XML ({exc}); a URDF is an XML document with a <robot> element") from exc
+    root = _parse(data)
     if root.tag != "robot":
         raise ValueError(f"source must be a URDF: its top element must be <robot>, got <{root.tag}>")
     return root
+
+
+def _parse(data: str | bytes) -> ET.Element:
+    """The XML's elements as urdfdom's TinyXML sees them: names as written, no namespace processing."""
+    builder = ET.TreeBuilder()
+    parser = expat.ParserCreate()  # no namespace_separator: xmlns attributes are attributes, prefixes part of the name
+    parser.buffer_text = True
+    parser.StartElementHandler, parser.EndElementHandler, parser.CharacterDataHandler = builder.start, builder.end, builder.data
+    try:
+        parser.Parse(data, True)
+    except expat.ExpatError as exc:
+        raise ValueError(f"source is not well-formed XML ({exc}); a URDF is an XML document with a <robot> element") from None
+    return builder.close()
 
 
 def _numbers(text: str | None, what: str, count: int, default: tuple | None = None) -> tuple:
@@ -98,6 +120,8 @@ def _numbers(text: str | None, what: str, count: int, default: tuple | None = No
             raise ValueError(f"{what} is missing; give it ({count} numbers)")
         return default
     try:
+        if "_" in text:  # Python's float reads 1_000, urdfdom does not
+            raise ValueError
         values = tuple(float(v) for v in text.split())
     except ValueError:
         raise ValueError(f"{what} must be numeric ({count} number(s) separated by spaces), got {text!r}") from None
@@ -144,15 +168,52 @@ def _axis(el: ET.Element, what: str) -> tuple[float, float, float]:
 
 
 def _limits(el: ET.Element, kind: str, what: str) -> JointLimits:
+    """A joint's ``<limit>`` as urdfdom reads it (absent ``lower`` / ``upper``: 0), else ``ValueError``."""
     sub = el.find("limit")
-    lower, upper = (None, None) if kind == "continuous" else (_number(sub, "lower", f"{what} <limit>"), _number(sub, "upper", f"{what} <limit>"))
+    if sub is None:
+        if kind != "continuous":
+            raise ValueError(f"{what} is {kind} but has no <limit>: URDF requires <limit lower upper effort velocity> on "
+                             "revolute and prismatic joints (urdfdom refuses the file); add one, or make a revolute joint "
+                             "without position limits continuous")
+        return JointLimits()
     velocity, effort = _number(sub, "velocity", f"{what} <limit>"), _number(sub, "effort", f"{what} <limit>")
+    for attr, v in (("effort", effort), ("velocity", velocity)):
+        if v is None:
+            raise ValueError(f"{what} <limit> must give {attr}: URDF requires effort (N m or N) and velocity (rad/s or m/s) "
+                             "in every <limit> (urdfdom refuses the file); write 0 where it is not known")
+        if v < 0:
+            raise ValueError(f"{what} <limit {attr}> must be >= 0 (a bound on |{attr}|), got {v}")
+    if kind == "continuous":
+        return JointLimits(None, None, velocity, effort)
+    lower, upper = (_number(sub, end, f"{what} <limit>") for end in ("lower", "upper"))
     if lower is not None and upper is not None and lower > upper:
         raise ValueError(f"{what} <limit> must have lower <= upper, got lower={lower}, upper={upper}")
-    for attr, v in (("velocity", velocity), ("effort", effort)):
-        if v is not None and v < 0:
-            raise ValueError(f"{what} <limit {attr}> must be >= 0 (a bound on |{attr}|), got {v}")
-    return JointLimits(lower, upper, velocity, effort)
+    for end, v, other in (("lower", lower, upper), ("upper", upper, lower)):
+        if v is None and other is not None and (other > 0 if end == "upper" else other < 0):
+            raise ValueError(f"{what} <limit> must have lower <= upper, got {'upper' if end == 'lower' else 'lower'}={other} "
+                             f"and no {end} (URDF reads an absent {end} as 0); write both")
+    return JointLimits(0.0 if lower is None else lower, 0.0 if upper is None else upper, velocity, effort)
+
+
+def _dynamics(el: ET.Element, what: str) -> JointDynamics:
+    """A joint's ``<dynamics damping friction>`` as urdfdom reads it (an absent one 0), else ``ValueError``."""
+    sub = el.find("dynamics")
+    if sub is None:
+        return JointDynamics()
+    damping, friction = (_number(sub, attr, f"{what} <dynamics>") for attr in ("damping", "friction"))
+    if damping is None and friction is None:
+        raise ValueError(f"{what} <dynamics> must give damping and/or friction (urdfdom refuses an empty one); "
+                         "write them, or remove the element")
+    return JointDynamics(damping or 0.0, friction or 0.0)
+
+
+def _mimic(el: ET.Element, what: str) -> str | None:
+    sub = el.find("mimic")
+    if sub is None:
+        return None
+    if not sub.get("joint"):
+        raise ValueError(f"{what} <mimic> must name the joint it copies (<mimic joint='...'>)")
+    return sub.get("joint")
 
 
 def _joint(el: ET.Element) -> UrdfJoint:
@@ -161,7 +222,6 @@ def _joint(el: ET.Element) -> UrdfJoint:
     kind = el.get("type")
     if kind not in _TYPES:
         raise ValueError(f"{what} has type {kind!r}; URDF joint types are {list(_TYPES)}")
-    mimic = el.find("mimic")
     moving = kind in MOVING
     return UrdfJoint(
         name=name,
@@ -171,7 +231,8 @@ def _joint(el: ET.Element) -> UrdfJoint:
         origin=_origin(el.find("origin"), what),
         axis=_axis(el, what) if moving else None,
         limits=_limits(el, kind, what) if moving else JointLimits(),
-        mimic=None if mimic is None else (mimic.get("joint") or "?"),
+        mimic=_mimic(el, what),
+        dynamics=_dynamics(el, what) if moving else JointDynamics(),
     )
 
 
@@ -279,10 +340,10 @@ def _path(tree: _Tree, base: str, tip: str) -> list[UrdfJoint]:
 def _check_joint(j: UrdfJoint) -> None:
     if j.type in ("floating", "planar"):
         raise ValueError(f"joint {j.name!r} is {j.type}: a serial chain of one-axis joints cannot hold a {j.type} joint; "
-                         "start the chain below it (base=) or end it above it (tip=)")
+                         f"start the chain below it (base={j.child!r}) or end it above it (tip={j.parent!r})")
     if j.mimic is not None:
         raise ValueError(f"joint {j.name!r} mimics joint {j.mimic!r}: a chain of independent joints cannot hold a mimic "
-                         "joint; end the chain above it (tip=)")
+                         f"joint; end the chain above it (tip={j.parent!r})")
 
 
 def _carried(link: str, child_joints: dict, on_chain: set) -> list[str]:
@@ -385,7 +446,7 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     >>> chain.names, chain.joint_types, chain.base, chain.tip
     (('shoulder', 'slide'), 'RP', 'base', 'hand')
     >>> chain.joints[0].limits
-    JointLimits(lower=-1.5, upper=1.5, velocity=2.0, effort=None)
+    JointLimits(lower=-1.5, upper=1.5, velocity=2.0, effort=0.0)
     >>> read_urdf(_TWO_LINK, tip="nowhere")
     Traceback (most recent call last):
     ...
@@ -433,11 +494,14 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     ``tip`` link's frame in the ``base`` link's. The robot keeps the file's names, joint names,
     limits and inertials:
 
-    - :attr:`Robot.limits`: ``q_min``, ``q_max`` from ``<limit lower upper>`` (a joint
-      with neither, and every continuous joint, is unlimited: ``-inf``, ``inf``); ``vmax``
-      and ``effort`` from ``<limit velocity effort>``, but ``None`` (unknown) unless every
-      joint gives a positive value: URDF's default of 0 means "not given", not "cannot
-      move". ``amax`` and ``jmax`` are ``None``: URDF has no field for them;
+    - :attr:`Robot.limits`: ``q_min``, ``q_max`` from ``<limit lower upper>``, except that
+      ``lower == upper`` means "not given" and the joint is unlimited (``-inf``, ``inf``), as
+      every continuous joint is: URDF reads an absent ``lower`` and ``upper`` as 0 and 0, and
+      exporters write ``lower="0" upper="0"`` for "unknown"; a joint that cannot move is a
+      fixed joint. ``vmax`` and ``effort`` from ``<limit velocity effort>``, but ``None``
+      (unknown) unless every joint gives a positive value: URDF's 0 means "not given", not
+      "cannot move". ``amax`` and ``jmax`` are ``None``: URDF has no field for them. The
+      file's numbers as written stay in :func:`read_urdf`'s :class:`JointLimits`;
     - :attr:`Robot.inertials`: each joint's child link with everything it carries merged
       (the links fixed to it, and those behind joints off the chain, such as a gripper's
       fingers, held at zero), in the link's frame, as written (``physical=False``: not
@@ -459,8 +523,8 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     ------
     ValueError
         As :func:`read_urdf`: not a URDF, no such link, a branch without
-        ``tip``, a floating, planar or mimic joint on the chain; and for a joint on the chain
-        with only one of ``lower`` / ``upper``, or with ``lower == upper`` (it cannot move).
+        ``tip``, a floating, planar or mimic joint on the chain, a revolute or prismatic
+        joint without ``<limit>``.
 
     Examples
     --------
@@ -486,27 +550,22 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
 
 
 def _urdf_qlim(j: UrdfJoint) -> tuple[float, float] | None:
-    """A URDF joint's ``(lower, upper)``, ``None`` when it gives neither, else ``ValueError`` naming the joint."""
+    """A URDF joint's ``(lower, upper)``; ``None`` (unlimited) for a continuous joint and where ``lower == upper``."""
     lo, hi = j.limits.lower, j.limits.upper
-    if lo is None and hi is None:
+    if lo is None or hi is None or lo == hi:
         return None
-    if lo is None or hi is None:
-        raise ValueError(f"joint {j.name!r} gives only one of <limit lower upper>; give both (rad or m), or neither "
-                         "for a joint without position limits")
-    if not lo < hi:
-        raise ValueError(f"joint {j.name!r} has <limit lower={lo} upper={hi}>: it cannot move; make it a fixed joint "
-                         "or give lower < upper")
     return (lo, hi)
 
 
-#: A two-joint URDF for the examples: a revolute shoulder about z, then a slide along x.
+#: A two-joint URDF for the examples: a revolute shoulder about z, then a slide along x (effort 0: not known;
+#: the slide's lower and upper absent: 0 and 0 as URDF reads them, no position limit for from_urdf).
 _TWO_LINK = """<robot name="two">
   <link name="base"/>
   <link name="upper"><inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
   <link name="hand"><inertial><origin xyz="0.25 0 0"/><mass value="0.5"/>
     <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <axis xyz="0 0 1"/><limit lower="-1.5" upper="1.5" velocity="2.0"/></joint>
+    <axis xyz="0 0 1"/><limit lower="-1.5" upper="1.5" velocity="2.0" effort="0"/></joint>
   <joint name="slide" type="prismatic"><parent link="upper"/><child link="hand"/>
-    <origin xyz="1.5 0 0"/><axis xyz="1 0 0"/><limit velocity="0.5"/></joint>
+    <origin xyz="1.5 0 0"/><axis xyz="1 0 0"/><limit velocity="0.5" effort="0"/></joint>
 </robot>"""

@@ -24,7 +24,7 @@ import numpy.typing as npt
 from . import _validate
 from ._codegen import cached_entries
 
-__all__ = ["Origin", "JointLimits", "UrdfJoint", "Inertial", "UrdfLink", "UrdfChain"]
+__all__ = ["Origin", "JointLimits", "JointDynamics", "UrdfJoint", "Inertial", "UrdfLink", "UrdfChain"]
 
 #: Significant digits of the SymPy Floats built from the file's numbers: 17 reproduce every double.
 _DPS = 17
@@ -97,7 +97,12 @@ def _origin_function():
 
 @dataclass(frozen=True)
 class JointLimits:
-    """A joint's ``<limit>``: position (rad or m), velocity (per s) and effort (N m or N); ``None`` where absent."""
+    """A joint's ``<limit>`` as urdfdom reads it: position (rad or m), velocity (per s) and effort (N m or N).
+
+    An absent ``lower`` or ``upper`` of a revolute or prismatic joint is 0 (URDF's default);
+    ``None`` where there is no number: a continuous joint's position limits, and every
+    field of a continuous joint without ``<limit>``.
+    """
 
     lower: float | None = None
     upper: float | None = None
@@ -106,8 +111,21 @@ class JointLimits:
 
 
 @dataclass(frozen=True)
+class JointDynamics:
+    """A joint's ``<dynamics>``: viscous ``damping`` (N m s/rad or N s/m) and Coulomb ``friction`` (N m or N).
+
+    0 where the file gives none, as urdfdom (and pinocchio's ``model.damping``,
+    ``model.friction``) reads them. Not part of the rigid-body dynamics
+    (:mod:`armtraj.dynamics`, pinocchio's ``rnea``): a model of the drive's losses.
+    """
+
+    damping: float = 0.0
+    friction: float = 0.0
+
+
+@dataclass(frozen=True)
 class UrdfJoint:
-    """One ``<joint>`` as written: name, type, the links it joins, origin, unit axis, limits, mimic.
+    """One ``<joint>`` as written: name, type, the links it joins, origin, unit axis, limits, mimic, dynamics.
 
     ``axis`` is ``None`` for a fixed joint (it has none); ``mimic`` names the joint
     this one copies, else ``None``.
@@ -121,6 +139,7 @@ class UrdfJoint:
     axis: tuple[float, float, float] | None
     limits: JointLimits
     mimic: str | None = None
+    dynamics: JointDynamics = JointDynamics()
 
 
 @dataclass(frozen=True)
@@ -239,16 +258,19 @@ class UrdfChain:
         Returns
         -------
         dict
-            ``q_min``, ``q_max``: ``-inf`` / ``inf`` where a joint has no position
-            limit (continuous, or none written); ``vmax``, ``effort``: ``inf`` where
-            a joint has none; a field is ``None`` when no joint has it.
+            ``q_min``, ``q_max``: the numbers read (:class:`JointLimits`), ``-inf`` /
+            ``inf`` where a joint has none (continuous); ``vmax``, ``effort``: ``inf``
+            where a joint has none (a continuous joint without ``<limit>``), as
+            pinocchio's ``model.lowerPositionLimit``, ``velocityLimit``, ... hold them;
+            a field is ``None`` when no joint has it. (:func:`armtraj.from_urdf`
+            reads ``lower == upper`` and a 0 rate as "not given".)
 
         Examples
         --------
         >>> from armtraj.urdf import _TWO_LINK, read_urdf
         >>> chain = read_urdf(_TWO_LINK)
-        >>> chain.limit_arrays()["q_max"].tolist(), chain.limit_arrays()["effort"]
-        ([1.5, inf], None)
+        >>> chain.limit_arrays()["q_max"].tolist(), chain.limit_arrays()["effort"].tolist()
+        ([1.5, 0.0], [0.0, 0.0])
         """
         lim = [j.limits for j in self.joints]
 

@@ -15,6 +15,7 @@
 Relative errors are per sample: the largest entry error over the largest entry of the reference.
 """
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ import sympy as sp
 
 from armtraj.symbolic.chain import ChainJoint, chain, origin_transform
 from armtraj.symbolic.dynamics import joint_screw
-from armtraj.urdf import Inertial, JointLimits, Origin, UrdfChain, read_urdf
+from armtraj.urdf import Inertial, JointDynamics, JointLimits, Origin, UrdfChain, read_urdf
 
 pin = pytest.importorskip("pinocchio", reason="pinocchio (pip pin) is in requirements.txt", exc_type=ImportError)
 
@@ -354,7 +355,10 @@ def test_default_tip_is_the_single_leaf():
 # --- refusals ----------------------------------------------------------------------------------------------
 
 
-def _joint(name, kind, parent, child, extra='<axis xyz="0 0 1"/>'):
+LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
+
+
+def _joint(name, kind, parent, child, extra='<axis xyz="0 0 1"/>' + LIMIT):
     return f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>{extra}</joint>'
 
 
@@ -369,9 +373,10 @@ def _urdf(*joints, links=None):
 R_AB, R_BC = _joint("j1", "revolute", "a", "b"), _joint("j2", "revolute", "b", "c")
 
 REFUSALS = {
-    "mimic": (_urdf(R_AB, _joint("j2", "revolute", "b", "c", '<mimic joint="j1"/>')), {}, r"'j2' mimics joint 'j1'.*mimic"),
-    "floating": (_urdf(R_AB, _joint("j2", "floating", "b", "c")), {}, r"'j2' is floating.*cannot hold a floating"),
-    "planar": (_urdf(_joint("j0", "planar", "a", "b"), R_BC), {}, r"'j0' is planar"),
+    "mimic": (_urdf(R_AB, _joint("j2", "revolute", "b", "c", LIMIT + '<mimic joint="j1"/>')), {},
+              r"'j2' mimics joint 'j1'.*mimic joint; end the chain above it \(tip='b'\)"),
+    "floating": (_urdf(R_AB, _joint("j2", "floating", "b", "c")), {}, r"'j2' is floating.*cannot hold a floating.*base='c'.*tip='b'"),
+    "planar": (_urdf(_joint("j0", "planar", "a", "b"), R_BC), {}, r"'j0' is planar.*start the chain below it \(base='b'\)"),
     "branch without tip": (_urdf(R_AB, R_BC, _joint("j3", "revolute", "b", "d")), {}, r"tip must be given.*several leaves \['c', 'd'\]"),
     "missing link": (_urdf(R_AB, R_BC, links=["a", "b"]), {}, r"joint 'j2' names link 'c', which the URDF does not define"),
     "two parents": (_urdf(R_AB, R_BC, _joint("j3", "revolute", "a", "c")), {}, r"'c' is the child of two joints .*cycle"),
@@ -387,8 +392,18 @@ REFUSALS = {
     "two numbers": (_urdf(_joint("j1", "revolute", "a", "b", '<origin xyz="0 1"/>')), {}, r"<origin xyz> must be 3 finite numbers"),
     "nan": (_urdf(_joint("j1", "revolute", "a", "b", '<origin rpy="0 nan 0"/>')), {}, r"<origin rpy> must be 3 finite numbers"),
     "words": (_urdf(_joint("j1", "revolute", "a", "b", '<origin xyz="0 one 0"/>')), {}, r"<origin xyz> must be numeric"),
-    "lower above upper": (_urdf(_joint("j1", "revolute", "a", "b", '<limit lower="1" upper="0"/>')), {}, r"lower <= upper, got lower=1.0"),
-    "negative velocity": (_urdf(_joint("j1", "prismatic", "a", "b", '<limit velocity="-1"/>')), {}, r"<limit velocity> must be >= 0"),
+    "lower above upper": (_urdf(_joint("j1", "revolute", "a", "b", '<limit lower="1" upper="0" effort="1" velocity="1"/>')), {},
+                          r"lower <= upper, got lower=1.0"),
+    "lower above the absent upper": (_urdf(_joint("j1", "revolute", "a", "b", '<limit lower="0.5" effort="1" velocity="1"/>')), {},
+                                     r"lower <= upper, got lower=0.5 and no upper \(URDF reads an absent upper as 0\)"),
+    "negative velocity": (_urdf(_joint("j1", "prismatic", "a", "b", '<limit effort="1" velocity="-1"/>')), {}, r"<limit velocity> must be >= 0"),
+    "revolute without limit": (_urdf(_joint("j1", "revolute", "a", "b", "")), {}, r"'j1' is revolute but has no <limit>.*continuous"),
+    "prismatic without limit": (_urdf(_joint("j1", "prismatic", "a", "b", "")), {}, r"'j1' is prismatic but has no <limit>"),
+    "limit without effort": (_urdf(_joint("j1", "revolute", "a", "b", '<limit velocity="1"/>')), {}, r"<limit> must give effort.*write 0"),
+    "limit without velocity": (_urdf(_joint("j1", "continuous", "a", "b", '<limit effort="1"/>')), {}, r"<limit> must give velocity"),
+    "empty dynamics": (_urdf(_joint("j1", "revolute", "a", "b", LIMIT + "<dynamics/>")), {}, r"<dynamics> must give damping and/or"),
+    "mimic naming nothing": (_urdf(_joint("j1", "revolute", "a", "b", LIMIT + "<mimic/>")), {}, r"<mimic> must name the joint"),
+    "underscores": (_urdf(_joint("j1", "revolute", "a", "b", '<origin xyz="1_0 0 0"/>' + LIMIT)), {}, r"<origin xyz> must be numeric"),
     "negative mass": ('<robot name="t"><link name="a"/><link name="b"><inertial><mass value="-1"/>'
                       '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>' + R_AB + "</robot>", {},
                       r"link 'b' <inertial><mass value> must be >= 0"),
@@ -403,7 +418,8 @@ REFUSALS = {
     "no such file": ("no/such/file.urdf", {}, r"source must be a URDF file path or the URDF's XML text.*no file"),
     "not text": (42, {}, r"source must be a URDF file path or the URDF's XML text, got int"),
     "none": (None, {}, r"source must be a URDF file path or the URDF's XML text, got NoneType"),
-    "bytes not utf-8": (b"<robot name='\xff'/>", {}, r"source given as bytes must be UTF-8"),
+    "bytes not utf-8": (b"<robot name='\xff'/>", {}, r"source is not well-formed XML \(not well-formed \(invalid token\)"),
+    "a directory": (str(DATA), {}, r"no file .*urdf' can be read \(IsADirectoryError\)"),
 }
 
 
@@ -533,12 +549,135 @@ def test_robot_from_urdf_is_the_chain_on_random_chains(case):
     assert robot.joint_types == chain_.joint_types and robot.joint_names == chain_.names
 
 
-@pytest.mark.parametrize("limit, match", [('<limit lower="-1" velocity="1" effort="1"/>', "only one of"),
-                                          ('<limit lower="0.5" upper="0.5" velocity="1" effort="1"/>', "cannot move")])
-def test_robot_from_urdf_refuses_position_limits_it_cannot_hold(limit, match):
+def test_from_urdf_reads_lower_equal_upper_as_no_position_limit():
+    """URDF's absent lower and upper are 0 and 0 (read_urdf keeps them, as pinocchio does); exporters write 0 0 for
+    "unknown": the robot's joint is unlimited, not stuck (example-robot-data's double pendulum, centauro's wheels)."""
     from armtraj.robot import from_urdf
 
-    xml = ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
-           f'<child link="b"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>{limit}</joint></robot>')
-    with pytest.raises(ValueError, match=f"joint 'j' .*{match}"):
-        from_urdf(xml)
+    def arm(limit):
+        return ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+                f'<child link="b"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>{limit}</joint></robot>')
+
+    for limit in ('<limit effort="3" velocity="2"/>', '<limit lower="0.5" upper="0.5" effort="3" velocity="2"/>'):
+        model = pin.buildModelFromXML(arm(limit))
+        assert read_urdf(arm(limit)).limit_arrays()["q_min"].tolist() == model.lowerPositionLimit.tolist()
+        robot = from_urdf(arm(limit))
+        assert robot.limits.q_min.tolist() == [-np.inf] and robot.limits.q_max.tolist() == [np.inf], limit
+        assert robot.limits.vmax.tolist() == [2.0] and robot.limits.effort.tolist() == [3.0]
+    lower_only = from_urdf(arm('<limit lower="-1" effort="3" velocity="2"/>'))  # upper absent: 0, as urdfdom reads it
+    assert (lower_only.limits.q_min.tolist(), lower_only.limits.q_max.tolist()) == ([-1.0], [0.0])
+
+
+# --- read as ROS's urdfdom reads it (pinocchio's parser) -----------------------------------------------------
+
+#: One joint's type and the elements after its axis. Each is read by read_urdf as pinocchio (urdfdom) reads it,
+#: or refused by both. read_urdf refuses more than urdfdom: lower > upper, negative rates, a zero axis, negative
+#: masses (REFUSALS above); urdfdom takes those.
+JOINT_VARIANTS = {
+    "full": ("revolute", '<limit lower="-1" upper="2" effort="3" velocity="4"/>'),
+    "lower only": ("revolute", '<limit lower="-1.25" effort="3" velocity="4"/>'),
+    "upper only": ("prismatic", '<limit upper="0.3" effort="3" velocity="4"/>'),
+    "neither lower nor upper": ("revolute", '<limit effort="3" velocity="4"/>'),
+    "zeros": ("prismatic", '<limit lower="0" upper="0" effort="0" velocity="0"/>'),
+    "continuous with a limit": ("continuous", '<limit lower="-1" upper="1" effort="3" velocity="4"/>'),
+    "continuous without": ("continuous", ""),
+    "damping": ("revolute", LIMIT + '<dynamics damping="0.7"/>'),
+    "friction": ("prismatic", LIMIT + '<dynamics friction="0.2"/>'),
+    "damping and friction": ("continuous", '<dynamics damping="0.7" friction="0.25"/>'),
+    "calibration": ("revolute", LIMIT + '<calibration rising="0.1" falling="-0.1"/>'),
+    "safety controller": ("revolute", LIMIT + '<safety_controller soft_lower_limit="-0.5" soft_upper_limit="0.5" '
+                                              'k_position="10" k_velocity="5"/>'),
+    "two limits": ("revolute", '<limit lower="-2" upper="2" effort="3" velocity="4"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'),
+    "exponents and signs": ("revolute", '<limit lower="-1.5e0" upper="+.5" effort="3E1" velocity="4."/>'),
+    # refused by both
+    "revolute without a limit": ("revolute", ""),
+    "prismatic without a limit": ("prismatic", ""),
+    "no effort": ("revolute", '<limit lower="-1" upper="1" velocity="4"/>'),
+    "no velocity": ("continuous", '<limit effort="3"/>'),
+    "empty dynamics": ("revolute", LIMIT + "<dynamics/>"),
+}
+
+
+def _one_joint(kind, extra, axis="0.6 0 0.8"):
+    return ('<robot name="v"><link name="a"/><link name="b"><inertial><mass value="1.5"/>'
+            '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.25"/></inertial></link>'
+            f'<joint name="j" type="{kind}"><parent link="a"/><child link="b"/><origin xyz="0.1 0.2 0.3" rpy="0.1 0.2 0.3"/>'
+            f'<axis xyz="{axis}"/>{extra}</joint></robot>')
+
+
+def _pinocchio_or_none(xml):
+    try:
+        return pin.buildModelFromXML(xml)
+    except ValueError:  # urdfdom refused the file ("does not contain a valid URDF model")
+        return None
+
+
+@pytest.mark.parametrize("variant", sorted(JOINT_VARIANTS))
+def test_limits_and_dynamics_read_as_urdfdom_reads_them(variant):
+    xml = _one_joint(*JOINT_VARIANTS[variant])
+    model = _pinocchio_or_none(xml)
+    if model is None:
+        with pytest.raises(ValueError, match=r"joint 'j' .*(urdfdom refuses|must give)"):
+            read_urdf(xml)
+        return
+    (joint,) = read_urdf(xml).joints
+    jm = model.joints[model.getJointId("j")]
+    lim = joint.limits
+    rates = (np.inf if lim.velocity is None else lim.velocity, np.inf if lim.effort is None else lim.effort)
+    assert rates == (model.velocityLimit[jm.idx_v], model.effortLimit[jm.idx_v]), variant
+    if joint.type == "continuous":
+        assert lim.lower is None and lim.upper is None  # pinocchio's cos, sin bounds are no joint limit
+    else:
+        assert (lim.lower, lim.upper) == (model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]), variant
+    assert (joint.dynamics.damping, joint.dynamics.friction) == (model.damping[jm.idx_v], model.friction[jm.idx_v])
+
+
+def _decorated(plain: str) -> str:
+    """``plain`` with what a real file carries besides the chain: an XML declaration, comments, namespaces (a default
+    one, a declared xacro prefix and an undeclared one), visuals and collisions with package:// meshes, materials,
+    calibration, a safety controller, transmissions, gazebo and ros2_control tags."""
+    head = ('<?xml version="1.0" encoding="utf-8"?>\n<!-- generated by xacro: do not edit -->\n'
+            '<robot xmlns="http://www.ros.org" xmlns:xacro="http://wiki.ros.org/xacro" name=')
+    mesh = ('<visual><origin xyz="0 0 0.1"/><geometry><mesh filename="package://nowhere_description/meshes/x.dae" '
+            'scale="0.001 0.001 0.001"/></geometry><material name="grey"><color rgba="0.5 0.5 0.5 1"/></material></visual>'
+            '<collision><geometry><mesh filename="package://nowhere_description/meshes/x.stl"/></geometry></collision>')
+    extras = ('<material name="grey"><color rgba="0.5 0.5 0.5 1"/></material><xacro:property name="d" value="0.1"/>'
+              '<xacro:macro name="m" params="p"><link name="${p}"/></xacro:macro><sdf:extra/>'
+              '<transmission name="t1"><type>transmission_interface/SimpleTransmission</type><joint name="j1">'
+              '<hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>'
+              '<actuator name="m1"><mechanicalReduction>100</mechanicalReduction></actuator></transmission>'
+              '<gazebo reference="b"><material>Gazebo/Grey</material><selfCollide>true</selfCollide></gazebo>'
+              '<gazebo><plugin name="control" filename="libgazebo_ros_control.so"><joint name="j9" type="fixed"/></plugin></gazebo>'
+              '<ros2_control name="arm" type="system"><joint name="j1"><command_interface name="position"/></joint></ros2_control>'
+              '<!-- a comment between the tags -->')
+    out = plain.replace("</joint>", '<calibration rising="0.0"/><safety_controller soft_lower_limit="-0.9" '
+                        'soft_upper_limit="0.9" k_position="100" k_velocity="10"/><dynamics damping="0.5"/></joint>')
+    out = out.replace('<link name="b"/>', f'<link name="b"><!-- the upper arm -->{mesh}</link>')
+    return out.replace('<robot name=', head, 1).replace("</robot>", extras + "</robot>")
+
+
+def test_what_armtraj_does_not_read_changes_nothing():
+    """The decorated file reads as the plain one (damping aside: read, in every joint); pinocchio reads both alike."""
+    plain = _urdf(R_AB, R_BC, _joint("f", "fixed", "c", "d", ""))
+    fancy = _decorated(plain)
+    assert fancy.count("package://") == 2 and fancy.count("<dynamics") == 3
+    a, b = read_urdf(plain), read_urdf(fancy)
+    assert b.name == "t" and b.names == ("j1", "j2") and b.tip == "d"
+    assert [j.dynamics.damping for j in b.joints] == [0.5, 0.5] and [j.dynamics.damping for j in a.joints] == [0.0, 0.0]
+    assert [replace(j, dynamics=JointDynamics()) for j in b.joints] == list(a.joints)
+    assert (a.fixed, a.links, a.inertials, a.excluded) == (b.fixed, b.links, b.inertials, b.excluded)
+    ref = Pinocchio(fancy, b)
+    for q in np.random.default_rng(30).uniform(-1, 1, (10, 2)):
+        T, J = ref.pose_and_jacobian(q)
+        assert rel_err(b.pose(q), T) < RTOL and rel_err(b.geometric_jacobian(q), J) < RTOL
+
+
+@pytest.mark.parametrize("encoding", ["utf-8", "utf-8-sig", "latin-1", "utf-16"])
+def test_files_are_decoded_as_their_declaration_says(tmp_path, encoding):
+    """A file's bytes are expat's to decode (the declaration, a BOM); a string may start with a BOM."""
+    xml = _urdf(R_AB).replace('name="t"', 'name="bras articulé"', 1)
+    declared = f'<?xml version="1.0" encoding="{encoding.replace("-sig", "")}"?>\n' + xml
+    path = tmp_path / "arm.urdf"
+    path.write_bytes(declared.encode(encoding))
+    assert read_urdf(path).name == read_urdf(path.read_bytes()).name == "bras articulé"
+    assert read_urdf("\ufeff" + xml).name == "bras articulé"
