@@ -15,7 +15,9 @@ plan costs a few microseconds, with its inputs validated.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import operator
 from functools import lru_cache
 
 import numpy as np
@@ -103,18 +105,21 @@ def _polynomial(kind, names, values, t0, tf):
     T = tf - t0
     moderate = _MODERATE[0] < T < _MODERATE[1]  # the map's entries (T^-5 .. T^0) are far inside the float range
     at_rest = _at_rest(values)  # the usual rest-to-rest move: the rate rows are zeros
-    if at_rest and moderate:
+    safe = _size(p0, pf) < _SAFE  # (NaN, inf and values near the float range go the careful way)
+    if at_rest and moderate and safe:
         coef = _rest_to_rest(kind, m, p0, pf, T)
         if coef is not None:
             return Trajectory._from_local([t0, tf], coef.T[None], kind, None, True)
     b = np.zeros((m, n)) if at_rest else np.empty((m, n))
     b[0] = p0
-    np.subtract(pf, p0, out=b[1])  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
+    with np.errstate(over="ignore", invalid="ignore") if not safe else _NO_CONTEXT:  # inf: _scaled says which
+        np.subtract(pf, p0, out=b[1])  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
     if not at_rest:
         for k in range(2, m):  # a finite float fills its row as it is
             v = values[k]
             b[k] = v if type(v) is float and -math.inf < v < math.inf else _validate.vector(v, names[k], n)
-    if moderate and not at_rest:  # (at rest, _rest_to_rest has said these coefficients do not resolve)
+        safe = safe and _size(b[2:]) < _SAFE
+    if moderate and not at_rest and safe:  # (at rest, _rest_to_rest has said these coefficients do not resolve)
         try:
             entries = _derived(kind)(T)
         except (OverflowError, ZeroDivisionError):  # pragma: no cover - T is moderate here
@@ -122,8 +127,7 @@ def _polynomial(kind, names, values, t0, tf):
         entries[::m] = _MOVE_COLUMN[m]  # _of_move, inline
         M = np.fromiter(entries, float, m * m).reshape(m, m)
         coef = M.dot(b)  # (degree + 1, n): local time tau = t - t0
-        flat = coef.ravel()
-        if _RESOLVED < float(flat.dot(flat)) < math.inf:  # finite, and no coefficient lost to underflow
+        if _resolved(coef):
             return Trajectory._from_local([t0, tf], coef.T[None], kind, None, True)
     # an extreme duration, or a motion so small that a coefficient may have underflowed: in unit time
     # the boundary rows are p0, pf, then the derivatives of order 1 (and 2), each times T^order
@@ -153,8 +157,7 @@ def _rest_to_rest(kind, m, p0, pf, T):
     np.subtract(pf, p0, b[0])
     b[1] = p0
     coef = columns.T.dot(b)  # (degree + 1, n): local time tau = t - t0
-    flat = coef.ravel()
-    return coef if _RESOLVED < float(flat.dot(flat)) < math.inf else None  # finite, none lost to underflow
+    return coef if _resolved(coef) else None
 
 
 def _at_rest(values):
@@ -192,6 +195,22 @@ _MODERATE = (1e-30, 1e30)
 #: Sum of squared coefficients above which no coefficient can have lost precision to underflow next to the
 #: motion's size (for durations in ``_MODERATE``); below it, :func:`_scaled` computes and decides.
 _RESOLVED = 1e-280
+#: Sum of the boundary values' magnitudes below which a map's product with them cannot overflow (for durations
+#: in ``_MODERATE`` the entries stay below about 1e152); above it (or NaN, inf), :func:`_scaled` computes.
+_SAFE = 1e150
+_NO_CONTEXT = contextlib.nullcontext()
+
+
+def _size(*arrays) -> float:
+    """Sum of the entries' magnitudes, in Python floats: a NaN, an inf or an overflow gives a NaN or inf, no warning."""
+    return sum([sum(map(abs, a.ravel().tolist())) for a in arrays])
+
+
+def _resolved(coef) -> bool:
+    """Whether the coefficients are finite and none can have lost precision to underflow (:data:`_RESOLVED`): the
+    sum of squares in Python floats, where a sum beyond the float range is ``inf`` without a numpy warning."""
+    flat = coef.ravel().tolist()
+    return _RESOLVED < sum(map(operator.mul, flat, flat)) < math.inf
 
 
 def _scaled(method, M1, b, orders, powers, T, names, values):
@@ -344,7 +363,7 @@ def _blend_times(p0: list, pf: list, duration: float, vmax: list) -> list:
             out.append(half)
             continue
         need = abs(b - a) / duration
-        if v <= need * (1 + 1e-12):
+        if v <= need * (1 + 1e-12) or not need < math.inf:
             _too_slow(len(out), v, a, b, duration, need)
         tb = rule(duration, a, b, v if b > a else -v)
         out.append(half if tb > half else tb)
@@ -352,6 +371,12 @@ def _blend_times(p0: list, pf: list, duration: float, vmax: list) -> list:
 
 
 def _too_slow(i, v, a, b, duration, need):
+    for name, x in (("p0", a), ("pf", b)):
+        if not math.isfinite(x):
+            raise ValueError(f"{name} must be finite, got {x} at index {i}")
+    if not math.isfinite(need):
+        raise ValueError(f"pf - p0 overflows the float range on axis {i} (from {a:g} to {b:g}); give the positions "
+                         f"in a larger unit")
     raise ValueError(
         f"vmax is too small on axis {i}: {v:g} cannot cover |pf - p0| = {abs(b - a):g} in "
         f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need:.6g} "
@@ -459,17 +484,18 @@ def _lspb(p0, pf, t0, tf, tb, method, info):
         breaks = [t0, b1, tf]
         T = (b1 - t0) + (tf - b1)
         tb = T / 2
-    b = np.array((p0, pf - p0))  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
+    safe = _size(p0, pf) < _SAFE
+    with np.errstate(over="ignore", invalid="ignore") if not safe else _NO_CONTEXT:  # inf: _scaled says which
+        b = np.array((p0, pf - p0))  # the move itself: the map is applied to (p0, pf - p0) (_of_move)
     c = None
-    if _MODERATE[0] < tb and T < _MODERATE[1]:
+    if _MODERATE[0] < tb and T < _MODERATE[1] and safe:
         try:
             entries = _derived("lspb")(T, tb)
         except (OverflowError, ZeroDivisionError):  # pragma: no cover - T and tb are moderate here
             entries = _evaluate_map(_derived("lspb"), method, T, tb)
         entries[::2] = _MOVE_COLUMN[9]  # _of_move, inline
         c = np.fromiter(entries, float, 18).reshape(9, 2).dot(b)  # rows: (piece, power)
-        flat = c.ravel()
-        if not _RESOLVED < float(flat.dot(flat)) < math.inf:
+        if not _resolved(c):
             c = None
     if c is None:  # an extreme duration or a tiny motion: in unit time, then stretched
         M1 = np.fromiter(_of_move(_evaluate_map(_derived("lspb"), method, 1.0, tb / T), 2), float, 18).reshape(9, 2)

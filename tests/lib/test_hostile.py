@@ -409,3 +409,53 @@ def test_spline_through_beyond_the_float_range_says_which_spans_work():
     times, pts = np.array([0.0, 1.0, 2.5, 4.0]), np.random.default_rng(3).normal(size=(4, 2))
     with pytest.raises(ValueError, match=r"spline_through: over times\[-1\] - times\[0\] = 4e\+150 s .* durations up to"):
         armtraj.spline_through(1e150 * times, pts)
+
+
+# --- a fresh battery (helper 49): values at the float range's edges, every call warning-free ---
+
+import warnings  # noqa: E402
+
+
+def _quiet(call):
+    """``call()`` with every warning an error: a numpy RuntimeWarning from inside is a defect, never the answer."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        return call()
+
+
+def _ends_at(traj, p0, pf, rates=()):
+    """The motion starts at ``p0`` and ends at ``pf`` at rest or with the given end rates, to rounding of its scale."""
+    p, v, _ = traj.evaluate([traj.t0, traj.tf])
+    scale = max(np.abs(p0).max(), np.abs(pf).max(), *(np.abs(r).max() * traj.duration for r in rates), 1e-300)
+    np.testing.assert_allclose(p[0], p0, rtol=0, atol=8 * np.spacing(scale))
+    np.testing.assert_allclose(p[1], pf, rtol=0, atol=16 * np.spacing(scale))
+    assert all(np.isfinite(x).all() for x in traj.evaluate(traj.sample(33)))
+
+
+@pytest.mark.parametrize("make", [armtraj.cubic, armtraj.quintic])
+@pytest.mark.parametrize("p0, pf", [([1e300], [-1e300]), ([1e-300, 1e300], [2e-300, -1e300]), ([0.0], [1e300]),
+                                    ([1.7e308, 0.0], [1.7e308, 1.0])])
+def test_polynomials_of_values_near_the_float_range_are_right_without_a_warning(make, p0, pf):
+    # the sum of squared coefficients (a check that none underflowed) overflowed with a RuntimeWarning
+    _ends_at(_quiet(lambda: make(p0, pf, 1.0)), np.array(p0), np.array(pf))
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: armtraj.cubic([np.inf], [1.0], 1.0), r"p0 must be finite, got inf at index \(0,\)"),
+    (lambda: armtraj.quintic([0.0, 1.0], [1.0, np.nan], 1.0), r"pf must be finite, got nan at index \(1,\)"),
+    (lambda: armtraj.cubic([-1.7e308], [1.7e308], 1.0), "cubic: over tf - t0 = 1 s the motion's values .* leave the float range"),
+    (lambda: armtraj.quintic([0.0], [1.0], 10.0, v0=1e308), "quintic: over tf - t0 = 10 s the motion's values .* leave the float range"),
+    (lambda: armtraj.cubic([0.0], [1e300], 1e-10), "cubic: over tf - t0 = 1e-10 s the polynomial coefficients overflow"),
+    (lambda: armtraj.lspb([-1.7e308], [1.7e308], 1.0, np.inf), r"pf - p0 overflows the float range on axis 0"),
+    (lambda: armtraj.lspb([0.0, np.inf], [0.0, 0.0], 1.0, 1.0), "p0 must be finite, got inf at index 1"),
+])
+def test_values_beyond_the_float_range_are_a_value_error_without_a_warning(call, message):
+    with pytest.raises(ValueError, match=message):
+        _quiet(call)
+
+
+def test_lspb_of_a_move_near_the_float_range_is_right_without_a_warning():
+    traj = _quiet(lambda: armtraj.lspb([-1e300], [1e300], 1.0, 3e300))
+    _ends_at(traj, np.array([-1e300]), np.array([1e300]))
+    _, v, _ = traj.evaluate(traj.sample(101))
+    assert np.abs(v).max() <= 3e300 * (1 + 1e-12)
