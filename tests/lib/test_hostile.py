@@ -459,3 +459,45 @@ def test_lspb_of_a_move_near_the_float_range_is_right_without_a_warning():
     _ends_at(traj, np.array([-1e300]), np.array([1e300]))
     _, v, _ = traj.evaluate(traj.sample(101))
     assert np.abs(v).max() <= 3e300 * (1 + 1e-12)
+
+
+_SC = dict(p0=[0.0], pf=[1.0], vmax=1.0, amax=1.0, jmax=1.0)
+
+
+@pytest.mark.parametrize("arg, value, message", [
+    ("p0", np.array([1.0 + 0j]), r"p0 must be numeric \(real numbers\), got complex numbers"),
+    ("p0", np.array([False]), r"p0 must be numeric \(numbers, not booleans\)"),
+    ("pf", [1.0, True], r"pf must be numeric \(numbers, not booleans\)"),
+    ("vmax", [True], r"vmax must be numeric \(numbers, not booleans\)"),
+    ("jmax", np.array([2.0 + 0j]), r"jmax must be numeric \(real numbers\), got complex numbers"),
+    ("v0", [np.True_], r"v0 must be numeric \(numbers, not booleans\)"),
+    ("af", np.array([0j]), r"af must be numeric \(real numbers\), got complex numbers"),
+    ("a0", np.array(["0.5"], dtype=object), r"a0 must be numeric \(real numbers\), got strings"),
+    ("min_duration", np.complex128(2.0), "min_duration must be None or a finite number of seconds"),
+    ("min_duration", np.True_, "min_duration must be None or a finite number of seconds"),
+])
+def test_scurve_refuses_booleans_text_and_complex_values_in_arrays_too(arg, value, message):
+    # np.asarray(x, dtype=float) took array([False]) as 0.0, [True] as 1.0 and dropped imaginary parts (a warning)
+    kw = dict(_SC, **{arg: value})
+    if arg in ("p0", "pf") and np.size(value) == 2:
+        kw["p0" if arg == "pf" else "pf"] = [0.0, 0.0]
+    with pytest.raises(ValueError, match=message):
+        _quiet(lambda: armtraj.scurve(**kw))
+
+
+@settings(max_examples=20, deadline=None, derandomize=True)
+@given(seed=SEEDS)
+def test_scurve_takes_numpy_scalars_object_arrays_and_read_only_arrays_as_their_values(seed):
+    rng = np.random.default_rng(seed)
+    p0, pf = rng.normal(size=(2, 3))
+    vmax, amax, jmax = rng.uniform(0.5, 3, size=(3, 3))
+    base = armtraj.scurve(p0, pf, vmax, amax, jmax)
+    frozen = [np.array(x) for x in (p0, pf, vmax, amax, jmax)]
+    for x in frozen:
+        x.flags.writeable = False
+    odd = armtraj.scurve(frozen[0], p0.astype(object) * 0 + pf, list(map(np.float64, vmax)), amax.astype(object), jmax)
+    same = armtraj.scurve(*frozen)
+    for traj in (odd, same):
+        assert traj.duration == base.duration
+        t = base.sample(41)
+        np.testing.assert_array_equal(traj(t), base(t))

@@ -27,10 +27,7 @@ def as_floats(value, name, n, what="a number or a sequence of {n} numbers"):
         what = what.format(n=n)
         if value is None or isinstance(value, (str, bytes, bool, dict, set)):
             raise ValueError(f"{name} must be {what}, got {value!r}")
-        try:
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError, OverflowError) as exc:
-            raise ValueError(f"{name} must be {what}, got {value!r}") from exc
+        arr = _validate.array(value, name)  # (booleans, text and complex numbers anywhere refused, naming it)
         if arr.ndim == 0:
             items = [float(arr)] * n
         elif arr.shape == (n,):
@@ -66,10 +63,7 @@ def as_point(value, name):
     else:
         if value is None or isinstance(value, (str, bytes, bool, dict, set)):
             raise ValueError(f"{name} must be a point (a number or a 1-D sequence of numbers), got {value!r}")
-        try:
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError, OverflowError) as exc:
-            raise ValueError(f"{name} must be a numeric point (a number or a 1-D sequence of numbers), got {value!r}") from exc
+        arr = _validate.array(value, name)  # (booleans, text and complex numbers anywhere refused, naming it)
         if arr.ndim > 1:
             raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
         items = arr.reshape(-1).tolist()
@@ -87,7 +81,7 @@ def as_points(p0, pf):
 def as_min_duration(value):
     if value is None:
         return None
-    if isinstance(value, (str, bytes, bool)) or np.ndim(value) != 0:
+    if isinstance(value, (str, bytes, bool, np.bool_, complex, np.complexfloating)) or np.ndim(value) != 0:
         raise ValueError(f"min_duration must be None or a finite number of seconds >= 0, got {value!r}")
     try:
         md = float(value)
