@@ -24,7 +24,8 @@ problem with armtraj's dynamics (:func:`armtraj.timing.toppra_reference`).
 Usage: ``.venv/bin/python benchmarks/bench_timing.py`` prints markdown; ``section()`` returns
 ``(markdown, data)`` for benchmarks/bench.py; ``... bench_timing.py --ratios`` prints only the
 armtraj / toppra time ratios on six seeded 6-joint spline paths (issue 18's speed goal, :func:`ratios`);
-``... bench_timing.py --dynamic`` only the torque and tool-speed table; ``... bench_timing.py --grid`` the
+``... bench_timing.py --dynamic`` only the torque and tool-speed table; ``... bench_timing.py --split`` on the
+paths through IK, each solver's path evaluations and its time with and without them (:func:`split`); ``... bench_timing.py --grid`` the
 automatic grid's duration against a converged one on 60 seeded blended paths (which stop at their cusps) and 50
 splines (issue 18 item 4's 0.1 %, :func:`grid_claim`).
 """
@@ -381,6 +382,82 @@ def ratios(seeds=(1, 2, 3, 4, 5, 6), grids=GRIDS, reps: int = 11) -> str:
     return "\n".join(lines)
 
 
+class _Counted:
+    """A path that counts its evaluations (calls, points) and, with ``memo``, serves each repeated ``s`` array from
+    its first evaluation: timed that way, a solve costs what it costs beyond evaluating the path (:func:`split`)."""
+
+    def __init__(self, path, memo: bool):
+        from armtraj.interfaces import GeometricPath
+
+        class Wrapped(GeometricPath):
+            t0, tf, n_axes = path.t0, path.tf, path.n_axes
+            breakpoints = path.breakpoints
+
+            def evaluate(inner, s):
+                s = np.asarray(s, dtype=float)
+                self.calls, self.points = self.calls + 1, self.points + s.size
+                if not memo:
+                    return path.evaluate(s)
+                key = s.tobytes()
+                if key not in self.cache:
+                    self.cache[key] = path.evaluate(s)
+                return self.cache[key]
+
+        self.path, self.calls, self.points, self.cache = Wrapped(), 0, 0, {}
+
+
+def split(reps: int = 9) -> str:
+    """Where the time goes on the paths through IK: each solver's path evaluations (calls and points per solve) and
+    its CPU time per solve with the path evaluated as usual and with repeated evaluations served from memory.
+
+    Both get the same path object (toppra through :func:`armtraj.timing.toppra_path`) and evaluate it inside the
+    timed region, each where its algorithm needs it: armtraj once at every interval's 2**LEVEL + 1 samples (and where
+    it climbs peaks or adds constraint points), toppra at the grid points once per constraint and order (the adapter
+    evaluates the whole path for each order). Per row: ``time_optimal`` and toppra in turn, ``reps`` repeats
+    alternating their order, CPU time (``time.process_time``: the machine is shared), medians; the durations with
+    the memoised path are checked equal to the plain ones.
+    """
+    import logging
+    import statistics
+    import time
+
+    from armtraj import timing as T
+
+    logging.getLogger("toppra").setLevel(logging.ERROR)
+    lines = ["| case | grid | points / calls, armtraj | points / calls, toppra | armtraj ms | toppra ms | ratio | "
+             "memoised: armtraj ms | toppra ms | ratio |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, path, vmax, amax in cases():
+        if "IK" not in name:
+            continue
+        for g in GRIDS:
+            grid = np.linspace(path.t0, path.tf, g)
+            count = {k: _Counted(path, False) for k in ("armtraj", "toppra")}
+            tf = T.time_optimal(count["armtraj"].path, vmax, amax, n_grid=g).tf
+            _toppra_solve(count["toppra"].path, vmax, amax, grid)
+            memo = {k: _Counted(path, True) for k in ("armtraj", "toppra")}
+            fns = {"armtraj": lambda p=path: T.time_optimal(p, vmax, amax, n_grid=g),
+                   "toppra": lambda p=path: _toppra_solve(p, vmax, amax, grid),
+                   "armtraj memo": lambda p=memo["armtraj"].path: T.time_optimal(p, vmax, amax, n_grid=g),
+                   "toppra memo": lambda p=memo["toppra"].path: _toppra_solve(p, vmax, amax, grid)}
+            if fns["armtraj memo"]().tf != tf:
+                raise AssertionError(f"{name}, {g}: the memoised path changed the duration")
+            fns["toppra memo"]()
+            cpu = {k: [] for k in fns}
+            calls = max(1, 300 // g)
+            for r in range(reps):
+                for k in (list(fns) if r % 2 else list(fns)[::-1]):
+                    c = time.process_time()
+                    for _ in range(calls):
+                        fns[k]()
+                    cpu[k].append((time.process_time() - c) / calls)
+            m = {k: statistics.median(v) * 1e3 for k, v in cpu.items()}
+            a, t = count["armtraj"], count["toppra"]
+            lines.append(f"| {name} | {g} | {a.points} / {a.calls} | {t.points} / {t.calls} | {m['armtraj']:.2f} | "
+                         f"{m['toppra']:.2f} | {m['toppra'] / m['armtraj']:.2f} | {m['armtraj memo']:.2f} | "
+                         f"{m['toppra memo']:.2f} | {m['toppra memo'] / m['armtraj memo']:.2f} |")
+    return "\n".join(lines)
+
+
 GRID_BLENDS = 30  # per blend kind
 GRID_SPLINES = 50
 
@@ -463,6 +540,8 @@ if __name__ == "__main__":
         print(grid_claim())
     elif "--ratios" in sys.argv[1:]:
         print(ratios())
+    elif "--split" in sys.argv[1:]:
+        print(split())
     elif "--dynamic" in sys.argv[1:]:
         print(render_dynamic(run_dynamic()))
     else:
