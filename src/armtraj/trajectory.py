@@ -137,6 +137,14 @@ class Segment:
         return self.t_end - self.t_start
 
 
+def _power_span(width: int) -> float:
+    """The longest span (s) over which every power ``tau^k`` of a piece of ``width`` coefficients stays below 1e300;
+    beyond it the power sums would overflow (``inf * 0``: a NaN) where Horner's rule does not."""
+    return _POWER_SPANS[width] if width < len(_POWER_SPANS) else 10.0 ** (300 / (width - 1))
+
+
+_POWER_SPANS = (math.inf, math.inf) + tuple(10.0 ** (300 / (w - 1)) for w in range(2, 32))
+
 #: Samples :meth:`Trajectory.evaluate` takes by power sums (:func:`armtraj._polynomial.power_sum`): up to
 #: ``_FEW``, or up to ``_PER_PIECE`` per piece; more go by Horner's rule piece by piece, where the per-call cost (a
 #: dozen array operations per piece) no longer matters and the per-sample cost does.
@@ -365,7 +373,8 @@ class Trajectory(TrajectoryLike):
         ndim, size = t.ndim, t.size
         if ndim > 1:
             raise ValueError(f"t must be a scalar or 1-D, got shape {t.shape}")
-        if size <= _FEW or size <= _PER_PIECE * self._coef.shape[0]:
+        K, _, width = self._coef.shape
+        if (size <= _FEW or size <= _PER_PIECE * K) and self._ends[1] - self._ends[0] < _power_span(width):
             t1 = t if ndim else t.reshape(1)
             if size:  # a few Python floats: their extremes without numpy calls (a NaN or inf makes the sum one)
                 values = t1.tolist()
@@ -381,9 +390,9 @@ class Trajectory(TrajectoryLike):
                 out = out[0]
                 return (out[0], out[1], out[2]) if len(which) == 3 else (out[which[0]],)
             return (out[:, 0], out[:, 1], out[:, 2]) if len(which) == 3 else (out[:, which[0]],)
-        t, is_sorted = self._times(t)
+        t, is_sorted = self._times(t if ndim else t.reshape(1))  # (a scalar here: a span too long for power sums)
         out = horner_pieces(self._derivative_tables()[which[0] : which[-1] + 1], self._breaks[:-1], t, is_sorted)
-        return tuple([o.T for o in out])
+        return tuple([o.T for o in out]) if ndim else tuple([o.T[0] for o in out])
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Positions at times ``t`` (s): ``(len(t), n_axes)``, or ``(n_axes,)`` for scalar ``t``."""
@@ -405,7 +414,8 @@ class Trajectory(TrajectoryLike):
             ``(p, v, a)``, each ``(N, n_axes)`` (``(n_axes,)`` for scalar ``t``):
             units, units/s, units/s^2. At a segment joint the later segment's
             value is taken. Few times (up to 48, or 24 per segment) are
-            evaluated as power sums, more by Horner's rule: the two agree to
+            evaluated as power sums (unless a power of the span would leave the
+            float range), more by Horner's rule: the two agree to
             rounding (a few ulps of the values' size), and ``traj(t)`` is
             ``evaluate(t)[0]`` exactly.
         """

@@ -501,3 +501,18 @@ def test_scurve_takes_numpy_scalars_object_arrays_and_read_only_arrays_as_their_
         assert traj.duration == base.duration
         t = base.sample(41)
         np.testing.assert_array_equal(traj(t), base(t))
+
+
+@pytest.mark.parametrize("min_duration", [1e103, 1e200, 1e300])
+def test_a_motion_longer_than_the_powers_of_its_span_allow_evaluates_finite_at_few_samples_too(min_duration):
+    # scurve(..., min_duration=1e103) evaluated NaN at up to 48 samples: tau^3 overflowed to inf, times a zero coefficient
+    traj = armtraj.scurve([0.0], [1.0], 1.0, 1.0, 1.0, min_duration=min_duration)
+    assert traj.duration == pytest.approx(min_duration, rel=1e-12)
+    few, many = traj.sample(11), traj.sample(201)
+    for t in (few, many):
+        p, v, a = _quiet(lambda: traj.evaluate(t))
+        assert np.isfinite(p).all() and np.isfinite(v).all() and np.isfinite(a).all()
+        assert p[0, 0] == 0.0 and p[-1, 0] == pytest.approx(1.0, rel=1e-12)
+        assert np.all(np.diff(p[:, 0]) >= 0) and np.all(np.abs(v) <= 1.0)  # rest to rest, monotone, within vmax
+    np.testing.assert_allclose(traj(few), traj(many)[::20], rtol=1e-12)  # the two evaluation paths agree
+    assert traj(traj.tf)[0] == pytest.approx(1.0, rel=1e-12) and traj.jerk(traj.tf).shape == (1,)
