@@ -343,3 +343,318 @@ def test_a_toppra_path_is_read_as_a_path_and_timed_as_the_same_scipy_spline(seed
     q, qd, qdd = timed.evaluate(np.linspace(timed.t0, timed.tf, 2001))
     assert np.all(np.abs(qd) <= vmax * (1 + 1e-9)) and np.all(np.abs(qdd) <= amax * (1 + 1e-9))
     np.testing.assert_allclose(q[[0, -1]], y[[0, -1]], rtol=0, atol=1e-12 * np.abs(y).max())
+
+
+# --- every result type the package returns, through the whole interface (issue 19) ------------------------
+#
+# One builder per kind of motion the package can return beyond MOTIONS' own: each takes a seed and returns the
+# motion and the limits it was planned under (None: a generator, planned without them). test_the_whole_job puts
+# every one, MOTIONS' included, through evaluate, __call__, t0 / tf / duration, at_rate(500), to_ppoly, CSV and
+# ROS export, check_limits and plot, and checks that they tell one story: evaluate, the PPoly and the samples.
+
+
+def _ur5_posture():
+    return np.array([0.3, -1.2, 1.5, -1.8, -1.5, 0.2])
+
+
+def lspb_with_blend(rng):
+    p0, pf = _ends(rng)
+    T = float(rng.uniform(0.5, 10))
+    return armtraj.lspb_with_blend(p0, pf, T, T * rng.uniform(0.05, 0.45), t0=float(rng.uniform(-2, 2)))
+
+
+def scurve_between_moving_states(rng):
+    p0, pf = _ends(rng)
+    return armtraj.scurve(p0, pf, np.full(3, 2.0), np.full(3, 2.0), np.full(3, 8.0), v0=rng.uniform(-1, 1, 3),
+                          vf=rng.uniform(-1, 1, 3), sync="phase")
+
+
+def _limited(rng, n=3):
+    return armtraj.Limits(vmax=rng.uniform(0.5, 2, n), amax=rng.uniform(0.5, 2, n))
+
+
+def lspb_via_timed(rng):
+    times, points = _waypoints(rng)
+    lim = _limited(rng)
+    return armtraj.time_optimal(armtraj.lspb_via(times, points, amax=2 * armtraj.min_amax(times, points)),
+                                limits=lim), lim
+
+
+def scipy_spline_timed(rng):
+    from scipy.interpolate import CubicSpline
+
+    times, points = _waypoints(rng)
+    lim = _limited(rng)
+    return armtraj.time_optimal(CubicSpline(times, points, bc_type="clamped"), limits=lim), lim
+
+
+def _blend_timed(rng, kind, jerk=False):
+    pts = rng.normal(size=(int(rng.integers(4, 8)), 3))
+    lim = _limited(rng)
+    if jerk:
+        lim = lim.replace(jmax=rng.uniform(5, 20, 3))
+    return armtraj.time_optimal(armtraj.blend_through(pts, 0.1, kind=kind), limits=lim), lim
+
+
+def blend_circular_timed(rng):
+    return _blend_timed(rng, "circular")
+
+
+def blend_smooth_timed(rng):
+    return _blend_timed(rng, "smooth")
+
+
+def blend_smooth_jerk_limited(rng):
+    return _blend_timed(rng, "smooth", jerk=True)
+
+
+def rrr_line_timed(rng):
+    arm = armtraj.articulated(0.3, 0.3, 0.3)
+    lim = _limited(rng)
+    x0 = np.array([0.3, 0.1, 0.5]) + rng.uniform(-0.03, 0.03, 3)
+    line = armtraj.straight_path(x0, np.array([0.1, 0.35, 0.4]) + rng.uniform(-0.03, 0.03, 3))
+    return armtraj.time_optimal(armtraj.joint_path(arm, line), limits=lim), lim
+
+
+def ur5_pose_path_timed(rng):
+    ur5 = armtraj.models.ur5()
+    q0 = _ur5_posture()
+    lim = ur5.limits.replace(amax=rng.uniform(3, 8, 6))
+    pose = armtraj.pose_path(ur5.pose(q0), ur5.pose(q0 + rng.uniform(-0.2, 0.2, 6)), armtraj.straight_path([0.0], [1.0]))
+    return armtraj.time_optimal(armtraj.joint_path(ur5, pose), limits=lim), lim
+
+
+def ur5_tool_blend_timed(rng):
+    ur5 = armtraj.models.ur5()
+    home = ur5.pose(_ur5_posture())
+    p = home[:3, 3] + rng.uniform(-0.05, 0.05, (3, 3))
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    tool = armtraj.tool_blend(p, 0.3 * min(seg), orientation=home[:3, :3])
+    lim = ur5.limits.replace(amax=np.full(6, 6.0))
+    return armtraj.time_optimal(armtraj.joint_path(ur5, tool), limits=lim), lim
+
+
+def panda_pose_path_timed(rng):
+    panda = armtraj.models.panda()  # seven joints: the redundancy resolved along the path
+    q0 = np.array([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8])
+    pose = armtraj.pose_path(panda.pose(q0), panda.pose(q0 + rng.uniform(-0.15, 0.15, 7)),
+                             armtraj.straight_path([0.0], [1.0]))
+    return armtraj.time_optimal(armtraj.joint_path(panda, pose), limits=panda.limits), panda.limits
+
+
+def ur5_torque_limited(rng):
+    from pathlib import Path
+
+    ur5 = armtraj.from_urdf(Path(__file__).resolve().parents[1] / "data" / "urdf" / "ur5_robot.urdf", tip="tool0")
+    q0 = _ur5_posture()
+    path = armtraj.spline_through([0.0, 1.0, 2.0], np.stack([q0, q0 + rng.uniform(-0.5, 0.5, 6), q0 + 0.3]))
+    lim = ur5.limits.replace(amax=np.full(6, 10.0))
+    return armtraj.time_optimal(path, limits=lim, robot=ur5, effort=0.5 * np.asarray(ur5.limits.effort)), lim
+
+
+RESULTS = [lspb_with_blend, scurve_between_moving_states, lspb_via_timed, scipy_spline_timed, blend_circular_timed,
+           blend_smooth_timed, blend_smooth_jerk_limited, rrr_line_timed, ur5_pose_path_timed, ur5_tool_blend_timed,
+           panda_pose_path_timed, ur5_torque_limited]
+#: Builders that take seconds (IK along a path, seven joints): one seed each.
+SLOW = {blend_smooth_jerk_limited, ur5_tool_blend_timed, panda_pose_path_timed, ur5_torque_limited}
+
+
+def _built(builder, seed):
+    out = builder(np.random.default_rng(seed))
+    return out if isinstance(out, tuple) else (out, None)
+
+
+#: A known defect, kept visible: the time-optimal motion along a circular blend (not polynomial in s, so fitted) has
+#: s'' jumping at every grid time, while the fit matches one q'' at each node; its error shrinks as h^2 only, and
+#: 2**16 pieces do not reach 1e-9 (error 6e-9 to 2e-8 of the size on these seeds). Not fixed this session.
+FIT_FAILS = pytest.mark.xfail(strict=True, raises=ValueError, reason="to_ppoly's fit across the jumps of s''")
+
+
+def _whole_job_cases():
+    for b in MOTIONS + RESULTS:
+        for seed in (0,) if b in SLOW or b in MOTIONS else (0, 1):  # MOTIONS run on 5 seeds above
+            marks = FIT_FAILS if b is blend_circular_timed else ()
+            yield pytest.param(b, seed, id=f"{b.__name__}-{seed}", marks=marks)
+
+
+def _dense(m, n=4001):
+    b = m.breakpoints
+    t = np.linspace(m.t0, m.tf, n)
+    return t if b is None else np.union1d(t, np.clip(b, m.t0, m.tf))
+
+
+def _check_exports(s, tmp_path):
+    """CSV and ROS layout of the samples ``s``: read back, they are the samples."""
+    names = [f"joint_{i}_with_a_long_name" for i in range(s.n_axes)]
+    s.to_csv(tmp_path / "motion.csv", names=names)
+    header = (tmp_path / "motion.csv").read_text().splitlines()[0].split(",")
+    assert header == ["t"] + [f"{k}_{n}" for n in names for k in ("q", "qd", "qdd")]
+    back = np.loadtxt(tmp_path / "motion.csv", delimiter=",", skiprows=1, ndmin=2)
+    np.testing.assert_array_equal(back[:, 0], s.t)  # 17 significant digits: the same floats
+    for k, want in enumerate((s.q, s.qd, s.qdd)):
+        np.testing.assert_array_equal(back[:, 1 + k :: 3], want)
+    msg = s.to_ros(names)
+    assert msg["joint_names"] == names and len(msg["points"]) == len(s)
+    for key, want in (("positions", s.q), ("velocities", s.qd), ("accelerations", s.qdd)):
+        np.testing.assert_array_equal(np.array([p[key] for p in msg["points"]]), want)
+    stamp = np.array([p["time_from_start"]["sec"] + 1e-9 * p["time_from_start"]["nanosec"] for p in msg["points"]])
+    assert np.all(np.abs(stamp - (s.t - s.t0)) <= 0.5e-9 + 4 * EPS * np.abs(s.t - s.t0))  # rounded to the ns
+    assert all(0 <= p["time_from_start"]["nanosec"] < 10**9 for p in msg["points"])
+
+
+EPS = np.finfo(float).eps
+#: A fit's error on dense samples against the fit_error it states: its check points (the quarters and middle of
+#: every piece) miss the error's peak where it lies off the middle; on the time-optimal motions along IK paths
+#: here it lies at 0.6 of the piece, about 11 % above the stated value (to_ppoly's docstring says a few percent).
+FIT_DENSE = 1.2
+
+
+def _check_limits_report(m, lim, t, q, qd, qdd, s):
+    """check_limits of the motion: exact (its closed-form peaks) where its PPoly is exact, else refused with the
+    way out, and its samples checked; the peaks it reports are values of the motion no sample exceeds."""
+    size = _size(q)
+    if m.to_ppoly().exact:
+        chosen = lim if lim is not None else armtraj.Limits(vmax=np.abs(qd).max(axis=0) * (1 - 1e-3) + 1e-300,
+                                                             amax=np.abs(qdd).max(axis=0) * 1.5 + 1e-300)
+        report = armtraj.check_limits(m, limits=chosen, q_min=q.min(axis=0) - size, q_max=q.max(axis=0) + size)
+        assert report.exact
+        for c in report.checks:
+            values = (qd if c.quantity == "velocity" else qdd)[:, c.axis]
+            sides = np.array([np.nextafter(c.t_peak, -np.inf), c.t_peak, np.nextafter(c.t_peak, np.inf)])
+            sides = np.clip(sides, m.t0, m.tf)  # an acceleration may jump there: either side's value
+            at = np.abs(m.evaluate(sides)[1 if c.quantity == "velocity" else 2][:, c.axis])
+            scale = max(float(np.abs(values).max()), 1e-300)
+            assert np.abs(at - c.peak).min() <= 1e-9 * scale  # the reported peak is the motion's value at its time
+            assert c.peak >= float(np.abs(values).max()) * (1 - 1e-12)  # and no sample exceeds it
+        if lim is None:  # velocity limits just under the sampled peaks: every axis that moves is reported over
+            moving = np.abs(qd).max(axis=0) > 0
+            over = {c.axis for c in report.violations if getattr(c, "quantity", "") == "velocity"}
+            assert over == set(np.flatnonzero(moving).tolist())
+        else:
+            assert report.ok, report
+        for p in report.positions:
+            assert p.lowest <= q[:, p.axis].min() + 1e-12 * size and p.highest >= q[:, p.axis].max() - 1e-12 * size
+        inside = armtraj.check_limits(m, q_min=q.min(axis=0) + 0.25 * np.ptp(q, axis=0) + 1e-300)
+        moved = np.ptp(q, axis=0) > 0
+        assert {p.axis for p in inside.violations} == set(np.flatnonzero(moved).tolist())  # position excess said
+    else:
+        with pytest.raises(ValueError, match=r"check_limits\(traj.at_rate\(hz\)"):
+            armtraj.check_limits(m, vmax=1.0)
+        if lim is not None:
+            assert armtraj.check_limits(s, limits=lim).ok  # its 500 Hz samples
+
+
+def _check_plot(m):
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    names = [f"a_joint_named_at_length_{i}" for i in range(m.n_axes)]
+    fig = m.plot(names=names, unit="rad")
+    try:
+        assert len(fig.axes) == 3 and [t.get_text() for t in fig.legends[0].get_texts()] == names
+        for order, ax in enumerate(fig.axes):
+            lines = ax.get_lines()
+            assert len(lines) == m.n_axes
+            x = np.asarray(lines[0].get_xdata(), dtype=float)
+            assert x[0] == m.t0 and x[-1] == m.tf
+            want = m._motion(x)[order]
+            for i, line in enumerate(lines):  # the panels draw the motion itself
+                np.testing.assert_allclose(line.get_ydata(), want[:, i], rtol=0, atol=1e-12 * _size(want))
+        fig.canvas.draw()
+        legend = fig.legends[0].get_window_extent()
+        for ax in fig.axes:  # beside the panels, inside the figure
+            assert not legend.overlaps(ax.get_window_extent())
+        assert legend.x1 <= fig.bbox.x1 + 1 and legend.y0 >= fig.bbox.y0 - 1
+    finally:
+        plt.close(fig)
+
+
+@pytest.mark.parametrize("builder, seed", list(_whole_job_cases()))
+def test_the_whole_job(builder, seed, tmp_path):
+    m, lim = _built(builder, seed)
+    assert isinstance(m, TrajectoryLike)
+    text = repr(m)
+    assert len(text) < 200 and "\n" not in text
+    assert m.duration == m.tf - m.t0 > 0 and np.isfinite([m.t0, m.tf]).all()
+    # evaluate and __call__, at one time and at many, and the motion continuous between dense samples
+    t = _dense(m)
+    q, qd, qdd = m._motion(t)
+    assert q.shape == qd.shape == qdd.shape == (t.size, m.n_axes)
+    np.testing.assert_array_equal(m(t), m.evaluate(t)[0])
+    one = m._motion(float(t[t.size // 3]))
+    for single, many in zip(one, (q, qd, qdd)):
+        np.testing.assert_allclose(single, many[t.size // 3], rtol=0, atol=1e-12 * _size(many))
+    # (the mean value theorem, with the sampled peaks, which may fall short of the true ones by O(dt^2): 1 %)
+    dt = np.diff(t)[:, None]
+    speed = np.maximum(np.abs(qd[:-1]), np.abs(qd[1:])) + np.abs(qdd).max(axis=0) * dt  # a bound on |qd| between
+    assert np.all(np.abs(np.diff(q, axis=0)) <= speed * dt * 1.01 + 1e-12 * _size(q)), "q jumps"
+    assert np.all(np.abs(np.diff(qd, axis=0)) <= np.abs(qdd).max(axis=0) * dt * 1.01 + 1e-12 * _size(qd)), "qd jumps"
+    if lim is not None:  # a timed motion: at rest at both ends, within its limits on every dense sample
+        assert np.abs(qd[[0, -1]]).max() <= 1e-9 * float(np.max(lim.vmax))
+        assert np.all(np.abs(qd) <= np.asarray(lim.vmax) * (1 + 1e-9))
+        if lim.amax is not None:
+            assert np.all(np.abs(qdd) <= np.asarray(lim.amax) * (1 + 1e-9))
+        if lim.q_min is not None:
+            assert np.all(q >= np.asarray(lim.q_min)) and np.all(q <= np.asarray(lim.q_max))
+    # at_rate(500): the control grid from t0, tf last, the motion's own values
+    s = m.at_rate(500)
+    assert isinstance(s, Samples) and s.t[0] == m.t0 and s.t[-1] == m.tf and s.t0 == m.t0
+    np.testing.assert_array_equal(s.t[:-1], m.t0 + np.arange(len(s) - 1) / 500.0)
+    for ours, want in zip((s.q, s.qd, s.qdd), m._motion(s.t)):
+        np.testing.assert_array_equal(ours, want)
+    # to_ppoly: evaluate's values at the samples and between them, exactly or within its stated error
+    pp = m.to_ppoly()
+    np.testing.assert_array_equal(pp.x[[0, -1]], [m.t0, m.tf])
+    for times, want in ((s.t, s.q), (t, q)):
+        err = float(np.abs(pp(times) - want).max())
+        assert err <= (EXACT_RTOL * _size(want) if pp.exact else FIT_DENSE * pp.fit_error + 4 * EPS * _size(want))
+    if pp.exact:
+        np.testing.assert_allclose(pp.derivative()(s.t), s.qd, rtol=0, atol=1e-9 * (_size(s.qd) + _size(s.q)))
+    _check_exports(s, tmp_path)
+    _check_limits_report(m, lim, t, q, qd, qdd, s)
+    _check_plot(m)
+    # and it joins any mix
+    x, v, a = m._motion(m.tf)
+    both = armtraj.concatenate([m, armtraj.quintic(x, x + 0.1, m.tf + 1.0, t0=m.tf, v0=v, a0=a)])
+    np.testing.assert_allclose(both(s.t), s.q, rtol=0,
+                               atol=(EXACT_RTOL * _size(s.q) if pp.exact else FIT_DENSE * pp.fit_error + 4 * EPS * _size(s.q)))
+
+
+@pytest.mark.parametrize("robot", ["ur5", "panda", "articulated"])
+def test_task_to_joint_gives_samples_that_take_the_same_exports_checks_and_plot(robot, tmp_path):
+    # task_to_joint returns armtraj.Samples (the type at_rate returns): its IK samples, exported, checked, plotted
+    rng = np.random.default_rng(7)
+    if robot == "articulated":
+        arm = armtraj.articulated(0.3, 0.3, 0.3)
+        task = armtraj.cubic([0.3, 0.1, 0.5], [0.1, 0.35, 0.4], tf=2.0)
+    else:
+        arm = getattr(armtraj.models, robot)()
+        q0 = _ur5_posture() if robot == "ur5" else np.array([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8])
+        task = armtraj.pose_path(arm.pose(q0), arm.pose(q0 + rng.uniform(-0.15, 0.15, arm.n)),
+                                 armtraj.quintic([0.0], [1.0], tf=2.0))
+    t = np.linspace(0.0, 2.0, 401)
+    s = armtraj.task_to_joint(arm, task, t)
+    assert isinstance(s, Samples) and s.space == "joint" and s.n_axes == arm.n and np.array_equal(s.t, t)
+    x = task(t)
+    fk = arm.pose(s.q)[:, :3, 3] if robot != "articulated" else arm.fk(s.q)
+    np.testing.assert_allclose(fk, x[:, :3, 3] if robot != "articulated" else x, rtol=0, atol=1e-9)
+    # the velocities are the derivative of the positions (central differences, O(h^2))
+    h = t[1] - t[0]
+    fd = (s.q[2:] - s.q[:-2]) / (2 * h)
+    assert np.abs(fd - s.qd[1:-1]).max() <= 1e-3 * max(1.0, float(np.abs(s.qd).max()))
+    _check_exports(s, tmp_path)
+    report = armtraj.check_limits(s, vmax=np.abs(s.qd).max(axis=0) * (1 - 1e-6) + 1e-300)
+    assert not report.exact and {c.axis for c in report.violations} == set(np.flatnonzero(np.abs(s.qd).max(axis=0) > 0))
+    if arm.limits is not None and arm.limits.q_min is not None:
+        assert armtraj.check_limits(s, limits=arm.limits.replace(vmax=None)).ok == bool(
+            np.all(s.q >= arm.limits.q_min) and np.all(s.q <= arm.limits.q_max))
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    fig = s.plot(names=[f"j{i}" for i in range(arm.n)])
+    np.testing.assert_array_equal(fig.axes[0].get_lines()[0].get_ydata(), s.q[:, 0])
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
