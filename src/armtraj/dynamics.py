@@ -74,8 +74,13 @@ def _per_link(value, name, n, shape, default):
 
 
 def _check_inertia(I, physical):  # noqa: E741
-    """``I`` (n, 3, 3) symmetrised, or ``ValueError`` naming the link and what is wrong."""
-    scale = np.maximum(np.abs(I).max(axis=(1, 2)), np.finfo(float).tiny)
+    """``I`` (n, 3, 3) symmetrised, or ``ValueError`` naming the link and what is wrong.
+
+    The tolerances are relative to the largest entry of all the links: a link whose every entry is
+    rounding noise beside the arm's (iCub's URDF writes some as 1e-20 with a negative principal
+    moment as large) is a massless link's, not a defect; one scale for all keeps the checks unit-free.
+    """
+    scale = np.full(len(I), max(float(np.abs(I).max(initial=0.0)), np.finfo(float).tiny))
     asym = np.abs(I - np.swapaxes(I, 1, 2)).max(axis=(1, 2))
     for i in np.flatnonzero(asym > _INERTIA_RTOL * scale):
         raise ValueError(

@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import xml.etree.ElementTree as ET
 from xml.parsers import expat
 from dataclasses import dataclass
@@ -545,8 +546,22 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     tool = chain.tool
     robot = Robot(rows, name=chain.name or "robot", tool=None if np.array_equal(tool, np.eye(4)) else tool,
                   limits=rates or None, joint_names=chain.names)
+    return robot.with_inertials(_inertials(chain))
+
+
+def _inertials(chain: UrdfChain) -> Inertials:
+    """The chain's merged bodies as :class:`Inertials`, else ``ValueError`` naming the URDF links of the body at fault."""
     mass, com, inertia = chain.inertial_arrays()
-    return robot.with_inertials(Inertials(mass, com, inertia, physical=False))
+    try:
+        return Inertials(mass, com, inertia, physical=False)
+    except ValueError as exc:
+        at = re.match(r"inertia\[(\d+)\]", str(exc))
+        if at is None:
+            raise
+        i = int(at.group(1))
+        raise ValueError(f"the URDF's inertials give no rigid body for joint {chain.names[i]!r}: the links it moves "
+                         f"{list(chain.body_links[i])} merged have an inertia that {str(exc)[at.end():].strip()}; "
+                         "correct their <inertial><inertia> in the file") from None
 
 
 def _urdf_qlim(j: UrdfJoint) -> tuple[float, float] | None:

@@ -362,3 +362,22 @@ def test_to_pinocchio_builds_standard_dh_tables_only():
 
 def test_nothing_is_exported_at_the_top_level_yet():
     assert not hasattr(armtraj, "inverse_dynamics") or armtraj.inverse_dynamics is inverse_dynamics
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_inertia_checks_are_relative_to_the_whole_arm_and_unit_free(seed):
+    """A link of rounding noise (entries ~1e-12 of the arm's, a principal moment as negative) is accepted beside
+    real links and refused alone; an indefinite link is refused at any scale; the verdicts do not depend on units."""
+    rng = np.random.default_rng(40 + seed)
+    links = random_inertials(rng, 3)
+    noise = 1e-12 * np.abs(links.inertia).max() * np.array([[1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    assert np.linalg.eigvalsh(noise)[0] < -0.5 * np.abs(noise).max()  # indefinite at its own scale
+    bad = np.diag([1.0, -0.2, 1.0]) * np.abs(links.inertia).max()
+    for unit in (1e-6, 1.0, 1e6):  # kg m^2 -> g mm^2 and back: the verdicts stay
+        args = dict(mass=np.append(links.mass, 1.0), com=np.vstack([links.com, np.zeros(3)]), physical=False)
+        ok = Inertials(inertia=unit * np.concatenate([links.inertia, noise[None]]), **args)
+        assert np.array_equal(ok.inertia[3], unit * noise)  # kept as given, not clipped to a semi-definite one
+        with pytest.raises(ValueError, match=r"inertia\[0\] must be positive semi-definite"):
+            Inertials(mass=[1.0], com=[[0.0, 0.0, 0.0]], inertia=unit * noise[None], physical=False)
+        with pytest.raises(ValueError, match=r"inertia\[3\] must be positive semi-definite"):
+            Inertials(inertia=unit * np.concatenate([links.inertia, bad[None]]), **args)

@@ -681,3 +681,36 @@ def test_files_are_decoded_as_their_declaration_says(tmp_path, encoding):
     path.write_bytes(declared.encode(encoding))
     assert read_urdf(path).name == read_urdf(path.read_bytes()).name == "bras articulé"
     assert read_urdf("\ufeff" + xml).name == "bras articulé"
+
+
+def _two_bodies(inertia_c):
+    """Two revolute joints; link c's <inertia> as given (ixx ixy ixz iyy iyz izz)."""
+    names = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+    attrs = " ".join(f'{k}="{v!r}"' for k, v in zip(names, inertia_c))
+    return ('<robot name="r"><link name="a"/><link name="b"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>'
+            '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.25"/></inertial></link>'
+            f'<link name="c"><inertial><origin xyz="0.1 0.05 0"/><mass value="0.5"/><inertia {attrs}/></inertial></link>'
+            + _joint("j1", "revolute", "a", "b", '<axis xyz="0 1 0"/>' + LIMIT)
+            + _joint("j2", "revolute", "b", "c", '<origin xyz="0.5 0 0"/><axis xyz="0 1 0"/>' + LIMIT) + "</robot>")
+
+
+def test_a_link_whose_inertia_is_rounding_noise_is_read():
+    """iCub's URDF writes some inertias as 1e-20 entries with a principal moment of -1e-20: rounding noise beside the
+    arm's, read (not refused as indefinite), and the dynamics are pinocchio's."""
+    from armtraj.robot import from_urdf
+
+    xml = _two_bodies((1.35525e-20, 1.35525e-20, 0.0, 0.0, 0.0, 0.0))
+    robot, model = from_urdf(xml), pin.buildModelFromXML(xml)
+    data, rng = model.createData(), np.random.default_rng(31)
+    for q, qd, qdd in rng.uniform(-1, 1, (10, 3, 2)):
+        assert rel_err(robot.inverse_dynamics(q, qd, qdd), pin.rnea(model, data, q, qd, qdd)) <= 1e-10
+        assert rel_err(robot.gravity(q), pin.computeGeneralizedGravity(model, data, q)) <= 1e-10
+
+
+def test_an_inertia_no_body_has_is_refused_naming_its_links():
+    from armtraj.robot import from_urdf
+
+    with pytest.raises(ValueError, match=r"no rigid body for joint 'j2': the links it moves \['c'\] merged have an inertia "
+                                         r"that must be positive semi-definite.*-0.02.*correct their <inertial><inertia>"):
+        from_urdf(_two_bodies((0.05, 0.0, 0.0, 0.01, 0.0, -0.02)))
+    assert read_urdf(_two_bodies((0.05, 0.0, 0.0, 0.01, 0.0, -0.02))).names == ("j1", "j2")  # the chain itself reads
