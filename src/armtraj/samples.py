@@ -34,8 +34,9 @@ def _profile(value: Any, name: str, rows: int | None) -> np.ndarray:
     arr = _validate.array(value, name)
     if arr.ndim == 1:
         arr = arr[:, None]
-    if arr.ndim != 2 or (rows is not None and arr.shape[0] != rows):
+    if arr.ndim != 2 or (rows is not None and arr.shape[0] != rows) or arr.shape[1] < 1:
         want = "(K, n_axes)" if rows is None else f"({rows}, n_axes), one row per time in t"
+        want += " with n_axes >= 1"
         raise ValueError(f"{name} must have shape {want}, got shape {np.shape(value)}")
     return _validate.finite(arr, name)
 
@@ -128,7 +129,7 @@ class Samples:
             raise ValueError(f"{what} must be {self.n_axes} non-empty strings (one per axis), got {names!r}")
         if len(set(names)) != len(names):
             raise ValueError(f"{what} must be distinct, got {names!r}")
-        return names
+        return [str(s) for s in names]  # (numpy's str_ as plain str)
 
     def to_csv(self, path: str | PathLike, names: Sequence[str] | None = None) -> None:
         """Write the samples as CSV: a header row, then one row per sample.
@@ -148,6 +149,8 @@ class Samples:
             carry 17 significant digits, so reading them back gives the same
             floats.
         """
+        if not isinstance(path, (str, bytes, PathLike)):  # an int would be an open file descriptor to open() and close
+            raise ValueError(f"path must be a file name (a str or a path-like object), got {type(path).__name__} {path!r:.40}")
         names = self._names(names)
         header = ["t"] + [f"{k}_{n}" for n in names for k in ("q", "qd", "qdd")]
         data = np.empty((len(self), 1 + 3 * self.n_axes))
@@ -175,7 +178,9 @@ class Samples:
             "nanosec"}}, ...]}`` with plain Python floats and ints
             (``json.dumps`` takes it; a ROS 2 node fills the message from it).
             ``time_from_start`` counts from ``t0``, rounded to the nearest
-            nanosecond; ``nanosec`` is in ``[0, 1e9)``.
+            nanosecond; ``nanosec`` is in ``[0, 1e9)``. The times must
+            increase by at least a nanosecond from sample to sample (a
+            ``ValueError`` says where they do not).
         """
         if names is None:
             raise ValueError(f"names must be a sequence of {self.n_axes} joint names (ROS needs them), got None")
@@ -187,6 +192,13 @@ class Samples:
                 f"time_from_start holds in int64 nanoseconds; export shorter pieces"
             )
         ns = np.rint(dt * 1e9).astype(np.int64)
+        if ns.size > 1 and not (ns[1:] > ns[:-1]).all():  # ROS plays the points in order of time_from_start
+            k = int(np.flatnonzero(~(ns[1:] > ns[:-1]))[0])
+            why = "do not increase" if self.t[k + 1] <= self.t[k] else "are less than 1 ns apart"
+            raise ValueError(
+                f"the sample times {why} at t[{k}] = {float(self.t[k])!r} s and t[{k + 1}] = {float(self.t[k + 1])!r} s, so their "
+                f"time_from_start (whole nanoseconds) would not increase; give increasing times at least 1 ns apart"
+            )
         sec, nsec = np.divmod(ns, 1_000_000_000)
         points = [
             {

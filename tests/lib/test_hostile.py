@@ -516,3 +516,39 @@ def test_a_motion_longer_than_the_powers_of_its_span_allow_evaluates_finite_at_f
         assert np.all(np.diff(p[:, 0]) >= 0) and np.all(np.abs(v) <= 1.0)  # rest to rest, monotone, within vmax
     np.testing.assert_allclose(traj(few), traj(many)[::20], rtol=1e-12)  # the two evaluation paths agree
     assert traj(traj.tf)[0] == pytest.approx(1.0, rel=1e-12) and traj.jerk(traj.tf).shape == (1,)
+
+
+_T3, _Q3 = np.array([0.0, 0.5, 1.0]), np.zeros((3, 2))
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: armtraj.Samples(_T3, np.zeros((3, 0)), np.zeros((3, 0)), np.zeros((3, 0))), ValueError,
+     r"q must have shape \(3, n_axes\), one row per time in t with n_axes >= 1, got shape \(3, 0\)"),
+    (lambda: armtraj.Samples(_T3, [[0.0, 0.0], [0.0, "1"], [0.0, 0.0]], _Q3, _Q3), ValueError, "q must be numeric"),
+    (lambda: armtraj.Samples(_T3, _Q3, _Q3, _Q3).to_csv(3), ValueError, "path must be a file name .* got int 3"),
+    (lambda: armtraj.Samples(_T3, _Q3, _Q3, _Q3).to_csv(None), ValueError, "path must be a file name"),
+    (lambda: armtraj.Samples([0.0, 1.0, 0.5], _Q3, _Q3, _Q3).to_ros(["a", "b"]), ValueError,
+     r"the sample times do not increase at t\[1\] = 1\.0 s and t\[2\] = 0\.5 s"),
+    (lambda: armtraj.Samples([0.0, 0.5e-9, 1.5e-9], _Q3, _Q3, _Q3).to_ros(["a", "b"]), ValueError,
+     r"the sample times are less than 1 ns apart at t\[0\] = 0\.0 s and t\[1\] = 5e-10 s"),
+])
+def test_samples_refuse_what_they_cannot_write(call, error, message):
+    # to_csv(3) wrote to file descriptor 3 and closed it; to_ros gave two points the same time_from_start
+    with pytest.raises(error, match=message):
+        call()
+
+
+@settings(max_examples=20, deadline=None, derandomize=True)
+@given(seed=SEEDS, hz=st.sampled_from([10.0, 250.0, 1000.0, 1e6]))
+def test_to_ros_times_increase_and_names_are_plain_strings(seed, hz):
+    import json
+
+    rng = np.random.default_rng(seed)
+    t0 = float(rng.uniform(0, 5))
+    traj = armtraj.cubic(rng.normal(size=2), rng.normal(size=2), t0 + float(rng.uniform(0.001, 0.05)), t0=t0)
+    msg = traj.at_rate(hz).to_ros(np.array(["shoulder", "elbow"]))
+    assert all(type(n) is str for n in msg["joint_names"])
+    ns = [p["time_from_start"]["sec"] * 10**9 + p["time_from_start"]["nanosec"] for p in msg["points"]]
+    assert ns[0] == 0 and all(b > a for a, b in zip(ns, ns[1:]))
+    assert abs(ns[-1] - round(traj.duration * 1e9)) <= 1
+    assert json.loads(json.dumps(msg)) == msg
