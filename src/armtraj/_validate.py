@@ -344,11 +344,17 @@ def time_span(t0, tf) -> tuple[float, float]:
     return t0, tf
 
 
-def bounds(value, name: str, n_axes: int) -> np.ndarray:
-    """A position limit: a scalar (broadcast) or ``(n_axes,)``, ``-inf`` / ``inf`` allowed (an open side), no NaN."""
+def bounds(value, name: str, n_axes: int, lower: bool | None = None) -> np.ndarray:
+    """A position limit: a scalar (broadcast) or ``(n_axes,)``, no NaN; ``-inf`` open for a ``lower`` bound and
+    ``inf`` for an upper one (the other infinity would leave no position at all; ``lower=None``: either)."""
     arr = np.array(_axes(value, name, n_axes), dtype=float)
     if np.isnan(arr).any():
         raise ValueError(f"{name} must not be NaN, got {arr.tolist()}")
+    closed = math.inf if lower else -math.inf
+    if lower is not None and (arr == closed).any():
+        i = int(np.flatnonzero(arr == closed)[0])
+        raise ValueError(f"{name}[{i}] = {closed} leaves no position allowed; an open {'lower' if lower else 'upper'} "
+                         f"side is {-closed}")
     return arr
 
 

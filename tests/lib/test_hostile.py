@@ -552,3 +552,28 @@ def test_to_ros_times_increase_and_names_are_plain_strings(seed, hz):
     assert ns[0] == 0 and all(b > a for a, b in zip(ns, ns[1:]))
     assert abs(ns[-1] - round(traj.duration * 1e9)) <= 1
     assert json.loads(json.dumps(msg)) == msg
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(n_axes=0), "n_axes must be an integer >= 1, got 0"),
+    (dict(n_axes=2.5), "n_axes must be an integer >= 1, got 2.5"),
+    (dict(vmax=1.0, n_axes=True), "n_axes must be an integer >= 1, got True"),
+    (dict(vmax=1.0, n_axes="2"), "n_axes must be an integer >= 1, got '2'"),
+    (dict(vmax=1.0, n_axes=np.nan), "n_axes must be an integer >= 1, got nan"),
+    (dict(vmax=[]), "Limits: vmax has no entries"),
+    (dict(vmax=[1.0, True]), r"vmax must be numeric \(numbers, not booleans\)"),
+    (dict(q_min=[0.0, np.inf]), r"q_min\[1\] = inf leaves no position allowed"),
+    (dict(q_max=-np.inf, n_axes=3), r"q_max\[0\] = -inf leaves no position allowed"),
+])
+def test_limits_refuse_axis_counts_and_bounds_that_mean_nothing(kw, message):
+    # Limits(n_axes=0), Limits(n_axes=2.5) (2 axes) and Limits(n_axes="2") were accepted; Limits(vmax=[]) gave numpy's
+    # "zero-size array to reduction" message
+    with pytest.raises(ValueError, match=message):
+        armtraj.Limits(**kw)
+
+
+def test_check_limits_refuses_a_lower_bound_of_plus_infinity():
+    with pytest.raises(ValueError, match=r"q_min\[0\] = inf leaves no position allowed"):
+        armtraj.check_limits(armtraj.cubic([0.0], [1.0], 1.0), q_min=np.inf)
+    lim = armtraj.Limits(q_min=-np.inf, q_max=np.inf, vmax=np.inf, n_axes=np.int64(2))
+    assert lim.n_axes == 2 and armtraj.check_limits(armtraj.cubic([0.0, 1.0], [1.0, 0.0], 1.0), limits=lim).ok

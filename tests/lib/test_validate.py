@@ -130,3 +130,12 @@ def test_array_takes_lists_of_plain_numbers_and_numpy_scalars_as_they_are(rows):
     unmasked = np.ma.masked_array(np.array(rows, dtype=float))  # a masked array with nothing masked: its values
     np.testing.assert_array_equal(_validate.array(unmasked, "x"), np.array(rows, dtype=float))
     assert type(_validate.array(unmasked, "x")) is np.ndarray
+
+
+@pytest.mark.parametrize("lower, bad", [(True, np.inf), (False, -np.inf)])
+def test_bounds_refuse_the_infinity_that_allows_no_position(lower, bad):
+    name = "q_min" if lower else "q_max"
+    with pytest.raises(ValueError, match=rf"{name}\[1\] = {bad} leaves no position allowed; an open .* side is {-bad}"):
+        _validate.bounds([0.0, bad], name, 2, lower=lower)
+    assert _validate.bounds([0.0, -bad], name, 2, lower=lower).tolist() == [0.0, -bad]  # the open side
+    assert _validate.bounds(bad, name, 2).tolist() == [bad, bad]  # lower=None: either, as before

@@ -55,9 +55,11 @@ class Limits:
 
     def __post_init__(self):
         given = {k: getattr(self, k) for k in LIMIT_FIELDS if getattr(self, k) is not None}
-        n = self.n_axes
+        n = None if self.n_axes is None else _validate.integer(self.n_axes, "n_axes", 1)
         for name, value in given.items():
             size = np.size(_validate.array(value, name))
+            if size == 0:
+                raise ValueError(f"Limits: {name} has no entries; give one per joint (or a scalar for all)")
             if np.ndim(value) > 0:
                 if n is not None and size != n:
                     raise ValueError(f"Limits: {name} has {size} entries but the others have {n}; give one per joint")
@@ -67,7 +69,7 @@ class Limits:
         object.__setattr__(self, "n_axes", int(n))
         for name, value in given.items():
             if name in ("q_min", "q_max"):
-                arr = _validate.bounds(value, name, n)
+                arr = _validate.bounds(value, name, n, lower=name == "q_min")
             else:
                 arr = np.array(_validate.per_axis(value, name, n, allow_inf=True), dtype=float)
             arr.flags.writeable = False
@@ -119,8 +121,8 @@ def position_bounds(q_min, q_max, n: int) -> tuple[np.ndarray, np.ndarray] | Non
     """``(q_min, q_max)`` as ``(n,)`` arrays, ``-inf`` / ``inf`` where not given; or None when neither is."""
     if q_min is None and q_max is None:
         return None
-    lo = np.full(n, -np.inf) if q_min is None else _validate.bounds(q_min, "q_min", n)
-    hi = np.full(n, np.inf) if q_max is None else _validate.bounds(q_max, "q_max", n)
+    lo = np.full(n, -np.inf) if q_min is None else _validate.bounds(q_min, "q_min", n, lower=True)
+    hi = np.full(n, np.inf) if q_max is None else _validate.bounds(q_max, "q_max", n, lower=False)
     if np.any(lo > hi):
         i = int(np.flatnonzero(lo > hi)[0])
         raise ValueError(f"q_min must be <= q_max on every axis, got q_min[{i}] = {lo[i]:g} above q_max[{i}] = {hi[i]:g}")
