@@ -421,7 +421,8 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     Parameters
     ----------
     source : str, bytes or os.PathLike
-        A file path, or the XML text itself (a string starting with ``<``, or UTF-8 bytes).
+        A file path, or the XML text itself (a string starting with ``<``, or bytes: UTF-8
+        unless the XML declaration names another encoding).
     base : str, optional
         The link the chain starts at; default the tree's root link.
     tip : str, optional
@@ -511,7 +512,8 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     Parameters
     ----------
     source : str, bytes or os.PathLike
-        A file path, or the XML text (a string starting with ``<``, or UTF-8 bytes).
+        A file path, or the XML text (a string starting with ``<``, or bytes: UTF-8 unless
+        the XML declaration names another encoding).
     base, tip : str, optional
         The links the chain starts and ends at (default: the root link and the single leaf).
 
