@@ -8,7 +8,7 @@ and :func:`cartesian`; every numeric function here comes from
 from __future__ import annotations
 
 from functools import cached_property, lru_cache
-from math import pi
+from math import hypot, pi
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -120,7 +120,8 @@ def _out_of_reach(x, lengths):
     l1, l2, l3 = lengths
     lo, hi = abs(l2 - l3), l2 + l3
     dz = x[..., 2] - l1
-    dist2 = x[..., 0] ** 2 + x[..., 1] ** 2 + dz * dz  # squared: no sqrt on the fast path
+    with np.errstate(over="ignore"):  # a point beyond 1e154 (in the arm's unit) squares to inf: out of reach
+        dist2 = x[..., 0] ** 2 + x[..., 1] ** 2 + dz * dz  # squared: no sqrt on the fast path
     tol = 1e-9 * hi
     return (dist2 > (hi + tol) ** 2) | (dist2 < max(lo - tol, 0.0) ** 2), dist2, lo, hi
 
@@ -487,7 +488,8 @@ class Manipulator(Robot):
         if np.any(bad):
             i = tuple(int(k) for k in np.argwhere(bad)[0]) if bad.ndim else ()
             p = x[i] if i else x
-            dist, lo, hi = float(np.sqrt(dist2[i])) * unit, lo * unit, hi * unit
+            px, py, pz = (float(c) for c in xs[i])
+            dist, lo, hi = hypot(px, py, pz - lengths[0]) * unit, lo * unit, hi * unit  # (no overflow)
             side, miss = ("beyond", dist - hi) if dist > hi else ("inside", lo - dist)
             raise ValueError(
                 f"point {np.round(p, 6).tolist()}{f' at index {i}' if i else ''} is out of reach: "
@@ -550,6 +552,8 @@ class Manipulator(Robot):
         if not return_mask:
             self._check_reach(x)
         xs, lengths, unit = self._in_float_range(x)
+        if out is not None and out.any():  # (masked below) a point in reach stands in: no overflow from far points
+            xs = np.where(out[..., None], (lengths[1], 0.0, lengths[0] + lengths[2]), xs)
         q = self._forms.ik_num(elbow)(xs[..., 0], xs[..., 1], xs[..., 2], *lengths)
         if unit != 1.0 and self._kind == "cartesian":  # prismatic joints: lengths, back in the caller's unit
             q = q * unit

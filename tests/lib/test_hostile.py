@@ -577,3 +577,15 @@ def test_check_limits_refuses_a_lower_bound_of_plus_infinity():
         armtraj.check_limits(armtraj.cubic([0.0], [1.0], 1.0), q_min=np.inf)
     lim = armtraj.Limits(q_min=-np.inf, q_max=np.inf, vmax=np.inf, n_axes=np.int64(2))
     assert lim.n_axes == 2 and armtraj.check_limits(armtraj.cubic([0.0, 1.0], [1.0, 0.0], 1.0), limits=lim).ok
+
+
+@pytest.mark.parametrize("far", [1e200, 1e300, 1.7e308])
+def test_the_paper_arm_refuses_or_masks_far_points_without_a_warning(far):
+    # a point 1e300 m away: its squared distance overflowed (a RuntimeWarning) before the reach check refused it
+    arm = armtraj.articulated()
+    with pytest.raises(ValueError, match=r"point \[.*\] is out of reach: it is .*e\+\d+ m from the shoulder"):
+        _quiet(lambda: arm.ik([far, 0.0, 0.0]))
+    inside = np.array([0.2, 0.1, 0.4])
+    q, ok = _quiet(lambda: arm.ik([[far, far, 0.0], inside], return_mask=True))
+    assert ok.tolist() == [False, True] and np.isnan(q[0]).all()
+    np.testing.assert_allclose(arm.fk(q[1]), inside, rtol=0, atol=1e-14)
