@@ -492,7 +492,7 @@ class Manipulator(Robot):
             dist, lo, hi = hypot(px, py, pz - lengths[0]) * unit, lo * unit, hi * unit  # (no overflow)
             side, miss = ("beyond", dist - hi) if dist > hi else ("inside", lo - dist)
             raise ValueError(
-                f"point {np.round(p, 6).tolist()}{f' at index {i}' if i else ''} is out of reach: "
+                f"point {[round(float(c), 6) for c in p]}{f' at index {i}' if i else ''} is out of reach: "
                 f"it is {dist:.6g} m from the shoulder (0, 0, l1), {miss:.3g} m {side} the "
                 f"reachable shell [{lo:.6g}, {hi:.6g}] m"
             )
