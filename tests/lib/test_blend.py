@@ -546,3 +546,165 @@ def test_shorter_than_a_spline_and_no_longer_than_toppra_on_a_sample_of_the_shar
         for r in rows:
             ours, toppra, peak = r[kind]["ours_s"], r[kind]["toppra_s"], r[kind]["toppra_peak"]
             assert ours <= toppra or (peak > 1 + RTOL and ours <= toppra * (1 + GRID_RTOL)), (kind, r)
+
+
+# --- MoveIt's own TOTG failure cases, each from the thread or test that reported it ------------------------------
+#
+# Waypoints and limits as MoveIt's reports and regression tests give them (moveit/moveit2,
+# moveit_core/trajectory_processing/test/test_time_optimal_trajectory_generation.cpp, where each case's test
+# names the issue or pull request it came from); MoveIt's path_tolerance is max_deviation.
+
+#: moveit/moveit#1665 ("totg timing algorithm sometimes gives invalid accelerations", 1e10 where two samples get
+#: nearly the same time), its regression test testLargeAccel (moveit/moveit#1729): the first two waypoints 5.7 mrad
+#: apart, path_tolerance 0.1.
+LARGE_ACCEL = (
+    [[1.6113056281076339, -0.21400163389235427, -1.974502599739185, 9.9653618690354051e-12, -1.3810916877429624,
+      1.5293902838041467],
+     [1.6088016187976597, -0.21792862470933924, -1.9758628799742952, 0.00010424017303217738, -1.3835690515335755,
+      1.5279972853269816],
+     [1.5887695443178671, -0.24934455124521923, -1.9867451218551782, 0.00093816147756670078, -1.4033879618584812,
+      1.5168532975096607],
+     [1.1647412393815282, -0.91434018564402375, -2.2170946337498498, 0.018590164397622583, -1.8229041212673529,
+      1.2809632867583278]],
+    [0.89535390627300004, 0.89535390627300004, 0.79587013890930003, 0.92022484811399996, 0.82074108075029995,
+     1.3927727430915],
+    [0.82673490883799994, 0.78539816339699997, 0.60883578557700002, 3.2074759432319997, 1.4398966328939999,
+     4.7292792634680003],
+    0.1,
+)
+#: MoveIt's test2/test3: large coordinates, four corners, path_tolerance 100, amax 0.002 (MoveIt reports 1919.56 s
+#: at its default time step, 1922.14 s at a step of 10).
+CORNERS_AT_SCALE = (
+    [[1427.0, 368.0, 690.0, 90.0], [1427.0, 368.0, 790.0, 90.0], [952.499938964844, 433.0, 1051.0, 90.0],
+     [452.5, 533.0, 1051.0, 90.0], [452.5, 533.0, 951.0, 90.0]],
+    [1.3, 0.67, 0.67, 0.5], [0.002] * 4, 100.0,
+)
+#: MoveIt's testPluginAPI (moveit/moveit#2957, "Add API stress tests for TOTG"): a Panda path with a repeated
+#: waypoint and three full reversals, timed repeatedly.
+PANDA_A = [-0.5, -3.52, 1.35, -2.51, -0.88, 0.63, 0.0]
+PANDA_B = [0.0, -3.5, 1.4, -1.2, -1.0, -0.2, 0.0]
+#: MoveIt's testLastWaypoint: seven collinear Panda waypoints in steps of 2 to 10 mrad, the last one repeated.
+LAST_WAYPOINT = [[v, v, 0.0, 0.0, 0.0, 0.0, 0.0] for v in
+                 (0.0, 0.009521808, 0.011902261, 0.016663165, 0.026184973, 0.034516555, 0.034516555)]
+
+
+def check_timed_blend(path, motion, vmax, amax, delta):
+    """Every waypoint within ``delta`` of the motion (where it passes the waypoint's blend), every limit on dense
+    samples (16 per grid interval and both sides of every breakpoint), exact ends, at rest there."""
+    t = dense_times(motion)
+    q, qd, qdd = motion.evaluate(t)
+    report = armtraj.check_limits(t, qd, qdd, vmax=vmax, amax=amax, rtol=RTOL)
+    assert report.ok, report
+    inner = path.waypoints[1:-1]
+    at = motion.evaluate(motion.time_at(path.waypoint_s[1:-1]))[0]  # the motion where s is the blend's middle
+    assert np.all(np.linalg.norm(at - inner, axis=1) <= delta * (1 + RTOL) + 4 * EPS * scale(path))
+    assert np.array_equal(q[0], path.waypoints[0]) and np.array_equal(q[-1], path.waypoints[-1])
+    assert np.abs(qd[[0, -1]]).max() <= 1e-12 * np.max(vmax)
+    return t, q, qd, qdd
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_moveits_large_acceleration_case_keeps_its_limits_everywhere(kind):
+    pts, vmax, amax, delta = (np.asarray(v, dtype=float) for v in LARGE_ACCEL)
+    path = blend_through(pts, float(delta), kind=kind)
+    motion = time_blended(path, vmax, amax)
+    _, _, _, qdd = check_timed_blend(path, motion, vmax, amax, float(delta))
+    assert np.abs(qdd).max() <= amax.max()  # nowhere near MoveIt's 1e10 (its own test allows 100)
+    assert motion.tf == pytest.approx(toppra_duration(path, vmax, amax), rel=5e-3)
+
+
+@pytest.mark.xfail(strict=True, raises=ValueError, reason="jerk_path's q'' jump check on its fit of a 5.7 mrad "
+                   "first segment: -4.1e-6 against 1.2e-7 on one side of a fit knot, the rounding of power-basis "
+                   "coefficients of pieces 4e-5 wide at |q| ~ 1.6 (timing/jerk_path.py); not fixed this session")
+def test_moveits_large_acceleration_case_jerk_limited_along_a_smooth_blend():
+    pts, vmax, amax, delta = (np.asarray(v, dtype=float) for v in LARGE_ACCEL)
+    path = blend_through(pts, float(delta), kind="smooth")
+    jmax = 10 * amax
+    motion = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
+    t = np.linspace(motion.t0, motion.tf, 40001)
+    _, qd, qdd = motion.evaluate(t)
+    assert np.all(np.abs(qd) <= vmax * (1 + RTOL)) and np.all(np.abs(qdd) <= amax * (1 + RTOL))
+    assert np.all(np.abs(motion.jerk(t)) <= jmax * (1 + RTOL))
+
+
+def test_moveits_single_joint_switch_is_the_closed_form_bang_bang():
+    # moveit/moveit#3394 and moveit/moveit2#2084 ("TOTG can return vels/accels greater than the limits"), their test
+    # testSingleDofDiscontinuity: one joint from 1.881943 to 2.600542 rad, vmax 4.54 rad/s, amax 28 rad/s^2; MoveIt
+    # returned 32 and 0 where 28 and -28 hold. The triangular profile: T = 2 sqrt(d / amax), the switch at T / 2.
+    p0, pf, vmax, amax = 1.881943, 2.600542, 4.54, 28.0
+    path = blend_through([[p0], [pf]], 0.1)
+    motion = time_blended(path, [vmax], [amax])
+    d = pf - p0
+    assert np.sqrt(d * amax) < vmax  # the peak speed stays under vmax: no cruise
+    T = 2 * np.sqrt(d / amax)
+    assert motion.tf == pytest.approx(T, rel=1e-6)
+    t = dense_times(motion)
+    _, qd, qdd = motion.evaluate(t)
+    away = np.abs(t - T / 2) > 1e-3 * T  # the switch itself is resolved to the grid's accuracy
+    assert np.all(np.abs(qdd[away, 0] - np.where(t[away] < T / 2, amax, -amax)) <= 1e-6 * amax)
+    assert np.abs(qd).max() <= np.sqrt(d * amax) * (1 + RTOL)
+    assert motion(0.0)[0] == p0 and motion(motion.tf)[0] == pf
+
+
+def test_moveits_line_at_large_coordinates_is_the_closed_form_and_its_corners_no_slower_than_toppra():
+    # MoveIt's test1: one straight step of 1 (and 5.5e-4) at coordinates of 1e3 with amax 0.00249: joint 1 binds,
+    # T = 2 sqrt(1 / 0.00249) (the peak speed 0.0499 stays under vmax)
+    line = [[1424.0, 984.999694824219, 2126.0, 0.0], [1423.0, 985.000244140625, 2126.0, 0.0]]
+    vmax, amax = np.array([1.3, 0.67, 0.67, 0.5]), np.full(4, 0.00249)
+    path = blend_through(line, 100.0)
+    motion = time_blended(path, vmax, amax)
+    check_timed_blend(path, motion, vmax, amax, 100.0)
+    assert motion.tf == pytest.approx(2 * np.sqrt(1.0 / 0.00249), rel=1e-6)
+    # test2 / test3: four corners blended within 100; no longer than toppra on the same path, and than MoveIt's
+    # 1919.56 s up to the grid's accuracy (both time the circular blends of Kunz and Stilman)
+    from armtraj.timing.grid import GRID_RTOL
+
+    pts, vmax, amax, delta = (np.asarray(v, dtype=float) for v in CORNERS_AT_SCALE)
+    for kind in KINDS:
+        path = blend_through(pts, float(delta), kind=kind)
+        motion = time_blended(path, vmax, amax)
+        check_timed_blend(path, motion, vmax, amax, float(delta))
+        assert motion.tf <= toppra_duration(path, vmax, amax) * (1 + GRID_RTOL)
+        if kind == "circular":
+            assert motion.tf <= 1919.5597888812974 * (1 + GRID_RTOL)
+
+
+def test_moveits_repeated_and_reversing_panda_path_stops_at_each_reversal_and_repeats_itself():
+    # testPluginAPI (moveit/moveit#2957): A, A, B, A, B, A; the repeat dropped, a cusp at each of the three
+    # reversals, where the motion rests; timed twice (and from a copy of the points), the same floats
+    pts = [PANDA_A, PANDA_A, PANDA_B, PANDA_A, PANDA_B, PANDA_A]
+    vmax, amax = np.full(7, 1.0), np.full(7, 1.0)
+    for kind in KINDS:
+        path = blend_through(pts, 0.1, kind=kind)
+        assert path.dropped == (1,) and path.cusps.size == 3
+        motion = time_blended(path, vmax, amax)
+        _, q, _, _ = check_timed_blend(path, motion, vmax, amax, 0.1)
+        rest = np.array(stops(motion))
+        assert rest.size == 3 and np.abs(motion.evaluate(rest)[1]).max() <= 1e-9
+        assert np.allclose(motion(rest), np.array([PANDA_B, PANDA_A, PANDA_B]), rtol=0, atol=1e-9)
+        again = time_blended(blend_through(np.array(pts).copy(), 0.1, kind=kind), vmax, amax)
+        assert again.tf == motion.tf and np.array_equal(again(dense_times(motion)), motion(dense_times(motion)))
+
+
+def test_moveits_last_waypoint_is_reached_exactly():
+    # testLastWaypoint: collinear steps of a few mrad on two Panda joints, the last waypoint repeated; the motion ends
+    # on that waypoint to the last bit (MoveIt checks to one epsilon)
+    vmax, amax = np.full(7, 1.0), np.full(7, 1.0)
+    for kind in KINDS:
+        path = blend_through(LAST_WAYPOINT, 0.1, kind=kind)
+        assert path.cusps.size == 0 and path.dropped == (5,)
+        motion = time_blended(path, vmax, amax)
+        check_timed_blend(path, motion, vmax, amax, 0.1)
+        assert np.array_equal(motion(motion.tf), np.array(LAST_WAYPOINT[-1]))
+        # collinear: the path is the straight line along (1, 1) / sqrt 2, of length d; each joint's amax = 1 lets
+        # the path accelerate at sqrt 2, the peak joint speed stays under vmax: T = 2 sqrt(d / sqrt 2)
+        d = np.sqrt(2) * LAST_WAYPOINT[-1][0]
+        assert path.length == pytest.approx(d, rel=1e-12) and np.sqrt(d * np.sqrt(2)) / np.sqrt(2) < 1.0
+        assert motion.tf == pytest.approx(2 * np.sqrt(d / np.sqrt(2)), rel=1e-6)
+
+
+@pytest.mark.parametrize("amax", [[0.0, 1.0], [1.0, 0.0]])
+def test_moveits_zero_acceleration_limit_on_a_moving_joint_is_refused(amax):
+    # testRelevantZeroMaxAccelerationsInvalidateTrajectory: MoveIt returns an invalid trajectory; here a ValueError
+    with pytest.raises(ValueError, match=r"amax"):
+        time_blended(blend_through([[0.0, 0.0], [1.0, 1.0]], 0.1), [1.0, 1.0], amax)
