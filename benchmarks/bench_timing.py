@@ -333,9 +333,10 @@ def render_dynamic(rows) -> str:
 def section() -> tuple[str, dict]:
     """``(markdown, data)`` for benchmarks/bench.py."""
     rows, phases = run()
+    split_md, split_rows = split()
     dynamic = run_dynamic()
-    return render(rows, phases) + "\n" + render_dynamic(dynamic), {"rows": rows, "phases": phases,
-                                                                  "dynamic": dynamic}
+    return (render(rows, phases) + "\n" + split_md + "\n" + render_dynamic(dynamic),
+            {"rows": rows, "phases": phases, "split": split_rows, "dynamic": dynamic})
 
 
 def ratios(seeds=(1, 2, 3, 4, 5, 6), grids=GRIDS, reps: int = 11) -> str:
@@ -406,7 +407,7 @@ class _Counted:
         self.path, self.calls, self.points, self.cache = Wrapped(), 0, 0, {}
 
 
-def split(reps: int = 9) -> str:
+def split(reps: int = 9) -> tuple[str, list]:
     """Where the time goes on the paths through IK: each solver's path evaluations (calls and points per solve) and
     its CPU time per solve with the path evaluated as usual and with repeated evaluations served from memory.
 
@@ -415,7 +416,7 @@ def split(reps: int = 9) -> str:
     it climbs peaks or adds constraint points), toppra at the grid points once per constraint and order (the adapter
     evaluates the whole path for each order). Per row: ``time_optimal`` and toppra in turn, ``reps`` repeats
     alternating their order, CPU time (``time.process_time``: the machine is shared), medians; the durations with
-    the memoised path are checked equal to the plain ones.
+    the memoised path are checked equal to the plain ones. Returns ``(markdown, rows)``.
     """
     import logging
     import statistics
@@ -424,8 +425,16 @@ def split(reps: int = 9) -> str:
     from armtraj import timing as T
 
     logging.getLogger("toppra").setLevel(logging.ERROR)
-    lines = ["| case | grid | points / calls, armtraj | points / calls, toppra | armtraj ms | toppra ms | ratio | "
+    lines = ["## Paths through IK: the path's evaluations and the solve apart", "",
+             "Both solvers get the same path and evaluate it inside the timed region where their algorithms need it: "
+             "armtraj once at every grid interval's 9 samples (8 N - 7 points; more where it climbs a peak or adds "
+             "constraint points), toppra at the N grid points in 3 calls (its velocity and acceleration constraints; "
+             "the adapter evaluates the whole path for each order). CPU time per solve (medians of alternating "
+             "repeats), ratio = toppra / armtraj; memoised: every repeated evaluation served from memory, so the "
+             "solve alone (the same durations).", "",
+             "| case | grid | points / calls, armtraj | points / calls, toppra | armtraj ms | toppra ms | ratio | "
              "memoised: armtraj ms | toppra ms | ratio |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    rows = []
     for name, path, vmax, amax in cases():
         if "IK" not in name:
             continue
@@ -452,10 +461,13 @@ def split(reps: int = 9) -> str:
                     cpu[k].append((time.process_time() - c) / calls)
             m = {k: statistics.median(v) * 1e3 for k, v in cpu.items()}
             a, t = count["armtraj"], count["toppra"]
+            rows.append({"case": name, "n_grid": g, "points_armtraj": a.points, "calls_armtraj": a.calls,
+                         "points_toppra": t.points, "calls_toppra": t.calls,
+                         **{k.replace(" ", "_") + "_cpu_s": v / 1e3 for k, v in m.items()}})
             lines.append(f"| {name} | {g} | {a.points} / {a.calls} | {t.points} / {t.calls} | {m['armtraj']:.2f} | "
                          f"{m['toppra']:.2f} | {m['toppra'] / m['armtraj']:.2f} | {m['armtraj memo']:.2f} | "
                          f"{m['toppra memo']:.2f} | {m['toppra memo'] / m['armtraj memo']:.2f} |")
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n", rows
 
 
 GRID_BLENDS = 30  # per blend kind
@@ -541,7 +553,7 @@ if __name__ == "__main__":
     elif "--ratios" in sys.argv[1:]:
         print(ratios())
     elif "--split" in sys.argv[1:]:
-        print(split())
+        print(split()[0])
     elif "--dynamic" in sys.argv[1:]:
         print(render_dynamic(run_dynamic()))
     else:
