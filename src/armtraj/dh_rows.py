@@ -47,7 +47,9 @@ def _entry(value, name):
             if not math.isfinite(v):
                 raise ValueError(f"{name} must be finite, got {value}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+    if type(value) is np.ndarray and value.ndim == 0 and value.dtype.kind in "fiu":
+        value = value.item()  # a 0-d array is its number
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
         raise ValueError(f"{name} must be a number (m or rad) or a SymPy expression, got {value!r}")
     v = _validate.scalar(value, name)
     if not math.isfinite(v):
@@ -153,7 +155,8 @@ class AxisJoint:
         if T.shape != (4, 4):
             raise ValueError(f"AxisJoint.origin must be one 4x4 rigid transform, got shape {T.shape}")
         axis = _validate.array(self.axis, "AxisJoint.axis")
-        norm = float(np.linalg.norm(axis)) if axis.shape == (3,) and np.all(np.isfinite(axis)) else 0.0
+        # (math.hypot scales: an axis of 1e-300 or 1e300 is a direction, with no underflow or overflow)
+        norm = math.hypot(*axis.tolist()) if axis.shape == (3,) and np.all(np.isfinite(axis)) else 0.0
         if not norm > 0:
             raise ValueError(f"AxisJoint.axis must be a finite non-zero 3-vector (the joint's direction), got {self.axis!r}")
         object.__setattr__(self, "origin", tuple(tuple(float(x) for x in row) for row in T))

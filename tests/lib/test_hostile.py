@@ -589,3 +589,23 @@ def test_the_paper_arm_refuses_or_masks_far_points_without_a_warning(far):
     q, ok = _quiet(lambda: arm.ik([[far, far, 0.0], inside], return_mask=True))
     assert ok.tolist() == [False, True] and np.isnan(q[0]).all()
     np.testing.assert_allclose(arm.fk(q[1]), inside, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("axis", [(0.0, 0.0, 1e-300), (0.0, 0.0, 1e300), (0.0, 3e-320, 0.0), (1e308, 1e308, 1e308),
+                                  (0.0, -2.0, 0.0)])
+def test_an_axis_joint_axis_is_a_direction_at_any_scale(axis):
+    # (0, 0, 1e-300) was "not a non-zero 3-vector" (its norm underflowed), (0, 0, 1e300) warned (its norm overflowed)
+    got = np.array(_quiet(lambda: armtraj.AxisJoint(np.eye(4), axis)).axis)
+    want = np.array(axis) / np.abs(axis).max()
+    np.testing.assert_allclose(got, want / np.linalg.norm(want), rtol=1e-15)
+
+
+@pytest.mark.parametrize("make", [armtraj.Revolute, armtraj.Prismatic])
+def test_dh_entries_take_zero_d_arrays_as_numbers_and_refuse_numpy_bools(make):
+    field = "d" if make is armtraj.Revolute else "theta"
+    row = make(a=np.array(0.5), alpha=np.array(1), **{field: np.float32(0.25)})
+    assert (row.a, row.alpha, getattr(row, field)) == (0.5, 1.0, 0.25)
+    assert all(type(x) is float for x in (row.a, row.alpha))
+    for bad in (np.True_, np.array(True), np.array([0.5]), np.array(0.5j)):
+        with pytest.raises(ValueError, match=rf"{make.__name__}\.a must be a number \(m or rad\) or a SymPy expression"):
+            make(a=bad)
