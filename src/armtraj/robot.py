@@ -27,6 +27,7 @@ the paper's closed forms for its two arms behind the same ``ik(x, q0=None, **opt
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Mapping, Sequence
 from functools import cached_property
 
@@ -318,7 +319,7 @@ class Robot(RobotIK, RobotDynamics):
         """
         total = sum(row_length(r, self._numeric_entry) for r in self._rows)
         if self._tool is not None:
-            total += float(np.linalg.norm(self._tool[:3, 3]))
+            total += math.hypot(*self._tool[:3, 3].tolist())  # (no overflow of the squares of a far offset)
         if not total > 0 and "P" in self.joint_types:
             return 1.0  # only the strokes of unlimited prismatic joints: they move the tool, at no size of their own
         if not total > 0:
@@ -667,7 +668,7 @@ class Robot(RobotIK, RobotDynamics):
         ValueError
             Where ``J`` is singular, naming the first such index and its measure.
         """
-        J = np.asarray(J, dtype=float)
+        J = self._square_jacobians(J, where)
         return CheckedInverse(J, inverse_condition(self._unit_free_jacobian(J)), SINGULAR_TOL, label=f"the Jacobian of {self._name!r}",
                               measure_name="scaled inverse condition number", where=where)
 
@@ -688,8 +689,24 @@ class Robot(RobotIK, RobotDynamics):
         ndarray, shape (..., n)
             Joint rates (or accelerations).
         """
-        J = np.asarray(J, dtype=float)
-        return self.jacobian_inverse(J, where).solve(np.broadcast_to(rhs, J.shape[:-1]))
+        J = self._square_jacobians(J, where)
+        b = _validate.as_vectors(rhs, "rhs", width=J.shape[-1])
+        try:
+            b = np.broadcast_to(b, J.shape[:-1])
+        except ValueError:
+            raise ValueError(f"rhs must have shape {J.shape[:-1]} (one vector per Jacobian in J) or broadcast to it, "
+                             f"got shape {b.shape}") from None
+        return self.jacobian_inverse(J, where).solve(b)
+
+    @staticmethod
+    def _square_jacobians(J, where):
+        """``J`` as a finite float stack ``(..., n, n)`` (``where`` a word for the messages), else ``ValueError``."""
+        if not isinstance(where, str):
+            raise ValueError(f"where must be a word for the error messages (a str), got {where!r}")
+        J = _validate.as_vectors(J, "J", width=None)
+        if J.ndim < 2 or J.shape[-1] != J.shape[-2] or J.shape[-1] == 0:
+            raise ValueError(f"J must be square Jacobians of shape (..., n, n), got shape {J.shape}")
+        return J
 
 
 def from_dh(

@@ -609,3 +609,36 @@ def test_dh_entries_take_zero_d_arrays_as_numbers_and_refuse_numpy_bools(make):
     for bad in (np.True_, np.array(True), np.array([0.5]), np.array(0.5j)):
         with pytest.raises(ValueError, match=rf"{make.__name__}\.a must be a number \(m or rad\) or a SymPy expression"):
             make(a=bad)
+
+
+def test_jacobian_solves_name_what_is_wrong_and_solve_what_is_right():
+    # J with a NaN gave LAPACK's "SVD did not converge", a short rhs numpy's broadcast message
+    arm = armtraj.models.puma560()
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1, 1, size=(5, 6))
+    J = arm.geometric_jacobian(q)
+    twist = rng.normal(size=(5, 6))
+    qd = arm.solve_jacobian(J, twist)
+    np.testing.assert_allclose(np.einsum("kij,kj->ki", J, qd), twist, rtol=1e-9, atol=1e-9 * np.abs(twist).max())
+    bad = [
+        (lambda: arm.solve_jacobian(np.full((6, 6), np.nan), np.ones(6)), r"J must be finite, got nan at index \(0, 0\)"),
+        (lambda: arm.solve_jacobian(J, np.ones(5)), r"rhs must have shape \(\.\.\., 6\), got shape \(5,\)"),
+        (lambda: arm.solve_jacobian(J, np.ones((3, 6))), r"rhs must have shape \(5, 6\) \(one vector per Jacobian in J\)"),
+        (lambda: arm.jacobian_inverse(J[:, :5]), r"J must be square Jacobians of shape \(\.\.\., n, n\), got shape \(5, 5, 6\)"),
+        (lambda: arm.solve_jacobian(J, twist, where=3), "where must be a word for the error messages"),
+        (lambda: arm.solve_jacobian(J, [[np.inf] * 6] * 5), "rhs must be finite"),
+    ]
+    for call, message in bad:
+        with pytest.raises(ValueError, match=message):
+            call()
+
+
+@pytest.mark.parametrize("offset", [1e300, 1e-300])
+def test_a_tool_offset_at_the_float_range_edges_sets_the_arm_scale_without_a_warning(offset):
+    T = np.eye(4)
+    T[:2, 3] = offset
+    arm = _quiet(lambda: armtraj.models.ur5().with_tool(T))
+    assert arm.scale == pytest.approx(armtraj.models.ur5().scale + np.sqrt(2) * offset, rel=1e-15)
+    lone = _quiet(lambda: armtraj.from_dh([armtraj.Revolute()], tool=T))
+    assert lone.scale == pytest.approx(np.sqrt(2) * offset, rel=1e-15)
+    np.testing.assert_allclose(lone.fk([np.pi / 2]), [-offset, offset, 0.0], rtol=1e-15)
