@@ -66,6 +66,8 @@ def nearest_rotation(R: npt.ArrayLike) -> np.ndarray:
     R = _validate.finite(_validate.array(R, "R"), "R")
     if R.ndim < 2 or R.shape[-2:] != (3, 3):
         raise ValueError(f"R must have shape (..., 3, 3), got shape {R.shape}")
+    size = np.abs(R).max(axis=(-2, -1), keepdims=True)  # k R has the nearest rotation of R (k > 0): scaled to
+    R = R / np.where(size > 0, size, 1.0)  # entries of at most 1, its determinant neither overflows nor underflows
     if np.any(np.linalg.det(R) <= 0):
         raise ValueError("R must have det R > 0 (a reflection or a singular matrix has no nearest rotation)")
     U, _, Vt = np.linalg.svd(R)

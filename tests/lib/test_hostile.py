@@ -642,3 +642,34 @@ def test_a_tool_offset_at_the_float_range_edges_sets_the_arm_scale_without_a_war
     lone = _quiet(lambda: armtraj.from_dh([armtraj.Revolute()], tool=T))
     assert lone.scale == pytest.approx(np.sqrt(2) * offset, rel=1e-15)
     np.testing.assert_allclose(lone.fk([np.pi / 2]), [-offset, offset, 0.0], rtol=1e-15)
+
+
+@pytest.mark.parametrize("k", [1e-300, 1e-150, 1e150, 1e300])
+def test_nearest_rotation_of_a_scaled_rotation_is_the_rotation(k):
+    # det(1e300 R) overflowed (a warning) and det(1e-300 R) underflowed to 0 ("a singular matrix"): k R is R, scaled
+    R = armtraj.poses.rotation_from_rotvec(np.random.default_rng(5).normal(size=(4, 3)))
+    Q = _quiet(lambda: armtraj.nearest_rotation(k * R))
+    np.testing.assert_allclose(Q, R, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(theta0=np.nan), "theta0 must be finite, got nan"),
+    (dict(thetaf=[1.0]), r"thetaf must be a scalar \(one number\)"),
+    (dict(thetaf=True), "thetaf must be a number, got True"),
+    (dict(thetaf=1e300), r"circle_trajectory: turning thetaf - theta0 = 1e\+300 rad in 1 s on a radius of 0\.1 m gives "
+                         r"accelerations beyond the float range"),
+    (dict(radius=1e306), "circle_trajectory: .* on a radius of 1e\\+306 m gives accelerations beyond the float range"),
+])
+def test_circle_trajectory_names_its_angles_and_refuses_accelerations_beyond_the_float_range(kw, message):
+    # theta0=NaN was "p0 must be finite" (the cubic's name), thetaf=1e300 evaluated to an inf acceleration with a warning
+    args = dict(radius=0.1, center=(0.0, 0.5, 0.2), t0=0.0, tf=1.0) | kw
+    with pytest.raises(ValueError, match=message):
+        _quiet(lambda: armtraj.circle_trajectory(**args))
+
+
+def test_a_huge_circle_within_the_float_range_stays_on_its_circle():
+    traj = armtraj.circle_trajectory(1e300, (0.0, 0.5, 0.2), 0.0, 1.0)
+    p, v, a = _quiet(lambda: traj.evaluate(traj.sample(51)))
+    d = (p - [0.0, 0.5, 0.2]) / 1e300
+    np.testing.assert_allclose(np.linalg.norm(d, axis=1), 1.0, rtol=1e-14)
+    assert np.isfinite(a).all() and np.abs(np.einsum("ij,ij->i", d, v / 1e300)).max() < 1e-12  # v tangent
