@@ -216,12 +216,13 @@ _MATH = {"sin": math.sin, "cos": math.cos, "sqrt": math.sqrt}
 #: The float path's one threshold (:func:`float_rows`), for the kinematics (:func:`_assemble`: poses, Jacobians) and
 #: the dynamics (:func:`armtraj._dynamics_codegen.robot_function`) alike: at most this many samples run on plain
 #: Python floats, one sample at a time, instead of on arrays. Each numpy operation costs about 0.5 us whatever its
-#: size below a few hundred samples, a float operation some 30-50 ns per sample, so the float path's time grows
-#: with the samples and the arrays' hardly does. Chosen where the two cross: measured (CPU time, medians of
-#: alternating repeats) on the UR5 and Panda URDFs and the Puma 560, the crossover lies between 20 and 32 samples
-#: for ``fk``, ``jacobian``, ``inverse_dynamics`` and ``path_torque_coefficients`` alike, with no side
-#: systematically higher; at 24 the worst of them (the Panda's torque coefficients) loses about 2 %, and every
-#: function at 4 samples runs in 0.2-0.5 of the arrays' time.
+#: size below a few hundred samples, a float operation some 30-50 ns per sample, so the float path's time grows with
+#: the samples and the arrays' hardly does. Chosen where the two cross on the arms' code: CPU time of floats over
+#: arrays (medians of paired, alternating repeats) for ``fk``, ``jacobian``, ``inverse_dynamics`` and
+#: ``path_torque_coefficients`` of the UR5 and Panda URDFs and the Puma 560 crosses 1 between 22 and 36 samples,
+#: the kinematics no lower than the dynamics; at 24 the worst of them (the UR5's torque coefficients) is about 1.09
+#: times the arrays' time, and at 4 samples every one 0.2-0.5. (The paper's 3-joint arms, a few dozen operations,
+#: cross lower: 8-14 samples for the articulated arm; the Cartesian arm's trivial code never gains: a few us.)
 FLOAT_MAX = 24
 
 _F64 = np.dtype(np.float64)
@@ -241,11 +242,12 @@ def _float_columns(values, lead, size):
     """Each value as a list of ``size`` floats (:func:`float_rows`), or None unless every value is a float (a 0-d
     float64 array counts) or a float64 array of shape ``lead``."""
     cols = []
+    flat = len(lead) == 1  # the common case: its tolist is already flat (a reshape costs as much again)
     for v in values:
         if type(v) is float:
             cols.append([v] * size)
-        elif isinstance(v, np.ndarray) and (v.dtype is _F64 or v.dtype == _F64) and v.shape == lead:
-            cols.append(v.reshape(size).tolist())
+        elif type(v) is np.ndarray and v.shape == lead and (v.dtype is _F64 or v.dtype == _F64):
+            cols.append(v.tolist() if flat else v.reshape(size).tolist())
         elif isinstance(v, float) or (isinstance(v, np.ndarray) and v.dtype == _F64 and not v.shape):
             cols.append([float(v)] * size)
         else:

@@ -1,6 +1,7 @@
 """The one lambdify (armtraj._codegen): keyed cache in memory and on disk, back ends that agree at seeded points, and
 the one float path of generated code (kinematics and dynamics alike) against the arrays' results around its threshold."""
 
+import inspect
 import math
 import shutil
 from functools import lru_cache
@@ -151,6 +152,22 @@ def _kinematics(robot, q, qd):
     return out
 
 
+def live_codegen(robot) -> dict:
+    """The namespace of the ``armtraj._codegen`` that ``robot``'s kinematics and dynamics run, to patch.
+
+    Found through the robot's own methods: pytest's doctest collection can import a second copy of a module, and
+    patching a copy that nothing runs would change nothing (a test that cannot fail). One namespace for all: the
+    kinematics (armtraj.robot, and armtraj.kinematics for the paper's arms) and the dynamics share one module.
+    """
+    cls = type(robot)
+    spaces = [cls._generated.__globals__["cached_entries"].__globals__,
+              inspect.unwrap(cls.inverse_dynamics.__globals__["robot_function"]).__globals__["_codegen"].__dict__]
+    if isinstance(robot, Manipulator):
+        spaces.append(cls.fk.__globals__["cached_entries"].__globals__)
+    assert all(space is spaces[0] for space in spaces)
+    return spaces[0]
+
+
 @pytest.mark.parametrize("size", [1, 2, 19, 20, 21, 24, 25, 100])
 @pytest.mark.parametrize("name", KINEMATIC_ARMS)
 def test_the_kinematics_on_floats_and_on_arrays_agree_around_the_threshold(name, size, monkeypatch):
@@ -158,9 +175,10 @@ def test_the_kinematics_on_floats_and_on_arrays_agree_around_the_threshold(name,
     robot = _arm(name)
     rng = np.random.default_rng([size, KINEMATIC_ARMS.index(name)])
     q, qd = rng.uniform(-3.0, 3.0, (2, size, robot.n))
-    monkeypatch.setattr(_codegen, "FLOAT_MAX", 10**6)  # floats at any count
+    live = live_codegen(robot)
+    monkeypatch.setitem(live, "FLOAT_MAX", 10**6)  # floats at any count
     floats = _kinematics(robot, q, qd)
-    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
+    monkeypatch.setitem(live, "FLOAT_MAX", 0)  # arrays at any count
     for got, want in zip(floats, _kinematics(robot, q, qd)):
         assert got.shape == want.shape and got.strides == want.strides
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
@@ -174,18 +192,19 @@ def test_the_kinematics_on_floats_and_on_arrays_agree_around_the_threshold(name,
 @pytest.mark.parametrize("name", ["ur5_urdf", "panda_urdf", "puma560"])
 def test_kinematics_and_dynamics_take_the_float_path_by_one_rule(name, monkeypatch):
     robot = _arm(name)
+    live = live_codegen(robot)
     taken = []
-    real = _codegen.float_rows
+    real = live["float_rows"]
 
     def spy(scalar, values, lead, size):
         rows = real(scalar, values, lead, size)
         taken.append(rows is not None)
         return rows
 
-    monkeypatch.setattr(_codegen, "float_rows", spy)
+    monkeypatch.setitem(live, "float_rows", spy)
     rng = np.random.default_rng(5)
-    for limit in (4, _codegen.FLOAT_MAX):
-        monkeypatch.setattr(_codegen, "FLOAT_MAX", limit)
+    for limit in (4, live["FLOAT_MAX"]):
+        monkeypatch.setitem(live, "FLOAT_MAX", limit)
         for size in (1, limit, limit + 1, 100):
             q, qd, qdd = rng.uniform(-2.0, 2.0, (3, size, robot.n))
             for call in (lambda: robot.fk(q), lambda: robot.jacobian(q), lambda: robot.inverse_dynamics(q, qd, qdd),

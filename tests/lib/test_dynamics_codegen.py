@@ -15,12 +15,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from armtraj import _codegen, models
+from armtraj import models
 from armtraj import _dynamics_codegen as gen
 from armtraj import dynamics
 from armtraj.urdf import from_urdf
 from armtraj.models import puma560
 from armtraj.robot import Revolute, Robot
+from test_codegen import live_codegen  # tests/lib: a shared helper
 
 URDF = Path(__file__).parent.parent / "data" / "urdf"
 
@@ -152,9 +153,10 @@ def test_the_dynamics_on_floats_and_on_arrays_agree_around_the_threshold(name, s
     robot, links = _dynamic_arm(name)
     rng = np.random.default_rng([size, DYNAMIC_ARMS.index(name)])
     q, qd, qdd = (rng.uniform(-2.0, 2.0, (size, robot.n)) for _ in range(3))
-    monkeypatch.setattr(_codegen, "FLOAT_MAX", 10**6)  # floats at any count
+    live = live_codegen(robot)  # the _codegen the robot runs (not a copy pytest's doctests imported)
+    monkeypatch.setitem(live, "FLOAT_MAX", 10**6)  # floats at any count
     floats = _every_dynamic(robot, links, q, qd, qdd)
-    monkeypatch.setattr(_codegen, "FLOAT_MAX", 0)  # arrays at any count
+    monkeypatch.setitem(live, "FLOAT_MAX", 0)  # arrays at any count
     for got, want in zip(floats, _every_dynamic(robot, links, q, qd, qdd)):
         assert got.shape == want.shape and got.strides == want.strides
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
