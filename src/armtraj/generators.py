@@ -462,6 +462,8 @@ def lspb_with_blend(
     """
     p0, pf = _validate.endpoints(p0, pf)
     t0, tf = _validate.time_span(t0, tf)
+    if info is not None and not isinstance(info, dict):
+        raise ValueError(f"info must be a dict of extra entries or None, got {type(info).__name__}")
     T = tf - t0
     tb = _validate.scalar(blend_time, "blend_time")
     if not 0 < tb <= T / 2 * (1 + TIME_TOL):

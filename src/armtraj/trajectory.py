@@ -232,6 +232,8 @@ class Trajectory(TrajectoryLike):
         ``finite=True`` says the caller has checked the coefficients already;
         ``widths`` (one per segment) keeps each segment's own degree + 1.
         """
+        if type(method) is not str:  # (a generator's own name, or the user's label)
+            raise ValueError(f"method must be a string (a label for the motion), got {type(method).__name__} {method!r:.40}")
         if not finite and not np.isfinite(coef).all():
             raise ValueError(
                 f"{method}: the polynomial coefficients overflow for these inputs (a value beyond the float "

@@ -673,3 +673,22 @@ def test_a_huge_circle_within_the_float_range_stays_on_its_circle():
     d = (p - [0.0, 0.5, 0.2]) / 1e300
     np.testing.assert_allclose(np.linalg.norm(d, axis=1), 1.0, rtol=1e-14)
     assert np.isfinite(a).all() and np.abs(np.einsum("ij,ij->i", d, v / 1e300)).max() < 1e-12  # v tangent
+
+
+@pytest.mark.parametrize("call", [
+    lambda: armtraj.lspb_with_blend([0.0], [1.0], 1.0, 0.3, method=3),
+    lambda: armtraj.Trajectory.from_ppoly(armtraj.cubic([0.0], [1.0], 1.0).to_ppoly(), method=None),
+    lambda: armtraj.trajectory.piecewise([(0.0, 1.0, [[1.0, 0.0]], 0.0)], method=b"line"),
+])
+def test_a_motion_label_must_be_a_string(call):
+    # lspb_with_blend(..., method=3) made a Trajectory whose method was the int 3 (the generators' fast path skipped it)
+    with pytest.raises(ValueError, match="method must be a string"):
+        call()
+
+
+def test_lspb_with_blend_info_must_be_a_dict_and_is_kept():
+    with pytest.raises(ValueError, match="info must be a dict of extra entries or None, got list"):
+        armtraj.lspb_with_blend([0.0], [1.0], 1.0, 0.3, info=[1])
+    traj = armtraj.lspb_with_blend([0.0], [1.0], 1.0, 0.25, method="mine", info={"note": 1})
+    assert traj.method == "mine" and traj.info["note"] == 1 and traj.info["blend_time"] == 0.25
+    np.testing.assert_allclose(traj.evaluate([0.0, 1.0])[0][:, 0], [0.0, 1.0], rtol=0, atol=1e-15)
