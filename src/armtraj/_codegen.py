@@ -18,7 +18,9 @@ Python process reuses it instead of deriving and lambdifying again (deriving a
 - :func:`keyed_lambdify`, under all of them, keys the generated function by a name and
   ``build() -> (args, expr)`` derives it only on a miss;
 - :func:`scalar_function` runs a generated function on plain Python floats (``math.sqrt``,
-  small integer powers as products), for the scalar arithmetic of small problems.
+  small integer powers as products), for the scalar arithmetic of small problems;
+- :func:`float_rows` is the one rule by which a few samples (at most :data:`FLOAT_MAX`) of the
+  kinematics' and the dynamics' generated code run on plain floats instead of arrays.
 
 The cache lives in ``$ARMTRAJ_CACHE_DIR``, else ``$XDG_CACHE_HOME/armtraj``,
 else ``~/.cache/armtraj``; ``ARMTRAJ_CACHE=0`` turns it off. Every entry is

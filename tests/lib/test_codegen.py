@@ -268,7 +268,7 @@ def test_an_edit_of_the_generating_code_changes_every_cache_key(tmp_path, monkey
     copy = tmp_path / "armtraj"
     shutil.copytree(root, copy, ignore=shutil.ignore_patterns("__pycache__"))
     before = _codegen._tree_hash(copy)
-    assert before == _codegen._source_hash()
+    assert _codegen._source_hash.__wrapped__() == _codegen._tree_hash(root)  # the package's own tree, read now
     for edited in ("_codegen.py", "_dynamics_codegen.py", "symbolic/dynamics.py"):
         path = copy / edited
         text = path.read_text()
