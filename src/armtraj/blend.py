@@ -83,8 +83,12 @@ MIN_RUN_RTOL = 1e-6
 #: A blend shorter than this times the path's length is a cusp (two knots closer than :func:`armtraj.time_optimal`
 #: can put grid points between).
 MIN_PIECE_RTOL = 1e-9
-#: A waypoint closer than this times the waypoints' extent to the previous one kept is a repeat: dropped.
-REPEAT_RTOL = 1e-12
+#: A waypoint closer than this times the waypoints' extent to the previous one kept is a repeat: dropped. At 1e-12,
+#: steps of 3e-12 to 2e-11 of the extent (kept) left pieces that short between cusps one after another, and
+#: :func:`armtraj.time_optimal` found no motion on them ("the path speed must be zero on the whole interval"; 11 of
+#: 120 seeded problems with such steps); at 1e-10, none of them failed. A dropped waypoint lies within this of a kept
+#: one, below the 1e-9 of the problem's size that the deviations are promised to.
+REPEAT_RTOL = 1e-10
 #: ``s`` may lie this far (relative to the length, plus a few ulps) outside ``[0, length]`` (rounding).
 S_RTOL = 1e-9
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import armtraj
-from armtraj.blend import COLLINEAR_ANGLE, KINDS, MIN_RADIUS_RTOL, MIN_RUN_RTOL, BlendedPath, blend_through
+from armtraj.blend import COLLINEAR_ANGLE, KINDS, MIN_RADIUS_RTOL, MIN_RUN_RTOL, REPEAT_RTOL, BlendedPath, blend_through
 from draws import waypoints  # tests/fuzz/draws.py, on pytest's pythonpath (pyproject.toml)
 
 
@@ -708,3 +708,25 @@ def test_moveits_zero_acceleration_limit_on_a_moving_joint_is_refused(amax):
     # testRelevantZeroMaxAccelerationsInvalidateTrajectory: MoveIt returns an invalid trajectory; here a ValueError
     with pytest.raises(ValueError, match=r"amax"):
         time_blended(blend_through([[0.0, 0.0], [1.0, 1.0]], 0.1), [1.0, 1.0], amax)
+
+
+def test_steps_of_a_few_1e_12_between_reversals_are_repeats_and_the_path_is_timed():
+    # found trying random waypoint problems beyond the project's (steps of 1e-12 to 1e-8 of the extent): with
+    # REPEAT_RTOL = 1e-12 such steps were kept, and three cusps 3e-12 apart made time_optimal find no motion between
+    # them ("the path speed must be zero on the whole interval"); they are repeats now, dropped and said
+    for e in (3e-12, 1.6e-11, 4e-11):  # the last point within sqrt(5) e < REPEAT_RTOL of (1, 0)
+        pts = [[0.0, 0.0], [1.0, 0.0], [1.0, e], [1.0 - e, e], [1.0 - e, 2 * e]]
+        for kind in KINDS:
+            path = blend_through(pts, 0.05, kind=kind)
+            # the last point repeats the corner (1, 0): it replaces it, and the path ends on it exactly
+            assert path.dropped == (1, 2, 3) and np.array_equal(path.waypoints, np.array(pts)[[0, 4]])
+            motion = time_blended(path, [1.0, 1.0], [2.0, 2.0])
+            check_timed_blend(path, motion, np.ones(2), 2 * np.ones(2), 0.05)
+            # every waypoint given, dropped ones too, within max_deviation of the motion (up to the repeat tolerance)
+            near = np.min(np.linalg.norm(motion(dense_times(motion))[:, None, :] - np.array(pts)[None], axis=2), axis=0)
+            assert np.all(near <= 0.05 + 2 * REPEAT_RTOL * 1.0)
+    # a step above the tolerance is kept: three cusps, each a rest
+    e = 1e-8
+    path = blend_through([[0.0, 0.0], [1.0, 0.0], [1.0, e], [1.0 - e, e], [1.0 - e, 2 * e]], 0.05)
+    assert path.dropped == () and path.cusps.size == 3
+    assert len(stops(time_blended(path, [1.0, 1.0], [2.0, 2.0]))) == 3
