@@ -376,6 +376,9 @@ def joint_to_task(robot: Robot, traj: Trajectory, t: npt.ArrayLike) -> Motion:
     (2, 3)
     """
     _check_arguments(robot, traj)
+    if not getattr(traj, "evaluates_coordinates", True):  # (a PosePath's evaluate gives 4x4 poses)
+        raise ValueError(f"traj must be a joint-space motion (one coordinate per joint of {robot.name!r}), got a "
+                         f"{type(traj).__name__}, whose evaluate gives tool poses; task_to_joint maps it to joints")
     if traj.n_axes != robot.n:
         raise ValueError(f"the trajectory must have {robot.n} axes, one per joint of {robot.name!r}, got {traj.n_axes}")
     t = _validate.array(t, "t")
@@ -604,8 +607,11 @@ def redundant_path(robot: Robot, pose_path: PosePath, q0: npt.ArrayLike | None =
     if redundancy is not None and not isinstance(redundancy, Redundancy):
         raise ValueError(f"redundancy must be an armtraj.mapping.Redundancy or None, got {type(redundancy).__name__}")
     pref = (redundancy or Redundancy()).checked(robot)
-    s0 = float(pose_path.t0 if t0 is None else t0)
-    sf = float(pose_path.tf if tf is None else tf)
+    s0 = pose_path.t0 if t0 is None else _validate.scalar(t0, "t0")
+    sf = pose_path.tf if tf is None else _validate.scalar(tf, "tf")
+    if not pose_path.t0 <= s0 < sf <= pose_path.tf:
+        raise ValueError(f"t0 and tf must satisfy pose_path.t0 <= t0 < tf <= pose_path.tf = [{pose_path.t0:g}, "
+                         f"{pose_path.tf:g}] s, got t0 = {s0:g} s, tf = {sf:g} s")
     b = np.asarray(pose_path.timing.breakpoints, dtype=float)
     grid = np.unique(np.concatenate([np.linspace(s0, sf, _REDUNDANT_STEPS + 1), b[(b > s0) & (b < sf)]]))
     rate_map = RedundantMap(robot, pref)

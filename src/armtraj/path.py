@@ -61,8 +61,10 @@ class PathTrajectory(TrajectoryLike):
 
     def __init__(self, curve: Callable, dcurve: Callable, ddcurve: Callable, timing: Trajectory, n_axes: int,
                  method: str = "path"):
+        if not isinstance(method, str):
+            raise ValueError(f"method must be a string (a label for the motion), got {type(method).__name__} {method!r:.40}")
         for name, value in (("_curve", curve), ("_dcurve", dcurve), ("_ddcurve", ddcurve), ("_timing", timing),
-                            ("_n_axes", int(n_axes)), ("_method", method)):
+                            ("_n_axes", _validate.integer(n_axes, "n_axes", 1)), ("_method", method)):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name, value):
@@ -226,7 +228,7 @@ def path_trajectory(
     probe = timing(np.array([timing.t0, timing.tf]))[:, 0]
     shapes = []
     for name, f in (("curve", curve), ("dcurve", dcurve), ("ddcurve", ddcurve)):
-        out = np.asarray(f(probe), dtype=float)
+        out = _validate.array(f(probe), name)  # (text, booleans, None: refused naming the curve)
         if out.ndim != 2 or out.shape[0] != 2:
             raise ValueError(f"{name} must map theta (N,) to (N, n_axes); for N = 2 it gave shape {out.shape}")
         _validate.finite(out, name)

@@ -692,3 +692,40 @@ def test_lspb_with_blend_info_must_be_a_dict_and_is_kept():
     traj = armtraj.lspb_with_blend([0.0], [1.0], 1.0, 0.25, method="mine", info={"note": 1})
     assert traj.method == "mine" and traj.info["note"] == 1 and traj.info["blend_time"] == 0.25
     np.testing.assert_allclose(traj.evaluate([0.0, 1.0])[0][:, 0], [0.0, 1.0], rtol=0, atol=1e-15)
+
+
+def test_joint_to_task_refuses_a_pose_path_naming_traj():
+    # a PosePath of a 6-joint arm has 6 coordinates: it passed the axis count and failed as "q must have shape (..., 6)"
+    arm = armtraj.models.puma560()
+    T0 = arm.pose(np.full(6, 0.1))
+    poses = armtraj.pose_path(T0, T0, armtraj.cubic([0.0], [1.0], 1.0))
+    with pytest.raises(ValueError, match="traj must be a joint-space motion .* got a PosePath, whose evaluate gives tool poses"):
+        armtraj.joint_to_task(arm, poses, [0.0, 1.0])
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(t0=np.nan), "t0 must be finite, got nan"),
+    (dict(t0="0"), "t0 must be numeric"),
+    (dict(t0=1.5, tf=0.5), r"t0 and tf must satisfy pose_path\.t0 <= t0 < tf <= pose_path\.tf = \[0, 2\] s, got t0 = 1\.5 s"),
+    (dict(tf=3.0), r"t0 and tf must satisfy .* got t0 = 0 s, tf = 3 s"),
+])
+def test_redundant_path_checks_its_parameter_interval(kw, message):
+    # t0=NaN and tf < t0 were taken by float() as they were
+    arm = armtraj.models.panda()
+    path = armtraj.pose_path(arm.pose(np.full(7, 0.3)), arm.pose(np.full(7, 0.35)), armtraj.cubic([0.0], [1.0], 2.0))
+    with pytest.raises(ValueError, match=message):
+        armtraj.mapping.redundant_path(arm, path, **kw)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (lambda s: [["a"] * 3] * np.size(s), r"curve must be numeric \(real numbers\), got strings"),
+    (lambda s: [[None] * 3] * np.size(s), "curve must be numeric, got None inside"),
+    (lambda s: np.ones((np.size(s), 3), dtype=bool), r"curve must be numeric \(numbers, not booleans\)"),
+])
+def test_path_trajectory_names_a_curve_that_gives_no_numbers(bad, message):
+    # np.asarray(..., dtype=float) said "could not convert string to float: 'a'", without naming the curve
+    zero = lambda s: np.zeros((np.size(s), 3))  # noqa: E731
+    with pytest.raises(ValueError, match=message):
+        armtraj.path_trajectory(bad, zero, zero, armtraj.cubic([0.0], [1.0], 1.0))
+    with pytest.raises(ValueError, match="method must be a string"):
+        armtraj.path_trajectory(zero, zero, zero, armtraj.cubic([0.0], [1.0], 1.0), method=3)
