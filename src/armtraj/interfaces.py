@@ -194,7 +194,8 @@ class TrajectoryLike(GeometricPath):
         The default for motions that are not piecewise polynomials in time
         (subclasses that are override this with their exact pieces): quintic
         Hermite pieces matching position, velocity and acceleration at the
-        breakpoints (where known) and at equally spaced times between them,
+        breakpoints (where known; the acceleration from each side) and at
+        equally spaced times between them,
         doubled until the position error at three interior points of every
         piece is at most ``rtol`` times the motion's size (its largest
         ``|q|`` and range, at least 1 unit of ``tiny``).
@@ -207,12 +208,16 @@ class TrajectoryLike(GeometricPath):
         Returns
         -------
         scipy.interpolate.PPoly
-            Degree 5, continuous in position, velocity and acceleration, equal
-            to the motion at every node; ``pp.fit_error`` is the largest
+            Degree 5, continuous in position and velocity, and in acceleration
+            except at the motion's breakpoints, where it takes the motion's
+            one-sided values (a time-optimal motion's ``s''`` jumps at its grid
+            times); equal to the motion at every node; ``pp.fit_error`` is the largest
             position error found at the check points (units: the quarter
             points and the middle of every piece; the error of a quintic
             Hermite piece peaks near its middle, so elsewhere it stays within
-            a few percent of this), ``pp.exact`` is ``False``.
+            a few percent of this, unless the motion's positions carry noise
+            of their own: a path through numeric IK is exact to the IK's
+            tolerance, about 1e-10 of its size), ``pp.exact`` is ``False``.
 
         Raises
         ------
@@ -228,7 +233,13 @@ class TrajectoryLike(GeometricPath):
         while True:
             t = np.unique(np.concatenate([np.linspace(a, b, per + 1) for a, b in zip(knots[:-1], knots[1:])]))
             q, qd, qdd = self._motion(t)
-            pp = PPoly.from_bernstein_basis(BPoly(quintic_hermite_bernstein(t, q, qd, qdd), t, extrapolate=False))
+            qdd_end = qdd[1:]  # each piece's acceleration at its right end: one-sided at a breakpoint, where it may jump
+            at_knot = np.flatnonzero(np.isin(t[1:-1], knots[1:-1]))
+            if at_knot.size:
+                qdd_end = qdd_end.copy()
+                qdd_end[at_knot] = self._motion(np.nextafter(t[1:-1][at_knot], -np.inf))[2]
+            coef = quintic_hermite_bernstein(t, q, qd, qdd, qdd_end)
+            pp = PPoly.from_bernstein_basis(BPoly(coef, t, extrapolate=False))
             check = (t[:-1, None] + np.diff(t)[:, None] * np.array([0.25, 0.5, 0.75])).ravel()
             exact = self._motion(check)[0]
             err = float(np.abs(pp(check) - exact).max())
@@ -401,8 +412,13 @@ def as_path(path: Any, name: str = "path") -> GeometricPath:
     return wrapped
 
 
-def quintic_hermite_bernstein(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+def quintic_hermite_bernstein(
+    t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, qdd_end: np.ndarray | None = None
+) -> np.ndarray:
     """Bernstein coefficients ``(6, N - 1, n)`` of the quintic Hermite pieces through ``(q, qd, qdd)`` at ``t``.
+
+    ``qdd_end`` ``(N - 1, n)``, if given, is each piece's second derivative at its right end (where it differs
+    from ``qdd`` of that node: a jump there); by default ``qdd[1:]``, so the pieces join with continuous ``qdd``.
 
     The piece on ``[t_i, t_i+1]`` (width ``h``) matches value, first and second
     derivative at both ends: ``b0 = q_i``, ``b1 = b0 + h qd_i / 5``,
@@ -423,5 +439,5 @@ def quintic_hermite_bernstein(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd:
     b1 = b0 + h * qd[:-1] / 5.0
     b4 = b5 - h * qd[1:] / 5.0
     b2 = 2.0 * b1 - b0 + h * h * qdd[:-1] / 20.0
-    b3 = 2.0 * b4 - b5 + h * h * qdd[1:] / 20.0
+    b3 = 2.0 * b4 - b5 + h * h * (qdd[1:] if qdd_end is None else qdd_end) / 20.0
     return np.stack([b0, b1, b2, b3, b4, b5])

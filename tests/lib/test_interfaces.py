@@ -321,6 +321,44 @@ def test_the_fit_pieces_are_scipys_quintic_hermite_pieces_built_at_once(seed):
         np.testing.assert_allclose(np.array(right), y[1:], rtol=0, atol=tol)  # at its right end
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_the_fit_pieces_take_one_sided_accelerations_at_the_right_ends(seed):
+    """With ``qdd_end`` every piece ends with its own curvature (a jump where it differs from the next piece's
+    start), as BPoly.from_derivatives builds each interval from its own end values; value and slope still join."""
+    from scipy.interpolate import BPoly
+
+    from armtraj.interfaces import quintic_hermite_bernstein
+
+    rng = np.random.default_rng(seed)
+    t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.2, 2.0, int(rng.integers(1, 20))))]) * 10.0 ** rng.uniform(-3, 3)
+    n = int(rng.integers(1, 5))
+    q, qd, qdd = (rng.normal(size=(t.size, n)) for _ in range(3))
+    qdd_end = rng.normal(size=(t.size - 1, n))
+    ours = BPoly(quintic_hermite_bernstein(t, q, qd, qdd, qdd_end), t)
+    for i in range(t.size - 1):
+        own = BPoly.from_derivatives(t[i:i + 2], np.stack([np.stack([q[i], qd[i], qdd[i]]),
+                                                            np.stack([q[i + 1], qd[i + 1], qdd_end[i]])]))
+        np.testing.assert_allclose(ours.c[:, i], own.c[:, 0], rtol=0, atol=1e-13 * max(np.abs(own.c).max(), 1.0))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_fitted_time_optimal_motion_has_its_acceleration_jumps(seed):
+    # along circular blends the motion is not polynomial in time (fitted), and s'' jumps at every grid time: the fit
+    # takes the acceleration from each side there (matching one value at each node, it converged as h^2 only and
+    # 2**16 pieces did not reach 1e-9 of the size)
+    rng = np.random.default_rng(seed)
+    path = armtraj.blend_through(np.cumsum(rng.uniform(-1, 1, (6, 3)), axis=0), 0.2)
+    m = armtraj.time_optimal(path, np.ones(3), 2 * np.ones(3))
+    pp = m.to_ppoly()
+    assert not pp.exact and pp.fit_error <= 1e-9 * _size(m(np.linspace(m.t0, m.tf, 101)))
+    inner = m.breakpoints[1:-1]
+    assert pp.x.size - 1 <= 8 * m.breakpoints.size  # the first level: a few pieces per grid interval
+    for side in (-np.inf, np.inf):
+        at = np.nextafter(inner, side)
+        want = m.evaluate(at)[2]
+        np.testing.assert_allclose(pp.derivative(2)(at), want, rtol=0, atol=1e-6 * _size(want))
+
+
 @pytest.mark.parametrize("seed", range(3))
 def test_a_toppra_path_is_read_as_a_path_and_timed_as_the_same_scipy_spline(seed):
     # the README: toppra paths are read as a GeometricPath by as_path, and time_optimal takes them
@@ -464,17 +502,10 @@ def _built(builder, seed):
     return out if isinstance(out, tuple) else (out, None)
 
 
-#: A known defect, kept visible: the time-optimal motion along a circular blend (not polynomial in s, so fitted) has
-#: s'' jumping at every grid time, while the fit matches one q'' at each node; its error shrinks as h^2 only, and
-#: 2**16 pieces do not reach 1e-9 (error 6e-9 to 2e-8 of the size on these seeds). Not fixed this session.
-FIT_FAILS = pytest.mark.xfail(strict=True, raises=ValueError, reason="to_ppoly's fit across the jumps of s''")
-
-
 def _whole_job_cases():
     for b in MOTIONS + RESULTS:
         for seed in (0,) if b in SLOW or b in MOTIONS else (0, 1):  # MOTIONS run on 5 seeds above
-            marks = FIT_FAILS if b is blend_circular_timed else ()
-            yield pytest.param(b, seed, id=f"{b.__name__}-{seed}", marks=marks)
+            yield pytest.param(b, seed, id=f"{b.__name__}-{seed}")
 
 
 def _dense(m, n=4001):
@@ -507,6 +538,18 @@ EPS = np.finfo(float).eps
 #: every piece) miss the error's peak where it lies off the middle; on the time-optimal motions along IK paths
 #: here it lies at 0.6 of the piece, about 11 % above the stated value (to_ppoly's docstring says a few percent).
 FIT_DENSE = 1.2
+#: and the rounding of a fit's values where its error is at rounding level itself (a circular blend's fit reaches
+#: 1e-14 of the size): PPoly's power-basis pieces, converted from Bernstein coefficients, evaluated at offsets t - x_i
+FIT_ROUND = 16 * EPS
+
+
+def _fit_bound(pp, q):
+    """How far a fitted ``pp`` may be from the motion ``q`` between its check points: within ``FIT_DENSE`` of its
+    stated error, or of the rtol it promises where it stated less (a path through numeric IK is exact to the IK's
+    tolerance only, ~1e-10 of the size: where the fit's error is that small, this noise is the error), plus rounding."""
+    from armtraj.interfaces import FIT_RTOL
+
+    return FIT_DENSE * max(pp.fit_error, FIT_RTOL * _size(q)) + FIT_ROUND * _size(q)
 
 
 def _check_limits_report(m, lim, t, q, qd, qdd, s):
@@ -609,7 +652,7 @@ def test_the_whole_job(builder, seed, tmp_path):
     np.testing.assert_array_equal(pp.x[[0, -1]], [m.t0, m.tf])
     for times, want in ((s.t, s.q), (t, q)):
         err = float(np.abs(pp(times) - want).max())
-        assert err <= (EXACT_RTOL * _size(want) if pp.exact else FIT_DENSE * pp.fit_error + 4 * EPS * _size(want))
+        assert err <= (EXACT_RTOL * _size(want) if pp.exact else _fit_bound(pp, want))
     if pp.exact:
         np.testing.assert_allclose(pp.derivative()(s.t), s.qd, rtol=0, atol=1e-9 * (_size(s.qd) + _size(s.q)))
     _check_exports(s, tmp_path)
@@ -619,7 +662,7 @@ def test_the_whole_job(builder, seed, tmp_path):
     x, v, a = m._motion(m.tf)
     both = armtraj.concatenate([m, armtraj.quintic(x, x + 0.1, m.tf + 1.0, t0=m.tf, v0=v, a0=a)])
     np.testing.assert_allclose(both(s.t), s.q, rtol=0,
-                               atol=(EXACT_RTOL * _size(s.q) if pp.exact else FIT_DENSE * pp.fit_error + 4 * EPS * _size(s.q)))
+                               atol=(EXACT_RTOL * _size(s.q) if pp.exact else _fit_bound(pp, s.q)))
 
 
 @pytest.mark.parametrize("robot", ["ur5", "panda", "articulated"])
