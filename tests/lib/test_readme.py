@@ -171,3 +171,24 @@ def test_every_dotted_armtraj_name_in_the_readme_is_there():
                 importlib.import_module(".".join(parts[: i + 1]))  # a submodule not imported yet
             assert hasattr(obj, part), f"the README names {name}, but {'.'.join(parts[:i])} has no {part!r}"
             obj = getattr(obj, part)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_check_motion_takes_continuity_2_for_motions_whose_acceleration_jumps(seed):
+    """The README: check_motion checks q, qd and qdd continuity by default, and continuity=2 for LSPB, splines and
+    time_optimal's motions, whose acceleration jumps: with it they pass (end states and limits too), without it the
+    jump is reported."""
+    import armtraj
+
+    rng = np.random.default_rng(seed)
+    times = np.cumsum(np.r_[0.0, rng.uniform(0.5, 2.0, 3)])
+    points = rng.normal(size=(4, 3))
+    vmax, amax = rng.uniform(0.5, 2.0, 3), rng.uniform(0.5, 2.0, 3)
+    timed = armtraj.time_optimal(armtraj.spline_through(times, points), vmax, amax)
+    p0, pf = rng.normal(size=3), rng.normal(size=3)
+    lspb = armtraj.lspb(p0, pf, 2.0, vmax=np.abs(pf - p0) / 2.0 * 1.5)
+    for move, start, target, lim in ((timed, (points[0], 0.0), (points[-1], 0.0), dict(vmax=vmax, amax=amax)),
+                                     (lspb, (p0, 0.0), (pf, 0.0), {})):
+        assert armtraj.check_motion(move, start, target, continuity=2, **lim).ok
+        strict = armtraj.check_motion(move, start, target, **lim)
+        assert not strict.ok and "acceleration jumps" in str(strict)
