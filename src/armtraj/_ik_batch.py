@@ -78,6 +78,12 @@ REFILL_FRACTION = 0.25
 NEAR_E = 1e-5
 NEAR_MARGIN = 10.0
 
+#: With ``q0``: a target gets no top-up rows (:data:`BUSY_ROWS`) while its only attempt, from ``q0``, is younger than
+#: this many iterations. A first guess near its solution (a path followed point by point) converges in two; library
+#: rows beside it would only cost (a few targets got ``BUSY_ROWS`` rows each), or, converging in the same iteration,
+#: replace its solution with another branch's. A target whose ``q0`` attempt fails restarts at once, as before.
+Q0_GRACE = 3
+
 #: Batch size from which :func:`solve_spd` factorises over the batch instead of calling LAPACK per matrix.
 CHOLESKY_MIN = 300
 
@@ -344,6 +350,7 @@ class Batch:
         self.primed = max_iter > 1
         self.lib_B = tables.library_posejac if self.primed else None
         self.mu_1 = max(MU0 * 0.5, 1e-6)  # mu after a first evaluation (an accepted one)
+        self.rounds, self.grace = 0, (Q0_GRACE if q0 is not None else 0)  # iterations done; Q0_GRACE with q0
 
     def converged(self, e2: np.ndarray, cos: np.ndarray | None) -> np.ndarray:
         """Rows whose squared errors ``e2`` are within the margin (a pose also needs ``cos`` of its angle > 0)."""
@@ -415,6 +422,7 @@ class Batch:
         if any_fresh:
             rows.Eref = np.where(fresh, rows.E, rows.Eref)
         rows.age += 1
+        self.rounds += 1
         conv = better & self.converged(e2, cos)  # (a rejected row's e2 is of its trial: conv is False there)
         fail = ~conv & ((~better & (rows.mu > 1e8)) | (rows.age >= self.max_iter))
         check = (rows.age % STALL_AGE == 0) & ~conv
@@ -491,6 +499,8 @@ class Batch:
         active = np.bincount(rows.tid, minlength=self.m)[open_t]
         fill = min(PARALLEL_SEEDS, BUSY_ROWS // open_t.size)
         add = np.where(active == 0, max(RESTART_SEEDS, fill), np.maximum(fill - active, 0))
+        if self.rounds < self.grace:  # still on the q0 attempt: no top-ups yet (Q0_GRACE)
+            add[(active > 0) & (self.attempts[open_t] == 1)] = 0
         add = np.minimum(add, self.budget - self.attempts[open_t])
         if not (active == 0).any() and add.sum() < REFILL_FRACTION * width:
             return  # top-ups alone wait until they are worth a refill

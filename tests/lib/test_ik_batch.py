@@ -68,3 +68,21 @@ def test_seed_ranks_from_lazy_distances_equal_the_eager_ones():
     assert len(calls) == 1
     np.testing.assert_array_equal(later.rank, eager.rank)
     np.testing.assert_array_equal(later.rank[:, :5], np.argsort(D, axis=1, kind="stable")[:, :5])
+
+
+def test_first_guesses_near_their_solutions_need_no_other_seeds_in_a_small_batch():
+    """Targets seeded with ``q0`` near their solutions (a path followed point by point): a small batch solves each
+    from its ``q0`` alone (no rows from the library beside it: ``Q0_GRACE``), on its branch, and gives the same
+    joint vectors as each target solved on its own."""
+    robot = models.ur5()
+    rng = np.random.default_rng(9)
+    q = rng.uniform(-2.0, 2.0, (12, 6))
+    T = robot.pose(q)
+    q0 = q + rng.normal(0.0, 1e-3, q.shape)
+    res = robot.ik_solve(T, q0=q0)
+    assert res.success.all()
+    np.testing.assert_array_equal(res.searches, 1)
+    np.testing.assert_allclose(res.q, q, atol=1e-8)
+    for k in range(0, 12, 4):
+        alone = robot.ik_solve(T[k:k + 1], q0=q0[k:k + 1])
+        np.testing.assert_array_equal(alone.q[0], res.q[k])

@@ -123,3 +123,31 @@ def test_pose_measure_decides_the_threshold_as_the_svd_does(robot):
     assert np.all(got <= exact * (1 + 1e-12))
     low = got < 2 * tol
     np.testing.assert_array_equal(got[low], exact[low])
+
+
+def test_a_numeric_ik_path_is_continuous_or_refused_where_its_branch_ends():
+    """Seeded random pose lines of the Puma 560 (its position limits kept) through its numeric IK: the joint path
+    is either continuous on 4001 samples (no step beyond twice ``max |q'|`` times the spacing) or refused (the IK
+    fails, or the branch followed ends: then naming ``s`` and, where it runs into a position limit, the joint);
+    never a path that jumps to another branch (3 of these 17 did, by up to pi, before the IK's solutions were
+    checked against the branch followed)."""
+    puma = armtraj.models.puma560()
+    refused, smooth = [], 0
+    for seed in range(17):
+        rng = np.random.default_rng(seed)
+        q0 = 0.8 * rng.uniform(puma.qlim[:, 0], puma.qlim[:, 1])
+        pose = armtraj.pose_path(puma.pose(q0), puma.pose(q0 + rng.uniform(-0.8, 0.8, 6)),
+                                 path_geometry.straight_path([0.0], [1.0]))
+        try:
+            q, dq, _ = path_geometry.joint_path(puma, pose).evaluate(np.linspace(0.0, 1.0, 4001))
+        except path_geometry.PathError as exc:  # no branch within the limits at all, or the one followed ends
+            assert "the IK fails" in str(exc) or "cannot be followed on one IK branch" in str(exc)
+            if "one IK branch" in str(exc):
+                assert 0.0 < exc.s < 1.0
+                refused.append(str(exc))
+            continue
+        step = np.abs(np.diff(q, axis=0)).max(axis=1)
+        assert np.all(step <= 2 * np.abs(dq).max() / 4000)
+        smooth += 1
+    assert len(refused) >= 2 and smooth >= 10
+    assert any("position limit" in m for m in refused)

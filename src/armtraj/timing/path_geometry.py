@@ -234,16 +234,22 @@ class JointPath(GeometricPath):
         return np.asarray([self.t0, self.tf] if b is None else b, dtype=float)
 
     def _ik(self, x, s):
-        """Joint vectors at task samples ``x`` (parameters ``s``); a refusal names the first ``s`` refused."""
+        """Joint vectors at task samples ``x`` (parameters ``s``); a refusal names the first ``s`` refused, and so
+        does a numeric IK's solution on another branch than the one followed (:func:`_check_branch`)."""
         def ik(k):
             q0 = None
             if self._seed is not None:  # a numeric IK, seeded on the branch continuous along the path
                 s_ref, q_ref = self._seed
                 q0 = np.stack([np.interp(s[k], s_ref, q_ref[:, j]) for j in range(q_ref.shape[1])], axis=-1)
-            return np.asarray(self.kind.ik(self.robot, x[k], q0, self.elbow), dtype=float)
+            q = np.asarray(self.kind.ik(self.robot, x[k], q0, self.elbow), dtype=float)
+            if q0 is not None:
+                _check_branch(self.robot, q, q0, s[k], "the branch followed from the start")
+            return q
 
         try:
             return ik(slice(None))
+        except PathError:  # a jump to another branch, named where it is
+            raise
         except ValueError as exc:  # locate the first sample the IK refuses
             for k in range(len(x)):
                 try:
@@ -407,7 +413,10 @@ def joint_path(robot: Robot, task_path: Any, elbow: str | None = None, redundanc
     ------
     ValueError
         A robot or task path that do not fit each other (saying what would);
-        a path point the IK cannot reach (a :class:`PathError` naming ``s``).
+        a path point the IK cannot reach (a :class:`PathError` naming ``s``); for
+        a numeric IK, a path whose branch through the start ends inside it (its IK
+        then finds only another branch, or the branch runs into a position limit:
+        the joint path would jump; a :class:`PathError` naming ``s`` and the joint).
 
     >>> import armtraj
     >>> arm = armtraj.articulated()
@@ -479,4 +488,31 @@ def _continuation(robot, task_path, kind, s0, sf):
         q_ref = np.asarray(kind.ik(robot, x, pred, None), dtype=float)
     except ValueError as exc:
         raise PathError(f"the IK fails along the path between s = {s0:.6g} and {sf:.6g}: {exc}", 0, s0) from exc
+    _check_branch(robot, q_ref, pred, s_ref, "the branch integrated from the start")
     return s_ref, q_ref
+
+
+#: A numeric IK's solution farther than this from its first guess on the branch followed (rad; prismatic joints in
+#: units of the arm's size) is on another branch, or a whole turn away (moved into the position limits): the joint
+#: path would jump there.
+BRANCH_JUMP = 0.1
+
+
+def _check_branch(robot, q, guess, s, what):
+    """Refuse IK solutions ``q`` ``(N, n)`` that left the branch of their first guesses ``guess`` (a jump of the
+    joint path), naming the first ``s`` and saying why the branch followed was given up where it can tell."""
+    d = q - guess
+    far = np.abs(d / robot._unit_scales()).max(axis=1) > BRANCH_JUMP
+    if not far.any():
+        return
+    k = int(far.argmax())
+    lo, hi = np.asarray(robot.qlim, dtype=float).T
+    near = np.minimum(guess[k] - lo, hi - guess[k]) / robot._unit_scales()  # the followed branch's room to its limits
+    j = int(np.argmin(near))
+    why = (f"the branch followed reaches joint {j + 1}'s position limit there (q = {guess[k, j]:.4g}, limits "
+           f"[{lo[j]:.4g}, {hi[j]:.4g}])" if near[j] < BRANCH_JUMP else "the IK found only another solution there")
+    raise PathError(
+        f"the path cannot be followed on one IK branch: at s = {s[k]:.6g} the IK's solution is "
+        f"{np.abs(d[k]).max():.3g} from {what} (another branch: the joint path would jump); {why}. Start from another "
+        f"posture (a different first pose or the robot's other branch), shorten the path, or widen the limits", k,
+        float(s[k]))
