@@ -254,6 +254,19 @@ def nonnegative(value, name: str) -> float:
     return v
 
 
+def choice(value, name: str, options: tuple, why: str = ""):
+    """``value`` if it is one of ``options`` (strings, or ints), else ``ValueError`` naming ``name`` and listing them.
+
+    Compared by type first: an array is refused as such (``value in options`` would ask numpy for an ambiguous
+    truth value), ``True`` is not ``1`` and ``1 + 0j`` is not ``1``; ``why`` explains the options in the message.
+    """
+    kind = type(options[0])
+    typed = isinstance(value, str) if kind is str else type(value) is int or isinstance(value, np.integer)
+    if typed and value in options:
+        return kind(value)
+    raise ValueError(f"{name} must be one of {options}{why}, got {value!r:.60}")
+
+
 def flag(value, name: str) -> bool:
     """``True`` or ``False`` (numpy's bools too); anything else is refused, not read as truthy."""
     if not isinstance(value, (bool, np.bool_)):

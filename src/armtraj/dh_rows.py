@@ -274,9 +274,8 @@ def check_rows(rows: Sequence[Revolute | Prismatic | AxisJoint]) -> tuple:
 
 def check_convention(convention: str, rows: tuple) -> str:
     """``convention`` if it is one of :data:`CONVENTIONS` (``"standard"`` for axis joints), else ``ValueError``."""
-    if convention not in CONVENTIONS:
-        raise ValueError(f"convention must be one of {list(CONVENTIONS)} (standard: Spong's A_i = Rz Tz Tx Rx; "
-                         f"modified: Craig's A_i = Rx Tx Rz Tz), got {convention!r}")
+    convention = _validate.choice(convention, "convention", list(CONVENTIONS), " (standard: Spong's A_i = Rz Tz Tx Rx; "
+                                  "modified: Craig's A_i = Rx Tx Rz Tz)")
     if convention != "standard" and isinstance(rows[0], AxisJoint):
         raise ValueError(f"convention={convention!r} is for DH rows; AxisJoint rows carry their own frames (leave "
                          "convention at 'standard')")

@@ -447,9 +447,7 @@ class Manipulator(Robot):
         return self._forms.origins_num(*self._joint_columns(q), *self.lengths)
 
     def _elbow(self, elbow):
-        if elbow not in ELBOWS:
-            raise ValueError(f"elbow must be one of {ELBOWS}, got {elbow!r}")
-        return elbow
+        return _validate.choice(elbow, "elbow", ELBOWS)
 
     def reachable(self, x: npt.ArrayLike) -> np.ndarray:
         """Boolean ``(...)``: which points of ``x`` ``(..., 3)`` the arm can reach.

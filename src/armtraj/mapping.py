@@ -42,8 +42,7 @@ Motion = Samples
 
 def sample(traj: Trajectory, t, space: str) -> Motion:
     """The trajectory itself, sampled at ``t``, labelled with the ``space`` it was planned in."""
-    if space not in ("joint", "task"):
-        raise ValueError(f"space must be 'joint' or 'task', got {space!r}")
+    space = _validate.choice(space, "space", ("joint", "task"))
     t = _validate.array(t, "t")
     return Samples(t, *traj.evaluate(t), space=space)
 

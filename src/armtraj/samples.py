@@ -86,8 +86,7 @@ class Samples:
 
     def __post_init__(self):
         t0, space = self.t0, self.space
-        if space not in SPACES:
-            raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+        space = _validate.choice(space, "space", SPACES)
         t = _validate.finite(_validate.array(self.t, "t"), "t")
         if t.ndim != 1:
             raise ValueError(f"t must be 1-D (one time per sample), got shape {t.shape}")

@@ -729,3 +729,27 @@ def test_path_trajectory_names_a_curve_that_gives_no_numbers(bad, message):
         armtraj.path_trajectory(bad, zero, zero, armtraj.cubic([0.0], [1.0], 1.0))
     with pytest.raises(ValueError, match="method must be a string"):
         armtraj.path_trajectory(zero, zero, zero, armtraj.cubic([0.0], [1.0], 1.0), method=3)
+
+
+_TRAJ = armtraj.cubic([0.0], [1.0], 1.0)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: armtraj.check_motion(_TRAJ, continuity=np.True_), r"continuity must be one of \(0, 1, 2, 3\)"),
+    (lambda: armtraj.check_motion(_TRAJ, continuity=1 + 0j), r"continuity must be one of \(0, 1, 2, 3\)"),
+    (lambda: armtraj.check_motion(_TRAJ, continuity=np.array([1, 2])), r"continuity must be one of \(0, 1, 2, 3\)"),
+    (lambda: armtraj.from_dh([armtraj.Revolute(a=1.0)], convention=np.array([1.0, 2.0])), "convention must be one of"),
+    (lambda: armtraj.articulated().ik([0.2, 0.1, 0.4], elbow=np.array(["up"])), r"elbow must be one of \('down', 'up'\)"),
+    (lambda: armtraj.Samples([0.0], [0.0], [0.0], [0.0], space=np.array([])), r"space must be one of \('joint', 'task'\)"),
+])
+def test_a_choice_given_an_array_or_a_lookalike_names_the_argument(call, message):
+    # np.True_ and 1 + 0j passed `continuity in (0, 1, 2, 3)`; arrays raised numpy's "truth value ... is ambiguous"
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_numpy_strings_and_integers_are_choices_as_they_are():
+    arm = armtraj.articulated()
+    x = [0.2, 0.1, 0.4]
+    np.testing.assert_array_equal(arm.ik(x, elbow=np.str_("up")), arm.ik(x, elbow="up"))
+    assert armtraj.check_motion(_TRAJ, continuity=np.int64(2), vmax=2.0).failures == ()

@@ -139,3 +139,22 @@ def test_bounds_refuse_the_infinity_that_allows_no_position(lower, bad):
         _validate.bounds([0.0, bad], name, 2, lower=lower)
     assert _validate.bounds([0.0, -bad], name, 2, lower=lower).tolist() == [0.0, -bad]  # the open side
     assert _validate.bounds(bad, name, 2).tolist() == [bad, bad]  # lower=None: either, as before
+
+
+@pytest.mark.parametrize("value", [np.array(["up"]), np.array([]), np.zeros((2, 2)), True, 1, None, b"up", "Up"])
+def test_choice_refuses_anything_but_one_of_its_strings_naming_the_argument(value):
+    # an array went into `value in options` and numpy raised "The truth value of an array ... is ambiguous"
+    with pytest.raises(ValueError, match=r"elbow must be one of \('down', 'up'\), got "):
+        _validate.choice(value, "elbow", ("down", "up"))
+
+
+@pytest.mark.parametrize("value", [True, np.True_, 1.0, 1 + 0j, np.array(1), "1", np.array([1, 2])])
+def test_choice_of_integers_takes_integers_only(value):
+    with pytest.raises(ValueError, match=r"continuity must be one of \(0, 1, 2, 3\) \(p, v, a\), got "):
+        _validate.choice(value, "continuity", (0, 1, 2, 3), " (p, v, a)")
+
+
+def test_choice_gives_back_plain_python_values():
+    assert type(_validate.choice(np.str_("up"), "elbow", ("down", "up"))) is str
+    assert _validate.choice(np.int64(2), "continuity", (0, 1, 2, 3)) == 2
+    assert type(_validate.choice(np.int64(2), "continuity", (0, 1, 2, 3))) is int

@@ -185,8 +185,7 @@ def check_motion(
     start, target = _state(start, "start", n), _state(target, "target", n)
     state_rtol = _validate.nonnegative(state_rtol, "state_rtol")
     limit_rtol = _validate.nonnegative(limit_rtol, "limit_rtol")
-    if isinstance(continuity, bool) or continuity not in (0, 1, 2, 3):
-        raise ValueError(f"continuity must be 0, 1, 2 or 3 (how many of p, v, a must be continuous), got {continuity!r}")
+    continuity = _validate.choice(continuity, "continuity", (0, 1, 2, 3), " (how many of p, v, a must be continuous)")
     rate_limits = np.array([np.full(n, np.inf) if chosen[name] is None
                             else _validate.per_axis(chosen[name], name, n, allow_inf=True)
                             for name in ("vmax", "amax", "jmax")])
