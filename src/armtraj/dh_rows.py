@@ -258,8 +258,8 @@ _ENTRIES = ("theta", "d", "a", "alpha", "offset")
 def check_rows(rows: Sequence[Revolute | Prismatic | AxisJoint]) -> tuple:
     """``rows`` as a tuple of at least one :class:`Revolute` / :class:`Prismatic` / :class:`AxisJoint`, or ``ValueError``
     naming the bad one (DH rows and axis joints are not mixed: a table is one or the other)."""
-    if rows is None or isinstance(rows, (str, bytes)) or not hasattr(rows, "__iter__"):
-        raise ValueError(f"rows must be a sequence of armtraj.Revolute / armtraj.Prismatic, got {rows!r}")
+    if rows is None or isinstance(rows, (str, bytes)) or not hasattr(rows, "__iter__") or getattr(rows, "ndim", 1) == 0:
+        raise ValueError(f"rows must be a sequence of armtraj.Revolute / armtraj.Prismatic, got {rows!r:.60}")
     rows = tuple(rows)
     if not rows:
         raise ValueError("rows must hold at least one joint (armtraj.Revolute or armtraj.Prismatic)")

@@ -374,9 +374,12 @@ def _too_slow(i, v, a, b, duration, need):
     for name, x in (("p0", a), ("pf", b)):
         if not math.isfinite(x):
             raise ValueError(f"{name} must be finite, got {x} at index {i}")
-    if not math.isfinite(need):
+    if not math.isfinite(b - a):
         raise ValueError(f"pf - p0 overflows the float range on axis {i} (from {a:g} to {b:g}); give the positions "
                          f"in a larger unit")
+    if not math.isfinite(need):
+        raise ValueError(f"|pf - p0| / (tf - t0) overflows the float range on axis {i} ({abs(b - a):g} in "
+                         f"{duration:g} s); give the times in a larger unit or the positions in a smaller one")
     raise ValueError(
         f"vmax is too small on axis {i}: {v:g} cannot cover |pf - p0| = {abs(b - a):g} in "
         f"{duration:g} s; the smallest feasible vmax is just above |pf - p0| / (tf - t0) = {need:.6g} "

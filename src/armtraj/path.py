@@ -342,12 +342,12 @@ def circle_trajectory(radius: float, center: npt.ArrayLike, t0: float, tf: float
     ([0.0, 0.094248, 0.0], 0.094248)
     """
     theta0, thetaf = _validate.scalar(theta0, "theta0"), _validate.scalar(thetaf, "thetaf")  # (not "p0", "pf")
-    timing = cubic([theta0], [thetaf], tf=tf, t0=t0)
-    curves = circle(radius, center)
-    rate = 1.5 * abs(thetaf - theta0) / timing.duration  # the cubic's peak rate; its peak rate of change 4 rate / T
-    if not radius * max(rate * rate, 4 * rate / timing.duration) < 1e307:
+    radius = _validate.positive(radius, "radius")
+    t0, tf = _validate.time_span(t0, tf)
+    rate = 1.5 * abs(thetaf - theta0) / (tf - t0)  # the cubic's peak rate; its peak rate of change 4 rate / T
+    if not radius * max(rate * rate, 4 * rate / (tf - t0)) < 1e307:
         raise ValueError(
-            f"circle_trajectory: turning thetaf - theta0 = {thetaf - theta0:.3g} rad in {timing.duration:.3g} s on a "
+            f"circle_trajectory: turning thetaf - theta0 = {thetaf - theta0:.3g} rad in {tf - t0:.3g} s on a "
             f"radius of {radius:.3g} m gives accelerations beyond the float range; give fewer turns or a longer time"
         )
-    return path_trajectory(*curves, timing, method="circle")
+    return path_trajectory(*circle(radius, center), cubic([theta0], [thetaf], tf=tf, t0=t0), method="circle")

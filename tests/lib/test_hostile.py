@@ -753,3 +753,34 @@ def test_numpy_strings_and_integers_are_choices_as_they_are():
     x = [0.2, 0.1, 0.4]
     np.testing.assert_array_equal(arm.ik(x, elbow=np.str_("up")), arm.ik(x, elbow="up"))
     assert armtraj.check_motion(_TRAJ, continuity=np.int64(2), vmax=2.0).failures == ()
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: armtraj.from_dh(np.array(1.0)), r"rows must be a sequence of armtraj\.Revolute / armtraj\.Prismatic, got array\(1\.\)"),
+    (lambda: armtraj.scurve([0.0], [1.0], 1.0, 1.0, 1.0, min_duration=10**400), "min_duration must be None or a finite number"),
+    (lambda: armtraj.Limits(q_min=[0.0, 0.0], n_axes=1), "Limits: q_min has 2 entries but n_axes is 1"),
+    (lambda: armtraj.lspb([0.0], [1.0], 5e-324, 1e300), r"\|pf - p0\| / \(tf - t0\) overflows the float range on axis 0"),
+    (lambda: armtraj.circle_trajectory(0.1, (0, 0.5, 0.2), 0.0, 1.0, theta0=1.7e308, thetaf=-1.7e308),
+     "circle_trajectory: turning thetaf - theta0 = -inf rad"),
+])
+def test_more_edges_of_the_float_range_say_what_is_wrong(call, message):
+    # from_dh(np.array(1.0)): "iteration over a 0-d array" (TypeError); min_duration=10**400: int()'s OverflowError;
+    # lspb over 5e-324 s: "pf - p0 overflows" for a move of 1; circle: the cubic's "p0"
+    with pytest.raises(ValueError, match=message):
+        _quiet(call)
+
+
+def test_check_motion_at_tiny_limits_and_huge_tolerances_is_warning_free_and_right():
+    traj = armtraj.spline_through([0.0, 1.0, 2.0], [[0.0], [10.0], [0.0]])
+    tiny = _quiet(lambda: armtraj.check_motion(traj, vmax=5e-324))
+    assert tiny.failures and "(ratio inf)" in tiny.failures[0]
+    assert _quiet(lambda: armtraj.check_motion(traj, vmax=1.0, q_min=-1.0, q_max=1.0, limit_rtol=1.7e308)).failures == ()
+    assert _quiet(lambda: armtraj.check_motion(traj, start=([1.0],), state_rtol=1.7e308)).failures == ()
+    far = _quiet(lambda: armtraj.check_motion(traj, start=([1.7e308],)))
+    assert far.start_error[0] == pytest.approx(1.7e308, rel=1e-12) and far.failures
+
+
+def test_a_numpy_float32_radius_is_its_value():
+    traj = _quiet(lambda: armtraj.circle_trajectory(np.float32(0.5), (0.0, 0.5, 0.2), 0.0, 1.0))
+    p = traj(traj.sample(9))
+    np.testing.assert_allclose(np.linalg.norm(p - [0.0, 0.5, 0.2], axis=1), 0.5, rtol=1e-15)

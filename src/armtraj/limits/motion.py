@@ -197,14 +197,16 @@ def check_motion(
     end_error = _boundary_failures(target, [e[1] for e in ends], "end", scale, state_rtol, failures)
     jumps = _jump_failures(traj, sides, continuity, scale, state_rtol, failures)
     for k in range(3):
-        over = peaks[k + 1] > rate_limits[k] * (1 + limit_rtol)
+        with np.errstate(over="ignore"):  # a bound beyond the float range is inf: nothing exceeds it
+            over = peaks[k + 1] > rate_limits[k] * (1 + limit_rtol)
+            ratios = peaks[k + 1] / rate_limits[k]  # (for the message: a tiny limit's ratio may be inf)
         for axis in np.flatnonzero(over):
             failures.append(
                 f"{_QUANTITIES[k + 1]} limit exceeded on axis {axis}: peak {peaks[k + 1][axis]:.6g} against "
-                f"{rate_limits[k][axis]:.6g} (ratio {peaks[k + 1][axis] / rate_limits[k][axis]:.6g})"
+                f"{rate_limits[k][axis]:.6g} (ratio {ratios[axis]:.6g})"
             )
     if bounds is not None:
-        failures += _position_failures(traj, bounds, limit_rtol * scale[0])
+        failures += _position_failures(traj, bounds, limit_rtol * float(scale[0]))  # (Python: an overflow is inf)
     return MotionCheck(scale, start_error, end_error, jumps, peaks[1:], rate_limits, tuple(failures))
 
 
@@ -248,7 +250,7 @@ def _boundary_failures(state, have, label: str, scale, rtol: float, failures: li
     for k, want in enumerate(state):
         diff = np.abs(have[k] - want)
         err[k] = diff.max()
-        if err[k] > rtol * scale[k]:
+        if err[k] > rtol * float(scale[k]):  # (Python floats: a tolerance beyond the range is inf)
             axis = int(np.argmax(diff))
             failures.append(
                 f"{label} {_QUANTITIES[k]} misses by {err[k]:.3g} on axis {axis} "
@@ -264,7 +266,7 @@ def _jump_failures(traj: Trajectory, sides: list, continuity: int, scale, rtol: 
         jump = np.abs(right[:-1] - left[1:])
         if jump.size:
             jumps[k] = jump.max()
-            if k < continuity and jumps[k] > rtol * scale[k]:
+            if k < continuity and jumps[k] > rtol * float(scale[k]):
                 j, axis = np.unravel_index(int(np.argmax(jump)), jump.shape)
                 failures.append(
                     f"{_QUANTITIES[k]} jumps by {jumps[k]:.3g} at t = {traj._breaks[j + 1]:.6g} s on axis {axis} "

@@ -62,7 +62,8 @@ class Limits:
                 raise ValueError(f"Limits: {name} has no entries; give one per joint (or a scalar for all)")
             if np.ndim(value) > 0:
                 if n is not None and size != n:
-                    raise ValueError(f"Limits: {name} has {size} entries but the others have {n}; give one per joint")
+                    others = "n_axes is" if n == self.n_axes else "the others have"
+                    raise ValueError(f"Limits: {name} has {size} entries but {others} {n}; give one per joint")
                 n = size
         if n is None:
             raise ValueError("Limits: give n_axes, or at least one limit as an array with one entry per joint")

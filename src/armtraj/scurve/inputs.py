@@ -85,7 +85,7 @@ def as_min_duration(value):
         raise ValueError(f"min_duration must be None or a finite number of seconds >= 0, got {value!r}")
     try:
         md = float(value)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise ValueError(f"min_duration must be None or a finite number of seconds >= 0, got {value!r}") from exc
     if not (math.isfinite(md) and md >= 0.0):
         raise ValueError(f"min_duration must be None or a finite number of seconds >= 0, got {value!r}")
