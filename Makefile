@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: book test rebuild clean bench fuzz strip notebook
+.PHONY: book test test-other-cpu rebuild clean bench fuzz strip notebook
 
 $(STAMP): requirements.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV) || python3 -m venv $(VENV)
@@ -29,6 +29,15 @@ test: $(STAMP)
 		--nbval-sanitize-with book/nbval_sanitize.cfg -p no:cacheprovider --ignore=tests/browser
 	$(MAKE) book
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -p no:cacheprovider tests/browser
+
+## make test-other-cpu: nbval over every notebook as on another CPU: OpenBLAS's kernels without FMA (Prescott),
+## numpy's baseline SIMD, glibc's libm without FMA; a stored output printing a last-bit-sensitive number fails here.
+## OTHER_CPU sets the emulation (e.g. OTHER_CPU="OPENBLAS_CORETYPE=Sandybridge"), OTHER_CPU_NB=book/X.ipynb one notebook.
+OTHER_CPU ?= OPENBLAS_CORETYPE=Prescott NPY_DISABLE_CPU_FEATURES=X86_V3 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2
+OTHER_CPU_NB ?= book
+test-other-cpu: $(STAMP)
+	env $(OTHER_CPU) PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -n 2 --dist loadfile --nbval \
+		--nbval-sanitize-with book/nbval_sanitize.cfg -p no:cacheprovider $(OTHER_CPU_NB)
 
 ## make bench: the benchmark (installs requirements-bench.txt); writes benchmarks/results.md and .json.
 ## BENCH_ARGS="--book" also times a clean book build; "--sizes 1e3,1e5" other sample counts.
