@@ -242,8 +242,9 @@ class JointPath(GeometricPath):
                 s_ref, q_ref = self._seed
                 q0 = np.stack([np.interp(s[k], s_ref, q_ref[:, j]) for j in range(q_ref.shape[1])], axis=-1)
             q = np.asarray(self.kind.ik(self.robot, x[k], q0, self.elbow), dtype=float)
-            if q0 is not None:
-                _check_branch(self.robot, q, q0, s[k], "the branch followed from the start")
+            if q0 is not None:  # within a step of the reference (the interpolation's error) and BRANCH_JUMP of it
+                step = np.abs(np.diff(self._seed[1], axis=0) / self.robot._unit_scales()).max()
+                _check_branch(self.robot, q - q0, q0, s[k], "the branch followed from the start", step)
             return q
 
         try:
@@ -488,21 +489,24 @@ def _continuation(robot, task_path, kind, s0, sf):
         q_ref = np.asarray(kind.ik(robot, x, pred, None), dtype=float)
     except ValueError as exc:
         raise PathError(f"the IK fails along the path between s = {s0:.6g} and {sf:.6g}: {exc}", 0, s0) from exc
-    _check_branch(robot, q_ref, pred, s_ref, "the branch integrated from the start")
+    # each step of the polished branch against the integrated one's (their drift apart is smooth; a jump is not)
+    _check_branch(robot, np.diff(q_ref, axis=0) - np.diff(pred, axis=0), pred[1:], s_ref[1:],
+                  "the branch integrated from the start")
     return s_ref, q_ref
 
 
-#: A numeric IK's solution farther than this from its first guess on the branch followed (rad; prismatic joints in
-#: units of the arm's size) is on another branch, or a whole turn away (moved into the position limits): the joint
-#: path would jump there.
+#: A numeric IK's solution farther than this from the branch followed (rad; prismatic joints in units of the arm's
+#: size) is on another branch, or a whole turn away (moved into the position limits): the joint path would jump there.
+#: Along the continuation each step is compared with the integrated step; an evaluation's solution with its seed,
+#: allowing also the reference's largest step (the seed's interpolation error is below it).
 BRANCH_JUMP = 0.1
 
 
-def _check_branch(robot, q, guess, s, what):
-    """Refuse IK solutions ``q`` ``(N, n)`` that left the branch of their first guesses ``guess`` (a jump of the
-    joint path), naming the first ``s`` and saying why the branch followed was given up where it can tell."""
-    d = q - guess
-    far = np.abs(d / robot._unit_scales()).max(axis=1) > BRANCH_JUMP
+def _check_branch(robot, d, guess, s, what, slack=0.0):
+    """Refuse IK solutions that left the branch followed: ``d`` ``(N, n)``, their deviations from it (unit-free
+    beyond ``BRANCH_JUMP + slack``: a jump of the joint path), ``guess`` ``(N, n)`` the branch followed there; names
+    the first ``s`` and says why the branch was given up where it can tell (a position limit)."""
+    far = np.abs(d / robot._unit_scales()).max(axis=1) > BRANCH_JUMP + slack
     if not far.any():
         return
     k = int(far.argmax())
