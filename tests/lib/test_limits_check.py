@@ -1,5 +1,7 @@
 """armtraj.limits.check: where samples or a trajectory exceed per-axis limits, and how much slower they must run."""
 
+import re
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -238,3 +240,83 @@ def test_t_peak_of_tied_samples_is_the_first():
     # a real difference is not a tie
     (check,) = armtraj.check_limits(t, [[0.0], [2.0], [0.0], [2.0 + 1e-9], [0.0]], None, vmax=1.0).checks
     assert check.t_peak == 3.0
+
+
+# --- position limits: the robots' own ranges, motions that overshoot between waypoints inside them -------------
+
+
+def _near_a_limit(rng, lim, m):
+    """``m`` waypoints inside ``[q_min, q_max]``, each joint within 2 % of the range of one of its ends or
+    anywhere in it (an interpolant through them may overshoot the range)."""
+    lo, hi = np.asarray(lim.q_min, dtype=float), np.asarray(lim.q_max, dtype=float)
+    u = rng.uniform(0.0, 1.0, (m, lo.size))
+    edge = rng.random((m, lo.size)) < 0.5
+    u = np.where(edge, np.where(rng.random((m, lo.size)) < 0.5, rng.uniform(0.0, 0.02), rng.uniform(0.98, 1.0)), u)
+    return lo + (hi - lo) * u
+
+
+def _plan(kind, rng, lim):
+    """A seeded plan of ``kind`` near the robot's range: a function of the planner's ``limits=`` (where it takes
+    them) returning the trajectory."""
+    n = np.asarray(lim.q_min).size
+    if kind in ("quintic with velocities", "scurve with boundary velocities"):
+        p0, pf = _near_a_limit(rng, lim, 2)
+        v0, vf = rng.uniform(-1.5, 1.5, (2, n))
+        if kind == "quintic with velocities":
+            tf = float(rng.uniform(0.5, 3.0))
+            return lambda: armtraj.quintic(p0, pf, tf=tf, v0=v0, vf=vf)
+        return lambda: armtraj.scurve(p0, pf, np.full(n, 2.0), np.full(n, 4.0), np.full(n, 20.0), v0=v0, vf=vf)
+    m = int(rng.integers(3, 6))
+    times = np.cumsum(np.r_[0.0, rng.uniform(0.3, 2.0, m - 1)])
+    points = _near_a_limit(rng, lim, m)
+    v0, vf = rng.uniform(-1, 1, (2, n))
+    amax = np.maximum(2.0 * armtraj.min_amax(times, points), 1e-3)  # min_amax is 0 on a joint that holds still
+    return {
+        "spline_through": lambda **k: armtraj.spline_through(times, points, **k),
+        "spline_through with end velocities": lambda **k: armtraj.spline_through(times, points, v0, vf, **k),
+        "polynomial_through": lambda **k: armtraj.polynomial_through(times, points, **k),
+        "lspb_via with pseudo via points": lambda **k: armtraj.lspb_via(times, points, amax, fake_waypoints=True, **k),
+    }[kind]
+
+
+PLANNED = ["quintic with velocities", "scurve with boundary velocities", "spline_through",
+           "spline_through with end velocities", "polynomial_through", "lspb_via with pseudo via points"]
+
+
+@pytest.mark.parametrize("robot", ["puma560", "panda", "ur5e"])
+@pytest.mark.parametrize("kind", PLANNED)
+def test_every_overshoot_of_a_robots_own_range_is_reported_exactly(robot, kind):
+    # issue 19: no planned motion leaves its robot's position limits without an error or a report; the robots'
+    # own ranges, waypoints inside them, interpolants that overshoot between them. check_limits (exact) reports
+    # every axis the dense samples see outside the range, at a value of the motion; check_motion says so too; the
+    # planners that take limits= refuse exactly those motions, naming the side
+    arm = getattr(armtraj.models, robot)()
+    lim = armtraj.Limits(q_min=arm.limits.q_min, q_max=arm.limits.q_max)
+    lo, hi = np.asarray(lim.q_min), np.asarray(lim.q_max)
+    span = np.maximum(np.abs(lo), np.abs(hi))
+    rng = np.random.default_rng([PLANNED.index(kind), len(robot)])
+    seen = {True: 0, False: 0}
+    for _ in range(12):
+        plan = _plan(kind, rng, lim)
+        traj = plan()
+        q = traj(dense(traj))
+        out = (q.max(axis=0) > hi + 1e-9 * span) | (q.min(axis=0) < lo - 1e-9 * span)
+        report = armtraj.check_limits(traj, limits=lim)
+        assert report.exact
+        flagged = np.array([p.exceeded for p in report.positions])
+        assert np.all(flagged[out]), report  # every excess the samples see is reported
+        for p in report.positions:  # and the reported range is the motion's own, no sample outside it
+            assert p.highest >= q[:, p.axis].max() - 1e-12 * span[p.axis]
+            assert p.lowest <= q[:, p.axis].min() + 1e-12 * span[p.axis]
+            assert traj(np.array([p.t_highest]))[0, p.axis] == pytest.approx(p.highest, rel=1e-12, abs=1e-12)
+        failures = armtraj.check_motion(traj, limits=lim, continuity=2).failures  # one per axis and side
+        axes = {int(re.search(r"on axis (\d+)", f).group(1)) for f in failures if f.startswith("position ")}
+        assert axes == set(np.flatnonzero(flagged).tolist())
+        seen[bool(flagged.any())] += 1
+        if kind in PLANNED[2:]:  # the planners that take limits=: refused exactly when the report says so
+            if flagged.any():
+                with pytest.raises(ValueError, match=r"leaves the limits.*(above q_max|below q_min)"):
+                    plan(limits=lim)
+            else:
+                assert plan(limits=lim).info["limit_report"].ok
+    assert seen[True] > 0  # the draw overshoots on some problems (else the test would check nothing)
