@@ -224,7 +224,7 @@ class TrajectoryLike(GeometricPath):
         ValueError
             If ``2**16`` pieces do not reach ``rtol``.
         """
-        from scipy.interpolate import BPoly, PPoly
+        from scipy.interpolate import PPoly
 
         rtol = _validate.positive(rtol, "rtol")
         knots = self.breakpoints
@@ -238,8 +238,7 @@ class TrajectoryLike(GeometricPath):
             if at_knot.size:
                 qdd_end = qdd_end.copy()
                 qdd_end[at_knot] = self._motion(np.nextafter(t[1:-1][at_knot], -np.inf))[2]
-            coef = quintic_hermite_bernstein(t, q, qd, qdd, qdd_end)
-            pp = PPoly.from_bernstein_basis(BPoly(coef, t, extrapolate=False))
+            pp = PPoly(quintic_hermite_power(t, q, qd, qdd, qdd_end), t, extrapolate=False)
             check = (t[:-1, None] + np.diff(t)[:, None] * np.array([0.25, 0.5, 0.75])).ravel()
             exact = self._motion(check)[0]
             err = float(np.abs(pp(check) - exact).max())
@@ -412,32 +411,35 @@ def as_path(path: Any, name: str = "path") -> GeometricPath:
     return wrapped
 
 
-def quintic_hermite_bernstein(
+def quintic_hermite_power(
     t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, qdd_end: np.ndarray | None = None
 ) -> np.ndarray:
-    """Bernstein coefficients ``(6, N - 1, n)`` of the quintic Hermite pieces through ``(q, qd, qdd)`` at ``t``.
+    """Power-basis coefficients ``(6, N - 1, n)`` (highest first, in ``t - t_i``: scipy's ``PPoly`` layout) of the
+    quintic Hermite pieces through ``(q, qd, qdd)`` at ``t``.
 
     ``qdd_end`` ``(N - 1, n)``, if given, is each piece's second derivative at its right end (where it differs
     from ``qdd`` of that node: a jump there); by default ``qdd[1:]``, so the pieces join with continuous ``qdd``.
 
-    The piece on ``[t_i, t_i+1]`` (width ``h``) matches value, first and second
-    derivative at both ends: ``b0 = q_i``, ``b1 = b0 + h qd_i / 5``,
-    ``b2 = 2 b1 - b0 + h^2 qdd_i / 20`` and the mirror image from the right end
-    (a degree-5 Bernstein polynomial's end derivatives are ``5 (b1 - b0) / h``
-    and ``20 (b2 - 2 b1 + b0) / h^2``): what ``BPoly.from_derivatives`` builds
-    one interval at a time, here for every interval at once.
+    The piece on ``[t_i, t_i+1]`` (width ``h``) matches value, first and second derivative at both ends: what
+    ``BPoly.from_derivatives`` builds one interval at a time, here for every interval at once and from the rise
+    ``q_{i+1} - q_i`` of each piece, not its values: a Bernstein piece converted to powers carries the rounding of
+    ``|q|`` into its top coefficients (``32 eps |q| / h^5``), which swamps ``q''`` of short pieces far from 0.
 
     >>> import numpy as np
-    >>> from scipy.interpolate import BPoly
+    >>> from scipy.interpolate import PPoly
     >>> t = np.array([0.0, 0.5, 2.0]); q = t[:, None] ** 3
-    >>> c = quintic_hermite_bernstein(t, q, 3 * t[:, None] ** 2, 6 * t[:, None])
-    >>> bool(np.allclose(BPoly(c, t)(1.2), 1.2 ** 3))
+    >>> c = quintic_hermite_power(t, q, 3 * t[:, None] ** 2, 6 * t[:, None])
+    >>> bool(np.allclose(PPoly(c, t)(1.2), 1.2 ** 3))
     True
     """
     h = np.diff(t)[:, None]
-    b0, b5 = q[:-1], q[1:]
-    b1 = b0 + h * qd[:-1] / 5.0
-    b4 = b5 - h * qd[1:] / 5.0
-    b2 = 2.0 * b1 - b0 + h * h * qdd[:-1] / 20.0
-    b3 = 2.0 * b4 - b5 + h * h * (qdd[1:] if qdd_end is None else qdd_end) / 20.0
-    return np.stack([b0, b1, b2, b3, b4, b5])
+    rise = q[1:] - q[:-1]
+    v0, v1, a0 = qd[:-1], qd[1:], qdd[:-1]
+    a1 = qdd[1:] if qdd_end is None else qdd_end
+    h2 = h * h
+    out = np.empty((6,) + rise.shape)
+    out[5], out[4], out[3] = q[:-1], v0, 0.5 * a0
+    out[2] = (20.0 * rise - (8.0 * v1 + 12.0 * v0) * h - (3.0 * a0 - a1) * h2) / (2.0 * h2 * h)
+    out[1] = (-30.0 * rise + (14.0 * v1 + 16.0 * v0) * h + (3.0 * a0 - 2.0 * a1) * h2) / (2.0 * h2 * h2)
+    out[0] = (12.0 * rise - 6.0 * (v1 + v0) * h + (a1 - a0) * h2) / (2.0 * h2 * h2 * h)
+    return out

@@ -613,10 +613,10 @@ def test_moveits_large_acceleration_case_keeps_its_limits_everywhere(kind):
     assert motion.tf == pytest.approx(toppra_duration(path, vmax, amax), rel=5e-3)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="jerk_path's q'' jump check on its fit of a 5.7 mrad "
-                   "first segment: -4.1e-6 against 1.2e-7 on one side of a fit knot, the rounding of power-basis "
-                   "coefficients of pieces 4e-5 wide at |q| ~ 1.6 (timing/jerk_path.py); not fixed this session")
 def test_moveits_large_acceleration_case_jerk_limited_along_a_smooth_blend():
+    # its first segment is 5.7 mrad long: the jerk-limited timing's quintic fit has pieces 2e-4 wide at |q| ~ 1.6,
+    # whose q'' the fit once lost to rounding (Bernstein to powers: -4.1e-6 against 1.2e-7 at a fit node, refused as
+    # a jump of q''); built from each piece's rise it keeps it (interfaces.quintic_hermite_power)
     pts, vmax, amax, delta = (np.asarray(v, dtype=float) for v in LARGE_ACCEL)
     path = blend_through(pts, float(delta), kind="smooth")
     jmax = 10 * amax

@@ -296,49 +296,53 @@ def test_at_rate_and_to_ppoly_of_random_motions(seed, kind, hz):
 
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", range(8))
 def test_the_fit_pieces_are_scipys_quintic_hermite_pieces_built_at_once(seed):
-    """interfaces.quintic_hermite_bernstein builds, for every interval at once, what BPoly.from_derivatives builds one
-    interval at a time: the same coefficients, and value, slope and curvature equal to the data at both ends of
-    every piece (times scaled by 1e-3 to 1e3)."""
-    from scipy.interpolate import BPoly
+    """interfaces.quintic_hermite_power builds, for every interval at once, the polynomial BPoly.from_derivatives builds
+    one interval at a time (with qdd_end: each piece's own curvature at its right end, a jump where it differs from
+    the next piece's start), times and values scaled far from 1: value, slope and curvature equal to the data at
+    both ends of every piece, and to scipy's piece between them."""
+    from scipy.interpolate import BPoly, PPoly
 
-    from armtraj.interfaces import quintic_hermite_bernstein
+    from armtraj.interfaces import quintic_hermite_power
 
     rng = np.random.default_rng(seed)
     gaps = rng.uniform(0.2, 2.0, int(rng.integers(1, 40)))  # widths within 10x of each other: derivatives of
-    t = (rng.uniform(-5, 5) + np.concatenate([[0.0], np.cumsum(gaps)])) * 10.0 ** rng.uniform(-3, 3)  # order k ~ 1/h^k
+    c = 10.0 ** rng.uniform(-3, 3)  # order k ~ 1/h^k
+    t = (rng.uniform(-5, 5) + np.concatenate([[0.0], np.cumsum(gaps)])) * c
     n = int(rng.integers(1, 7))
-    q, qd, qdd = (rng.normal(size=(t.size, n)) for _ in range(3))
-    ours = BPoly(quintic_hermite_bernstein(t, q, qd, qdd), t)
-    scipys = BPoly.from_derivatives(t, np.stack([q, qd, qdd], axis=1))
-    np.testing.assert_allclose(ours.c, scipys.c, rtol=0, atol=1e-13 * max(np.abs(scipys.c).max(), 1.0))
-    for k, y in enumerate((q, qd, qdd)):
-        d = ours.derivative(k) if k else ours
-        tol = 1e-8 * np.abs(y).max()
-        np.testing.assert_allclose(d(t[:-1]), y[:-1], rtol=0, atol=tol)  # each piece's left end
-        right = [BPoly(d.c[:, i:i + 1], t[i:i + 2])(t[i + 1]) for i in range(t.size - 1)]  # the piece itself
-        np.testing.assert_allclose(np.array(right), y[1:], rtol=0, atol=tol)  # at its right end
-
-
-@pytest.mark.parametrize("seed", range(4))
-def test_the_fit_pieces_take_one_sided_accelerations_at_the_right_ends(seed):
-    """With ``qdd_end`` every piece ends with its own curvature (a jump where it differs from the next piece's
-    start), as BPoly.from_derivatives builds each interval from its own end values; value and slope still join."""
-    from scipy.interpolate import BPoly
-
-    from armtraj.interfaces import quintic_hermite_bernstein
-
-    rng = np.random.default_rng(seed)
-    t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.2, 2.0, int(rng.integers(1, 20))))]) * 10.0 ** rng.uniform(-3, 3)
-    n = int(rng.integers(1, 5))
-    q, qd, qdd = (rng.normal(size=(t.size, n)) for _ in range(3))
-    qdd_end = rng.normal(size=(t.size - 1, n))
-    ours = BPoly(quintic_hermite_bernstein(t, q, qd, qdd, qdd_end), t)
+    k = 10.0 ** rng.uniform(-3, 3)
+    q, qd, qdd = (rng.normal(size=(t.size, n)) * k / c**d for d in range(3))
+    qdd_end = rng.normal(size=(t.size - 1, n)) * k / c**2 if seed % 2 else None
+    ours = PPoly(quintic_hermite_power(t, q, qd, qdd, qdd_end), t)
+    ends = qdd[1:] if qdd_end is None else qdd_end
+    mid = 0.5 * (t[:-1] + t[1:])
     for i in range(t.size - 1):
         own = BPoly.from_derivatives(t[i:i + 2], np.stack([np.stack([q[i], qd[i], qdd[i]]),
-                                                            np.stack([q[i + 1], qd[i + 1], qdd_end[i]])]))
-        np.testing.assert_allclose(ours.c[:, i], own.c[:, 0], rtol=0, atol=1e-13 * max(np.abs(own.c).max(), 1.0))
+                                                            np.stack([q[i + 1], qd[i + 1], ends[i]])]))
+        for d, y in enumerate((q, qd, qdd)):
+            tol = 1e-9 * np.abs(y).max()
+            np.testing.assert_allclose(ours(t[i], d), y[i], rtol=0, atol=tol)  # each piece's left end
+            right = PPoly(ours.c[:, i:i + 1], t[i:i + 2])(t[i + 1], d)  # the piece itself at its right end
+            np.testing.assert_allclose(right, ends[i] if d == 2 else y[i + 1], rtol=0, atol=tol)
+            np.testing.assert_allclose(ours(mid[i], d), own(mid[i], d), rtol=0, atol=tol)
+
+
+def test_the_fit_pieces_keep_the_curvature_of_short_pieces_far_from_zero():
+    # pieces 1e-4 wide at |q| ~ 1.6 (MoveIt's testLargeAccel path, fitted for jerk-limited timing): built from each
+    # piece's rise, q'' at the ends is the data's to 1e-7; a Bernstein piece converted to powers put 32 eps |q| / h^5
+    # into its top coefficient, and q'' off by 4e-6 (jerk_path read that as a jump of q'' and refused the path)
+    from armtraj.interfaces import quintic_hermite_power
+
+    t = np.linspace(0.0, 1e-3, 11)
+    q = 1.6 + 0.3 * t + 0.5e-3 * t**2 + 2.0 * t**3
+    qd, qdd = 0.3 + 1e-3 * t + 6.0 * t**2, 1e-3 + 12.0 * t
+    c = quintic_hermite_power(t, q[:, None], qd[:, None], qdd[:, None])[:, :, 0]
+    h = np.diff(t)
+    at_end = 20 * c[0] * h**3 + 12 * c[1] * h**2 + 6 * c[2] * h + 2 * c[3]
+    # what is left is the rounding of the rises themselves, eps |q| (60 eps |q| / h^2 in q''): 7.5e-9 of q'' here
+    np.testing.assert_allclose(at_end, qdd[1:], rtol=0, atol=1e-7 * np.abs(qdd).max())
+    assert np.all(np.abs(c[0]) * h**5 <= 1e-9 * np.abs(np.diff(q)))  # the cubic's own: no quintic term to speak of
 
 
 @pytest.mark.parametrize("seed", range(3))

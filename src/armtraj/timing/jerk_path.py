@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from ..interfaces import GeometricPath, TrajectoryLike, as_path
+from ..interfaces import GeometricPath, TrajectoryLike, as_path, quintic_hermite_power
 
 #: Relative position error of the quintic fit of a path that is not piecewise polynomial.
 FIT_RTOL = 1e-10
@@ -176,7 +176,7 @@ def _check_jumps(x: np.ndarray, left: np.ndarray, right: np.ndarray, scale: floa
 
 def _fit_pieces(path: GeometricPath, name: str):
     """The quintic Hermite interpolant of ``path`` (``q, q', q''`` at nodes), refined until it is close."""
-    from scipy.interpolate import BPoly, PPoly
+    from scipy.interpolate import PPoly
 
     s0, sf = float(path.t0), float(path.tf)
     knots = path.breakpoints
@@ -195,7 +195,7 @@ def _fit_pieces(path: GeometricPath, name: str):
     while True:
         s = np.unique(np.concatenate([np.linspace(a, b, per + 1) for a, b in zip(knots[:-1], knots[1:])]))
         q, dq, ddq = (np.asarray(v, dtype=float).reshape(s.size, -1) for v in path.evaluate(s))
-        pp = PPoly.from_bernstein_basis(BPoly.from_derivatives(s, np.stack([q, dq, ddq], axis=1)))
+        pp = PPoly(quintic_hermite_power(s, q, dq, ddq), s)  # from each piece's rise: q'' of short pieces kept
         mid = 0.5 * (s[:-1] + s[1:])
         qm, _, ddqm = (np.asarray(v, dtype=float).reshape(mid.size, -1) for v in path.evaluate(mid))
         err = float(np.abs(pp(mid) - qm).max())
