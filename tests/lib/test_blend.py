@@ -730,3 +730,41 @@ def test_steps_of_a_few_1e_12_between_reversals_are_repeats_and_the_path_is_time
     path = blend_through([[0.0, 0.0], [1.0, 0.0], [1.0, e], [1.0 - e, e], [1.0 - e, 2 * e]], 0.05)
     assert path.dropped == () and path.cusps.size == 3
     assert len(stops(time_blended(path, [1.0, 1.0], [2.0, 2.0]))) == 3
+
+
+def test_the_reported_totg_failures_jerk_limited_along_smooth_blends():
+    # MoveIt's U-shaped path of one joint (moveit2#2600, at 1000x its 0.2 rad/s^2 there) and a densely sampled curve
+    # (moveit2#3565), now with a jerk limit as well (MoveIt has none): the smooth blends timed by the jerk-limited
+    # timing, which rests at the U's reversal; velocity, acceleration and jerk on dense samples, every waypoint
+    # within max_deviation of the motion, and the ends reached
+    u = [[0.0], [0.1], [0.3], [0.6], [1.0], [1.0], [0.7], [0.4], [0.2], [0.0]]
+    theta = np.linspace(0.0, np.pi, 200)
+    arc = np.stack([np.cos(theta), np.sin(theta), 0.1 * theta], axis=1)
+    for pts, vmax, amax, jmax in ((u, [0.3], [0.2], [0.5]), (arc, [1.0, 1.0, 0.5], [2.0, 2.0, 1.0], [20.0, 20.0, 10.0])):
+        vmax, amax, jmax = (np.asarray(v, dtype=float) for v in (vmax, amax, jmax))
+        path = blend_through(pts, 0.01, kind="smooth")
+        motion = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
+        t = np.linspace(motion.t0, motion.tf, 40001)
+        q, qd, qdd = motion.evaluate(t)
+        assert np.all(np.abs(qd) <= vmax * (1 + RTOL)) and np.all(np.abs(qdd) <= amax * (1 + RTOL))
+        assert np.all(np.abs(motion.jerk(t)) <= jmax * (1 + RTOL))
+        assert np.all(np.abs(np.diff(qdd, axis=0)) <= jmax * np.diff(t)[:, None] * (1 + 1e-6))  # no jump between
+        w = np.asarray(pts, dtype=float)
+        near = np.min(np.linalg.norm(q[:, None, :] - w[None], axis=2), axis=0)
+        h = float(np.abs(qd).max()) * (t[1] - t[0])  # the samples' spacing along the path
+        assert np.all(near <= 0.01 + h)
+        assert np.abs(q[[0, -1]] - w[[0, -1]]).max() <= 1e-12 * scale(path)  # the ends (exactly: the xfail below)
+        assert np.abs(qd[[0, -1]]).max() <= 1e-9 * vmax.max()
+    assert path.cusps.size == 0 and blend_through(u, 0.01, kind="smooth").cusps.size == 1
+
+
+@pytest.mark.xfail(strict=True, reason="the jerk-limited motion ends 7e-15 (U) to 3e-14 (arc) from the last "
+                   "waypoint, where the jerk-unlimited one ends on it to the bit (timing/jerk*.py); not fixed here")
+def test_the_jerk_limited_motion_ends_on_the_last_waypoint_exactly():
+    # MoveIt's testLastWaypoint asks the end to one epsilon; time_optimal without a jerk limit ends on it exactly
+    u = [[0.0], [0.1], [0.3], [0.6], [1.0], [1.0], [0.7], [0.4], [0.2], [0.0]]
+    path = blend_through(u, 0.01, kind="smooth")
+    plain = time_blended(path, [0.3], [0.2])
+    assert np.array_equal(plain(plain.tf), np.array(u[-1]))
+    jerky = armtraj.time_optimal(path, [0.3], [0.2], jmax=[0.5])
+    assert np.array_equal(jerky(jerky.tf), np.array(u[-1]))
