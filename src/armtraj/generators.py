@@ -199,6 +199,7 @@ _RESOLVED = 1e-280
 #: in ``_MODERATE`` the entries stay below about 1e152); above it (or NaN, inf), :func:`_scaled` computes.
 _SAFE = 1e150
 _NO_CONTEXT = contextlib.nullcontext()
+_FLOAT_MAX = float(np.finfo(float).max)
 
 
 def _size(*arrays) -> float:
@@ -221,17 +222,24 @@ def _scaled(method, M1, b, orders, powers, T, names, values):
     each coefficient by its power of ``T`` one factor at a time, or says which
     durations can be written where this one cannot.
     """
+    # the derivatives up to jerk scale the power-j row by up to j! / (j - 3)!: the sum of those stays a float, so
+    # every evaluation (position to jerk, a sum of such terms) does
+    factors = np.array([math.perm(int(j), min(int(j), 3)) for j in powers], dtype=float)
     with np.errstate(over="ignore", invalid="ignore"):
         bu = b.copy()
         for k in range(int(orders.max())):
             bu[orders > k] *= T
         u = M1.dot(bu)  # the motion in unit time: p = sum u_j (tau / T)^j
-    if not np.isfinite(u).all():
+        size = float((np.abs(u) * factors[:, None]).sum(axis=0).max())
+    if not size <= _FLOAT_MAX:  # (NaN too)
         for name, value in zip(names, values):
             _validate.finite(_validate.array(value, name), name)
+        k = int(np.argmax(np.abs(bu).max(axis=1)))  # the boundary value that leaves the range first
+        what = ("pf - p0" if k == 1 else names[k]) + ("", " (tf - t0)", " (tf - t0)^2")[orders[k]]
         raise ValueError(
-            f"{method}: over tf - t0 = {T:.3g} s the motion's values (such as v0 (tf - t0)) leave the float range "
-            f"(beyond 1.8e308); give the positions in a larger unit"
+            f"{method}: over tf - t0 = {T:.3g} s the motion's values leave the float range (its largest boundary "
+            f"value, {what}, is {float(np.abs(bu[k]).max()):.3g}, and its polynomial and derivatives up to jerk, "
+            f"evaluated, reach beyond 1.8e308); give the positions in a larger unit"
         )
     return stretched(u, powers, T, method, "tf - t0")
 

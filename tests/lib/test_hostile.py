@@ -443,8 +443,11 @@ def test_polynomials_of_values_near_the_float_range_are_right_without_a_warning(
 @pytest.mark.parametrize("call, message", [
     (lambda: armtraj.cubic([np.inf], [1.0], 1.0), r"p0 must be finite, got inf at index \(0,\)"),
     (lambda: armtraj.quintic([0.0, 1.0], [1.0, np.nan], 1.0), r"pf must be finite, got nan at index \(1,\)"),
-    (lambda: armtraj.cubic([-1.7e308], [1.7e308], 1.0), "cubic: over tf - t0 = 1 s the motion's values .* leave the float range"),
-    (lambda: armtraj.quintic([0.0], [1.0], 10.0, v0=1e308), "quintic: over tf - t0 = 10 s the motion's values .* leave the float range"),
+    (lambda: armtraj.cubic([-1.7e308], [1.7e308], 1.0), "cubic: over tf - t0 = 1 s the motion's values leave the float range"),
+    (lambda: armtraj.quintic([0.0], [1.0], 10.0, v0=1e308), "quintic: over tf - t0 = 10 s the motion's values leave the float range "
+                                                           r"\(its largest boundary value, v0 \(tf - t0\), is inf"),
+    (lambda: armtraj.quintic([0.0], [1.0], 1.0, af=1e307), r"its largest boundary value, af \(tf - t0\)\^2, is 1e\+307"),
+    (lambda: armtraj.cubic([0.0], [1.0], 1.0, vf=3e307), r"its largest boundary value, vf \(tf - t0\), is 3e\+307"),
     (lambda: armtraj.cubic([0.0], [1e300], 1e-10), "cubic: over tf - t0 = 1e-10 s the polynomial coefficients overflow"),
     (lambda: armtraj.lspb([-1.7e308], [1.7e308], 1.0, np.inf), r"pf - p0 overflows the float range on axis 0"),
     (lambda: armtraj.lspb([0.0, np.inf], [0.0, 0.0], 1.0, 1.0), "p0 must be finite, got inf at index 1"),
@@ -452,6 +455,18 @@ def test_polynomials_of_values_near_the_float_range_are_right_without_a_warning(
 def test_values_beyond_the_float_range_are_a_value_error_without_a_warning(call, message):
     with pytest.raises(ValueError, match=message):
         _quiet(call)
+
+
+@pytest.mark.parametrize("make, kw", [(armtraj.cubic, dict(vf=1e307)), (armtraj.quintic, dict(a0=1e306)),
+                                      (armtraj.cubic, dict(v0=-5e306, vf=5e306))])
+def test_rates_near_the_float_range_evaluate_finite_to_the_jerk(make, kw):
+    # cubic(..., vf=1.7e308) had finite coefficients whose derivatives overflowed when evaluated (a warning, inf)
+    traj = _quiet(lambda: make([0.0], [1.0], 1.0, **kw))
+    t = traj.sample(201)
+    p, v, a = _quiet(lambda: traj.evaluate(t))
+    assert np.isfinite(p).all() and np.isfinite(v).all() and np.isfinite(a).all() and np.isfinite(traj.jerk(t)).all()
+    _, v_end, _ = traj.evaluate([0.0, 1.0])
+    np.testing.assert_allclose(v_end[:, 0], [kw.get("v0", 0.0), kw.get("vf", 0.0)], rtol=1e-12, atol=1e-300)
 
 
 def test_lspb_of_a_move_near_the_float_range_is_right_without_a_warning():
