@@ -859,3 +859,31 @@ def test_no_public_function_writes_to_its_inputs_and_read_only_inputs_work(seed)
             np.testing.assert_array_equal(a, b)
     for a in (p0, pf, v0, lim, times, pts, t, q, qd, x, T0, Tf):
         np.testing.assert_array_equal(a, kept[id(a)])
+
+
+_SPLINE = armtraj.spline_through([0.0, 1.0, 2.5], [[0.0, 0.0], [1.0, 2.0], [0.0, 1.0]])
+
+MIXED_CALLS = [
+    (lambda: armtraj.cubic([0.0, True], [1.0, 2.0], 2.0), r"p0 must be numeric \(numbers, not booleans\)"),
+    (lambda: armtraj.quintic([0.0, 1.0], [1.0, "2"], 2.0), r"pf must be numeric \(real numbers\), got strings"),
+    (lambda: armtraj.spline_through([0.0, 1.0, 2.0], [[0.0, 0.0], [1.0, "2"], [0.0, 1.0]]), "points must be numeric"),
+    (lambda: armtraj.polynomial_through([0.0, 1.0], [[0.0, None], [1.0, 2.0]]), "points must be numeric, got None inside"),
+    (lambda: armtraj.lspb_via([0.0, 1.0, 2.0], [[0.0, True], [1.0, 2.0], [0.0, 1.0]], 50.0), "points must be numeric"),
+    (lambda: armtraj.trapezoid([0.0, 0.0], [1.0, 1.0], [1.0, True], 1.0), "vmax must be numeric"),
+    (lambda: _SPLINE.evaluate([0.5, True]), r"t must be numeric \(numbers, not booleans\)"),
+    (lambda: _SPLINE([0.5, "1"]), r"t must be numeric \(real numbers\), got strings"),
+    (lambda: _SPLINE.evaluate(np.ma.masked_array([0.5, 1.0], mask=[False, True])), "t has masked entries"),
+    (lambda: armtraj.check_limits([0.0, 1.0, 2.0], [[1.0], [True], [1.0]], None, vmax=1.0), "vel must be numeric"),
+    (lambda: armtraj.Limits(vmax=[1.0, True]), "vmax must be numeric"),
+    (lambda: armtraj.models.puma560().fk([0.0, True, 0.0, 0.0, 0.0, 0.0]), "q must be numeric"),
+    (lambda: armtraj.articulated().ik([0.2, 0.1, np.True_]), "x must be numeric"),
+    (lambda: armtraj.pose_path(np.eye(4).tolist()[:3] + [[0, 0, 0, True]], np.eye(4), _TRAJ), "T0 must be numeric"),
+]
+
+
+@pytest.mark.parametrize("call, message", MIXED_CALLS, ids=[m[:36] for _, m in MIXED_CALLS])
+def test_a_bool_text_none_or_masked_entry_anywhere_is_refused_by_every_public_function(call, message):
+    # numpy converted [0.0, True] to [0.0, 1.0], [0.0, "2"] to [0.0, 2.0] and [0.0, None] to [0.0, nan]; a masked
+    # evaluation time went in as the value under its mask
+    with pytest.raises(ValueError, match=message):
+        call()
