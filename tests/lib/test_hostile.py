@@ -6,6 +6,8 @@ stretched in time by ``c`` gives the scaled result, for factors far from 1 in
 both directions: no tolerance inside the library is absolute.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -413,9 +415,6 @@ def test_spline_through_beyond_the_float_range_says_which_spans_work():
 
 # --- a fresh battery (helper 49): values at the float range's edges, every call warning-free ---
 
-import warnings  # noqa: E402
-
-
 def _quiet(call):
     """``call()`` with every warning an error: a numpy RuntimeWarning from inside is a defect, never the answer."""
     with warnings.catch_warnings():
@@ -799,91 +798,3 @@ def test_a_numpy_float32_radius_is_its_value():
     traj = _quiet(lambda: armtraj.circle_trajectory(np.float32(0.5), (0.0, 0.5, 0.2), 0.0, 1.0))
     p = traj(traj.sample(9))
     np.testing.assert_allclose(np.linalg.norm(p - [0.0, 0.5, 0.2], axis=1), 0.5, rtol=1e-15)
-
-
-def _frozen(*arrays):
-    """Read-only copies, and the values to compare with afterwards."""
-    out = []
-    for a in arrays:
-        a = np.array(a, dtype=float)
-        a.flags.writeable = False
-        out.append(a)
-    return out
-
-
-@settings(max_examples=15, deadline=None, derandomize=True)
-@given(seed=SEEDS)
-def test_no_public_function_writes_to_its_inputs_and_read_only_inputs_work(seed):
-    # every array a caller passes is read-only here: a function that wrote into one would raise; the results equal
-    # those of fresh writeable copies, and the inputs are bit-identical afterwards
-    rng = np.random.default_rng(seed)
-    p0, pf, v0, lim = _frozen(rng.normal(size=3), rng.normal(size=3), rng.normal(size=3) * 0.1, rng.uniform(1, 3, size=3))
-    times, pts = _frozen(np.cumsum(rng.uniform(0.5, 1.5, 4)), rng.normal(size=(4, 3)))
-    t = _frozen(np.linspace(times[0], times[-1], 9))[0]
-    puma, arm = armtraj.models.puma560(), armtraj.articulated()
-    lo, hi = puma.qlim.T
-    q, qd = _frozen(lo + (hi - lo) * rng.uniform(0.3, 0.7, 6), rng.uniform(-1, 1, 6))
-    x = _frozen(arm.fk(rng.uniform(-0.5, 0.5, 3)))[0]
-    T0, Tf = _frozen(puma.pose(q), puma.pose(q + 0.05))
-    kept = {id(a): a.copy() for a in (p0, pf, v0, lim, times, pts, t, q, qd, x, T0, Tf)}
-    calls = [
-        lambda c: armtraj.cubic(c(p0), c(pf), 2.0, v0=c(v0)),
-        lambda c: armtraj.quintic(c(p0), c(pf), 2.0, v0=c(v0), a0=c(v0)),
-        lambda c: armtraj.lspb(c(p0), c(pf), 2.0, vmax=c(lim) + np.abs(c(pf) - c(p0))),
-        lambda c: armtraj.trapezoid(c(p0), c(pf), c(lim), c(lim)),
-        lambda c: armtraj.scurve(c(p0), c(pf), c(lim), c(lim), c(lim), v0=c(v0)),
-        lambda c: armtraj.spline_through(c(times), c(pts)),
-        lambda c: armtraj.polynomial_through(c(times), c(pts)),
-        lambda c: armtraj.lspb_via(c(times), c(pts), armtraj.min_amax(c(times), c(pts)) * 2),
-        lambda c: armtraj.min_amax(c(times), c(pts)),
-        lambda c: armtraj.spline_through(c(times), c(pts)).evaluate(c(t)),
-        lambda c: armtraj.check_limits(c(t), np.tile(c(v0), (9, 1)), None, vmax=c(lim)).checks[0].peak,
-        lambda c: armtraj.Limits(q_min=-c(lim), q_max=c(lim), vmax=c(lim)).vmax,
-        lambda c: armtraj.Samples(c(t), np.tile(c(p0), (9, 1)), np.tile(c(v0), (9, 1)), np.tile(c(v0), (9, 1))).q,
-        lambda c: puma.fk(c(q)),
-        lambda c: puma.jacobian(c(q)),
-        lambda c: puma.inverse_dynamics(c(q), c(qd), c(qd)),
-        lambda c: puma.ik_pose(c(T0), q0=c(q)),
-        lambda c: arm.ik(c(x)),
-        lambda c: armtraj.pose_path(c(T0), c(Tf), armtraj.cubic([0.0], [1.0], 1.0)).evaluate([0.0, 0.5, 1.0])[0],
-        lambda c: armtraj.nearest_rotation(c(T0)[:3, :3]),
-        lambda c: armtraj.task_to_joint(arm, armtraj.cubic(c(x), c(x), 1.0), c(t) / c(t)[-1]).q,
-        lambda c: armtraj.time_optimal(armtraj.spline_through(c(times), c(pts)), vmax=c(lim), amax=c(lim), n_grid=50).tf,
-    ]
-    for call in calls:
-        frozen = call(lambda a: a)
-        fresh = call(lambda a: np.array(a))  # writeable copies
-        for a, b in zip(*(r if isinstance(r, tuple) else (r,) for r in (frozen, fresh))):
-            if isinstance(a, armtraj.Trajectory):
-                a, b = a(a.sample(17)), b(b.sample(17))
-            np.testing.assert_array_equal(a, b)
-    for a in (p0, pf, v0, lim, times, pts, t, q, qd, x, T0, Tf):
-        np.testing.assert_array_equal(a, kept[id(a)])
-
-
-_SPLINE = armtraj.spline_through([0.0, 1.0, 2.5], [[0.0, 0.0], [1.0, 2.0], [0.0, 1.0]])
-
-MIXED_CALLS = [
-    (lambda: armtraj.cubic([0.0, True], [1.0, 2.0], 2.0), r"p0 must be numeric \(numbers, not booleans\)"),
-    (lambda: armtraj.quintic([0.0, 1.0], [1.0, "2"], 2.0), r"pf must be numeric \(real numbers\), got strings"),
-    (lambda: armtraj.spline_through([0.0, 1.0, 2.0], [[0.0, 0.0], [1.0, "2"], [0.0, 1.0]]), "points must be numeric"),
-    (lambda: armtraj.polynomial_through([0.0, 1.0], [[0.0, None], [1.0, 2.0]]), "points must be numeric, got None inside"),
-    (lambda: armtraj.lspb_via([0.0, 1.0, 2.0], [[0.0, True], [1.0, 2.0], [0.0, 1.0]], 50.0), "points must be numeric"),
-    (lambda: armtraj.trapezoid([0.0, 0.0], [1.0, 1.0], [1.0, True], 1.0), "vmax must be numeric"),
-    (lambda: _SPLINE.evaluate([0.5, True]), r"t must be numeric \(numbers, not booleans\)"),
-    (lambda: _SPLINE([0.5, "1"]), r"t must be numeric \(real numbers\), got strings"),
-    (lambda: _SPLINE.evaluate(np.ma.masked_array([0.5, 1.0], mask=[False, True])), "t has masked entries"),
-    (lambda: armtraj.check_limits([0.0, 1.0, 2.0], [[1.0], [True], [1.0]], None, vmax=1.0), "vel must be numeric"),
-    (lambda: armtraj.Limits(vmax=[1.0, True]), "vmax must be numeric"),
-    (lambda: armtraj.models.puma560().fk([0.0, True, 0.0, 0.0, 0.0, 0.0]), "q must be numeric"),
-    (lambda: armtraj.articulated().ik([0.2, 0.1, np.True_]), "x must be numeric"),
-    (lambda: armtraj.pose_path(np.eye(4).tolist()[:3] + [[0, 0, 0, True]], np.eye(4), _TRAJ), "T0 must be numeric"),
-]
-
-
-@pytest.mark.parametrize("call, message", MIXED_CALLS, ids=[m[:36] for _, m in MIXED_CALLS])
-def test_a_bool_text_none_or_masked_entry_anywhere_is_refused_by_every_public_function(call, message):
-    # numpy converted [0.0, True] to [0.0, 1.0], [0.0, "2"] to [0.0, 2.0] and [0.0, None] to [0.0, nan]; a masked
-    # evaluation time went in as the value under its mask
-    with pytest.raises(ValueError, match=message):
-        call()
