@@ -51,6 +51,7 @@ Conventions (the URDF specification, ``wiki.ros.org/urdf/XML``, and pinocchio's)
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
@@ -459,7 +460,9 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     robot = root.get("name", "")
     for arg, value in (("base", base), ("tip", tip)):
         if value is not None and value not in tree.links:
-            raise ValueError(f"{arg} must be a link of the URDF {robot!r}; got {value!r}, its links are {list(tree.links)}")
+            close = difflib.get_close_matches(value, tree.links, n=3, cutoff=0.6)
+            hint = f" (closest: {close})" if close else ""
+            raise ValueError(f"{arg} must be a link of the URDF {robot!r}; got {value!r}{hint}, its links are {list(tree.links)}")
     base = tree.root if base is None else base
     tip = _pick_tip(tree, base) if tip is None else tip
     path = _path(tree, base, tip)
