@@ -681,12 +681,13 @@ def test_circle_trajectory_names_its_angles_and_refuses_accelerations_beyond_the
         _quiet(lambda: armtraj.circle_trajectory(**args))
 
 
-def test_a_huge_circle_within_the_float_range_stays_on_its_circle():
-    traj = armtraj.circle_trajectory(1e300, (0.0, 0.5, 0.2), 0.0, 1.0)
+@pytest.mark.parametrize("radius", [1e300, np.float32(0.5)])  # (a float32 radius overflowed in float32 in the check)
+def test_a_circle_within_the_float_range_stays_on_its_circle(radius):
+    traj = _quiet(lambda: armtraj.circle_trajectory(radius, (0.0, 0.5, 0.2), 0.0, 1.0))
     p, v, a = _quiet(lambda: traj.evaluate(traj.sample(51)))
-    d = (p - [0.0, 0.5, 0.2]) / 1e300
+    d = (p - [0.0, 0.5, 0.2]) / float(radius)
     np.testing.assert_allclose(np.linalg.norm(d, axis=1), 1.0, rtol=1e-14)
-    assert np.isfinite(a).all() and np.abs(np.einsum("ij,ij->i", d, v / 1e300)).max() < 1e-12  # v tangent
+    assert np.isfinite(a).all() and np.abs(np.einsum("ij,ij->i", d, v / float(radius))).max() < 1e-12  # v tangent
 
 
 @pytest.mark.parametrize("call", [
@@ -794,7 +795,7 @@ def test_check_motion_at_tiny_limits_and_huge_tolerances_is_warning_free_and_rig
     assert far.start_error[0] == pytest.approx(1.7e308, rel=1e-12) and far.failures
 
 
-def test_a_numpy_float32_radius_is_its_value():
-    traj = _quiet(lambda: armtraj.circle_trajectory(np.float32(0.5), (0.0, 0.5, 0.2), 0.0, 1.0))
-    p = traj(traj.sample(9))
-    np.testing.assert_allclose(np.linalg.norm(p - [0.0, 0.5, 0.2], axis=1), 0.5, rtol=1e-15)
+def test_time_scale_of_a_motion_that_does_not_move_is_zero_and_of_one_that_does_holds_exactly():
+    assert armtraj.check_limits(armtraj.cubic([0.0], [0.0], 1.0), vmax=1.0, amax=1.0).time_scale() == 0.0
+    for vmax in (1e-300, 1.0, 1e300):  # k = 1.5 / vmax for a unit cubic over 1 s: its peak speed is 1.5
+        assert armtraj.check_limits(armtraj.cubic([0.0], [1.0], 1.0), vmax=vmax).time_scale() == pytest.approx(1.5 / vmax)

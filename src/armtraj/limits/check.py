@@ -216,8 +216,9 @@ class LimitReport:
         Returns
         -------
         float
-            The factor ``k`` (dimensionless, > 0) by which to stretch the
-            duration.
+            The factor ``k`` (dimensionless, >= 0) by which to stretch the
+            duration; ``0.0`` when every checked peak is 0 (a motion that does
+            not move holds its rate limits at any speed).
 
         Examples
         --------
