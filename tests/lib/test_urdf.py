@@ -716,3 +716,48 @@ def test_an_inertia_no_body_has_is_refused_naming_its_links():
                                          r"that must be positive semi-definite.*-0.02.*correct their <inertial><inertia>"):
         from_urdf(_two_bodies((0.05, 0.0, 0.0, 0.01, 0.0, -0.02)))
     assert read_urdf(_two_bodies((0.05, 0.0, 0.0, 0.01, 0.0, -0.02))).names == ("j1", "j2")  # the chain itself reads
+
+
+def _real_files():
+    """Real URDFs that are not in the project, where this machine has them: example-robot-data 6.0.0's (unpacked at
+    $ARMTRAJ_ERD_ROBOTS, default /tmp/erdx/.../robots) and the Robotics Toolbox's rtbdata (requirements-bench.txt)."""
+    import importlib.util
+    import os
+
+    roots = [Path(os.environ.get("ARMTRAJ_ERD_ROBOTS", "/tmp/erdx/cmeel.prefix/share/example-robot-data/robots"))]
+    spec = importlib.util.find_spec("rtbdata")
+    if spec is not None and spec.submodule_search_locations:
+        roots += [Path(p) / "xacro" for p in spec.submodule_search_locations]
+    return sorted(str(f) for root in roots if root.is_dir() for f in root.rglob("*.urdf"))
+
+
+def test_every_joint_of_real_files_reads_as_pinocchio_reads_it():
+    """Each moving joint of every real file pinocchio loads: limits (position, velocity, effort) and damping,
+    friction equal pinocchio's model (urdfdom's reading); a file it refuses is refused here too."""
+    from armtraj.urdf import MOVING, _root, _tree
+
+    files = _real_files()
+    if not files:
+        pytest.skip("no real URDFs here: unpack example-robot-data (ARMTRAJ_ERD_ROBOTS) or install requirements-bench.txt")
+    joints = 0
+    for f in files:
+        try:
+            model = pin.buildModelFromUrdf(f)
+        except ValueError:  # urdfdom refused the file
+            model = None
+        if model is None:
+            with pytest.raises(ValueError):
+                _tree(_root(f))
+            continue
+        for j in _tree(_root(f)).joints.values():
+            if j.type not in MOVING:
+                continue
+            jm = model.joints[model.getJointId(j.name)]
+            lim, v = j.limits, jm.idx_v
+            rates = (np.inf if lim.velocity is None else lim.velocity, np.inf if lim.effort is None else lim.effort)
+            assert rates == (model.velocityLimit[v], model.effortLimit[v]), (f, j.name)  # inf: no <limit> (continuous)
+            if j.type != "continuous":
+                assert (lim.lower, lim.upper) == (model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]), (f, j.name)
+            assert (j.dynamics.damping, j.dynamics.friction) == (model.damping[v], model.friction[v]), (f, j.name)
+            joints += 1
+    assert joints > 0
