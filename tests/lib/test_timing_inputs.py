@@ -6,10 +6,14 @@ back as the solver reads them (limits as one positive value per joint, path spee
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
-from armtraj.timing.inputs import grid_size, limit_vector, path_speed
+import armtraj
+from armtraj.timing import limit_ratios, velocity_limit_curve
+from armtraj.timing.inputs import MAX_GRID, grid_size, limit_vector, path_speed
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -64,3 +68,73 @@ def test_grid_size_accepts_integers_from_two(value):
 def test_grid_size_refuses_non_integers_and_too_few_points(value, says):
     with pytest.raises(ValueError, match=says):
         grid_size(value)
+
+
+LINE = ([0.0, 0.0], [1.0, 2.0])
+
+
+@pytest.mark.parametrize("name", ["vmax", "amax"])
+@pytest.mark.parametrize("bad", ["1", True, np.True_, [1.0, True], [1.0, "2"], np.array(["1", "2"]),
+                                 np.array([True, True]), [1.0, 1 + 0j]])
+def test_time_optimal_refuses_a_bool_or_text_limit_naming_it(name, bad):
+    """``"1"`` and ``True`` are not 1.0: numpy's float conversion would accept them without a word."""
+    path = armtraj.straight_path(*LINE)
+    limits = {"vmax": 1.0, "amax": 1.0, name: bad}
+    with pytest.raises(ValueError, match=rf"^{name} must be numeric"):
+        armtraj.time_optimal(path, **limits)
+    with pytest.raises(ValueError, match=rf"^{name} must be numeric"):
+        limit_vector(bad, name, 2)
+
+
+@pytest.mark.parametrize("bad", ["1", True, [1.0, True]])
+def test_the_other_timing_entry_points_refuse_bool_or_text_limits(bad):
+    path = armtraj.straight_path(*LINE)
+    with pytest.raises(ValueError, match="^vmax must be numeric"):
+        velocity_limit_curve(path, bad, 1.0, [0.0, 0.5])
+    with pytest.raises(ValueError, match="^amax must be numeric"):
+        limit_ratios([[0.1, 0.2]], [[0.1, 0.2]], 1.0, bad)
+    with pytest.raises(ValueError, match="^jmax must be numeric"):
+        armtraj.time_optimal(path, 1.0, 1.0, jmax=bad)
+    with pytest.raises(ValueError, match="^amax must be numeric"):
+        armtraj.time_optimal(path, 1.0, bad, jmax=10.0)
+
+
+@pytest.mark.parametrize("effort, tool, says", [
+    (True, None, "effort must be numeric"), ("1", None, "effort must be numeric"),
+    ([1.0] * 5 + [True], None, "effort must be numeric"),
+    (None, (True, None), r"tool_speed\[0\] \(v_max\) must be"), (None, ("1", None), r"tool_speed\[0\] \(v_max\) must"),
+    (None, (None, np.True_), r"tool_speed\[1\] \(w_max\) must be"),
+])
+def test_time_optimal_refuses_a_bool_or_text_torque_or_tool_limit_naming_it(effort, tool, says):
+    puma = armtraj.models.puma560()
+    line = armtraj.straight_path([0, 0.3, -0.5, 0, 0.4, 0], [0.5, 0.6, -0.2, 0.3, 0.1, 0.5])
+    with pytest.raises(ValueError, match=says):
+        armtraj.time_optimal(line, 1.0, 2.0, n_grid=20, robot=puma, effort=effort, tool_speed=tool)
+
+
+def test_a_limit_as_a_good_list_float32_or_int_gives_the_motion_of_its_float_value():
+    """What is still accepted is read as its value (the refusals above took nothing else away)."""
+    path = armtraj.straight_path(*LINE)
+    ref = armtraj.time_optimal(path, [0.5, 1.5], 2.0, n_grid=50)
+    for vmax, amax in (([0.5, 1.5], 2), (np.array([0.5, 1.5], dtype=np.float32), np.float32(2.0)),
+                       ((0.5, 1.5), np.int64(2))):
+        timed = armtraj.time_optimal(path, vmax, amax, n_grid=50)
+        assert timed.tf == pytest.approx(ref.tf, rel=1e-12)
+
+
+def test_grid_size_accepts_the_largest_grid_and_refuses_one_more():
+    assert grid_size(MAX_GRID) == MAX_GRID
+    with pytest.raises(ValueError, match=f"n_grid = {MAX_GRID + 1} is more than MAX_GRID = {MAX_GRID}"):
+        grid_size(MAX_GRID + 1)
+
+
+@pytest.mark.parametrize("n_grid", [10**9, np.int64(10**12), 10**40])
+def test_time_optimal_refuses_a_grid_too_large_to_solve_at_once(n_grid):
+    """``n_grid = 10**9`` allocated and looped for minutes; it is refused before any work, saying what to do."""
+    path = armtraj.straight_path(*LINE)
+    start = time.perf_counter()
+    for call in (lambda: armtraj.time_optimal(path, 1.0, 1.0, n_grid=n_grid),
+                 lambda: armtraj.time_optimal(path, 1.0, 1.0, n_grid=n_grid, jmax=10.0)):
+        with pytest.raises(ValueError, match=r"is more than MAX_GRID = .*leave n_grid None, or give at most"):
+            call()
+    assert time.perf_counter() - start < 30.0  # refused, not solved (the old code ran for minutes)

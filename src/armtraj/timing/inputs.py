@@ -7,16 +7,16 @@ import math
 import numpy as np
 
 from .. import _validate
+from .grid import GRID_MAX
 
 
 def limit_vector(value, name, n):
+    """``value`` as ``n`` limits > 0 (a scalar broadcast), by :func:`armtraj._validate.per_axis`, which refuses a
+    bool, text, complex or None anywhere in it (``np.asarray(value, dtype=float)`` first would read ``True`` and
+    ``"1"`` as 1.0 without a word)."""
     if value is None:
         raise ValueError(f"{name} must be a positive scalar or a vector of {n} positive values, got None")
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a positive scalar or a vector of {n} positive values, got {value!r}") from exc
-    return _validate.per_axis(arr, name, n)
+    return _validate.per_axis(value, name, n)
 
 
 def path_speed(value, name):
@@ -31,10 +31,23 @@ def path_speed(value, name):
     return v
 
 
+#: The most grid points a given ``n_grid`` may ask for. A grid takes about 2.5 kB per point while it is solved
+#: (2.5 GB and 12 s for 1e6 points of a two-joint line here), and no user needs more: the automatic grid
+#: (``n_grid=None``) is within ``grid_rtol`` (0.1 % by default) of the grid-converged duration with at most
+#: ``GRID_MAX`` points. Beyond this, ``n_grid = 10**9`` would allocate and loop for many minutes.
+MAX_GRID = 10**6
+
+
 def grid_size(n_grid):
+    """``n_grid`` as an ``int`` in ``[2, MAX_GRID]``, or ``ValueError`` saying what is wrong."""
     if isinstance(n_grid, (bool, np.bool_)) or not isinstance(n_grid, (int, np.integer)):
         raise ValueError(f"n_grid must be an integer >= 2 (the number of grid points), or None for a grid chosen "
                          f"automatically, got {n_grid!r}")
     if n_grid < 2:
         raise ValueError(f"n_grid must be an integer >= 2 (the number of grid points), got {n_grid}")
+    if n_grid > MAX_GRID:
+        raise ValueError(f"n_grid = {int(n_grid)} is more than MAX_GRID = {MAX_GRID} grid points (about 2.5 kB "
+                         f"of memory each while solved); the automatic grid (n_grid=None) is already within grid_rtol "
+                         f"(0.1 % by default) of the grid-converged duration with at most GRID_MAX = {GRID_MAX} "
+                         f"points: leave n_grid None, or give at most {MAX_GRID}")
     return int(n_grid)

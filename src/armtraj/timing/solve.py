@@ -281,8 +281,9 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         Joint velocity (units per s) and acceleration (units per s^2) limits, > 0; where
         None, taken from ``limits`` (both must be known one way or the other).
     n_grid : int or None
-        Number of points of a uniform grid, >= 2 (the path's knots are put on it: the point within
-        0.3 spacings of a knot moved there, or the knot added; ``info["n_grid"]`` counts them all);
+        Number of points of a uniform grid, from 2 to ``MAX_GRID`` = 1e6 (:mod:`armtraj.timing.inputs`;
+        more is refused: the automatic grid needs at most ``GRID_MAX``) (the path's knots are put on it: the
+        point within 0.3 spacings of a knot moved there, or the knot added; ``info["n_grid"]`` counts them all);
         None (the default): a grid with
         the path's knots on it, refined until the duration is estimated within
         ``grid_rtol`` of the grid-converged one (two to five grids, the last of up to
