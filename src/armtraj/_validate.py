@@ -195,20 +195,23 @@ def vector(value, name: str, n: int) -> np.ndarray:
     return finite(_axes(value, name, n), name)
 
 
-def per_axis(value, name: str, n_axes: int, allow_inf: bool = False) -> np.ndarray:
+def per_axis(value, name: str, n_axes: int, allow_inf: bool = False, zero_ok=None) -> np.ndarray:
     """A scalar or a length-``n_axes`` vector of values > 0, as a vector.
 
-    With ``allow_inf``, ``inf`` is accepted and means "no limit" (NaN never is).
+    With ``allow_inf``, ``inf`` is accepted and means "no limit" (NaN never is). ``zero_ok`` ``(n_axes,)`` bool, if
+    given, marks the axes where 0 is accepted too (an axis that does not move needs no acceleration).
     """
     if type(value) is float:
         v = value
         if not (v > 0 and (allow_inf or math.isfinite(v))):
-            _bad_limit(np.array([v]), name, allow_inf)
+            if not (v == 0 and zero_ok is not None and zero_ok.all()):
+                _bad_limit(np.array([v]), name, allow_inf, zero_ok)
         return np.full(n_axes, v)
     arr = _axes(value, name, n_axes)
     # two reductions: a NaN makes both comparisons false, so it is refused too
     if not (np.minimum.reduce(arr) > 0 and (allow_inf or np.maximum.reduce(arr) < math.inf)):
-        _bad_limit(arr, name, allow_inf)
+        if not (zero_ok is not None and np.all((arr > 0) | ((arr == 0) & zero_ok)) and (allow_inf or np.all(arr < math.inf))):
+            _bad_limit(arr, name, allow_inf, zero_ok)
     return arr
 
 
@@ -226,11 +229,14 @@ def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> lis
     return vals
 
 
-def _bad_limit(arr, name, allow_inf):
+def _bad_limit(arr, name, allow_inf, zero_ok=None):
     if np.isnan(arr).any():
         raise ValueError(f"{name} must not be NaN, got {arr.tolist()}")
     if not allow_inf and np.isinf(arr).any():
         raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    if zero_ok is not None and zero_ok.any():
+        raise ValueError(f"{name} must be > 0 on every axis that moves (0 is taken on one that holds still), "
+                         f"got {arr.tolist()}")
     raise ValueError(f"{name} must be > 0 on every axis, got {arr.tolist()}")
 
 

@@ -33,8 +33,10 @@ def test_bad_inputs_raise_with_a_message(times, points, kwargs, message, which):
 
 def test_bad_limits_and_options_raise_with_a_message():
     t, p = [0.0, 1.0, 2.0], np.zeros((3, 2))
+    with pytest.raises(ValueError, match="amax must be > 0 on every axis, got"):
+        armtraj.lspb_via(t, p + np.array([[0.0], [1.0], [0.0]]), 0.0)  # both axes move (0 is taken on a still one)
     with pytest.raises(ValueError, match="amax must be > 0"):
-        armtraj.lspb_via(t, p, 0.0)
+        armtraj.lspb_via(t, p, -1.0)
     with pytest.raises(ValueError, match=r"amax must be a scalar or have shape \(2,\)"):
         armtraj.lspb_via(t, p, [1.0, 1.0, 1.0])
     with pytest.raises(ValueError, match="fake_waypoints must be True or False"):

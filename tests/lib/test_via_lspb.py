@@ -113,3 +113,28 @@ def test_lspb_via_of_experiment_2_misses_the_waypoints_and_fake_waypoints_fix_it
     miss = metrics.waypoint_miss(plain, e.times, e.points)
     assert np.linalg.norm(miss[1:-1], axis=1).min() > 1e-3  # paper Sec. VI-C: the blends miss the waypoints
     np.testing.assert_allclose(metrics.waypoint_miss(fake, e.times, e.points), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("fake", [False, True])
+@pytest.mark.parametrize("seed", range(4))
+def test_a_multiple_of_min_amax_works_where_an_axis_holds_still(seed, fake):
+    # min_amax gives 0 on an axis that does not move (every amax works there); lspb_via(times, points, 2 * min_amax)
+    # was refused as "amax must be > 0": 0 is taken on such an axis, which stays where it is
+    rng = np.random.default_rng(seed)
+    m, n = int(rng.integers(3, 7)), 3
+    times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 3.0, m - 1))])
+    points = rng.normal(size=(m, n))
+    points[:, 1] = points[0, 1]
+    amax = 2 * armtraj.min_amax(times, points, fake_waypoints=fake)
+    assert amax[1] == 0 and np.all(amax[[0, 2]] > 0)
+    traj = armtraj.lspb_via(times, points, amax, fake_waypoints=fake)
+    t = np.linspace(times[0], times[-1], 501)
+    p, v, a = traj.evaluate(t)
+    assert np.all(p[:, 1] == points[0, 1]) and np.all(v[:, 1] == 0) and np.all(a[:, 1] == 0)
+    assert np.all(np.abs(a[:, [0, 2]]) <= amax[[0, 2]] * (1 + 1e-12))
+    np.testing.assert_allclose(traj(times[[0, -1]]), points[[0, -1]], rtol=0, atol=1e-12 * np.abs(points).max())
+    assert traj.info["amax"][1] == 0.0
+    moving = amax.copy()
+    moving[0] = 0.0
+    with pytest.raises(ValueError, match="amax must be > 0 on every axis that moves"):
+        armtraj.lspb_via(times, points, moving, fake_waypoints=fake)

@@ -1,6 +1,7 @@
 """armtraj.via.lspb_pieces: the pieces of Craig's plan per axis (blend, line, blend, ...) and their merge over axes."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -158,3 +159,44 @@ def test_near_coincident_blend_starts_leave_the_velocity_continuous():
     _, right, _ = traj.evaluate(np.nextafter(b, np.inf))
     scale = np.abs(traj.evaluate(np.linspace(traj.t0, traj.tf, 2001))[1]).max(axis=0)
     assert np.all(np.abs(right - left) <= 1e-8 * scale + 2 * np.asarray(p["amax"]) * np.spacing(b)[:, None])
+
+
+@pytest.mark.parametrize("amax", [1e15, 1e16, 1e17])
+def test_blends_too_short_for_the_float_spacing_are_refused_not_dropped(amax):
+    # a hostile-input sweep: amax = 1e16 on a 2 s motion makes blends of 1e-16 s, a float step of the times; merged
+    # away, they left the lines, and the motion ended at (2, 4) instead of (0, 1) without a word
+    with pytest.raises(ValueError, match="too short to hold its velocity change"):
+        armtraj.lspb_via([0, 1, 2], [[0, 0], [1, 2], [0, 1]], amax)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds, e=st.floats(4.0, 14.0))
+def test_large_amax_ends_at_the_last_point_or_is_refused(seed, e):
+    # blends from 1e-4 down to 1e-14 of the duration: every via point's line kept (not joined to the line before it
+    # by a tolerance grown with the blends' accelerations), the end state the last point at rest
+    times, points, rng = path_data(int(rng_m(seed)), 2, seed)
+    amax = via_amax(times, points) * 10.0**e
+    try:
+        traj = armtraj.lspb_via(times, points, amax)
+    except ValueError as err:
+        assert "too short to hold its velocity change" in str(err)
+        return
+    p, v, _ = traj.evaluate([traj.t0, traj.tf])
+    size = np.abs(points).max()
+    np.testing.assert_allclose(p, points[[0, -1]], rtol=0, atol=1e-9 * size)
+    # (a blend's velocity read a float step of the times off: amax times that step)
+    step = np.spacing(np.abs(times).max())
+    np.testing.assert_allclose(v, 0.0, rtol=0, atol=1e-9 * size / (times[-1] - times[0]) + 4 * amax.max() * step)
+    # and it passes each via point within Craig's predicted miss
+    mid = traj(times[1:-1])
+    np.testing.assert_allclose(mid - points[1:-1], traj.info["predicted_miss"][1:-1], rtol=0, atol=1e-9 * size)
+
+
+def rng_m(seed):
+    return np.random.default_rng(seed).integers(3, 9)
+
+
+def via_amax(times, points):
+    from armtraj.via import min_amax
+
+    return np.maximum(min_amax(times, points), 1e-300)

@@ -115,7 +115,7 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     numpy.ndarray, shape (n_axes,)
         Smallest feasible blend acceleration per axis (units/s^2), on the
         feasible side to relative accuracy ``BISECT_RTOL``; 0 for an axis
-        that does not move.
+        that does not move (which :func:`lspb_via` takes there).
 
     Raises
     ------
@@ -217,7 +217,8 @@ def lspb_via(
     points : array_like, shape (m, n_axes) or (m,)
         Positions at those times (m or rad).
     amax : float or array_like, shape (n_axes,)
-        Blend acceleration magnitude per axis (units/s^2), > 0.
+        Blend acceleration magnitude per axis (units/s^2), > 0 (0 accepted on
+        an axis that holds still, as :func:`min_amax` gives there).
     fake_waypoints : bool
         Place pseudo via points so the real ones are hit (True or False).
     {limits}
@@ -275,9 +276,12 @@ def lspb_via(
         return held_to(lspb_via(times, points, amax, fake_waypoints), limits, on_limit, "lspb_via", times, points)
     times, pts = _validate.times_and_points(times, points)
     m, n = pts.shape
-    amax = _validate.per_axis(amax, "amax", n)
+    still = np.logical_and.reduce(pts == pts[0], axis=0)  # an axis that holds still: amax = 0 works (min_amax's 0)
+    amax = _validate.per_axis(amax, "amax", n, zero_ok=still)
     fake = _validate.flag(fake_waypoints, "fake_waypoints")
     given_pts, given_amax = pts, amax
+    if still.any():
+        amax = np.where(still, 1.0, amax)  # any amax > 0 plans the same motion there: none
     pts, unit = _rescaled(pts)  # planned in a unit where the squares stay floats, then scaled back (all linear)
     if unit != 1.0:
         amax = amax / unit

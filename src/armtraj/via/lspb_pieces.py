@@ -122,6 +122,26 @@ def _advance_rows(n_bounds, n):
     return out.reshape(n_bounds * n, n)
 
 
+def _refuse_lost_blends(Q, C, keep, eps):
+    """A ``ValueError`` where a blend too short to keep (at most ``eps`` wide: a few float steps of the times) changes
+    the velocity by more than 1e-9 of its scale: dropped, the velocity would jump by that much."""
+    width = Q[1:] - Q[:-1]
+    lost = ~keep & (width > 0)
+    lost[1::2] = False  # the lines: a line is dropped only where the blends on both sides meet (Craig's fit)
+    if not lost.any():
+        return
+    dv = np.where(lost, np.abs(2 * C[0] * width), 0.0)
+    scale = float(np.abs(C[1]).max()) or 1.0
+    if float(dv.max()) <= 1e-9 * scale:
+        return
+    j, i = np.unravel_index(int(np.argmax(dv)), dv.shape)
+    raise ValueError(
+        f"lspb_via: the blend at t = {Q[j, i]:.17g} s (axis {i}) lasts {width[j, i]:.3g} s, within {MERGE_ULPS} float "
+        f"steps of the latest time ({eps:.3g} s), too short to hold its velocity change of {dv[j, i]:.3g}; give a "
+        f"smaller amax (blends last |dv| / amax) or times nearer 0"
+    )
+
+
 def merge_axes(times, Q, C):
     """Breakpoints ``(K + 1,)`` and local coefficients ``(K, n, 3)``: one piece per interval between the
     breakpoints of any axis.
@@ -145,11 +165,11 @@ def merge_axes(times, Q, C):
     keep = Q[1:] - S > eps
     absC = np.abs(C)
     weight = (span**_QUADRATIC_POWERS)[:, None, None]
+    size = float(np.maximum.reduce(absC[2], axis=None)) or 1.0  # the positions' scale: the pieces' start values
     # the usual case: no piece to drop, and no two neighbours alike (lines have no acceleration,
     # blends an acceleration far above the tolerance, which this bound of the size makes sure of)
     simple = bool(np.logical_and.reduce(keep, axis=None)) and (
-        np.minimum.reduce(absC[0, 0::2], axis=None) * (1 - 1e-12) * weight[0, 0, 0]
-        > 1e-12 * np.maximum.reduce(absC * weight, axis=None)
+        np.minimum.reduce(absC[0, 0::2], axis=None) * (1 - 1e-12) * weight[0, 0, 0] > 1e-12 * size
     )
     exact = simple  # every boundary of every axis is a breakpoint
     if simple:
@@ -157,8 +177,7 @@ def merge_axes(times, Q, C):
         order = flat.argsort(kind="stable")
         cuts = flat[order]
     else:
-        big = np.argmax(absC, axis=0)
-        size = float((np.take_along_axis(absC, big[None], axis=0)[0] * weight[big, 0, 0]).max()) or 1.0
+        _refuse_lost_blends(Q, C, keep, eps)
         j = np.arange(n_pieces)[:, None]
         axes = np.arange(n)
         # the kept piece before each piece, and after it (-1 / n_pieces where none)
