@@ -473,7 +473,7 @@ def test_position_limits_given_in_limits_replace_the_rows_qlim():
     [
         ({"q_min": [-1.0, -1.0, 0.0], "q_max": [1.0, np.inf, 0.2]}, "joint 2 would have q_min = -1 and q_max = inf"),
         ({"q_min": [1.0, -1.0, 0.0], "q_max": [1.0, 1.0, 0.2]}, "joint 1 needs q_min < q_max"),
-        ({"vmax": [1.0, 2.0]}, "vmax has 2 entries but the others have 3"),
+        ({"vmax": [1.0, 2.0]}, "vmax has 2 entries but n_axes is 3; give one per joint"),  # the arm has 3 joints
         ({"speed": 1.0}, r"limits names unknown field\(s\) \['speed'\]"),
         (Limits(vmax=[1.0, 2.0]), "limits has 2 joints but the rows have 3"),
         ([1.0, 2.0, 3.0], "limits must be an armtraj.Limits, a dict of its fields"),
