@@ -82,16 +82,21 @@ def test_power_sum_is_scipys_ppoly_and_its_derivatives(seed):
 
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(seed=SEEDS)
-def test_the_one_piece_product_is_the_stacked_one_to_the_bit(seed):
-    # one piece takes a single matrix product; several a stacked one per sample: the same floats
+def test_the_one_piece_product_is_the_stacked_one_to_rounding(seed):
+    # one piece takes a single matrix product; several a stacked one per sample: the same sum of `width` products
+    # per entry, but BLAS sums it in an order of its own per call shape and CPU (OpenBLAS's Nehalem kernels, run
+    # here with OPENBLAS_CORETYPE=Nehalem, differ in the last bit in about 1 of 4 such problems), so the two agree
+    # to the rounding of that sum: 2 width eps times the sum of the terms' sizes (the same product of |coef|)
     rng = np.random.default_rng(seed)
     coef, breaks = random_pieces(rng, K=3)
     inside = rng.uniform(breaks[0], breaks[1], int(rng.integers(1, 49)))
     alone = power_sum(coef[:1], breaks[:2], inside)
     stacked = power_sum(coef, breaks, inside)
-    np.testing.assert_array_equal(alone, stacked)
+    bound = 2 * coef.shape[2] * np.finfo(float).eps * power_sum(np.abs(coef[:1]), breaks[:2], inside)
+    assert np.all(np.abs(alone - stacked) <= bound), np.abs(alone - stacked).max()
+    assert not np.all(np.abs(alone - stacked * (1 + 1e-12)) <= bound) or not alone.any()  # the bound can fail
     pair = power_sum(coef[:1], (float(breaks[0]), float(breaks[1])), inside)  # one piece: (t0, tf) floats do
-    np.testing.assert_array_equal(alone, pair)
+    np.testing.assert_array_equal(alone, pair)  # the same call: the same floats on any CPU
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)
