@@ -41,8 +41,18 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["GeometricPath", "TrajectoryLike", "as_path", "MAX_SAMPLES", "FIT_RTOL"]
 
-#: Most samples :meth:`TrajectoryLike.at_rate` gives (a rate in Hz typed as a period is caught here).
+#: Most samples :meth:`TrajectoryLike.at_rate` and :meth:`TrajectoryLike.sample` give (a rate in Hz typed as a
+#: period is caught here, and so is a count that would not fit in memory).
 MAX_SAMPLES = 50_000_000
+
+#: A grid time within this fraction of the sample period (or of the duration, if shorter) of ``tf``, plus the
+#: rounding of the times, counts as ``tf`` in :meth:`TrajectoryLike.at_rate`.
+SNAP_RTOL = 1e-9
+
+#: A sample period must span at least this many float spacings of the times (each sample time then sits within
+#: 1/128 of a period of its grid time, and the times strictly increase); times far from 0 (``t0 = 1e15`` s: floats
+#: 0.125 s apart) cannot hold a fast rate.
+PERIOD_SPACINGS = 64
 
 #: Default relative error (of the motion's size) of the fitted :meth:`TrajectoryLike.to_ppoly`.
 FIT_RTOL = 1e-9
@@ -151,6 +161,11 @@ class TrajectoryLike(GeometricPath):
             From ``t0`` to ``tf`` (s), both included.
         """
         n = _validate.integer(n, "n", 2)
+        if n > MAX_SAMPLES:
+            raise ValueError(f"n = {n} samples is more than {MAX_SAMPLES:.0e} (n * 8 bytes per time, more per "
+                             f"axis); ask for fewer, or sample the motion piece by piece with evaluate(t)")
+        if n > 2:
+            _holds_spacing(self.t0, self.tf, (self.tf - self.t0) / (n - 1), f"n = {n} samples")
         return np.linspace(self.t0, self.tf, n)
 
     def at_rate(self, hz: float) -> Samples:
@@ -164,8 +179,18 @@ class TrajectoryLike(GeometricPath):
         Returns
         -------
         Samples
-            ``t`` ``(K,)`` and ``q``, ``qd``, ``qdd`` ``(K, n_axes)``. A grid
-            point within ``1e-9 / hz`` of ``tf`` counts as ``tf`` (rounding).
+            ``t`` ``(K,)``, strictly increasing from ``t0`` to ``tf``, and
+            ``q``, ``qd``, ``qdd`` ``(K, n_axes)``. A grid time within
+            ``SNAP_RTOL`` of the period (or of the duration, if shorter) of
+            ``tf``, or within the rounding of the times, counts as ``tf``;
+            a motion shorter than one period gives ``[t0, tf]``.
+
+        Raises
+        ------
+        ValueError
+            If the rate gives more than :data:`MAX_SAMPLES` samples, or if
+            the period ``1 / hz`` spans fewer than :data:`PERIOD_SPACINGS`
+            float spacings of the times (times far from 0).
 
         >>> from armtraj import cubic
         >>> s = cubic([0.0], [1.0], tf=0.25).at_rate(10)
@@ -179,12 +204,18 @@ class TrajectoryLike(GeometricPath):
                 f"hz = {hz:g} over {self.tf - self.t0:g} s gives {span:.3g} samples, more than {MAX_SAMPLES:.0e}; "
                 f"hz is a rate in 1/s (e.g. 1000 for a 1 kHz controller)"
             )
-        k = np.arange(int(math.floor(span)) + 1, dtype=float)
-        t = self.t0 + k / hz
-        if t[-1] >= self.tf - 1e-9 / hz:
-            t[-1] = self.tf  # on the grid up to rounding
+        t0, tf = float(self.t0), float(self.tf)
+        steps = int(math.floor(span))  # grid times after t0 up to tf
+        if steps == 0:  # shorter than one period: the start and the end
+            t = np.array([t0, tf])
         else:
-            t = np.append(t, self.tf)
+            period = 1.0 / hz
+            rounding = _holds_spacing(t0, tf, period, f"hz = {hz:g}")
+            t = t0 + np.arange(steps + 1, dtype=float) / hz
+            if t[-1] >= tf - (SNAP_RTOL * min(period, tf - t0) + rounding):
+                t[-1] = tf  # on the grid up to rounding
+            else:
+                t = np.append(t, tf)
         q, qd, qdd = self._motion(t)
         return Samples(t, q, qd, qdd, t0=self.t0, space=self.space)
 
@@ -283,6 +314,21 @@ class TrajectoryLike(GeometricPath):
             f"{type(self).__name__}(method={self.method!r}, n_axes={self.n_axes}, t0={self.t0:g}, "
             f"tf={self.tf:g}, duration={self.duration:g})"
         )
+
+
+def _holds_spacing(t0: float, tf: float, period: float, asked: str) -> float:
+    """The rounding of a time in ``[t0, tf]`` (2 float spacings at the larger end), after checking that ``period``
+    spans at least :data:`PERIOD_SPACINGS` of them; else ``ValueError`` naming what ``asked`` for the period."""
+    far = max(abs(t0), abs(tf))
+    spacing = float(np.spacing(far))
+    if not period >= PERIOD_SPACINGS * spacing:
+        raise ValueError(
+            f"{asked} asks for samples {period:.3g} s apart, but times near {far:.3g} s are floats {spacing:.3g} s "
+            f"apart, too coarse to hold that spacing (a period needs at least {PERIOD_SPACINGS} of them); give the "
+            f"motion times nearer 0 (e.g. from t0 = 0, keeping the offset apart) or samples at least "
+            f"{PERIOD_SPACINGS * spacing:.3g} s apart"
+        )
+    return 2.0 * spacing
 
 
 # --- foreign paths read as GeometricPath ---------------------------------------------------

@@ -9,12 +9,12 @@ import functools
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import armtraj
 from armtraj import trajectory
-from armtraj.interfaces import GeometricPath, TrajectoryLike, as_path
+from armtraj.interfaces import MAX_SAMPLES, PERIOD_SPACINGS, GeometricPath, TrajectoryLike, as_path
 from armtraj.poses import rotation_from_rotvec
 from armtraj.samples import Samples
 
@@ -294,6 +294,105 @@ def test_at_rate_and_to_ppoly_of_random_motions(seed, kind, hz):
     np.testing.assert_allclose(pp(s.t), p, rtol=EXACT_RTOL, atol=EXACT_RTOL * _size(p))
     np.testing.assert_allclose(pp.derivative(2)(s.t), a, rtol=1e-9, atol=1e-9 * (_size(a) + _size(p)))
 
+
+
+# --- the time grid at any scale and far from 0 ----------------------------------------------------
+
+
+class _Ramp(TrajectoryLike):
+    """A unit ramp over ``[t0, tf]``: a motion of any duration and offset, to read the time grid alone."""
+
+    def __init__(self, t0, tf):
+        self._t0, self._tf = t0, tf
+
+    t0 = property(lambda self: self._t0)
+    tf = property(lambda self: self._tf)
+    n_axes = property(lambda self: 1)
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        u = ((t - self._t0) / (self._tf - self._t0))[..., None]
+        return u, np.full_like(u, 1.0 / (self._tf - self._t0)), np.zeros_like(u)
+
+
+def _check_grid(s, t0, tf, hz):
+    """What at_rate promises of its times: t0 first, tf last, strictly increasing, one period apart up to the
+    last gap (which is at most a period), and no grid time of [t0, tf] left out."""
+    t, period = s.t, 1.0 / hz
+    assert t[0] == t0 and t[-1] == tf and bool(np.all(np.diff(t) > 0))
+    gaps = np.diff(t)
+    np.testing.assert_allclose(gaps[:-1], period, rtol=1.0 / PERIOD_SPACINGS)
+    assert gaps[-1] <= period * (1 + 1.0 / PERIOD_SPACINGS)
+    assert t.size - 1 <= (tf - t0) * hz + 1 and t.size >= (tf - t0) * hz  # floor(span) + 1 grid times, tf maybe added
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=SEEDS, exponent=st.integers(-300, 300))
+def test_at_rate_gives_the_scaled_grid_of_a_motion_scaled_in_time(seed, exponent):
+    """A motion c times longer (and c times later) sampled at hz / c gives c times the sample times, for c from
+    1e-300 to 1e300: the snap window goes with the rate and the duration, not with the second."""
+    rng = np.random.default_rng(seed)
+    t0, duration, hz = float(rng.uniform(-5, 5)), float(rng.uniform(0.01, 30)), float(rng.uniform(0.01, 40))
+    c = 10.0 ** exponent
+    unit, scaled = _Ramp(t0, t0 + duration).at_rate(hz), _Ramp(c * t0, c * (t0 + duration)).at_rate(hz / c)
+    _check_grid(scaled, c * t0, c * (t0 + duration), hz / c)
+    assert scaled.t.size == unit.t.size
+    np.testing.assert_allclose(scaled.t / c, unit.t, rtol=1e-12, atol=1e-12 * (abs(t0) + duration))
+    np.testing.assert_allclose(scaled.q, unit.q, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("hz", [1e-300, 1e-20, 0.4])
+def test_a_motion_shorter_than_one_period_is_sampled_at_its_start_and_end(hz):
+    m = armtraj.cubic([0.0], [1.0], 2.0)  # a period of 2.5 s or more: no grid time after t0
+    s = m.at_rate(hz)
+    assert s.t.tolist() == [0.0, 2.0]
+    np.testing.assert_array_equal(s.q[:, 0], [0.0, 1.0])
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=SEEDS, exponent=st.integers(0, 17), steps=st.integers(1, 400))
+def test_a_tf_on_the_grid_far_from_zero_ends_the_grid_once(seed, exponent, steps):
+    """tf = t0 + steps / hz (each end rounded on its own, far from 0) is the last grid time, not a second sample
+    a float spacing after it; a rate the times cannot hold is refused, naming hz and the spacing."""
+    rng = np.random.default_rng(seed)
+    t0 = float(rng.uniform(1, 10)) * 10.0 ** exponent
+    hz = float(rng.uniform(1, 2000))
+    tf = float(np.float64(t0) + np.float64(steps / hz))
+    assume(tf > t0)
+    m = _Ramp(t0, tf)
+    held = 1.0 / hz >= PERIOD_SPACINGS * np.spacing(max(abs(t0), abs(tf)))
+    if not held and (tf - t0) * hz >= 1:  # a grid time after t0 that the floats cannot place
+        with pytest.raises(ValueError, match=r"hz = .* asks for samples .* s apart, but times near .* are floats "
+                                             r".* s apart.*nearer 0"):
+            m.at_rate(hz)
+    else:
+        s = m.at_rate(hz)
+        _check_grid(s, t0, tf, hz)
+        assert s.t.size in (steps + 1, steps + 2)
+        if held:
+            assert np.diff(s.t)[-1] >= 0.5 / hz  # no sliver of a last gap
+
+
+def test_times_far_from_zero_refuse_a_rate_they_cannot_hold():
+    m = armtraj.cubic([0.0], [1.0], 1e15 + 1.0, t0=1e15)  # floats 0.125 s apart near 1e15 s
+    with pytest.raises(ValueError, match=r"hz = 1000 asks for samples 0.001 s apart, but times near 1e\+15 s are "
+                                         r"floats 0.125 s apart.*times nearer 0"):
+        m.at_rate(1000)
+    with pytest.raises(ValueError, match=r"n = 501 samples asks for samples 0.002 s apart.*0.125 s apart"):
+        m.sample(501)
+    s = armtraj.cubic([0.0], [1.0], 1e15 + 100.0, t0=1e15).at_rate(0.1)  # a period of 80 spacings: held
+    _check_grid(s, 1e15, 1e15 + 100.0, 0.1)
+    assert s.t.size == 11
+
+
+def test_sample_refuses_a_count_beyond_max_samples():
+    m = armtraj.cubic([0.0], [1.0], 2.0)
+    for n in (MAX_SAMPLES + 1, 10**12, 10**30):
+        with pytest.raises(ValueError, match=rf"n = {n} samples is more than 5e\+07.*ask for fewer"):
+            m.sample(n)
+    t = m.sample(1001)
+    assert t[0] == 0.0 and t[-1] == 2.0 and bool(np.all(np.diff(t) > 0))
+    np.testing.assert_allclose(np.diff(t), 2.0 / 1000, rtol=1e-9)
 
 
 @pytest.mark.parametrize("seed", range(8))
