@@ -281,10 +281,17 @@ def bump_margins(vals, straddle=None):
 
 
 def velocity_cap(dq, vmax):
-    """``min_j (vmax_j / |q'_j|)^2`` ``(M,)``: the velocity bound on ``x = s'^2`` (inf where the path is still)."""
-    with np.errstate(divide="ignore"):
-        r = vmax / np.abs(dq)  # inf where q' = 0 (vmax > 0)
-    return r.min(axis=-1) ** 2
+    """``min_j (vmax_j / |q'_j|)^2`` ``(M,)``: the velocity bound on ``x = s'^2`` (inf where the path is still, and
+    held at ``ROOT_MAX**2`` where it is beyond the float range: a huge ``vmax``, which binds nothing)."""
+    with np.errstate(divide="ignore", over="ignore"):
+        r = vmax / np.abs(dq)  # inf where q' = 0 (vmax > 0), or so small that the bound is beyond the floats
+    r = r.min(axis=-1)
+    return np.where(r < ROOT_MAX, r, np.where(np.isinf(r), np.inf, ROOT_MAX)) ** 2
+
+
+#: The largest ``r`` whose square is a float: a velocity cap beyond is held at ``ROOT_MAX**2`` (1.8e308), which
+#: binds nothing on a problem on the scale of 1 (:mod:`armtraj.timing.scale` brings every problem there).
+ROOT_MAX = float(np.sqrt(np.finfo(float).max))
 
 
 def velocity_limit_curve(path: Any, vmax: npt.ArrayLike, amax: npt.ArrayLike,
@@ -329,7 +336,9 @@ def velocity_limit_curve(path: Any, vmax: npt.ArrayLike, amax: npt.ArrayLike,
     dq, ddq = path_derivatives(path, np.clip(s, s0, sf), "sample")
     alpha, beta, xcap = abs_rows(dq, ddq, np.broadcast_to(amax, dq.shape))
     x_acc = np.minimum(xcap, pair_caps(alpha, beta))
-    return np.sqrt(velocity_cap(dq, vmax)), np.sqrt(x_acc)
+    with np.errstate(divide="ignore", over="ignore"):  # s' itself, not sqrt(velocity_cap): its square may overflow
+        sd_v = (vmax / np.abs(dq)).min(axis=-1)  # inf where q' = 0 (vmax > 0), or the bound is beyond the floats
+    return sd_v, np.sqrt(x_acc)
 
 
 def limit_ratios(vel: npt.ArrayLike, acc: npt.ArrayLike, vmax: npt.ArrayLike,

@@ -20,6 +20,7 @@ from .path_geometry import check_path
 from .problem import build_problem
 from .refine import solve_and_tighten
 from .result import TimeOptimal, make_result
+from .scale import in_caller_units, time_unit
 from .rows import SAFETY
 
 
@@ -405,10 +406,14 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     report = None if bounds is None else position_report(path, s0, sf, bounds)
     if report is not None and not report.ok and on_limit == "raise":
         raise ValueError(position_message(report))
+    # a problem far from the scale of 1 (a line of length 1e-300, vmax = 1e300) solved in its own time unit T
+    # (a power of 2, exact); torque limits hold a gravity load that does not scale with time: solved as given
+    T, vs, as_, xs0, xsf = (1.0, vmax, amax, x0, xf) if dyn is not None else time_unit(path, s0, sf, vmax, amax, x0, xf)
     if n_grid is None:
-        timed = _auto_grid(path, s0, sf, vmax, amax, x0, xf, grid_rtol, dyn)
+        timed = _auto_grid(path, s0, sf, vs, as_, xs0, xsf, grid_rtol, dyn)
     else:
-        timed = _uniform_grid(path, s0, sf, n_grid, vmax, amax, x0, xf, dyn)
+        timed = _uniform_grid(path, s0, sf, n_grid, vs, as_, xs0, xsf, dyn)
+    timed = in_caller_units(timed, T, vmax, amax)
     if report is not None:
         timed.info["limit_report"] = in_time(report, timed.time_at)
     return timed
