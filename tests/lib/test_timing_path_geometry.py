@@ -7,6 +7,8 @@ forward kinematics of q(s) is the task point, and q', q'' are central difference
 scales of s, so the derivatives carry the parameter's unit). And the refusals.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
@@ -34,6 +36,19 @@ def test_straight_path_is_the_line_with_its_slope():
         path_geometry.straight_path([0.0, 1.0], [1.0, 2.0, 3.0])
     with pytest.raises(ValueError, match="s_end"):
         path_geometry.straight_path([0.0], [1.0], s_end=0.0)
+
+
+@pytest.mark.parametrize("p0, pf, says", [
+    ([], [], r"p0 and pf must be 1-D of the same length >= 1 .*shapes \(0,\) and \(0,\)"),  # said coeffs
+    (np.zeros((0,)), np.zeros((0,)), "p0 and pf must be 1-D of the same length >= 1"),
+    ([-1e308], [1e308], r"pf - p0 overflows on axis 0"),
+    ([0.0, True], [1.0, 2.0], "p0 must be numeric"),
+])
+def test_straight_path_refuses_no_axes_and_an_overflowing_slope_naming_p0_and_pf(p0, pf, says):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a ValueError, not an overflow warning and an inf slope
+        with pytest.raises(ValueError, match=says):
+            path_geometry.straight_path(p0, pf)
 
 
 def test_check_path_reads_a_spline_and_an_undeclared_path_with_their_derivatives():

@@ -131,10 +131,17 @@ def straight_path(p0: npt.ArrayLike, pf: npt.ArrayLike, s_end: float = 1.0) -> T
     """
     p0 = np.atleast_1d(_validate.as_vectors(p0, "p0", width=None))
     pf = np.atleast_1d(_validate.as_vectors(pf, "pf", width=None))
-    if p0.ndim != 1 or p0.shape != pf.shape:
-        raise ValueError(f"p0 and pf must be 1-D of the same length, got shapes {p0.shape} and {pf.shape}")
+    if p0.ndim != 1 or p0.shape != pf.shape or p0.size == 0:
+        raise ValueError(f"p0 and pf must be 1-D of the same length >= 1 (one entry per axis), got shapes {p0.shape} "
+                         f"and {pf.shape}")
     L = _validate.positive(s_end, "s_end")
-    coeffs = np.stack([(pf - p0) / L, p0], axis=1)  # highest power first: slope, offset
+    with np.errstate(over="ignore"):
+        slope = (pf - p0) / L
+    if not np.isfinite(slope).all():
+        i = int(np.flatnonzero(~np.isfinite(slope))[0])
+        raise ValueError(f"pf - p0 overflows on axis {i} (p0[{i}] = {p0[i]:g}, pf[{i}] = {pf[i]:g}) or over s_end = "
+                         f"{L:g}: give end points and s_end on a common scale (e.g. in other units)")
+    coeffs = np.stack([slope, p0], axis=1)  # highest power first: slope, offset
     return Trajectory((Segment(0.0, L, coeffs),), "line", {})
 
 
