@@ -138,3 +138,41 @@ def test_a_multiple_of_min_amax_works_where_an_axis_holds_still(seed, fake):
     moving[0] = 0.0
     with pytest.raises(ValueError, match="amax must be > 0 on every axis that moves"):
         armtraj.lspb_via(times, points, moving, fake_waypoints=fake)
+
+
+@settings(max_examples=40, deadline=None)
+@given(m=n_points, n=n_axes, seed=seeds, c=st.sampled_from([1e-150, 1e-60, 1e-35, 1e35, 1e60, 1e150]),
+       k=st.sampled_from([1e-300, 1e-120, 1e-35, 1.0, 1e35, 1e120, 1e300]), fake=st.booleans())
+def test_far_units_give_the_scaled_motion_without_warnings(m, n, seed, c, k, fake):
+    # times stretched by c and points scaled by k, amax by k / c^2: the same motion scaled (Craig's squares of
+    # durations and distances planned in a unit a power of 2 away: exact), min_amax scaled, and no numpy warning
+    import warnings
+
+    from hypothesis import assume
+
+    assume(1e-280 < k / c / c < 1e280)  # amax itself a float
+    times, points, rng = path_data(m, n, seed)
+    amax = feasible_amax(times, points, rng, fake)
+    base = armtraj.lspb_via(times, points, amax, fake_waypoints=fake)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        traj = armtraj.lspb_via(times * c, points * k, amax * k / c / c, fake_waypoints=fake)
+        need = armtraj.min_amax(times * c, points * k, fake_waypoints=fake)
+    u = np.linspace(times[0], times[-1], 101)
+    for order, (ours, want) in enumerate(zip(traj.evaluate(u * c), base.evaluate(u))):
+        rate = k / c**order  # (the scaled inputs round: 1e-9 of each quantity's own scale)
+        np.testing.assert_allclose(ours / rate, want, rtol=0, atol=1e-9 * np.abs(want).max())
+    np.testing.assert_allclose(need / (k / c / c), armtraj.min_amax(times, points, fake_waypoints=fake), rtol=1e-9)
+
+
+@pytest.mark.parametrize("times, amax, words", [
+    ([0, 1e-300, 2e-300], 1.0, "leaves the float range"),  # needs amax ~4e600
+    ([0, 1e300, 2e300], 1.0, "leaves the float range"),  # blends of 1e-300 s on a grid of 1e284 s
+    ([0, 1e300, 2e300], 1e-307, "the float spacing of times .* is too coarse for the blend"),
+])
+def test_times_whose_blends_floats_cannot_hold_are_refused(times, amax, words):
+    with pytest.raises(ValueError, match=words):
+        armtraj.lspb_via(times, [[0.0], [1.0], [0.0]], amax)
+    if times[1] < 1:
+        with pytest.raises(ValueError, match="beyond the float range"):
+            armtraj.min_amax(times, [[0.0], [1.0], [0.0]])

@@ -111,9 +111,9 @@ def failure_reason(why, s, times, p, tb):
     """The words for failure ``why`` at segment ``s`` of one axis (positions ``p``, blend durations ``tb``)."""
     D, T = abs(float(p[s + 1] - p[s])), float(times[s + 1] - times[s])
     if why == TWO_POINT:
-        return f"the two blends need |a| >= 4 |dp| / T^2 = {4 * D / T**2:.6g}"
+        return f"the two blends need |a| >= 4 |dp| / T^2 = {4 * D / T / T:.6g}"
     if why == END_BLEND:
-        return f"the end blend needs |a| >= 2 |dp| / T_d^2 = {2 * D / T**2:.6g}"
+        return f"the end blend needs |a| >= 2 |dp| / T_d^2 = {2 * D / T / T:.6g}"
     if why == BLENDS_OVERLAP:
         m = p.size
         left = tb[s] if s == 0 else tb[s] / 2

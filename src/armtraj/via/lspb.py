@@ -3,6 +3,7 @@ blend acceleration for which they fit (:func:`min_amax`)."""
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -131,6 +132,7 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     """
     times, pts = _validate.times_and_points(times, points)
     fake = _validate.flag(fake_waypoints, "fake_waypoints")
+    given_times, (times, tunit) = times, _time_unit(times)
     td = times[1:] - times[:-1]
     pts, unit = _rescaled(pts)
     start = 4 * np.max(np.abs(pts[1:] - pts[:-1]) / td[:, None] ** 2, axis=0)  # Craig eq. 7.19, steepest segment
@@ -138,7 +140,34 @@ def min_amax(times: npt.ArrayLike, points: npt.ArrayLike, fake_waypoints: bool =
     moving = start > 0
     if moving.any():
         out[moving] = _floor(times, td, pts[:, moving], start[moving], fake)
-    return out * unit
+    return _user_amax(out * unit, tunit, given_times)
+
+
+def _time_unit(times):
+    """``(times / c, c)``: ``c`` a power of 2 (the division exact) where the duration lies outside ``PLAN_RANGE``,
+    else 1: Craig's formulas square durations, and ``c`` keeps those squares floats; every result scales back
+    exactly (durations by ``c``, velocities by ``1 / c``, accelerations by ``1 / c^2``)."""
+    span = float(times[-1] - times[0])
+    if PLAN_RANGE[0] < span < PLAN_RANGE[1]:
+        return times, 1.0
+    c = 2.0 ** round(math.log2(span))
+    return times / c, c
+
+
+def _user_amax(amax, tunit, times):
+    """Accelerations planned in the time unit ``tunit`` (:func:`_time_unit`) in the user's, or a ValueError where
+    that leaves the float range."""
+    if tunit == 1.0:
+        return amax
+    with np.errstate(over="ignore", under="ignore"):
+        out = amax / tunit / tunit
+    if not np.all(np.isfinite(out)):
+        raise ValueError(
+            f"the smallest amax for these points over {float(times[-1] - times[0]):g} s is beyond the float range "
+            f"(over 1.8e308): give the times in a unit of longer steps (ms -> s) or the points in a smaller one"
+        )
+    # below the smallest normal float (a motion of days for nanometres): that one works too
+    return np.where((amax > 0) & (out < np.finfo(float).tiny), np.finfo(float).tiny, out)
 
 
 def _floor(times, td, P, start, fake):
@@ -160,12 +189,20 @@ def _floor(times, td, P, start, fake):
     return need
 
 
+#: Sizes of the points (and durations of the motion) within which lspb_via plans in the user's units; beyond, in
+#: a unit a power of 2 away (exact), so that Craig's formulas and min_amax's quartic (up to fourth powers of
+#: distances and durations) stay floats.
+PLAN_RANGE = (1e-30, 1e30)
+
+
 def _rescaled(pts):
     """``(pts / u, u)``: points in a unit where Craig's formulas (squares of distances and accelerations)
-    stay floats (``u = 1`` for sizes between 1e-100 and 1e100); every result is linear in ``u``."""
+    stay floats (``u = 1`` for sizes within ``PLAN_RANGE``, else a power of 2: the division exact); every result
+    is linear in ``u``."""
     u = float(np.abs(pts).max())
-    if u == 0 or 1e-100 < u < 1e100:
+    if u == 0 or PLAN_RANGE[0] < u < PLAN_RANGE[1]:
         return pts, 1.0
+    u = 2.0 ** round(math.log2(u))
     return pts / u, u
 
 
@@ -285,6 +322,10 @@ def lspb_via(
     pts, unit = _rescaled(pts)  # planned in a unit where the squares stay floats, then scaled back (all linear)
     if unit != 1.0:
         amax = amax / unit
+    given_times, (times, tunit) = times, _time_unit(times)  # and a time unit where they stay floats too
+    if tunit != 1.0:
+        with np.errstate(over="ignore", under="ignore"):  # out of range: refused by _planned_amax
+            amax = _planned_amax(amax * tunit * tunit, still, given_amax, given_times)
     td = times[1:] - times[:-1]
     phi, failure = pseudo_via_points(times, td, pts, amax) if fake else (pts.copy(), None)
     vel, tb, acc, half, planned = plan_blends(times, td, phi, amax)
@@ -293,13 +334,17 @@ def lspb_via(
     elif planned is not None:  # where no pseudo via points were found, that is the reason (phi is theta there)
         failure = (np.where(failure[0] >= 0, failure[0], planned[0]), np.where(failure[0] >= 0, failure[1], planned[1]))
     if failure is not None:
-        _refuse(failure, times, td, pts, phi, tb, amax, unit, given_amax, fake)
+        _refuse(failure, times, td, pts, phi, tb, amax, (unit, tunit), given_amax, fake)
     predicted = phi - pts
     if m > 2:
         predicted[1:-1] += derived("miss")(vel[1:] - vel[:-1], amax)
-    breaks, coef = merge_axes(times, *pieces(times, phi, vel, tb, acc, half))
+    breaks, coef = merge_axes(times, *pieces(times, phi, vel, tb, acc, half, tunit), tunit=tunit)
     if unit != 1.0:
         coef, vel, acc, phi, predicted = coef * unit, vel * unit, acc * unit, phi * unit, predicted * unit
+    if tunit != 1.0:  # powers of 2: exact
+        breaks, times, tb = breaks * tunit, given_times, tb * tunit
+        coef = coef / np.array([tunit * tunit, tunit, 1.0])
+        vel, acc = vel / tunit, acc / (tunit * tunit)
     info = {
         "amax": given_amax,
         "velocities": vel,
@@ -314,16 +359,32 @@ def lspb_via(
     return Trajectory._from_local(breaks, coef, "lspb_via", info)
 
 
-def _refuse(failure, times, td, pts, phi, tb, amax, unit, given_amax, fake) -> None:
+def _planned_amax(amax, still, given_amax, times):
+    """``amax`` in the planning time unit, or a ValueError where it leaves the float range (on an axis that moves)."""
+    lost = ~still & ~((amax >= np.finfo(float).tiny) & (amax < math.inf))
+    if lost.any():
+        i = int(np.flatnonzero(lost)[0])
+        raise ValueError(
+            f"amax = {given_amax[i]:g} on axis {i} over {float(times[-1] - times[0]):g} s leaves the float range when "
+            f"planned (Craig's blends square durations: |a| >= 4 |dp| / T^2): give the times in a unit nearer the "
+            f"motion's (ms, s, h) and amax to match"
+        )
+    return amax
+
+
+def _refuse(failure, times, td, pts, phi, tb, amax, units, given_amax, fake) -> None:
     """The ``ValueError`` for the first axis that does not fit: which segment, why, and the smallest amax that works.
 
-    ``pts``, ``phi`` and ``amax`` are in the planning unit ``unit`` (:func:`_rescaled`); the message is in the
-    user's.
+    ``times``, ``pts``, ``phi`` and ``amax`` are in the planning units ``units = (unit, tunit)`` (:func:`_rescaled`,
+    :func:`_time_unit`); the message is in the user's.
     """
+    unit, tunit = units
     i = int(np.flatnonzero(failure[0] >= 0)[0])  # the first axis that does not fit
     s = int(failure[0][i])
-    reason = failure_reason(int(failure[1][i]), s, times, phi[:, i] * unit, tb[:, i])
-    need = _round_up(float(_floor(times, td, pts[:, [i]], amax[[i]], fake)[0]) * unit)
+    reason = failure_reason(int(failure[1][i]), s, times * tunit, phi[:, i] * unit, tb[:, i] * tunit)
+    need = _round_up(float(_user_amax(_floor(times, td, pts[:, [i]], amax[[i]], fake)[:1], tunit, times * tunit)[0])
+                     * unit)
+    times = times * tunit
     what = " with fake waypoints" if fake else ""
     how = "found by bisection on" if fake else "the closed form of"
     raise ValueError(

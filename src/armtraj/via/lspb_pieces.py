@@ -40,11 +40,12 @@ def _anchors(m):
     return anchor
 
 
-def pieces(times, phi, vel, tb, acc, half):
+def pieces(times, phi, vel, tb, acc, half, tunit=1.0):
     """The ``2m - 1`` polynomial pieces of every axis: blend, line, blend, ..., line, blend.
 
     Returns ``(Q, C)``: piece ``j`` of axis ``i`` spans ``[Q[j, i], Q[j + 1, i]]`` (``Q`` is
-    ``(2m, n)``) and is ``C[:, j, i] = (c2, c1, c0)`` in ``t - Q[j, i]`` (``C`` is ``(3, 2m - 1, n)``).
+    ``(2m, n)``) and is ``C[:, j, i] = (c2, c1, c0)`` in ``t - Q[j, i]`` (``C`` is ``(3, 2m - 1, n)``). The times
+    are in units of ``tunit`` s (a refusal's message is in seconds).
     """
     m, n = phi.shape
     t = times[:, None]
@@ -69,8 +70,9 @@ def pieces(times, phi, vel, tb, acc, half):
         if float(moved.max()) > WIDEN_RTOL * size or not np.all(Q[1:] - Q[:-1] >= -FIT_TOL * span):
             k = np.unravel_index(int(np.argmax(moved)), moved.shape)
             raise ValueError(
-                f"lspb_via: near t = {times[k[0]]:g} s the float spacing of times ({math.ulp(float(times[k[0]])):.3g} s) "
-                f"is too coarse for the blend of {float(tb[k]):.3g} s there (axis {k[1]}): on that grid the path would "
+                f"lspb_via: near t = {times[k[0]] * tunit:g} s the float spacing of times "
+                f"({math.ulp(float(times[k[0]])) * tunit:.3g} s) is too coarse for the blend of {float(tb[k]) * tunit:.3g} s "
+                f"there (axis {k[1]}): on that grid the path would "
                 f"move by {float(moved[k]):.1e}, more than {WIDEN_RTOL:g} of the points' size {size:.3g}; give times "
                 f"nearer 0 (subtract times[0])"
             )
@@ -122,9 +124,10 @@ def _advance_rows(n_bounds, n):
     return out.reshape(n_bounds * n, n)
 
 
-def _refuse_lost_blends(Q, C, keep, eps):
+def _refuse_lost_blends(Q, C, keep, eps, tunit=1.0):
     """A ``ValueError`` where a blend too short to keep (at most ``eps`` wide: a few float steps of the times) changes
-    the velocity by more than 1e-9 of its scale: dropped, the velocity would jump by that much."""
+    the velocity by more than 1e-9 of its scale: dropped, the velocity would jump by that much. (The times are
+    in units of ``tunit`` s; the message in seconds.)"""
     width = Q[1:] - Q[:-1]
     lost = ~keep & (width > 0)
     lost[1::2] = False  # the lines: a line is dropped only where the blends on both sides meet (Craig's fit)
@@ -136,13 +139,14 @@ def _refuse_lost_blends(Q, C, keep, eps):
         return
     j, i = np.unravel_index(int(np.argmax(dv)), dv.shape)
     raise ValueError(
-        f"lspb_via: the blend at t = {Q[j, i]:.17g} s (axis {i}) lasts {width[j, i]:.3g} s, within {MERGE_ULPS} float "
-        f"steps of the latest time ({eps:.3g} s), too short to hold its velocity change of {dv[j, i]:.3g}; give a "
+        f"lspb_via: the blend at t = {Q[j, i] * tunit:.17g} s (axis {i}) lasts {width[j, i] * tunit:.3g} s, within "
+        f"{MERGE_ULPS} float steps of the latest time ({eps * tunit:.3g} s), too short to hold its velocity change "
+        f"of {dv[j, i] / tunit:.3g}; give a "
         f"smaller amax (blends last |dv| / amax) or times nearer 0"
     )
 
 
-def merge_axes(times, Q, C):
+def merge_axes(times, Q, C, tunit=1.0):
     """Breakpoints ``(K + 1,)`` and local coefficients ``(K, n, 3)``: one piece per interval between the
     breakpoints of any axis.
 
@@ -153,7 +157,8 @@ def merge_axes(times, Q, C):
     ``1e-12 size / span^k`` (``size``: the positions' scale, ``span``: the duration), a tolerance in
     the coefficient's own units, so the verdict does not depend on the units of the problem. The
     breakpoints of all axes are merged by one sort; coincident ones (within that same tolerance) count once.
-    The tolerance is a few float steps, not a fraction of the duration: merging two axes' breakpoints a gap
+    (``tunit``: the unit of the times in seconds, for a refusal's message.) The tolerance is a few float
+    steps, not a fraction of the duration: merging two axes' breakpoints a gap
     ``g`` apart moves one axis's switch by ``g``, a velocity jump of ``amax g`` (``FIT_TOL`` of a 74 s motion,
     7e-9 s, made jumps of 1e-7 of the velocity's scale).
     """
@@ -177,7 +182,7 @@ def merge_axes(times, Q, C):
         order = flat.argsort(kind="stable")
         cuts = flat[order]
     else:
-        _refuse_lost_blends(Q, C, keep, eps)
+        _refuse_lost_blends(Q, C, keep, eps, tunit)
         j = np.arange(n_pieces)[:, None]
         axes = np.arange(n)
         # the kept piece before each piece, and after it (-1 / n_pieces where none)
