@@ -235,6 +235,57 @@ def _function(robot, what, cols, consts):
     return lambda lead: fn(lead, *cols, *consts)
 
 
+#: What each joint array drives, for the message when the result overflows (:func:`_finite`).
+_DRIVES = {
+    "q": ("(rad or m)", "the link transforms"),
+    "qd": ("rad/s (m/s)", "the Coriolis and centrifugal terms (quadratic in qd)"),
+    "qdd": ("rad/s^2 (m/s^2)", "the inertial terms M(q) qdd"),
+    "dq": ("(rad or m per unit s)", "the coefficients a = M q' and b (quadratic in q')"),
+    "ddq": ("(rad or m per unit s^2)", "the coefficient b = M q'' + C(q, q') q'"),
+}
+
+
+def _evaluate(robot, what, arrays, consts):
+    """The generated ``what`` on the joint ``arrays`` (name: value) and the constants ``consts``, checked finite: one
+    reduction of the output on the usual path; a result beyond the float range is a ``ValueError`` (:func:`_finite`)."""
+    cols, lead = _joint_arrays(robot, **arrays)
+    out = _function(robot, what, cols, consts)(lead)
+    if not np.isfinite(out).all():
+        _overflow(robot, what, arrays, consts)
+    return out
+
+
+def _overflow(robot, what, arrays, consts):
+    """Raise the ``ValueError`` of a result that overflowed at finite inputs, naming each input that overflows it
+    alone (each rate tried with the others zero; ``q`` with every rate zero, then the constants with ``q = 0``:
+    only on this path, never on the usual one)."""
+    label = {"tau": "inverse_dynamics", "M": "mass_matrix", "g": "gravity", "h": "coriolis",
+             "path": "path_torque_coefficients"}[what]
+    checked = {name: _validate.as_vectors(v, name, width=robot.n) for name, v in arrays.items()}
+
+    def overflows(**kept):
+        trial = {name: kept.get(name, np.zeros_like(a)) for name, a in checked.items()}
+        cols, lead = _joint_arrays(robot, **trial)
+        return not np.isfinite(_function(robot, what, cols, consts)(lead)).all()
+
+    def say(name):
+        unit, drives = _DRIVES[name]
+        return f"{name} up to {float(np.abs(checked[name]).max()):.3g} {unit} overflows {drives}"
+
+    if overflows():
+        big = float(np.abs(np.asarray(consts, dtype=float)).max())
+        culprits = [f"the robot's parameters, inertials and gravity (up to {big:.3g}) overflow it at q = 0"]
+    elif overflows(q=checked["q"]):
+        culprits = [say("q")]
+    else:
+        culprits = [say(name) for name in checked if name != "q" and overflows(q=checked["q"], **{name: checked[name]})]
+    if not culprits:  # only together (a product of two inputs)
+        culprits = [", ".join(f"{n} up to {float(np.abs(a).max()):.3g}" for n, a in checked.items()) + " together"]
+    raise ValueError(f"{label} gives torques beyond the float range (inf or NaN) at finite inputs: "
+                     f"{'; '.join(culprits)}; give inputs whose torques fit in a float (|tau| < 1.8e308), e.g. "
+                     f"smaller rates, or the problem in larger units")
+
+
 def _gravity(g):
     arr = _validate.array(g, "g")
     if arr.shape != (3,):
@@ -274,8 +325,7 @@ def inverse_dynamics(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: n
     array([ 0.    , 37.4837,  0.2489,  0.    ,  0.    ,  0.    ])
     """
     p, P = _check(robot, inertials)
-    cols, lead = _joint_arrays(robot, q=q, qd=qd, qdd=qdd)
-    return _function(robot, "tau", cols, [*_gravity(g), *p, *P])(lead)
+    return _evaluate(robot, "tau", {"q": q, "qd": qd, "qdd": qdd}, [*_gravity(g), *p, *P])
 
 
 def mass_matrix(robot: Robot, inertials: Inertials, q: npt.ArrayLike) -> np.ndarray:
@@ -305,8 +355,7 @@ def mass_matrix(robot: Robot, inertials: Inertials, q: npt.ArrayLike) -> np.ndar
     4.4566
     """
     p, P = _check(robot, inertials)
-    cols, lead = _joint_arrays(robot, q=q)
-    return _function(robot, "M", cols, [*p, *P])(lead)
+    return _evaluate(robot, "M", {"q": q}, [*p, *P])
 
 
 def gravity(robot: Robot, inertials: Inertials, q: npt.ArrayLike, g: npt.ArrayLike = GRAVITY) -> np.ndarray:
@@ -335,8 +384,7 @@ def gravity(robot: Robot, inertials: Inertials, q: npt.ArrayLike, g: npt.ArrayLi
     array([ 0.    , -0.7752,  0.2489,  0.    ,  0.    ,  0.    ])
     """
     p, P = _check(robot, inertials)
-    cols, lead = _joint_arrays(robot, q=q)
-    return _function(robot, "g", cols, [*_gravity(g), *p, *P])(lead)
+    return _evaluate(robot, "g", {"q": q}, [*_gravity(g), *p, *P])
 
 
 def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.ArrayLike) -> np.ndarray:
@@ -365,8 +413,7 @@ def coriolis(robot: Robot, inertials: Inertials, q: npt.ArrayLike, qd: npt.Array
     True
     """
     p, P = _check(robot, inertials)
-    cols, lead = _joint_arrays(robot, q=q, qd=qd)
-    return _function(robot, "h", cols, [*p, *P])(lead)
+    return _evaluate(robot, "h", {"q": q, "qd": qd}, [*p, *P])
 
 
 def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLike, dq: npt.ArrayLike,
@@ -411,8 +458,7 @@ def path_torque_coefficients(robot: Robot, inertials: Inertials, q: npt.ArrayLik
     True
     """
     p, P = _check(robot, inertials)
-    cols, lead = _joint_arrays(robot, q=q, dq=dq, ddq=ddq)
-    return _function(robot, "path", cols, [*_gravity(g), *p, *P])(lead)
+    return _evaluate(robot, "path", {"q": q, "dq": dq, "ddq": ddq}, [*_gravity(g), *p, *P])
 
 
 def _path_rows(robot: Robot, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
@@ -425,8 +471,11 @@ def _path_rows(robot: Robot, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> 
     _validate.finite(q, "q")
     p, P = _check(robot, robot._checked_inertials())
     cols = [*np.ascontiguousarray(q.T), *np.ascontiguousarray(dq.T), *np.ascontiguousarray(ddq.T)]
-    K = q.shape[0]
-    return _function(robot, "path", cols, [*_gravity(robot.gravity_vector), *p, *P])((K,)).reshape(K, -1)
+    K, consts = q.shape[0], [*_gravity(robot.gravity_vector), *p, *P]
+    out = _function(robot, "path", cols, consts)((K,))
+    if not np.isfinite(out).all():
+        _overflow(robot, "path", {"q": q, "dq": dq, "ddq": ddq}, consts)
+    return out.reshape(K, -1)
 
 
 # --- the dynamics methods of every robot ----------------------------------------------------------

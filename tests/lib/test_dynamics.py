@@ -14,6 +14,8 @@
 Relative errors are per sample: the largest entry error over the largest entry of the reference.
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -381,3 +383,70 @@ def test_inertia_checks_are_relative_to_the_whole_arm_and_unit_free(seed):
             Inertials(mass=[1.0], com=[[0.0, 0.0, 0.0]], inertia=unit * noise[None], physical=False)
         with pytest.raises(ValueError, match=r"inertia\[3\] must be positive semi-definite"):
             Inertials(inertia=unit * np.concatenate([links.inertia, bad[None]]), **args)
+
+
+# --- results beyond the float range at finite inputs ---
+
+
+@pytest.mark.parametrize("name", sorted(ARMS))
+def test_rates_beyond_the_float_range_of_the_torques_are_refused_never_nan(name):
+    """Rates scaled by 10^e, e up to 300: the velocity terms scale by 10^(2e) while they fit in a float, and beyond
+    that every public function refuses, naming the input (no NaN from inf * 0, no inf torques)."""
+    robot, links = ARMS[name]
+    q, qd, qdd = states(robot.n, seed=11, m=8)
+    h1, tau1 = coriolis(robot, links, q, qd), inverse_dynamics(robot, links, q, qd, 0 * qdd, g=(0, 0, 0))
+    refused, size = 0, np.log10(np.abs(h1).max())
+    for e in range(0, 301, 10):
+        k = 10.0**e
+        if size + 2 * e < 300:  # well inside the range
+            assert worst_relative(coriolis(robot, links, q, k * qd), k * k * h1) <= RTOL
+            assert worst_relative(inverse_dynamics(robot, links, q, k * qd, 0 * qdd, g=(0, 0, 0)), k * k * tau1) <= RTOL
+            continue
+        if size + 2 * e <= 310:
+            continue  # near the edge: either is right
+        refused += 1
+        with pytest.raises(ValueError, match=rf"coriolis gives torques beyond the float range.*qd up to {re.escape(f'{k * np.abs(qd).max():.3g}')} "
+                                             r"rad/s.*Coriolis and centrifugal"):
+            coriolis(robot, links, q, k * qd)
+        with pytest.raises(ValueError, match=r"inverse_dynamics .*qd up to .*Coriolis.*smaller rates"):
+            inverse_dynamics(robot, links, q, k * qd, qdd)
+        with pytest.raises(ValueError, match=r"path_torque_coefficients .*dq up to .*quadratic in q'"):
+            path_torque_coefficients(robot, links, q, k * qd, qdd)
+    assert refused >= 10
+
+
+def test_the_input_that_overflows_is_named():
+    robot, links = ARMS["puma560"]
+    zero = np.zeros(6)
+    with pytest.raises(ValueError, match=r"inverse_dynamics .*: qd up to 1e\+200 rad/s .*Coriolis"):
+        robot.inverse_dynamics(zero, np.full(6, 1e200), zero)  # qd^2 = inf, then inf * 0 = NaN
+    with pytest.raises(ValueError, match=r"inverse_dynamics .*: qdd up to 1e\+308 rad/s\^2 .*M\(q\) qdd;"):
+        robot.inverse_dynamics(zero, zero, np.full(6, 1e308))
+    with pytest.raises(ValueError, match=r"qd up to 1e\+200 .*; qdd up to 1e\+308 .*M\(q\) qdd"):  # both named
+        robot.inverse_dynamics(zero, np.full(6, 1e200), np.full(6, 1e308))
+    with pytest.raises(ValueError, match=r"path_torque_coefficients .*: ddq up to 1e\+308"):
+        robot.path_torque_coefficients(zero, zero, np.full(6, 1e308))
+    assert np.isfinite(robot.mass_matrix(np.full(6, 1e308))).all()  # revolute positions: sines and cosines
+    arm, arm_links = ARMS["random6"]  # joint 3 prismatic: its travel enters the lever arms (M: squared)
+    far = np.zeros(6)
+    for x, call in ((1e200, lambda: mass_matrix(arm, arm_links, far)), (1e308, lambda: gravity(arm, arm_links, far))):
+        far[2] = x
+        with pytest.raises(ValueError, match=rf"gives torques beyond the float range.*: q up to 1e\+{int(np.log10(x))} "
+                                             r".*link transforms"):
+            call()
+    heavy = Inertials(mass=1e307 * links.mass, com=links.com, inertia=links.inertia, physical=False)
+    with pytest.raises(ValueError, match=r"gravity .*robot's parameters, inertials and gravity \(up to .*\) overflow it"):
+        gravity(robot, heavy, zero, g=(0.0, 0.0, -1e10))
+
+
+def test_the_torque_rows_of_the_timing_refuse_an_overflow_too():
+    from armtraj.dynamics import _path_rows
+
+    robot = puma560()
+    rng = np.random.default_rng(12)
+    q, dq, ddq = rng.uniform(-1, 1, (3, 5, 6))
+    rows = _path_rows(robot, q, dq, ddq)
+    want = robot.path_torque_coefficients(q, dq, ddq)
+    np.testing.assert_allclose(rows, want.reshape(5, -1), rtol=1e-12, atol=1e-12 * np.abs(want).max())
+    with pytest.raises(ValueError, match=r"dq up to 1e\+200 .*quadratic in q'"):
+        _path_rows(robot, q, dq * 1e200 / np.abs(dq).max(), ddq)
