@@ -229,6 +229,16 @@ def per_axis_list(value, name: str, n_axes: int, allow_inf: bool = False) -> lis
     return vals
 
 
+def rates_over(span: float, **rates) -> None:
+    """Refuse boundary rates (``v0=``, ``vf=`` arrays) whose product with the duration ``span`` leaves the float range
+    (the polynomial's coefficients hold ``v * T``)."""
+    for name, v in rates.items():
+        big = float(np.maximum.reduce(np.abs(v), axis=None, initial=0.0))
+        if not big * span < 1e307:
+            raise ValueError(f"{name} up to {big:.3g} over {span:g} s moves beyond the float range (|{name}| times the "
+                             f"duration must stay below 1e307)")
+
+
 def _bad_limit(arr, name, allow_inf, zero_ok=None):
     if np.isnan(arr).any():
         raise ValueError(f"{name} must not be NaN, got {arr.tolist()}")

@@ -1,6 +1,7 @@
 """armtraj.via.spline: the clamped cubic spline through the path points (paper Sec. VI-C's remedy)."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from scipy.interpolate import CubicSpline
 
@@ -29,3 +30,19 @@ def test_spline_of_two_points_is_the_cubic():
     spl = armtraj.spline_through([1.0, 3.0], [[0.0, 1.0], [2.0, -1.0]])
     cub = armtraj.cubic([0.0, 1.0], [2.0, -1.0], tf=3.0, t0=1.0)
     np.testing.assert_allclose(spl.segments[0].coeffs, cub.segments[0].coeffs)
+
+
+@pytest.mark.parametrize("planner", ["spline_through", "polynomial_through"])
+@pytest.mark.parametrize("which", ["v0", "vf"])
+def test_end_velocities_beyond_the_float_range_over_the_duration_are_refused(planner, which):
+    # a hostile-input sweep: v0 = 1.7e308 over 2 s overflowed inside the generated code with a numpy warning
+    import warnings
+
+    plan = getattr(armtraj, planner)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=f"{which} up to 1.7e\\+308 over 2 s moves beyond the float range"):
+            plan([0.0, 1.0, 2.0], [[0.0], [1.0], [0.0]], **{which: 1.7e308})
+        big = plan([0.0, 1.0, 2.0], [[0.0], [1.0], [0.0]], **{which: 1e300})  # within it: planned
+        _, v, _ = big.evaluate([0.0, 2.0])
+        assert v[0 if which == "v0" else 1, 0] == pytest.approx(1e300, rel=1e-9)

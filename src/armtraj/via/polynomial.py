@@ -112,6 +112,7 @@ def polynomial_through(
     times, pts = _validate.times_and_points(times, points)
     m, n = pts.shape
     v0, vf = _validate.vector(v0, "v0", n), _validate.vector(vf, "vf", n)
+    _validate.rates_over(float(times[-1] - times[0]), v0=v0, vf=vf)
     T = times[-1] - times[0]
     c, cond, miss, size = _solved(times, pts, v0, vf)
     local = _in_powers_of_t(c, T)

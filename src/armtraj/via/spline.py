@@ -103,6 +103,7 @@ def spline_through(
     m, n = pts.shape
     v0, vf = _end_velocity(v0, "v0", n), _end_velocity(vf, "vf", n)
     span = float(times[-1] - times[0])
+    _validate.rates_over(span, v0=v0, vf=vf)
     if not 1e-30 < span < 1e30:  # h^-3 would leave the float range: planned in unit time, then stretched
         unit = spline_through((times - times[0]) / span, pts, v0 * span, vf * span)
         K = unit._coef.shape[0]
