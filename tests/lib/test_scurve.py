@@ -290,3 +290,27 @@ def test_ruckig_duration_adapter_takes_the_whole_interface():
         library_ruckig_duration([0.0], [1.0], 1.0, 1.0, 1.0, vf=2.0)
     with pytest.raises(ValueError, match="sync must be one of"):
         library_ruckig_duration([0.0], [1.0], 1.0, 1.0, 1.0, sync="fast")
+
+
+@pytest.mark.parametrize("bad", [np.array([1.0, 2.0]), np.array(["time", "phase"]), ["time"], 1, True, None, "Time"])
+def test_sync_that_is_no_mode_is_refused_naming_sync_and_the_modes(bad):
+    """An array (numpy's ambiguous truth value before), a list, a number or a misspelling: a ValueError naming
+    sync and listing the three modes, from scurve and from ruckig_duration (both names of the argument)."""
+    listing = r"must be one of \('time', 'phase', 'none'\)"
+    with pytest.raises(ValueError, match=r"^sync " + listing):
+        scurve([0.0, 1.0], [1.0, -1.0], 1.0, 1.0, 1.0, sync=bad)
+    with pytest.raises(ValueError, match=r"^sync " + listing):
+        library_ruckig_duration([0.0], [1.0], 1.0, 1.0, 1.0, sync=bad)
+    if bad is not None:  # synchronization=None: not given, sync is read
+        with pytest.raises(ValueError, match=r"^synchronization " + listing):
+            library_ruckig_duration([0.0], [1.0], 1.0, 1.0, 1.0, synchronization=bad)
+
+
+def test_sync_as_a_numpy_string_is_the_mode():
+    p0, pf = [0.0, 1.0], [1.0, -1.0]
+    for mode in ("time", "phase", "none"):
+        ours = scurve(p0, pf, 1.0, 1.0, 1.0, sync=np.str_(mode))
+        plain = scurve(p0, pf, 1.0, 1.0, 1.0, sync=mode)
+        assert ours.duration == plain.duration and ours.info["synchronization"] == plain.info["synchronization"]
+        t = np.linspace(ours.t0, ours.tf, 51)
+        np.testing.assert_array_equal(ours(t), plain(t))

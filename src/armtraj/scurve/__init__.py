@@ -227,8 +227,7 @@ def scurve(
     a0 = as_floats(a0, "a0", n)
     af = as_floats(af, "af", n)
     min_duration = as_min_duration(min_duration)
-    if sync not in SYNC:
-        raise ValueError(f"sync must be one of {SYNC} (Ruckig's Synchronization Time, Phase, No), got {sync!r}")
+    sync = _validate.choice(sync, "sync", SYNC, " (Ruckig's Synchronization Time, Phase, No)")
     check_targets(vf, af, vmax, amax, jmax)
     try:
         got = _plan(PlanUnits(vmax, amax, jmax), p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync)
@@ -360,9 +359,8 @@ def ruckig_duration(
     except ImportError as exc:  # pragma: no cover - ruckig is in requirements.txt
         raise ValueError("ruckig_duration needs the ruckig package (pip install ruckig)") from exc
     modes = {"time": ruckig.Synchronization.Time, "phase": ruckig.Synchronization.Phase, "none": ruckig.Synchronization.No}
-    mode = sync if synchronization is None else synchronization
-    if mode not in modes:
-        raise ValueError(f"sync must be one of {sorted(modes)}, got {mode!r}")
+    mode = _validate.choice(*((sync, "sync") if synchronization is None else (synchronization, "synchronization")),
+                            SYNC, " (Ruckig's Synchronization Time, Phase, No)")
     p0, pf = as_points(p0, pf)
     n = len(p0)
     (otg, out), inp = _ruckig_solver(n), ruckig.InputParameter(n)
