@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from armtraj.timing.grid import GRID_SPAN_MIN, halved, knot_grid, on_grid, snapped
+from armtraj.timing.grid import GRID_SPAN_MIN, distinct, halved, knot_grid, on_grid, snapped
 
 
 def _knots(rng, s0, sf, k):
@@ -105,3 +105,13 @@ def test_on_grid_finds_the_inner_grid_points_numpys_isin_finds(seed, count):
     np.testing.assert_array_equal(near, grid[want])
     assert np.isin(near, knots).all() and (want.size > 0) == bool(np.any((kind == 0)[1:] & (pick[1:] > 0)
                                                                          & (pick[1:] < grid.size - 1)))
+
+
+@pytest.mark.parametrize("s", [19.0, 1e-300, 1e300])
+def test_halving_a_grid_with_intervals_of_one_ulp_leaves_no_point_twice(s):
+    """The midpoint of an interval one float spacing long rounds onto an end: it is left out, not repeated."""
+    g = np.array([0.0, s, np.nextafter(s, np.inf), np.nextafter(np.nextafter(s, np.inf), np.inf), 2 * s])
+    out = halved(g)
+    assert np.all(np.diff(out) > 0)
+    assert set(g.tolist()) <= set(out.tolist()) and out.size == 7  # the two long intervals halved, no more
+    np.testing.assert_array_equal(distinct(np.array([1.0, 1.0, 2.0, 2.0, 3.0])), [1.0, 2.0, 3.0])

@@ -12,6 +12,7 @@ the problems in ``data/blend_rest_to_rest.json``).
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -152,3 +153,45 @@ def test_blends_at_uniform_grids_hold_the_limits_and_end_at_rest(seed, kind, n_g
     path = armtraj.blend_through(pts * scale, float(rng.choice([0.0, 1e-3, 0.05, 0.2])) * scale, kind=kind)
     timed = armtraj.time_optimal(path, vmax, amax, n_grid=n_grid)
     assert _motion_failures(timed, path, vmax, amax) == []
+
+
+def _tiny_steps_path(rng):
+    """A blended back-and-forth (18 reversals) ending in ``m`` steps of ``eps`` (1e-12 to 3e-10 of a path of
+    length 19) at right angles: cusps closer than the float spacing times the grid's division, seeded."""
+    eps = 10 ** rng.uniform(-12, -9.5)
+    P = [[0.0, 0.0], [1.0, 0.0]] * 10 + [[1.0, eps]]
+    for k in range(int(rng.integers(2, 5))):
+        last = P[-1]
+        P.append([last[0] - eps, last[1]] if k % 2 == 0 else [last[0], last[1] + eps])
+    return armtraj.blend_through(P, 0.05), np.array(P[-1])
+
+
+def _assert_motion_holds(timed, target, vmax, amax, rtol=1e-9):
+    """End state, the limits at dense samples, and a velocity continuous in time within the acceleration limit
+    between samples (a motion that passed a cusp of the path at speed would jump there)."""
+    t = np.unique(np.concatenate([np.linspace(0.0, timed.tf, 20001), timed.times]))
+    q, qd, qdd = timed.evaluate(t)
+    np.testing.assert_allclose(q[-1], target, rtol=1e-12, atol=1e-12 * np.abs(target).max())
+    np.testing.assert_allclose(qd[[0, -1]], 0.0, atol=rtol * vmax.max())
+    assert np.all(np.abs(qd) <= (1 + rtol) * vmax) and np.all(np.abs(qdd) <= (1 + rtol) * amax)
+    jump = np.abs(np.diff(qd, axis=0))
+    assert np.all(jump <= (1 + rtol) * amax * np.diff(t)[:, None] + rtol * vmax)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_cusps_closer_than_the_float_spacing_of_a_divided_grid_are_stops_of_the_motion(seed):
+    """Two or more cusps 2e-10 apart at s = 19: the grid graded towards one and divided again put points within
+    one ulp of each other, which rounded onto each other, and an interval of length 0 raised "the path speed must
+    be zero on the whole interval" (and a RuntimeWarning, 0 / 0) where each piece times fine alone."""
+    vmax, amax = np.array([1.0, 1.0]), np.array([2.0, 2.0])
+    P = [[0, 0], [1, 0]] * 10 + [[1, 2e-10], [1 - 2e-10, 2e-10], [1 - 2e-10, 4e-10]]
+    cases = [(armtraj.blend_through(P, 0.05), np.array(P[-1], dtype=float))] if seed == 0 else []
+    cases.append(_tiny_steps_path(np.random.default_rng(seed)))
+    for path, target in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            timed = armtraj.time_optimal(path, vmax, amax)
+        assert np.all(np.diff(timed.grid) > 0)
+        _assert_motion_holds(timed, target, vmax, amax)
+        stops = np.flatnonzero(timed.feasible[1:-1] == 0.0) + 1  # the cusps: no speed feasible there
+        assert stops.size >= 18 and np.all(timed.x[stops] == 0.0)

@@ -35,11 +35,21 @@ def knot_grid(s0, sf, knots, n):
 
 
 def halved(grid):
-    """The grid with the midpoint of every interval added."""
+    """The grid with the midpoint of every interval added (:func:`distinct`: none where an interval is one ulp)."""
     out = np.empty(2 * grid.size - 1)
     out[::2] = grid
     out[1::2] = 0.5 * (grid[:-1] + grid[1:])
-    return out
+    return distinct(out)
+
+
+def distinct(grid):
+    """The sorted ``grid`` with repeated points left out: an interval divided below the spacing of the floats
+    there (two cusps 2e-10 apart at ``s = 19``, graded towards and divided again) rounds points onto each other,
+    and an interval of length 0 has no time (its ``s''`` would be ``0 / 0``)."""
+    keep = np.empty(grid.size, dtype=bool)
+    keep[0] = True
+    np.greater(grid[1:], grid[:-1], out=keep[1:])
+    return grid if keep.all() else grid[keep]
 
 
 def on_grid(grid, knots):

@@ -314,10 +314,15 @@ class TimeOptimal(TrajectoryLike):
 
 def _right_of_grid(path, s, grid):
     """``(q, q', q'')`` of ``path`` at ``s``, the derivatives at an inner grid point read one float above it (the
-    piece right of a knot there, whichever side the path itself takes at its knot)."""
+    piece right of a knot there, whichever side the path itself takes at its knot), unless that float is the next
+    grid point (an interval one ulp long, graded towards a cusp: the float above is the next piece's knot, and the
+    path at ``s`` itself is the piece under the interval)."""
     q, dq, ddq = (np.array(v, dtype=float) for v in path.evaluate(s))
     s1 = np.atleast_1d(s)
     at = np.isin(s1, grid[1:-1])
+    if at.any():
+        k = np.flatnonzero(at)
+        at[k[np.nextafter(s1[k], np.inf) >= grid[np.searchsorted(grid, s1[k]) + 1]]] = False
     if at.any():
         _, dqr, ddqr = path.evaluate(np.nextafter(s1[at], np.inf))
         if np.ndim(s) == 0:

@@ -12,7 +12,7 @@ from .. import _validate
 from ..limits import Limits
 from ..robot import Robot
 from .dynamic import check_dynamic
-from .grid import GRID_MAX, GRID_RTOL, GRID_START, halved, knot_grid, on_grid, snapped
+from .grid import GRID_MAX, GRID_RTOL, GRID_START, distinct, halved, knot_grid, on_grid, snapped
 from .inputs import grid_size, path_speed
 from .knots import path_knots
 from .path_limits import check_on_limit, in_time, position_message, position_report, resolve_limits
@@ -61,7 +61,7 @@ def _between_stops(P, x0, xf):
     both = (stop[:-1] & stop[1:]).nonzero()[0]
     if not both.size:
         return None
-    return np.sort(np.concatenate([P.grid, 0.5 * (P.grid[both] + P.grid[both + 1])]))
+    return distinct(np.sort(np.concatenate([P.grid, 0.5 * (P.grid[both] + P.grid[both + 1])])))
 
 
 #: Solves at most of :func:`_timed_on_grid` with the intervals around a rest-to-rest interval divided (:func:`_rest_to_rest`).
@@ -157,7 +157,7 @@ def _divided(grid, sel, k):
     """``grid`` with the intervals ``sel`` (bools ``(N - 1,)``) each divided into ``k`` equal ones."""
     frac = np.arange(1, k) / k
     inner = (grid[:-1, None] + frac[None, :] * np.diff(grid)[:, None])[sel].ravel()
-    return np.sort(np.concatenate([grid, inner]))
+    return distinct(np.sort(np.concatenate([grid, inner])))
 
 
 def _timed_without_dips(path, grid, vmax, amax, x0, xf, knots, dyn):
