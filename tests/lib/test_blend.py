@@ -753,14 +753,14 @@ def test_the_reported_totg_failures_jerk_limited_along_smooth_blends():
         near = np.min(np.linalg.norm(q[:, None, :] - w[None], axis=2), axis=0)
         h = float(np.abs(qd).max()) * (t[1] - t[0])  # the samples' spacing along the path
         assert np.all(near <= 0.01 + h)
-        assert np.abs(q[[0, -1]] - w[[0, -1]]).max() <= 1e-12 * scale(path)  # the ends (exactly: the xfail below)
+        assert np.abs(q[[0, -1]] - w[[0, -1]]).max() <= 1e-12 * scale(path)  # the ends (exactly: the test below)
         assert np.abs(qd[[0, -1]]).max() <= 1e-9 * vmax.max()
     assert path.cusps.size == 0 and blend_through(u, 0.01, kind="smooth").cusps.size == 1
 
 
-@pytest.mark.xfail(strict=True, reason="the jerk-limited motion ends 7e-15 (U) to 3e-14 (arc) from the last "
-                   "waypoint, where the jerk-unlimited one ends on it to the bit (timing/jerk*.py); not fixed here")
 def test_the_jerk_limited_motion_ends_on_the_last_waypoint_exactly():
+    # (it ended 7e-15 (U) to 3e-14 (arc) from it: the time law's polynomial at tf, and the fit's last piece at its
+    # right end, rounded; it now ends at the path's own end)
     # MoveIt's testLastWaypoint asks the end to one epsilon; time_optimal without a jerk limit ends on it exactly
     u = [[0.0], [0.1], [0.3], [0.6], [1.0], [1.0], [0.7], [0.4], [0.2], [0.0]]
     path = blend_through(u, 0.01, kind="smooth")
@@ -768,3 +768,49 @@ def test_the_jerk_limited_motion_ends_on_the_last_waypoint_exactly():
     assert np.array_equal(plain(plain.tf), np.array(u[-1]))
     jerky = armtraj.time_optimal(path, [0.3], [0.2], jmax=[0.5])
     assert np.array_equal(jerky(jerky.tf), np.array(u[-1]))
+
+
+# --- any scale the floats hold ---
+
+
+@pytest.mark.filterwarnings("error")  # no overflow or underflow on the way
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("seed", range(3))
+def test_a_problem_scaled_by_k_gives_the_scaled_path_for_k_from_1e_300_to_1e300(kind, seed):
+    """Waypoints and max_deviation times k (1e-300 .. 1e300, and the TOTG corner of 4 points): every waypoint kept,
+    the deviations k times those at k = 1 and within k max_deviation, the path k times as long and at k s the
+    position k times, the tangent the same and the curvature 1/k times (np.linalg.norm's squares underflowed to 0
+    at 1e-300, dropping 3 of 4 waypoints, and overflowed at 1e300)."""
+    rng = np.random.default_rng(300 + seed)
+    cases = [(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]]), 0.1)]
+    cases += [(np.cumsum(rng.normal(size=(6, 3)), axis=0), float(rng.uniform(0.01, 0.3)))]
+    exponents = np.r_[-300, 300, rng.integers(-300, 301, 6)]
+    for pts, delta in cases:
+        unit = blend_through(pts, delta, kind=kind)
+        s = np.sort(np.r_[unit.t0, unit.tf, unit.waypoint_s, rng.uniform(unit.t0, unit.tf, 40)])
+        q, dq, ddq = unit.evaluate(s)
+        for e in exponents:
+            k = 10.0 ** float(e)
+            path = blend_through(k * pts, k * delta, kind=kind)
+            assert path.dropped == () and path.waypoints.shape == pts.shape
+            assert np.all(path.deviation <= k * delta * (1 + RTOL))
+            np.testing.assert_allclose(path.deviation, k * unit.deviation, rtol=1e-12, atol=1e-12 * k * delta)
+            assert path.length == pytest.approx(k * unit.length, rel=1e-12)
+            kq, kdq, kddq = path.evaluate(np.clip(k * s, path.t0, path.tf))
+            np.testing.assert_allclose(kq / k, q, rtol=1e-12, atol=1e-12 * float(np.abs(q).max()))
+            np.testing.assert_allclose(kdq, dq, rtol=1e-9, atol=1e-9)
+            np.testing.assert_allclose(kddq * k, ddq, rtol=1e-9, atol=1e-9 * float(np.abs(ddq).max()))
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("kind", KINDS)
+def test_scales_the_floats_cannot_hold_are_refused(kind):
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]])
+    with pytest.raises(ValueError, match=r"curve beyond the float range \(curvature 1/radius.*smaller units"):
+        blend_through(1e-310 * pts, 1e-311, kind=kind)  # radii of 1e-310: curvatures beyond 1.8e308
+    with pytest.raises(ValueError, match=r"longer than the float range holds.*larger units"):
+        blend_through(8e307 * pts, 8e306, kind=kind)
+    with pytest.raises(ValueError, match=r"points span .* beyond the float range"):
+        blend_through(np.array([[-1.5e308, 0.0], [1.5e308, 0.0]]), 0.0, kind=kind)
+    near = blend_through(1e-307 * pts, 1e-308, kind=kind)  # just inside: held, every waypoint kept
+    assert near.dropped == () and np.all(near.deviation <= 1e-308 * (1 + 1e-6))

@@ -373,7 +373,8 @@ class JerkLimited(TrajectoryLike):
         t = self._times(t)
         t1 = np.atleast_1d(t)
         e = self._law.taylor(_piece_index(self._law.x, t1), t1)
-        s = e[0]
+        # at tf the law's polynomial rounds (s = 2 - 7e-15 for 2): the motion ends at the path's end, to the bit
+        s = np.where(t1 == self._law.x[-1], self._polys.x[-1], e[0])
         d = [self._polys.at(s, k) for k in (0, 1, 2, 3)]
         v, a, j = _rates(d[1:], e[1:])
         out = (d[0], v, a, j)
@@ -449,6 +450,24 @@ def _timed(path: Any, grid: np.ndarray, x: np.ndarray, polys: _PathPolys, lim: n
     return law, b, meta
 
 
+#: The jerk-limited law is built in time itself (the path's jerk up to ``jmax / |q'|``, products of ``s''`` and
+#: ``s'``), not in a time unit of its own: a problem whose squared path speed is beyond ``2**+-JERK_SCALE_EXP``
+#: (about 1e+-120) of 1 is refused (its law overflowed from about 2**565, a line of length 1e-170 at unit limits).
+JERK_SCALE_EXP = 400
+
+
+def _check_scale(timed_path, top):
+    """``ValueError`` for a path and limits too far from the scale of 1 for the jerk-limited law (JERK_SCALE_EXP)."""
+    from .scale import characteristic_log2_x
+
+    lx = characteristic_log2_x(timed_path, timed_path.t0, timed_path.tf, top.vmax, top.amax)
+    if lx is not None and abs(lx) > JERK_SCALE_EXP:
+        raise ValueError(f"jerk-limited timing needs a path speed s' within about 1e+-60 of 1 (units of s per second), "
+                         f"but this path and these limits give s' ~ {2 ** (lx / 2):.3g}: give the path and the limits "
+                         f"in units on a common scale (e.g. mm or km instead of m), or reparametrize the path so that "
+                         f"s spans a range on the scale of its motion; without jmax, time_optimal times it as it is")
+
+
 def _one_piece(path: Any, vmax, amax, jmax, n_grid, options) -> JerkLimited:
     """:func:`time_optimal_jerk` on a path without a cusp."""
     from .path_geometry import check_path
@@ -457,6 +476,7 @@ def _one_piece(path: Any, vmax, amax, jmax, n_grid, options) -> JerkLimited:
     timed_path = check_path(as_path(_as_scipy(polys), "path"))[0]
     top = time_optimal(timed_path, vmax, amax, n_grid=n_grid, **options)
     jmax = _validate.per_axis(jmax, "jmax", polys.n)
+    _check_scale(timed_path, top)
     lim = np.stack([np.asarray(top.vmax, dtype=float), np.asarray(top.amax, dtype=float), jmax])
     law, b, meta = _timed(timed_path, top.grid, np.asarray(top.x, dtype=float), polys, lim)
     info = {"jerk_unlimited_duration": float(top.tf), **meta, "peak_bounds": b.peaks,

@@ -91,6 +91,7 @@ class _PathPolys:
     c: tuple  # q, q', q'', q''', q''''
     fit_error: float
     source: str
+    end: np.ndarray | None = None  # the path's own q at x[-1] (n,): where the motion ends, to the bit
 
     @property
     def n(self) -> int:
@@ -104,6 +105,8 @@ class _PathPolys:
         acc = c[0].copy()
         for row in c[1:]:  # Horner, highest power first
             acc = acc * dx + row
+        if order == 0 and self.end is not None:  # the last piece at its right end rounds: the path's own end there
+            acc[s == self.x[-1]] = self.end
         return acc
 
     def bounds(self, sa: np.ndarray, sb: np.ndarray, orders: tuple) -> list:
@@ -230,7 +233,8 @@ def _path_polys(path: Any, name: str = "path") -> _PathPolys:
         ends = _taylor(cs[2], x, np.arange(x.size - 1), x[:-1])[0]
         scale = max(float(np.abs(ends).max()), float(np.abs(cs[1][-1]).max()) / (x[-1] - x[0]), 1e-300)
         _check_jumps(x[inner], left, right, scale, name)
-    return _PathPolys(x, cs, fit_error, source)
+    end = np.asarray(as_path(path, name).evaluate(np.array([x[-1]]))[0], dtype=float).reshape(-1)
+    return _PathPolys(x, cs, fit_error, source, end)
 
 
 
