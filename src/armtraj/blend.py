@@ -102,7 +102,8 @@ class _Pieces:
     ``tau`` is the arc length from the piece's start (or, for a piece read
     ``backward``, from its end, the point ``origin``); ``shape`` is ``_LINE``
     (curvature ``param``, 0 for a segment) or ``_CLOTHOID`` (tangent angle
-    ``param * tau**2``).
+    ``param * (tau / L)**2``, ``L`` the piece's length: ``param`` is the angle
+    at its far end, so no power of a length enters and any scale is held).
     """
 
     knots: np.ndarray  # (P + 1,) arc length at the piece boundaries
@@ -190,7 +191,7 @@ class BlendedPath(GeometricPath):
         self.cusps = cusps
         self._passes = passes  # straight passes: piece boundaries where nothing jumps, not breakpoints
         near = self.evaluate(waypoint_s[1:-1])[0] if waypoints.shape[0] > 2 else np.zeros((0, waypoints.shape[1]))
-        self.deviation = np.linalg.norm(near - waypoints[1:-1], axis=1)
+        self.deviation = _norms(near - waypoints[1:-1])
 
     t0 = property(lambda self: float(self._pieces.knots[0]), doc="Start of the arc length (0, or a cusp for a piece).")
     tf = property(lambda self: float(self._pieces.knots[-1]), doc="End of the arc length.")
@@ -232,7 +233,7 @@ class BlendedPath(GeometricPath):
         i = np.clip(np.searchsorted(P.knots, flat, side="right") - 1, 0, P.shape.size - 1)
         back = P.backward[i]
         tau = np.where(back, P.knots[i + 1] - flat, flat - P.knots[i])
-        x, y, dx, dy, ddx, ddy = _local(tau, P.shape[i], P.param[i])
+        x, y, dx, dy, ddx, ddy = _local(tau, P.shape[i], P.param[i], P.knots[i + 1] - P.knots[i])
         sign = np.where(back, -1.0, 1.0)[:, None]
         e1, e2 = P.e1[i], P.e2[i]
         q = P.origin[i] + x[:, None] * e1 + y[:, None] * e2
@@ -290,8 +291,9 @@ class BlendedPath(GeometricPath):
         )
 
 
-def _local(tau, shape, param):
-    """Planar coordinates ``x, y`` of each piece at ``tau`` and their first two derivatives in ``tau``."""
+def _local(tau, shape, param, span):
+    """Planar coordinates ``x, y`` of each piece at ``tau`` and their first two derivatives in ``tau`` (``span``: the
+    pieces' lengths)."""
     x, y = np.empty_like(tau), np.empty_like(tau)
     dx, dy, ddx, ddy = (np.empty_like(tau) for _ in range(4))
     line = shape == _LINE
@@ -303,13 +305,15 @@ def _local(tau, shape, param):
     ddx[line], ddy[line] = -k * dy[line], k * dx[line]
     spiral = ~line
     if spiral.any():
-        a, t = param[spiral], tau[spiral]
-        root = np.sqrt(2 * a / np.pi)
-        fs, fc = fresnel(t * root)  # S, C of the Fresnel integrals: int_0^z sin, cos(pi u^2 / 2) du
-        x[spiral], y[spiral] = fc / root, fs / root
-        th = a * t * t
+        turn, length = param[spiral], span[spiral]
+        u = tau[spiral] / length  # the tangent angle is turn * u^2: the rate turn / length^2, never formed
+        root = np.sqrt(2 * turn / np.pi)
+        fs, fc = fresnel(u * root)  # S, C of the Fresnel integrals: int_0^z sin, cos(pi v^2 / 2) dv
+        x[spiral], y[spiral] = length * (fc / root), length * (fs / root)
+        th = turn * u * u
         dx[spiral], dy[spiral] = np.cos(th), np.sin(th)
-        ddx[spiral], ddy[spiral] = -2 * a * t * dy[spiral], 2 * a * t * dx[spiral]
+        bend = 2 * turn * u / length  # the curvature
+        ddx[spiral], ddy[spiral] = -bend * dy[spiral], bend * dx[spiral]
     return x, y, dx, dy, ddx, ddy
 
 
@@ -326,18 +330,31 @@ def _points(points) -> np.ndarray:
     return pts
 
 
+def _norms(v) -> np.ndarray:
+    """Euclidean norms of the rows of ``v``, without the underflow or overflow of their squares (waypoints 1e-300
+    or 1e300 apart: ``np.linalg.norm`` gives 0 or inf); inf only where the norm itself is beyond the float range."""
+    big = np.abs(v).max(axis=-1)
+    scale = np.ldexp(1.0, np.frexp(np.where(big > 0, big, 1.0))[1])  # a power of 2: exact, the same norm at 1
+    with np.errstate(over="ignore"):
+        return scale * np.linalg.norm(v / scale[..., None], axis=-1)
+
+
 def _kept(pts) -> tuple[np.ndarray, tuple[int, ...]]:
     """Indices of the waypoints kept (each at least ``REPEAT_RTOL`` of the extent from the last kept), and the rest.
 
     The last waypoint is always kept: a repeat of it replaces the waypoint it repeats.
     """
-    extent = float(np.ptp(pts, axis=0).max())
+    with np.errstate(over="ignore"):
+        extent = float(np.ptp(pts, axis=0).max())
+    if not np.isfinite(extent):
+        raise ValueError(f"points span {pts.min():.3g} to {pts.max():.3g}, a distance beyond the float range "
+                         f"(1.8e308); give the waypoints in larger units")
     if extent == 0.0:
         raise ValueError(f"points must not all be the same waypoint (got {pts.shape[0]} copies of {pts[0].tolist()})")
     tol = REPEAT_RTOL * extent
     kept = [0]
     for i in range(1, pts.shape[0]):
-        if np.linalg.norm(pts[i] - pts[kept[-1]]) > tol:
+        if _norms(pts[i] - pts[kept[-1]]) > tol:
             kept.append(i)
         elif i == pts.shape[0] - 1:  # never kept == [0] here: some point is at least the extent / 2 from it
             kept[-1] = i
@@ -446,13 +463,32 @@ def blend_through(points: npt.ArrayLike, max_deviation: float, *, kind: str = "c
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     kept, dropped = _kept(pts)
     w = pts[kept]
-    steps = np.diff(w, axis=0)
-    seg = np.linalg.norm(steps, axis=1)
-    dirs = steps / seg[:, None]
-    corners = _corners(dirs)
-    tangent, cusp = _tangent_lengths(kind, corners, seg, delta)
-    pieces, mid = _build(kind, w, dirs, seg, corners, tangent)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # a scale beyond the range: checked below
+        steps = np.diff(w, axis=0)
+        seg = _norms(steps)
+        _in_range(seg, None, delta)
+        dirs = steps / seg[:, None]
+        corners = _corners(dirs)
+        tangent, cusp = _tangent_lengths(kind, corners, seg, delta)
+        pieces, mid = _build(kind, w, dirs, seg, corners, tangent)
+    _in_range(seg, pieces, delta)
     return BlendedPath(w, dropped, kind, delta, pieces, tangent, mid, mid[1:-1][cusp], mid[1:-1][corners.straight])
+
+
+def _in_range(seg, pieces, delta):
+    """Refuse a path whose length (or, given ``pieces``, whose blends' curvature or pieces) the floats cannot hold."""
+    if not (np.isfinite(seg).all() and np.isfinite(seg.sum())):
+        raise ValueError(f"points: the path through them is longer than the float range holds (segments up to "
+                         f"{seg.max():.3g}); give the waypoints in larger units")
+    if pieces is None:
+        return
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        spiral = pieces.shape == _CLOTHOID
+        bend = np.where(spiral, 2 * pieces.param / np.where(spiral, np.diff(pieces.knots), 1.0), pieces.param)
+    if not all(np.isfinite(a).all() for a in (pieces.knots, bend, pieces.origin)):
+        raise ValueError(f"points: blends within max_deviation = {delta:g} of waypoints {seg.min():.3g} apart curve "
+                         f"beyond the float range (curvature 1/radius above 1.8e308); give the waypoints in smaller "
+                         f"units, or a larger max_deviation")
 
 
 def _tangent_lengths(kind, c: _Corners, seg, delta):
@@ -617,8 +653,7 @@ def _blend_rows(kind, wp, y1, y2, c: _Corners, j, ell):
         curvature = sh / (ch * ell)  # tan(alpha / 2) / l
         return [(alpha / curvature, start, y1, c.n_in[j], _LINE, curvature, False)]
     half = float(_clothoid_length(_subset(c, [j]), ell)[0])  # arc length of each clothoid
-    rate = alpha / (2 * half * half)  # tangent angle = rate * tau^2, alpha / 2 at the middle
-    return [
-        (half, start, y1, c.n_in[j], _CLOTHOID, rate, False),
-        (half, end, -y2, c.n_out[j], _CLOTHOID, rate, True),
+    return [  # tangent angle alpha / 2 at the middle, where the two meet (_local: from the piece's length)
+        (half, start, y1, c.n_in[j], _CLOTHOID, 0.5 * alpha, False),
+        (half, end, -y2, c.n_out[j], _CLOTHOID, 0.5 * alpha, True),
     ]
