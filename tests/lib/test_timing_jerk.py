@@ -8,6 +8,8 @@ in q, qd, qdd at every breakpoint of its time law.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.interpolate import PPoly
@@ -182,3 +184,26 @@ def test_time_optimal_takes_jmax_and_gives_the_jerk_limited_motion():
     assert np.array_equal(via.evaluate(t)[2], direct.evaluate(t)[2])
     with pytest.raises(ValueError, match="leave sd0 and sdf at 0"):
         armtraj.time_optimal(path, 1.0, 2.0, sd0=0.1, jmax=20.0)
+
+
+@pytest.mark.parametrize("length", [1e-300, 1e-170, 1e120])
+def test_jerk_limited_timing_far_from_the_scale_of_one_is_refused_saying_what_to_do(length):
+    """The jerk-limited law of a line of length 1e-300 at unit limits overflowed (a RuntimeWarning inside
+    jerk.py, its s''' ~ 1e450); it is refused, naming the scale and the remedy."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"jerk-limited timing needs a path speed s' within .*common scale"):
+            armtraj.time_optimal(armtraj.straight_path([0.0], [length]), 1.0, 1.0, jmax=10.0, n_grid=50)
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_jerk_limited_timing_of_a_scaled_line_is_the_scaled_motion(seed):
+    """Within the supported scale a line of length c at limits c vmax, c amax, c jmax is the unit line's motion."""
+    c = 10.0 ** np.random.default_rng(seed).uniform(-50, 50)
+    ref = armtraj.time_optimal(armtraj.straight_path([0.0], [1.0]), 1.0, 2.0, jmax=10.0, n_grid=50)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        timed = armtraj.time_optimal(armtraj.straight_path([0.0], [c]), c, 2.0 * c, jmax=10.0 * c, n_grid=50)
+    assert timed.tf == pytest.approx(ref.tf, rel=1e-9)
+    t = np.linspace(0.0, ref.tf, 501)
+    np.testing.assert_allclose(timed(t) / c, ref(t), rtol=1e-9, atol=1e-12)
