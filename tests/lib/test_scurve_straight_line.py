@@ -80,3 +80,13 @@ def test_rest_to_rest_velocity_only_case():
     traj = scurve([0.0], [100.0], 1.0, 10.0, 1.0)  # V J < A^2: the acceleration limit is never reached
     assert traj.info["profile"] == "v"
     assert traj.tf == pytest.approx(ruckig_duration([0.0], [100.0], 1.0, 10.0, 1.0), rel=RTOL)
+
+
+def test_a_vmax_far_beyond_the_motion_is_refused_with_what_to_do():
+    # a hostile-input sweep: vmax = 1e300 against amax = jmax = 1 on a move of 1 was refused as "a move of length
+    # zero" (every limit over its distance overflowed in the plan's units)
+    import armtraj
+
+    with pytest.raises(ValueError, match="cannot bind; give one nearer it"):
+        armtraj.scurve([0.0], [1.0], 1e300, 1.0, 1.0)
+    assert armtraj.scurve([0.0], [1.0], 1e100, 1.0, 1.0).duration == pytest.approx(32 ** (1 / 3), rel=1e-12)

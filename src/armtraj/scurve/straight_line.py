@@ -39,7 +39,12 @@ def straight_line(p0, pf, vmax, amax, jmax, t0, F, optimal_only=False):
                 As, ia = amax[i] / m, i
             if jmax[i] / m < Js:
                 Js, ij = jmax[i] / m, i
-    if iv < 0:  # not reached: scurve() returns the zero-length motion itself
+    if iv < 0:  # scurve() returns the zero-length motion itself: here every limit over its distance overflowed
+        if any(di != 0.0 for di in d):
+            raise ValueError(
+                "scurve: the limits over the distances leave the float range in the plan's units: a vmax (or amax) "
+                "hundreds of orders of magnitude beyond what the motion reaches cannot bind; give one nearer it"
+            )
         raise ValueError("p0 equals pf on every axis and v0 = vf = 0: a move of length zero")
     case, tj, tc, tv = _unit_move_phases(Vs, As, Js, F)
     duration = 4 * tj + 2 * tc + tv
