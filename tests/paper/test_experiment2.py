@@ -41,15 +41,23 @@ def test_the_misses_are_the_plans_distances_and_only_lspb_through_vias_misses(ki
     traj = ex2.plan(robot, space, method)
     times, pts = ex2.path_points(robot, space)
     assert [m.index for m in misses] == list(range(len(times)))
+    # the misses evaluate the plan at every time at once, here at one: BLAS may sum the two call shapes in other
+    # orders (OpenBLAS's Nehalem kernels do), so they agree to the rounding of the sum of each piece's terms
+    # (2 width eps times the largest sum of |c_p| tau^p), not to the bit
+    eps = np.finfo(float).eps
+    terms = max(float((np.abs(seg.local) * (seg.t_end - seg.t_start) ** np.arange(seg.local.shape[1])[::-1]).sum(
+        axis=1).max()) for seg in traj.segments)
+    size_x = np.abs(paper.EXPERIMENT_2.points).max()
     for m in misses:
         at = traj(m.time)
-        np.testing.assert_allclose(m.planned, at - pts[m.index], atol=1e-15)
+        np.testing.assert_allclose(m.planned, at - pts[m.index], rtol=0,
+                                   atol=2 * traj.segments[0].local.shape[1] * eps * terms)
         assert m.planned_norm == pytest.approx(np.linalg.norm(m.planned), rel=1e-12, abs=1e-300)
         x = at if space == "task" else robot.fk(at)
         assert m.end_effector == pytest.approx(np.linalg.norm(x - paper.EXPERIMENT_2.points[m.index]),
-                                               rel=1e-9, abs=1e-15)
+                                               rel=1e-9, abs=16 * eps * size_x)
         if space == "task":
-            assert m.end_effector == pytest.approx(m.planned_norm, rel=1e-12, abs=1e-15)
+            assert m.end_effector == pytest.approx(m.planned_norm, rel=1e-12, abs=16 * eps * size_x)
     inner = max(m.planned_norm for m in misses[1:-1]) / np.abs(pts).max()
     if method == "lspb":
         assert inner > 1e-3  # Craig's LSPB blends round the via points: it passes beside them
