@@ -189,7 +189,7 @@ class TrajectoryLike(GeometricPath):
         ------
         ValueError
             If the rate gives more than :data:`MAX_SAMPLES` samples, or if
-            the period ``1 / hz`` spans fewer than :data:`PERIOD_SPACINGS`
+            the period ``1 / hz`` spans fewer than ``PERIOD_SPACINGS``
             float spacings of the times (times far from 0).
 
         >>> from armtraj import cubic
@@ -318,7 +318,7 @@ class TrajectoryLike(GeometricPath):
 
 def _holds_spacing(t0: float, tf: float, period: float, asked: str) -> float:
     """The rounding of a time in ``[t0, tf]`` (2 float spacings at the larger end), after checking that ``period``
-    spans at least :data:`PERIOD_SPACINGS` of them; else ``ValueError`` naming what ``asked`` for the period."""
+    spans at least ``PERIOD_SPACINGS`` of them; else ``ValueError`` naming what ``asked`` for the period."""
     far = max(abs(t0), abs(tf))
     spacing = float(np.spacing(far))
     if not period >= PERIOD_SPACINGS * spacing:
