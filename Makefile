@@ -30,11 +30,11 @@ test: $(STAMP)
 	$(MAKE) book
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -p no:cacheprovider tests/browser
 
-## make test-other-cpu: nbval over every notebook as on another CPU: OpenBLAS's kernels without FMA (Prescott),
+## make test-other-cpu: nbval over every notebook as on another CPU: OpenBLAS's SSE-only kernels (Nehalem),
 ## numpy's baseline SIMD, glibc's libm without FMA; a stored output printing a last-bit-sensitive number fails here.
-## OTHER_CPU sets the emulation (e.g. OTHER_CPU="OPENBLAS_CORETYPE=Nehalem"; AVX-512 libm rounding: "ARMTRAJ_ULP_NOISE=svml
+## OTHER_CPU sets the emulation (e.g. OTHER_CPU="OPENBLAS_CORETYPE=Prescott"; AVX-512 libm rounding: "ARMTRAJ_ULP_NOISE=svml
 ## PYTHONPATH=$$PWD/.ci/other_cpu", see .ci/other_cpu/sitecustomize.py), OTHER_CPU_NB=book/X.ipynb one notebook.
-OTHER_CPU ?= OPENBLAS_CORETYPE=Prescott NPY_DISABLE_CPU_FEATURES=X86_V3 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2
+OTHER_CPU ?= OPENBLAS_CORETYPE=Nehalem NPY_DISABLE_CPU_FEATURES=X86_V3 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2
 OTHER_CPU_NB ?= book
 test-other-cpu: $(STAMP)
 	env $(OTHER_CPU) PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -n 2 --dist loadfile --nbval \
