@@ -326,6 +326,12 @@ def acceleration_jumps(traj: Trajectory) -> np.ndarray:
     return joint_jumps(traj, 2)
 
 
+#: Velocity samples within this fraction of the axis' peak count as zero in :func:`oscillation`'s sign changes: an
+#: ill-conditioned solve (the 8-waypoint polynomial of experiment2, condition number 6.4e8) ends at rest to 1e-10 of
+#: its peak on this machine and 1.3e-9 with OpenBLAS's Nehalem kernels; 1e-9 counted that noise as a reversal there.
+SIGN_RTOL = 1e-6
+
+
 def oscillation(
     traj: TrajectoryLike, times: npt.ArrayLike, points: npt.ArrayLike, n: int = 4001
 ) -> dict[str, np.ndarray]:
@@ -349,7 +355,8 @@ def oscillation(
         Per-axis arrays, each of shape ``(n_axes,)``:
 
         - ``"sign_changes"`` (int): number of sign changes of the velocity
-          (samples with ``|v| <= 1e-9`` of the peak are skipped);
+          (samples with ``|v| <= SIGN_RTOL`` (1e-6) of the peak are skipped:
+          the rounding of a rest end, not a reversal);
         - ``"reversals"`` (int): the number of direction reversals in the
           point sequence itself, the fewest sign changes any path through the
           points needs;
@@ -384,7 +391,7 @@ def oscillation(
     changes = np.zeros(pts.shape[1], int)
     reversals = np.zeros(pts.shape[1], int)
     for i in range(pts.shape[1]):
-        sv = np.sign(v[np.abs(v[:, i]) > 1e-9 * max(peak_v[i], 1e-300), i])
+        sv = np.sign(v[np.abs(v[:, i]) > SIGN_RTOL * max(peak_v[i], 1e-300), i])
         changes[i] = int(np.count_nonzero(sv[1:] != sv[:-1]))
         sd = np.sign(np.diff(pts[:, i]))
         sd = sd[sd != 0]

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from armtraj import paper
-from armtraj.metrics import oscillation
+from armtraj.metrics import SIGN_RTOL, oscillation
 from armtraj.paper import experiment2 as ex2
 from armtraj.via import polynomial_through, spline_through
 
@@ -94,22 +94,16 @@ def test_the_growth_study_rows_are_oscillation_of_each_method():
 
 
 
-SKIP_RTOL = 1e-9  # metrics.oscillation skips samples with |v| <= 1e-9 of the axis' peak (its docstring)
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "not fixed here (metrics.oscillation is not this chapter's): its 1e-9 skip is below the rest-end noise of the "
-    "8-waypoint polynomial (condition number 6.4e8): draw 9 of experiment2.ipynb's random study ends at "
-    "v(tf) = -1.0e-10 of its peak with this CPU's OpenBLAS and -1.3e-9 with OPENBLAS_CORETYPE=Nehalem, which then "
-    "counts one more sign change; the stored median 'excess' at n = 8 prints 5.5 here and 6.0 there, and nbval fails"))
 def test_the_random_growth_study_counts_no_rounding_at_the_rest_ends():
-    # both rest ends' |v| must sit far (100x) below the skip, so that no CPU's rounding of the solve crosses it
+    # both rest ends' |v| must sit far (100x) below the skip, so that no CPU's rounding of the solve crosses it (draw 9
+    # at n = 8 ends at 1e-10 of its peak here and 1.3e-9 with OPENBLAS_CORETYPE=Nehalem: the skip was 1e-9, and the
+    # stored median 'excess' printed 5.5 here and 6.0 there)
     rng = np.random.default_rng(8)  # growth_study's draws at n = 8 (seed 0 + n)
     for times, pts in (ex2.random_waypoints(8, rng) for _ in range(20)):
         traj = polynomial_through(times, pts)
         v = traj.evaluate(np.linspace(times[0], times[-1], 4001))[1]
         ends = np.abs(v[[0, -1]]) / np.abs(v).max(axis=0)
-        assert np.all(ends <= SKIP_RTOL / 100), ends
+        assert np.all(ends <= SIGN_RTOL / 100), ends
 
 
 def test_random_waypoints_are_seeded_inside_the_papers_box_between_its_ends():
