@@ -465,7 +465,11 @@ def test_rates_near_the_float_range_evaluate_finite_to_the_jerk(make, kw):
     p, v, a = _quiet(lambda: traj.evaluate(t))
     assert np.isfinite(p).all() and np.isfinite(v).all() and np.isfinite(a).all() and np.isfinite(traj.jerk(t)).all()
     _, v_end, _ = traj.evaluate([0.0, 1.0])
-    np.testing.assert_allclose(v_end[:, 0], [kw.get("v0", 0.0), kw.get("vf", 0.0)], rtol=1e-12, atol=1e-300)
+    # (a zero end rate is the difference of terms near 1e306: it rounds to a few eps of them, 1.6e290 with
+    # OpenBLAS's Sandybridge kernels)
+    big = max(abs(kw.get("v0", 0.0)), abs(kw.get("vf", 0.0)), abs(kw.get("a0", 0.0)), abs(kw.get("af", 0.0)), 1.0)
+    np.testing.assert_allclose(v_end[:, 0], [kw.get("v0", 0.0), kw.get("vf", 0.0)], rtol=1e-12,
+                               atol=8 * np.finfo(float).eps * big)
 
 
 def test_lspb_of_a_move_near_the_float_range_is_right_without_a_warning():

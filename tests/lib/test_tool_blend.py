@@ -285,7 +285,8 @@ def test_touching_spheres_are_accepted_and_meet_exactly():
     assert path.sphere_s[0, 1] == path.sphere_s[1, 0]  # no line between: the arcs meet on the sphere points
     assert np.abs(path(path.sphere_s[0, 1])[:3, 3] - leave[0]).max() <= 1e-15
     reach = tool_blend(square(), [1.0, 0.0], orientation=np.eye(3))  # the first sphere reaches both neighbours
-    assert reach.sphere_s[0].tolist() == [0.0, reach.waypoint_s[2]] and reach.stops.tolist() == [np.pi / 2]
+    assert reach.sphere_s[0].tolist() == [0.0, reach.waypoint_s[2]] and reach.stops.size == 1
+    assert reach.stops[0] == pytest.approx(np.pi / 2, rel=4 * np.finfo(float).eps)  # from arctan2: an ulp on AVX-512
 
 
 @pytest.mark.parametrize(
