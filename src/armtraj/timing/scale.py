@@ -19,8 +19,10 @@ import numpy as np
 
 from .path_geometry import PathError, path_derivatives
 
-#: Samples of ``q'`` and ``q''`` along the path that estimate its scale.
-SCALE_SAMPLES = 65
+#: Samples of ``q'`` and ``q''`` along the path that estimate its scale: an order of magnitude is all it decides
+#: (rescale beyond ``2**RESCALE_EXP``), and every solve pays for it (65 samples were a fifth of a UR5 IK path's solve
+#: at 100 points: 4.7 of 23 ms).
+SCALE_SAMPLES = 9
 
 #: A problem whose characteristic ``x`` is within ``2**+-RESCALE_EXP`` of 1 is solved as it is (bit for bit as
 #: before); beyond, in the time unit that brings it to 1.
