@@ -53,13 +53,25 @@ from .metrics import (
     waypoint_chord_deviation,
     waypoint_miss,
 )
-from .path import PathTrajectory, circle_trajectory, path_trajectory
-from .poses import PosePath, nearest_rotation, pose_path
+from .path import PathTrajectory, circle, circle_trajectory, path_trajectory
+from .poses import PosePath, nearest_rotation, pose_path, rotation_from_rotvec
 from .ik import IKResult
 from .robot import AxisJoint, Prismatic, Revolute, Robot, from_dh
-from .urdf import UrdfChain, from_urdf, read_urdf
-from .scurve import scurve
-from .timing import JointPath, TimeOptimal, duration_lower_bound, joint_path, straight_path, time_optimal
+from .urdf import TWO_LINK_URDF, UrdfChain, from_urdf, read_urdf
+from .scurve import ruckig_duration, scurve
+from .timing import (
+    JointPath,
+    TimeOptimal,
+    duration_lower_bound,
+    joint_path,
+    limit_ratios,
+    straight_path,
+    time_optimal,
+    toppra_reference,
+    velocity_limit_curve,
+)
+from .timing.dynamic import tool_speeds, torques
+from .timing.jerk_cusps import cusp_pieces
 from .trajectory import Samples, Segment, Trajectory, concatenate
 from .blend import BlendedPath, blend_through
 from .tool_blend import ToolBlendPath, tool_blend
@@ -82,6 +94,8 @@ __all__ = [
     "IKResult",
     "read_urdf",
     "UrdfChain",
+    "TWO_LINK_URDF",
+    "ChainJoint",
     # the two interfaces: every path and every motion in time
     "GeometricPath",
     "TrajectoryLike",
@@ -98,6 +112,8 @@ __all__ = [
     "lspb_with_blend",
     "trapezoid",
     "scurve",
+    "ruckig_duration",
+    "minimum_time_solution",
     # through waypoints
     "polynomial_through",
     "lspb_via",
@@ -111,9 +127,11 @@ __all__ = [
     "PathTrajectory",
     "path_trajectory",
     "circle_trajectory",
+    "circle",
     "PosePath",
     "pose_path",
     "nearest_rotation",
+    "rotation_from_rotvec",
     "task_to_joint",
     "joint_to_task",
     # retiming along a path
@@ -123,6 +141,12 @@ __all__ = [
     "JointPath",
     "straight_path",
     "duration_lower_bound",
+    "cusp_pieces",
+    "limit_ratios",
+    "velocity_limit_curve",
+    "toppra_reference",
+    "torques",
+    "tool_speeds",
     # limits and measurements
     "Limits",
     "check_limits",
@@ -142,3 +166,17 @@ __all__ = [
     "acceleration_jumps",
     "oscillation",
 ]
+
+#: Names whose modules import SymPy, loaded on first use so that ``import armtraj`` does not import it.
+_LAZY = {"ChainJoint": "armtraj.symbolic.chain", "minimum_time_solution": "armtraj.symbolic.interpolation"}
+
+
+def __getattr__(name: str):
+    """``armtraj.ChainJoint`` and ``armtraj.minimum_time_solution``, imported from the SymPy layer when first asked."""
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'armtraj' has no attribute {name!r}")

@@ -205,6 +205,23 @@ def _rotvec(R) -> np.ndarray:
 def rotation_from_rotvec(w: npt.ArrayLike) -> np.ndarray:
     """Rotation matrices ``exp([w]_x)`` ``(..., 3, 3)`` of rotation vectors ``w`` ``(..., 3)`` (Rodrigues).
 
+    Parameters
+    ----------
+    w : array_like, shape (..., 3)
+        Rotation vectors: axis times angle (rad), each entry at most :data:`MAX_ANGLE` in magnitude.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        The rotation matrices, orthonormal to rounding.
+
+    Raises
+    ------
+    ValueError
+        ``w`` not of shape ``(..., 3)``, not finite, or an entry beyond :data:`MAX_ANGLE`.
+
+    Examples
+    --------
     >>> np.round(rotation_from_rotvec([0.0, 0.0, np.pi / 2]), 12) + 0.0
     array([[ 0., -1.,  0.],
            [ 1.,  0.,  0.],

@@ -445,12 +445,12 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
 
     Examples
     --------
-    >>> chain = read_urdf(_TWO_LINK)
+    >>> chain = read_urdf(TWO_LINK_URDF)
     >>> chain.names, chain.joint_types, chain.base, chain.tip
     (('shoulder', 'slide'), 'RP', 'base', 'hand')
     >>> chain.joints[0].limits
     JointLimits(lower=-1.5, upper=1.5, velocity=2.0, effort=0.0)
-    >>> read_urdf(_TWO_LINK, tip="nowhere")
+    >>> read_urdf(TWO_LINK_URDF, tip="nowhere")
     Traceback (most recent call last):
     ...
     ValueError: tip must be a link of the URDF 'two'; got 'nowhere', its links are ['base', 'upper', 'hand']
@@ -535,7 +535,7 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
 
     Examples
     --------
-    >>> arm = from_urdf(_TWO_LINK)
+    >>> arm = from_urdf(TWO_LINK_URDF)
     >>> arm.name, arm.joint_names, arm.joint_types, arm.limits.vmax.tolist(), arm.limits.effort
     ('two', ('shoulder', 'slide'), 'RP', [2.0, 0.5], None)
     >>> np.round(arm.fk([np.pi / 2, 0.25]), 12) + 0.0
@@ -579,9 +579,10 @@ def _urdf_qlim(j: UrdfJoint) -> tuple[float, float] | None:
     return (lo, hi)
 
 
-#: A two-joint URDF for the examples: a revolute shoulder about z, then a slide along x (effort 0: not known;
-#: the slide's lower and upper absent: 0 and 0 as URDF reads them, no position limit for from_urdf).
-_TWO_LINK = """<robot name="two">
+#: A two-joint URDF to try the readers on (the examples use it; exported as ``armtraj.TWO_LINK_URDF``): a revolute
+#: shoulder about z, then a slide along x (effort 0: not known; the slide's lower and upper absent: 0 and 0 as URDF
+#: reads them, no position limit for from_urdf).
+TWO_LINK_URDF = """<robot name="two">
   <link name="base"/>
   <link name="upper"><inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
   <link name="hand"><inertial><origin xyz="0.25 0 0"/><mass value="0.5"/>

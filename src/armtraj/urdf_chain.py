@@ -267,8 +267,8 @@ class UrdfChain:
 
         Examples
         --------
-        >>> from armtraj.urdf import _TWO_LINK, read_urdf
-        >>> chain = read_urdf(_TWO_LINK)
+        >>> from armtraj.urdf import TWO_LINK_URDF, read_urdf
+        >>> chain = read_urdf(TWO_LINK_URDF)
         >>> chain.limit_arrays()["q_max"].tolist(), chain.limit_arrays()["effort"].tolist()
         ([1.5, 0.0], [0.0, 0.0])
         """
@@ -294,8 +294,8 @@ class UrdfChain:
 
         Examples
         --------
-        >>> from armtraj.urdf import _TWO_LINK, read_urdf
-        >>> mass, com, inertia = read_urdf(_TWO_LINK).inertial_arrays()
+        >>> from armtraj.urdf import TWO_LINK_URDF, read_urdf
+        >>> mass, com, inertia = read_urdf(TWO_LINK_URDF).inertial_arrays()
         >>> mass.tolist(), com[1].tolist()
         ([1.0, 0.5], [0.25, 0.0, 0.0])
         """
@@ -327,8 +327,8 @@ class UrdfChain:
 
         Examples
         --------
-        >>> from armtraj.urdf import _TWO_LINK, read_urdf
-        >>> read_urdf(_TWO_LINK).joints_sym()[1].transform[:3, 3].T
+        >>> from armtraj.urdf import TWO_LINK_URDF, read_urdf
+        >>> read_urdf(TWO_LINK_URDF).joints_sym()[1].transform[:3, 3].T
         Matrix([[q2 + 1.5, 0, 0]])
         """
         import sympy as sp
@@ -415,8 +415,8 @@ class UrdfChain:
 
         Examples
         --------
-        >>> from armtraj.urdf import _TWO_LINK, read_urdf
-        >>> chain = read_urdf(_TWO_LINK)
+        >>> from armtraj.urdf import TWO_LINK_URDF, read_urdf
+        >>> chain = read_urdf(TWO_LINK_URDF)
         >>> np.round(chain.pose([np.pi / 2, 0.0])[:3, 3], 12) + 0.0
         array([0. , 1.5, 0. ])
         """
@@ -449,8 +449,8 @@ class UrdfChain:
 
         Examples
         --------
-        >>> from armtraj.urdf import _TWO_LINK, read_urdf
-        >>> chain = read_urdf(_TWO_LINK)
+        >>> from armtraj.urdf import TWO_LINK_URDF, read_urdf
+        >>> chain = read_urdf(TWO_LINK_URDF)
         >>> np.round(chain.geometric_jacobian([0.0, 0.0]), 12) + 0.0
         array([[0. , 1. ],
                [1.5, 0. ],

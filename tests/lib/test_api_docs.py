@@ -84,3 +84,50 @@ def test_every_public_parameter_has_a_type_hint(name):
     missing = [p.name for p in inspect.signature(fn).parameters.values()
                if p.name not in ("self", "cls") and p.annotation is inspect.Parameter.empty]
     assert not missing, f"{name}: parameters without a type hint: {missing}"
+
+
+def _imported_names(code):
+    """``(module, name)`` of every ``from armtraj... import name`` in ``code`` (the paper's package left out)."""
+    import ast
+
+    try:
+        tree = ast.parse(code)
+    except SyntaxError:  # a doctest's continuation or a notebook's magic: nothing imported there
+        return []
+    return [(node.module, alias.name) for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "armtraj"
+            and not node.module.startswith("armtraj.paper") for alias in node.names]
+
+
+def _example_imports():
+    """Every name a docstring example of the library or a chapter of the book imports from armtraj, and where."""
+    import doctest
+    import importlib
+    import json
+    import pkgutil
+    from pathlib import Path
+
+    found = []
+    finder = doctest.DocTestFinder()
+    for info in pkgutil.walk_packages(armtraj.__path__, "armtraj."):
+        if info.name.startswith("armtraj.paper"):
+            continue
+        for test in finder.find(importlib.import_module(info.name)):
+            found += [(test.name, *imp) for ex in test.examples for imp in _imported_names(ex.source)]
+    book = Path(__file__).resolve().parents[2] / "book"
+    for nb in sorted(book.glob("*.ipynb")):
+        for cell in json.loads(nb.read_text())["cells"]:
+            if cell["cell_type"] == "code":
+                found += [(nb.name, *imp) for imp in _imported_names("".join(cell["source"]))]
+    return found
+
+
+def test_every_name_an_example_or_chapter_imports_is_found_where_a_user_looks():
+    found = _example_imports()
+    assert len(found) > 50  # the walk reaches the docstrings and the chapters
+    assert any(where.endswith(".ipynb") for where, _, _ in found)
+    # the top level, or the models' module the top level exports (armtraj.models.ur5)
+    missing = sorted({(name, module, where) for where, module, name in found
+                      if not hasattr(armtraj, name) and not hasattr(armtraj.models, name)})
+    assert not missing, f"imported in examples but not from armtraj: {missing}"
+    assert not [name for _, _, name in found if name.startswith("_")], "an example imports a private name"

@@ -747,10 +747,10 @@ def test_from_urdf_is_still_importable_from_its_old_home():
     import armtraj
     import armtraj.robot
     from armtraj.robot import from_urdf
-    from armtraj.urdf import _TWO_LINK
+    from armtraj.urdf import TWO_LINK_URDF
 
     assert from_urdf is armtraj.from_urdf is armtraj.urdf.from_urdf
-    arm = armtraj.robot.from_urdf(_TWO_LINK)
+    arm = armtraj.robot.from_urdf(TWO_LINK_URDF)
     np.testing.assert_allclose(arm.fk([0.0, 0.25]), [1.75, 0.0, 0.0], rtol=1e-15)
     with pytest.raises(AttributeError, match="no attribute 'from_nowhere'"):
         armtraj.robot.from_nowhere  # noqa: B018

@@ -255,11 +255,16 @@ def minimum_time_solution() -> dict[str, sp.Expr]:
     - triangular (``v_max`` is not reached, ``p_f - p_s < v_max^2 / a_max``):
       ``t_b = (t_f - t_s) / 2`` and the blend acceleration is ``a_max``.
 
-    Returns a dict with ``"trapezoidal"`` and ``"triangular"``, each
-    ``{"t_b": ..., "t_f": ...}`` in ``p_s, p_f, t_s, v_max, a_max``, and
-    ``"switch"``: the distance ``v_max^2 / a_max`` below which the profile is
-    triangular (where the two solutions agree).
+    Returns
+    -------
+    dict
+        ``"trapezoidal"`` and ``"triangular"``, each ``{"t_b": ..., "t_f": ...}``
+        in ``p_s, p_f, t_s, v_max, a_max``, and ``"switch"``: the distance
+        ``v_max^2 / a_max`` below which the profile is triangular (where the two
+        solutions agree).
 
+    Examples
+    --------
     The closed forms of Spong, Hutchinson & Vidyasagar, Ch. 5, minimum-time LSPB (distance ``d = p_f - p_s``):
 
     >>> sol = minimum_time_solution()

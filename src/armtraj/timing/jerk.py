@@ -742,17 +742,18 @@ def time_optimal_jerk(path: Any, vmax: npt.ArrayLike | None, amax: npt.ArrayLike
 
     Examples
     --------
+    It is what :func:`armtraj.time_optimal` runs when given ``jmax``:
+
     >>> import numpy as np, armtraj
-    >>> from armtraj.timing.jerk import time_optimal_jerk
     >>> path = armtraj.spline_through([0.0, 1.0, 2.0], [[0.0, 0.0], [1.0, 0.5], [0.5, 1.5]])
-    >>> traj = time_optimal_jerk(path, vmax=1.0, amax=2.0, jmax=10.0)
+    >>> traj = armtraj.time_optimal(path, vmax=1.0, amax=2.0, jmax=10.0)
     >>> bool(np.all(traj.info["peak_bounds"] <= 1.0))
     True
 
     Through a reversal the motion stops at the cusp:
 
     >>> back = armtraj.blend_through([[0.0, 0.0], [1.0, 0.5], [0.0, 0.0]], 0.1, kind="smooth")
-    >>> joined = time_optimal_jerk(back, vmax=1.0, amax=2.0, jmax=10.0)
+    >>> joined = armtraj.time_optimal(back, vmax=1.0, amax=2.0, jmax=10.0)
     >>> joined.info["parts"], bool(np.all(np.abs(joined.evaluate(joined.info["cusps"])[1]) < 1e-12))
     (2, True)
     """

@@ -65,6 +65,24 @@ def toppra_reference(path: Any, vmax: npt.ArrayLike, amax: npt.ArrayLike, n_grid
     a bound on the squared path speed at each grid point, ``x <= (v_max / |J_v q'|)^2``
     (and the angular one), as toppra's own ``JointVelocityConstraint`` bounds it.
 
+    Parameters
+    ----------
+    path : GeometricPath
+        The path, as :func:`time_optimal` takes it.
+    vmax, amax : array_like, shape (n,) or scalar
+        Joint velocity and acceleration limits (positive).
+    n_grid : int
+        Points of the uniform grid from the path's start to its end.
+    sd0, sdf : float
+        Path speeds ``s'`` at the start and the end.
+    robot, effort, tool_speed
+        The torque and tool-speed limits, as for :func:`time_optimal`.
+
+    Returns
+    -------
+    TimeOptimal
+        toppra's path speeds on the grid as armtraj's result type (``method == "toppra"``).
+
     Raises
     ------
     ValueError
