@@ -130,6 +130,11 @@ class Inertials:
     physical : bool
         Also check the triangle inequality of the principal moments (true of every
         rigid body). ``False`` admits lumped parameters that are no single body's.
+    missing : tuple of str, optional
+        The links whose inertials the source does not give (their entries here are zeros
+        standing in: :func:`armtraj.from_urdf` names the links without ``<inertial>``).
+        Every dynamics function refuses such inertials, a ``ValueError`` naming them; a
+        link given mass 0 is massless, not missing.
 
     Raises
     ------
@@ -153,6 +158,7 @@ class Inertials:
     Jm: np.ndarray | None = None
     G: np.ndarray | None = None
     physical: bool = field(default=True, repr=False)
+    missing: tuple[str, ...] = ()
 
     def __post_init__(self):
         mass = _validate.array(self.mass, "mass")
@@ -173,6 +179,10 @@ class Inertials:
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "inertia", inertia)
         object.__setattr__(self, "physical", bool(self.physical))
+        missing = self.missing
+        if isinstance(missing, str) or not all(isinstance(name, str) for name in missing):
+            raise ValueError(f"missing must be a tuple of link names (str), got {missing!r}")
+        object.__setattr__(self, "missing", tuple(missing))
 
     @property
     def n(self) -> int:
@@ -210,6 +220,12 @@ def _check(robot, inertials):
         raise ValueError(f"inertials must be an armtraj.dynamics.Inertials, got {type(inertials).__name__}")
     if inertials.n != robot.n:
         raise ValueError(f"inertials must describe the robot's {robot.n} links, got {inertials.n}")
+    if inertials.missing:  # every dynamics function passes here: the one place zeros standing in are refused
+        raise ValueError(f"robot {robot.name!r} has no inertials for the links {list(inertials.missing)} (its URDF gives "
+                         "them, and every link fixed to them, no <inertial>), so no dynamics; the kinematics need none. "
+                         "Add an <inertial> to each in the file (<mass value='0'/> and a zero <inertia> for a link that "
+                         "is massless, such as a tool frame), or give the robot inertials with "
+                         "robot.with_inertials(armtraj.dynamics.Inertials(...))")
     return tuple(robot.params.values()), inertials._parameters
 
 

@@ -46,7 +46,9 @@ Conventions (the URDF specification, ``wiki.ros.org/urdf/XML``, and pinocchio's)
   ``<limit>``; its velocity and effort limits are read;
 - a link's ``<inertial>``: ``<origin>`` places the centre of mass and turns the
   axes in which ``<inertia>`` (about the centre of mass) is written; a link without
-  one has no mass.
+  one has no mass in :func:`read_urdf`'s chain, and :func:`from_urdf`'s robot refuses
+  dynamics on a moving body without any (its mass is not known: an ``<inertial>`` of mass 0
+  says a link is massless).
 """
 
 from __future__ import annotations
@@ -455,6 +457,11 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     ...
     ValueError: tip must be a link of the URDF 'two'; got 'nowhere', its links are ['base', 'upper', 'hand']
     """
+    return _read(source, base, tip)[0]
+
+
+def _read(source, base, tip) -> tuple[UrdfChain, _Tree]:
+    """:func:`read_urdf`'s chain and the tree it was read from."""
     root = _root(source)
     tree = _tree(root)
     robot = root.get("name", "")
@@ -475,7 +482,7 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     on_chain = {j.name for j in moving}
     bodies = [_merged(tree, j.child, on_chain) for j in moving]
     excluded = tuple(name for name, j in tree.joints.items() if j.type != "fixed" and name not in on_chain)
-    return UrdfChain(
+    chain = UrdfChain(
         name=robot,
         base=base,
         tip=tip,
@@ -486,6 +493,7 @@ def read_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
         body_links=tuple(names for _, names in bodies),
         excluded=excluded,
     )
+    return chain, tree
 
 
 # --- the robot ------------------------------------------------------------------------------------
@@ -511,7 +519,11 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     - :attr:`Robot.inertials`: each joint's child link with everything it carries merged
       (the links fixed to it, and those behind joints off the chain, such as a gripper's
       fingers, held at zero), in the link's frame, as written (``physical=False``: not
-      checked for the triangle inequality).
+      checked for the triangle inequality). A moving joint's child link without ``<inertial>``
+      (and nothing with one fixed to it) is not given, not massless: the robot loads (the
+      kinematics need no inertials), its :attr:`armtraj.dynamics.Inertials.missing` names the link,
+      and its dynamics (:meth:`Robot.inverse_dynamics`, ``time_optimal(..., effort=)``, ...)
+      are a ``ValueError`` naming it; write ``<mass value="0"/>`` for a massless link.
 
     Parameters
     ----------
@@ -541,7 +553,7 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     >>> np.round(arm.fk([np.pi / 2, 0.25]), 12) + 0.0
     array([0.  , 1.75, 0.  ])
     """
-    chain = read_urdf(source, base, tip)
+    chain, tree = _read(source, base, tip)
     rows = [AxisJoint(T, j.axis, "P" if j.type == "prismatic" else "R", qlim=_urdf_qlim(j))
             for T, j in zip(chain.origins, chain.joints)]
     rates = {}
@@ -553,14 +565,19 @@ def from_urdf(source: str | bytes | os.PathLike, base: str | None = None, tip: s
     tool = chain.tool
     robot = Robot(rows, name=chain.name or "robot", tool=None if np.array_equal(tool, np.eye(4)) else tool,
                   limits=rates or None, joint_names=chain.names)
-    return robot.with_inertials(_inertials(chain))
+    return robot.with_inertials(_inertials(chain, tree))
 
 
-def _inertials(chain: UrdfChain) -> Inertials:
-    """The chain's merged bodies as :class:`Inertials`, else ``ValueError`` naming the URDF links of the body at fault."""
+def _inertials(chain: UrdfChain, tree: _Tree) -> Inertials:
+    """The chain's merged bodies as :class:`Inertials`, else ``ValueError`` naming the URDF links of the body at fault.
+
+    A body none of whose links has an ``<inertial>`` is not massless but not given: its joint's child link is in
+    :attr:`Inertials.missing`, and the dynamics refuse the robot's inertials (an ``<inertial>`` of mass 0 is
+    the file's word that the link is massless, as for a tool frame, and is read as such)."""
     mass, com, inertia = chain.inertial_arrays()
+    missing = tuple(names[0] for names in chain.body_links if all(tree.links[name].inertial is None for name in names))
     try:
-        return Inertials(mass, com, inertia, physical=False)
+        return Inertials(mass, com, inertia, physical=False, missing=missing)
     except ValueError as exc:
         at = re.match(r"inertia\[(\d+)\]", str(exc))
         if at is None:

@@ -773,3 +773,61 @@ def test_every_joint_of_real_files_reads_as_pinocchio_reads_it():
             assert (j.dynamics.damping, j.dynamics.friction) == (model.damping[v], model.friction[v]), (f, j.name)
             joints += 1
     assert joints > 0
+
+
+# --- links without <inertial>: the kinematics read, the dynamics refused (issue 20) -------------------------------
+
+
+ZERO_INERTIA = '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>'
+C_INERTIA = (0.05, 0.0, 0.0, 0.05, 0.0, 0.05)
+
+
+def _link_c(inner: str, after: str = "") -> str:
+    """:func:`_two_bodies` with link c's element ``<link name="c">inner</link>``, and ``after`` before ``</robot>``."""
+    xml = _two_bodies(C_INERTIA)
+    start, end = xml.index('<link name="c">'), xml.index("</link>", xml.index('<link name="c">')) + len("</link>")
+    return xml[:start] + f'<link name="c">{inner}</link>' + xml[end:].replace("</robot>", after + "</robot>")
+
+
+def test_a_moving_link_without_inertial_loads_but_every_dynamics_call_names_it():
+    """A URDF link without <inertial> is not known to be massless: a robot that reads it gives no torques at all
+    rather than the zeros pinocchio's buildModelFromXML reads (helper K: they were silently zero)."""
+    from armtraj.dynamics import Inertials, inverse_dynamics
+    from armtraj.robot import from_urdf
+    from armtraj.timing import straight_path
+
+    robot, full = from_urdf(_link_c("")), from_urdf(_two_bodies(C_INERTIA))
+    q = np.random.default_rng(3).uniform(-1, 1, (5, 2))
+    assert np.array_equal(robot.pose(q), full.pose(q))  # kinematics need no inertials
+    assert robot.inertials.missing == ("c",) and full.inertials.missing == ()
+    said = r"robot 'r' has no inertials for the links \['c'\].*<inertial>.*<mass value='0'/>.*with_inertials"
+    calls = {"inverse_dynamics": lambda: robot.inverse_dynamics(q, q, q), "mass_matrix": lambda: robot.mass_matrix(q),
+             "gravity": lambda: robot.gravity(q), "coriolis": lambda: robot.coriolis(q, q),
+             "path_torque_coefficients": lambda: robot.path_torque_coefficients(q, q, q),
+             "the module's function": lambda: inverse_dynamics(robot, robot.inertials, q, q, q),
+             "time_optimal(effort=)": lambda: armtraj.time_optimal(straight_path([0.0, 0.0], [1.0, 0.5]), 1.0, 2.0,
+                                                                   robot=robot, effort=[50.0, 20.0])}
+    for what, call in calls.items():
+        with pytest.raises(ValueError, match=said):
+            call()
+    timed = armtraj.time_optimal(straight_path([0.0, 0.0], [1.0, 0.5]), 1.0, 2.0, robot=robot, tool_speed=(0.3, None))
+    assert timed.tf > 0  # a kinematic limit needs no inertials
+    given = robot.with_inertials(Inertials(full.inertials.mass, full.inertials.com, full.inertials.inertia))
+    assert np.array_equal(given.inverse_dynamics(q, q, q), full.inverse_dynamics(q, q, q))  # inertials given: dynamics
+
+
+@pytest.mark.parametrize("variant", ["mass 0 written", "mass on a link fixed to it"])
+def test_a_link_given_mass_zero_or_carrying_one_has_pinocchios_dynamics(variant):
+    """Mass 0 written is the file's word that the link is massless (a tool frame's), and a link without <inertial>
+    whose mass is on a link fixed to it is that link's body: neither is missing, and the dynamics are pinocchio's."""
+    from armtraj.robot import from_urdf
+
+    fixed = ('<link name="d"><inertial><origin xyz="0 0.1 0"/><mass value="0.7"/><inertia ixx="0.01" ixy="0" ixz="0" '
+             'iyy="0.02" iyz="0" izz="0.03"/></inertial></link>'
+             + _joint("f", "fixed", "c", "d", '<origin xyz="0.1 0 0.2" rpy="0.3 0 0"/>'))
+    xml = _link_c(f'<inertial><mass value="0"/>{ZERO_INERTIA}</inertial>') if variant == "mass 0 written" else _link_c("", fixed)
+    robot, model = from_urdf(xml), pin.buildModelFromXML(xml)
+    assert robot.inertials.missing == ()
+    data, rng = model.createData(), np.random.default_rng(32)
+    for q, qd, qdd in rng.uniform(-1, 1, (10, 3, 2)):
+        assert rel_err(robot.inverse_dynamics(q, qd, qdd), pin.rnea(model, data, q, qd, qdd)) <= 1e-10

@@ -34,7 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _validate
-from ..dynamics import _path_rows
+from ..dynamics import _check, _path_rows
 from ..robot import Robot
 from .path_geometry import path_derivatives, path_states
 from .rows import blocks
@@ -251,9 +251,7 @@ def check_dynamic(robot: Any, effort: Any, tool_speed: Any, n: int) -> DynamicLi
                          "moves")
     eff = None
     if effort is not None:
-        if robot.inertials is None:
-            raise ValueError(f"effort needs the robot's dynamics, but robot {robot.name!r} has no link inertials: build "
-                             "it from a URDF (armtraj.from_urdf) or give it some (robot.with_inertials(...))")
+        _check(robot, robot._checked_inertials())  # the dynamics' own refusals, before any work: none, or some missing
         eff = _validate.per_axis(effort, "effort", n, allow_inf=True)  # inf: no torque limit on that joint
     kinds = tuple(k for k, v in zip(("tool speed", "tool angular speed"), tool) if v is not None)
     lims = np.array([v for v in tool if v is not None], dtype=float)
