@@ -355,3 +355,19 @@ def test_a_clamped_spline_through_nine_waypoints_is_within_one_percent_at_a_larg
     traj = time_optimal_jerk(path, vmax, amax, jmax)
     _check_motion(traj, path, vmax, amax, jmax)
     assert traj.tf <= 1.01 * free, traj.tf / free
+
+
+@pytest.mark.parametrize("last", [True, False])
+def test_a_micro_step_blended_next_to_a_segment_is_timed_within_every_limit(last):
+    """A 1e-6 rad step turning gently (0.01 rad) after a 1 rad segment: its smooth blend puts knots within 1e-6
+    of the span of each other and of the path's end; the two sides of each knot are read between its neighbours
+    (reading them 1e-6 of the span away stepped past the end: a ValueError)."""
+    step = 1e-6 * np.array([np.cos(0.01), np.sin(0.01)])
+    pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.0] + step] + ([] if last else [[2.0, 0.5]])
+    path = blend_through(pts, 0.1, kind="smooth")
+    knots = path.breakpoints
+    assert np.diff(knots).min() < 1e-6 * (path.tf - path.t0)  # the case: knots closer than the old reach
+    vmax, amax, jmax = np.array([1.0, 1.0]), np.array([1.0, 1.0]), np.array([10.0, 10.0])
+    traj = armtraj.time_optimal(path, vmax, amax, jmax=jmax)
+    _check_motion(traj, path, vmax, amax, jmax)
+    assert traj.duration > armtraj.time_optimal(path, vmax, amax).duration

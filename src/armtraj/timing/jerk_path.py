@@ -216,9 +216,14 @@ def _fit_pieces(path: GeometricPath, name: str):
     knots = np.array([s0, sf]) if knots is None else np.unique(np.asarray(knots, dtype=float))
     span = sf - s0
     inner = knots[1:-1]
-    if inner.size:  # a jump of q'' stays as the two sides close in (1e-6, then 1e-8 of the span); a slope does not
-        sides = [[np.asarray(path.evaluate(inner + sign * d * span)[2], dtype=float).reshape(inner.size, -1)
-                  for sign in (-1.0, 1.0)] for d in (1e-6, 1e-8)]
+    if inner.size:  # a jump of q'' stays as the two sides close in (at reach, then reach / 100); a slope does not
+        # each side read within a quarter of the gap to the next knot: a 1e-6 rad step blended next to the end of a
+        # piece puts a knot 9e-7 of the span from it, and 1e-6 of the span stepped past the end (a ValueError) or
+        # across the next knot (the sides of another knot)
+        gap = np.minimum(np.diff(knots)[:-1], np.diff(knots)[1:])
+        reach = np.minimum(1e-6 * span, 0.25 * gap)
+        sides = [[np.asarray(path.evaluate(inner + sign * d * reach)[2], dtype=float).reshape(inner.size, -1)
+                  for sign in (-1.0, 1.0)] for d in (1.0, 1e-2)]
         far, near = (np.abs(b - a) for a, b in sides)
         stays = near > 0.5 * far
         probe = np.asarray(path.evaluate(np.linspace(s0, sf, 257))[2], dtype=float)
