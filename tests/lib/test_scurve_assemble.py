@@ -12,8 +12,10 @@ import pytest
 
 import checks  # tests/fuzz/checks.py (on pytest's pythonpath): the fuzz's own checks of a motion and its tolerances
 from armtraj import scurve
+from armtraj.scurve import ruckig_duration as library_ruckig_duration
 from armtraj.scurve.accel_profiles import integrate
 from armtraj.scurve.assemble import JERK_ORDER, NotCovered, assemble, check_axis, jerk_order
+from scurve_checks import RTOL, check_braked  # tests/lib/scurve_checks.py (on pytest's pythonpath)
 
 
 def _rest_to_rest(rng):
@@ -153,3 +155,28 @@ def test_the_joint_tolerance_is_the_resolution_of_the_times_and_still_fails():
     found, _ = checks.motion_failures(None, target=(p["pf"], p["vf"], p["af"]), state_rtol=checks.SCURVE_RTOL,
                                       time_ulps=checks.TIME_ULPS, pieces=(off, x))
     assert any(f.startswith("end acceleration misses") for f in found), found
+
+
+#: Issue 18's a0 = 1.38 amax whose brake takes the velocity to 12000 vmax, and one of its class from the fuzz: the
+#: ramp back from thousands of vmax landed on the cruise at vmax 1e-12 to 6e-12 of it beyond (the rounding of the
+#: large velocity), and the motion was refused; stored in the fuzz's regressions.
+_FAR_BEYOND = [e["problem"] for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
+               if e["kind"] == "scurve/outside" and "_split_landings" in e["note"]]
+
+
+def test_a_brake_far_beyond_vmax_comes_back_onto_it_within_the_limits():
+    # Ruckig's duration, and the motion: start and end state, continuity, |jerk| <= jmax, and from the first
+    # breakpoint after the brake inside the limits on, |v| <= vmax and |a| <= amax (1e-12) between breakpoints too
+    # (the exact extrema of every piece); the way back starts thousands of times beyond vmax
+    assert len(_FAR_BEYOND) == 2
+    for p in _FAR_BEYOND:
+        traj = scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], t0=p["t0"], v0=p["v0"], vf=p["vf"],
+                      a0=p["a0"], af=p["af"], sync=p["sync"])
+        ref = library_ruckig_duration(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], v0=p["v0"], vf=p["vf"],
+                                      a0=p["a0"], af=p["af"])
+        assert traj.duration == pytest.approx(ref, rel=RTOL)
+        check_braked(traj, p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], p["v0"], p["vf"], p["a0"], p["af"])
+        k = int(np.argmax(np.abs(p["a0"]) / np.asarray(p["amax"])))  # the axis that brakes
+        starts = traj.breakpoints[:-1] - traj.t0
+        back = [seg.local[k, 2] for seg, t in zip(traj.segments, starts) if t < traj.info["limits_hold_from"][k]]
+        assert max(abs(v) for v in back) > 1000 * p["vmax"][k]

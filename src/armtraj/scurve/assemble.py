@@ -50,10 +50,46 @@ class DriftsPastVmax(ValueError):
 def assemble(specs, T, t0):
     """Assemble and check the motion (:func:`_assemble`), its last pieces written back from the target state; where
     that motion fails its check, the motion with every piece written forward from its phase (the check decides)."""
+    specs = [_split_landings(spec) for spec in specs]
     try:
         return _assemble(specs, T, t0, True)
     except NotCovered:
         return _assemble(specs, T, t0, False)
+
+
+def _split_landings(spec):
+    """``spec`` with, on an axis that brakes first (``spec[12] > 0``), every jerk phase that lands on a cruise at the
+    velocity limit (within 1e-9 of it) cut in two phases of its jerk where it is longer than its last
+    ``sqrt(2 V / |j|)`` (from velocity 0 to the limit), which :func:`_integrated_phases` writes back from the
+    cruise. A piece that comes back from ``|v| >> V`` (a brake far beyond the limit) knows its end velocity only to
+    a few ulp of that ``|v|``, in its written coefficients too: beyond :data:`LIMIT_RTOL` of ``V`` once ``|v|`` is
+    thousands of times ``V`` (issue 18). The last part's piece starts near velocity 0 and ends on the limit to the
+    rounding of ``V``; the rounding of the large velocities is left at its start, a jump well within the continuity
+    check's ``BC_RTOL V``."""
+    phases, jerks, _, v0, _, _, V = spec[:7]
+    if not (len(spec) > 12 and spec[12] > 0.0):
+        return spec
+    ph = _integrated_phases(phases, jerks, v0, spec[10], V)
+    positive = [k for k, dt in enumerate(phases) if dt > 0.0]
+    cuts = {}
+    for m in range(1, len(ph)):
+        jk, v, a = ph[m][2], ph[m][4], ph[m][5]
+        jl, dl = ph[m - 1][2], ph[m - 1][6]
+        if jk == 0.0 and a == 0.0 and jl != 0.0 and abs(abs(v) - V) <= 1e-9 * V:
+            last = math.sqrt(2.0 * V / abs(jl))
+            if last < dl:
+                cuts[positive[m - 1]] = last
+    if not cuts:
+        return spec
+    dts, js = [], []
+    for k, (dt, jk) in enumerate(zip(phases, jerks)):
+        if k in cuts:
+            dts += [dt - cuts[k], cuts[k]]
+            js += [jk, jk]
+        else:
+            dts.append(dt)
+            js.append(jk)
+    return (dts, js) + tuple(spec[2:])
 
 
 def _assemble(specs, T, t0, anchor):
@@ -87,7 +123,7 @@ def _assemble(specs, T, t0, anchor):
         tb = spec[12] if len(spec) > 12 else 0.0  # a braking pre-phase: no limit clamps there
         if min(phases) < 0.0 or not abs(sum(phases) - Ta) <= 1e-12 * Ta:
             raise NotCovered(i, "its phase durations are invalid")
-        ph = _integrated_phases(phases, jerks, v0, a0)
+        ph = _integrated_phases(phases, jerks, v0, a0, V)
         last_k = len(ph) - 1
         pi = 0
         ts, te, jk, pp, vv, aa, dp = ph[0]
@@ -96,8 +132,6 @@ def _assemble(specs, T, t0, anchor):
             while pi < last_k and mid >= te:
                 pi += 1
                 ts, te, jk, pp, vv, aa, dp = ph[pi]
-            if jk == 0.0 and aa == 0.0 and V < abs(vv) <= V * (1 + 1e-9):
-                vv = math.copysign(V, vv)  # a cruise at the limit, reached from far beyond it (after a brake): on it
             c = None
             if anchor and k == K1 and k and abs(Ta - T) <= 4.0 * EPS * T:
                 # the last piece ends the motion: written backwards from the target state itself
@@ -181,9 +215,12 @@ def _round_towards_jerk(breaks, cuts, mids, specs):
                 breaks[k] = b
 
 
-def _integrated_phases(phases, jerks, v0, a0):
+def _integrated_phases(phases, jerks, v0, a0, V):
     """The phases of positive duration ``(start, end, jerk, p, v, a, duration)``, each with its start state
-    (integrated exactly from ``(0, v0, a0)``); a still axis over no time at all is one endless phase."""
+    (integrated exactly from ``(0, v0, a0)``); a still axis over no time at all is one endless phase. A cruise a
+    rounding (up to 1e-9) beyond the velocity limit ``V`` (reached from far beyond it, after a brake) is on it, and
+    the jerk phase that lands on it starts where it must to end there (written back from the cruise's start state,
+    :func:`_split_landings`); the phases after it go on from there."""
     ph = []
     p = t = 0.0
     v, a = v0, a0
@@ -195,6 +232,13 @@ def _integrated_phases(phases, jerks, v0, a0):
         jk = jerks[k]
         if jk == 0.0 and abs(a) <= 1e-12 * amax_seen:  # a cruise (as accel_profiles.integrate): at zero acceleration
             a = 0.0
+        if jk == 0.0 and a == 0.0 and V < abs(v) <= V * (1 + 1e-9):
+            v = math.copysign(V, v)  # a cruise at the limit, reached from far beyond it (after a brake): on it
+            if ph and ph[-1][2] != 0.0:  # the jerk phase that lands on it, backwards from (p, v, 0)
+                ts, te, jl, _, _, _, dl = ph[-1]
+                al = -jl * dl
+                vl = v - dl * (al + 0.5 * jl * dl)
+                ph[-1] = (ts, te, jl, p - dl * (vl + dl * (0.5 * al + dl * jl / 6)), vl, al, dl)
         amax_seen = max(amax_seen, abs(a + jk * dt))
         ph.append((t, t + dt, jk, p, v, a, dt))
         p, v, a, t = p + dt * (v + dt * (0.5 * a + dt * jk / 6)), v + dt * (a + 0.5 * jk * dt), a + jk * dt, t + dt
