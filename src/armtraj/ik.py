@@ -259,6 +259,12 @@ class RobotIK:
         not show it (a closed form's reach boundary: :class:`armtraj.Manipulator`); none for a numeric IK."""
         return np.zeros(np.shape(x)[:-1], dtype=bool)
 
+    def _path_rates(self, q: np.ndarray, dx: np.ndarray, ddx: np.ndarray) -> tuple | None:
+        """``(J, det J, q', q'')`` of a tool path ``x(s)`` at ``q`` ``(N, 3)`` in closed form, where the arm has one (the
+        paper's :class:`armtraj.Manipulator`: one generated call instead of the Jacobian, its checked inverse and the
+        rate term); None here: the caller inverts the Jacobian (:class:`armtraj._linalg.CheckedInverse`)."""
+        return None
+
     @cached_property
     def _ik_tables(self) -> ArmTables:
         """What the numeric IK needs of this arm (:class:`ArmTables`), built on first use."""

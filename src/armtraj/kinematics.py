@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from . import _validate
 from ._codegen import cached_entries
-from ._linalg import SINGULAR_TOL, nearest_turn, solve_checked, volume_ratio
+from ._linalg import SINGULAR_TOL, _unit_free, nearest_turn, solve_checked, volume_ratio
 from .robot import Prismatic, Revolute, Robot
 
 if TYPE_CHECKING:  # annotations only: SymPy is imported where a derivation needs it
@@ -187,6 +187,32 @@ class _PaperForms:
             return (*q, *qd, *l), self.jacobian_rate_sym * sp.Matrix(qd)
 
         return self._entries("bias", build, (3,))
+
+    @cached_property
+    def path_rates_num(self):
+        """``(J, det J, q', q'')`` ``(16,)`` at ``q`` from a tool path's ``x'``, ``x''``, in one generated call:
+        ``q' = J^-1 x'``, ``q'' = J^-1 (x'' - J' q')`` by the closed-form cofactors of ``J`` (the arithmetic of
+        :class:`armtraj._linalg.CheckedInverse`: rows of ``adj J`` are ``b x c``, ``c x a``, ``a x b`` of its columns),
+        ``J' q'`` from :attr:`jacobian_rate_sym` at the ``q'`` just computed (straight-line code:
+        :func:`armtraj._dynamics_codegen.lambdify_program`)."""
+        def build():
+            import sympy as sp
+
+            q, qd, _, l = _paper_symbols()
+            dx, ddx = sp.symbols("dx1:4", real=True), sp.symbols("ddx1:4", real=True)
+            det, inv_det = sp.symbols("det inv_det", real=True)
+            J = self.jacobian_sym
+            a, b, c = (J[:, j] for j in range(3))
+            adj = [b.cross(c), c.cross(a), a.cross(b)]
+            assignments = [(det, a.dot(adj[0])), (inv_det, 1 / det)]
+            assignments += [(qd[i], sum(adj[i][k] * dx[k] for k in range(3)) * inv_det) for i in range(3)]
+            rest = [ddx[i] - e for i, e in enumerate(self.jacobian_rate_sym * sp.Matrix(qd))]
+            ddq = [sum(adj[i][k] * rest[k] for k in range(3)) * inv_det for i in range(3)]
+            return (*q, *dx, *ddx, *l), [*J, det, *qd, *ddq], assignments
+
+        from ._dynamics_codegen import lambdify_program
+
+        return cached_entries(f"{_PAPER_DERIVATION}|{self.kind}|path_rates", build, (16,), lambdify=lambdify_program)
 
     @cached_property
     def origins_num(self):
@@ -430,6 +456,19 @@ class Manipulator(Robot):
             m/s^2.
         """
         return self._forms.bias_num(*self._joint_columns(q), *self._joint_columns(qd, "qd"), *self.lengths)
+
+    def _path_rates(self, q, dx, ddx):
+        """``(J, det J, q', q'')`` of a tool path at joint vectors ``q`` ``(N, 3)`` from its ``x'``, ``x''`` ``(N, 3)``, in
+        one generated call (:attr:`_PaperForms.path_rates_num`; :meth:`armtraj.RobotIK._path_rates`); None where ``J``'s
+        entries are so small or large that :class:`armtraj._linalg.CheckedInverse` would rescale them (its cofactors
+        would under- or overflow): the caller inverts ``J`` there. A singular ``J`` gives rates that are not finite:
+        the caller refuses it from ``J`` and ``det J`` first."""
+        with np.errstate(all="ignore"):
+            out = self._forms.path_rates_num(*q.T, *dx.T, *ddx.T, *self.lengths)
+        J = out[:, :9].reshape(-1, 3, 3)
+        if _unit_free(J)[1] != 1.0:
+            return None
+        return J, out[:, 9], out[:, 10:13], out[:, 13:]
 
     def joint_origins(self, q: npt.ArrayLike) -> np.ndarray:
         """Frame origins ``o_0 .. o_3`` ``(..., 4, 3)`` (m), from the paper's simplified transforms.

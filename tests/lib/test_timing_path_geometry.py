@@ -406,3 +406,48 @@ def test_a_path_that_does_not_fit_the_robot_says_what_is_supported():
     q = np.array([0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8])
     path = armtraj.joint_path(panda, _segment(panda, q, q + 0.1))
     np.testing.assert_allclose(panda.pose(path(1.0)), panda.pose(q + 0.1), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("make", [armtraj.articulated, armtraj.cartesian], ids=["articulated", "cartesian"])
+def test_the_paper_arms_closed_form_path_rates_are_lapacks(make):
+    """``Manipulator._path_rates`` (``J``, ``det J``, ``q' = J^-1 x'``, ``q'' = J^-1 (x'' - J' q')`` from one generated
+    call) at seeded random configurations, a few (its float code) and many (its array code): the arm's own Jacobian
+    and determinant, and LAPACK's rates at that ``J`` with the arm's own rate term, to rounding of the rates' scale."""
+    arm = make(0.3, 0.25, 0.35)
+    rng = np.random.default_rng(8)
+    for n in (3, 500):
+        q = rng.uniform(-1.5, 1.5, (n, 3))
+        q[:, 2] = rng.uniform(0.3, 2.5, n) * rng.choice([-1, 1], n)  # the elbow bent: away from its singularity
+        dx, ddx = rng.normal(size=(n, 3)), rng.normal(size=(n, 3))
+        J, det, dq, ddq = arm._path_rates(q, dx, ddx)
+        want_J = arm.jacobian(q)
+        np.testing.assert_allclose(J, want_J, rtol=0, atol=1e-15 * np.abs(want_J).max())
+        np.testing.assert_allclose(det, np.linalg.det(want_J), rtol=1e-12, atol=1e-15 * np.abs(det).max())
+        want = np.linalg.solve(want_J, dx[..., None])[..., 0]
+        want2 = np.linalg.solve(want_J, (ddx - arm.velocity_bias(q, want))[..., None])[..., 0]
+        scale = np.abs(want).max(axis=1)  # each sample's own scale (a few lie near the shoulder axis)
+        assert np.all(np.abs(dq - want).max(axis=1) <= 1e-12 * scale)
+        assert np.all(np.abs(ddq - want2).max(axis=1) <= 1e-11 * np.abs(want2).max(axis=1))
+    assert armtraj.from_dh([armtraj.Revolute(a=1.0)] * 3)._path_rates(q, dx, ddx) is None  # no closed form
+
+
+def test_a_closed_form_joint_path_refuses_the_first_singular_sample_and_works_in_any_length_unit():
+    """The paper's arm along a line through its shoulder axis (sample 2 of 5 on it): a PathError naming that sample
+    and its volume ratio; the same line off the axis on the arm and on the arm and line scaled by 1e-120 (J's
+    entries then below the range where the closed form's cofactors stay floats: the checked inverse instead) give
+    the same q, q' and q'' to rounding."""
+    arm = armtraj.articulated()
+    through = path_geometry.joint_path(arm, path_geometry.straight_path([0.2, 0.0, 0.5], [-0.2, 0.0, 0.5]))
+    with pytest.raises(path_geometry.PathError, match=r"singular configuration at s = 0.5 .*volume ratio of J_v = "
+                                                      r"0.00e\+00 < 1e-08") as err:
+        through.evaluate(np.linspace(0.0, 1.0, 5))
+    assert err.value.index == 2
+    a, b = np.array([0.2, 0.05, 0.5]), np.array([-0.1, 0.25, 0.4])
+    s = np.linspace(0.0, 1.0, 41)
+    unit = path_geometry.joint_path(arm, path_geometry.straight_path(a, b)).evaluate(s)
+    c = 1e-120
+    tiny = path_geometry.joint_path(armtraj.articulated(0.3 * c, 0.3 * c, 0.3 * c),
+                                    path_geometry.straight_path(a * c, b * c))
+    assert tiny.robot._path_rates(unit[0], np.ones((41, 3)), np.ones((41, 3))) is None
+    for got, want in zip(tiny.evaluate(s), unit):  # joint angles and their rates do not depend on the unit
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.abs(want).max())

@@ -27,8 +27,8 @@ import numpy.typing as npt
 
 from .. import _validate
 from .._ik_batch import BatchLU, solved_at
-from .._linalg import (SINGULAR_TOL, CheckedInverse, SingularJacobianError, inverse_condition, joint_rates,
-                       nearest_turn)
+from .._linalg import (SINGULAR_TOL, CheckedInverse, SingularJacobianError, _ratio_of, inverse_condition,
+                       joint_rates, nearest_turn)
 from ..ik import IK_TOL
 from ..interfaces import MAX_SAMPLES, GeometricPath, as_path
 from ..poses import PosePath, rotvec
@@ -350,6 +350,15 @@ class JointPath(GeometricPath):
         s = np.asarray(s, dtype=float)
         s1 = np.atleast_1d(s)
         q, dx, ddx, jac = self._positions(s1)
+        rates = self.robot._path_rates(q, dx, ddx) if self.kind is POSITION and jac is None else None
+        if rates is not None:  # the arm's closed form: J, det J, q', q'' from one generated call
+            J, det, dq, ddq = rates
+            measure = _ratio_of(J, det)  # the volume ratio, as CheckedInverse computes it
+            bad = ~(measure >= SINGULAR_TOL)
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise _singular(s1, q, k, self.kind.measure_name, float(measure[k]))
+            return (q[0], dq[0], ddq[0]) if s.ndim == 0 else (q, dq, ddq)
         if jac is None:
             jac = np.asarray(self.kind.jacobian(self.robot, q), dtype=float)
         bias = lambda qd: np.asarray(self.kind.bias(self.robot, q, qd), dtype=float)  # noqa: E731
