@@ -263,54 +263,52 @@ def solved_at(tables: ArmTables, q: np.ndarray, P: np.ndarray, Rt: np.ndarray | 
     takes it as it is, with its Jacobian, and solves only the others.
 
     With ``polish``, a third array ``(w, n)``: every ``q`` moved by one Newton step toward its target from the same
-    call (:func:`newton_polish`), so that positions are exact to rounding, not only to ``tol``; the Jacobian is then
-    the one at the polished joints (a second generated call: at the first, ``q' = J^-1 x'`` would carry the
-    unpolished error, ``~ tol``, into the rates).
+    call (:func:`polish_scaled`, from the Jacobian scaled in that call's own buffer: only the step reads it), so that
+    positions are exact to rounding, not only to ``tol``; the Jacobian is then the one at the polished joints (a
+    second generated call: at the first, ``q' = J^-1 x'`` would carry the unpolished error, ``~ tol``, into the rates).
     """
     k = 3 if Rt is None else 6
-    e, cos, J = _posejac_error(tables, q, P, Rt, k)
+    Pt = np.ascontiguousarray(P.T)
+    Rtt = None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1))
+    if polish:
+        e, Js, cos = tables.residual(np.ascontiguousarray(q.T), Pt, Rtt)
+    else:
+        B, J = _posejac(tables, q, k)
+        e, cos = tables.pose_error(B[:12].reshape(3, 4, -1), Pt, Rtt)
     ok = within(e * e, cos, (TOL_MARGIN * tol) ** 2, Rt is not None)
     lo, hi = tables.qlim.T
     ok &= np.all((q >= lo) & (q <= hi), axis=1)
     if not polish:
         return ok, J
-    qp = newton_polish(tables, q, e, J)
-    J = _posejac_error(tables, qp, P, Rt, k)[2]  # the Jacobian where the joints are (q' = J^-1 x' consistent with q)
-    return ok, J, qp
+    qp = polish_scaled(tables, q, e, Js)
+    return ok, _posejac(tables, qp, k)[1], qp  # the Jacobian where the joints are (q' = J^-1 x' consistent with q)
 
 
-def _posejac_error(tables, q, P, Rt, k):
-    """``(e, cos, J)``: scaled residuals ``(k, w)`` of ``q`` ``(w, n)`` against the targets and the geometric
-    Jacobian ``(w, k, n)`` there, from one generated call."""
+def _posejac(tables, q, k):
+    """``(B, J)``: the generated pose rows and geometric Jacobian ``(12 + 6 n, w)`` of ``q`` ``(w, n)`` in one call,
+    and the first ``k`` rows of that Jacobian ``(w, k, n)`` (a view)."""
     w = q.shape[0]
     flat = tables.posejac_rows(*np.ascontiguousarray(q.T), *tables.params)
     B = np.ascontiguousarray(np.asarray(flat, dtype=float).T)  # (12 + 6 n, w)
-    e, cos = tables.pose_error(B[:12].reshape(3, 4, w), np.ascontiguousarray(P.T),
-                               None if Rt is None else np.ascontiguousarray(np.moveaxis(Rt, 0, -1)))
-    return e, cos, np.moveaxis(B[12:12 + k * tables.n].reshape(k, tables.n, w), -1, 0)
+    return B, np.moveaxis(B[12:12 + k * tables.n].reshape(k, tables.n, w), -1, 0)
 
 
-#: The largest unit-free Newton step :func:`newton_polish` takes (a polish of a solution within the IK's tolerance,
+#: The largest unit-free Newton step :func:`polish_scaled` takes (a polish of a solution within the IK's tolerance,
 #: ``~1e-10``, not a step of the solver: a larger one, near a singularity, is not taken).
 POLISH_STEP = 1e-6
 
 
-def newton_polish(tables: ArmTables, q: np.ndarray, e: np.ndarray, J: np.ndarray) -> np.ndarray:
+def polish_scaled(tables: ArmTables, q: np.ndarray, e: np.ndarray, Js: np.ndarray) -> np.ndarray:
     """``q`` ``(w, n)`` moved by one Newton step ``J^+ e`` toward its targets: from a solution within the IK's
     tolerance (``|e| ~ 1e-10``) to one within rounding (the error after the step is ``~ |e|^2``).
 
-    ``e`` ``(k, w)`` the scaled residuals (:meth:`ArmTables.pose_error`) and ``J`` ``(w, k, n)`` the geometric
-    Jacobian at ``q``. The step is taken in unit-free form (position rows over the arm's size, prismatic columns
-    times it; least squares of least norm for ``n > k``), damped by ``1e-14`` of ``|J|^2`` so that a singular row
-    stays finite. A row keeps its ``q`` where the step is not finite, longer than :data:`POLISH_STEP` or would take a
-    row inside the position limits out of them (a polish never moves a solution out of them, nor clips it).
+    ``e`` ``(k, w)`` the scaled residuals (:meth:`ArmTables.pose_error`) and ``Js`` ``(k, n, w)`` the scaled Jacobian
+    at ``q`` (structure of arrays, :meth:`ArmTables.residual`: position rows over the arm's size, prismatic columns
+    times it). The step is taken in that unit-free form (least squares of least norm for ``n > k``), damped by
+    ``1e-14`` of ``|Js|^2`` so that a singular row stays finite. A row keeps its ``q`` where the step is not finite,
+    longer than :data:`POLISH_STEP` or would take a row inside the position limits out of them (a polish never
+    moves a solution out of them, nor clips it).
     """
-    k = J.shape[1]
-    return polish_scaled(tables, q, e, np.moveaxis(J * tables.jac_scale[:k], 0, -1))
-
-
-def polish_scaled(tables: ArmTables, q: np.ndarray, e: np.ndarray, Js: np.ndarray) -> np.ndarray:
-    """:func:`newton_polish` from the scaled Jacobian ``Js`` ``(k, n, w)`` (structure of arrays: the batch's own)."""
     lam = 1e-14 * np.einsum("knw,knw->w", Js, Js) + np.finfo(float).tiny
     with np.errstate(all="ignore"):
         du = damped_step(Js, e, lam).T  # (w, n), unit-free

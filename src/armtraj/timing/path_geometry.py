@@ -253,7 +253,7 @@ class JointPath(GeometricPath):
         every sample: where it already solves its target (:func:`armtraj._ik_batch.solved_at`, the IK's own test
         of convergence) it is the answer, its Jacobian from the same generated call; only the others are solved,
         seeded with it. Every answer is then polished by one Newton step from that call
-        (:func:`armtraj._ik_batch.newton_polish`): positions exact to rounding, not to the IK's tolerance, so that
+        (:func:`armtraj._ik_batch.polish_scaled`): positions exact to rounding, not to the IK's tolerance, so that
         they agree with the analytic ``q'``, ``q''`` between closely spaced samples (a fit through them,
         :meth:`armtraj.interfaces.TrajectoryLike.to_ppoly`, would otherwise turn that noise into ``q''`` error
         ``~ tol / h^2``).
