@@ -180,3 +180,22 @@ def test_a_brake_far_beyond_vmax_comes_back_onto_it_within_the_limits():
         starts = traj.breakpoints[:-1] - traj.t0
         back = [seg.local[k, 2] for seg, t in zip(traj.segments, starts) if t < traj.info["limits_hold_from"][k]]
         assert max(abs(v) for v in back) > 1000 * p["vmax"][k]
+
+
+def test_a_late_landing_on_vmax_ends_on_it_and_the_motion_in_its_target_state():
+    # a ramp onto the cruise at -vmax after a brake, ending at t = 77 s (fuzz seed 18, stored in the regressions):
+    # the piece's width is its phase's only to the rounding of the breakpoints, which at its acceleration carried it
+    # past vmax, and the motion fell back to pieces written forward (the end acceleration 6.5e-10 of its scale off).
+    # The fuzz's checks (end state within 1e-10 of each scale, the joints with the times' resolution), and from the
+    # first breakpoint after the brakes inside the limits on |v| <= vmax, |a| <= amax (1e-12, exact extrema)
+    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
+              if e["kind"] == "scurve/outside" and "_cruise_at_limit" in e["note"]]
+    p = entry["problem"]
+    traj, (c, x), failures, scale = _failures(p)
+    assert failures == []
+    assert np.abs(traj.evaluate(traj.tf)[2] - p["af"]).max() <= 1e-10 * scale[2]
+    hold = traj.t0 + traj.info["brake_duration"]
+    k = int(np.searchsorted(x, hold - 1e-12 * abs(hold)))
+    after, _ = checks.motion_failures(None, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], continuity=0,
+                                      pieces=(c[:, k:], x[k:]))
+    assert after == [] and k < len(x) - 1

@@ -73,9 +73,8 @@ def _split_landings(spec):
     positive = [k for k, dt in enumerate(phases) if dt > 0.0]
     cuts = {}
     for m in range(1, len(ph)):
-        jk, v, a = ph[m][2], ph[m][4], ph[m][5]
         jl, dl = ph[m - 1][2], ph[m - 1][6]
-        if jk == 0.0 and a == 0.0 and jl != 0.0 and abs(abs(v) - V) <= 1e-9 * V:
+        if jl != 0.0 and _cruise_at_limit(ph[m], V):
             last = math.sqrt(2.0 * V / abs(jl))
             if last < dl:
                 cuts[positive[m - 1]] = last
@@ -90,6 +89,13 @@ def _split_landings(spec):
             dts.append(dt)
             js.append(jk)
     return (dts, js) + tuple(spec[2:])
+
+
+def _cruise_at_limit(phase, V):
+    """True for a phase of :func:`_integrated_phases` that is a cruise (no jerk, zero acceleration) at the velocity
+    limit ``V`` (within 1e-9 of it)."""
+    _, _, jk, _, v, a, _ = phase
+    return jk == 0.0 and a == 0.0 and abs(abs(v) - V) <= 1e-9 * V
 
 
 def _assemble(specs, T, t0, anchor):
@@ -107,8 +113,11 @@ def _assemble(specs, T, t0, anchor):
     phases are integrated exactly; a jerk piece ends at the next piece's
     acceleration (:func:`_join_accelerations`), and the last piece is written
     back from the target state (:func:`_anchored_last`): the end state is
-    exact whatever the rounding of the breakpoints. ``anchor=False``: none of
-    these three (each piece forward from its phase, the breakpoints rounded to
+    exact whatever the rounding of the breakpoints. So is the last piece of a
+    jerk phase that lands on a cruise at the velocity limit, from the cruise's
+    start (:func:`_cruise_at_limit`; a piece of its phase's width only to that
+    rounding would, at its acceleration, end past the limit). ``anchor=False``:
+    none of these (each piece forward from its phase, the breakpoints rounded to
     nearest), the fallback of :func:`assemble`. Then :func:`check_axis` checks the
     *written* coefficients (end state, limits between breakpoints, continuity):
     a motion that fails is a ``ValueError``, never returned.
@@ -136,6 +145,13 @@ def _assemble(specs, T, t0, anchor):
             if anchor and k == K1 and k and abs(Ta - T) <= 4.0 * EPS * T:
                 # the last piece ends the motion: written backwards from the target state itself
                 c = _anchored_last(out[-4:], widths[k - 1], widths[k], jk if pi == last_k else 0.0, J, p0 + D, vf, af)
+            elif (anchor and k and jk != 0.0 and k < K1 and pi < last_k and cuts[k + 1] == te
+                  and _cruise_at_limit(ph[pi + 1], V)):
+                # the piece that lands on a cruise at the velocity limit: written back from the cruise's start (its
+                # width is its phase's to the rounding of the breakpoints, which at its acceleration would carry it
+                # past the limit by up to A tres / 2)
+                _, _, _, pc, vc, _, _ = ph[pi + 1]
+                c = _anchored_last(out[-4:], widths[k - 1], widths[k], jk, J, p0 + pc, vc, 0.0)
             out += c or _piece(k, k == K1, cuts[k], widths[k], ph[pi], pi == last_k, vv, v0, a0, p0, A, tb)
         if anchor:
             _join_accelerations(out, 4 * K * i, widths)
@@ -265,12 +281,12 @@ def _join_accelerations(out, base, widths):
 def _anchored_last(prev, w_prev, w, jk, J, pf, vf, af):
     """``[c3, c2, c1, c0]`` of the last piece (``w`` wide, in a phase of jerk ``jk``; ``J`` the jerk limit) written
     from its end: it ends in the target state ``(pf, vf, af)`` exactly, whatever the rounding of the absolute
-    breakpoints. Its jerk takes the acceleration from where the piece before it (coefficients ``prev``, ``w_prev``
-    wide) ends to ``af`` (no jump) where that needs no more than ``|jk|`` (a jerk phase), or than ``J`` (a final
-    jerk phase shorter than the resolution of the times, merged into the piece); else, in a jerk phase, the jerk is
-    ``jk`` and the acceleration jumps at the piece's start by at most ``|jk|`` times the rounding of the breakpoints
-    (:func:`_breakpoints` rounds the last one down so that, on the axis whose phase starts there, it does not).
-    ``None`` where neither holds."""
+    breakpoints (or in the start state of a cruise at the velocity limit: :func:`_assemble`). Its jerk takes the
+    acceleration from where the piece before it (coefficients ``prev``, ``w_prev`` wide) ends to ``af`` (no jump)
+    where that needs no more than ``|jk|`` (a jerk phase), or than ``J`` (a final jerk phase shorter than the
+    resolution of the times, merged into the piece); else, in a jerk phase, the jerk is ``jk`` and the acceleration
+    jumps at the piece's start by at most ``|jk|`` times the rounding of the breakpoints (:func:`_breakpoints` rounds
+    the last one down so that, on the axis whose phase starts there, it does not). ``None`` where neither holds."""
     a_s = 2.0 * prev[1] + 6.0 * prev[0] * w_prev
     j = (af - a_s) / w
     if not (j * jk >= 0.0 and abs(j) <= (abs(jk) if jk != 0.0 else J)):
