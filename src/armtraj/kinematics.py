@@ -464,8 +464,9 @@ class Manipulator(Robot):
         would under- or overflow): the caller inverts ``J`` there. A singular ``J`` gives rates that are not finite:
         the caller refuses it from ``J`` and ``det J`` first."""
         with np.errstate(all="ignore"):
-            out = self._forms.path_rates_num(*q.T, *dx.T, *ddx.T, *self.lengths)
-        J = out[:, :9].reshape(-1, 3, 3)
+            out = self._forms.path_rates_num(*q.T, *dx.T, *ddx.T, *self.lengths).T  # (16, N): each entry contiguous
+        J = np.moveaxis(out[:9].reshape(3, 3, -1), -1, 0)  # (a view: no copy)
+        out = out.T
         if _unit_free(J)[1] != 1.0:
             return None
         return J, out[:, 9], out[:, 10:13], out[:, 13:]
