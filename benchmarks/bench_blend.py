@@ -27,9 +27,10 @@ rad (:func:`share_cases` says exactly how), each blended both ways and timed by 
 against ``spline_through`` (chord-length times) + ``time_optimal`` through the same waypoints and
 toppra rest to rest between the cusps at our own grid points (:func:`toppra_on_grid`, which also
 samples toppra's motion for its peak ratio to the limits). Durations only, so it runs on ``--jobs``
-processes (default 2); a planner that raises is counted against it.
+processes (default 2); a planner that raises is counted against it. ``--draw walk``: the same on random
+walks in joint space (:func:`random_walk`), a reviewer's problems.
 
-Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk | --share [--count N] [--jobs J] [--json F]]``
+Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk | --share [--count N] [--jobs J] [--draw D] [--json F]]``
 prints markdown (``--jerk``: the jerk table alone; ``--share``: the share table alone, its rows to
 ``F``); ``section()`` returns ``(markdown, data)``.
 """
@@ -264,19 +265,39 @@ MERGE_RTOL = 1e-9
 PEAK_SAMPLES = 8  # samples per grid interval of toppra's law where its peak ratio is sampled
 
 
-def share_cases(count: int = SHARE_COUNT, seed: int = SHARE_SEED, m_max: int | None = None):
+#: The random walks' step size per joint (rad, before the scale): log-uniform between these.
+WALK_SIGMA = (0.1, 1.0)
+#: How :func:`share_cases` draws the waypoints.
+DRAWS = ("fuzz", "walk")
+
+
+def random_walk(rng, m_max: int | None = None) -> np.ndarray:
+    """A random walk in joint space ``(m, n)``: 2-7 joints, 3-50 points (``m_max`` caps them), from U(-2, 2) by
+    steps N(0, sigma^2) per joint, sigma log-uniform in ``WALK_SIGMA`` per problem (a reviewer's problems:
+    every step a new random direction, no repeats, collinear points or U-turns)."""
+    n, m = int(rng.integers(2, 8)), int(rng.integers(3, 51 if m_max is None else m_max + 1))
+    sigma = float(np.exp(rng.uniform(*np.log(WALK_SIGMA))))
+    return np.concatenate([rng.uniform(-2, 2, (1, n)), rng.normal(scale=sigma, size=(m - 1, n))]).cumsum(axis=0)
+
+
+def share_cases(count: int = SHARE_COUNT, seed: int = SHARE_SEED, m_max: int | None = None, draw: str = "fuzz"):
     """``[dict(points, vmax, amax, max_deviation, scale)]``: the share's seeded problems.
 
-    Drawn as ``tests/fuzz/harness.py``'s ``_blend_draw`` draws the fuzz's: the tests' waypoints
-    (2-7 joints, 3-50 points, steps of 1e-6, 0.02-0.6 and 3 rad, repeats, collinear continuations and
-    U-turns; ``m_max`` caps the points), scaled by ``10^U(-3, 3)`` (a change of units), ``vmax`` U(0.5, 3)
-    and ``amax`` U(1, 10) per joint times the scale; ``max_deviation`` 0.05 or 0.2 (equally likely) times
-    the scale: the fuzz's deviations of at least 0.05 rad.
+    ``draw="fuzz"``: drawn as ``tests/fuzz/harness.py``'s ``_blend_draw`` draws the fuzz's: the tests'
+    waypoints (2-7 joints, 3-50 points, steps of 1e-6, 0.02-0.6 and 3 rad, repeats, collinear continuations
+    and U-turns; ``m_max`` caps the points). ``draw="walk"``: :func:`random_walk`'s. Then scaled by
+    ``10^U(-3, 3)`` (a change of units), ``vmax`` U(0.5, 3) and ``amax`` U(1, 10) per joint times the scale;
+    ``max_deviation`` 0.05 or 0.2 (equally likely) times the scale: the fuzz's deviations of at least 0.05 rad.
     """
+    if draw not in DRAWS:
+        raise ValueError(f"draw must be one of {DRAWS}, got {draw!r}")
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(count):
-        pts = waypoints(rng, m=None if m_max is None else int(rng.integers(3, m_max + 1)))
+        if draw == "walk":
+            pts = random_walk(rng, m_max)
+        else:
+            pts = waypoints(rng, m=None if m_max is None else int(rng.integers(3, m_max + 1)))
         n = pts.shape[1]
         scale = float(10.0 ** rng.uniform(-3, 3))
         out.append(dict(points=pts * scale, vmax=rng.uniform(0.5, 3.0, n) * scale,
@@ -402,15 +423,18 @@ def share_summary(rows, kind) -> dict:
             "cpu_s": float(sum(r[kind]["cpu_s"] for r in rows))}
 
 
-def render_share(rows) -> str:
-    """The share goal's markdown from its rows."""
+def render_share(rows, draw: str = "fuzz") -> str:
+    """The share goal's markdown from its rows (``draw``: how :func:`share_cases` drew them)."""
     from armtraj.blend import KINDS
 
     spline_failed = sum("spline" in r["failed"] for r in rows)
+    drawn = ("drawn as the fuzz harness's blend problems, 2-7 joints, 3-50 waypoints with repeats, collinear "
+             "points, U-turns and steps of 1e-6 and 3 rad" if draw == "fuzz" else
+             f"random walks, 2-7 joints, 3-50 waypoints, steps N(0, sigma^2) per joint, sigma log-uniform in "
+             f"{WALK_SIGMA[0]:g}-{WALK_SIGMA[1]:g} rad")
     lines = [
-        f"Issue 21's share goal on {len(rows)} random waypoint problems (seed {SHARE_SEED}; drawn as the fuzz "
-        f"harness's blend problems, 2-7 joints, 3-50 waypoints with repeats, collinear points, U-turns and steps "
-        f"of 1e-6 and 3 rad, scaled by 10^U(-3, 3), vmax U(0.5, 3), amax U(1, 10) per joint, max_deviation "
+        f"Issue 21's share goal on {len(rows)} random waypoint problems (seed {SHARE_SEED}; {drawn}, "
+        f"scaled by 10^U(-3, 3), vmax U(0.5, 3), amax U(1, 10) per joint, max_deviation "
         f"0.05 or 0.2 rad, all times the scale): blend_through + time_optimal against spline_through "
         f"(chord-length times) + time_optimal through the same waypoints (the goal: shorter on at least 90 %), "
         f"and against toppra rest to rest between the cusps at our own grid points (points within "
@@ -439,9 +463,9 @@ def render_share(rows) -> str:
     return "\n".join(lines)
 
 
-def share_section(count: int = SHARE_COUNT, jobs: int = 1):
-    rows = share_rows(share_cases(count), jobs)
-    return render_share(rows), rows
+def share_section(count: int = SHARE_COUNT, jobs: int = 1, draw: str = "fuzz"):
+    rows = share_rows(share_cases(count, draw=draw), jobs)
+    return render_share(rows, draw), rows
 
 
 def section():
@@ -459,10 +483,12 @@ def main(argv=None):
     ap.add_argument("--share", action="store_true", help="issue 21's share goal alone (random problems)")
     ap.add_argument("--count", type=int, default=SHARE_COUNT, help=f"problems for --share (default {SHARE_COUNT})")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes for --share")
+    ap.add_argument("--draw", choices=DRAWS, default="fuzz",
+                    help="with --share: the fuzz's waypoint problems (default) or random walks")
     ap.add_argument("--json", help="with --share: also write its rows to this file")
     args = ap.parse_args(argv)
     if args.share:
-        md, rows = share_section(args.count, args.jobs)
+        md, rows = share_section(args.count, args.jobs, args.draw)
         if args.json:
             Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
         print(md)
