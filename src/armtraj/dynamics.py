@@ -225,7 +225,8 @@ def _check(robot, inertials):
                          "them, and every link fixed to them, no <inertial>), so no dynamics; the kinematics need none. "
                          "Add an <inertial> to each in the file (<mass value='0'/> and a zero <inertia> for a link that "
                          "is massless, such as a tool frame), or give the robot inertials with "
-                         "robot.with_inertials(armtraj.dynamics.Inertials(...))")
+                         "robot.with_inertials(armtraj.dynamics.Inertials(...)) (with "
+                         "dataclasses.replace(robot.inertials, missing=()) to take those links as massless)")
     return tuple(robot.params.values()), inertials._parameters
 
 

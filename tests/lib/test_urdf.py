@@ -800,7 +800,8 @@ def test_a_moving_link_without_inertial_loads_but_every_dynamics_call_names_it()
     q = np.random.default_rng(3).uniform(-1, 1, (5, 2))
     assert np.array_equal(robot.pose(q), full.pose(q))  # kinematics need no inertials
     assert robot.inertials.missing == ("c",) and full.inertials.missing == ()
-    said = r"robot 'r' has no inertials for the links \['c'\].*<inertial>.*<mass value='0'/>.*with_inertials"
+    said = (r"robot 'r' has no inertials for the links \['c'\].*<inertial>.*<mass value='0'/>.*with_inertials.*"
+            r"missing=\(\)")
     calls = {"inverse_dynamics": lambda: robot.inverse_dynamics(q, q, q), "mass_matrix": lambda: robot.mass_matrix(q),
              "gravity": lambda: robot.gravity(q), "coriolis": lambda: robot.coriolis(q, q),
              "path_torque_coefficients": lambda: robot.path_torque_coefficients(q, q, q),
@@ -814,6 +815,12 @@ def test_a_moving_link_without_inertial_loads_but_every_dynamics_call_names_it()
     assert timed.tf > 0  # a kinematic limit needs no inertials
     given = robot.with_inertials(Inertials(full.inertials.mass, full.inertials.com, full.inertials.inertia))
     assert np.array_equal(given.inverse_dynamics(q, q, q), full.inverse_dynamics(q, q, q))  # inertials given: dynamics
+    # taken as massless by the caller's choice: pinocchio's reading of the same file
+    massless = robot.with_inertials(replace(robot.inertials, missing=()))
+    model = pin.buildModelFromXML(_link_c(""))
+    data = model.createData()
+    for k in range(q.shape[0]):
+        assert rel_err(massless.inverse_dynamics(q[k], q[k], q[k]), pin.rnea(model, data, q[k], q[k], q[k])) <= 1e-10
 
 
 @pytest.mark.parametrize("variant", ["mass 0 written", "mass on a link fixed to it"])
