@@ -94,7 +94,7 @@ class DynamicLimits:
             for kind in self.tool_kinds:
                 rows = tw[:, :3] if kind == "tool speed" else tw[:, 3:]
                 out.append(np.sqrt(np.einsum("ki,ki->k", rows, rows))[:, None])
-        return np.concatenate(out, axis=1) if out else np.zeros((q.shape[0], 0))
+        return _side_by_side(out, (q.shape[0],))
 
     def torque_coefficients(self, feat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(a, b, c)`` of the torque rows from :meth:`features` ``(..., width)``, each ``(..., n)``."""
@@ -125,11 +125,20 @@ class DynamicLimits:
             out.append((a * u[..., None] + b * xs[..., None] + c) / self.effort)
         if self.tool.size:
             out.append(self.tool_rates(feat) * np.sqrt(np.maximum(xs, 0.0))[..., None] / self.tool)
-        return np.concatenate(out, axis=-1) if out else np.zeros(feat.shape[:-1] + (0,))
+        return _side_by_side(out, feat.shape[:-1])
 
     def labels(self) -> list[str]:
         """A label per ratio of :meth:`ratios`: ``"torque q<j>"`` (joints from 1), then the tool kinds."""
         return [f"torque q{j + 1}" for j in range(self.n_torque)] + list(self.tool_kinds)
+
+
+def _side_by_side(parts: list, lead: tuple) -> np.ndarray:
+    """The arrays ``parts`` ``(*lead, k_i)`` side by side on the last axis: the one part itself where there is one (a
+    fresh array of the caller's: a copy of 1.3 MB cost a 1000-point torque-limited solve 2-3 ms in fresh memory
+    pages), zeros ``(*lead, 0)`` for none."""
+    if len(parts) == 1:
+        return parts[0]
+    return np.concatenate(parts, axis=-1) if parts else np.zeros(tuple(lead) + (0,))
 
 
 def torque_rows(m: int, rows: tuple, torque: tuple, X: np.ndarray | None = None) -> tuple:
@@ -156,19 +165,30 @@ def torque_rows(m: int, rows: tuple, torque: tuple, X: np.ndarray | None = None)
     result."""
     alpha, beta, xcap = rows
     (At, b, c, cAt), cB, cC, e, _ = torque
-    Ra, Rt = alpha.shape[1], 4 * At.shape[1] * At.shape[2]
-    out_a, out_l, out_b = np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt)), np.empty((m, Ra + Rt))
+    Ra, (R, n) = alpha.shape[1], At.shape[1:]
+    Rt = 4 * R * n
+    # one buffer for the three: from 4 MB (1000 grid points on the Panda: 5 MB) numpy asks Linux for huge pages, and
+    # their first touch costs 3 page faults instead of 1,230 (2.8 ms of a 30 ms solve; three arrays of 1.7 MB each
+    # are fresh pages on every solve, the allocator returning them to the system in between)
+    out_a, out_l, out_b = np.empty((3, m, Ra + Rt))
     out_a[:, :Ra], out_l[:, :Ra], out_b[:, :Ra] = alpha, alpha, beta
     xct = np.empty(m)
     for sl in blocks(m, Rt):
         k = At[sl].shape[0]
-        a2 = np.stack([At[sl] + cAt[sl], At[sl] - cAt[sl]], axis=1)  # (k, 2, R, n): the two copies
+        a2 = np.empty((k, 2, R, n))  # the two copies
+        np.add(At[sl], cAt[sl], out=a2[:, 0])
+        np.subtract(At[sl], cAt[sl], out=a2[:, 1])
         lim = e[sl] - cC[sl]
-        parts = one_sided_rows(a2, b[sl][:, None], cB[sl][:, None], c[sl][:, None], lim[:, None])
-        for out, v in zip((out_a, out_l, out_b), parts[:3]):
-            out[sl, Ra:] = v.reshape(k, -1)
-        xct[sl] = parts[3]
+        views = [_shaped(out[sl, Ra:], (k, 2, 2, R, n)) for out in (out_a, out_l, out_b)]
+        xct[sl] = _one_sided_into(a2, b[sl][:, None], cB[sl][:, None], c[sl][:, None], lim[:, None], *views)
     return out_a, out_l, out_b, np.minimum(xcap, xct)
+
+
+def _shaped(view: np.ndarray, shape: tuple) -> np.ndarray:
+    """``view`` (a block of an output's columns) as ``shape``, still a view of the output (never a copy)."""
+    out = view.view()
+    out.shape = shape  # raises where that needs a copy
+    return out
 
 
 def one_sided_rows(a: np.ndarray, b: np.ndarray, cb: np.ndarray, c: np.ndarray, e: np.ndarray) -> tuple:
@@ -187,31 +207,44 @@ def one_sided_rows(a: np.ndarray, b: np.ndarray, cb: np.ndarray, c: np.ndarray, 
     ([[0.5, inf], [inf, 1.0]], [[inf, 0.5], [1.0, inf]], [[0.75, -0.75], [0.25, -0.25]])
     """
     a = np.asarray(a, dtype=float)
+    alpha, alpha_lo, beta = (np.empty((a.shape[0], 2) + a.shape[1:]) for _ in range(3))
+    xcap = _one_sided_into(a, b, cb, c, e, alpha, alpha_lo, beta)
+    return alpha, alpha_lo, beta, xcap
+
+
+def _one_sided_into(a, b, cb, c, e, alpha, alpha_lo, beta):
+    """:func:`one_sided_rows` into ``alpha``, ``alpha_lo``, ``beta`` ``(K, 2, ...)`` (views of the caller's rows:
+    no copy after); returns ``xcap``. Each bound is written once where it binds, ``inf`` elsewhere."""
     shape = a.shape
     K = shape[0]
     pos, neg = a > 0, a < 0
-    hi = np.broadcast_to(np.maximum(e - c, 0.0), shape)  # the upper side's room
-    lo = np.broadcast_to(np.maximum(e + c, 0.0), shape)
-    bu, bl = np.broadcast_to(b + cb, shape), np.broadcast_to(b - cb, shape)
-    alpha, alpha_lo, beta = (np.empty((K, 2) + shape[1:]) for _ in range(3))
+    hi = np.maximum(e - c, 0.0)  # the upper side's room
+    lo = np.maximum(e + c, 0.0)
+    bu, bl = b + cb, b - cb
     with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / np.abs(a)  # inf where a = 0: those rows get inf bounds below
-        rh, rl = hi * inv, lo * inv
-        np.copyto(alpha[:, 0], np.where(pos, rh, np.inf))
-        np.copyto(alpha_lo[:, 0], np.where(neg, rh, np.inf))
-        np.copyto(alpha[:, 1], np.where(neg, rl, np.inf))
-        np.copyto(alpha_lo[:, 1], np.where(pos, rl, np.inf))
-        zero = ~(pos | neg)
+        inv = np.abs(a)
+        np.divide(1.0, inv, out=inv)  # inf where a = 0: those rows get inf bounds below
+        r = np.multiply(hi, inv)
+        for out, side, where in ((alpha, 0, pos), (alpha_lo, 0, neg)):
+            out[:, side] = np.inf
+            np.copyto(out[:, side], r, where=where)
+        np.multiply(lo, inv, out=r)
+        for out, side, where in ((alpha, 1, neg), (alpha_lo, 1, pos)):
+            out[:, side] = np.inf
+            np.copyto(out[:, side], r, where=where)
         np.divide(bu, a, out=beta[:, 0])
         np.divide(bl, a, out=beta[:, 1])
+    zero = ~(pos | neg)
     xcap = np.full(K, np.inf)
     if zero.any():
         beta[:, 0][zero], beta[:, 1][zero] = 0.0, 0.0
+        hi, lo = np.broadcast_to(hi, shape), np.broadcast_to(lo, shape)
+        bu, bl = np.broadcast_to(bu, shape), np.broadcast_to(bl, shape)
         with np.errstate(divide="ignore", invalid="ignore"):
             up = np.where(zero & (bu > 0), hi / bu, np.inf)
             dn = np.where(zero & (bl < 0), lo / -bl, np.inf)
         xcap = np.minimum(up, dn).reshape(K, -1).min(axis=1)
-    return alpha, alpha_lo, beta, xcap
+    return xcap
 
 
 def point_data(path: Any, dyn: DynamicLimits | None, s: np.ndarray, what: str) -> tuple:

@@ -82,21 +82,27 @@ def _prune_block(slope, icpt, z0, z1, ceiling):
     return ~(dominated | above | np.isnan(v0) | np.isnan(v1))
 
 
-def _dominated(slope, icpt, z1):
+def _dominated(slope, icpt, z1, negated=False):
     """Which lines ``icpt + slope z`` (rows ``(M, R)``) never lie strictly below the lower envelope of the two lines
     smallest at ``z = 0`` and at ``z = z1`` ``(M,)`` on ``[0, z1]``: at or above it at both ends and at their
-    crossing (the difference is convex piecewise linear). Those can never be the smallest line there."""
+    crossing (the difference is convex piecewise linear). Those can never be the smallest line there.
+
+    ``negated``: the lines are ``icpt - slope z`` (the same numbers as with ``-slope``: negation is exact), without
+    an array ``-slope`` of their size."""
     M = slope.shape[0]
     r = np.arange(M)
+    along = np.subtract if negated else np.add
     with np.errstate(invalid="ignore", over="ignore"):
-        v1 = icpt + slope * z1[:, None]
+        v1 = along(icpt, slope * z1[:, None])
         j0, j1 = np.argmin(icpt, axis=1), np.argmin(v1, axis=1)
         s0, s1, c0, c1 = slope[r, j0], slope[r, j1], icpt[r, j0], icpt[r, j1]
+        if negated:
+            s0, s1 = -s0, -s1
         ds = s0 - s1
         zk = np.where(ds != 0, (c1 - c0) / np.where(ds != 0, ds, 1.0), 0.0)
         zk = np.minimum(np.maximum(np.where(np.isnan(zk), 0.0, zk), 0.0), z1)
         env = np.minimum(c0 + s0 * zk, c1 + s1 * zk)
-        out = (icpt + slope * zk[:, None]) >= env[:, None]
+        out = along(icpt, slope * zk[:, None]) >= env[:, None]
     out[r, j0] = False
     out[r, j1] = False
     return out
@@ -127,7 +133,7 @@ def binding_rows(R):
         return [R]
     cap = np.where(np.isfinite(R.cap), R.cap, 0.0)
     beta, alpha, lo = R.beta, R.alpha, R.alpha_lo
-    keep = ~_dominated(-beta, alpha, cap)  # upper bounds alpha - beta x: the smallest binds
+    keep = ~_dominated(beta, alpha, cap, negated=True)  # upper bounds alpha - beta x: the smallest binds
     keep |= ~_dominated(beta, lo, cap)  # lower bounds -(alpha_lo + beta x): the largest binds
     keep |= ~np.isfinite(R.cap)[:, None]
     count = keep.sum(axis=1)
