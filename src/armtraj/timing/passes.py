@@ -131,13 +131,18 @@ def binding_rows(R):
     at most ``BINDING_MIN`` entries in all are returned as they are (one group)."""
     if R.alpha.size <= BINDING_MIN:  # few rows: the passes' vectorised work is cheaper than the pruning
         return [R]
-    cap = np.where(np.isfinite(R.cap), R.cap, 0.0)
     beta, alpha, lo = R.beta, R.alpha, R.alpha_lo
-    keep = ~_dominated(beta, alpha, cap, negated=True)  # upper bounds alpha - beta x: the smallest binds
-    keep |= ~_dominated(beta, lo, cap)  # lower bounds -(alpha_lo + beta x): the largest binds
-    keep |= ~np.isfinite(R.cap)[:, None]
-    count = keep.sum(axis=1)
     width = alpha.shape[1]
+    keep = np.empty(alpha.shape, dtype=bool)
+    for sl in blocks(alpha.shape[0], width):  # small temporaries
+        cap = R.cap[sl]
+        unbounded = ~np.isfinite(cap)
+        cap = np.where(unbounded, 0.0, cap)
+        k = ~_dominated(beta[sl], alpha[sl], cap, negated=True)  # upper bounds alpha - beta x: the smallest binds
+        k |= ~_dominated(beta[sl], lo[sl], cap)  # lower bounds -(alpha_lo + beta x): the largest binds
+        k |= unbounded[:, None]
+        keep[sl] = k
+    count = keep.sum(axis=1)
     out, done = [], np.zeros(count.size, dtype=bool)
     for W in (*BINDING_WIDTHS, width):
         sel = np.flatnonzero(~done & (count <= W))
