@@ -97,6 +97,7 @@ from .units import PlanUnits
 from .straight_line import straight_line
 from .synchronise import synchronised
 from .synchronise_accel import synchronised_with_accelerations
+from .accel_profiles import BRAKE_EPS
 from .assemble import BC_RTOL, DriftsPastVmax, NotCovered
 
 
@@ -295,6 +296,7 @@ def scurve(
 def _plan(units, p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync):
     """``(breaks, local, info, finite)`` in the user's units, planned in ``units``; None for a motion of length zero.
     ``finite``: the coefficients are known to be finite (checked as built, in the user's units)."""
+    margin = BRAKE_EPS  # Ruckig's brake margin, in seconds: in plan units below (the brake is Ruckig's)
     if not units.identity:
         try:
             p0, pf, vmax, amax, jmax, v0, vf, a0, af = (
@@ -302,6 +304,7 @@ def _plan(units, p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, syn
                 for x, order in ((p0, 0), (pf, 0), (vmax, 1), (amax, 2), (jmax, 3), (v0, 1), (vf, 1), (a0, 2), (af, 2)))
             t0 = math.ldexp(t0, -units.time)
             min_duration = None if min_duration is None else math.ldexp(min_duration, -units.time)
+            margin = math.ldexp(BRAKE_EPS, -units.time)
         except OverflowError:  # a value beyond the float range in those units: plan in the user's
             units = PlanUnits.none(len(p0))
     F = profile_functions()
@@ -311,7 +314,8 @@ def _plan(units, p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, syn
     line = not moving and not accelerating and min_duration is None and sync != "none" and p0 != pf
     if accelerating:
         try:
-            got = synchronised_with_accelerations(p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync)
+            got = synchronised_with_accelerations(p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync,
+                                                  margin)
         except DriftsPastVmax as exc:  # its times in the user's units
             raise DriftsPastVmax(exc.axis, *units.times([exc.own, exc.total])) from None
         if got is None:

@@ -293,11 +293,12 @@ def positions_after(v, a, phases):
     return p, none
 
 
-#: Ruckig's margin on the brake's phase durations (brake.hpp), so that the state after it is inside the limits.
-_BRAKE_EPS = 2.2e-14
+#: Ruckig's margin on the brake's phase durations (brake.hpp), so that the state after it is inside the limits: in
+#: seconds (:func:`brake` takes it in the plan's units).
+BRAKE_EPS = 2.2e-14
 
 
-def brake(v0, a0, V, A, J):
+def brake(v0, a0, V, A, J, margin=BRAKE_EPS):
     """Ruckig's braking pre-trajectory of one axis: ``[(jerk, dt)]`` (at most two phases, none if not needed).
 
     A start outside the limits (``|v0| > V`` or ``|a0| > A``), or one whose
@@ -306,19 +307,24 @@ def brake(v0, a0, V, A, J):
     until the velocity and acceleration are within the limits, as Ruckig's
     ``BrakeProfile::get_position_brake_trajectory`` (Berscheid & Kroeger,
     RSS 2021, Sec. VI); the motion is planned from the state it reaches.
+    ``margin``: Ruckig's :data:`BRAKE_EPS` (2.2e-14 s) in the units of the
+    times (a plan in other units than seconds takes it in those, so that its
+    brake is Ruckig's: at a high jerk the margin leaves the acceleration
+    ``J margin`` inside its limit, and a hold after it ends that times its
+    length beyond ``V``, which the durations that follow depend on).
     """
     if a0 > A:
-        return _acceleration_brake(v0, a0, V, A, J)
+        return _acceleration_brake(v0, a0, V, A, J, margin)
     if a0 < -A:
-        return [(-j, t) for j, t in _acceleration_brake(-v0, -a0, V, A, J)]
+        return [(-j, t) for j, t in _acceleration_brake(-v0, -a0, V, A, J, margin)]
     if (v0 > V and v0 - a0 * a0 / (2 * J) > -V) or (a0 > 0.0 and v0 + a0 * a0 / (2 * J) > V):
-        return _velocity_brake(v0, a0, V, A, J)
+        return _velocity_brake(v0, a0, V, A, J, margin)
     if (v0 < -V and v0 + a0 * a0 / (2 * J) < V) or (a0 < 0.0 and v0 - a0 * a0 / (2 * J) < -V):
-        return [(-j, t) for j, t in _velocity_brake(-v0, -a0, V, A, J)]
+        return [(-j, t) for j, t in _velocity_brake(-v0, -a0, V, A, J, margin)]
     return []
 
 
-def _velocity_brake(v0, a0, V, A, J):
+def _velocity_brake(v0, a0, V, A, J, margin):
     """Jerk ``-J`` until the velocity is back at ``V`` (or at ``-V``), held at ``-A`` if that is reached first."""
     t_a = (a0 + A) / J  # to the acceleration limit -A
     t_v = a0 / J + math.sqrt(max(a0 * a0 + 2 * J * (v0 - V), 0.0)) / J  # to v = V
@@ -327,19 +333,19 @@ def _velocity_brake(v0, a0, V, A, J):
     if t_a < t_first:
         v_a = v0 + t_a * (a0 - 0.5 * J * t_a)
         hold = min((v_a - V) / A, -A / (2 * J) + (v_a + V) / A)
-        return [(-J, max(t_a - _BRAKE_EPS, 0.0)), (0.0, max(hold, 0.0))]
-    return [(-J, max(t_first - _BRAKE_EPS, 0.0))]
+        return [(-J, max(t_a - margin, 0.0)), (0.0, max(hold, 0.0))]
+    return [(-J, max(t_first - margin, 0.0))]
 
 
-def _acceleration_brake(v0, a0, V, A, J):
+def _acceleration_brake(v0, a0, V, A, J, margin):
     """``a0 > A``: jerk ``-J`` down to the acceleration limit (on to a velocity brake if ``V`` would be passed)."""
     t_a = (a0 - A) / J
     v_zero = v0 + a0 * a0 / (2 * J)  # the velocity where the acceleration reaches zero at jerk -J
     if v_zero > V:
-        return _velocity_brake(v0, a0, V, A, J)
+        return _velocity_brake(v0, a0, V, A, J, margin)
     v_a = v0 + t_a * (a0 - 0.5 * J * t_a)
     if v_a < -V:
         t_vm = -(v_a + V) / A
         t_v = -A / (2 * J) - (v_a - V) / A
-        return [(-J, t_a + _BRAKE_EPS), (0.0, max(min(t_vm, t_v - _BRAKE_EPS), 0.0))]
-    return [(-J, t_a + _BRAKE_EPS)]
+        return [(-J, t_a + margin), (0.0, max(min(t_vm, t_v - margin), 0.0))]
+    return [(-J, t_a + margin)]

@@ -11,16 +11,18 @@ from .functions import profile_functions
 from .step1 import axis_step1, blocked_intervals, common_duration
 from .step2 import peak_phases, profile_of_duration
 from .assemble import DriftsPastVmax, NotCovered, assemble, jerk_order
-from .accel_profiles import brake, envelope, extremes, integrate
+from .accel_profiles import BRAKE_EPS, brake, envelope, extremes, integrate
 from .accel_step1 import step1_axes
 from .accel_step2 import step2_axes
 
 
-def synchronised_with_accelerations(p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync):
+def synchronised_with_accelerations(p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync,
+                                    brake_margin=BRAKE_EPS):
     """As :func:`armtraj.scurve.synchronise.synchronised`, with boundary accelerations or starts outside the limits:
-    each axis' brake, steps 1 and 2 of :mod:`.accel_step1` and :mod:`.accel_step2` (time synchronisation for
-    ``sync="phase"`` too): ``(breaks, local, info)``, or None for a motion of length zero."""
-    brakes, prep = _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af)
+    each axis' brake (``brake_margin``: Ruckig's 2.2e-14 s in the units of the times, :func:`.accel_profiles.brake`),
+    steps 1 and 2 of :mod:`.accel_step1` and :mod:`.accel_step2` (time synchronisation for ``sync="phase"`` too):
+    ``(breaks, local, info)``, or None for a motion of length zero."""
+    brakes, prep = _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af, brake_margin)
     axes, steps, t_lower, limiting = _step1_all(prep, brakes, vf, af, vmax, amax, jmax)
     T = common_duration(axes, t_lower, min_duration, sync)
     if T == 0.0:
@@ -47,7 +49,7 @@ def synchronised_with_accelerations(p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af
     return breaks, local, info
 
 
-def _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af):
+def _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af, margin):
     """Per axis ``(phases, duration, peak |v|, peak |a|)`` of its brake (none needed: no phases), and the problem
     after it ``(D, vb, ab)`` (None for an axis at rest at its target)."""
     n = len(p0)
@@ -56,7 +58,7 @@ def _brakes(p0, pf, vmax, amax, jmax, v0, vf, a0, af):
     for i in range(n):
         V, A, J = vmax[i], amax[i], jmax[i]
         # a start outside the limits (or bound to pass vmax): Ruckig's brake first, then the plan from its end
-        bp = brake(v0[i], a0[i], V, A, J)
+        bp = brake(v0[i], a0[i], V, A, J, margin)
         if bp:
             pb, vb, ab, vpk, apk = integrate(0.0, v0[i], a0[i], bp)
             ab = min(max(ab, -A), A)  # (inside by the brake's margin; the rounding of the integration aside)

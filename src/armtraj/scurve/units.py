@@ -22,7 +22,9 @@ class PlanUnits:
     ``sqrt(vmax / jmax)`` (between the jerk phase ``amax / jmax`` and the
     acceleration phase ``vmax / amax``), each length unit makes the axis'
     ``amax`` about 1: a problem and the same problem in other units are planned
-    as the same problem, to within factors of 4. A problem whose limits all
+    as the same problem, to within factors of 4 (but for a brake's margin,
+    Ruckig's 2.2e-14 s, in the user's seconds whatever the units, as Ruckig's:
+    :func:`armtraj.scurve.accel_profiles.brake`). A problem whose limits all
     lie in :data:`_AS_GIVEN` (the range the unscaled fuzz kinds cover, limits
     U(0.08, 16)) is planned as given (``identity``).
     """
