@@ -13,7 +13,7 @@ import pytest
 
 import armtraj
 from armtraj.timing.problem import build_problem
-from armtraj.timing.refine import PRIOR_MARGIN, PRIOR_RTOL, _halvings, solve_and_tighten
+from armtraj.timing.refine import MAX_PRIOR_STEPS, PRIOR_MARGIN, PRIOR_RTOL, _halvings, _prior_points, solve_and_tighten
 
 
 def test_halvings_are_the_fewest_that_bring_the_excess_down():
@@ -42,3 +42,46 @@ def test_solve_and_tighten_keeps_the_speeds_in_the_controllable_sets_and_the_lim
     np.testing.assert_allclose(u, np.diff(x) / (2 * np.diff(grid)), rtol=1e-12)
     assert peak <= 1.0 and 0 <= rounds and prior >= 0
     assert np.all(P.tau_v <= 1.0) and np.all(P.tau_a <= 1.0)
+
+
+class _Counted:
+    """A path that records the parameters it is evaluated at."""
+
+    def __init__(self, path):
+        self.path, self.seen = path, []
+
+    def __getattr__(self, name):
+        return getattr(self.path, name)
+
+    def evaluate(self, s):
+        self.seen.append(np.array(s, dtype=float))
+        return self.path.evaluate(s)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_prior_points_on_the_groups_samples_are_read_from_them_and_the_others_evaluated(seed):
+    rng = np.random.default_rng(40 + seed)
+    n, m = int(rng.integers(2, 7)), int(rng.integers(3, 7))
+    spline = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)))
+    grid = np.linspace(0.0, 1.0, int(rng.integers(20, 80)))
+    path = _Counted(spline)
+    P = build_problem(path, grid, rng.uniform(0.5, 3.0, n), rng.uniform(1.0, 10.0, n),
+                      np.linspace(0.0, 1.0, m)[1:-1])
+    (G,) = P.groups
+    steps = rng.integers(0, MAX_PRIOR_STEPS + 2, P.delta.size)
+    steps[:2] = 1, 3  # a first halving (all on the samples) and a finer one
+    path.seen.clear()
+    count = _prior_points(P, G, steps)
+    i, f, dq, _ = P.prior
+    assert count == i.size and np.all(steps[i] > 0)
+    k = np.minimum(steps, MAX_PRIOR_STEPS)[i]
+    L = G.level - 1  # the constraint points are at multiples of 1 / 2**L: the prior points at the finer spacing only
+    assert np.all((f * 2.0 ** (L + k)) % 1 == 0) and np.all((f * 2.0**L) % 1 != 0)
+    s = grid[i] + f * P.delta[i]
+    own = (f * 2**G.level) % 1 == 0
+    evaluated = np.concatenate(path.seen) if path.seen else np.zeros(0)
+    np.testing.assert_array_equal(evaluated, s[~own])  # the path evaluated off the samples alone
+    assert own[i == 0].all() and (~own[i == 1]).any()
+    ref = spline.evaluate(s)[1]
+    np.testing.assert_allclose(dq, ref, rtol=1e-13, atol=1e-13 * np.abs(ref).max())
+    np.testing.assert_array_equal(dq[own], G.dq[i[own], (f[own] * 2**G.level).astype(int)])

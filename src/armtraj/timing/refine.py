@@ -15,7 +15,7 @@ import numpy as np
 from .passes import MAX_STOPS, STOP_FLOOR, STOP_RTOL, backward_pass, binding_rows, forward_pass
 from .path_geometry import path_derivatives, path_states
 from .peaks import EXCHANGE_RTOL, find_peaks
-from .problem import group_rows, update_rows, update_speed_rows
+from .problem import _positions, group_rows, update_rows, update_speed_rows
 from .rows import velocity_cap
 
 
@@ -202,8 +202,9 @@ def solve_and_tighten(P, x0, xf):
 def _prior_points(P, G, steps):
     """Speed-only constraint points at ``2**steps[i]`` times the density in the intervals with ``steps > 0``, the
     path evaluated there (``P.prior``; the acceleration and torque rows need none: their margins hold between
-    the regular points); returns how many. The caller recomputes the speed rows
-    (:func:`armtraj.timing.problem.update_speed_rows`)."""
+    the regular points); returns how many. Those on the group's own samples (every other one of a first halving,
+    at the same ``s`` to the bit) are read from them; the path is evaluated at the others alone. The caller
+    recomputes the speed rows (:func:`armtraj.timing.problem.update_speed_rows`)."""
     L = G.level - 1  # the constraint points are at multiples of 1 / 2**L
     ii, ff = [], []
     for k in np.unique(steps[steps > 0]).tolist():
@@ -214,12 +215,22 @@ def _prior_points(P, G, steps):
         ii.append(np.repeat(idx, fr.size))
         ff.append(np.tile(fr, idx.size))
     i, f = np.concatenate(ii), np.concatenate(ff)
-    s = P.grid[i] + f * P.delta[i]  # sorted: the paths' fast case
-    if P.dyn is None:
-        dq, feat = path_derivatives(P.path, s, "sample")[0], None
-    else:
-        q, dq, ddq = path_states(P.path, s, "sample")
-        feat = P.dyn.features(q, dq, ddq, torque=False)
+    at = f * 2**G.level  # the sample index where a point is one of the group's samples (exact: powers of 2)
+    own = at == np.floor(at)
+    pos, at = _positions(P, G.idx)[i[own]], at[own].astype(int)
+    dq = np.empty((i.size, P.vmax.size))
+    dq[own] = G.dq[pos, at]
+    feat = None if P.dyn is None else np.empty((i.size, G.feat.shape[2]))
+    if P.dyn is not None:
+        feat[own] = G.feat[pos, at]
+    new = ~own
+    if new.any():
+        s = P.grid[i[new]] + f[new] * P.delta[i[new]]  # sorted: the paths' fast case
+        if P.dyn is None:
+            dq[new] = path_derivatives(P.path, s, "sample")[0]
+        else:
+            q, dq[new], ddq = path_states(P.path, s, "sample")
+            feat[new] = P.dyn.features(q, dq[new], ddq, torque=False)
     P.prior = (i, f, dq, feat)
     P.prior_width = int(np.bincount(i).max())
     return int(i.size)
