@@ -313,9 +313,9 @@ def _cost(law: _Law, b: _Bounds) -> float:
 
 
 def _tightened(path: Any, grid: np.ndarray, x0: np.ndarray, tau: float, polys: _PathPolys,
-               lim: np.ndarray, cap: float | None = None) -> tuple:
+               lim: np.ndarray, cap: float | None = None, first: tuple | None = None) -> tuple:
     """The averaged law after the local tightening (module docstring, remedy b): law, bounds, rounds, least
-    fraction imposed.
+    fraction imposed. ``first``: the law and bounds of ``x0`` at ``tau`` (:func:`_law_for`), if already built.
 
     Each round lowers the limits where a window reaches a piece above its limits (by the excess times
     ``LOCAL_OVERSHOOT``) and raises them again, towards 1, where every piece the window reaches stays
@@ -325,8 +325,10 @@ def _tightened(path: Any, grid: np.ndarray, x0: np.ndarray, tau: float, polys: _
     fv, fa = np.ones(grid.size - 1), np.ones(grid.size - 1)
     x, best = x0, None
     for rounds in range(LOCAL_ROUNDS + 1):
-        times, u = _law_inputs(grid, x)
-        law, b = _law_for(times, u, s0, tau, polys, lim)
+        if rounds == 0 and first is not None:
+            law, b = first
+        else:
+            law, b = _law_for(*_law_inputs(grid, x), s0, tau, polys, lim)
         cost = _cost(law, b)
         if best is None or cost < best[0]:
             gain = np.inf if best is None else best[0] / cost - 1
@@ -358,15 +360,21 @@ def _tightened(path: Any, grid: np.ndarray, x0: np.ndarray, tau: float, polys: _
     return best[1], best[2], best[3], best[4]
 
 
-def _stretch(law: _Law, b: _Bounds, polys: _PathPolys, lim: np.ndarray) -> tuple[_Law, _Bounds, float]:
-    """``s(t / lam)`` with the ``lam`` that brings the largest bound to its limit (a compression where every
-    bound is below it; bounds recomputed)."""
+def _first_stretch(b: _Bounds) -> float:
+    """The stretch ``lam`` the bounds ``b`` ask for (the first :func:`_stretch` tries; it only grows from there)."""
     p = b.peaks
     if not np.all(np.isfinite(p)):
         raise RuntimeError(f"time_optimal_jerk: a bound is not finite ({p}); please report")
-    lam = max(float(p[0]), math.sqrt(p[1]), float(np.cbrt(p[2])))
-    for _ in range(8):
-        lam = _rounded_up(lam * (1 + 8 * np.finfo(float).eps))
+    return _rounded_up(max(float(p[0]), math.sqrt(p[1]), float(np.cbrt(p[2]))) * (1 + 8 * np.finfo(float).eps))
+
+
+def _stretch(law: _Law, b: _Bounds, polys: _PathPolys, lim: np.ndarray) -> tuple[_Law, _Bounds, float]:
+    """``s(t / lam)`` with the ``lam`` that brings the largest bound to its limit (a compression where every
+    bound is below it; bounds recomputed)."""
+    lam = _first_stretch(b)
+    for k in range(8):
+        if k:
+            lam = _rounded_up(lam * (1 + 8 * np.finfo(float).eps))
         out = law.stretched(lam)
         nb = _piece_bounds(out, polys, lim)
         if np.all(nb.peaks <= 1.0):
@@ -578,11 +586,21 @@ def _timed_once(path: Any, grid: np.ndarray, x: np.ndarray, polys: _PathPolys, l
     """The law from the speeds ``x`` on ``grid`` (``|s''|`` capped at ``cap`` in every solve, if given): averaged,
     then stretched, or tightened locally and stretched: the faster."""
     law, b, tau, steps = _choose_tau(grid, x, polys, lim)
-    uniform = _stretch(law, b, polys, lim)
-    law, b, rounds, least = _tightened(path, grid, x, tau, polys, lim, cap)
-    local = _stretch(law, b, polys, lim)
-    law, b, lam = local if local[0].x[-1] <= uniform[0].x[-1] else uniform
-    tightened = law is local[0]
+    averaged = (law, b)  # the law _choose_tau kept, at its tau: the tightening's round 0
+    tl, tb, rounds, least = _tightened(path, grid, x, tau, polys, lim, cap, averaged)
+    # the stretch that looks faster is built first; a stretch only lengthens from its first lam, so the other is
+    # built only where it could still be as fast: the same pick as building both (local on a tie), one fewer
+    guesses = [(float(tl.x[-1] * _first_stretch(tb)), 0, (tl, tb)), (float(law.x[-1] * _first_stretch(b)), 1, averaged)]
+    built = [None, None]  # local, uniform
+    for guess, which, (cl, cb) in sorted(guesses, key=lambda g: g[:2]):
+        other = built[1 - which]
+        if other is not None and other[0].x[-1] < guess:
+            break
+        built[which] = _stretch(cl, cb, polys, lim)
+    local, uniform = built
+    pick = local if uniform is None or (local is not None and local[0].x[-1] <= uniform[0].x[-1]) else uniform
+    law, b, lam = pick
+    tightened = pick is local
     meta = {"tau": tau * lam, "stretch": lam, "tau_steps": steps, "local_rounds": rounds,
             "tightened_locally": tightened, "least_fraction": least if tightened else 1.0,
             "sdd_cap": cap}
