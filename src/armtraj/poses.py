@@ -244,15 +244,27 @@ MAX_ANGLE = 1e15
 
 def _rotation_from_rotvec(w) -> np.ndarray:
     """:func:`rotation_from_rotvec` of float vectors ``(..., 3)``, unchecked."""
-    theta = np.linalg.norm(w, axis=-1)
+    a, b = _rodrigues_coefficients(np.linalg.norm(w, axis=-1))
+    K = _skew(w)
+    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def _rodrigues_coefficients(theta):
+    """``(sin theta / theta, (1 - cos theta) / theta^2)`` at angles ``theta`` ``(...)`` (rad, >= 0): ``exp([w]_x) = I +
+    a [w]_x + b [w]_x^2`` with ``theta = |w|`` (their series below 1e-6 rad, where the quotients lose their digits)."""
     small = theta < 1e-6
     safe = np.where(small, 1.0, theta)
     a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(theta) / safe)
     b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(theta)) / safe**2)
+    return a, b
+
+
+def _skew(w) -> np.ndarray:
+    """``[w]_x`` ``(..., 3, 3)`` of vectors ``(..., 3)``: ``[w]_x v = w x v``."""
     K = np.zeros(w.shape[:-1] + (3, 3))
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
-    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+    return K
 
 
 def slerp(R0: npt.ArrayLike, Rf: npt.ArrayLike, s: npt.ArrayLike) -> np.ndarray:
@@ -426,7 +438,13 @@ class PosePath(TrajectoryLike):
         dp = self.Tf[:3, 3] - self.T0[:3, 3]
         w = self.axis_angle
         T = np.zeros(np.shape(s) + (4, 4))
-        T[..., :3, :3] = _rotation_from_rotvec(s[..., None] * w) @ self.T0[:3, :3]
+        # exp([s w]_x) R0 = R0 + s a K R0 + s^2 b K^2 R0 (K = [w]_x, a and b at |s| |w|): a fixed axis, so two
+        # constant matrices times a scalar per sample (no product of 3 x 3 matrices per sample)
+        a, b = _rodrigues_coefficients(np.abs(s) * np.linalg.norm(w))
+        K = _skew(w)
+        R0 = self.T0[:3, :3]
+        KR0 = K @ R0
+        T[..., :3, :3] = R0 + (s * a)[..., None, None] * KR0 + (s * s * b)[..., None, None] * (K @ KR0)
         T[..., :3, 3] = self.T0[:3, 3] + s[..., None] * dp
         T[..., 3, 3] = 1.0
         V = np.concatenate([sd[..., None] * dp, sd[..., None] * w], axis=-1)

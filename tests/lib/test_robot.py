@@ -141,6 +141,20 @@ def test_jacobian_rate_equals_finite_differences(seed, n):
     np.testing.assert_allclose(robot.twist_bias(q, qd), Jd @ qd, atol=1e-12 * np.abs(Jd @ qd).max())
 
 
+def test_twist_bias_is_the_jacobian_rate_times_the_rates_on_a_urdf_arm_in_any_batch_shape():
+    import armtraj
+
+    ur5 = armtraj.models.ur5()
+    rng = np.random.default_rng(7)
+    q, qd = rng.uniform(-3, 3, (2, 5, 6)), rng.uniform(-2, 2, (2, 5, 6))
+    ref = np.einsum("...ij,...j->...i", ur5.geometric_jacobian_rate(q, qd), qd)
+    bias = ur5.twist_bias(q, qd)
+    assert bias.shape == (2, 5, 6)
+    np.testing.assert_allclose(bias, ref, rtol=1e-13, atol=1e-13 * np.abs(ref).max())
+    np.testing.assert_allclose(ur5.twist_bias(q[1, 2], qd[1, 2]), ref[1, 2], rtol=1e-13, atol=1e-13 * np.abs(ref).max())
+    np.testing.assert_array_equal(ur5.velocity_bias(q, qd), bias[..., :3])
+
+
 def test_paper_arms_are_tables_among_robots():
     rng = np.random.default_rng(3)
     for arm in (articulated(0.25, 0.4, 0.35), cartesian(0.2, 0.5, 0.3)):
