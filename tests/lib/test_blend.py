@@ -550,6 +550,27 @@ def test_shorter_than_a_spline_and_no_longer_than_toppra_on_a_sample_of_the_shar
             assert ours <= toppra or (peak > 1 + RTOL and ours <= toppra * (1 + GRID_RTOL)), (kind, r)
 
 
+
+def test_the_share_benchmark_draws_random_walks_as_it_says():
+    """bench_blend --share --draw walk: 2-7 joints, 3 to m_max points, every step a new random direction (no repeat,
+    no collinear continuation), the same seed the same problems; an unknown draw is refused naming the choices."""
+    bench = bench_blend()
+    cases = bench.share_cases(30, seed=5, m_max=9, draw="walk")
+    again = bench.share_cases(30, seed=5, m_max=9, draw="walk")
+    for c, d in zip(cases, again):
+        assert np.array_equal(c["points"], d["points"])
+        m, n = c["points"].shape
+        assert 3 <= m <= 9 and 2 <= n <= 7
+        steps = np.diff(c["points"], axis=0)
+        size = np.linalg.norm(steps, axis=1)
+        assert np.all(size > 0)
+        cos = np.sum(steps[1:] * steps[:-1], axis=1) / (size[1:] * size[:-1])
+        assert np.all(np.abs(cos) < 1 - 1e-9)
+        assert np.any(np.isclose(c["max_deviation"] / c["scale"], bench.SHARE_DEVIATIONS, rtol=1e-12, atol=0))
+    assert {c["points"].shape[1] for c in cases} != {cases[0]["points"].shape[1]}  # joints vary
+    with pytest.raises(ValueError, match=r"draw must be one of \('fuzz', 'walk'\)"):
+        bench.share_cases(1, draw="grid")
+
 # --- MoveIt's own TOTG failure cases, each from the thread or test that reported it ------------------------------
 #
 # Waypoints and limits as MoveIt's reports and regression tests give them (moveit/moveit2,
