@@ -17,6 +17,7 @@ so the twist is ``V = (dot s (p_f - p_0); dot s w)`` and its rate
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -244,19 +245,13 @@ MAX_ANGLE = 1e15
 
 def _rotation_from_rotvec(w) -> np.ndarray:
     """:func:`rotation_from_rotvec` of float vectors ``(..., 3)``, unchecked."""
-    a, b = _rodrigues_coefficients(np.linalg.norm(w, axis=-1))
-    K = _skew(w)
-    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
-
-
-def _rodrigues_coefficients(theta):
-    """``(sin theta / theta, (1 - cos theta) / theta^2)`` at angles ``theta`` ``(...)`` (rad, >= 0): ``exp([w]_x) = I +
-    a [w]_x + b [w]_x^2`` with ``theta = |w|`` (their series below 1e-6 rad, where the quotients lose their digits)."""
+    theta = np.linalg.norm(w, axis=-1)
     small = theta < 1e-6
     safe = np.where(small, 1.0, theta)
     a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(theta) / safe)
     b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(theta)) / safe**2)
-    return a, b
+    K = _skew(w)
+    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
 
 
 def _skew(w) -> np.ndarray:
@@ -437,18 +432,21 @@ class PosePath(TrajectoryLike):
         s, sd, sdd = self._parts(t)
         dp = self.Tf[:3, 3] - self.T0[:3, 3]
         w = self.axis_angle
-        T = np.zeros(np.shape(s) + (4, 4))
-        # exp([s w]_x) R0 = R0 + s a K R0 + s^2 b K^2 R0 (K = [w]_x, a and b at |s| |w|): a fixed axis, so two
-        # constant matrices times a scalar per sample (no product of 3 x 3 matrices per sample)
-        a, b = _rodrigues_coefficients(np.abs(s) * np.linalg.norm(w))
+        theta = math.hypot(*w)  # (no square to underflow: a rotation of 1e-300 rad is one)
+        th = theta if theta > 0 else 1.0  # (no rotation: K = 0, R = R0 whatever the factors)
+        # exp([s w]_x) R0 = R0 + sin(s theta) / theta K R0 + 2 (sin(s theta / 2) / theta)^2 K^2 R0 (K = [w]_x, a fixed
+        # axis): two constant matrices times a factor per sample, no product of 3 x 3 matrices per sample (the half
+        # angle's sine keeps 1 - cos(s theta) to its digits at small angles)
         K = _skew(w)
         R0 = self.T0[:3, :3]
         KR0 = K @ R0
-        T[..., :3, :3] = R0 + (s * a)[..., None, None] * KR0 + (s * s * b)[..., None, None] * (K @ KR0)
+        half = np.sin(0.5 * th * s) / th
+        T = np.empty(np.shape(s) + (4, 4))
+        T[..., :3, :3] = R0 + np.multiply.outer(np.sin(th * s) / th, KR0) + np.multiply.outer(2.0 * half * half, K @ KR0)
         T[..., :3, 3] = self.T0[:3, 3] + s[..., None] * dp
-        T[..., 3, 3] = 1.0
-        V = np.concatenate([sd[..., None] * dp, sd[..., None] * w], axis=-1)
-        A = np.concatenate([sdd[..., None] * dp, sdd[..., None] * w], axis=-1)
+        T[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        rates = np.concatenate([dp, w])
+        V, A = np.multiply.outer(sd, rates), np.multiply.outer(sdd, rates)
         return T, V, A
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:

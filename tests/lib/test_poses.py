@@ -59,6 +59,26 @@ def test_pose_path_equals_scipy_slerp(seed, kind):
     np.testing.assert_allclose(slerp(T0[:3, :3], Tf[:3, :3], s), ref, atol=1e-12)
 
 
+@pytest.mark.parametrize("angle", [0.0, 1e-300, 1e-170, 1e-9, 1.0, 3.0])
+def test_pose_path_turns_by_s_times_its_rotation_at_any_angle(angle):
+    rng = np.random.default_rng(int(angle * 1e3) % 97)
+    axis = rng.normal(size=3)
+    w = angle * axis / np.linalg.norm(axis)
+    t = np.linspace(0.0, 2.0, 9)
+    s = timing(2.0, "cubic")(t)[:, 0]
+    for T0 in (random_pose(rng), np.eye(4)):  # from the identity, the turn is the off-diagonal entries alone
+        Tf = T0.copy()
+        Tf[:3, :3] = rotation_from_rotvec(w) @ T0[:3, :3]
+        path = pose_path(T0, Tf, timing(2.0, "cubic"))
+        T = path.evaluate(t)[0]
+        ref = rotation_from_rotvec(s[:, None] * path.axis_angle) @ T0[:3, :3]
+        np.testing.assert_allclose(T[:, :3, :3], ref, rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(T[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (t.size, 4)))
+        assert np.all(np.isfinite(T))
+    off = ~np.eye(3, dtype=bool)  # to their own digits, even at 1e-300 rad
+    np.testing.assert_allclose(T[:, :3, :3][:, off], ref[:, off], rtol=1e-14, atol=1e-16 * angle)
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_twist_and_its_rate_equal_finite_differences(seed):
     rng = np.random.default_rng(seed)
