@@ -317,7 +317,10 @@ def _assemble(f, shape) -> Callable:
     scalar = float_code(f)
 
     def numeric(*values):
-        shapes = {np.shape(v) for v in values} - {()}
+        # the samples' shape (the values' shapes broadcast; floats are ()): read without np.shape's dispatch on the
+        # arrays and floats the callers pass (a dozen values per call: a tenth of a few-sample call's time)
+        shapes = {v.shape if type(v) is np.ndarray else () if type(v) is float else np.shape(v) for v in values}
+        shapes.discard(())
         lead = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         size = math.prod(lead)
         rows = float_rows(scalar, values, lead, size)
