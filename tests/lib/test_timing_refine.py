@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import armtraj
+from armtraj.timing.dynamic import check_dynamic
 from armtraj.timing.problem import build_problem
 from armtraj.timing.refine import MAX_PRIOR_STEPS, PRIOR_MARGIN, PRIOR_RTOL, _halvings, _prior_points, solve_and_tighten
 
@@ -58,21 +59,23 @@ class _Counted:
         return self.path.evaluate(s)
 
 
-@pytest.mark.parametrize("seed", range(3))
-def test_prior_points_on_the_groups_samples_are_read_from_them_and_the_others_evaluated(seed):
+@pytest.mark.parametrize("seed, tool", [(0, False), (1, False), (2, False), (3, True)])
+def test_prior_points_on_the_groups_samples_are_read_from_them_and_the_others_evaluated(seed, tool):
     rng = np.random.default_rng(40 + seed)
-    n, m = int(rng.integers(2, 7)), int(rng.integers(3, 7))
+    n, m = 6 if tool else int(rng.integers(2, 7)), int(rng.integers(3, 7))
     spline = armtraj.spline_through(np.linspace(0.0, 1.0, m), rng.uniform(-2, 2, (m, n)))
     grid = np.linspace(0.0, 1.0, int(rng.integers(20, 80)))
     path = _Counted(spline)
+    # with a tool-speed limit the features too (the tool rates |J q'| the speed rows read)
+    dyn = check_dynamic(armtraj.models.ur5(), None, (0.5, 1.0), n) if tool else None
     P = build_problem(path, grid, rng.uniform(0.5, 3.0, n), rng.uniform(1.0, 10.0, n),
-                      np.linspace(0.0, 1.0, m)[1:-1])
+                      np.linspace(0.0, 1.0, m)[1:-1], dyn)
     (G,) = P.groups
     steps = rng.integers(0, MAX_PRIOR_STEPS + 2, P.delta.size)
     steps[:2] = 1, 3  # a first halving (all on the samples) and a finer one
     path.seen.clear()
     count = _prior_points(P, G, steps)
-    i, f, dq, _ = P.prior
+    i, f, dq, feat = P.prior
     assert count == i.size and np.all(steps[i] > 0)
     k = np.minimum(steps, MAX_PRIOR_STEPS)[i]
     L = G.level - 1  # the constraint points are at multiples of 1 / 2**L: the prior points at the finer spacing only
@@ -82,6 +85,11 @@ def test_prior_points_on_the_groups_samples_are_read_from_them_and_the_others_ev
     evaluated = np.concatenate(path.seen) if path.seen else np.zeros(0)
     np.testing.assert_array_equal(evaluated, s[~own])  # the path evaluated off the samples alone
     assert own[i == 0].all() and (~own[i == 1]).any()
-    ref = spline.evaluate(s)[1]
+    q, ref, ddq = spline.evaluate(s)
     np.testing.assert_allclose(dq, ref, rtol=1e-13, atol=1e-13 * np.abs(ref).max())
     np.testing.assert_array_equal(dq[own], G.dq[i[own], (f[own] * 2**G.level).astype(int)])
+    if tool:
+        rates, want = dyn.tool_rates(feat), dyn.tool_rates(dyn.features(q, ref, ddq))
+        np.testing.assert_allclose(rates, want, rtol=1e-13, atol=1e-13 * np.abs(want).max())
+    else:
+        assert feat is None
