@@ -131,10 +131,9 @@ class Inertials:
         Also check the triangle inequality of the principal moments (true of every
         rigid body). ``False`` admits lumped parameters that are no single body's.
     missing : tuple of str, optional
-        The links whose inertials the source does not give (their entries here are zeros
-        standing in: :func:`armtraj.from_urdf` names the links without ``<inertial>``).
-        Every dynamics function refuses such inertials, a ``ValueError`` naming them; a
-        link given mass 0 is massless, not missing.
+        The links whose inertials the source does not give (zeros stand in: :func:`armtraj.from_urdf`
+        names the links without ``<inertial>``). Every dynamics function refuses such inertials,
+        a ``ValueError`` naming them; a link given mass 0 is massless, not missing.
 
     Raises
     ------
@@ -221,12 +220,11 @@ def _check(robot, inertials):
     if inertials.n != robot.n:
         raise ValueError(f"inertials must describe the robot's {robot.n} links, got {inertials.n}")
     if inertials.missing:  # every dynamics function passes here: the one place zeros standing in are refused
-        raise ValueError(f"robot {robot.name!r} has no inertials for the links {list(inertials.missing)} (its URDF gives "
-                         "them, and every link fixed to them, no <inertial>), so no dynamics; the kinematics need none. "
-                         "Add an <inertial> to each in the file (<mass value='0'/> and a zero <inertia> for a link that "
-                         "is massless, such as a tool frame), or give the robot inertials with "
-                         "robot.with_inertials(armtraj.dynamics.Inertials(...)) (with "
-                         "dataclasses.replace(robot.inertials, missing=()) to take those links as massless)")
+        raise ValueError(f"robot {robot.name!r} has no inertials for the links {list(inertials.missing)} (its URDF "
+                         "gives them, nor any link fixed to them, no <inertial>): no dynamics, though the kinematics need "
+                         "none. Add an <inertial> to each (<mass value='0'/> and a zero <inertia> where a link is massless, "
+                         "as a tool frame), or take them as massless: robot.with_inertials(dataclasses.replace("
+                         "robot.inertials, missing=()))")
     return tuple(robot.params.values()), inertials._parameters
 
 
@@ -687,14 +685,8 @@ def puma560_inertials() -> Inertials:
     """
     # roboticstoolbox/models/DH/Puma560.py, RevoluteDH(..., I=[Lxx, Lyy, Lzz, Lxy, Lyz, Lxz], r=[x, y, z], m, Jm, G)
     mass = [0.0, 17.4, 4.8, 0.82, 0.34, 0.09]
-    com = [
-        [0.0, 0.0, 0.0],
-        [-0.3638, 0.006, 0.2275],
-        [-0.0203, -0.0141, 0.070],
-        [0.0, 0.019, 0.0],
-        [0.0, 0.0, 0.0],
-        [0.0, 0.0, 0.032],
-    ]
+    com = [[0.0, 0.0, 0.0], [-0.3638, 0.006, 0.2275], [-0.0203, -0.0141, 0.070],
+           [0.0, 0.019, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.032]]
     inertia = [
         _rtb_inertia(0.0, 0.35, 0.0, 0.0, 0.0, 0.0),
         _rtb_inertia(0.13, 0.524, 0.539, 0.0, 0.0, 0.0),
