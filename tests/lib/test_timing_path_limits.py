@@ -120,3 +120,39 @@ def test_in_time_maps_every_s():
     assert b.intervals == tuple((3.0 * x + 1.0, 3.0 * y + 1.0) for x, y in a.intervals)
     assert (b.lowest, b.highest, b.q_min, b.q_max) == (a.lowest, a.highest, a.q_min, a.q_max)
     assert timed.exact == report.exact
+
+
+def test_in_time_maps_all_axes_in_one_call_each_s_to_its_own_axis_and_interval():
+    # axis 0 inside its range, axis 1 above it once, axis 2 above it twice: spans of different counts per axis
+    s = np.linspace(0.0, 4.0, 5)
+    pts = np.array([[0.0, 0.0, 0.0], [0.2, 1.0, 1.0], [0.1, 0.5, 0.0], [0.3, 0.2, 1.0], [0.0, 0.0, 0.0]])
+    path = armtraj.spline_through(s, pts)
+    report = path_limits.position_report(path, 0.0, 4.0, (np.full(3, -2.0), np.full(3, 0.75)))
+    assert [len(c.intervals) for c in report.positions] == [0, 1, 2]
+    calls = []
+
+    def time_at(s):
+        calls.append(np.array(s))
+        return np.exp(np.asarray(s))  # one to one, no two s give one time
+
+    timed = path_limits.in_time(report, time_at)
+    assert len(calls) == 1 and calls[0].shape == (3 * 2 + 2 * 3,)
+    for a, b in zip(report.positions, timed.positions):
+        assert (b.t_lowest, b.t_highest) == (np.exp(a.t_lowest), np.exp(a.t_highest))
+        assert b.intervals == tuple((np.exp(x), np.exp(y)) for x, y in a.intervals)
+        assert all(type(v) is float for v in (b.t_lowest, b.t_highest, *np.ravel(b.intervals).tolist()))
+
+
+def test_time_optimal_reports_each_s_at_the_time_the_motion_passes_it_alone():
+    # the report's times from one batched time_at equal time_at of each s on its own
+    path = armtraj.spline_through(np.linspace(0.0, 1.0, 5), np.array([[0.0, 0.0], [0.9, -0.2], [0.1, -0.9],
+                                                                       [0.8, 0.3], [0.0, 0.0]]))
+    lim = Limits(q_min=[-0.5, -0.5], q_max=[0.5, 0.5], vmax=[1.0, 2.0], amax=[3.0, 4.0])
+    timed = armtraj.time_optimal(path, limits=lim, on_limit="report", n_grid=101)
+    report = timed.info["limit_report"]
+    assert not report.ok
+    inner = path_limits.position_report(*check_path(path)[:3], (lim.q_min, lim.q_max))
+    one = lambda s: float(timed.time_at(np.array([s]))[0])
+    for a, b in zip(inner.positions, report.positions):
+        assert (b.t_lowest, b.t_highest) == (one(a.t_lowest), one(a.t_highest))
+        assert b.intervals == tuple((one(x), one(y)) for x, y in a.intervals)

@@ -111,10 +111,15 @@ def position_message(report: LimitReport) -> str:
 
 
 def in_time(report: LimitReport, time_at) -> LimitReport:
-    """``report`` (positions in ``s``) with every ``s`` turned into the motion's time by ``time_at(s)``."""
+    """``report`` (positions in ``s``) with every ``s`` turned into the motion's time by ``time_at(s)``.
+
+    ``time_at`` maps an array of path parameters elementwise; it is called once, on all axes' ``s`` together.
+    """
+    s = [[c.t_lowest, c.t_highest, *(v for iv in c.intervals for v in iv)] for c in report.positions]
+    t = iter(time_at(np.array([v for row in s for v in row], dtype=float)).tolist())
     positions = []
     for c in report.positions:
-        t = time_at(np.array([c.t_lowest, c.t_highest]))
-        spans = tuple((float(a), float(b)) for a, b in (time_at(np.array(iv)) for iv in c.intervals))
-        positions.append(dataclasses.replace(c, t_lowest=float(t[0]), t_highest=float(t[1]), intervals=spans))
+        lowest, highest = next(t), next(t)
+        spans = tuple((next(t), next(t)) for _ in c.intervals)
+        positions.append(dataclasses.replace(c, t_lowest=lowest, t_highest=highest, intervals=spans))
     return LimitReport(report.checks, report.exact, tuple(positions))
