@@ -498,8 +498,8 @@ class TableDerivation:
         return chain_program(snapped_joints(self.joints), base, tool, self.symbols[1])
 
     def entries(self, what: str) -> tuple:
-        """``(arguments, expressions)`` of one generated function: ``"pose"``, ``"jac"``, ``"posejac"``, ``"jdot"``
-        or ``"origins"`` (the layouts of :meth:`shape`), the expressions expanded in the symbols."""
+        """``(arguments, expressions)`` of one generated function: ``"pose"``, ``"jac"``, ``"posejac"``, ``"jdot"``,
+        ``"bias"`` or ``"origins"`` (the layouts of :meth:`shape`), the expressions expanded in the symbols."""
         frames, tool_pose = self.chain
         return self._layout(what, frames, tool_pose, lambda: self.geometric_jacobian,
                             lambda: self.geometric_jacobian_rate)
@@ -521,15 +521,19 @@ class TableDerivation:
             return (*q, *p), list(tool_pose[:3, :]) + list(jacobian())
         if what == "jdot":
             return (*q, *qd, *p), list(rate())
+        if what == "bias":  # (dJ/dt) qd: six sums of the rate's columns times qd_i (the 6 x n rate never stored)
+            import sympy as sp
+
+            return (*q, *qd, *p), list(rate() * sp.Matrix(qd))
         if what == "origins":
             pts = [T[i, 3] for T in frames for i in range(3)]
             if self.tool is not None:
                 pts += [tool_pose[i, 3] for i in range(3)]
             return (*q, *p), pts
-        raise ValueError(f"what must be one of 'pose', 'jac', 'posejac', 'jdot', 'origins', got {what!r}")
+        raise ValueError(f"what must be one of 'pose', 'jac', 'posejac', 'jdot', 'bias', 'origins', got {what!r}")
 
     def shape(self, what: str) -> tuple:
         """The shape of one evaluation of the generated function ``what``."""
         n = self.n
-        return {"pose": (3, 4), "jac": (6, n), "posejac": (12 + 6 * n,), "jdot": (6, n),
+        return {"pose": (3, 4), "jac": (6, n), "posejac": (12 + 6 * n,), "jdot": (6, n), "bias": (6,),
                 "origins": (n + 1 + (self.tool is not None), 3)}[what]

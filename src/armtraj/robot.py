@@ -409,22 +409,9 @@ class Robot(RobotIK, RobotDynamics):
             # grow about threefold per joint, and cse=True on them took minutes for 10 joints
             from ._dynamics_codegen import lambdify_program
 
-            if what == "bias":  # (dJ/dt) qd: six entries (_bias_entries)
-                build, shape = self._bias_entries, (6,)
-            else:
-                build, shape = (lambda: self._derivation.program_entries(what)), self._derivation.shape(what)
-            fns[what] = cached_entries(f"program|{what}|{self._key}", build, shape, lambdify=lambdify_program)
+            fns[what] = cached_entries(f"program|{what}|{self._key}", lambda: self._derivation.program_entries(what),
+                                       self._derivation.shape(what), lambdify=lambdify_program)
         return fns[what]
-
-    def _bias_entries(self) -> tuple:
-        """``(arguments, expressions, assignments)`` of :meth:`twist_bias`: ``(dJ/dt) qd`` from the program's Jacobian
-        rate (:func:`armtraj.symbolic.chain.chain_program`), six sums of its columns times ``qd_i``, so the 6 x n rate
-        itself is never stored (the function :meth:`_generated` makes of them, on the joints, rates and parameters)."""
-        import sympy as sp
-
-        prog, (q, qd, p) = self._derivation.program, self._derivation.symbols
-        exprs = list(prog.jacobian_rate * sp.Matrix(qd))
-        return (*q, *qd, *p), exprs, prog.needed(exprs)
 
     def _cols(self, v, name="q"):
         v = _validate.as_vectors(v, name, width=self.n)
