@@ -99,3 +99,42 @@ def test_double_hold_profiles_in_closed_form_reach_the_target():
             assert len(profiles) == 1
             found += 1
     assert found > 30
+
+
+def test_an_acceleration_limit_far_beyond_reach_changes_no_profile():
+    # with |a0|, |af| <= r = sqrt(vmax jmax) no profile within vmax reaches an acceleration of 4 r
+    # (accel_step1._knot_bound): step 1's profiles with amax = 1e6 r are those with amax = 4 r (their durations
+    # within 1e-12, blocked intervals among them), the fastest Ruckig's; fuzz seed 7's axis (stored in the
+    # regressions: its knot scan spread over [a0, amax] missed both ends of a blocked interval) plans at Ruckig's
+    # duration
+    import json
+    from pathlib import Path
+
+    import checks  # tests/fuzz/checks.py (on pytest's pythonpath)
+    import pytest
+
+    from armtraj import scurve
+    from armtraj.scurve import ruckig_duration
+    from armtraj.scurve.accel_step1 import step1
+
+    rng = np.random.default_rng(707)
+    blocked = 0
+    for _ in range(400):
+        V, J = 10.0 ** rng.uniform(-1, 1, 2)
+        r = np.sqrt(V * J)
+        v0, vf = rng.uniform(-V, V, 2)
+        a0, af = rng.uniform(-r, r, 2)
+        if abs(v0 + a0 * abs(a0) / (2 * J)) > V or abs(vf - af * abs(af) / (2 * J)) > V:
+            continue  # (a start bound to pass vmax brakes first; a target so is refused)
+        D = float(rng.normal(0, 1) * V * np.sqrt(V / J))
+        far, near = (step1(D, v0, a0, vf, af, V, k * r, J) for k in (1e6, 4.0))
+        assert far and [T for T, _ in far] == pytest.approx([T for T, _ in near], rel=1e-12)
+        assert far[0][0] == pytest.approx(ruckig_duration([0.0], [D], V, 1e6 * r, J, v0, vf, a0, af), rel=1e-9)
+        blocked += len(far) > 1
+    assert blocked >= 10
+    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
+              if "_knot_bound" in e["note"]]
+    p = dict(entry["problem"])
+    traj = scurve(**p)
+    p.pop("t0")
+    assert traj.info["duration"] == pytest.approx(ruckig_duration(**p), rel=1e-12)

@@ -199,3 +199,19 @@ def test_a_late_landing_on_vmax_ends_on_it_and_the_motion_in_its_target_state():
     after, _ = checks.motion_failures(None, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], continuity=0,
                                       pieces=(c[:, k:], x[k:]))
     assert after == [] and k < len(x) - 1
+
+
+def test_a_last_jerk_phase_shorter_than_the_times_resolution_still_ends_at_af():
+    # fuzz seed 7 (stored in the regressions): an axis without boundary accelerations beside one that brakes, its
+    # jerk phases 1.9e-11 plan seconds long in a motion of 4.3e5 s (jmax 2.4e5, amax 14): its last one started
+    # within the resolution of tf and was dropped, so the motion ended on its plateau's acceleration (2.2e-6, not
+    # af = 0). The last piece is now one float wide: the fuzz's checks hold, the end acceleration is af within 1e-10
+    # of its scale, and that piece's jerk within the axis' jmax
+    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
+              if e["kind"] == "scurve/outside" and "one float wide" in e["note"]]
+    p = entry["problem"]
+    traj, (c, x), failures, scale = _failures(p)
+    assert failures == []
+    assert np.abs(traj.evaluate(traj.tf)[2] - p["af"]).max() <= 1e-10 * scale[2]
+    assert x[-2] == math.nextafter(x[-1], -math.inf)
+    assert np.all(np.abs(6.0 * c[0, -1]) <= np.asarray(p["jmax"]) * (1 + 1e-12))

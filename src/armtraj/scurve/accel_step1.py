@@ -125,12 +125,13 @@ def _up_candidates(D, v0, a0, vf, af, V, A, J):
                 head.append(c1 + [(0.0, t4)] + c2)
 
     C = J * (vf - v0) + 0.5 * (a0 * a0 - af * af)
+    top = min(A, _knot_bound(V, J, a0, af))
     for sgn in (1.0, -1.0):  # no hold: a1^2 - a2^2 = C
         if sgn > 0:
             m = min(af, A)
-            ivs = _where_square_between(max(a0, 0.0), A, C, C + m * m) if m >= 0.0 else []
+            ivs = _where_square_between(max(a0, 0.0), top, C, C + m * m) if m >= 0.0 else []
         else:
-            ivs = _where_square_between(max(a0, -A), A, C + (af * af if af < 0.0 else 0.0), C + A * A)
+            ivs = _where_square_between(max(a0, -A), top, C + (af * af if af < 0.0 else 0.0), C + A * A)
         scans += [(0, sgn, lo, hi, C) for lo, hi in ivs]
     if a0 <= A:  # hold at a1 = A
         qb = (2 * A * A - a0 * a0 + af * af - 2 * J * (vf - v0)) / 2
@@ -142,6 +143,20 @@ def _up_candidates(D, v0, a0, vf, af, V, A, J):
     if a0 <= A and af >= -A:  # holds at A and -A: t2 = t6 + r / A, the position quadratic in t6
         tail += _double_holds(D, v0, a0, vf, af, A, J)
     return head, scans, tail
+
+
+def _knot_bound(V, J, a0, af):
+    """A bound (with a margin of 2 sqrt(2)) on the first knot ``a1`` of the three ramps ``a0 -> a1 -> a2 -> af``
+    without holds (jerk ``+J, -J, +J``) of a profile that keeps ``|v| <= V``.
+
+    While ``a > 0`` the velocity rises: up from ``max(a0, 0)`` to ``a1`` and down to ``max(a2, 0)`` it gains
+    ``(2 a1^2 - max(a0, 0)^2 - max(a2, 0)^2) / (2 J)``, and ``a2 <= af`` where ``a2 > 0``: at least
+    ``(2 a1^2 - a0^2 - af^2) / (2 J)``, at most ``2 V``, so ``a1^2 <= 2 V J + (a0^2 + af^2) / 2`` (a knot
+    ``a1 < 0`` lies between ``a0`` and 0). The scan of ``a1`` ends at this bound where it is below ``A``: with ``A``
+    far beyond what ``V`` and ``J`` allow (``amax`` 1e6 times ``jmax``) its grid spread over ``[a0, A]`` put the two
+    roots of a blocked interval's ends between two of its points (issue 18).
+    """
+    return 2.0 * math.sqrt(4.0 * V * J + a0 * a0 + af * af)
 
 
 def _double_holds(D, v0, a0, vf, af, A, J):

@@ -168,13 +168,14 @@ def _assemble(specs, T, t0, anchor):
 def _breakpoints(specs, T, t0, anchor=True):
     """``(cuts, breaks, widths, mids)``: the union of the axes' phase starts (from ``t0``), the absolute breakpoints
     (pieces shorter than the resolution of the absolute time dropped), the pieces' widths and their midpoints."""
-    starts = set()
-    add = starts.add
+    starts, ramps = set(), set()  # ramps: the starts of jerk phases
     for spec in specs:
         t = 0.0
-        for dt in spec[0]:
+        for dt, jk in zip(spec[0], spec[1]):
             if dt > 0.0:
-                add(t)
+                starts.add(t)
+                if jk != 0.0:
+                    ramps.add(t)
                 t += dt
     cuts, last, tf = [], -INF, t0 + T
     for c in sorted(starts):  # pieces shorter than the resolution of the absolute time are dropped
@@ -182,6 +183,11 @@ def _breakpoints(specs, T, t0, anchor=True):
         if last < tc < tf:
             cuts.append(c)
             last = tc
+        elif anchor and cuts and tc >= tf and c in ramps and last < math.nextafter(tf, -INF):
+            # a last jerk phase shorter than the resolution of tf (it ends at af): a last piece of its own, one float
+            # wide (rounded down below), so that its jerk, no larger than the phase's, ends the motion at af
+            cuts.append(c)
+            break
     K = len(cuts)
     if K == 0:
         cuts.append(0.0)
