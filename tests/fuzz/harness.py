@@ -252,7 +252,9 @@ def _braked_limits(traj, p, pp):
         return ["a start beyond the limits gives no info['brake_duration'] (where the brake into the limits ends)"]
     t = traj.t0 + brake
     starts = traj.breakpoints[:-1]
-    after = np.flatnonzero(starts >= t - 1e-12 * max(1.0, abs(t)))
+    # the pieces that start where the brake ends, to the float resolution of the times (a few ulp): a slack in
+    # absolute seconds reached back over the brake's own last piece, its margin of 2.2e-14 s (Ruckig's)
+    after = np.flatnonzero(starts >= t - 16 * np.spacing(max(abs(t), abs(traj.t0), np.finfo(float).tiny)))
     if not len(after):
         return []
     k = int(after[0])  # the pieces from there on, their own coefficients (a PPoly is exact: no fit)
