@@ -182,18 +182,25 @@ def test_a_brake_far_beyond_vmax_comes_back_onto_it_within_the_limits():
         assert max(abs(v) for v in back) > 1000 * p["vmax"][k]
 
 
+def _stored_outside_problem_passes(marker):
+    """The stored scurve/outside regression whose note holds ``marker``, planned: the fuzz's checks pass and the end
+    acceleration is af within 1e-10 of its scale. ``(problem, trajectory, its own pieces (c, x))``."""
+    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
+              if e["kind"] == "scurve/outside" and marker in e["note"]]
+    p = entry["problem"]
+    traj, pieces, failures, scale = _failures(p)
+    assert failures == []
+    assert np.abs(traj.evaluate(traj.tf)[2] - p["af"]).max() <= 1e-10 * scale[2]
+    return p, traj, pieces
+
+
 def test_a_late_landing_on_vmax_ends_on_it_and_the_motion_in_its_target_state():
     # a ramp onto the cruise at -vmax after a brake, ending at t = 77 s (fuzz seed 18, stored in the regressions):
     # the piece's width is its phase's only to the rounding of the breakpoints, which at its acceleration carried it
     # past vmax, and the motion fell back to pieces written forward (the end acceleration 6.5e-10 of its scale off).
     # The fuzz's checks (end state within 1e-10 of each scale, the joints with the times' resolution), and from the
     # first breakpoint after the brakes inside the limits on |v| <= vmax, |a| <= amax (1e-12, exact extrema)
-    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-              if e["kind"] == "scurve/outside" and "_cruise_at_limit" in e["note"]]
-    p = entry["problem"]
-    traj, (c, x), failures, scale = _failures(p)
-    assert failures == []
-    assert np.abs(traj.evaluate(traj.tf)[2] - p["af"]).max() <= 1e-10 * scale[2]
+    p, traj, (c, x) = _stored_outside_problem_passes("_cruise_at_limit")
     hold = traj.t0 + traj.info["brake_duration"]
     k = int(np.searchsorted(x, hold - 1e-12 * abs(hold)))
     after, _ = checks.motion_failures(None, vmax=p["vmax"], amax=p["amax"], jmax=p["jmax"], continuity=0,
@@ -207,11 +214,6 @@ def test_a_last_jerk_phase_shorter_than_the_times_resolution_still_ends_at_af():
     # within the resolution of tf and was dropped, so the motion ended on its plateau's acceleration (2.2e-6, not
     # af = 0). The last piece is now one float wide: the fuzz's checks hold, the end acceleration is af within 1e-10
     # of its scale, and that piece's jerk within the axis' jmax
-    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-              if e["kind"] == "scurve/outside" and "one float wide" in e["note"]]
-    p = entry["problem"]
-    traj, (c, x), failures, scale = _failures(p)
-    assert failures == []
-    assert np.abs(traj.evaluate(traj.tf)[2] - p["af"]).max() <= 1e-10 * scale[2]
+    p, traj, (c, x) = _stored_outside_problem_passes("one float wide")
     assert x[-2] == math.nextafter(x[-1], -math.inf)
     assert np.all(np.abs(6.0 * c[0, -1]) <= np.asarray(p["jmax"]) * (1 + 1e-12))
