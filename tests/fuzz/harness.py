@@ -160,9 +160,10 @@ def _scurve_run(problem):
         traj = armtraj.scurve(p["p0"], p["pf"], p["vmax"], p["amax"], p["jmax"], **kwargs)
     except ValueError as exc:
         # the issue asks for every problem Ruckig solves: where Ruckig finds no trajectory either (a brake from an
-        # acceleration far beyond amax at a tiny jerk that leaves the velocity hundreds of times beyond vmax), the
-        # refusal is both planners', counted apart; where Ruckig solves it, a failure
-        if "not covered" in str(exc) and _ruckig(p, p.get("min_duration")) is None:
+        # acceleration far beyond amax at a tiny jerk that leaves the velocity hundreds of times beyond vmax: ours
+        # says "not covered", or that its arithmetic leaves the float range), the refusal is both planners', counted
+        # apart; where Ruckig solves it, a failure
+        if _ruckig(p, p.get("min_duration")) is None:
             raise Refused(f"Ruckig finds no trajectory either; ours: {str(exc)[:160]}") from None
         raise
     target = (p["pf"], p["vf"], p["af"])

@@ -272,7 +272,7 @@ def scurve(
     try:
         got = _plan(PlanUnits(vmax, amax, jmax), p0, pf, vmax, amax, jmax, t0, v0, vf, a0, af, min_duration, sync)
     except (OverflowError, ZeroDivisionError):  # a float power or quotient beyond the float range
-        raise ValueError(out_of_range_message(p0, pf, vmax, amax, jmax)) from None
+        raise ValueError(out_of_range_message(p0, pf, vmax, amax, jmax, v0, a0)) from None
     except NotCovered as exc:
         where = "the straight line" if exc.axis is None else f"axis {exc.axis} " + _axis_state(exc.axis, p0, pf, v0, vf,
                                                                                              a0, af, vmax, amax, jmax)

@@ -116,9 +116,19 @@ def check_reach(v0, a0, vf, af, amax, jmax):
                 f"or larger limits")
 
 
-def out_of_range_message(p0, pf, vmax, amax, jmax):
-    """What to say where the plan's arithmetic left the float range: a move far shorter than the lengths its limits
-    cover in one phase (``vmax^2 / amax``, ``amax^3 / jmax^2``) underflowed; anything else overflowed."""
+def out_of_range_message(p0, pf, vmax, amax, jmax, v0, a0):
+    """What to say where the plan's arithmetic left the float range: a brake from a start far outside the limits;
+    a move far shorter than the lengths its limits cover in one phase (``vmax^2 / amax``, ``amax^3 / jmax^2``)
+    underflowed; anything else overflowed."""
+    beyond = [max(abs(a) / A, abs(v) / V) for v, a, V, A in zip(v0, a0, vmax, amax)]
+    k = max(range(len(beyond)), key=beyond.__getitem__)
+    if beyond[k] > 1.0:
+        J, a = jmax[k], abs(a0[k])
+        return (f"scurve: the planner's arithmetic leaves the float range on this start outside the limits: axis {k} "
+                f"starts at v0 = {v0[k]:.6g}, a0 = {a0[k]:.6g} against vmax {vmax[k]:.6g}, amax {amax[k]:.6g}, and "
+                f"its brake at jmax {J:.6g} takes about |a0| / jmax = {a / J:.3g} s, the velocity moving about "
+                f"a0^2 / (2 jmax) = {a * (a / J) / 2:.3g} on the way; no motion is returned: start within the limits "
+                f"or give a larger jmax")
     D = max(abs(b - a) for a, b in zip(p0, pf))
     ratio = max((abs(b - a) / min(V * (V / A), A * (A / J) * (A / J)) for a, b, V, A, J in zip(p0, pf, vmax, amax, jmax)
                  if b != a), default=0.0)
