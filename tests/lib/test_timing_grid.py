@@ -38,6 +38,26 @@ def test_snapped_grid_holds_every_knot_and_stays_near_uniform(seed):
     assert np.diff(grid).min() > 1e-6 * h
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_snapped_grid_keeps_knots_closer_than_a_millionth_of_a_spacing(seed):
+    # clusters of knots 1e-9..1e-6 spacings apart, some that close to a uniform point: every knot stays (a cusp
+    # left out of the grid falls inside an interval and is passed at speed: fuzz seed 12), the uniform point beside
+    # it goes, and the grid stays increasing with its ends
+    rng = np.random.default_rng(70 + seed)
+    s0, N = rng.uniform(-5.0, 5.0), int(rng.integers(20, 200))
+    sf = s0 + 10.0 ** rng.uniform(-2, 2)
+    h = (sf - s0) / (N - 1)
+    base = np.concatenate([rng.uniform(s0 + h, sf - h, 3), s0 + h * rng.integers(1, N - 1, 2)])  # two on uniform points
+    gaps = h * 10.0 ** rng.uniform(-9, -6, (base.size, 2))
+    knots = np.unique(np.concatenate([base, base + gaps[:, 0], base + gaps.sum(axis=1)]))
+    grid = snapped(np.linspace(s0, sf, N), knots)
+    assert grid[0] == s0 and grid[-1] == sf and np.all(np.diff(grid) > 0)
+    assert np.all(np.isin(knots, grid))
+    np.testing.assert_array_equal(on_grid(grid, knots)[1], knots)
+    uniform = grid[~np.isin(grid, knots)][1:-1]  # the points that are no knot, less the ends
+    assert np.abs(uniform[:, None] - knots[None, :]).min() > 1e-6 * h
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_snapped_grid_is_the_same_at_any_scale_and_offset_of_s(seed):
     rng = np.random.default_rng(seed)

@@ -73,7 +73,13 @@ def snapped(grid, knots):
     """The uniform grid with the path's knots on it: a grid point within 0.3 spacings of a knot moved
     onto it (:func:`on_grid`), the other knots added as grid points. A jump of ``q''`` then falls on a grid
     point instead of inside an interval, where one constant ``s''`` would have to hold the limits with both
-    sides' ``q''`` (near a cluster of blend ends of ``lspb_via`` that can all but stop the motion)."""
+    sides' ``q''`` (near a cluster of blend ends of ``lspb_via`` that can all but stop the motion).
+
+    Every knot inside ``(s0, sf)`` is kept, however close to another (as :func:`knot_grid` keeps them): a
+    uniform point within ``1e-6`` spacings of a knot is left out instead. (When the later of two points that
+    close was left out, a cusp 8.9e-8 after a blend end, at 1.0e-6 spacings of a 62-point grid, fell inside an
+    interval and the motion passed it at speed: the velocity 1.2 % over its limit after it, fuzz seed 12.)
+    """
     if knots is None or not knots.size:
         return grid
     N = grid.size
@@ -86,8 +92,13 @@ def snapped(grid, knots):
     out[k] = knots[snap.nonzero()[0][first]]
     taken = np.zeros(knots.size, dtype=bool)
     taken[snap.nonzero()[0][first]] = True
-    out = np.sort(np.concatenate([out, knots[~taken]]))
-    keep = np.concatenate([[True], np.diff(out) > 1e-6 * h])
-    keep[-1] = True
-    out = out[keep]
-    return out if out.size > 1 and np.all(np.diff(out) > 0) else grid
+    inner = (knots > grid[0]) & (knots < grid[-1])
+    pts = np.concatenate([out, knots[~taken & inner]])
+    fixed = np.zeros(pts.size, dtype=bool)  # the knots and the ends: never left out
+    fixed[k], fixed[N:], fixed[[0, N - 1]] = True, True, True
+    o = np.argsort(pts, kind="stable")
+    pts, fixed = pts[o], fixed[o]
+    close = np.diff(pts) <= 1e-6 * h  # a pair of neighbours that close
+    drop = ~fixed & (np.append(close, False) | np.insert(close, 0, False))  # the uniform points of such pairs
+    out = distinct(pts[~drop])  # (a knot on an end, or two equal knots: one point)
+    return out if out.size > 1 else grid
