@@ -423,11 +423,13 @@ def split(reps: int = 9) -> tuple[str, list]:
     import time
 
     from armtraj import timing as T
+    from armtraj.timing.problem import LEVEL
 
     logging.getLogger("toppra").setLevel(logging.ERROR)
     lines = ["## Paths through IK: the path's evaluations and the solve apart", "",
              "Both solvers get the same path and evaluate it inside the timed region where their algorithms need it: "
-             "armtraj once at every grid interval's 9 samples (8 N - 7 points; more where it climbs a peak or adds "
+             f"armtraj once at every grid interval's {2**LEVEL + 1} samples ({2**LEVEL} N - {2**LEVEL - 1} points; more "
+             "where it climbs a peak or adds "
              "constraint points), toppra at the N grid points in 3 calls (its velocity and acceleration constraints; "
              "the adapter evaluates the whole path for each order). CPU time per solve (medians of alternating "
              "repeats), ratio = toppra / armtraj; memoised: every repeated evaluation served from memory, so the "

@@ -402,7 +402,12 @@ def test_random_torque_and_tool_limits_hold_everywhere_and_a_tighter_one_is_neve
     timed = time_optimal(path, robot.limits.vmax, AMAX, **kw)
     assert_motion(timed, path, robot, effort=effort, tool=(v_tool, None))
     tighter = time_optimal(path, robot.limits.vmax, AMAX, **{**kw, "tool_speed": (0.8 * v_tool, None)})
-    assert tighter.tf >= timed.tf * (1 - 1e-9)
+    # never faster beyond the margins' scale: each limit is imposed with margins of its own between constraint
+    # points (1e-4 of the duration at 100 grid points), so where a tighter tool speed takes an interval over from the
+    # velocity limit the solve can come out shorter by a little of that (hypothesis found 7.8e-8 with a limit just
+    # above the tool's peak; a sweep of 1200 such pairs, 300 paths at 4 limits: 1.6e-5 at 9 samples per interval,
+    # 7.6e-6 at 5). A tighter limit's motion holds the looser one, so the optimum itself never gets shorter.
+    assert tighter.tf >= timed.tf * (1 - 1e-4)
 
 
 # --- bad inputs ---------------------------------------------------------------------------------------------

@@ -41,11 +41,11 @@ limits hold with either side's ``q''``.
 **Limits at every time, not only at the grid points.** Each interval's
 constraints are imposed at points with the interval's own ``(u, x(s))``,
 ``x(s) = x_i + 2 (s - s_i) u``: its start (collocation), its end (``x_{i+1}``,
-toppra's "interpolation" scheme), its quarter points and both sides of the
+toppra's "interpolation" scheme), its middle and both sides of the
 path's knots inside it (ours). Between constraint points a limit ratio may rise
 above its values there; so each acceleration (and torque) row carries a *bump
 margin*, half the largest second difference of its coefficients on the
-interval's eighths (exact for a cubic spline, whose joint accelerations are
+interval's quarters (exact for a cubic spline, whose joint accelerations are
 quadratic in ``s``), imposed as two rows per point (``|A u + B x| + c |u|`` is the
 larger of ``|(A + c) u + B x|`` and ``|(A - c) u + B x|``:
 :func:`armtraj.timing.problem.group_rows`), and each interval's speed limits are
@@ -53,7 +53,8 @@ lowered before the first solve by 1.5 times the excess of a speed riding the
 velocity limit curve between constraint points (a property of the path and the
 grid; where it is large, near a singularity, the interval first gets speed
 constraint points at a finer spacing). After the solve every interval is read at its
-eighths, each signed limit ratio's peak between samples is estimated by the
+quarters (at its eighths on a path that names no knots: they are searched for between
+the samples), each signed limit ratio's peak between samples is estimated by the
 parabola through neighbouring samples, and where a parabola may peak above the
 limit (its error estimated from third differences) the true peak is found by
 parabolic steps on the path itself (:func:`armtraj.timing.peaks.find_peaks`). In the

@@ -1,6 +1,6 @@
 """The true peaks of the limit ratios between constraint points: parabolas through samples, then climbing.
 
-:func:`find_peaks` reads every interval at its ``2**LEVEL + 1`` samples, estimates
+:func:`find_peaks` reads every interval at its ``2**level + 1`` samples, estimates
 each ratio's peak between samples by the parabola through neighbouring samples,
 and climbs those that may exceed the limit to their true peak on the path
 (:func:`_climb`).
@@ -222,7 +222,7 @@ def find_peaks(P, x, u):
     ``peak`` is the largest ratio of any joint's velocity or acceleration (torque, tool speed) to its limit
     anywhere on the motion; ``pk`` ``(K, M)`` the largest ratio per interval of each of the problem's limit
     kinds (:meth:`armtraj.timing.problem.Problem.kinds`: velocity, acceleration, then torque and tool).
-    The ratios are computed at every interval's ``2**LEVEL + 1`` samples and their peaks between
+    The ratios are computed at every interval's ``2**level + 1`` samples and their peaks between
     samples estimated by the parabolas through neighbouring triples (not across a knot of the path:
     the ratios may jump there). Should an estimate exceed ``1 - EXCHANGE_RTOL``, that is the answer
     (the limits will be tightened and the problem solved again); otherwise each triple whose parabola

@@ -1,7 +1,8 @@
 """The discretised TOPP-RA problem: the path's derivatives at the grid and inside every interval, and its rows.
 
-:func:`build_problem` evaluates the path once at every interval's ``2**LEVEL + 1``
-samples and at both sides of the path's knots; :func:`group_rows` turns them
+:func:`build_problem` evaluates the path once at every interval's ``2**level + 1``
+samples (``LEVEL``; ``KNOT_SEARCH_LEVEL`` on a path that names no knots) and at
+both sides of the path's knots; :func:`group_rows` turns them
 into the interval LPs (:class:`armtraj.timing.rows.IntervalRows`) the passes read.
 """
 
@@ -21,8 +22,20 @@ from .rows import (FOLD_FLOOR, FOLD_MAX, ROW_FIELDS, SAFETY, IntervalRows, abs_r
 
 
 #: Each grid interval starts with ``2**LEVEL + 1`` equally spaced samples (both ends included); the limits
-#: are imposed at every other one (the ends and the quarter points) and estimated between all of them.
-LEVEL = 3
+#: are imposed at every other one (the ends and the middle) and estimated between all of them, and checked
+#: between them too (:mod:`armtraj.timing.peaks`). At 9 samples (level 3) every solve evaluated the path (and
+#: under torque or tool-speed limits the robot's generated dynamics or Jacobian, about 1 us a sample) twice as
+#: often: on the benchmark's grids 0.71-0.93 of toppra's speed under torque limits and 0.84-1.64 along IK paths,
+#: against 0.89-1.42 and 0.95-2.50 at 5 (one A/B run each way); the durations 1e-4 (100 grid points) to 1e-6 (1000)
+#: of themselves longer (bump margins read from fewer samples), no limit exceeded between grid points in the
+#: benchmark's 20001 samples nor in 1.5e4 fuzzed problems (``harness.py --kinds time_optimal,blend_through
+#: --fraction 0.5 --seed 12``).
+LEVEL = 2
+
+
+#: ... and ``2**KNOT_SEARCH_LEVEL + 1`` on a path that names no knots: its knots are found between the samples
+#: (:func:`detect_knots`), and at 5 samples two knots 0.4 of a grid interval apart were found as one.
+KNOT_SEARCH_LEVEL = 3
 
 
 @dataclass
@@ -111,17 +124,19 @@ def cusps(left: np.ndarray, right: np.ndarray, dq: np.ndarray) -> np.ndarray:
 
 
 def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
-    """Derivatives at the grid, at ``2**LEVEL - 1`` inner points per interval and at the path's breakpoints.
+    """Derivatives at the grid, at ``2**level - 1`` inner points per interval (``LEVEL``; ``KNOT_SEARCH_LEVEL`` on a
+    path that names no knots: they are found between the samples) and at the path's breakpoints.
 
     One evaluation of the path for all of them, in increasing ``s`` (a sorted evaluation is the
     paths' fast case). Should it fail, the path is evaluated again in the order grid points first,
     so that the error names the first failing grid point as such (:func:`_problem_errors`).
     """
     M = grid.size - 1
-    S = 2**LEVEL
-    frac = np.arange(S) / S  # 0, 1/8, ..., 7/8
     named = knots is not None
     knots = knots if named else path_knots(path, grid[0], grid[-1])
+    level = LEVEL if knots is not None else KNOT_SEARCH_LEVEL
+    S = 2**level
+    frac = np.arange(S) / S  # 0, 1/S, ..., (S - 1) / S
     ek, ef, _, side = side_points(knots, grid)
     delta = np.diff(grid)
     main = np.empty((M, S))
@@ -151,7 +166,7 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         else:
             dq_all, ddq_all, feat_all = point_data(path, dyn, pts, "sample")
     except PathError:
-        _problem_errors(path, grid, ek, ef, delta)
+        _problem_errors(path, grid, ek, ef, delta, level)
         raise
     n = dq_all.shape[1]
     efeat = None
@@ -179,7 +194,7 @@ def build_problem(path, grid, vmax, amax, knots=None, dyn=None):
         edq, eddq = edq[:ek.size], eddq[:ek.size]
         dq[:, on - 1, S], ddq[:, on - 1, S] = dqs[:k].T, ddqs[:k].T
         dq[:, on, 0], ddq[:, on, 0] = dqs[k:].T, ddqs[k:].T
-    G = IntervalSamples(LEVEL, np.arange(M), dq.transpose(1, 2, 0), ddq.transpose(1, 2, 0))
+    G = IntervalSamples(level, np.arange(M), dq.transpose(1, 2, 0), ddq.transpose(1, 2, 0))
     xv = velocity_cap(dq_all[::S], vmax * (1 - SAFETY))
     xw = None
     if dyn is not None:
@@ -246,15 +261,15 @@ def _check_gravity(dyn, feat, grid, delta):
             "speed along the path keeps the torque within effort; raise effort or move the path")
 
 
-def _problem_errors(path, grid, ek, ef, delta):
+def _problem_errors(path, grid, ek, ef, delta, level):
     """Raise the error of evaluating the points of :func:`build_problem` grid points first, with the grid index.
 
     The grid points, then the inner points interval by interval, then the breakpoints: the first
     failing sample in that order is named (a grid point by its index, any other by its interval).
     """
     N, M = grid.size, grid.size - 1
-    c = 2**LEVEL - 1
-    frac = np.arange(1, c + 1) / 2**LEVEL
+    c = 2**level - 1
+    frac = np.arange(1, c + 1) / 2**level
     pts = np.concatenate([grid, (grid[:-1, None] + frac[None, :] * delta[:, None]).ravel(), grid[ek] + ef * delta[ek]])
 
     def where(k):
