@@ -28,7 +28,7 @@ against ``spline_through`` (chord-length times) + ``time_optimal`` through the s
 toppra rest to rest between the cusps at our own grid points (:func:`toppra_on_grid`, which also
 samples toppra's motion for its peak ratio to the limits). Durations only, so it runs on ``--jobs``
 processes (default 2); a planner that raises is counted against it. ``--draw walk``: the same on random
-walks in joint space (:func:`random_walk`), a reviewer's problems.
+walks in joint space (:func:`random_walk`), a reviewer's problems (``section()`` runs both draws).
 
 Usage: ``.venv/bin/python benchmarks/bench_blend.py [--jerk | --share [--count N] [--jobs J] [--draw D] [--json F]]``
 prints markdown (``--jerk``: the jerk table alone; ``--share``: the share table alone, its rows to
@@ -471,8 +471,11 @@ def share_section(count: int = SHARE_COUNT, jobs: int = 1, draw: str = "fuzz"):
 def section():
     rows = [row(*c) for c in cases()]
     jerk_md, jerk_rows = jerk_section()
-    share_md, share = share_section(jobs=min(2, os.cpu_count() or 1))
-    return render(rows) + "\n\n" + jerk_md + "\n\n" + share_md, {"blend": rows, "jerk": jerk_rows, "share": share}
+    jobs = min(2, os.cpu_count() or 1)
+    share_md, share = share_section(jobs=jobs)
+    walk_md, walk = share_section(jobs=jobs, draw="walk")  # a reviewer's draw: where circular blends lose more often
+    return (render(rows) + "\n\n" + jerk_md + "\n\n" + share_md + "\n\n" + walk_md,
+            {"blend": rows, "jerk": jerk_rows, "share": share, "share_walk": walk})
 
 
 def main(argv=None):
