@@ -485,17 +485,23 @@ def _sampled_checks(quantity, t, mag, lim, names, rtol) -> list[AxisLimit]:
 
 
 def _position_checks(t, q, lowest, t_lowest, highest, t_highest, bounds, names, rtol) -> tuple[PositionLimit, ...]:
-    """One :class:`PositionLimit` per axis; intervals from the samples ``q`` ``(N, n)`` at ``t``."""
+    """One :class:`PositionLimit` per axis; intervals from the samples ``q`` ``(N, n)`` at ``t`` (a callable ``q``:
+    ``q(t)`` gives them, called only when an axis leaves its range: a motion within its range needs no samples)."""
     lo, hi = bounds
+    slack = [rtol * max(max(abs(x) for x in (lo[i], hi[i], lowest[i], highest[i]) if np.isfinite(x)), 1e-300)
+             for i in range(len(lo))]
+    beyond = [highest[i] > hi[i] + slack[i] or lowest[i] < lo[i] - slack[i] for i in range(len(lo))]
+    if callable(q):
+        q = q(t) if any(beyond) else None  # the samples lie within [lowest, highest], the exact extremes
     out = []
-    for i in range(q.shape[1]):
-        span = max(abs(x) for x in (lo[i], hi[i], lowest[i], highest[i]) if np.isfinite(x))
-        slack = rtol * max(span, 1e-300)
-        over = np.maximum(q[:, i] - hi[i], lo[i] - q[:, i])  # > 0 outside the range
-        intervals = _intervals(t, over + slack, slack, 0.0) if over.max() > slack or \
-            highest[i] > hi[i] + slack or lowest[i] < lo[i] - slack else ()
-        if not intervals and (highest[i] > hi[i] + slack or lowest[i] < lo[i] - slack):  # between two samples
-            at = t_highest[i] if highest[i] > hi[i] + slack else t_lowest[i]
+    for i in range(len(lo)):
+        intervals = ()
+        if q is not None:
+            over = np.maximum(q[:, i] - hi[i], lo[i] - q[:, i])  # > 0 outside the range
+            if over.max() > slack[i] or beyond[i]:
+                intervals = _intervals(t, over + slack[i], slack[i], 0.0)
+        if not intervals and beyond[i]:  # between two samples
+            at = t_highest[i] if highest[i] > hi[i] + slack[i] else t_lowest[i]
             intervals = ((float(at), float(at)),)
         out.append(PositionLimit(i, names[i], float(lowest[i]), float(t_lowest[i]), float(highest[i]),
                                  float(t_highest[i]), float(lo[i]), float(hi[i]), intervals))
@@ -515,14 +521,16 @@ def _check_trajectory(traj: Trajectory, vmax, amax, names, rtol: float, bounds, 
             continue
         lim = _validate.per_axis(limit, lname, n, allow_inf=True)
         peak, t_peak = peak_times(traj, order)
-        times = np.unique(np.concatenate([grid, b, t_peak]))
-        mag = np.abs(traj.jerk(times) if order == 3 else traj.evaluate(times)[order])
+        over = peak > lim * (1 + rtol)  # the exact peaks: an axis within its limit needs no samples
+        if over.any():
+            times = np.unique(np.concatenate([grid, b, t_peak]))
+            mag = np.abs(traj.jerk(times) if order == 3 else traj.evaluate(times)[order])
         for i in range(n):
             checks.append(AxisLimit(quantity, i, names[i], float(peak[i]), float(t_peak[i]), float(lim[i]),
-                                    _intervals(times, mag[:, i], lim[i], rtol) if peak[i] > lim[i] * (1 + rtol) else ()))
+                                    _intervals(times, mag[:, i], lim[i], rtol) if over[i] else ()))
     positions = ()
     if bounds is not None:
         lowest, t_lowest, highest, t_highest = position_range(traj)
         times = np.unique(np.concatenate([grid, b, t_lowest, t_highest]))
-        positions = _position_checks(times, traj(times), lowest, t_lowest, highest, t_highest, bounds, names, rtol)
+        positions = _position_checks(times, traj, lowest, t_lowest, highest, t_highest, bounds, names, rtol)
     return LimitReport(tuple(checks), True, positions)
