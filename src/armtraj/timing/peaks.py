@@ -1,9 +1,9 @@
 """The true peaks of the limit ratios between constraint points: parabolas through samples, then climbing.
 
 :func:`find_peaks` reads every interval at its ``2**level + 1`` samples, estimates
-each ratio's peak between samples by the parabola through neighbouring samples,
-and climbs those that may exceed the limit to their true peak on the path
-(:func:`_climb`).
+each ratio's peak between samples by the parabola through neighbouring samples
+(and, for the joint velocities, from their slopes at the samples), and climbs
+those that may exceed the limit to their true peak on the path (:func:`_climb`).
 """
 
 from __future__ import annotations
@@ -216,6 +216,63 @@ def _climb(P, x, u, i, c, s3, v3):
     return best_v, best_s
 
 
+def _rising_velocities(P, G, x, u, ii, cc, gs):
+    """The velocity ratios near their limit (``gs`` ``(K, S)``: component ``cc`` of group interval ``ii``) that rise
+    into a sample spacing and fall out of it, read from their slopes at the samples (``d(q' s')/ds = q'' s' +
+    q' u / s'``, exact: the path's ``q''``): ``(interval, component, s3, |ratio| at s3)`` for :func:`_climb`, the
+    triple the spacing's ends and the point where the slope's chord crosses 0, or None where there is none.
+
+    A peak near a sample whose triple the parabola reads as monotone: an arc of a blend that starts at a grid point
+    and turns a joint's rate past its value there within a few percent of the spacing (``|q'|`` rising from
+    0.961 to 0.991 where ``s'`` falls; at 5 samples per interval the parabola through the first triple was concave
+    with its vertex three spacings before it, and the velocity 2.8e-4 over its limit went unseen, fuzz seed 13).
+    Spacings with a knot inside are left out (their pieces are climbed: :func:`_knot_pieces`)."""
+    n = P.vmax.size
+    vel = cc < n
+    if not vel.any():
+        return None
+    i, c, g = G.idx[ii[vel]], cc[vel], gs[vel]
+    S = g.shape[1]
+    f = fractions(S)[None, :]
+    xs = np.maximum(x[i, None] + 2 * (u[i] * P.delta[i])[:, None] * f, 0.0)
+    rows = ii[vel]
+    dq, ddq = G.dq[rows, :, c], G.ddq[rows, :, c]  # (K, S) of the component's joint
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sx = np.sqrt(xs)
+        slope = np.sign(g) * (ddq * sx + dq * u[i, None] / sx)  # d|ratio|/ds up to the positive 1 / vmax
+    slope = np.where(xs > 0, slope, 0.0)
+    turn = (slope[:, :-1] > 0) & (slope[:, 1:] < 0)  # (K, S - 1) spacings it rises into and falls out of
+    if P.kinks[0].size:  # not across a knot, nor beside one on a sample (its slope there is one side's)
+        blocked = np.zeros((P.delta.size, S - 1), dtype=bool)
+        pos = P.kinks[1] * (S - 1)  # the knots in spacings
+        for col in (np.floor(pos), np.ceil(pos) - 1):
+            blocked[P.kinks[0], np.clip(col.astype(int), 0, S - 2)] = True
+        turn &= ~blocked[i]
+    # the tangents at both ends meet above any concave rise and fall between them: only where they meet above the
+    # limit can the ratio exceed it there (the parabolas' own candidates are mostly such spacings' neighbours)
+    h = (P.delta[i] / (S - 1) / P.vmax[c])[:, None]  # a slope (of |q' s'|) to the ratio's, per spacing
+    p0, p1 = np.abs(g[:, :-1]), np.abs(g[:, 1:])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        m0, m1 = slope[:, :-1] * h, slope[:, 1:] * h
+        t = (p1 - p0 - m1) / (m0 - m1)
+    turn &= p0 + m0 * np.clip(t, 0.0, 1.0) > 1 - EXCHANGE_RTOL
+    kq, kk = np.nonzero(turn)
+    if not kq.size:
+        return None
+    at = i[kq]
+    h = P.delta[at] / (S - 1)
+    a, b = slope[kq, kk], slope[kq, kk + 1]
+    s_lo = P.grid[at] + f[0, kk] * P.delta[at]
+    s_hi = P.grid[at] + f[0, kk + 1] * P.delta[at]
+    mid = s_lo + h * a / (a - b)  # where the slope's chord crosses 0: inside the spacing
+    mid = np.clip(mid, s_lo + 0.01 * h, s_hi - 0.01 * h)
+    v_mid = _abs_ratios(P, x, u, at, c[kq], mid)
+    v_mid = np.where(np.isnan(v_mid), -np.inf, v_mid)
+    s3 = np.stack([s_lo, mid, s_hi], axis=1)
+    v3 = np.stack([np.abs(g[kq, kk]), v_mid, np.abs(g[kq, kk + 1])], axis=1)
+    return at, c[kq], s3, v3
+
+
 def find_peaks(P, x, u):
     """The true peaks of the limit ratios between the constraint points: ``(peak, pk)``.
 
@@ -227,7 +284,8 @@ def find_peaks(P, x, u):
     the ratios may jump there). Should an estimate exceed ``1 - EXCHANGE_RTOL``, that is the answer
     (the limits will be tightened and the problem solved again); otherwise each triple whose parabola
     may peak above it (``PARABOLA_TRUST``) is climbed to its true peak (:func:`_climb`, the path
-    evaluated there), and so is every piece between a knot and the second sample beside it.
+    evaluated there), and so is every piece between a knot and the second sample beside it, and every sample
+    spacing a velocity ratio's slope says it peaks in above the limit (:func:`_rising_velocities`).
     """
     (G,) = P.groups
     m, S, n = G.dq.shape
@@ -298,6 +356,12 @@ def find_peaks(P, x, u):
         cc_all.append(ccc[keep])
         s3_all.append(sk[keep])
         v3_all.append(vk[keep])
+    rise = _rising_velocities(P, G, x, u, ii, cc, gs)  # peaks the parabolas miss: |q' s'| rising into a spacing
+    if rise is not None:
+        ci.append(rise[0])
+        cc_all.append(rise[1])
+        s3_all.append(rise[2])
+        v3_all.append(rise[3])
     ci, cc_all = np.concatenate(ci), np.concatenate(cc_all)
     peak = max(peak, top_est)
     if ci.size:
