@@ -156,3 +156,58 @@ def test_time_optimal_reports_each_s_at_the_time_the_motion_passes_it_alone():
     for a, b in zip(inner.positions, report.positions):
         assert (b.t_lowest, b.t_highest) == (one(a.t_lowest), one(a.t_highest))
         assert b.intervals == tuple((one(x), one(y)) for x, y in a.intervals)
+
+
+# --- a zero limit on a joint the path holds still (MoveIt's testIrrelevantZeroMaxAccelerations) ---------------
+
+
+def _with_still_joints(rng, kind):
+    """Random waypoints of 3-5 joints with one or two held at a constant, blended (``kind``) or splined."""
+    n, m = int(rng.integers(3, 6)), int(rng.integers(3, 8))
+    pts = rng.uniform(-1.0, 1.0, (m, n)).cumsum(axis=0)
+    still = np.zeros(n, dtype=bool)
+    still[rng.choice(n, int(rng.integers(1, 3)), replace=False)] = True
+    pts[:, still] = rng.uniform(-2.0, 2.0, int(still.sum()))
+    if kind == "spline":
+        return armtraj.spline_through(np.arange(m, dtype=float), pts), pts, still
+    return armtraj.blend_through(pts, 0.1, kind=kind), pts, still
+
+
+@pytest.mark.parametrize("kind", ["circular", "smooth", "spline"])
+@pytest.mark.parametrize("seed", range(3))
+def test_a_zero_limit_on_a_still_joint_is_no_limit_on_it(kind, seed):
+    rng = np.random.default_rng(90 + seed)
+    path, pts, still = _with_still_joints(rng, kind)
+    n = still.size
+    np.testing.assert_array_equal(path_limits.still_axes(path, path.t0, path.tf), still)
+    vmax, amax = rng.uniform(0.5, 2.0, n), rng.uniform(1.0, 5.0, n)
+    ref = armtraj.time_optimal(path, vmax, amax, n_grid=150)
+    zv, za = np.where(still, 0.0, vmax), np.where(still, 0.0, amax)
+    for v, a in ((vmax, za), (zv, amax), (zv, za)):
+        timed = armtraj.time_optimal(path, v, a, n_grid=150)
+        assert timed.tf == ref.tf  # the still joint's rows are zero whatever its limit: the same motion
+        np.testing.assert_array_equal(timed.x, ref.x)
+        np.testing.assert_array_equal(timed.amax, np.where(a == 0, np.finfo(float).max, a))
+    # the motion: the still joints stay where they are, the others within their limits, at rest at the end
+    t = np.linspace(0.0, timed.tf, 4001)
+    q, qd, qdd = timed.evaluate(t)
+    assert np.all(q[:, still] == pts[0, still]) and np.all(qd[:, still] == 0) and np.all(qdd[:, still] == 0)
+    assert np.all(np.abs(qd[:, ~still]) <= vmax[~still] * (1 + 1e-9))
+    assert np.all(np.abs(qdd[:, ~still]) <= amax[~still] * (1 + 1e-9))
+    np.testing.assert_allclose(q[-1], pts[-1], rtol=0, atol=1e-9 * np.abs(pts).max())
+    np.testing.assert_allclose(qd[-1], 0.0, atol=1e-9 * vmax.max())
+
+
+def test_a_zero_limit_on_a_moving_joint_is_refused_naming_it():
+    path, _, still = _with_still_joints(np.random.default_rng(7), "circular")
+    moving = int(np.flatnonzero(~still)[0])
+    for name in ("vmax", "amax"):
+        lim = {"vmax": np.ones(still.size), "amax": np.ones(still.size)}
+        lim[name][moving] = 0.0
+        with pytest.raises(ValueError, match=rf"{name} must be > 0 on every axis that moves .* the path moves axis "
+                                             rf"{moving} "):
+            armtraj.time_optimal(path, lim["vmax"], lim["amax"], n_grid=50)
+    with pytest.raises(ValueError, match="amax must be > 0 on every axis that moves"):
+        armtraj.time_optimal(path, 1.0, 0.0, n_grid=50)  # a scalar 0: every joint, and some move
+    with pytest.raises(ValueError, match="amax must be > 0"):
+        armtraj.time_optimal(path, 1.0, -np.ones(still.size), n_grid=50)  # negative: never

@@ -10,13 +10,31 @@ from .. import _validate
 from .grid import GRID_MAX
 
 
-def limit_vector(value, name, n):
+def limit_vector(value, name, n, still=None):
     """``value`` as ``n`` limits > 0 (a scalar broadcast), by :func:`armtraj._validate.per_axis`, which refuses a
     bool, text, complex or None anywhere in it (``np.asarray(value, dtype=float)`` first would read ``True`` and
-    ``"1"`` as 1.0 without a word)."""
+    ``"1"`` as 1.0 without a word).
+
+    ``still``: a callable giving ``(n,)`` bools, the axes the path holds still, asked only when ``value`` holds a 0:
+    there 0 is accepted and read as no limit (the largest float; a joint that does not move needs none, as in
+    MoveIt's ``testIrrelevantZeroMaxAccelerations``); on an axis that moves it is refused, naming the axis."""
     if value is None:
         raise ValueError(f"{name} must be a positive scalar or a vector of {n} positive values, got None")
-    return _validate.per_axis(value, name, n)
+    zero_ok = None
+    if still is not None and not isinstance(value, (str, bytes)):
+        try:
+            zero = np.asarray(value, dtype=float) == 0
+        except (TypeError, ValueError):
+            zero = np.zeros(1, dtype=bool)  # (per_axis says what is wrong)
+        if zero.any():
+            zero_ok = np.asarray(still(), dtype=bool)
+            moving = np.flatnonzero(np.broadcast_to(zero, (n,)) & ~zero_ok) if zero.size in (1, n) else []
+            if len(moving):
+                raise ValueError(f"{name} must be > 0 on every axis that moves (0 is taken only on one the path holds "
+                                 f"still, as no limit): the path moves axis {', '.join(str(int(a)) for a in moving)} "
+                                 f"(axes counted from 0), got {np.asarray(value, dtype=float).tolist()}")
+    out = _validate.per_axis(value, name, n, zero_ok=zero_ok)
+    return out if zero_ok is None else np.where(out == 0, np.finfo(float).max, out)
 
 
 def path_speed(value, name):

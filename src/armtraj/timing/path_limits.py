@@ -20,6 +20,7 @@ import numpy as np
 
 from ..interfaces import TrajectoryLike
 from ..limits import LimitReport, Limits, check_limits
+from ..limits.peaks import position_range
 from ..trajectory import Trajectory
 from .inputs import limit_vector
 
@@ -31,10 +32,12 @@ ON_LIMIT = ("raise", "report")
 POSITION_SAMPLES = 4097
 
 
-def resolve_limits(limits: Limits | None, vmax: Any, amax: Any, n: int) -> tuple[np.ndarray, np.ndarray, tuple | None]:
+def resolve_limits(limits: Limits | None, vmax: Any, amax: Any, n: int,
+                   still=None) -> tuple[np.ndarray, np.ndarray, tuple | None]:
     """``(vmax, amax, bounds)``: the rate limits ``(n,)`` (explicit first, else from ``limits``, whose ``inf``, no
     limit, becomes the largest float), and the position range ``(q_min, q_max)`` from ``limits`` where it bounds
-    some joint (else None)."""
+    some joint (else None). ``still``: :func:`armtraj.timing.inputs.limit_vector`'s (a 0 on a joint the path holds
+    still is no limit)."""
     if limits is not None and not isinstance(limits, Limits):
         raise ValueError(f"limits must be an armtraj.Limits (e.g. robot.limits) or None, got {type(limits).__name__}")
     if limits is not None and limits.n_axes != n:
@@ -44,14 +47,15 @@ def resolve_limits(limits: Limits | None, vmax: Any, amax: Any, n: int) -> tuple
     for value, name in ((vmax, "vmax"), (amax, "amax")):
         if value is None and limits is not None and getattr(limits, name) is not None:
             given = np.asarray(getattr(limits, name), dtype=float)  # inf (no limit) as the largest float, as via does
-            out.append(limit_vector(np.where(np.isinf(given), np.finfo(float).max, given), f"limits.{name}", n))
+            out.append(limit_vector(np.where(np.isinf(given), np.finfo(float).max, given), f"limits.{name}", n,
+                                    still))
             continue
         if value is None:
             where = "and limits is None" if limits is None else f"and limits.{name} is None (not known for this robot)"
             raise ValueError(f"time_optimal needs joint {'velocity' if name == 'vmax' else 'acceleration'} limits: "
                              f"{name} is None {where}; give {name}= (a scalar or one value per joint), or limits= "
                              f"with {name} set (e.g. robot.limits.replace({name}=...))")
-        out.append(limit_vector(value, name, n))
+        out.append(limit_vector(value, name, n, still))
     bounds = None
     if limits is not None and (limits.q_min is not None or limits.q_max is not None):
         lo = np.full(n, -np.inf) if limits.q_min is None else np.asarray(limits.q_min, dtype=float)
@@ -84,6 +88,21 @@ def position_report(path: Any, s0: float, sf: float, bounds: tuple) -> LimitRepo
     if knots is not None:
         s = np.unique(np.concatenate([s, np.clip(np.asarray(knots, dtype=float), s0, sf)]))
     return check_limits(s, q_min=q_min, q_max=q_max, pos=np.asarray(path(s), dtype=float))
+
+
+def still_axes(path: Any, s0: float, sf: float) -> np.ndarray:
+    """``(n,)`` bools: the axes the path holds still on ``[s0, sf]``: exactly (its extrema equal) for a piecewise
+    polynomial path, else where ``q`` is the same and ``q'`` zero on ``POSITION_SAMPLES`` samples and the
+    breakpoints."""
+    traj = _polynomial(path)
+    if traj is not None:
+        lowest, _, highest, _ = position_range(traj)
+        return np.asarray(lowest == highest)
+    s = np.linspace(s0, sf, POSITION_SAMPLES)
+    if path.breakpoints is not None:
+        s = np.unique(np.concatenate([s, np.clip(np.asarray(path.breakpoints, dtype=float), s0, sf)]))
+    q, dq, _ = path.evaluate(s)
+    return (q.max(axis=0) == q.min(axis=0)) & np.all(dq == 0, axis=0)
 
 
 def _polynomial(path: Any) -> Trajectory | None:

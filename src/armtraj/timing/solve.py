@@ -15,7 +15,7 @@ from .dynamic import check_dynamic
 from .grid import GRID_MAX, GRID_RTOL, GRID_START, distinct, halved, knot_grid, on_grid, snapped
 from .inputs import grid_size, path_speed
 from .knots import path_knots
-from .path_limits import check_on_limit, in_time, position_message, position_report, resolve_limits
+from .path_limits import check_on_limit, in_time, position_message, position_report, resolve_limits, still_axes
 from .path_geometry import check_path
 from .problem import build_problem
 from .refine import solve_and_tighten
@@ -280,7 +280,10 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         Knots (where ``q''`` may jump) are read from ``breakpoints`` or found.
     vmax, amax : float or array_like, shape (n,), optional
         Joint velocity (units per s) and acceleration (units per s^2) limits, > 0; where
-        None, taken from ``limits`` (both must be known one way or the other).
+        None, taken from ``limits`` (both must be known one way or the other). 0 on a
+        joint the path holds still (its positions all equal: exactly for a piecewise
+        polynomial path, else on dense samples) is no limit on it (``timed.vmax``,
+        ``timed.amax`` hold the largest float there); 0 on a joint that moves is refused.
     n_grid : int or None
         Number of points of a uniform grid, from 2 to ``MAX_GRID`` = 1e6 (:mod:`armtraj.timing.inputs`;
         more is refused: the automatic grid needs at most ``GRID_MAX``) (the path's knots are put on it: the
@@ -403,7 +406,7 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
                                  on_limit=on_limit)
     path, s0, sf, n = check_path(path)
     dyn = check_dynamic(robot, effort, tool_speed, n)
-    vmax, amax, bounds = resolve_limits(limits, vmax, amax, n)
+    vmax, amax, bounds = resolve_limits(limits, vmax, amax, n, still=lambda: still_axes(path, s0, sf))
     on_limit = check_on_limit(on_limit)
     if n_grid is not None:
         n_grid = grid_size(n_grid)
