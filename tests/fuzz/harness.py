@@ -24,6 +24,10 @@ generator, plans each, and checks the motion itself, not a summary of it:
   problem (equal within 1e-9 relative), toppra's at a fine grid for every
   time-optimal problem (within 0.5 %).
 
+Torque- and tool-speed-limited time-optimal problems (issue 20; 1e3, ``time_optimal/torque``, on the UR5 and the
+Panda from their URDFs): ``tests/fuzz/dynamic.py`` draws and checks them (the torques and the tool's speed from the
+robot's dynamics on 41 samples across every grid interval, toppra's duration on the same grid).
+
 Blended paths through waypoints (issue 21; 1e4 problems per blend kind,
 ``blend_through/circular`` and ``/smooth``, 2-7 joints, 3-50 waypoints with
 U-turns, collinear and repeated points, steps of 1e-6 and 3 rad, scaled
@@ -101,7 +105,7 @@ def _sibling(stem):
     return sys.modules[name]
 
 
-draws, checks = _sibling("draws"), _sibling("checks")
+draws, checks, dynamic = _sibling("draws"), _sibling("checks"), _sibling("dynamic")
 #: The checks of a motion (tests/fuzz/checks.py).
 motion_failures, exact_ratios, _dense_ratios = checks.motion_failures, checks.exact_ratios, checks.dense_ratios
 own_pieces, interval_ratios = checks.own_pieces, checks.interval_ratios
@@ -598,6 +602,10 @@ KINDS = {k.name: k for k in [
     # 1e4 time-optimal problems in all
     *(Kind(f"time_optimal/{name}", partial(draws.topp_problem, kind=name), _topp_run, n=2_500, chunk=50, cost=4.0)
       for name in ("spline", "scipy", "hermite", "lspb_via")),
+    # 1e3 torque- and tool-speed-limited ones on the UR5 and the Panda from their URDFs (tests/fuzz/dynamic.py)
+    Kind("time_optimal/torque", dynamic.problem,
+         partial(dynamic.run, exact_ratios=exact_ratios, path_pieces=path_pieces, state_rtol=STATE_RTOL),
+         n=1_000, chunk=25, cost=9.0),
     # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
     # 1 % / 2 % of them at the automatic grid too (BLEND_TIMED)
     *(Kind(f"blend_through/{name}", _blend_draw(name), _blend_run, n=10_000, chunk=100, cost=8.0,
