@@ -137,18 +137,16 @@ def dense_ratios(timed, vmax, amax, n):
     return t, q, qd, qdd, ((np.abs(qd) / vmax).max(axis=0), (np.abs(qdd) / amax).max(axis=0))
 
 
-def interval_ratios(timed, vmax, amax, per):
-    """The largest ``|qd| / vmax`` and ``|qdd| / amax`` per axis of a time-optimal motion on ``per + 1`` samples across
-    every grid interval, its two ends included and read one-sided (the interval's own ``s''`` with the path's piece on
-    the interval's side of a knot there), all in one evaluation of the path: ``((v_ratio, v_at), (a_ratio, a_at))``,
-    each ``(n,)``, ``at`` the path parameter ``s`` of the peak.
+def interval_states(timed, per):
+    """``(s, q, qd, qdd)`` of a time-optimal motion on ``per + 1`` samples across every grid interval, its two ends
+    included and read one-sided (the interval's own ``s''`` with the path's piece on the interval's side of a knot
+    there), all in one evaluation of the path: ``s`` ``(N - 1, per + 1)``, the states ``(N - 1, per + 1, n)``.
 
     On ``[s_i, s_{i+1}]`` the motion is ``qd = q'(s) sqrt(x(s))``, ``qdd = q''(s) x(s) + q'(s) u_i`` with
     ``x(s) = x_i + 2 u_i (s - s_i)``: :meth:`armtraj.timing.result.TimeOptimal.evaluate`'s own expressions, read at
     samples equally spaced in ``s`` inside each interval instead of at times (so every interval, however short in
     time, is sampled as densely as the longest; ``tests/fuzz/test_fuzz.py`` holds the samples to ``evaluate`` at
-    the same points of the motion). For a path that is not polynomial (a blend's arcs), where :func:`exact_ratios`
-    does not apply.
+    the same points of the motion).
     """
     grid, x, u = timed.grid, timed.x, timed.u
     lo, hi = grid[:-1], grid[1:]
@@ -156,10 +154,17 @@ def interval_ratios(timed, vmax, amax, per):
     s[:, 0] = np.minimum(np.nextafter(lo, np.inf), hi)  # one float inside: the interval's own side of a knot
     s[:, -1] = np.maximum(np.nextafter(hi, -np.inf), lo)
     xs = np.maximum(x[:-1, None] + 2.0 * u[:, None] * (s - lo[:, None]), 0.0)[..., None]
-    _, dq, ddq = timed.path.evaluate(s.ravel())
-    dq, ddq = (np.asarray(v, dtype=float).reshape(s.shape + (-1,)) for v in (dq, ddq))
+    q, dq, ddq = (np.asarray(v, dtype=float).reshape(s.shape + (-1,)) for v in timed.path.evaluate(s.ravel()))
+    return s, q, dq * np.sqrt(xs), ddq * xs + dq * u[:, None, None]
+
+
+def interval_ratios(timed, vmax, amax, per):
+    """The largest ``|qd| / vmax`` and ``|qdd| / amax`` per axis of a time-optimal motion on :func:`interval_states`'
+    samples: ``((v_ratio, v_at), (a_ratio, a_at))``, each ``(n,)``, ``at`` the path parameter ``s`` of the peak. For a
+    path that is not polynomial (a blend's arcs), where :func:`exact_ratios` does not apply."""
+    s, _, qd, qdd = interval_states(timed, per)
     out = []
-    for motion, lim in ((dq * np.sqrt(xs), vmax), (ddq * xs + dq * u[:, None, None], amax)):
+    for motion, lim in ((qd, vmax), (qdd, amax)):
         ratio = (np.abs(motion) / lim).reshape(-1, motion.shape[-1])
         k = np.argmax(ratio, axis=0)
         out.append((ratio[k, np.arange(ratio.shape[1])], s.ravel()[k]))

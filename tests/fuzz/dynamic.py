@@ -58,21 +58,6 @@ def problem(rng: np.random.Generator) -> dict:
     return p
 
 
-def _interval_states(timed, path):
-    """``(q, qd, qdd)`` at ``SAMPLES + 1`` points equally spaced in ``s`` across every grid interval, its ends read
-    one-sided (the interval's ``s''`` with the path's piece on its side of a knot there), ``((N - 1) * (SAMPLES + 1),
-    n)``."""
-    s, x, u = timed.grid, timed.x, timed.u
-    f = np.linspace(0.0, 1.0, SAMPLES + 1)
-    at = s[:-1, None] + np.diff(s)[:, None] * f
-    at[:, 0], at[:, -1] = np.nextafter(s[:-1], np.inf), np.nextafter(s[1:], -np.inf)
-    at = np.clip(at, s[:-1, None], s[1:, None])
-    xs = np.maximum(x[:-1, None] + 2 * u[:, None] * (at - s[:-1, None]), 0.0)
-    q, dq, ddq = path.evaluate(at.ravel())
-    xs, uu = xs.ravel()[:, None], np.repeat(u, SAMPLES + 1)[:, None]
-    return q, dq * np.sqrt(xs), dq * uu + ddq * xs
-
-
 def _dynamic_excess(arm, q, qd, qdd, effort, tool):
     """The largest ratios to the torque and tool-speed limits at the states: ``(torque, tool or None)``."""
     torque = float((np.abs(arm.inverse_dynamics(q, qd, qdd)) / effort).max())
@@ -82,7 +67,7 @@ def _dynamic_excess(arm, q, qd, qdd, effort, tool):
     return torque, float(np.sqrt((v * v).sum(axis=1)).max() / tool)
 
 
-def run(p, exact_ratios, path_pieces, state_rtol):
+def run(p, exact_ratios, interval_states, path_pieces, state_rtol):
     """Plan and check one problem: ``(failures, measures)``."""
     from armtraj.timing import toppra_reference
 
@@ -95,7 +80,8 @@ def run(p, exact_ratios, path_pieces, state_rtol):
     for name, (ratio, at) in zip(("velocity", "acceleration"), exact_ratios(timed, path_pieces(path), vmax, amax)):
         if ratio.max() > 1 + LIMIT_RTOL:
             failures.append(f"{name} limit exceeded on axis {int(np.argmax(ratio))}: ratio {ratio.max():.9g}")
-    torque, speed = _dynamic_excess(arm, *_interval_states(timed, path), effort, p["tool_speed"])
+    q, qd, qdd = (v.reshape(-1, v.shape[-1]) for v in interval_states(timed, SAMPLES)[1:])
+    torque, speed = _dynamic_excess(arm, q, qd, qdd, effort, p["tool_speed"])
     for name, r in (("torque", torque), ("tool speed", speed)):
         if r is not None and r > 1 + LIMIT_RTOL:
             failures.append(f"{name} limit exceeded between grid points: ratio {r:.9g} ({timed.grid.size} grid points)")

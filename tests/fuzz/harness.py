@@ -604,7 +604,8 @@ KINDS = {k.name: k for k in [
       for name in ("spline", "scipy", "hermite", "lspb_via")),
     # 1e3 torque- and tool-speed-limited ones on the UR5 and the Panda from their URDFs (tests/fuzz/dynamic.py)
     Kind("time_optimal/torque", dynamic.problem,
-         partial(dynamic.run, exact_ratios=exact_ratios, path_pieces=path_pieces, state_rtol=STATE_RTOL),
+         partial(dynamic.run, exact_ratios=exact_ratios, interval_states=checks.interval_states,
+                 path_pieces=path_pieces, state_rtol=STATE_RTOL),
          n=1_000, chunk=25, cost=9.0),
     # 1e4 waypoint problems per blend kind, every path's deviation checked and every path timed on a uniform grid,
     # 1 % / 2 % of them at the automatic grid too (BLEND_TIMED)

@@ -83,11 +83,16 @@ def position_report(path: Any, s0: float, sf: float, bounds: tuple) -> LimitRepo
     traj = _polynomial(path)
     if traj is not None:
         return check_limits(traj, q_min=q_min, q_max=q_max)
-    s = np.linspace(s0, sf, POSITION_SAMPLES)
-    knots = path.breakpoints
-    if knots is not None:
-        s = np.unique(np.concatenate([s, np.clip(np.asarray(knots, dtype=float), s0, sf)]))
+    s = _samples(path, s0, sf)
     return check_limits(s, q_min=q_min, q_max=q_max, pos=np.asarray(path(s), dtype=float))
+
+
+def _samples(path: Any, s0: float, sf: float) -> np.ndarray:
+    """``POSITION_SAMPLES`` equally spaced points of ``[s0, sf]`` and the path's breakpoints there, sorted."""
+    s = np.linspace(s0, sf, POSITION_SAMPLES)
+    if path.breakpoints is not None:
+        s = np.unique(np.concatenate([s, np.clip(np.asarray(path.breakpoints, dtype=float), s0, sf)]))
+    return s
 
 
 def still_axes(path: Any, s0: float, sf: float) -> np.ndarray:
@@ -98,10 +103,7 @@ def still_axes(path: Any, s0: float, sf: float) -> np.ndarray:
     if traj is not None:
         lowest, _, highest, _ = position_range(traj)
         return np.asarray(lowest == highest)
-    s = np.linspace(s0, sf, POSITION_SAMPLES)
-    if path.breakpoints is not None:
-        s = np.unique(np.concatenate([s, np.clip(np.asarray(path.breakpoints, dtype=float), s0, sf)]))
-    q, dq, _ = path.evaluate(s)
+    q, dq, _ = path.evaluate(_samples(path, s0, sf))
     return (q.max(axis=0) == q.min(axis=0)) & np.all(dq == 0, axis=0)
 
 
