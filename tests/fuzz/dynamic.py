@@ -4,7 +4,8 @@ A problem: a clamped cubic spline through 3-6 random waypoints near the UR5's or
 their URDFs in ``tests/data/urdf``), the maker's joint velocity limits, accelerations U(5, 40) rad/s^2 per joint,
 the torques limited to U(0.3, 1) of the maker's effort (at least 1.3 times the path's largest gravity load) and, on
 half of them, the tool's speed to U(0.2, 2) m/s; a uniform grid of U{60..400} points, or (one in ten) the automatic
-one. The checks: the start and end on the path's ends at rest; the joint velocity and acceleration limits from the
+one. The checks: the start and end on the path's ends at rest; position and velocity continuous across every grid
+time; the joint velocity and acceleration limits from the
 closed-form extrema in ``s`` between grid points and knots (the harness's ``exact_ratios``); the torques and the
 tool's speed (1e-9 relative) from the robot's inverse dynamics and Jacobian on ``SAMPLES + 1`` samples equally
 spaced in ``s`` across every grid interval (its ends read one-sided); the duration within 0.5 % of toppra's
@@ -80,6 +81,16 @@ def run(p, exact_ratios, interval_states, path_pieces, state_rtol):
     for name, (ratio, at) in zip(("velocity", "acceleration"), exact_ratios(timed, path_pieces(path), vmax, amax)):
         if ratio.max() > 1 + LIMIT_RTOL:
             failures.append(f"{name} limit exceeded on axis {int(np.argmax(ratio))}: ratio {ratio.max():.9g}")
+    # continuity: the motion's position and velocity either side of every grid time (1e-12 of the duration
+    # apart), the same to 1e-9 of the path's size and of vmax (s' is continuous; the spline's q' is)
+    tg = timed.times[1:-1]
+    eps = 1e-12 * timed.tf
+    (ql, vl, _), (qr, vr, _) = timed.evaluate(tg - eps), timed.evaluate(tg + eps)
+    jump_q, jump_v = np.abs(qr - ql).max(initial=0.0), np.abs(vr - vl).max(initial=0.0)
+    # (beyond what the rates allow over the 2 eps between the two readings)
+    q_tol = 1e-9 * np.abs(ql).max(initial=1.0) + 4 * eps * vmax.max()
+    if jump_q > q_tol or jump_v > 1e-9 * vmax.max() + 4 * eps * amax.max():
+        failures.append(f"the motion jumps at a grid time: position by {jump_q:.3g}, velocity by {jump_v:.3g}")
     q, qd, qdd = (v.reshape(-1, v.shape[-1]) for v in interval_states(timed, SAMPLES)[1:])
     torque, speed = _dynamic_excess(arm, q, qd, qdd, effort, p["tool_speed"])
     for name, r in (("torque", torque), ("tool speed", speed)):
@@ -102,8 +113,8 @@ def run(p, exact_ratios, interval_states, path_pieces, state_rtol):
         worst = max(r for r in _dynamic_excess(arm, rq, rqd, rqdd, effort, p["tool_speed"]) if r is not None)
         worst = max(worst, float((np.abs(rqd) / vmax).max()), float((np.abs(rqdd) / amax).max()))
         if worst <= 1 + HOLDS:
-            failures.append(f"duration {timed.tf:.9g} s is longer than toppra's {ref.tf:.9g} s on {ref.grid.size} grid points by "
-                            f"{rel:.3%} (toppra's motion within {worst - 1:.2g} of its limits)")
+            failures.append(f"duration {timed.tf:.9g} s is longer than toppra's {ref.tf:.9g} s on {ref.grid.size} grid "
+                            f"points by {rel:.3%} (toppra's motion within {worst - 1:.2g} of its limits)")
         else:
             result["reference_breaks_limits"] = worst
     elif rel < -TOPPRA_RTOL:

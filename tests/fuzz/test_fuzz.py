@@ -356,3 +356,19 @@ def test_a_problem_ruckig_cannot_solve_either_is_a_refusal_not_a_failure():
     solvable = dict(entry["problem"], a0=[0.0, 0.0, 0.0])
     assert harness._ruckig(solvable) is not None
     assert harness.run_one(harness.KINDS["scurve/outside"], solvable)[0] == []
+
+
+def test_the_torque_checks_catch_a_motion_that_ignores_its_torque_limit(monkeypatch):
+    # the torque kind cannot pass vacuously: the same problem timed without its torque and tool-speed limits (its
+    # velocity and acceleration limits held) is reported over its torque limit
+    kind = harness.KINDS["time_optimal/torque"]
+    problem = next(p for p in (kind.draw(np.random.default_rng(k)) for k in range(50)) if p["n_grid"] is not None)
+    assert harness.run_one(kind, problem)[0] == []
+    plan = harness.dynamic.armtraj.time_optimal
+
+    def without_dynamics(path, vmax, amax, n_grid=None, **kw):
+        return plan(path, vmax, amax, n_grid=n_grid)
+
+    monkeypatch.setattr(harness.dynamic.armtraj, "time_optimal", without_dynamics)
+    failures = harness.run_one(kind, problem)[0]
+    assert any("torque limit exceeded between grid points" in f for f in failures), failures
