@@ -24,8 +24,12 @@ from .rows import SAFETY, fractions
 PARABOLA_TRUST = 2.0
 
 
-#: Ratios below ``1 - NEAR_RTOL`` at every sample of an interval are not examined between its samples.
-NEAR_RTOL = 0.02
+#: Ratios below ``1 - NEAR_RTOL`` at every sample of an interval are not examined between its samples. A ratio
+#: rises above its samples between them by up to ``h^2 |g''| / 8`` in the sample spacing ``h``: 0.02 held at 9
+#: samples per interval; at 5 (twice the spacing) a blend's arc turning a joint's rate through its largest within
+#: one grid interval peaked 2.3 % above its samples, unexamined (velocity 1.0025 of its limit, fuzz seed 17), so
+#: four times that.
+NEAR_RTOL = 0.08
 
 
 #: Parabolic steps at most per climbed peak.
