@@ -258,7 +258,7 @@ def _float_columns(values, lead, size):
     return cols
 
 
-def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int) -> np.ndarray | None:
+def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int, tail: tuple = ()) -> np.ndarray | None:
     """The float path of generated code: ``(size, entries)``, ``scalar`` called on each sample of ``values``.
 
     The one rule by which the kinematics (:func:`_assemble`) and the dynamics
@@ -276,6 +276,9 @@ def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int) -
         The samples' shape.
     size : int
         ``prod(lead)``: the number of samples.
+    tail : tuple of float
+        Arguments after ``values`` that every sample shares (Python floats: a robot's constants), passed as they are
+        (no column of ``size`` copies each: the dynamics take ~80 of them).
 
     Returns
     -------
@@ -294,10 +297,14 @@ def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int) -
     """
     if scalar is None or not 0 < size <= FLOAT_MAX:
         return None
+    if tail and not set(map(type, tail)) <= {float}:  # anything else takes the columns' rule
+        values, tail = (*values, *tail), ()
     cols = _float_columns(values, lead, size)
     if cols is None:
         return None
     try:
+        if tail:
+            return np.array([scalar(*row, *tail) for row in zip(*cols)], dtype=float)
         return np.array([scalar(*row) for row in zip(*cols)], dtype=float)
     except (ValueError, ZeroDivisionError, OverflowError):  # a NaN or inf numpy would return
         return None

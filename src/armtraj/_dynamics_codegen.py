@@ -381,7 +381,7 @@ def robot_function(robot: Robot, what: str, zero: tuple = ()) -> Callable:
         size = math.prod(lead)
         out = np.empty((math.prod(shape), size))
         # a few samples: plain floats, by the kinematics' rule (looked up in _codegen: one rule, one place)
-        rows = _codegen.float_rows(scalar, args, lead, size)
+        rows = _codegen.float_rows(scalar, args[:ncols], lead, size, args[ncols:])
         if rows is not None:
             out[written] = rows[:, written].T
         else:

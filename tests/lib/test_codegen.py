@@ -196,8 +196,8 @@ def test_kinematics_and_dynamics_take_the_float_path_by_one_rule(name, monkeypat
     taken = []
     real = live["float_rows"]
 
-    def spy(scalar, values, lead, size):
-        rows = real(scalar, values, lead, size)
+    def spy(scalar, values, lead, size, tail=()):
+        rows = real(scalar, values, lead, size, tail)
         taken.append(rows is not None)
         return rows
 
@@ -225,6 +225,8 @@ def test_float_rows_runs_floats_and_declines_what_is_not_a_few_float_samples():
         rows = _codegen.float_rows(f, (a, scalar_b), (3, 4), 12)
         assert rows.shape == (12, 3)
         np.testing.assert_allclose(rows, want, rtol=1e-15)
+    for tail in ((b,), (np.float64(b),), (np.array(b),)):  # shared constants after the columns, in any float form
+        np.testing.assert_allclose(_codegen.float_rows(f, (a,), (3, 4), 12, tail), want, rtol=1e-15)
     assert _codegen.float_rows(f, (a, b), (3, 4), 0) is None
     assert _codegen.float_rows(f, (np.ones((_codegen.FLOAT_MAX + 1,)), b), (_codegen.FLOAT_MAX + 1,),
                                _codegen.FLOAT_MAX + 1) is None

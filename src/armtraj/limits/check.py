@@ -118,6 +118,12 @@ class PositionLimit:
 
     quantity = "position"
 
+    def _retimed(self, t_lowest: float, t_highest: float, intervals: tuple) -> "PositionLimit":
+        """The same check with its times replaced (``dataclasses.replace``, without its field lookups: a report is
+        put into the motion's time on every time_optimal call with position limits)."""
+        return PositionLimit(self.axis, self.name, self.lowest, t_lowest, self.highest, t_highest, self.q_min,
+                             self.q_max, intervals)
+
     @property
     def excess(self) -> float:
         """How far (rad or m) the positions leave the range; 0 within it."""
@@ -486,25 +492,33 @@ def _sampled_checks(quantity, t, mag, lim, names, rtol) -> list[AxisLimit]:
 
 def _position_checks(t, q, lowest, t_lowest, highest, t_highest, bounds, names, rtol) -> tuple[PositionLimit, ...]:
     """One :class:`PositionLimit` per axis; intervals from the samples ``q`` ``(N, n)`` at ``t`` (a callable ``q``:
-    ``q(t)`` gives them, called only when an axis leaves its range: a motion within its range needs no samples)."""
+    ``q(t)`` gives them, and a callable ``t``: ``t()`` gives the times, called only when an axis leaves its range: a
+    motion within its range needs neither)."""
     lo, hi = bounds
-    slack = [rtol * max(max(abs(x) for x in (lo[i], hi[i], lowest[i], highest[i]) if np.isfinite(x)), 1e-300)
-             for i in range(len(lo))]
-    beyond = [highest[i] > hi[i] + slack[i] or lowest[i] < lo[i] - slack[i] for i in range(len(lo))]
+    # the tolerance per axis: rtol of the largest finite magnitude among its range and its extremes (tiny floor)
+    mags = np.abs(np.array([lo, hi, lowest, highest], dtype=float))
+    scale = np.where(np.isfinite(mags), mags, 0.0).max(axis=0)
+    slack = (rtol * np.maximum(scale, 1e-300)).tolist()
+    lo_l, hi_l, low_l, high_l = (np.asarray(v, dtype=float).tolist() for v in (lo, hi, lowest, highest))
+    beyond = [high_l[i] > hi_l[i] + slack[i] or low_l[i] < lo_l[i] - slack[i] for i in range(len(lo_l))]
     if callable(q):
-        q = q(t) if any(beyond) else None  # the samples lie within [lowest, highest], the exact extremes
+        if not any(beyond):  # the samples lie within [lowest, highest], the exact extremes
+            q = None
+        else:
+            t = t() if callable(t) else t
+            q = q(t)
     out = []
-    for i in range(len(lo)):
+    for i in range(len(lo_l)):
         intervals = ()
         if q is not None:
             over = np.maximum(q[:, i] - hi[i], lo[i] - q[:, i])  # > 0 outside the range
             if over.max() > slack[i] or beyond[i]:
                 intervals = _intervals(t, over + slack[i], slack[i], 0.0)
         if not intervals and beyond[i]:  # between two samples
-            at = t_highest[i] if highest[i] > hi[i] + slack[i] else t_lowest[i]
+            at = t_highest[i] if high_l[i] > hi_l[i] + slack[i] else t_lowest[i]
             intervals = ((float(at), float(at)),)
-        out.append(PositionLimit(i, names[i], float(lowest[i]), float(t_lowest[i]), float(highest[i]),
-                                 float(t_highest[i]), float(lo[i]), float(hi[i]), intervals))
+        out.append(PositionLimit(i, names[i], low_l[i], float(t_lowest[i]), high_l[i], float(t_highest[i]), lo_l[i],
+                                 hi_l[i], intervals))
     return tuple(out)
 
 
@@ -513,7 +527,11 @@ def _check_trajectory(traj: Trajectory, vmax, amax, names, rtol: float, bounds, 
     n = traj.n_axes
     names = _validate.axis_names(names, n)
     b = traj._breaks
-    grid = (b[:-1, None] + np.diff(b)[:, None] * np.linspace(0.0, 1.0, 64)[None, :]).ravel()
+
+    def times(*peaks):  # the samples where an axis' intervals outside its limit are located: built only for one
+        grid = (b[:-1, None] + np.diff(b)[:, None] * np.linspace(0.0, 1.0, 64)[None, :]).ravel()
+        return np.unique(np.concatenate([grid, b, *peaks]))
+
     checks = []
     for order, limit, lname, quantity in ((1, vmax, "vmax", "velocity"), (2, amax, "amax", "acceleration"),
                                           (3, jmax, "jmax", "jerk")):
@@ -523,14 +541,14 @@ def _check_trajectory(traj: Trajectory, vmax, amax, names, rtol: float, bounds, 
         peak, t_peak = peak_times(traj, order)
         over = peak > lim * (1 + rtol)  # the exact peaks: an axis within its limit needs no samples
         if over.any():
-            times = np.unique(np.concatenate([grid, b, t_peak]))
-            mag = np.abs(traj.jerk(times) if order == 3 else traj.evaluate(times)[order])
+            ts = times(t_peak)
+            mag = np.abs(traj.jerk(ts) if order == 3 else traj.evaluate(ts)[order])
         for i in range(n):
             checks.append(AxisLimit(quantity, i, names[i], float(peak[i]), float(t_peak[i]), float(lim[i]),
-                                    _intervals(times, mag[:, i], lim[i], rtol) if over[i] else ()))
+                                    _intervals(ts, mag[:, i], lim[i], rtol) if over[i] else ()))
     positions = ()
     if bounds is not None:
         lowest, t_lowest, highest, t_highest = position_range(traj)
-        times = np.unique(np.concatenate([grid, b, t_lowest, t_highest]))
-        positions = _position_checks(times, traj, lowest, t_lowest, highest, t_highest, bounds, names, rtol)
+        positions = _position_checks(lambda: times(t_lowest, t_highest), traj, lowest, t_lowest, highest, t_highest,
+                                     bounds, names, rtol)
     return LimitReport(tuple(checks), True, positions)

@@ -13,7 +13,6 @@ or, with ``on_limit="report"``, timed anyway with the report in ``info``
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -142,5 +141,5 @@ def in_time(report: LimitReport, time_at) -> LimitReport:
     for c in report.positions:
         lowest, highest = next(t), next(t)
         spans = tuple((next(t), next(t)) for _ in c.intervals)
-        positions.append(dataclasses.replace(c, t_lowest=lowest, t_highest=highest, intervals=spans))
+        positions.append(c._retimed(lowest, highest, spans))
     return LimitReport(report.checks, report.exact, tuple(positions))
