@@ -53,6 +53,8 @@ def test_rate_limits_known_nowhere_are_refused_saying_which_and_how_to_give_them
         time_optimal(path, 1.0, 1.0, limits={"vmax": 1.0})
     with pytest.raises(ValueError, match="on_limit must be 'raise'"):
         time_optimal(path, 1.0, 1.0, on_limit="warn")
+    with pytest.raises(ValueError, match="on_limit='report' reports against limits=, which is None"):
+        time_optimal(path, 1.0, 1.0, on_limit="report")  # no limits, no robot: nothing to report against
 
 
 @pytest.mark.parametrize("seed", range(4))

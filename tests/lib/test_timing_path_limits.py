@@ -14,6 +14,7 @@ from scipy.interpolate import CubicSpline
 import armtraj
 from timing_paths import KnotlessPath
 from armtraj.limits import Limits
+from armtraj.limits.hold import ON_LIMIT
 from armtraj.timing import path_limits
 from armtraj.timing.path_geometry import check_path
 
@@ -42,10 +43,14 @@ def test_resolve_limits_explicit_first_then_the_limits_and_the_range():
 
 
 def test_check_on_limit_accepts_raise_and_report_only():
-    assert [path_limits.check_on_limit(x) for x in path_limits.ON_LIMIT] == ["raise", "report"]
+    lim = Limits(vmax=[1.0, 1.0])
+    assert [path_limits.check_on_limit(x, lim) for x in ON_LIMIT] == ["raise", "report"]
     for bad in ("warn", None, 1):
-        with pytest.raises(ValueError, match="on_limit must be 'raise'"):
-            path_limits.check_on_limit(bad)
+        with pytest.raises(ValueError, match=r"on_limit must be 'raise' \(refuse a path that leaves \[q_min, q_max\]\)"):
+            path_limits.check_on_limit(bad, lim)
+    assert path_limits.check_on_limit("raise", None) == "raise"  # the default needs no limits
+    with pytest.raises(ValueError, match="on_limit='report' reports against limits=, which is None"):
+        path_limits.check_on_limit("report", None)  # a report asked for, against nothing: not silently none
 
 
 def _dense(path, s0, sf, n=200001):

@@ -16,12 +16,15 @@ from ..trajectory import Trajectory
 ON_LIMIT = ("raise", "report")
 
 
-def check_on_limit(on_limit, limits) -> None:
+def check_on_limit(on_limit, limits, refuses: str = "a motion that leaves the limits",
+                   reports: str = "return it with traj.info['limit_report']") -> str:
+    """``on_limit`` of every planner and of the timing, checked (one of :data:`ON_LIMIT`; ``"report"`` only with
+    ``limits`` to report against) and returned; ``refuses`` and ``reports`` say what the caller does with each."""
     if not isinstance(on_limit, str) or on_limit not in ON_LIMIT:
-        raise ValueError(f"on_limit must be 'raise' (refuse a motion that leaves the limits) or 'report' (return it "
-                         f"with traj.info['limit_report']), got {on_limit!r}")
+        raise ValueError(f"on_limit must be 'raise' (refuse {refuses}) or 'report' ({reports}), got {on_limit!r}")
     if limits is None and on_limit == "report":
         raise ValueError("on_limit='report' reports against limits=, which is None; pass limits (e.g. robot.limits)")
+    return on_limit
 
 
 def limit_report(traj: Trajectory, limits, rates: bool = True) -> LimitReport:

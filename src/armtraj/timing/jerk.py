@@ -677,7 +677,7 @@ def _one_piece(path: Any, vmax, amax, jmax, jmax_name, n_grid, options) -> JerkL
     polys = _path_polys(path)
     caller_path, s0, sf, n = check_path(path)
     vmax, amax, bounds = resolve_limits(options.get("limits"), vmax, amax, n)
-    on_limit = check_on_limit(options.get("on_limit", "raise"))
+    on_limit = check_on_limit(options.get("on_limit", "raise"), options.get("limits"))
     jmax = _jerk_limits(jmax, jmax_name, n)
     report = None if bounds is None else position_report(caller_path, s0, sf, bounds)
     if report is not None and not report.ok and on_limit == "raise":

@@ -19,13 +19,10 @@ import numpy as np
 
 from ..interfaces import TrajectoryLike
 from ..limits import LimitReport, Limits, check_limits
+from ..limits import hold
 from ..limits.peaks import position_range
 from ..trajectory import Trajectory
 from .inputs import limit_vector
-
-#: What :func:`armtraj.time_optimal` does with a path that leaves ``[q_min, q_max]``: refuse it, or time it and
-#: report.
-ON_LIMIT = ("raise", "report")
 
 #: Samples per unit of the path's range for the position check of a path that is not piecewise polynomial.
 POSITION_SAMPLES = 4097
@@ -64,11 +61,10 @@ def resolve_limits(limits: Limits | None, vmax: Any, amax: Any, n: int,
     return out[0], out[1], bounds
 
 
-def check_on_limit(on_limit: Any) -> str:
-    if not isinstance(on_limit, str) or on_limit not in ON_LIMIT:
-        raise ValueError(f"on_limit must be 'raise' (refuse a path that leaves [q_min, q_max]) or 'report' (time it "
-                         f"and report in timed.info['limit_report']), got {on_limit!r}")
-    return on_limit
+def check_on_limit(on_limit: Any, limits: Limits | None) -> str:
+    """:func:`armtraj.limits.hold.check_on_limit` as the timing words it (it refuses a path, and times it anyway)."""
+    return hold.check_on_limit(on_limit, limits, "a path that leaves [q_min, q_max]",
+                               "time it and report in timed.info['limit_report']")
 
 
 def position_report(path: Any, s0: float, sf: float, bounds: tuple) -> LimitReport:

@@ -304,8 +304,8 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
         exactly for a piecewise polynomial path, on 4097 samples otherwise).
     on_limit : {"raise", "report"}
         A path that leaves ``[q_min, q_max]``: ``"raise"`` refuses it (saying which
-        joint, where along the path and by how much); ``"report"`` times it anyway.
-        Either way a checked result carries the :class:`armtraj.LimitReport` of its
+        joint, where along the path and by how much); ``"report"`` times it anyway
+        (it needs ``limits``, or a robot that carries them, to report against). Either way a checked result carries the :class:`armtraj.LimitReport` of its
         positions (in time) in ``info["limit_report"]``.
     jmax : float or array_like (n,), optional
         Joint jerk limits (units/s^3): given, the motion is the jerk-limited one of
@@ -407,7 +407,7 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     path, s0, sf, n = check_path(path)
     dyn = check_dynamic(robot, effort, tool_speed, n)
     vmax, amax, bounds = resolve_limits(limits, vmax, amax, n, still=lambda: still_axes(path, s0, sf))
-    on_limit = check_on_limit(on_limit)
+    on_limit = check_on_limit(on_limit, limits)
     if n_grid is not None:
         n_grid = grid_size(n_grid)
     report = None if bounds is None else position_report(path, s0, sf, bounds)
