@@ -201,9 +201,9 @@ def render(rows, phases) -> str:
 
 
 URDF = Path(__file__).resolve().parents[1] / "tests" / "data" / "urdf"
-#: The torque- and tool-speed-limited cases: (arm, URDF, tip, nominal posture the waypoints scatter around).
-DYNAMIC_ARMS = (("UR5", "ur5_robot.urdf", "tool0", (0.0, -1.2, 1.2, -1.4, -1.6, 0.0)),
-                ("Panda", "panda.urdf", "panda_link8", (0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8)))
+#: The torque- and tool-speed-limited cases' arms, as the rows name them (their URDF, tip and the nominal posture the
+#: waypoints scatter around: tests/fuzz/draws.py's ARMS, the tests' and the fuzz's).
+DYNAMIC_ARMS = {"ur5": "UR5", "panda": "Panda"}
 #: Joint acceleration limit of those cases (rad/s^2): high, so that the torques bind; the tool-speed limit (m/s).
 DYNAMIC_AMAX, TOOL_SPEED = 30.0, 0.5
 
@@ -225,9 +225,11 @@ def dynamic_cases():
     """``[(name, robot, path, effort, tool_speed, inv_dyn)]``: seeded random splines near each arm's nominal posture,
     the effort half the maker's (at least 1.3 times the path's largest gravity load) or the tool at ``TOOL_SPEED``."""
     import armtraj
+    from bench_scurve import _draws
 
     out = []
-    for arm, file, tip, home in DYNAMIC_ARMS:
+    for key, arm in DYNAMIC_ARMS.items():
+        file, tip, home = _draws().ARMS[key]
         robot = armtraj.from_urdf(URDF / file, tip=tip)
         inv_dyn = _pinocchio_dynamics(file, robot)
         rng = np.random.default_rng(SEED)

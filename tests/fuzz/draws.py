@@ -1,7 +1,8 @@
 """The one home of the random problems: the fuzz harness, ``tests/lib/test_scurve.py``,
 ``tests/lib/test_blend.py`` and ``benchmarks/bench_scurve.py`` draw from here (S-curves as
 Ruckig's tests draw them, the point-to-point generators', the through-waypoints ones', the
-time-optimal paths', and joint waypoints for blended paths).
+time-optimal paths', joint waypoints for blended paths, and the real arms the torque-limited
+problems scatter around: :data:`ARMS`).
 
 Ruckig's own tests (``test/test_target.cpp``) fix the distributions: positions
 N(0, 4), velocities and accelerations N(0, 0.8), each non-zero with a stated
@@ -20,6 +21,9 @@ and ``tests/`` is no package), under the one name ``armtraj_fuzz_draws``:
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 
 from armtraj import min_amax
@@ -32,8 +36,20 @@ LIMITS, HIGH_LIMITS = (0.08, 16.0), (10.0, 1e6)
 #: jmax) from :data:`LIMITS` or :data:`HIGH_LIMITS` with even odds, so that a jerk up to 1e6 meets an acceleration
 #: near 1 (short jerk phases at long times: the rounding of the breakpoints that the joints' tolerance names).
 OUTSIDE_HIGH_SHARE = 0.4
+#: The real arms of the torque- and tool-speed-limited problems (``tests/fuzz/dynamic.py``,
+#: ``tests/lib/test_timing_dynamic.py``, ``benchmarks/bench_timing.py``): name: (URDF file in ``tests/data/urdf``, tip
+#: link, a nominal posture away from the singularities that the waypoints scatter around).
+ARMS = {"ur5": ("ur5_robot.urdf", "tool0", (0.0, -1.2, 1.2, -1.4, -1.6, 0.0)),
+        "panda": ("panda.urdf", "panda_link8", (0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8))}
 #: The S-curve kinds :func:`scurve_problem` draws.
 SCURVE_KINDS = ("rest", "velocity", "acceleration", "outside", "min_duration", "phase", "none", "high")
+
+
+def regressions(kind: str | None = None, note: str | None = None) -> list[dict]:
+    """The stored regressions (``regressions.json`` beside this file: problems ``make fuzz`` found failing, fixed,
+    each with a note) of ``kind`` whose note holds ``note`` (None: any), in their stored order."""
+    entries = json.loads(Path(__file__).with_name("regressions.json").read_text())
+    return [e for e in entries if kind in (None, e["kind"]) and (note is None or note in e["note"])]
 
 
 def fill_or_zero(rng: np.random.Generator, n: int, sd: float, p_nonzero: float = 1.0) -> np.ndarray:

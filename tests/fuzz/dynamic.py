@@ -21,11 +21,9 @@ from pathlib import Path
 import numpy as np
 
 import armtraj
+from draws import ARMS  # name: (file, tip, nominal posture); tests/fuzz is on the path (the script's folder, pytest's pythonpath)
 
 URDF = Path(__file__).resolve().parents[1] / "data" / "urdf"
-#: (name, file, tip, nominal posture): the arms of the benchmark's torque rows.
-ARMS = {"ur5": ("ur5_robot.urdf", "tool0", (0.0, -1.2, 1.2, -1.4, -1.6, 0.0)),
-        "panda": ("panda.urdf", "panda_link8", (0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8))}
 #: Samples per grid interval of the torque and tool-speed checks (both ends too).
 SAMPLES = 40
 #: The limits' tolerance (relative), and how far toppra's motion may exceed a limit to count as a reference.

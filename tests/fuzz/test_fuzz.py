@@ -347,8 +347,7 @@ def test_the_estimate_weighs_the_costly_share_by_its_default_share():
 def test_a_problem_ruckig_cannot_solve_either_is_a_refusal_not_a_failure():
     # harness --kinds scurve/outside --seed 18 (session 15): a brake from a0 = 2 amax at a small jerk, to 5e8 vmax;
     # Ruckig's step 1 fails on it too (session 10's example of such a problem is planned since session 15)
-    entry = next(e for e in json.loads((Path(harness.__file__).parent / "regressions.json").read_text())
-                 if e["kind"] == "scurve/outside" and "Ruckig finds no trajectory" in e["note"])
+    entry = harness.draws.regressions("scurve/outside", "Ruckig finds no trajectory")[0]
     assert harness._ruckig(entry["problem"]) is None
     failures, measures = harness.run_one(harness.KINDS["scurve/outside"], entry["problem"])
     assert failures == [] and "Ruckig finds no trajectory either" in measures["refused"]

@@ -8,7 +8,6 @@ names the argument and says what is wrong.
 
 import json
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -519,8 +518,9 @@ def test_scurve_of_a_move_too_short_for_its_limits_says_so_in_any_units(k, c):
 def test_scurve_whose_brake_leaves_the_float_range_names_the_brake_not_a_tiny_move():
     # fuzz seed 8 (stored in the regressions; Ruckig finds no trajectory either): a0 = 2.1 amax at jmax 5.1, a brake
     # of about 3.4e5 s; the overflow was explained as "the move is too short for its limits" (a tiny move)
-    entry, = [e for e in json.loads((Path(__file__).parents[1] / "fuzz" / "regressions.json").read_text())
-              if e["kind"] == "scurve/outside" and "says so for the brake" in e["note"]]
+    import draws  # tests/fuzz/draws.py (on pytest's pythonpath)
+
+    entry, = draws.regressions("scurve/outside", "says so for the brake")
     p = entry["problem"]
     with pytest.raises(ValueError, match=r"leaves the float range on this start outside the limits: axis 1 starts at "
                                          r"v0 = -2.12738, a0 = -1.73867e\+06 .* brake at jmax 5.09208 takes about") as info:

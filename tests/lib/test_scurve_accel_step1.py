@@ -107,10 +107,7 @@ def test_an_acceleration_limit_far_beyond_reach_changes_no_profile():
     # within 1e-12, blocked intervals among them), the fastest Ruckig's; fuzz seed 7's axis (stored in the
     # regressions: its knot scan spread over [a0, amax] missed both ends of a blocked interval) plans at Ruckig's
     # duration
-    import json
-    from pathlib import Path
-
-    import checks  # tests/fuzz/checks.py (on pytest's pythonpath)
+    import draws  # tests/fuzz/draws.py (on pytest's pythonpath)
     import pytest
 
     from armtraj import scurve
@@ -132,8 +129,7 @@ def test_an_acceleration_limit_far_beyond_reach_changes_no_profile():
         assert far[0][0] == pytest.approx(ruckig_duration([0.0], [D], V, 1e6 * r, J, v0, vf, a0, af), rel=1e-9)
         blocked += len(far) > 1
     assert blocked >= 10
-    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-              if "_knot_bound" in e["note"]]
+    entry, = draws.regressions(note="_knot_bound")
     p = dict(entry["problem"])
     traj = scurve(**p)
     p.pop("t0")

@@ -3,14 +3,13 @@ check of the coefficients as written, which refuses a motion that misses its tar
 
 from __future__ import annotations
 
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import checks  # tests/fuzz/checks.py (on pytest's pythonpath): the fuzz's own checks of a motion and its tolerances
+import draws  # tests/fuzz/draws.py (on pytest's pythonpath): the stored regressions among the problems
 from armtraj import scurve
 from armtraj.scurve import ruckig_duration as library_ruckig_duration
 from armtraj.scurve.accel_profiles import integrate
@@ -89,8 +88,8 @@ def test_a_motion_that_misses_or_breaks_a_limit_is_refused():
 
 #: Helper D's failing inputs (report A.1: a start outside the limits at a high jerk, pieces of ~1e-7 s at absolute
 #: times of hundreds of seconds) and a final jerk phase merged at 9.5e5 s, stored once, in the fuzz's regressions.
-_D_CASES = [e["problem"] for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-            if e["kind"] == "scurve/outside" and e["failures"] == ["end acceleration misses (see note)"]]
+_D_CASES = [e["problem"] for e in draws.regressions("scurve/outside")
+            if e["failures"] == ["end acceleration misses (see note)"]]
 
 
 def _outside_at_high_jerk(rng):
@@ -160,8 +159,7 @@ def test_the_joint_tolerance_is_the_resolution_of_the_times_and_still_fails():
 #: Issue 18's a0 = 1.38 amax whose brake takes the velocity to 12000 vmax, and one of its class from the fuzz: the
 #: ramp back from thousands of vmax landed on the cruise at vmax 1e-12 to 6e-12 of it beyond (the rounding of the
 #: large velocity), and the motion was refused; stored in the fuzz's regressions.
-_FAR_BEYOND = [e["problem"] for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-               if e["kind"] == "scurve/outside" and "_split_landings" in e["note"]]
+_FAR_BEYOND = [e["problem"] for e in draws.regressions("scurve/outside", "_split_landings")]
 
 
 def test_a_brake_far_beyond_vmax_comes_back_onto_it_within_the_limits():
@@ -185,8 +183,7 @@ def test_a_brake_far_beyond_vmax_comes_back_onto_it_within_the_limits():
 def _stored_outside_problem_passes(marker):
     """The stored scurve/outside regression whose note holds ``marker``, planned: the fuzz's checks pass and the end
     acceleration is af within 1e-10 of its scale. ``(problem, trajectory, its own pieces (c, x))``."""
-    entry, = [e for e in json.loads((Path(checks.__file__).parent / "regressions.json").read_text())
-              if e["kind"] == "scurve/outside" and marker in e["note"]]
+    entry, = draws.regressions("scurve/outside", marker)
     p = entry["problem"]
     traj, pieces, failures, scale = _failures(p)
     assert failures == []

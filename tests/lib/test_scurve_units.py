@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -82,8 +79,7 @@ def test_a_brake_planned_in_other_units_is_ruckigs_and_so_is_the_duration():
     # Ruckig's to a few ulp, and the duration Ruckig's within 1e-12 (its profile after that brake, too)
     import ruckig
 
-    entries = [e for e in json.loads((Path(draws.__file__).parent / "regressions.json").read_text())
-               if "BRAKE_EPS" in e["note"]]
+    entries = draws.regressions(note="BRAKE_EPS")
     assert len(entries) == 2
     for e in entries:
         p = e["problem"]

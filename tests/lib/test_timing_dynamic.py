@@ -18,6 +18,7 @@ import armtraj
 from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
 from armtraj._dynamics_codegen import _CHUNK
 from armtraj.timing.dynamic import check_dynamic
+from draws import ARMS  # tests/fuzz/draws.py, on pytest's pythonpath (pyproject.toml)
 
 URDF = Path(__file__).parent.parent / "data" / "urdf"
 
@@ -27,14 +28,13 @@ BETWEEN_RTOL = 1e-9
 TOPPRA_RTOL = 5e-3
 #: The joint acceleration limit of these tests (rad/s^2): high, so that the torques bind.
 AMAX = 30.0
-#: A nominal posture per arm, away from the singularities; the waypoints scatter around it.
-HOME = {"ur5": [0.0, -1.2, 1.2, -1.4, -1.6, 0.0], "panda": [0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8]}
+#: A nominal posture per arm, away from the singularities; the waypoints scatter around it (tests/fuzz/draws.py's ARMS).
+HOME = {name: list(home) for name, (_, _, home) in ARMS.items()}
 
 
 @pytest.fixture(scope="module")
 def arms():
-    return {"ur5": armtraj.from_urdf(URDF / "ur5_robot.urdf", tip="tool0"),
-            "panda": armtraj.from_urdf(URDF / "panda.urdf", tip="panda_link8")}
+    return {name: armtraj.from_urdf(URDF / file, tip=tip) for name, (file, tip, _) in ARMS.items()}
 
 
 def random_path(rng, home, m=4, spread=0.6):
