@@ -303,9 +303,7 @@ def float_rows(scalar: Callable | None, values: tuple, lead: tuple, size: int, t
     if cols is None:
         return None
     try:
-        if tail:
-            return np.array([scalar(*row, *tail) for row in zip(*cols)], dtype=float)
-        return np.array([scalar(*row) for row in zip(*cols)], dtype=float)
+        return np.array([scalar(*row, *tail) for row in zip(*cols)], dtype=float)
     except (ValueError, ZeroDivisionError, OverflowError):  # a NaN or inf numpy would return
         return None
 

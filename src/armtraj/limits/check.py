@@ -496,10 +496,10 @@ def _position_checks(t, q, lowest, t_lowest, highest, t_highest, bounds, names, 
     motion within its range needs neither)."""
     lo, hi = bounds
     # the tolerance per axis: rtol of the largest finite magnitude among its range and its extremes (tiny floor)
-    mags = np.abs(np.array([lo, hi, lowest, highest], dtype=float))
-    scale = np.where(np.isfinite(mags), mags, 0.0).max(axis=0)
-    slack = (rtol * np.maximum(scale, 1e-300)).tolist()
-    lo_l, hi_l, low_l, high_l = (np.asarray(v, dtype=float).tolist() for v in (lo, hi, lowest, highest))
+    vals = np.array([lo, hi, lowest, highest], dtype=float)
+    mags = np.abs(vals)
+    slack = (rtol * np.maximum(np.where(np.isfinite(mags), mags, 0.0).max(axis=0), 1e-300)).tolist()
+    lo_l, hi_l, low_l, high_l = vals.tolist()
     beyond = [high_l[i] > hi_l[i] + slack[i] or low_l[i] < lo_l[i] - slack[i] for i in range(len(lo_l))]
     if callable(q):
         if not any(beyond):  # the samples lie within [lowest, highest], the exact extremes

@@ -18,8 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..interfaces import TrajectoryLike
-from ..limits import LimitReport, Limits, check_limits
-from ..limits import hold
+from ..limits import LimitReport, Limits, check_limits, hold
 from ..limits.peaks import position_range
 from ..trajectory import Trajectory
 from .inputs import limit_vector

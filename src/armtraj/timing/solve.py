@@ -305,7 +305,8 @@ def time_optimal(path: Any, vmax: npt.ArrayLike | None = None, amax: npt.ArrayLi
     on_limit : {"raise", "report"}
         A path that leaves ``[q_min, q_max]``: ``"raise"`` refuses it (saying which
         joint, where along the path and by how much); ``"report"`` times it anyway
-        (it needs ``limits``, or a robot that carries them, to report against). Either way a checked result carries the :class:`armtraj.LimitReport` of its
+        (it needs ``limits``, or a robot that carries them, to report against).
+        Either way a checked result carries the :class:`armtraj.LimitReport` of its
         positions (in time) in ``info["limit_report"]``.
     jmax : float or array_like (n,), optional
         Joint jerk limits (units/s^3): given, the motion is the jerk-limited one of
