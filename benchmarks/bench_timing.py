@@ -49,12 +49,9 @@ SEED = 2024
 
 
 def _spline(rng, n, m=5):
-    import armtraj
+    from bench_scurve import _draws
 
-    pts = rng.uniform(-1.0, 1.0, (m, n))
-    h = 1.0 / (m - 1)
-    return armtraj.spline_through(np.linspace(0.0, 1.0, m), pts, v0=(pts[1] - pts[0]) / h,
-                                  vf=(pts[-1] - pts[-2]) / h)
+    return _draws().chord_spline(rng.uniform(-1.0, 1.0, (m, n)))  # end slopes the end chords: q' never vanishes
 
 
 def cases():
@@ -227,18 +224,14 @@ def dynamic_cases():
     import armtraj
     from bench_scurve import _draws
 
-    out = []
+    draws, out = _draws(), []
     for key, arm in DYNAMIC_ARMS.items():
-        file, tip, home = _draws().ARMS[key]
+        file, tip, home = draws.ARMS[key]
         robot = armtraj.from_urdf(URDF / file, tip=tip)
         inv_dyn = _pinocchio_dynamics(file, robot)
         rng = np.random.default_rng(SEED)
-        pts = np.asarray(home) + rng.uniform(-0.6, 0.6, (4, robot.n))
-        h = 1.0 / 3
-        path = armtraj.spline_through(np.linspace(0.0, 1.0, 4), pts, v0=(pts[1] - pts[0]) / h,
-                                      vf=(pts[-1] - pts[-2]) / h)
-        g = np.abs(robot.gravity(path.evaluate(np.linspace(0.0, 1.0, 2001))[0])).max(axis=0)
-        effort = np.maximum(0.5 * robot.limits.effort, 1.3 * g)
+        path = draws.chord_spline(np.asarray(home) + rng.uniform(-0.6, 0.6, (4, robot.n)))
+        effort = draws.binding_effort(robot, path, 0.5)
         out.append((f"{arm}, torque", robot, path, effort, None, inv_dyn))
         out.append((f"{arm}, tool speed", robot, path, None, (TOOL_SPEED, None), inv_dyn))
     return out

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armtraj import min_amax
+from armtraj import min_amax, spline_through
 
 #: Ruckig's draws (test/test_target.cpp): standard deviations of positions and of velocities and accelerations.
 POSITION_SD, DYNAMIC_SD = 4.0, 0.8
@@ -43,6 +43,22 @@ ARMS = {"ur5": ("ur5_robot.urdf", "tool0", (0.0, -1.2, 1.2, -1.4, -1.6, 0.0)),
         "panda": ("panda.urdf", "panda_link8", (0.0, -0.4, 0.0, -2.0, 0.0, 1.6, 0.8))}
 #: The S-curve kinds :func:`scurve_problem` draws.
 SCURVE_KINDS = ("rest", "velocity", "acceleration", "outside", "min_duration", "phase", "none", "high")
+
+
+def chord_spline(points) -> object:
+    """A clamped cubic spline through ``points`` ``(m, n)`` at evenly spaced ``s`` on ``[0, 1]``, its end slopes the
+    end chords (so ``q' != 0`` at the ends): the torque-limited problems' paths."""
+    pts = np.asarray(points, dtype=float)
+    h = 1.0 / (pts.shape[0] - 1)
+    return spline_through(np.linspace(0.0, 1.0, pts.shape[0]), pts, v0=(pts[1] - pts[0]) / h,
+                          vf=(pts[-1] - pts[-2]) / h)
+
+
+def binding_effort(robot, path, fraction: float = 0.5) -> np.ndarray:
+    """A torque limit that binds along ``path`` and that the gravity load leaves room in: the larger of ``fraction``
+    of the maker's effort and 1.3 times the largest gravity load on 2001 samples of the path."""
+    q = path.evaluate(np.linspace(path.t0, path.tf, 2001))[0]
+    return np.maximum(fraction * robot.limits.effort, 1.3 * np.abs(robot.gravity(q)).max(axis=0))
 
 
 def regressions(kind: str | None = None, note: str | None = None) -> list[dict]:

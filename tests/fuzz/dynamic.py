@@ -5,8 +5,7 @@ their URDFs in ``tests/data/urdf``), the maker's joint velocity limits, accelera
 the torques limited to U(0.3, 1) of the maker's effort (at least 1.3 times the path's largest gravity load) and, on
 half of them, the tool's speed to U(0.2, 2) m/s; a uniform grid of U{60..400} points, or (one in ten) the automatic
 one. The checks: the start and end on the path's ends at rest; position and velocity continuous across every grid
-time; the joint velocity and acceleration limits from the
-closed-form extrema in ``s`` between grid points and knots (the harness's ``exact_ratios``); the torques and the
+time; the joint velocity and acceleration limits from the closed-form extrema in ``s`` between grid points and knots (the harness's ``exact_ratios``); the torques and the
 tool's speed (1e-9 relative) from the robot's inverse dynamics and Jacobian on ``SAMPLES + 1`` samples equally
 spaced in ``s`` across every grid interval (its ends read one-sided); the duration within 0.5 % of toppra's
 ``JointTorqueConstraint`` (and a tool-speed bound in its own form) on the same grid (1000 points for the automatic
@@ -21,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 import armtraj
-from draws import ARMS  # name: (file, tip, nominal posture); tests/fuzz is on the path (the script's folder, pytest's pythonpath)
+from draws import ARMS, binding_effort, chord_spline  # name: (file, tip, nominal posture); tests/fuzz is on the path (the script's folder, pytest's pythonpath)
 
 URDF = Path(__file__).resolve().parents[1] / "data" / "urdf"
 #: Samples per grid interval of the torque and tool-speed checks (both ends too).
@@ -36,13 +35,6 @@ def robot(name: str):
     return armtraj.from_urdf(URDF / file, tip=tip)
 
 
-def _path(p):
-    pts = np.asarray(p["points"])
-    h = 1.0 / (pts.shape[0] - 1)
-    return armtraj.spline_through(np.linspace(0.0, 1.0, pts.shape[0]), pts, v0=(pts[1] - pts[0]) / h,
-                                  vf=(pts[-1] - pts[-2]) / h)
-
-
 def problem(rng: np.random.Generator) -> dict:
     """One torque- (and tool-speed-) limited problem (module docstring), as JSON-ready lists."""
     name = "ur5" if rng.random() < 0.5 else "panda"
@@ -50,8 +42,7 @@ def problem(rng: np.random.Generator) -> dict:
     m, spread = int(rng.integers(3, 7)), float(rng.uniform(0.2, 0.7))
     pts = home + rng.uniform(-spread, spread, (m, arm.n))
     p = {"arm": name, "points": pts.tolist(), "amax": rng.uniform(5.0, 40.0, arm.n).tolist()}
-    g = np.abs(arm.gravity(_path(p).evaluate(np.linspace(0.0, 1.0, 2001))[0])).max(axis=0)
-    p["effort"] = np.maximum(rng.uniform(0.3, 1.0) * arm.limits.effort, 1.3 * g).tolist()
+    p["effort"] = binding_effort(arm, chord_spline(pts), rng.uniform(0.3, 1.0)).tolist()
     p["tool_speed"] = float(rng.uniform(0.2, 2.0)) if rng.random() < 0.5 else None
     p["n_grid"] = None if rng.random() < 0.1 else int(rng.integers(60, 401))
     return p
@@ -70,7 +61,7 @@ def run(p, exact_ratios, interval_states, path_pieces, state_rtol):
     """Plan and check one problem: ``(failures, measures)``."""
     from armtraj.timing import toppra_reference
 
-    arm, path = robot(p["arm"]), _path(p)
+    arm, path = robot(p["arm"]), chord_spline(p["points"])
     vmax, amax, effort = arm.limits.vmax, np.asarray(p["amax"]), np.asarray(p["effort"])
     tool = None if p["tool_speed"] is None else (p["tool_speed"], None)
     kw = dict(robot=arm, effort=effort, tool_speed=tool)

@@ -18,7 +18,7 @@ import armtraj
 from armtraj.timing import time_optimal, tool_speeds, toppra_reference, torques
 from armtraj._dynamics_codegen import _CHUNK
 from armtraj.timing.dynamic import check_dynamic
-from draws import ARMS  # tests/fuzz/draws.py, on pytest's pythonpath (pyproject.toml)
+from draws import ARMS, binding_effort, chord_spline  # tests/fuzz/draws.py, on pytest's pythonpath (pyproject.toml)
 
 URDF = Path(__file__).parent.parent / "data" / "urdf"
 
@@ -39,18 +39,7 @@ def arms():
 
 def random_path(rng, home, m=4, spread=0.6):
     """A clamped cubic spline through ``m`` random waypoints near ``home``, end slopes the end chords."""
-    pts = np.asarray(home) + rng.uniform(-spread, spread, (m, len(home)))
-    h = 1.0 / (m - 1)
-    return armtraj.spline_through(np.linspace(0.0, 1.0, m), pts, v0=(pts[1] - pts[0]) / h,
-                                  vf=(pts[-1] - pts[-2]) / h)
-
-
-def binding_effort(robot, path, fraction=0.5):
-    """A torque limit that binds along the path and that the gravity load leaves room in: the larger of
-    ``fraction`` of the maker's and 1.3 times the largest gravity load along the path."""
-    q = path.evaluate(np.linspace(path.t0, path.tf, 2001))[0]
-    g = np.abs(robot.gravity(q)).max(axis=0)
-    return np.maximum(fraction * robot.limits.effort, 1.3 * g)
+    return chord_spline(np.asarray(home) + rng.uniform(-spread, spread, (m, len(home))))
 
 
 def dense(timed, n=20001):
@@ -277,8 +266,7 @@ def test_a_path_ending_at_rest_under_a_heavy_gravity_load_on_the_automatic_grid(
     pytest.importorskip("toppra")
     robot = arms["panda"]
     path = clamped_path(robot, 2)
-    g = np.abs(robot.gravity(path.evaluate(np.linspace(0.0, 1.0, 2001))[0])).max(axis=0)
-    effort = np.maximum(0.5 * robot.limits.effort, 1.3 * g)
+    effort = binding_effort(robot, path)
     timed = time_optimal(path, robot.limits.vmax, AMAX, robot=robot, effort=effort)
     assert timed.info["grid"] == "auto"
     assert_motion(timed, path, robot, effort=effort)
